@@ -1,0 +1,63 @@
+"""Errors of yolo-robot.
+
+Every error the package raises derives from :class:`YoloError`, so callers can catch the
+project's failures in one place; each leaf also derives from the builtin that describes it
+best (gpiozero's pattern), so generic ``except ValueError`` code keeps working.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+__all__ = [
+    "BehaviorError",
+    "CharacterError",
+    "ConfigError",
+    "HardwareError",
+    "InputFileError",
+    "ScenarioError",
+    "TraceError",
+    "YoloError",
+]
+
+
+class YoloError(Exception):
+    """Root of every error raised by yolo-robot."""
+
+
+class InputFileError(YoloError, ValueError):
+    """A file given by a user is wrong; carries every problem found, each with its place.
+
+    All problems are collected before raising, so the user fixes the file in one pass, and
+    nothing is applied from a file that has any problem.
+    """
+
+    def __init__(self, source: str, problems: Sequence[str]) -> None:
+        self.source = source
+        self.problems = list(problems)
+        lines = [f"{source}: {p}" for p in self.problems]
+        super().__init__("\n".join(lines) if lines else source)
+
+
+class CharacterError(InputFileError):
+    """A character file (or character object) is invalid."""
+
+
+class ScenarioError(InputFileError):
+    """A scenario file is invalid."""
+
+
+class TraceError(InputFileError):
+    """A movement-trace file is invalid."""
+
+
+class ConfigError(InputFileError):
+    """A robot configuration file is invalid."""
+
+
+class BehaviorError(YoloError, ValueError):
+    """A behaviour was built with parameters outside what it accepts."""
+
+
+class HardwareError(YoloError, OSError):
+    """The robot's hardware is missing or failed."""
