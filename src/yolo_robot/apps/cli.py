@@ -1,0 +1,49 @@
+"""The ``yolo-robot`` command: a thin dispatcher over one module per command group.
+
+Each module in ``COMMAND_MODULES`` has ``register(subparsers)`` that adds its sub-commands
+with ``set_defaults(func=...)``; a command's function takes the parsed arguments and returns
+the exit code. Modules import their heavy dependencies inside those functions, so that
+``yolo-robot --help`` stays fast on a Raspberry Pi Zero 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Callable, Sequence
+
+from yolo_robot import __version__
+from yolo_robot.errors import YoloError
+
+COMMAND_MODULES: tuple[str, ...] = ("yolo_robot.apps.simulate_cli",)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="yolo-robot",
+        description="YOLO, a creativity-stimulating toy robot: simulate, run, inspect.",
+    )
+    parser.add_argument("--version", action="version", version=f"yolo-robot {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for name in COMMAND_MODULES:
+        importlib.import_module(name).register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    func: Callable[[argparse.Namespace], int] | None = getattr(args, "func", None)
+    if func is None:
+        parser.print_help()
+        return 2
+    try:
+        return func(args)
+    except YoloError as exc:
+        print(f"yolo-robot: error: {exc}", file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
