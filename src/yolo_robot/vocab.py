@@ -6,13 +6,13 @@ also accepts hyphens and any case, so ``"Forward-And-Back"`` reads as FORWARD_AN
 
 from __future__ import annotations
 
-from enum import Enum
+from enum import StrEnum
 from typing import Self, TypeVar
 
 __all__ = ["Direction", "Phase", "Role", "Shape", "Technique", "parse_enum"]
 
 
-class _Word(str, Enum):
+class _Word(StrEnum):
     """A vocabulary word; parses leniently and lists its members in errors."""
 
     @classmethod
@@ -30,9 +30,6 @@ class _Word(str, Enum):
     @classmethod
     def choices(cls) -> str:
         return ", ".join(m.value for m in cls)
-
-    def __str__(self) -> str:
-        return self.value
 
 
 class Shape(_Word):

@@ -1,0 +1,139 @@
+"""Commands that need no robot: ``simulate``, ``characters``, ``check``, ``scenarios``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser(
+        "simulate",
+        help="run one story session on the simulated body",
+        description="Run a character through a scripted story on the simulated "
+        "body, printing what happens.",
+    )
+    p.add_argument(
+        "--character",
+        "-c",
+        default="exuberant",
+        help="a shipped character name or a .toml file (default: exuberant)",
+    )
+    p.add_argument(
+        "--scenario",
+        "-s",
+        default="football",
+        help="a shipped scenario name or a .toml file (default: football)",
+    )
+    p.add_argument("--seed", type=int, default=None, help="random seed (default: random, logged)")
+    p.add_argument("--log", default=None, help="write the JSON Lines session log here")
+    p.add_argument(
+        "--realtime",
+        action="store_true",
+        help="run on the real clock at the control rate instead of virtual time",
+    )
+    p.add_argument("--rate", type=float, default=50.0, help="control rate in Hz (default 50)")
+    p.add_argument("--quiet", "-q", action="store_true", help="print only the summary")
+    p.add_argument("--shapes-model", default=None, help="a shape model made by 'shapes train'")
+    p.set_defaults(func=cmd_simulate)
+
+    c = sub.add_parser("characters", help="list the shipped characters")
+    c.set_defaults(func=cmd_characters)
+
+    k = sub.add_parser("check", help="validate a character file (exit 0 when valid)")
+    k.add_argument("file")
+    k.set_defaults(func=cmd_check)
+
+    s = sub.add_parser("scenarios", help="list the shipped scenarios")
+    s.set_defaults(func=cmd_scenarios)
+
+
+def cmd_characters(args: argparse.Namespace) -> int:
+    from yolo_robot.characters import find_character, list_characters
+
+    for name in list_characters():
+        ch = find_character(name)
+        print(f"{name:12s}  {ch.description}")
+    return 0
+
+
+def cmd_scenarios(args: argparse.Namespace) -> int:
+    from yolo_robot.scenario import find_scenario, list_scenarios
+
+    for name in list_scenarios():
+        sc = find_scenario(name)
+        print(f"{name:12s}  {sc.description}")
+    return 0
+
+
+def cmd_check(args: argparse.Namespace) -> int:
+    from yolo_robot.characters import load_character
+    from yolo_robot.errors import CharacterError
+
+    try:
+        ch = load_character(args.file)
+    except CharacterError as exc:
+        print(exc, file=sys.stderr)
+        print(f"{len(exc.problems)} problem(s); the character was not loaded.", file=sys.stderr)
+        return 1
+    total = ch.creativity.total_seconds / 60
+    print(
+        f"{args.file}: valid — {ch.name}, story of {total:g} min, "
+        f"{len(ch.social.behaviours)} social behaviour(s)"
+    )
+    return 0
+
+
+def cmd_simulate(args: argparse.Namespace) -> int:
+    import random
+
+    from yolo_robot.body.sim import SimBody, SimWorld
+    from yolo_robot.characters import find_character
+    from yolo_robot.clock import RealClock, VirtualClock
+    from yolo_robot.log import SessionLog, format_event
+    from yolo_robot.scenario import find_scenario
+    from yolo_robot.session import Session
+    from yolo_robot.shapes import load_recognizer
+
+    character = find_character(args.character)
+    scenario = find_scenario(args.scenario)
+    recognizer = load_recognizer(args.shapes_model)
+    seed = args.seed if args.seed is not None else random.SystemRandom().randrange(2**31)
+    world = SimWorld(scenario.child_actions(random.Random(seed)))
+    log = SessionLog(args.log)
+    if not args.quiet:
+        log.listeners.append(lambda r: print(format_event(r), flush=True))
+    story = character.creativity.total_seconds
+    session = Session(
+        character=character,
+        body=SimBody(world),
+        clock=RealClock() if args.realtime else VirtualClock(),
+        recognizer=recognizer,
+        seed=seed,
+        rate=args.rate,
+        log=log,
+        max_seconds=scenario.last_time + story + 600.0,
+        handle_signals=True,
+        metadata={"scenario": scenario.name},
+    )
+    print(
+        f"yolo-robot: {character.name} with scenario '{scenario.name}', seed {seed}, "
+        f"{'real' if args.realtime else 'virtual'} time",
+        flush=True,
+    )
+    result = session.run()
+    print(
+        f"session ended: {result.reason} after {result.seconds:.2f} s of session time, "
+        f"{result.ticks} ticks, {result.events} events"
+    )
+    if args.log:
+        print(f"log written to {args.log}")
+    if args.realtime:
+        t = result.timing
+        print(
+            f"control loop: {t.ticks} ticks at {args.rate:g} Hz, lateness p50 "
+            f"{t.p50_late_ms:.2f} ms, p99 {t.p99_late_ms:.2f} ms, max {t.max_late_ms:.2f} ms, "
+            f"skipped {t.skipped}, CPU {100 * t.cpu_share:.1f} % of one core"
+        )
+    return 0 if result.reason == "story_end" else 1

@@ -1,0 +1,142 @@
+"""Light ("blink") behaviours (spec §3) and the registry of light curves.
+
+A light curve maps the fraction of one repetition to a light state, given the state the
+lights had at the start and the target. New kinds register with ``register_light_kind``
+and are then usable from Python, character files and the simulator alike.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+from yolo_robot.behaviors.base import STILL, Output, SimpleBehavior, StartContext
+from yolo_robot.color import BLACK, Color, LightState, parse_brightness
+from yolo_robot.errors import BehaviorError
+
+__all__ = ["LIGHT_KINDS", "Blink", "LightCurve", "ease_in_sine", "register_light_kind"]
+
+#: (fraction of the repetition 0–1, start state, target state, end state) -> state
+LightCurve = Callable[[float, LightState, LightState, LightState], LightState]
+
+
+def ease_in_sine(f: float) -> float:
+    """The original's easing: p = 1 − cos(f · π/2)."""
+    return 1.0 - math.cos(min(max(f, 0.0), 1.0) * math.pi / 2.0)
+
+
+def _toward(start: LightState, target: LightState, p: float) -> LightState:
+    return LightState(
+        start.color.lerp(target.color, p),
+        start.brightness + (target.brightness - start.brightness) * min(max(p, 0.0), 1.0),
+    )
+
+
+def _fade_to_black(target: LightState, p: float) -> LightState:
+    return LightState(target.color.lerp(BLACK, p), target.brightness)
+
+
+def _instant(f: float, start: LightState, target: LightState, end: LightState) -> LightState:
+    return target if f < 0.9 else end
+
+
+def _linear(f: float, start: LightState, target: LightState, end: LightState) -> LightState:
+    return _toward(start, target, f)
+
+
+def _ease_in(f: float, start: LightState, target: LightState, end: LightState) -> LightState:
+    return _toward(start, target, ease_in_sine(f))
+
+
+def _ease_out(f: float, start: LightState, target: LightState, end: LightState) -> LightState:
+    return _fade_to_black(target, ease_in_sine(f))
+
+
+def _ease_in_out(f: float, start: LightState, target: LightState, end: LightState) -> LightState:
+    if f < 0.5:
+        return _toward(start, target, ease_in_sine(f / 0.5))
+    return _fade_to_black(target, ease_in_sine((f - 0.5) / 0.5))
+
+
+LIGHT_KINDS: dict[str, LightCurve] = {
+    "instant": _instant,
+    "linear": _linear,
+    "ease_in": _ease_in,
+    "ease_out": _ease_out,
+    "ease_in_out": _ease_in_out,
+}
+
+
+def normalise_kind(kind: str) -> str:
+    return kind.strip().lower().replace("-", "_").replace(" ", "_")
+
+
+def register_light_kind(name: str, curve: LightCurve) -> None:
+    """Add a light animation kind; its name is then valid in character files."""
+    key = normalise_kind(name)
+    if key in LIGHT_KINDS:
+        raise BehaviorError(f"light kind {key!r} exists already")
+    LIGHT_KINDS[key] = curve
+
+
+class Blink(SimpleBehavior):
+    """A light animation toward a target colour at a brightness, repeated.
+
+    The lights start each repetition from the state they showed when the behaviour
+    started, and take the end colour when it finishes or is interrupted.
+    """
+
+    def __init__(
+        self,
+        kind: str,
+        color: Color | str | tuple[float, float, float],
+        brightness: float | str = "high",
+        repetitions: int = 1,
+        seconds: float = 1.0,
+        end_color: Color | str | tuple[float, float, float] = BLACK,
+        *,
+        name: str | None = None,
+    ) -> None:
+        key = normalise_kind(kind)
+        if key not in LIGHT_KINDS:
+            raise BehaviorError(f"{kind!r} is not one of {', '.join(LIGHT_KINDS)}")
+        try:
+            self.color = Color.parse(color)
+            self.end_color = Color.parse(end_color)
+            self.brightness = parse_brightness(brightness)
+        except ValueError as exc:
+            raise BehaviorError(str(exc)) from None
+        self.kind = key
+        self._curve = LIGHT_KINDS[key]
+        super().__init__(repetitions, seconds, name)
+
+    def default_name(self) -> str:
+        return f"blink.{self.kind}({self.color})"
+
+    @property
+    def target(self) -> LightState:
+        return LightState(self.color, self.brightness)
+
+    @property
+    def end_state(self) -> LightState:
+        return LightState(self.end_color, self.brightness)
+
+    def sample(self, t: float, ctx: StartContext) -> Output:
+        if self.is_over(t):
+            return Output(self.end_state, STILL)
+        _, frac = self.split(t)
+        return Output(self._curve(frac, ctx.light, self.target, self.end_state), STILL)
+
+    def end_output(self, t: float, ctx: StartContext) -> Output:
+        return Output(self.end_state, STILL)
+
+    def describe(self) -> dict[str, object]:
+        return {
+            "name": self.name,
+            "blink": self.kind,
+            "color": self.color.hex(),
+            "brightness": self.brightness,
+            "repetitions": self.repetitions,
+            "seconds": self.seconds,
+            "end_color": self.end_color.hex(),
+        }

@@ -1,0 +1,124 @@
+"""Movement behaviours (spec §3) and the registry of movement paths.
+
+A movement is a path of direction vectors; one repetition drives each vector in turn for
+``seconds / len(path)`` at the behaviour's speed. Paths come from a registry of functions of
+the ``StartContext``, so a movement can depend on what just happened (the child's own path,
+for instance) and new movements plug in with ``register_movement``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+
+from yolo_robot.behaviors.base import STILL, Motion, Output, SimpleBehavior, StartContext
+from yolo_robot.body.kinematics import clip_speed
+from yolo_robot.errors import BehaviorError
+from yolo_robot.vocab import Direction
+
+__all__ = ["MOVEMENTS", "Move", "MovementPath", "register_movement"]
+
+Vector = tuple[float, float]
+#: StartContext -> the direction vectors of one forward repetition
+MovementPath = Callable[[StartContext], Sequence[Vector]]
+
+
+def _fixed(vectors: Sequence[Vector]) -> MovementPath:
+    frozen = tuple((float(x), float(y)) for x, y in vectors)
+
+    def path(ctx: StartContext) -> Sequence[Vector]:
+        return frozen
+
+    return path
+
+
+_TAU = 2.0 * math.pi
+
+MOVEMENTS: dict[str, MovementPath] = {
+    "straight": _fixed([(1, 0)]),
+    "spikes": _fixed([(1, 1), (1, -1)]),
+    "rect": _fixed([(1, 0), (0, 1), (1, 0), (0, -1)]),
+    "forward_and_back": _fixed([(1, 0), (-1, 0)]),
+    "circle": _fixed([(math.cos(_TAU * i / 24), math.sin(_TAU * i / 24)) for i in range(24)]),
+    "loops": _fixed(
+        [(20 * math.cos(_TAU * i / 24) - 16, 20 * math.sin(_TAU * i / 24)) for i in range(24)]
+    ),
+    "curved": _fixed([(3.33, 20 * math.sin(_TAU * i / 24)) for i in range(48)]),
+}
+
+
+def normalise_movement(name: str) -> str:
+    return name.strip().lower().replace("-", "_").replace(" ", "_")
+
+
+def register_movement(name: str, path: MovementPath) -> None:
+    """Add a movement kind; its name is then valid in character files."""
+    key = normalise_movement(name)
+    if key in MOVEMENTS:
+        raise BehaviorError(f"movement {key!r} exists already")
+    MOVEMENTS[key] = path
+
+
+class Move(SimpleBehavior):
+    """Drive a movement shape at a speed (percent, clipped to 0–90), in a direction."""
+
+    def __init__(
+        self,
+        shape: str,
+        speed: float = 50.0,
+        direction: Direction | str = Direction.FORWARD,
+        repetitions: int = 1,
+        seconds: float = 1.0,
+        *,
+        name: str | None = None,
+    ) -> None:
+        key = normalise_movement(str(shape))
+        if key not in MOVEMENTS:
+            raise BehaviorError(f"{shape!r} is not one of {', '.join(MOVEMENTS)}")
+        if isinstance(speed, bool) or not isinstance(speed, int | float) or math.isnan(speed):
+            raise BehaviorError(f"speed must be a number, got {speed!r}")
+        if speed < 0:
+            raise BehaviorError(f"speed must be ≥ 0 (percent), got {speed!r}")
+        try:
+            self.direction = Direction.parse(direction)
+        except ValueError as exc:
+            raise BehaviorError(str(exc)) from None
+        self.shape = key
+        self.requested_speed = float(speed)
+        self.speed = clip_speed(float(speed))
+        self._path = MOVEMENTS[key]
+        super().__init__(repetitions, seconds, name)
+
+    def default_name(self) -> str:
+        return f"move.{self.shape}"
+
+    def vectors(self, rep: int, ctx: StartContext) -> Sequence[Vector]:
+        """The vectors of repetition ``rep``: REVERSE negates and reverses the path."""
+        path = self._path(ctx)
+        reverse = self.direction is Direction.REVERSE or (
+            self.direction is Direction.ALTERNATING and rep % 2 == 1
+        )
+        if reverse:
+            return [(-x, -y) for x, y in reversed(path)]
+        return path
+
+    def sample(self, t: float, ctx: StartContext) -> Output:
+        if self.is_over(t) or t < 0:
+            return Output(None, STILL)
+        rep, frac = self.split(t)
+        path = self.vectors(rep, ctx)
+        if not path:
+            return Output(None, STILL)
+        i = min(math.floor(frac * len(path) + 1e-9), len(path) - 1)
+        x, y = path[i]
+        return Output(None, Motion(x, y, self.speed))
+
+    def describe(self) -> dict[str, object]:
+        return {
+            "name": self.name,
+            "move": self.shape,
+            "speed": self.speed,
+            "direction": self.direction.value,
+            "repetitions": self.repetitions,
+            "seconds": self.seconds,
+        }

@@ -1,0 +1,359 @@
+"""Character files (TOML) → ``Character``, with every problem reported by its key path.
+
+The loader walks the whole file and collects all problems before raising one
+``CharacterError``, so a character author fixes a file in one pass and nothing half-valid
+ever runs.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from collections.abc import Callable, Iterator, Mapping
+from importlib import resources
+from pathlib import Path
+from typing import Any, TypeVar
+
+from yolo_robot.behaviors import LIGHT_KINDS, MOVEMENTS, NOTHING, Behavior, Blink, Composed, Move
+from yolo_robot.characters.model import (
+    Character,
+    CreativityProfile,
+    GeneralProfile,
+    PhaseProfile,
+    SocialProfile,
+)
+from yolo_robot.color import Color, parse_brightness
+from yolo_robot.errors import BehaviorError, CharacterError
+from yolo_robot.vocab import Direction, Phase, Shape, Technique
+
+__all__ = [
+    "character_from_mapping",
+    "find_character",
+    "list_characters",
+    "load_character",
+    "load_characters_text",
+]
+
+T = TypeVar("T")
+
+EVERY = "every"
+
+
+class _Problems:
+    """Collects problems, each prefixed with the key path where it was found."""
+
+    def __init__(self) -> None:
+        self.items: list[str] = []
+
+    def add(self, path: str, message: str) -> None:
+        self.items.append(f"{path}: {message}" if path else message)
+
+
+def _join(path: str, key: str | int) -> str:
+    if isinstance(key, int):
+        return f"{path}[{key}]"
+    return f"{path}.{key}" if path else key
+
+
+def _check_keys(
+    table: Mapping[str, Any], allowed: tuple[str, ...], path: str, pr: _Problems
+) -> None:
+    for key in table:
+        if key not in allowed:
+            pr.add(_join(path, key), f"unknown key (allowed: {', '.join(allowed)})")
+
+
+def _get(
+    table: Mapping[str, Any],
+    key: str,
+    path: str,
+    pr: _Problems,
+    parse: Callable[[Any], T],
+    default: T,
+) -> T:
+    if key not in table:
+        return default
+    try:
+        return parse(table[key])
+    except (ValueError, TypeError, BehaviorError) as exc:
+        pr.add(_join(path, key), str(exc))
+        return default
+
+
+def _number(
+    low: float, high: float = math.inf, *, strict_low: bool = False
+) -> Callable[[Any], float]:
+    def parse(v: Any) -> float:
+        if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+            raise ValueError(f"{v!r} is not a number")
+        if (v <= low if strict_low else v < low) or v > high:
+            op = ">" if strict_low else "≥"
+            bound = f"{op} {low:g}" + (f" and ≤ {high:g}" if high != math.inf else "")
+            raise ValueError(f"{v!r} is out of range (must be {bound})")
+        return float(v)
+
+    return parse
+
+
+def _whole(v: Any) -> int:
+    if isinstance(v, bool) or not isinstance(v, int) or v < 0:
+        raise ValueError(f"{v!r} is not a whole number ≥ 0 (0 = repeat forever)")
+    return v
+
+
+def _text(v: Any) -> str:
+    if not isinstance(v, str):
+        raise ValueError(f"{v!r} is not a string")
+    return v
+
+
+def _one_of(choices: Mapping[str, Any] | tuple[str, ...]) -> Callable[[Any], str]:
+    names = tuple(choices)
+
+    def parse(v: Any) -> str:
+        key = (
+            str(v).strip().lower().replace("-", "_").replace(" ", "_")
+            if isinstance(v, str)
+            else None
+        )
+        if key not in names:
+            raise ValueError(f"{v!r} is not one of {', '.join(names)}")
+        return key
+
+    return parse
+
+
+_BLINK_KEYS = ("kind", "color", "brightness", "repetitions", "seconds", "end_color", "name")
+_MOVE_KEYS = ("shape", "speed", "direction", "repetitions", "seconds", "name")
+
+
+def _tables(value: Any, path: str, pr: _Problems) -> Iterator[tuple[str, Mapping[str, Any]]]:
+    if isinstance(value, Mapping):
+        yield path, value
+    elif isinstance(value, list):
+        for i, item in enumerate(value):
+            p = _join(path, i)
+            if isinstance(item, Mapping):
+                yield p, item
+            else:
+                pr.add(p, f"expected a table, got {item!r}")
+    else:
+        pr.add(path, f"expected a table or an array of tables, got {value!r}")
+
+
+def _require(table: Mapping[str, Any], keys: tuple[str, ...], path: str, pr: _Problems) -> bool:
+    missing = [k for k in keys if k not in table]
+    for k in missing:
+        pr.add(_join(path, k), "missing (required)")
+    return not missing
+
+
+def _blink(table: Mapping[str, Any], path: str, pr: _Problems) -> Behavior | None:
+    before = len(pr.items)
+    _check_keys(table, _BLINK_KEYS, path, pr)
+    _require(table, ("kind", "color"), path, pr)
+    kind = _get(table, "kind", path, pr, _one_of(LIGHT_KINDS), "instant")
+    color = _get(table, "color", path, pr, Color.parse, Color(1, 1, 1))
+    brightness = _get(table, "brightness", path, pr, parse_brightness, 255.0)
+    reps = _get(table, "repetitions", path, pr, _whole, 1)
+    seconds = _get(table, "seconds", path, pr, _number(0, 86400, strict_low=True), 1.0)
+    end = _get(table, "end_color", path, pr, Color.parse, Color(0, 0, 0))
+    name = _get(table, "name", path, pr, _text, "") or None
+    if len(pr.items) > before:
+        return None
+    return Blink(kind, color, brightness, reps, seconds, end, name=name)
+
+
+def _move(table: Mapping[str, Any], path: str, pr: _Problems) -> Behavior | None:
+    before = len(pr.items)
+    _check_keys(table, _MOVE_KEYS, path, pr)
+    _require(table, ("shape",), path, pr)
+    shape = _get(table, "shape", path, pr, _one_of(MOVEMENTS), "straight")
+    speed = _get(table, "speed", path, pr, _number(0, 1000), 50.0)
+    direction = _get(table, "direction", path, pr, Direction.parse, Direction.FORWARD)
+    reps = _get(table, "repetitions", path, pr, _whole, 1)
+    seconds = _get(table, "seconds", path, pr, _number(0, 86400, strict_low=True), 1.0)
+    name = _get(table, "name", path, pr, _text, "") or None
+    if len(pr.items) > before:
+        return None
+    return Move(shape, speed, direction, reps, seconds, name=name)
+
+
+def _behavior(value: Any, path: str, pr: _Problems, default_name: str) -> Behavior:
+    """A behaviour table: ``blink`` and/or ``move`` (each a table or array), or empty."""
+    if not isinstance(value, Mapping):
+        pr.add(path, f"expected a behaviour table (with blink and/or move), got {value!r}")
+        return NOTHING
+    _check_keys(value, ("blink", "move", "name"), path, pr)
+    parts: list[Behavior] = []
+    for key, build in (("blink", _blink), ("move", _move)):
+        if key in value:
+            for p, table in _tables(value[key], _join(path, key), pr):
+                b = build(table, p, pr)
+                if b is not None:
+                    parts.append(b)
+    name = _get(value, "name", path, pr, _text, "") or default_name
+    return Composed(parts, name=name) if parts else Composed(name=name)
+
+
+def _general(t: Mapping[str, Any], pr: _Problems) -> GeneralProfile:
+    path = "general"
+    slots = ("hello", "goodbye", "puppeteer", "idle")
+    _check_keys(t, (*slots, "minimum_touch_seconds", "name"), path, pr)
+    behaviours = {s: _behavior(t[s], _join(path, s), pr, s) if s in t else NOTHING for s in slots}
+    return GeneralProfile(
+        minimum_touch_seconds=_get(t, "minimum_touch_seconds", path, pr, _number(0, 3600), 1.0),
+        name=_get(t, "name", path, pr, _text, "general"),
+        **behaviours,
+    )
+
+
+def _social(t: Mapping[str, Any], pr: _Problems) -> SocialProfile:
+    path = "social"
+    _check_keys(t, ("attention", "attention_delay", "behaviours", "name"), path, pr)
+    attention = (
+        _behavior(t["attention"], "social.attention", pr, "attention")
+        if "attention" in t
+        else NOTHING
+    )
+    listed: list[Behavior] = []
+    if "behaviours" in t:
+        items = t["behaviours"]
+        if not isinstance(items, list):
+            pr.add("social.behaviours", f"expected an array of behaviour tables, got {items!r}")
+        else:
+            for i, item in enumerate(items):
+                listed.append(_behavior(item, f"social.behaviours[{i}]", pr, f"social[{i}]"))
+    return SocialProfile(
+        attention=attention,
+        attention_delay=_get(
+            t, "attention_delay", path, pr, _number(0, 86400, strict_low=True), 30.0
+        ),
+        behaviours=tuple(b for b in listed if not b.is_empty),
+        name=_get(t, "name", path, pr, _text, "social"),
+    )
+
+
+def _phase(t: Any, phase: Phase, pr: _Problems) -> PhaseProfile:
+    path = f"creativity.{phase.value}"
+    if not isinstance(t, Mapping):
+        pr.add(path, f"expected a table, got {t!r}")
+        return PhaseProfile()
+    _check_keys(t, ("minutes", "technique", "responses"), path, pr)
+    minutes = _get(t, "minutes", path, pr, _number(0, 24 * 60), 5.0)
+    technique = _get(t, "technique", path, pr, Technique.parse, Technique.MIRROR)
+    responses: dict[Shape, Behavior] = {}
+    raw = t.get("responses", {})
+    rpath = f"{path}.responses"
+    if not isinstance(raw, Mapping):
+        pr.add(rpath, f"expected a table of shape = behaviour, got {raw!r}")
+        raw = {}
+    if EVERY in raw:
+        every = _behavior(raw[EVERY], _join(rpath, EVERY), pr, f"creativity.{phase.value}.every")
+        responses = dict.fromkeys(Shape.drawable(), every)
+    for key, value in raw.items():
+        if key == EVERY:
+            continue
+        try:
+            shape = Shape.parse(key)
+            if shape is Shape.NONE:
+                raise ValueError("'none' cannot have a response")
+        except ValueError:
+            pr.add(
+                _join(rpath, key),
+                f"{key!r} is not one of {', '.join(s.value for s in Shape.drawable())}, {EVERY}",
+            )
+            continue
+        responses[shape] = _behavior(
+            value, _join(rpath, key), pr, f"creativity.{phase.value}.{shape.value}"
+        )
+    responses = {s: b for s, b in responses.items() if not b.is_empty}
+    return PhaseProfile(minutes=minutes, technique=technique, responses=responses)
+
+
+def _creativity(t: Mapping[str, Any], pr: _Problems) -> CreativityProfile:
+    _check_keys(t, (*(p.value for p in Phase.story()), "name"), "creativity", pr)
+    phases = {
+        p.value: _phase(t[p.value], p, pr) if p.value in t else PhaseProfile()
+        for p in Phase.story()
+    }
+    return CreativityProfile(name=_get(t, "name", "creativity", pr, _text, "creativity"), **phases)
+
+
+def character_from_mapping(data: Mapping[str, Any], source: str = "<character>") -> Character:
+    """Build and validate a character from parsed TOML; raise listing every problem."""
+    pr = _Problems()
+    sections = ("general", "social", "creativity")
+    _check_keys(data, ("name", "description", *sections), "", pr)
+    name = _get(data, "name", "", pr, _text, "")
+    if "name" not in data:
+        pr.add("name", "missing (required)")
+    elif not name.strip():
+        pr.add("name", "must not be empty")
+    tables: dict[str, Mapping[str, Any]] = {}
+    for s in sections:
+        value = data.get(s, {})
+        if not isinstance(value, Mapping):
+            pr.add(s, f"expected a table, got {value!r}")
+            value = {}
+        tables[s] = value
+    general = _general(tables["general"], pr)
+    social = _social(tables["social"], pr)
+    creativity = _creativity(tables["creativity"], pr)
+    if pr.items:
+        raise CharacterError(source, pr.items)
+    return Character(
+        name=name,
+        general=general,
+        social=social,
+        creativity=creativity,
+        description=_get(data, "description", "", pr, _text, ""),
+        source=source,
+    )
+
+
+def load_characters_text(text: str, source: str = "<character>") -> Character:
+    """A character from TOML text (an upload, a test), validated."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise CharacterError(source, [f"not valid TOML: {exc}"]) from None
+    return character_from_mapping(data, source)
+
+
+def load_character(path: str | Path) -> Character:
+    """A character from a TOML file, validated; errors name the file."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise CharacterError(p.name, [f"cannot read file: {exc.strerror or exc}"]) from None
+    except UnicodeDecodeError:
+        raise CharacterError(p.name, ["not a UTF-8 text file"]) from None
+    return load_characters_text(text, p.name)
+
+
+def _shipped() -> dict[str, resources.abc.Traversable]:
+    folder = resources.files("yolo_robot.characters") / "data"
+    return {f.name[:-5]: f for f in folder.iterdir() if f.name.endswith(".toml")}
+
+
+def list_characters() -> list[str]:
+    """Names of the characters shipped with the package (their file stems)."""
+    return sorted(_shipped())
+
+
+def find_character(name_or_path: str | Path) -> Character:
+    """A shipped character by name (``mickey``), or a character file by path."""
+    shipped = _shipped()
+    key = str(name_or_path).strip().lower().replace("_", "-").replace(" ", "-")
+    if key in shipped:
+        f = shipped[key]
+        return load_characters_text(f.read_text(encoding="utf-8"), f.name)
+    p = Path(name_or_path)
+    if p.suffix == ".toml" or p.exists():
+        return load_character(p)
+    raise CharacterError(
+        str(name_or_path),
+        [f"no such character: use one of {', '.join(sorted(shipped))} or a .toml file"],
+    )

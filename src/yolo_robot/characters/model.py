@@ -1,0 +1,104 @@
+"""Profiles and characters as plain data (spec §4): what a character is, not how it runs."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+
+from yolo_robot.behaviors import NOTHING, Behavior
+from yolo_robot.vocab import Phase, Shape, Technique
+
+__all__ = ["Character", "CreativityProfile", "GeneralProfile", "PhaseProfile", "SocialProfile"]
+
+
+@dataclass(frozen=True)
+class GeneralProfile:
+    """Behaviours every character has, and how long a touch must last to get an answer."""
+
+    hello: Behavior = NOTHING
+    goodbye: Behavior = NOTHING
+    puppeteer: Behavior = NOTHING
+    idle: Behavior = NOTHING
+    minimum_touch_seconds: float = 1.0
+    name: str = "general"
+
+
+@dataclass(frozen=True)
+class SocialProfile:
+    """The attention call (after a delay without touch) and the social responses."""
+
+    attention: Behavior = NOTHING
+    attention_delay: float = 30.0
+    behaviours: tuple[Behavior, ...] = ()
+    name: str = "social"
+
+
+def _freeze(m: Mapping[Shape, Behavior]) -> Mapping[Shape, Behavior]:
+    return MappingProxyType(dict(m))
+
+
+@dataclass(frozen=True)
+class PhaseProfile:
+    """One story-arc phase: its length, its technique, and shape → response."""
+
+    minutes: float = 5.0
+    technique: Technique = Technique.MIRROR
+    responses: Mapping[Shape, Behavior] = field(default_factory=lambda: _freeze({}))
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "responses", _freeze(self.responses))
+
+
+@dataclass(frozen=True)
+class CreativityProfile:
+    """The three phases of the story arc, in order."""
+
+    rising_action: PhaseProfile = field(default_factory=PhaseProfile)
+    climax: PhaseProfile = field(default_factory=PhaseProfile)
+    falling_action: PhaseProfile = field(default_factory=PhaseProfile)
+    name: str = "creativity"
+
+    def phase(self, phase: Phase) -> PhaseProfile:
+        if phase is Phase.RISING_ACTION:
+            return self.rising_action
+        if phase is Phase.CLIMAX:
+            return self.climax
+        if phase is Phase.FALLING_ACTION:
+            return self.falling_action
+        raise ValueError(f"no profile for phase {phase}")
+
+    @property
+    def total_seconds(self) -> float:
+        return 60.0 * sum(self.phase(p).minutes for p in Phase.story())
+
+    def phase_at(self, story_seconds: float) -> Phase | None:
+        """The phase at a story time, or None once the story is over."""
+        edge = 0.0
+        for p in Phase.story():
+            edge += 60.0 * self.phase(p).minutes
+            if story_seconds < edge - 1e-9:
+                return p
+        return None
+
+    def phase_start(self, phase: Phase) -> float:
+        """Story seconds at which ``phase`` begins."""
+        edge = 0.0
+        for p in Phase.story():
+            if p is phase:
+                return edge
+            edge += 60.0 * self.phase(p).minutes
+        return math.inf
+
+
+@dataclass(frozen=True)
+class Character:
+    """A named robot personality: the three profiles together."""
+
+    name: str
+    general: GeneralProfile = field(default_factory=GeneralProfile)
+    social: SocialProfile = field(default_factory=SocialProfile)
+    creativity: CreativityProfile = field(default_factory=CreativityProfile)
+    description: str = ""
+    source: str = ""

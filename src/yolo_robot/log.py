@@ -1,0 +1,106 @@
+"""The session log: JSON Lines, one event per line, flushed as it happens.
+
+The field names are a stable schema that researchers' scripts rely on (docs/log-schema.md);
+listeners see the same events (the CLI prints them, the web panel streams them).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Callable, Iterator
+from pathlib import Path
+from typing import IO, Any
+
+from yolo_robot.planner import Event
+
+__all__ = ["SCHEMA_VERSION", "SessionLog", "format_event", "read_log"]
+
+SCHEMA_VERSION = 1
+
+Listener = Callable[[dict[str, Any]], None]
+
+
+def _clean(value: Any) -> Any:
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: _clean(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_clean(v) for v in value]
+    return value
+
+
+class SessionLog:
+    """Writes events to a JSONL file (if given) and passes them to listeners."""
+
+    def __init__(self, path: str | Path | None = None) -> None:
+        self.path = Path(path) if path is not None else None
+        self._file: IO[str] | None = None
+        self.listeners: list[Listener] = []
+        self.records: list[dict[str, Any]] = []
+        self.keep = True
+
+    def open(self) -> None:
+        if self.path is not None and self._file is None:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            self._file = self.path.open("x" if not self.path.exists() else "a", encoding="utf-8")
+
+    def write(self, event: Event) -> dict[str, Any]:
+        record: dict[str, Any] = _clean(event.to_dict())
+        if self.keep:
+            self.records.append(record)
+        if self._file is not None:
+            self._file.write(json.dumps(record, ensure_ascii=False, separators=(",", ":")) + "\n")
+            self._file.flush()
+        for listener in self.listeners:
+            listener(record)
+        return record
+
+    def close(self) -> None:
+        if self._file is not None:
+            self._file.close()
+            self._file = None
+
+
+def read_log(path: str | Path) -> Iterator[dict[str, Any]]:
+    """Events of a log file; a truncated last line (a crash mid-write) is skipped."""
+    with Path(path).open(encoding="utf-8", errors="replace") as f:
+        lines = f.read().split("\n")
+    for i, line in enumerate(lines):
+        if not line.strip():
+            continue
+        try:
+            record = json.loads(line)
+        except json.JSONDecodeError:
+            if i >= len(lines) - 2:
+                return
+            raise
+        if isinstance(record, dict):
+            yield record
+
+
+def format_event(r: dict[str, Any]) -> str:
+    """One event as a line a person can read while the session runs."""
+    t = r.get("t", 0.0)
+    kind = r.get("type", "?")
+    stamp = f"{int(t // 60):02d}:{t % 60:06.3f}"
+    if kind == "behavior_start":
+        extra = ""
+        if r.get("role") == "creativity":
+            extra = f" ({r.get('technique')} of {r.get('shape')} → {r.get('answered_with')})"
+        text = f"▶ {r.get('role')}: {r.get('name')}{extra}"
+    elif kind == "behavior_end":
+        text = f"■ {r.get('role')}: {r.get('name')} {r.get('outcome')}"
+    elif kind == "touch_start":
+        text = "✋ touch"
+    elif kind == "touch_end":
+        text = f"✋ release after {r.get('duration', 0):.2f} s"
+    elif kind == "shape":
+        text = f"◆ shape {r.get('shape')} ({r.get('confidence', 0):.2f}, {r.get('window')})"
+    elif kind == "phase":
+        text = f"— phase {r.get('phase')} —"
+    else:
+        skip = {"t", "type"}
+        text = kind + " " + " ".join(f"{k}={v}" for k, v in r.items() if k not in skip)
+    return f"{stamp}  {text}"

@@ -1,0 +1,353 @@
+"""The interaction state machine of spec §5: which behaviour runs, and why.
+
+The planner is pure and deterministic: given the session time, the sensor readings of the
+tick and its random generator, it decides what runs and reports every decision as an
+``Event``. It fixes the published version's defects (spec §10): the hello plays fully
+before the first response, a light behaviour starts from what the lights show when it
+starts, a touch stops the wheels in the same tick, and each touch records its own path.
+"""
+
+from __future__ import annotations
+
+import random
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from yolo_robot.behaviors import STILL, Behavior, Motion, StartContext
+from yolo_robot.characters.model import Character
+from yolo_robot.color import OFF, LightState
+from yolo_robot.shapes.base import Point, Recognition, Recognizer
+from yolo_robot.vocab import Phase, Role, Shape, Technique
+
+__all__ = ["Decision", "Event", "Planner", "Run", "Sensors"]
+
+#: Seconds of motion in one recognition window while the robot is held (spec §5).
+WINDOW_SECONDS = 3.0
+#: Fewer distinct positions than this is too little motion to classify.
+MIN_WINDOW_POINTS = 8
+
+
+@dataclass(frozen=True, slots=True)
+class Event:
+    """One thing that happened, at session time ``t``, with its fields (the log schema)."""
+
+    t: float
+    type: str
+    fields: dict[str, Any] = field(default_factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"t": round(self.t, 6), "type": self.type, **self.fields}
+
+
+@dataclass(frozen=True, slots=True)
+class Sensors:
+    """What the body reported in one tick."""
+
+    touched: bool = False
+    motion: tuple[int, int] = (0, 0)
+
+
+@dataclass
+class Run:
+    """A behaviour that has started: when, why, and from what the lights showed."""
+
+    id: int
+    behavior: Behavior
+    role: Role
+    started: float
+    ctx: StartContext
+    info: dict[str, Any] = field(default_factory=dict)
+
+    def elapsed(self, now: float) -> float:
+        return now - self.started
+
+    def is_over(self, now: float) -> bool:
+        return self.behavior.is_over(self.elapsed(now))
+
+
+@dataclass(frozen=True, slots=True)
+class Decision:
+    """What the body should show after one tick, and the events of that tick."""
+
+    light: LightState
+    motion: Motion
+    events: tuple[Event, ...]
+    ended: bool = False
+
+
+class Planner:
+    """Runs one character through one story; call ``tick`` once per control tick."""
+
+    def __init__(
+        self,
+        character: Character,
+        recognizer: Recognizer | None = None,
+        rng: random.Random | None = None,
+        *,
+        window_seconds: float = WINDOW_SECONDS,
+    ) -> None:
+        self.character = character
+        self.recognizer = recognizer
+        self.rng = rng or random.Random(0)
+        self.window_seconds = window_seconds
+        self.current: Run | None = None
+        self.light: LightState = OFF
+        self.shape: Shape = Shape.NONE
+        self.phase: Phase = Phase.NONE
+        self.held = False
+        self.story_start: float | None = None
+        self.ending = False
+        self.ended = False
+        self.end_reason = ""
+        self._touch_start = 0.0
+        self._pos = (0, 0)
+        self._window: list[Point] = []
+        self._window_start = 0.0
+        self._touch_path: list[Point] = []
+        self.last_path: tuple[Point, ...] = ()
+        self._pending_response = False
+        self._attention_since = 0.0
+        self._next_id = 1
+        self._events: list[Event] = []
+
+    # -- the tick -------------------------------------------------------------------------
+    def tick(self, now: float, sensors: Sensors) -> Decision:
+        if not self.ended:
+            self._finish_if_over(now)
+            self._touch(now, sensors)
+            self._story(now)
+            self._schedule(now)
+        motion = self._sample(now)
+        if self.held or self.ended:
+            motion = STILL
+        events, self._events = tuple(self._events), []
+        return Decision(self.light, motion, events, self.ended)
+
+    def _emit(self, now: float, type_: str, **fields: Any) -> None:
+        self._events.append(Event(now, type_, fields))
+
+    # -- behaviours -----------------------------------------------------------------------
+    def _start(self, now: float, behavior: Behavior, role: Role, **info: Any) -> None:
+        if behavior.is_empty:
+            return
+        ctx = StartContext(light=self.light, path=self.last_path)
+        run = Run(self._next_id, behavior, role, now, ctx, info)
+        self._next_id += 1
+        self.current = run
+        self._emit(now, "behavior_start", name=behavior.name, role=role.value, id=run.id, **info)
+
+    def _end(self, now: float, outcome: str) -> None:
+        run = self.current
+        if run is None:
+            return
+        out = run.behavior.end_output(run.elapsed(now), run.ctx)
+        if out.light is not None:
+            self.light = out.light
+        self.current = None
+        self._emit(
+            now,
+            "behavior_end",
+            name=run.behavior.name,
+            role=run.role.value,
+            id=run.id,
+            outcome=outcome,
+        )
+
+    def _finish_if_over(self, now: float) -> None:
+        if self.current is not None and self.current.is_over(now):
+            self._end(now, "completed")
+
+    def _sample(self, now: float) -> Motion:
+        run = self.current
+        if run is None:
+            return STILL
+        out = run.behavior.sample(run.elapsed(now), run.ctx)
+        if out.light is not None:
+            self.light = out.light
+        return out.motion
+
+    def play(self, now: float, behavior: Behavior, role: Role = Role.MANUAL) -> None:
+        """Start a behaviour now (a Wizard-of-Oz trigger), interrupting what runs.
+
+        Its events come with the next ``tick``'s decision.
+        """
+        if self.ended:
+            return
+        self._end(now, "interrupted")
+        self._start(now, behavior, role, trigger="manual")
+
+    def stop(self, now: float, reason: str) -> tuple[Event, ...]:
+        """End the story now (STOP, Ctrl-C, a fault): interrupt what runs, lights off."""
+        if not self.ended:
+            self._end(now, "interrupted")
+            self.ended = True
+            self.end_reason = reason
+        self.light = OFF
+        events, self._events = tuple(self._events), []
+        return events
+
+    # -- touch and shapes ---------------------------------------------------------------
+    def _touch(self, now: float, sensors: Sensors) -> None:
+        if sensors.touched and not self.held:
+            self.held = True
+            self._touch_start = now
+            self._pending_response = False
+            self._emit(now, "touch_start")
+            self._pos = (0, 0)
+            self._window = [(0.0, 0.0)]
+            self._touch_path = [(0.0, 0.0)]
+            self._window_start = now
+            if not self.ending:
+                self._end(now, "interrupted")
+                self._start(
+                    now, self.character.general.puppeteer, Role.PUPPETEER, trigger="touch_start"
+                )
+        elif self.held:
+            self._record(sensors.motion)
+            if sensors.touched and now - self._window_start >= self.window_seconds - 1e-9:
+                self._classify(now, "held")
+                self._window = self._window[-1:]
+                self._window_start = now
+            if not sensors.touched:
+                self._release(now)
+
+    def _record(self, motion: tuple[int, int]) -> None:
+        dx, dy = motion
+        if dx == 0 and dy == 0:
+            return
+        self._pos = (self._pos[0] + dx, self._pos[1] + dy)
+        p = (float(self._pos[0]), float(self._pos[1]))
+        self._window.append(p)
+        self._touch_path.append(p)
+
+    def _classify(self, now: float, window: str) -> None:
+        if self.recognizer is None or len(self._window) < MIN_WINDOW_POINTS:
+            return
+        try:
+            result = self.recognizer.classify(self._window)
+        except Exception as exc:  # noqa: BLE001 - a recogniser fault must not stop the robot
+            self._emit(now, "error", where="recognizer", message=repr(exc))
+            return
+        self._recognised(now, result, window, len(self._window))
+
+    def _recognised(self, now: float, result: Recognition, window: str, points: int) -> None:
+        if result.recognised:
+            self.shape = result.shape
+            self._emit(
+                now,
+                "shape",
+                shape=result.shape.value,
+                confidence=round(float(result.confidence), 4),
+                window=window,
+                points=points,
+            )
+
+    def _release(self, now: float) -> None:
+        self.held = False
+        duration = now - self._touch_start
+        self._emit(now, "touch_end", duration=round(duration, 6))
+        if self.current is not None and self.current.role is Role.PUPPETEER:
+            self._end(now, "interrupted")
+        self._classify(now, "release")
+        self.last_path = tuple(self._touch_path)
+        self._attention_since = now
+        if self.ending:
+            return
+        if self.story_start is None:
+            self.story_start = now
+            self._set_phase(now, Phase.RISING_ACTION)
+            self._start(now, self.character.general.hello, Role.HELLO, trigger="first_touch")
+        if duration > self.character.general.minimum_touch_seconds:
+            self._pending_response = True
+
+    # -- story arc ------------------------------------------------------------------------
+    def _set_phase(self, now: float, phase: Phase) -> None:
+        self.phase = phase
+        self._emit(now, "phase", phase=phase.value)
+
+    def story_time(self, now: float) -> float:
+        return 0.0 if self.story_start is None else now - self.story_start
+
+    def _story(self, now: float) -> None:
+        if self.story_start is None or self.ending:
+            return
+        phase = self.character.creativity.phase_at(self.story_time(now))
+        if phase is None:
+            self.ending = True
+            self._pending_response = False
+            self._emit(now, "story_end", story_seconds=round(self.story_time(now), 6))
+            self._end(now, "interrupted")
+            self._start(now, self.character.general.goodbye, Role.GOODBYE, trigger="story_end")
+        elif phase is not self.phase:
+            self._set_phase(now, phase)
+
+    # -- what runs next -------------------------------------------------------------------
+    def _schedule(self, now: float) -> None:
+        if self.ending:
+            if self.current is None:
+                self.ended = True
+                self.end_reason = "story_end"
+                self.light = OFF
+            return
+        if self.held or self.story_start is None:
+            return
+        idle = self.current is None or self.current.role is Role.IDLE
+        if self._pending_response and idle:
+            self._pending_response = False
+            self._respond(now)
+            idle = self.current is None or self.current.role is Role.IDLE
+        social = self.character.social
+        if (
+            idle
+            and not social.attention.is_empty
+            and now - self._attention_since >= social.attention_delay - 1e-9
+        ):
+            self._end(now, "interrupted")
+            self._attention_since = now
+            self._start(now, social.attention, Role.ATTENTION, trigger="attention_timer")
+        if self.current is None:
+            self._start(now, self.character.general.idle, Role.IDLE, trigger="nothing_due")
+
+    def _respond(self, now: float) -> None:
+        social = self.character.social.behaviours
+        creative = self._creativity_choice()
+        use_social = bool(social)
+        if social and creative is not None:
+            use_social = self.rng.random() < 0.5
+        if use_social:
+            i = self.rng.randrange(len(social))
+            self._end(now, "interrupted")
+            self._start(now, social[i], Role.SOCIAL, trigger="touch_end", index=i)
+        elif creative is not None:
+            technique, answered, behavior = creative
+            self._end(now, "interrupted")
+            self._start(
+                now,
+                behavior,
+                Role.CREATIVITY,
+                trigger="touch_end",
+                technique=technique.value,
+                shape=self.shape.value,
+                answered_with=answered.value,
+                phase=self.phase.value,
+            )
+
+    def _creativity_choice(self) -> tuple[Technique, Shape, Behavior] | None:
+        if self.shape is Shape.NONE or self.phase is Phase.NONE:
+            return None
+        profile = self.character.creativity.phase(self.phase)
+        mirrored = profile.responses.get(self.shape)
+        if mirrored is None:
+            return None
+        if profile.technique is Technique.MIRROR:
+            return (Technique.MIRROR, self.shape, mirrored)
+        order = list(Shape)
+        others: Sequence[tuple[Shape, Behavior]] = sorted(
+            ((s, b) for s, b in profile.responses.items() if s is not self.shape),
+            key=lambda sb: order.index(sb[0]),
+        )
+        if not others:
+            return None
+        s, b = others[self.rng.randrange(len(others))]
+        return (Technique.CONTRAST, s, b)

@@ -1,0 +1,306 @@
+"""Scenarios: what a simulated child does, read from TOML and played on the simulated body.
+
+A scenario is a list of actions at times (seconds from the session start): ``hold``,
+``drag`` (move the robot along a shape or given points while holding it) and ``release``.
+Every problem in a file is reported with its place, and a scenario that would make the
+child do something impossible (drag a robot nobody holds) is refused before anything runs.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import random
+import tomllib
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from yolo_robot.behaviors.motion import MOVEMENTS
+from yolo_robot.body.sim import ChildAction, Stroke
+from yolo_robot.errors import ScenarioError
+from yolo_robot.vocab import Shape
+
+__all__ = [
+    "Scenario",
+    "ScenarioAction",
+    "find_scenario",
+    "list_scenarios",
+    "load_scenario",
+    "parse_scenario",
+]
+
+#: Sample rate of a generated stroke (positions per second).
+STROKE_RATE = 100.0
+#: Extent of a drag of size 1.0, in optical-sensor counts.
+STROKE_COUNTS = 1000.0
+_DO = ("hold", "drag", "release")
+
+
+@dataclass(frozen=True)
+class ScenarioAction:
+    at: float
+    do: str
+    shape: Shape | None = None
+    points: tuple[tuple[float, float], ...] = ()
+    seconds: float = 3.0
+    size: float = 1.0
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A simulated child's script."""
+
+    actions: tuple[ScenarioAction, ...]
+    name: str = "scenario"
+    description: str = ""
+    source: str = ""
+    extra: Mapping[str, Any] = field(default_factory=dict)
+
+    @property
+    def last_time(self) -> float:
+        return max(
+            (a.at + (a.seconds if a.do == "drag" else 0.0) for a in self.actions), default=0.0
+        )
+
+    def child_actions(self, rng: random.Random) -> list[ChildAction]:
+        """The actions with their strokes made (shape strokes vary with ``rng``)."""
+        out: list[ChildAction] = []
+        for a in self.actions:
+            if a.do == "drag":
+                out.append(ChildAction(a.at, "stroke", make_stroke(a, rng)))
+            else:
+                out.append(ChildAction(a.at, a.do))
+        return out
+
+
+def _robot_path(shape: Shape, repetitions: int) -> list[tuple[float, float]]:
+    """The robot's own movement of a shape as a polyline of unit steps."""
+    from yolo_robot.behaviors import StartContext
+
+    vectors = list(MOVEMENTS[shape.value](StartContext())) * repetitions
+    pts = [(0.0, 0.0)]
+    for vx, vy in vectors:
+        n = math.hypot(vx, vy) or 1.0
+        x, y = pts[-1]
+        pts.append((x + vx / n, y + vy / n))
+    return pts
+
+
+def _resample(pts: Sequence[tuple[float, float]], seconds: float) -> Stroke:
+    """A stroke along ``pts`` at constant speed over ``seconds``."""
+    lengths = [0.0]
+    for (x0, y0), (x1, y1) in itertools.pairwise(pts):
+        lengths.append(lengths[-1] + math.hypot(x1 - x0, y1 - y0))
+    total = lengths[-1]
+    n = max(2, int(seconds * STROKE_RATE) + 1)
+    times, points = [], []
+    j = 0
+    for k in range(n):
+        s = total * k / (n - 1)
+        while j < len(lengths) - 2 and lengths[j + 1] < s:
+            j += 1
+        seg = lengths[j + 1] - lengths[j] if len(lengths) > 1 else 0.0
+        f = (s - lengths[j]) / seg if seg > 0 else 0.0
+        (x0, y0) = pts[j]
+        (x1, y1) = pts[min(j + 1, len(pts) - 1)]
+        times.append(seconds * k / (n - 1))
+        points.append((x0 + (x1 - x0) * f, y0 + (y1 - y0) * f))
+    return Stroke(times, points)
+
+
+def make_stroke(a: ScenarioAction, rng: random.Random) -> Stroke:
+    """The hand movement of a drag: given points, or a child's version of a shape."""
+    if a.points:
+        return _resample(
+            [(0.0, 0.0), *a.points] if a.points[0] != (0.0, 0.0) else a.points, a.seconds
+        )
+    assert a.shape is not None
+    pts = _child_shape(a.shape, rng)
+    xs = [p[0] for p in pts]
+    ys = [p[1] for p in pts]
+    extent = max(max(xs) - min(xs), max(ys) - min(ys)) or 1.0
+    k = STROKE_COUNTS * a.size / extent
+    angle = rng.uniform(-math.pi, math.pi)
+    c, s = math.cos(angle), math.sin(angle)
+    scaled = [((x * c - y * s) * k, (x * s + y * c) * k) for x, y in pts]
+    return _resample(scaled, a.seconds)
+
+
+def _child_shape(shape: Shape, rng: random.Random) -> list[tuple[float, float]]:
+    try:
+        import numpy as np
+
+        from yolo_robot.shapes import synth  # type: ignore[attr-defined,unused-ignore]
+
+        gen = np.random.default_rng(rng.getrandbits(63))
+        arr = synth.generate(shape, gen)
+        return [(float(x), float(y)) for x, y in arr]
+    except (ImportError, AttributeError):
+        reps = 1 if shape in (Shape.CIRCLE, Shape.STRAIGHT) else 2
+        return _robot_path(shape, reps)
+
+
+# -- parsing --------------------------------------------------------------------------------
+def _num(v: Any) -> float | None:
+    if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+        return None
+    return float(v)
+
+
+def parse_scenario(data: Mapping[str, Any], source: str = "<scenario>") -> Scenario:
+    """Build and validate a scenario from parsed TOML; raise listing every problem."""
+    problems: list[str] = []
+    for key in data:
+        if key not in ("name", "description", "actions"):
+            problems.append(f"{key}: unknown key (allowed: name, description, actions)")
+    raw = data.get("actions")
+    if not isinstance(raw, list) or not raw:
+        problems.append("actions: missing or empty (need an array of [[actions]] tables)")
+        raise ScenarioError(source, problems)
+    actions: list[ScenarioAction] = []
+    for i, item in enumerate(raw):
+        path = f"actions[{i}]"
+        if not isinstance(item, Mapping):
+            problems.append(f"{path}: expected a table, got {item!r}")
+            continue
+        allowed = ("at", "do", "shape", "points", "seconds", "size")
+        before = len(problems)
+        for key in item:
+            if key not in allowed:
+                problems.append(f"{path}.{key}: unknown key (allowed: {', '.join(allowed)})")
+        at = _num(item.get("at"))
+        if at is None or at < 0 or at > 86400:
+            problems.append(f"{path}.at: {item.get('at')!r} must be a time in seconds, 0–86400")
+        do = item.get("do")
+        if do not in _DO:
+            problems.append(f"{path}.do: {do!r} is not one of {', '.join(_DO)}")
+        shape: Shape | None = None
+        points: tuple[tuple[float, float], ...] = ()
+        seconds = _num(item.get("seconds", 3.0))
+        size = _num(item.get("size", 1.0))
+        if do == "drag":
+            if ("shape" in item) == ("points" in item):
+                problems.append(f"{path}: a drag needs exactly one of shape or points")
+            if "shape" in item:
+                try:
+                    shape = Shape.parse(item["shape"])
+                    if shape is Shape.NONE:
+                        raise ValueError
+                except ValueError:
+                    problems.append(
+                        f"{path}.shape: {item['shape']!r} is not one of "
+                        f"{', '.join(s.value for s in Shape.drawable())}"
+                    )
+            if "points" in item:
+                pts = item["points"]
+                ok = (
+                    isinstance(pts, list)
+                    and len(pts) >= 2
+                    and all(
+                        isinstance(p, list)
+                        and len(p) == 2
+                        and all(_num(c) is not None for c in p)
+                        and all(abs(float(c)) < 1e7 for c in p)
+                        for p in pts
+                    )
+                )
+                if not ok:
+                    problems.append(
+                        f"{path}.points: need at least two [x, y] pairs of numbers "
+                        "(sensor counts, each below 10 million)"
+                    )
+                else:
+                    points = tuple((float(p[0]), float(p[1])) for p in pts)
+            if seconds is None or not 0 < seconds <= 600:
+                problems.append(f"{path}.seconds: {item.get('seconds')!r} must be > 0 and ≤ 600")
+            if size is None or not 0 < size <= 20:
+                problems.append(f"{path}.size: {item.get('size')!r} must be > 0 and ≤ 20")
+        else:
+            for key in ("shape", "points", "seconds", "size"):
+                if key in item:
+                    problems.append(f"{path}.{key}: only a drag takes {key}")
+        if len(problems) == before and at is not None and isinstance(do, str):
+            actions.append(ScenarioAction(at, do, shape, points, seconds or 3.0, size or 1.0))
+    if not problems:
+        problems.extend(_check_order(actions))
+    if problems:
+        raise ScenarioError(source, problems)
+    name = data.get("name", Path(source).stem)
+    return Scenario(
+        tuple(actions), name=str(name), description=str(data.get("description", "")), source=source
+    )
+
+
+def _check_order(actions: Sequence[ScenarioAction]) -> list[str]:
+    problems = []
+    held = False
+    drag_until = -1.0
+    last = -1.0
+    for i, a in enumerate(actions):
+        path = f"actions[{i}]"
+        if a.at < last:
+            problems.append(f"{path}.at: {a.at:g} s comes before the previous action ({last:g} s)")
+        last = a.at
+        if a.do == "hold":
+            if held:
+                problems.append(f"{path}: hold at {a.at:g} s but the robot is held already")
+            held = True
+        elif a.do == "release":
+            if not held:
+                problems.append(f"{path}: release at {a.at:g} s but the robot is not held")
+            held = False
+        elif a.do == "drag":
+            if not held:
+                problems.append(
+                    f"{path}: drag at {a.at:g} s but the robot is not held (add a hold before it)"
+                )
+            if a.at < drag_until - 1e-9:
+                problems.append(
+                    f"{path}: drag at {a.at:g} s starts before the previous drag "
+                    f"ends ({drag_until:g} s)"
+                )
+            drag_until = a.at + a.seconds
+    return problems
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    p = Path(path)
+    try:
+        data = tomllib.loads(p.read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise ScenarioError(p.name, [f"cannot read file: {exc.strerror or exc}"]) from None
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise ScenarioError(p.name, [f"not valid TOML: {exc}"]) from None
+    return parse_scenario(data, p.name)
+
+
+def _shipped() -> dict[str, Any]:
+    from importlib import resources
+
+    folder = resources.files("yolo_robot") / "scenarios"
+    return {f.name[:-5]: f for f in folder.iterdir() if f.name.endswith(".toml")}
+
+
+def list_scenarios() -> list[str]:
+    return sorted(_shipped())
+
+
+def find_scenario(name_or_path: str | Path) -> Scenario:
+    """A shipped scenario by name (``football``), or a scenario file by path."""
+    shipped = _shipped()
+    key = str(name_or_path)
+    if key in shipped:
+        f = shipped[key]
+        try:
+            data = tomllib.loads(f.read_text(encoding="utf-8"))
+        except tomllib.TOMLDecodeError as exc:
+            raise ScenarioError(f.name, [f"not valid TOML: {exc}"]) from None
+        return parse_scenario(data, f.name)
+    p = Path(name_or_path)
+    if p.suffix == ".toml" or p.exists():
+        return load_scenario(p)
+    raise ScenarioError(
+        key, [f"no such scenario: use one of {', '.join(sorted(shipped))} or a .toml file"]
+    )

@@ -1,0 +1,257 @@
+"""The session loop: a clock, a body, a planner and a log, tick after tick.
+
+Each tick reads the sensors, asks the planner, writes the lights (when they change) and the
+wheels (every tick, which also feeds a watchdog), and logs every event. Every way out —
+the end of the story, STOP, Ctrl-C, SIGTERM, an exception anywhere — stops the motors,
+turns the lights off and logs why the session ended.
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+import queue
+import random
+import signal
+import threading
+import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from types import FrameType
+from typing import Any
+
+from yolo_robot import __version__
+from yolo_robot.body.base import Body
+from yolo_robot.body.kinematics import WheelCommand, wheel_command
+from yolo_robot.characters.model import Character
+from yolo_robot.clock import Clock, VirtualClock
+from yolo_robot.color import LightState
+from yolo_robot.log import SCHEMA_VERSION, SessionLog
+from yolo_robot.planner import Decision, Event, Planner, Sensors
+from yolo_robot.shapes.base import Recognizer
+
+__all__ = ["DEFAULT_RATE", "Session", "SessionResult", "TimingStats"]
+
+DEFAULT_RATE = 50.0
+
+
+@dataclass(frozen=True)
+class TimingStats:
+    """How the control loop kept time (real-time runs)."""
+
+    ticks: int
+    skipped: int
+    p50_late_ms: float
+    p99_late_ms: float
+    max_late_ms: float
+    wall_seconds: float
+    cpu_seconds: float
+
+    @property
+    def cpu_share(self) -> float:
+        return self.cpu_seconds / self.wall_seconds if self.wall_seconds > 0 else 0.0
+
+
+@dataclass(frozen=True)
+class SessionResult:
+    reason: str
+    ticks: int
+    seconds: float
+    events: int
+    timing: TimingStats
+
+
+def _percentile(values: list[float], q: float) -> float:
+    if not values:
+        return 0.0
+    s = sorted(values)
+    k = min(len(s) - 1, max(0, round(q * (len(s) - 1))))
+    return s[k]
+
+
+class _Stop(Exception):
+    """Raised inside the loop to leave it at once (a signal or a stop request)."""
+
+
+@dataclass
+class Session:
+    """One run of a character on a body, from the first tick to a safe stop."""
+
+    character: Character
+    body: Body
+    clock: Clock = field(default_factory=VirtualClock)
+    recognizer: Recognizer | None = None
+    seed: int | None = None
+    rate: float = DEFAULT_RATE
+    log: SessionLog = field(default_factory=SessionLog)
+    max_seconds: float | None = None
+    handle_signals: bool = False
+    metadata: dict[str, Any] = field(default_factory=dict)
+    tick_listeners: list[Callable[[Session, Decision], None]] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        if not self.rate > 0:
+            raise ValueError("the control rate must be > 0 Hz")
+        if self.seed is None:
+            self.seed = random.SystemRandom().randrange(2**31)
+        self.planner = Planner(self.character, self.recognizer, random.Random(self.seed))
+        self.now = 0.0
+        self.ticks = 0
+        self._stop_reason: str | None = None
+        self._calls: queue.SimpleQueue[Callable[[], None]] = queue.SimpleQueue()
+        self._light: LightState | None = None
+        self.wheels: WheelCommand = wheel_command(0, 0, 0)
+
+    # -- control from other threads -------------------------------------------------------
+    def request_stop(self, reason: str = "stop") -> None:
+        """Ask the loop to end at its next tick (thread-safe)."""
+        self._stop_reason = reason
+
+    def call_soon(self, fn: Callable[[], None]) -> None:
+        """Run ``fn`` in the loop's thread at the start of the next tick (thread-safe)."""
+        self._calls.put(fn)
+
+    # -- the loop -----------------------------------------------------------------------
+    def _write(self, event: Event) -> None:
+        self.log.write(event)
+
+    def _start_event(self) -> Event:
+        return Event(
+            0.0,
+            "session_start",
+            {
+                "schema_version": SCHEMA_VERSION,
+                "character": self.character.name,
+                "character_source": self.character.source,
+                "seed": self.seed,
+                "clock": self.clock.name,
+                "rate": self.rate,
+                "body": self.body.name,
+                "versions": {"yolo_robot": __version__, "python": platform.python_version()},
+                **self.metadata,
+            },
+        )
+
+    def run(self) -> SessionResult:
+        """Run until the story ends or something stops it; always leaves the robot safe."""
+        reason = "error"
+        lateness: list[float] = []
+        skipped = 0
+        wall0, cpu0 = time.monotonic(), time.process_time()
+        self.log.open()
+        try:
+            with self._signals():
+                self.body.open()
+                self._write(self._start_event())
+                self.clock.start()
+                n = 0
+                real = self.clock.name != "virtual"
+                while True:
+                    t = n / self.rate
+                    late = self.clock.wait_until(t)
+                    if real:
+                        lateness.append(late)
+                    self.now = t
+                    self._tick(t)
+                    if self.planner.ended:
+                        reason = self.planner.end_reason
+                        break
+                    if self._stop_reason is not None:
+                        raise _Stop(self._stop_reason)
+                    if self.max_seconds is not None and t >= self.max_seconds:
+                        reason = "time_limit"
+                        break
+                    n += 1
+                    if real and late * self.rate >= 1.0:
+                        behind = int(late * self.rate)
+                        n += behind
+                        skipped += behind
+        except _Stop as stop:
+            reason = str(stop)
+        except KeyboardInterrupt:
+            reason = "interrupted"
+        except BaseException as exc:
+            reason = f"error: {type(exc).__name__}: {exc}"
+            self._finish(reason)
+            raise
+        self._finish(reason)
+        wall, cpu = time.monotonic() - wall0, time.process_time() - cpu0
+        timing = TimingStats(
+            ticks=self.ticks,
+            skipped=skipped,
+            p50_late_ms=_percentile(lateness, 0.50) * 1000,
+            p99_late_ms=_percentile(lateness, 0.99) * 1000,
+            max_late_ms=max(lateness, default=0.0) * 1000,
+            wall_seconds=wall,
+            cpu_seconds=cpu,
+        )
+        return SessionResult(reason, self.ticks, self.now, len(self.log.records), timing)
+
+    def _tick(self, t: float) -> None:
+        while True:
+            try:
+                self._calls.get_nowait()()
+            except queue.Empty:
+                break
+        self.body.advance(t)
+        sensors = Sensors(self.body.touch.is_touched(), self.body.optical.read_motion())
+        decision = self.planner.tick(t, sensors)
+        self.wheels = wheel_command(decision.motion.x, decision.motion.y, decision.motion.speed)
+        self.body.wheels.drive(self.wheels)
+        if decision.light != self._light:
+            self.body.lights.show(decision.light)
+            self._light = decision.light
+        self.ticks += 1
+        for event in decision.events:
+            self._write(event)
+        for listener in self.tick_listeners:
+            listener(self, decision)
+
+    def _finish(self, reason: str) -> None:
+        """Stop the robot first, then record why; neither may prevent the other."""
+        self.body.safe_stop()
+        try:
+            for event in self.planner.stop(self.now, reason):
+                self._write(event)
+            self._write(
+                Event(
+                    self.now,
+                    "session_end",
+                    {
+                        "reason": reason,
+                        "ticks": self.ticks,
+                        "story_seconds": round(self.planner.story_time(self.now), 6),
+                    },
+                )
+            )
+        finally:
+            try:
+                self.body.close()
+            finally:
+                self.log.close()
+
+    @contextmanager
+    def _signals(self) -> Iterator[None]:
+        """Turn SIGTERM and SIGINT into a clean stop (Python's SIGTERM default skips cleanup)."""
+        if not self.handle_signals or threading.current_thread() is not threading.main_thread():
+            yield
+            return
+
+        def handler(signum: int, frame: FrameType | None) -> None:
+            name = signal.Signals(signum).name.lower()
+            self._stop_reason = name
+            raise _Stop(name)
+
+        previous = {s: signal.signal(s, handler) for s in (signal.SIGTERM, signal.SIGINT)}
+        try:
+            yield
+        finally:
+            for s, h in previous.items():
+                signal.signal(s, h)
+
+
+def default_log_name(character: str, seed: int) -> str:
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    safe = "".join(c if c.isalnum() or c in "-_" else "-" for c in character.lower())
+    return os.path.join("logs", f"{stamp}-{safe}-seed{seed}.jsonl")
