@@ -1,5 +1,7 @@
 """Behaviours: light animations and movements as pure functions of elapsed time."""
 
+# Importing registers the ``echo`` movement, so character files can use it.
+from yolo_robot.behaviors import echo as echo
 from yolo_robot.behaviors.base import STILL, Behavior, Motion, Output, StartContext
 from yolo_robot.behaviors.composed import Composed
 from yolo_robot.behaviors.light import LIGHT_KINDS, Blink, register_light_kind
