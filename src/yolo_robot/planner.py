@@ -135,7 +135,15 @@ class Planner:
         run = Run(self._next_id, behavior, role, now, ctx, info)
         self._next_id += 1
         self.current = run
-        self._emit(now, "behavior_start", name=behavior.name, role=role.value, id=run.id, **info)
+        self._emit(
+            now,
+            "behavior_start",
+            name=behavior.name,
+            role=role.value,
+            id=run.id,
+            **info,
+            parts=[p.describe() for p in behavior.parts],
+        )
 
     def _end(self, now: float, outcome: str) -> None:
         run = self.current

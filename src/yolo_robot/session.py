@@ -27,6 +27,7 @@ from yolo_robot.body.kinematics import WheelCommand, wheel_command
 from yolo_robot.characters.model import Character
 from yolo_robot.clock import Clock, VirtualClock
 from yolo_robot.color import LightState
+from yolo_robot.hooks import Hooks
 from yolo_robot.log import SCHEMA_VERSION, SessionLog
 from yolo_robot.planner import Decision, Event, Planner, Sensors
 from yolo_robot.shapes.base import Recognizer
@@ -89,6 +90,7 @@ class Session:
     handle_signals: bool = False
     metadata: dict[str, Any] = field(default_factory=dict)
     tick_listeners: list[Callable[[Session, Decision], None]] = field(default_factory=list)
+    hooks: Hooks | None = None
 
     def __post_init__(self) -> None:
         if not self.rate > 0:
@@ -115,6 +117,9 @@ class Session:
     # -- the loop -----------------------------------------------------------------------
     def _write(self, event: Event) -> None:
         self.log.write(event)
+        if self.hooks:
+            for error in self.hooks.dispatch(event, self):
+                self.log.write(error)
 
     def _start_event(self) -> Event:
         return Event(
