@@ -1,0 +1,653 @@
+"""The original YOLO programming interface (spec §8), on top of this engine.
+
+Scripts written for the published YOLO software (``from Core.Agent import *``) run here with
+that one line changed to ``from yolo_robot.compat import *``: the same names, the same
+positional signatures, the same presets. What runs underneath is this project's engine, so
+the defects of spec §10 are gone — the hello plays fully before the first response, light
+behaviours start from the colour shown when they start, the linear blink works, the Aloof
+preset parses, and every session is logged.
+
+Two small differences are deliberate: a preset name that does not exist is an error
+(the original silently fell back to the default profile), and so is a parameter the engine
+cannot honour (a negative duration, an unknown direction), raised when the behaviour is
+built rather than printed and swallowed mid-story.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping
+from dataclasses import replace
+from enum import IntEnum
+from typing import Any, ClassVar
+
+from yolo_robot.behaviors import NOTHING, Behavior, Blink, Composed, Move
+from yolo_robot.characters.model import Character
+from yolo_robot.characters.model import CreativityProfile as _CreativityProfile
+from yolo_robot.characters.model import GeneralProfile as _GeneralProfile
+from yolo_robot.characters.model import PhaseProfile as _PhaseProfile
+from yolo_robot.characters.model import SocialProfile as _SocialProfile
+from yolo_robot.color import BLACK
+from yolo_robot.color import Color as _EngineColor
+from yolo_robot.errors import BehaviorError
+from yolo_robot.hooks import Hooks
+from yolo_robot.vocab import Direction, Shape, Technique
+
+__all__ = [
+    "PRESETS",
+    "Agent",
+    "BlinkBehaviorEaseIn",
+    "BlinkBehaviorEaseInOut",
+    "BlinkBehaviorEaseOut",
+    "BlinkBehaviorInstant",
+    "BlinkBehaviorLinear",
+    "Color",
+    "ColorBrightness",
+    "ComposedBehavior",
+    "Control",
+    "CreativityProfile",
+    "GeneralProfile",
+    "MoveBehaviorCircle",
+    "MoveBehaviorCurved",
+    "MoveBehaviorEcho",
+    "MoveBehaviorForwardAndBack",
+    "MoveBehaviorLoops",
+    "MoveBehaviorRect",
+    "MoveBehaviorSpikes",
+    "MoveBehaviorStraight",
+    "MovementDirection",
+    "PersonalityProfile",
+    "ShapeType",
+    "SocialProfile",
+    "StoryArc",
+    "StoryArcBehaviorType",
+]
+
+
+# -- enumerations (the original's values) --------------------------------------------------
+class ColorBrightness(IntEnum):
+    """Brightness levels of the LED jewel, of 255."""
+
+    NONE = 0
+    LOW = 120
+    MEDIUM = 180
+    HIGH = 255
+
+
+class ShapeType(IntEnum):
+    """Movement shapes; scripts use them as int keys: ``{e: b for e in map(int, ShapeType)}``."""
+
+    NONE = 0
+    SPIKES = 1
+    CURVED = 2
+    LOOPS = 3
+    STRAIGHT = 4
+    RECT = 5
+    CIRCLE = 6
+    FORWARD_AND_BACK = 7
+
+
+class MovementDirection(IntEnum):
+    NONE = 0
+    FORWARD = 1
+    REVERSE = 2
+    ALTERNATING = 3
+
+
+class StoryArc(IntEnum):
+    """Story-arc phases in story order."""
+
+    NONE = 0
+    RISING_ACTION = 1
+    CLIMAX = 2
+    FALLING_ACTION = 3
+
+
+class StoryArcBehaviorType(IntEnum):
+    """Creativity technique of a phase."""
+
+    NONE = 0
+    MIRROR = 1
+    CONTRAST = 2
+
+
+def _shape(key: object) -> Shape | None:
+    """A map key of a creativity dict as an engine shape (None for ShapeType.NONE)."""
+    if isinstance(key, Shape):
+        return None if key is Shape.NONE else key
+    if isinstance(key, str):
+        s = Shape.parse(key)
+        return None if s is Shape.NONE else s
+    if isinstance(key, int) and not isinstance(key, bool):
+        try:
+            member = ShapeType(key)
+        except ValueError:
+            raise BehaviorError(f"{key!r} is not a ShapeType") from None
+        return None if member is ShapeType.NONE else Shape.parse(member.name)
+    raise BehaviorError(f"{key!r} is not a ShapeType")
+
+
+def _direction(value: object) -> Direction:
+    if isinstance(value, Direction):
+        return value
+    if isinstance(value, str):
+        return Direction.parse(value)
+    if isinstance(value, int) and not isinstance(value, bool) and value in (1, 2, 3):
+        return Direction.parse(MovementDirection(value).name)
+    raise BehaviorError(f"{value!r} is not a MovementDirection (FORWARD, REVERSE, ALTERNATING)")
+
+
+def _technique(value: object) -> Technique:
+    if isinstance(value, Technique):
+        return value
+    if isinstance(value, str):
+        return Technique.parse(value)
+    if isinstance(value, int) and not isinstance(value, bool) and value in (1, 2):
+        return Technique.parse(StoryArcBehaviorType(value).name)
+    raise BehaviorError(f"{value!r} is not a StoryArcBehaviorType (MIRROR, CONTRAST)")
+
+
+# -- colours ---------------------------------------------------------------------------------
+class Color:
+    """A colour as the ``colour`` package made it: ``Color(rgb=(r, g, b))``, each 0–1.
+
+    Also ``Color("red")``, ``Color("#ff0000")`` and ``Color(hex="#ff0000")``; exposes
+    ``red``, ``green``, ``blue``, ``rgb`` and ``hex`` like the original.
+    """
+
+    def __init__(
+        self,
+        color: object = None,
+        *,
+        rgb: Iterable[float] | None = None,
+        hex: str | None = None,
+    ) -> None:
+        if rgb is not None:
+            value: object = tuple(rgb)
+        elif hex is not None:
+            value = hex
+        elif color is None:
+            value = (0.0, 0.0, 0.0)
+        else:
+            value = color.rgb if hasattr(color, "rgb") else color
+        try:
+            self._color = _EngineColor.parse(value)
+        except ValueError as exc:
+            raise BehaviorError(str(exc)) from None
+
+    @property
+    def red(self) -> float:
+        return self._color.red
+
+    @property
+    def green(self) -> float:
+        return self._color.green
+
+    @property
+    def blue(self) -> float:
+        return self._color.blue
+
+    @property
+    def rgb(self) -> tuple[float, float, float]:
+        return self._color.rgb
+
+    def get_rgb(self) -> tuple[float, float, float]:
+        return self._color.rgb
+
+    @property
+    def hex(self) -> str:
+        return self._color.hex()
+
+    def to_engine(self) -> _EngineColor:
+        """The engine's colour with the same channels."""
+        return self._color
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, Color):
+            return self._color == other._color
+        if isinstance(other, _EngineColor):
+            return self._color == other
+        return NotImplemented
+
+    def __hash__(self) -> int:
+        return hash(self._color)
+
+    def __repr__(self) -> str:
+        return f"Color(rgb={self.rgb!r})"
+
+
+def _color(value: object) -> _EngineColor:
+    """Any colour a script may pass (ours, the colour package's, a tuple, a name)."""
+    if value is None:
+        return BLACK
+    if isinstance(value, Color):
+        return value.to_engine()
+    if isinstance(value, _EngineColor):
+        return value
+    try:
+        return _EngineColor.parse(value.rgb if hasattr(value, "rgb") else value)
+    except ValueError as exc:
+        raise BehaviorError(str(exc)) from None
+
+
+def _count(value: object) -> int:
+    """Repetitions; the original presets pass whole floats (``3.0``), which mean 3."""
+    if isinstance(value, float) and value.is_integer():
+        return int(value)
+    if isinstance(value, int) and not isinstance(value, bool):
+        return value
+    raise BehaviorError(f"repetitions must be a whole number ≥ 0, got {value!r}")
+
+
+# -- the control reference -------------------------------------------------------------------
+class Control:
+    """What ``agent.getControlRef()`` returns; behaviours take it first.
+
+    In the original it drove the hardware; here behaviours are pure and the session owns
+    the body, so it is only a token kept for the scripts' signatures.
+    """
+
+    def __repr__(self) -> str:
+        return "Control()"
+
+
+# -- behaviours ------------------------------------------------------------------------------
+class _BlinkBehavior(Blink):
+    kind_name: ClassVar[str]
+
+    def __init__(
+        self,
+        control: object,
+        color: object,
+        brightness: float,
+        repetitions: float,
+        duration: float,
+        endColor: object = None,  # noqa: N803 - the original's keyword
+    ) -> None:
+        self.control = control
+        super().__init__(
+            self.kind_name,
+            _color(color),
+            float(brightness),
+            _count(repetitions),
+            duration,
+            _color(endColor),
+        )
+
+
+class BlinkBehaviorInstant(_BlinkBehavior):
+    """The colour for 90 % of each repetition, the end colour for the last 10 %."""
+
+    kind_name = "instant"
+
+
+class BlinkBehaviorLinear(_BlinkBehavior):
+    """A linear fade from what the lights show to the colour (broken in the original)."""
+
+    kind_name = "linear"
+
+
+class BlinkBehaviorEaseIn(_BlinkBehavior):
+    """An ease-in-sine fade to the colour."""
+
+    kind_name = "ease_in"
+
+
+class BlinkBehaviorEaseOut(_BlinkBehavior):
+    """From the colour down to black along the ease-in-sine curve."""
+
+    kind_name = "ease_out"
+
+
+class BlinkBehaviorEaseInOut(_BlinkBehavior):
+    """Ease in to the colour over the first half, out to black over the second."""
+
+    kind_name = "ease_in_out"
+
+
+class _MoveBehavior(Move):
+    shape_name: ClassVar[str]
+
+    def __init__(
+        self,
+        control: object,
+        speed: float,
+        direction: object,
+        repetitions: float,
+        duration: float,
+    ) -> None:
+        self.control = control
+        super().__init__(
+            self.shape_name, speed, _direction(direction), _count(repetitions), duration
+        )
+
+
+class MoveBehaviorStraight(_MoveBehavior):
+    shape_name = "straight"
+
+
+class MoveBehaviorSpikes(_MoveBehavior):
+    shape_name = "spikes"
+
+
+class MoveBehaviorRect(_MoveBehavior):
+    shape_name = "rect"
+
+
+class MoveBehaviorCircle(_MoveBehavior):
+    shape_name = "circle"
+
+
+class MoveBehaviorLoops(_MoveBehavior):
+    shape_name = "loops"
+
+
+class MoveBehaviorCurved(_MoveBehavior):
+    shape_name = "curved"
+
+
+class MoveBehaviorForwardAndBack(_MoveBehavior):
+    shape_name = "forward_and_back"
+
+
+class MoveBehaviorEcho(_MoveBehavior):
+    """New here: replay the path the child just made (see ``yolo_robot.behaviors.echo``)."""
+
+    shape_name = "echo"
+
+
+class ComposedBehavior(Composed):
+    """Behaviours run at the same time: ``ComposedBehavior(control, [b1, b2])``."""
+
+    def __init__(self, control: object, behaviorList: Iterable[Behavior] = ()) -> None:  # noqa: N803
+        self.control = control
+        self.behaviorList = list(behaviorList)
+        for b in self.behaviorList:
+            if not isinstance(b, Behavior):
+                raise BehaviorError(f"{b!r} is not a behaviour")
+        super().__init__(self.behaviorList)
+
+
+def _behavior(value: object) -> Behavior:
+    if value is None:
+        return NOTHING
+    if isinstance(value, Behavior):
+        return value
+    raise BehaviorError(f"{value!r} is not a behaviour")
+
+
+# -- profiles (the original's positional signatures and attribute names) --------------------
+class GeneralProfile:
+    """Hello, goodbye, puppeteer and idle behaviours, and the minimum touch time."""
+
+    def __init__(
+        self,
+        name: str,
+        helloBehavior: Behavior | None,  # noqa: N803 - the original's names
+        goodbyeBehavior: Behavior | None,  # noqa: N803
+        pupeteerBehavior: Behavior | None,  # noqa: N803
+        idleBehavior: Behavior | None,  # noqa: N803
+        minimumTouchTimeInSeconds: float = 1.0,  # noqa: N803
+    ) -> None:
+        self.name = name
+        self.helloBehavior = helloBehavior
+        self.goodbyeBehavior = goodbyeBehavior
+        self.pupeteerBehavior = pupeteerBehavior
+        self.idleBehavior = idleBehavior
+        self.minimumTouchTimeInSeconds = minimumTouchTimeInSeconds
+
+    @property
+    def puppeteerBehavior(self) -> Behavior | None:  # noqa: N802 - spelt right, for new scripts
+        return self.pupeteerBehavior
+
+    def to_profile(self) -> _GeneralProfile:
+        """The engine's general profile with the same behaviours."""
+        t = self.minimumTouchTimeInSeconds
+        if isinstance(t, bool) or not isinstance(t, int | float) or not math.isfinite(t) or t < 0:
+            raise BehaviorError(f"minimumTouchTimeInSeconds must be ≥ 0, got {t!r}")
+        return _GeneralProfile(
+            hello=_behavior(self.helloBehavior),
+            goodbye=_behavior(self.goodbyeBehavior),
+            puppeteer=_behavior(self.pupeteerBehavior),
+            idle=_behavior(self.idleBehavior),
+            minimum_touch_seconds=float(t),
+            name=self.name,
+        )
+
+
+class SocialProfile:
+    """The attention call, its delay without touch, and the social behaviours."""
+
+    def __init__(
+        self,
+        name: str,
+        attentionCallBehavior: Behavior | None,  # noqa: N803 - the original's names
+        attentionCallBehaviorDelayInSeconds: float = 30.0,  # noqa: N803
+        socialBehaviorList: Iterable[Behavior] = (),  # noqa: N803
+    ) -> None:
+        self.name = name
+        self.attentionCallBehavior = attentionCallBehavior
+        self.attentionCallBehaviorDelayInSeconds = attentionCallBehaviorDelayInSeconds
+        self.socialBehaviorList = list(socialBehaviorList)
+
+    def to_profile(self) -> _SocialProfile:
+        """The engine's social profile (empty behaviours dropped, as the files do)."""
+        delay = self.attentionCallBehaviorDelayInSeconds
+        if isinstance(delay, bool) or not isinstance(delay, int | float) or not delay > 0:
+            raise BehaviorError(f"attentionCallBehaviorDelayInSeconds must be > 0, got {delay!r}")
+        listed = tuple(_behavior(b) for b in self.socialBehaviorList)
+        return _SocialProfile(
+            attention=_behavior(self.attentionCallBehavior),
+            attention_delay=float(delay),
+            behaviours=tuple(b for b in listed if not b.is_empty),
+            name=self.name,
+        )
+
+
+#: The name older scripts of the original used for the social profile.
+PersonalityProfile = SocialProfile
+
+
+def _phase(
+    minutes: float, responses: Mapping[Any, Behavior] | None, technique: object
+) -> _PhaseProfile:
+    if isinstance(minutes, bool) or not isinstance(minutes, int | float) or minutes < 0:
+        raise BehaviorError(f"phase minutes must be ≥ 0, got {minutes!r}")
+    mapped: dict[Shape, Behavior] = {}
+    for key, behavior in (responses or {}).items():
+        shape = _shape(key)
+        b = _behavior(behavior)
+        if shape is not None and not b.is_empty:
+            mapped[shape] = b
+    return _PhaseProfile(minutes=float(minutes), technique=_technique(technique), responses=mapped)
+
+
+class CreativityProfile:
+    """Minutes, shape → behaviour map and technique for each of the three phases."""
+
+    def __init__(
+        self,
+        name: str,
+        risingActionTimeInMinutes: float,  # noqa: N803 - the original's names
+        risingActionBehaviorDict: Mapping[Any, Behavior],  # noqa: N803
+        risingActionBehaviorType: object,  # noqa: N803
+        climaxTimeInMinutes: float,  # noqa: N803
+        climaxBehaviorDict: Mapping[Any, Behavior],  # noqa: N803
+        climaxBehaviorType: object,  # noqa: N803
+        fallingActionTimeInMinutes: float,  # noqa: N803
+        fallingActionBehaviorDict: Mapping[Any, Behavior],  # noqa: N803
+        fallingActionBehaviorType: object,  # noqa: N803
+    ) -> None:
+        self.name = name
+        self.risingActionTimeInMinutes = risingActionTimeInMinutes
+        self.risingActionBehaviorDict = risingActionBehaviorDict
+        self.risingActionBehaviorType = risingActionBehaviorType
+        self.climaxTimeInMinutes = climaxTimeInMinutes
+        self.climaxBehaviorDict = climaxBehaviorDict
+        self.climaxBehaviorType = climaxBehaviorType
+        self.fallingActionTimeInMinutes = fallingActionTimeInMinutes
+        self.fallingActionBehaviorDict = fallingActionBehaviorDict
+        self.fallingActionBehaviorType = fallingActionBehaviorType
+
+    def to_profile(self) -> _CreativityProfile:
+        """The engine's creativity profile; ``ShapeType.NONE`` keys are dropped."""
+        return _CreativityProfile(
+            rising_action=_phase(
+                self.risingActionTimeInMinutes,
+                self.risingActionBehaviorDict,
+                self.risingActionBehaviorType,
+            ),
+            climax=_phase(
+                self.climaxTimeInMinutes, self.climaxBehaviorDict, self.climaxBehaviorType
+            ),
+            falling_action=_phase(
+                self.fallingActionTimeInMinutes,
+                self.fallingActionBehaviorDict,
+                self.fallingActionBehaviorType,
+            ),
+            name=self.name,
+        )
+
+
+# -- presets ---------------------------------------------------------------------------------
+#: Preset names ``Agent.interact`` accepts, per profile, and the shipped file behind each.
+PRESETS: dict[str, dict[str, str]] = {
+    "general": {
+        "EXUBERANT": "exuberant",
+        "HARMONIOUS": "harmonious",
+        "ALOOF": "aloof",
+        "NEUTRAL": "neutral",
+    },
+    "social": {"EXUBERANT": "exuberant", "HARMONIOUS": "harmonious", "ALOOF": "aloof"},
+    "creativity": {
+        "EXUBERANT": "exuberant",
+        "HARMONIOUS": "harmonious",
+        "ALOOF": "aloof",
+        "NEUTRAL": "neutral",
+    },
+}
+
+#: Idle colour of the general profile when a script gives none (spec §6).
+DEFAULT_IDLE_COLOR = (0.1, 0.1, 0.1)
+
+
+def _preset(kind: str, name: str) -> Character:
+    from yolo_robot.characters import find_character
+
+    table = PRESETS[kind]
+    key = name.strip().upper()
+    if key not in table:
+        raise ValueError(
+            f"{name!r} is not a {kind} preset: use one of {', '.join(table)} or a profile"
+        )
+    return find_character(table[key])
+
+
+def default_general() -> _GeneralProfile:
+    """The general profile when none is given: the presets' hello, goodbye and puppeteer,
+    and a dim grey idle."""
+    neutral = _preset("general", "NEUTRAL").general
+    idle = Composed([Blink("ease_in_out", DEFAULT_IDLE_COLOR, "high", 1, 2.0, BLACK)], name="idle")
+    return replace(neutral, idle=idle, name="default")
+
+
+def _general(value: object) -> _GeneralProfile:
+    if value is None:
+        return default_general()
+    if isinstance(value, str):
+        return _preset("general", value).general
+    if isinstance(value, GeneralProfile):
+        return value.to_profile()
+    if isinstance(value, _GeneralProfile):
+        return value
+    raise TypeError(f"generalProfile must be a GeneralProfile or a preset name, got {value!r}")
+
+
+def _social(value: object) -> _SocialProfile:
+    if value is None:
+        return _SocialProfile(name="default")
+    if isinstance(value, str):
+        if value.strip().upper() == "NEUTRAL":  # the original fell back to the default here
+            return _SocialProfile(name="NEUTRAL")
+        return _preset("social", value).social
+    if isinstance(value, SocialProfile):
+        return value.to_profile()
+    if isinstance(value, _SocialProfile):
+        return value
+    raise TypeError(f"socialProfile must be a SocialProfile or a preset name, got {value!r}")
+
+
+def _creativity(value: object) -> _CreativityProfile:
+    if value is None:
+        return _CreativityProfile(name="default")
+    if isinstance(value, str):
+        return _preset("creativity", value).creativity
+    if isinstance(value, CreativityProfile):
+        return value.to_profile()
+    if isinstance(value, _CreativityProfile):
+        return value
+    raise TypeError(
+        f"creativityProfile must be a CreativityProfile or a preset name, got {value!r}"
+    )
+
+
+# -- the agent -------------------------------------------------------------------------------
+class Agent:
+    """The robot as the original scripts know it: ``Agent(name)``, then ``interact(...)``.
+
+    ``agent.hooks`` takes event hooks (see ``yolo_robot.hooks``); after ``interact``
+    returns, ``agent.session`` holds the session that ran (its log records, its body).
+    """
+
+    def __init__(self, name: str) -> None:
+        self.name = name
+        self.control = Control()
+        self.hooks = Hooks()
+        self.session: Any = None
+        self.world: Any = None
+        self.result: Any = None
+
+    def getControlRef(self) -> Control:  # noqa: N802 - the original's name
+        """The reference behaviours are built with."""
+        return self.control
+
+    #: Older scripts of the original called it the body reference.
+    getBodyRef = getControlRef  # noqa: N815
+
+    def character(
+        self,
+        generalProfile: object = None,  # noqa: N803 - the original's keywords
+        socialProfile: object = None,  # noqa: N803
+        creativityProfile: object = None,  # noqa: N803
+    ) -> Character:
+        """The modern :class:`~yolo_robot.characters.Character` these profiles make."""
+        return Character(
+            name=self.name,
+            general=_general(generalProfile),
+            social=_social(socialProfile),
+            creativity=_creativity(creativityProfile),
+            source="compat",
+        )
+
+    def interact(
+        self,
+        generalProfile: object = None,  # noqa: N803 - the original's keywords
+        socialProfile: object = None,  # noqa: N803
+        creativityProfile: object = None,  # noqa: N803
+        personalityProfile: object = None,  # noqa: N803 - older name of socialProfile
+    ) -> Any:
+        """Play one story with these profiles (objects, preset names, or omitted).
+
+        Blocks until the story ends or Ctrl-C, then the lights are off; the body, clock
+        and simulated child come from the ``YOLO_ROBOT_*`` environment variables
+        (``yolo_robot.runner``). Returns the session's result.
+        """
+        from yolo_robot.runner import interact
+
+        social = socialProfile if socialProfile is not None else personalityProfile
+        character = self.character(generalProfile, social, creativityProfile)
+        ran = interact(character, hooks=self.hooks)
+        self.session, self.world, self.result = ran.session, ran.world, ran.result
+        if ran.result.reason in ("interrupted", "sigint"):
+            print("Current interaction finished due to user input!", flush=True)
+        return ran.result
