@@ -35,10 +35,11 @@ from yolo_robot.characters.model import Character
 from yolo_robot.clock import Clock, RealClock, VirtualClock
 from yolo_robot.errors import ConfigError, HardwareError
 from yolo_robot.hooks import Hooks
+from yolo_robot.scenario import Scenario
 from yolo_robot.shapes.base import Point, Recognition, Recognizer
 from yolo_robot.vocab import Shape
 
-__all__ = ["Interaction", "Selection", "interact", "select"]
+__all__ = ["Interaction", "Selection", "interact", "select", "simulate"]
 
 BODIES = ("pi", "sim")
 CLOCKS = ("real", "virtual")
@@ -156,6 +157,7 @@ def interact(
     body: Body | None = None,
     clock: Clock | None = None,
     recognizer: Recognizer | None = None,
+    scenario: Scenario | str | None = None,
     env: Mapping[str, str] | None = None,
     say: Say | None = None,
     handle_signals: bool = True,
@@ -164,6 +166,8 @@ def interact(
 
     Blocks until the story ends (in virtual time with a scenario: as soon as it is
     played), Ctrl-C, or SIGTERM; every way out stops the wheels and turns the lights off.
+    ``scenario`` (a :class:`~yolo_robot.scenario.Scenario`, a name or a file) overrides
+    ``YOLO_ROBOT_SCENARIO``; ``env`` replaces ``os.environ``.
     """
     from yolo_robot.log import SessionLog, format_event
     from yolo_robot.session import Session, default_log_name
@@ -182,8 +186,8 @@ def interact(
         from yolo_robot.body.sim import SimBody, SimWorld
         from yolo_robot.scenario import find_scenario
 
-        assert sel.scenario is not None
-        scenario = find_scenario(sel.scenario)
+        if not isinstance(scenario, Scenario):
+            scenario = find_scenario(scenario or sel.scenario or DEFAULT_SCENARIO)
         world = SimWorld(scenario.child_actions(random.Random(sel.seed)))
         body = SimBody(world)
         metadata["scenario"] = scenario.name
@@ -216,7 +220,7 @@ def interact(
     )
     out(
         f"yolo-robot: {character.name} on the {body.name} body, {clock.name} time, "
-        f"seed {sel.seed}" + (f", scenario {sel.scenario}" if world is not None else "")
+        f"seed {sel.seed}" + (f", scenario {metadata['scenario']}" if world is not None else "")
     )
     result = session.run()
     out(
@@ -239,3 +243,37 @@ def _build_pi_body() -> Body:
         config = None  # the drivers' own defaults (the original's wiring)
     built: Body = module.build_pi_body(config)
     return built
+
+
+def simulate(
+    character: Character,
+    scenario: Scenario | str = DEFAULT_SCENARIO,
+    *,
+    seed: int = 0,
+    hooks: Hooks | None = None,
+    recognizer: Recognizer | None = None,
+    log: str | None = None,
+    quiet: bool = True,
+) -> Interaction:
+    """Play ``character`` in the simulator, in virtual time, whatever the environment says.
+
+    The quickest way to try a character from Python or a notebook: it returns in about a
+    second with the session (``.session.log.records``) and the world (``.world.trail``).
+    """
+    env = {
+        "YOLO_ROBOT_BODY": "sim",
+        "YOLO_ROBOT_CLOCK": "virtual",
+        "YOLO_ROBOT_SEED": str(seed),
+        "YOLO_ROBOT_QUIET": "1" if quiet else "",
+        "YOLO_ROBOT_LOG": log or "",
+    }
+    lines: list[str] = []
+    return interact(
+        character,
+        hooks=hooks,
+        recognizer=recognizer,
+        scenario=scenario,
+        env=env,
+        say=lines.append if quiet else None,
+        handle_signals=False,
+    )
