@@ -40,8 +40,8 @@ SEGMENTS = 60
 #: Direction vectors per repetition (the time resolution of the replay).
 STEPS = 240
 #: Half-width of the moving average, in fine resampled points (there are 4 per segment), so
-#: about 2.5 % of the path's length either side: removes jitter, keeps the corners visible.
-SMOOTHING = 6
+#: about 1.7 % of the path's length either side: removes jitter, keeps the corners visible.
+SMOOTHING = 4
 #: A path shorter than this (sensor counts) is no movement: nothing to echo.
 MIN_COUNTS = 20.0
 
