@@ -60,6 +60,15 @@ class Color:
                 raise ValueError(f"colour channel {name} must be within 0–1, got {v!r}")
             object.__setattr__(self, name, float(v))
 
+    @classmethod
+    def _trusted(cls, red: float, green: float, blue: float) -> Color:
+        """Build without validation, for results of arithmetic on valid colours (hot path)."""
+        c = object.__new__(cls)
+        object.__setattr__(c, "red", red)
+        object.__setattr__(c, "green", green)
+        object.__setattr__(c, "blue", blue)
+        return c
+
     @property
     def rgb(self) -> tuple[float, float, float]:
         return (self.red, self.green, self.blue)
@@ -91,7 +100,7 @@ class Color:
     def lerp(self, other: Color, p: float) -> Color:
         """The colour a fraction ``p`` of the way from this one to ``other``."""
         q = min(max(p, 0.0), 1.0)
-        return Color(
+        return Color._trusted(
             self.red + (other.red - self.red) * q,
             self.green + (other.green - self.green) * q,
             self.blue + (other.blue - self.blue) * q,
@@ -99,7 +108,7 @@ class Color:
 
     def scaled(self, factor: float) -> Color:
         f = min(max(factor, 0.0), 1.0)
-        return Color(self.red * f, self.green * f, self.blue * f)
+        return Color._trusted(self.red * f, self.green * f, self.blue * f)
 
     def hex(self) -> str:
         return "#" + "".join(f"{round(c * 255):02x}" for c in self.rgb)

@@ -22,6 +22,7 @@ from types import FrameType
 from typing import Any
 
 from yolo_robot import __version__
+from yolo_robot.behaviors import STILL
 from yolo_robot.body.base import Body
 from yolo_robot.body.kinematics import WheelCommand, wheel_command
 from yolo_robot.characters.model import Character
@@ -101,6 +102,7 @@ class Session:
         self._stop_reason: str | None = None
         self._calls: queue.SimpleQueue[Callable[[], None]] = queue.SimpleQueue()
         self._light: LightState | None = None
+        self._motion = STILL
         self.wheels: WheelCommand = wheel_command(0, 0, 0)
 
     # -- control from other threads -------------------------------------------------------
@@ -197,7 +199,9 @@ class Session:
         self.body.advance(t)
         sensors = Sensors(self.body.touch.is_touched(), self.body.optical.read_motion())
         decision = self.planner.tick(t, sensors)
-        self.wheels = wheel_command(decision.motion.x, decision.motion.y, decision.motion.speed)
+        if decision.motion != self._motion:
+            m = self._motion = decision.motion
+            self.wheels = wheel_command(m.x, m.y, m.speed)
         self.body.wheels.drive(self.wheels)
         if decision.light != self._light:
             self.body.lights.show(decision.light)

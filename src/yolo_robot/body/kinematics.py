@@ -51,15 +51,18 @@ def wheel_command(x: float, y: float, speed: float, w: float = 0.0) -> WheelComm
     Each duty is ``|F_i| / max_j |F_j| * speed``: the direction sets the ratio between the
     wheels, the speed sets how hard the strongest wheel pushes.
     """
-    vec = (y, x, w)
-    forces = [sum(T[i][j] * vec[j] for j in range(3)) for i in range(3)]
-    peak = max(abs(f) for f in forces)
     s = clip_speed(speed) / 100.0
-    if peak < 1e-12 or s == 0.0:
+    if s == 0.0:
         return STOP
-    duties = tuple(abs(f) / peak * s for f in forces)
-    forward = tuple(f > 0 for f in forces)
-    return WheelCommand((duties[0], duties[1], duties[2]), (forward[0], forward[1], forward[2]))
+    (a, b, c), (d, e, f), (g, h, i) = T
+    f0 = a * y + b * x + c * w
+    f1 = d * y + e * x + f * w
+    f2 = g * y + h * x + i * w
+    peak = max(abs(f0), abs(f1), abs(f2))
+    if peak < 1e-12:
+        return STOP
+    k = s / peak
+    return WheelCommand((abs(f0) * k, abs(f1) * k, abs(f2) * k), (f0 > 0, f1 > 0, f2 > 0))
 
 
 def _inverse() -> tuple[tuple[float, ...], ...]:

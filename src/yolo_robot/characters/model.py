@@ -75,11 +75,14 @@ class CreativityProfile:
 
     def phase_at(self, story_seconds: float) -> Phase | None:
         """The phase at a story time, or None once the story is over."""
-        edge = 0.0
-        for p in Phase.story():
-            edge += 60.0 * self.phase(p).minutes
-            if story_seconds < edge - 1e-9:
-                return p
+        r = 60.0 * self.rising_action.minutes
+        if story_seconds < r - 1e-9:
+            return Phase.RISING_ACTION
+        c = r + 60.0 * self.climax.minutes
+        if story_seconds < c - 1e-9:
+            return Phase.CLIMAX
+        if story_seconds < c + 60.0 * self.falling_action.minutes - 1e-9:
+            return Phase.FALLING_ACTION
         return None
 
     def phase_start(self, phase: Phase) -> float:

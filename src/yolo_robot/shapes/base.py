@@ -8,7 +8,7 @@ from typing import Protocol, runtime_checkable
 
 from yolo_robot.vocab import Shape
 
-__all__ = ["Point", "Recognition", "Recognizer"]
+__all__ = ["UNKNOWN", "FixedRecognizer", "Point", "Recognition", "Recognizer"]
 
 Point = tuple[float, float]
 
@@ -37,3 +37,22 @@ class Recognizer(Protocol):
     """
 
     def classify(self, points: Sequence[Point]) -> Recognition: ...
+
+
+class FixedRecognizer:
+    """A recogniser that answers the same shape for any path with enough points.
+
+    For tests and demos that need the planner's shape rules without a trained model.
+    """
+
+    def __init__(self, shape: Shape, confidence: float = 1.0, min_points: int = 2) -> None:
+        self.shape = shape
+        self.confidence = confidence
+        self.min_points = min_points
+        self.calls: list[int] = []
+
+    def classify(self, points: Sequence[Point]) -> Recognition:
+        self.calls.append(len(points))
+        if len(points) < self.min_points:
+            return UNKNOWN
+        return Recognition(self.shape, self.confidence)

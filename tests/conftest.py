@@ -1,0 +1,98 @@
+"""Shared helpers: run a whole session in virtual time from TOML text."""
+
+from __future__ import annotations
+
+import random
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from yolo_robot.body.sim import SimBody, SimWorld
+from yolo_robot.characters import Character, find_character, load_characters_text
+from yolo_robot.log import SessionLog
+from yolo_robot.scenario import Scenario, parse_scenario
+from yolo_robot.session import Session, SessionResult
+from yolo_robot.shapes.base import Recognizer
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+def shared_dir() -> Path:
+    import os
+
+    return Path(os.environ.get("YOLO_SHARED_DIR", REPO.parent / "shared"))
+
+
+@dataclass
+class Played:
+    session: Session
+    result: SessionResult
+    world: SimWorld
+
+    @property
+    def events(self) -> list[dict[str, Any]]:
+        return self.session.log.records
+
+    def of(self, type_: str, **match: Any) -> list[dict[str, Any]]:
+        return [
+            e
+            for e in self.events
+            if e["type"] == type_ and all(e.get(k) == v for k, v in match.items())
+        ]
+
+    def starts(self, role: str | None = None) -> list[dict[str, Any]]:
+        return self.of("behavior_start", **({"role": role} if role else {}))
+
+
+def play(
+    character: Character | str,
+    scenario: Scenario | str,
+    *,
+    seed: int = 1,
+    recognizer: Recognizer | None = None,
+    max_seconds: float | None = None,
+    log_path: Path | None = None,
+) -> Played:
+    ch = find_character(character) if isinstance(character, str) else character
+    sc = (
+        parse_scenario(tomllib.loads(scenario), "test.toml")
+        if isinstance(scenario, str)
+        else scenario
+    )
+    world = SimWorld(sc.child_actions(random.Random(seed)))
+    session = Session(
+        character=ch,
+        body=SimBody(world),
+        recognizer=recognizer,
+        seed=seed,
+        log=SessionLog(log_path),
+        max_seconds=max_seconds if max_seconds is not None else sc.last_time + 3600,
+    )
+    result = session.run()
+    return Played(session, result, world)
+
+
+def character(text: str) -> Character:
+    return load_characters_text(text, "test.toml")
+
+
+def touches(*spans: tuple[float, float], shape: str | None = None) -> str:
+    """Scenario TOML: a hold/release per (start, end); with a drag of ``shape`` if given."""
+    out = []
+    for a, b in spans:
+        out.append(f'[[actions]]\nat = {a}\ndo = "hold"\n')
+        if shape:
+            secs = max(0.1, (b - a) - 0.2)
+            out.append(
+                f'[[actions]]\nat = {a + 0.1}\ndo = "drag"\nshape = "{shape}"\nseconds = {secs}\n'
+            )
+        out.append(f'[[actions]]\nat = {b}\ndo = "release"\n')
+    return "\n".join(out)
+
+
+@pytest.fixture
+def tmp_log(tmp_path: Path) -> Path:
+    return tmp_path / "session.jsonl"
