@@ -100,7 +100,44 @@ def format_event(r: dict[str, Any]) -> str:
         text = f"◆ shape {r.get('shape')} ({r.get('confidence', 0):.2f}, {r.get('window')})"
     elif kind == "phase":
         text = f"— phase {r.get('phase')} —"
+    elif kind == "session_start":
+        text = (
+            f"session start: {r.get('character')} ({r.get('character_source')}), seed "
+            f"{r.get('seed')}, {r.get('clock')} clock at {r.get('rate')} Hz, body {r.get('body')}"
+        )
+    elif kind == "session_end":
+        text = f"session end: {r.get('reason')}"
+    elif kind == "story_end":
+        text = "— the story ends —"
     else:
         skip = {"t", "type"}
         text = kind + " " + " ".join(f"{k}={v}" for k, v in r.items() if k not in skip)
     return f"{stamp}  {text}"
+
+
+class EventPrinter:
+    """Prints events readably, folding the idle behaviour's endless restarts into one line.
+
+    The log keeps every event; a person watching only needs to know the robot is idling.
+    """
+
+    def __init__(self, write: Callable[[str], None]) -> None:
+        self.write = write
+        self._held: dict[str, Any] | None = None
+
+    def __call__(self, r: dict[str, Any]) -> None:
+        held, self._held = self._held, None
+        if held is not None:
+            restart = (
+                r.get("type") == "behavior_start"
+                and r.get("role") == "idle"
+                and r.get("t") == held.get("t")
+            )
+            if restart:
+                return
+            self.write(format_event(held))
+        if r.get("type") == "behavior_end" and r.get("role") == "idle":
+            if r.get("outcome") == "completed":
+                self._held = r
+                return
+        self.write(format_event(r))

@@ -91,7 +91,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     from yolo_robot.body.sim import SimBody, SimWorld
     from yolo_robot.characters import find_character
     from yolo_robot.clock import RealClock, VirtualClock
-    from yolo_robot.log import SessionLog, format_event
+    from yolo_robot.log import EventPrinter, SessionLog
     from yolo_robot.scenario import find_scenario
     from yolo_robot.session import Session
     from yolo_robot.shapes import load_recognizer
@@ -103,7 +103,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     world = SimWorld(scenario.child_actions(random.Random(seed)))
     log = SessionLog(args.log)
     if not args.quiet:
-        log.listeners.append(lambda r: print(format_event(r), flush=True))
+        log.listeners.append(EventPrinter(lambda line: print(line, flush=True)))
     story = character.creativity.total_seconds
     session = Session(
         character=character,
