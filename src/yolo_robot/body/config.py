@@ -1,0 +1,348 @@
+"""The robot configuration file (TOML): pins, LED settings and the optical sensor choice.
+
+The defaults are the original wiring of spec §1, so a robot built as published needs no
+file at all. Every value is checked before any device is built, and all problems are
+reported together with their key path (``wheels.pwm_pins[1]: ...``), so a wrong pin never
+reaches the motors.
+
+One deliberate change from the original: the LED jewel is an SK6812 *RGBW* part, so it is
+driven with 4 bytes per pixel (order GRBW) and 7 pixels. The original sent 3-byte GRB
+pixels to it, which is why it "misbehaved unless given more pixels than it has" (15).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tomllib
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from yolo_robot.errors import ConfigError
+
+__all__ = [
+    "DEFAULT_CONFIG_PATH",
+    "LightsConfig",
+    "OpticalConfig",
+    "RobotConfig",
+    "TouchConfig",
+    "WheelsConfig",
+    "default_config_path",
+    "example_toml",
+    "load_config",
+    "parse_config",
+]
+
+#: Where ``run``, ``selftest`` and the service look when no ``--config`` is given.
+DEFAULT_CONFIG_PATH = Path("/etc/yolo-robot/robot.toml")
+
+#: BCM GPIO numbers usable on the 40-pin header of every supported Pi.
+_GPIO_RANGE = range(2, 28)
+
+_PIXEL_ORDERS = ("RGB", "RBG", "GRB", "GBR", "BRG", "BGR", "RGBW", "GRBW", "BGRW", "WRGB")
+
+_PULLS = ("up", "down", "none")
+
+
+@dataclass(frozen=True, slots=True)
+class TouchConfig:
+    """The capacitive touch input."""
+
+    pin: int = 16
+    active_low: bool = True
+    pull: str = "up"
+
+
+@dataclass(frozen=True, slots=True)
+class WheelsConfig:
+    """The three wheels, in the order of the kinematics matrix rows."""
+
+    pwm_pins: tuple[int, int, int] = (19, 17, 20)
+    direction_pins: tuple[int, int, int] = (26, 27, 21)
+    frequency: float = 20.0
+    #: Flip a wheel's direction pin, for a motor wired the other way round.
+    reverse: tuple[bool, bool, bool] = (False, False, False)
+    #: Stop the wheels when the control loop has not driven them for this long.
+    watchdog_ms: float = 200.0
+
+
+@dataclass(frozen=True, slots=True)
+class LightsConfig:
+    """The NeoPixel jewel."""
+
+    pin: int = 12
+    count: int = 7
+    order: str = "GRBW"
+    frequency: int = 800_000
+    dma: int = 10
+    #: A cap on all light (0–1), e.g. to save battery; the spec's levels are scaled by it.
+    max_brightness: float = 1.0
+    #: Drive the common part of R, G and B on the white LED (RGBW orders only).
+    use_white: bool = True
+
+    @property
+    def has_white(self) -> bool:
+        return "W" in self.order
+
+
+@dataclass(frozen=True, slots=True)
+class OpticalConfig:
+    """Which input device is the optical sensor."""
+
+    #: A device name (exact, else a case-insensitive part of it) or a path; "" = automatic.
+    device: str = ""
+    #: How often to look for the sensor again while it is missing.
+    rescan_seconds: float = 1.0
+    #: Take the device for ourselves so it does not also move a desktop pointer.
+    grab: bool = False
+
+
+@dataclass(frozen=True, slots=True)
+class RobotConfig:
+    """Everything the Pi body needs; ``source`` says where it came from, for messages."""
+
+    touch: TouchConfig = field(default_factory=TouchConfig)
+    wheels: WheelsConfig = field(default_factory=WheelsConfig)
+    lights: LightsConfig = field(default_factory=LightsConfig)
+    optical: OpticalConfig = field(default_factory=OpticalConfig)
+    source: str = "defaults"
+
+
+def default_config_path() -> Path | None:
+    """``$YOLO_ROBOT_CONFIG``, else the system file if it exists, else None (defaults)."""
+    env = os.environ.get("YOLO_ROBOT_CONFIG")
+    if env:
+        return Path(env)
+    return DEFAULT_CONFIG_PATH if DEFAULT_CONFIG_PATH.is_file() else None
+
+
+def load_config(path: str | Path | None = None) -> RobotConfig:
+    """Read and check a config file; ``None`` means :func:`default_config_path`."""
+    if path is None:
+        path = default_config_path()
+        if path is None:
+            return RobotConfig()
+    p = Path(path)
+    try:
+        data = tomllib.loads(p.read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise ConfigError(str(p), [f"cannot read the file: {exc.strerror or exc}"]) from exc
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(str(p), [f"not valid TOML: {exc}"]) from exc
+    return parse_config(data, source=str(p))
+
+
+class _Reader:
+    """Takes values out of one table, collecting problems instead of stopping at the first."""
+
+    def __init__(self, table: Mapping[str, Any], path: str, problems: list[str]) -> None:
+        self.table = table
+        self.path = path
+        self.problems = problems
+        self.used: set[str] = set()
+
+    def key(self, name: str) -> str:
+        return f"{self.path}.{name}"
+
+    def get(self, name: str, default: Any, check: Callable[[str, Any], Any]) -> Any:
+        self.used.add(name)
+        if name not in self.table:
+            return default
+        try:
+            return check(self.key(name), self.table[name])
+        except ValueError as exc:
+            self.problems.extend(str(exc).split("\n"))
+            return default
+
+    def finish(self) -> None:
+        for extra in sorted(set(self.table) - self.used):
+            self.problems.append(
+                f"{self.key(extra)}: unknown key (known: {', '.join(sorted(self.used))})"
+            )
+
+
+def _bool(key: str, v: Any) -> bool:
+    if not isinstance(v, bool):
+        raise ValueError(f"{key}: must be true or false, got {v!r}")
+    return v
+
+
+def _number(lo: float, hi: float) -> Callable[[str, Any], float]:
+    def check(key: str, v: Any) -> float:
+        ok = isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
+        if not ok or not lo <= v <= hi:
+            raise ValueError(f"{key}: must be a number from {lo:g} to {hi:g}, got {v!r}")
+        return float(v)
+
+    return check
+
+
+def _int(lo: int, hi: int) -> Callable[[str, Any], int]:
+    def check(key: str, v: Any) -> int:
+        if not isinstance(v, int) or isinstance(v, bool) or not lo <= v <= hi:
+            raise ValueError(f"{key}: must be a whole number from {lo} to {hi}, got {v!r}")
+        return v
+
+    return check
+
+
+def _pin(key: str, v: Any) -> int:
+    if not isinstance(v, int) or isinstance(v, bool) or v not in _GPIO_RANGE:
+        raise ValueError(
+            f"{key}: must be a BCM GPIO number from {_GPIO_RANGE.start} to "
+            f"{_GPIO_RANGE.stop - 1}, got {v!r}"
+        )
+    return v
+
+
+def _choice(choices: tuple[str, ...], upper: bool = False) -> Callable[[str, Any], str]:
+    def check(key: str, v: Any) -> str:
+        s = v.strip() if isinstance(v, str) else None
+        if s is not None:
+            s = s.upper() if upper else s.lower()
+        if s not in choices:
+            raise ValueError(f"{key}: {v!r} is not one of {', '.join(choices)}")
+        return s
+
+    return check
+
+
+def _string(key: str, v: Any) -> str:
+    if not isinstance(v, str):
+        raise ValueError(f"{key}: must be a string, got {v!r}")
+    return v.strip()
+
+
+def _triple(item: Callable[[str, Any], Any]) -> Callable[[str, Any], tuple[Any, Any, Any]]:
+    def check(key: str, v: Any) -> tuple[Any, Any, Any]:
+        if not isinstance(v, list) or len(v) != 3:
+            raise ValueError(f"{key}: must be a list of 3 values (one per wheel), got {v!r}")
+        errors: list[str] = []
+        out: list[Any] = []
+        for i, x in enumerate(v):
+            try:
+                out.append(item(f"{key}[{i}]", x))
+            except ValueError as exc:
+                errors.append(str(exc))
+        if errors:
+            raise ValueError("\n".join(errors))
+        return (out[0], out[1], out[2])
+
+    return check
+
+
+def _table(data: Mapping[str, Any], name: str, problems: list[str]) -> Mapping[str, Any]:
+    v = data.get(name, {})
+    if not isinstance(v, dict):
+        problems.append(f"{name}: must be a table ([{name}]), got {v!r}")
+        return {}
+    return v
+
+
+def parse_config(data: Mapping[str, Any], source: str = "<config>") -> RobotConfig:
+    """Check a parsed TOML document; raise :class:`ConfigError` listing every problem."""
+    problems: list[str] = []
+    for extra in sorted(set(data) - {"touch", "wheels", "lights", "optical"}):
+        problems.append(f"{extra}: unknown section (known: lights, optical, touch, wheels)")
+
+    r = _Reader(_table(data, "touch", problems), "touch", problems)
+    d = TouchConfig()
+    touch = TouchConfig(
+        pin=r.get("pin", d.pin, _pin),
+        active_low=r.get("active_low", d.active_low, _bool),
+        pull=r.get("pull", d.pull, _choice(_PULLS)),
+    )
+    r.finish()
+    if touch.pull == "up" and not touch.active_low:
+        problems.append("touch.pull: 'up' needs active_low = true (pulled up reads as idle)")
+    if touch.pull == "down" and touch.active_low:
+        problems.append("touch.pull: 'down' needs active_low = false (pulled down reads idle)")
+
+    r = _Reader(_table(data, "wheels", problems), "wheels", problems)
+    w = WheelsConfig()
+    wheels = WheelsConfig(
+        pwm_pins=r.get("pwm_pins", w.pwm_pins, _triple(_pin)),
+        direction_pins=r.get("direction_pins", w.direction_pins, _triple(_pin)),
+        frequency=r.get("frequency", w.frequency, _number(1, 10_000)),
+        reverse=r.get("reverse", w.reverse, _triple(_bool)),
+        watchdog_ms=r.get("watchdog_ms", w.watchdog_ms, _number(20, 5_000)),
+    )
+    r.finish()
+
+    r = _Reader(_table(data, "lights", problems), "lights", problems)
+    li = LightsConfig()
+    lights = LightsConfig(
+        pin=r.get("pin", li.pin, _pin),
+        count=r.get("count", li.count, _int(1, 1024)),
+        order=r.get("order", li.order, _choice(_PIXEL_ORDERS, upper=True)),
+        frequency=r.get("frequency", li.frequency, _int(800_000, 800_000)),
+        dma=r.get("dma", li.dma, _int(0, 14)),
+        max_brightness=r.get("max_brightness", li.max_brightness, _number(0, 1)),
+        use_white=r.get("use_white", li.use_white, _bool),
+    )
+    r.finish()
+
+    r = _Reader(_table(data, "optical", problems), "optical", problems)
+    o = OpticalConfig()
+    optical = OpticalConfig(
+        device=r.get("device", o.device, _string),
+        rescan_seconds=r.get("rescan_seconds", o.rescan_seconds, _number(0.1, 60)),
+        grab=r.get("grab", o.grab, _bool),
+    )
+    r.finish()
+
+    # One physical pin can do one job: report each pin claimed twice, by every key using it.
+    users: dict[int, list[str]] = {}
+    users.setdefault(touch.pin, []).append("touch.pin")
+    for i, p in enumerate(wheels.pwm_pins):
+        users.setdefault(p, []).append(f"wheels.pwm_pins[{i}]")
+    for i, p in enumerate(wheels.direction_pins):
+        users.setdefault(p, []).append(f"wheels.direction_pins[{i}]")
+    users.setdefault(lights.pin, []).append("lights.pin")
+    for pin, keys in sorted(users.items()):
+        if len(keys) > 1:
+            problems.append(f"{keys[0]}: GPIO {pin} is also used by {', '.join(keys[1:])}")
+
+    if problems:
+        raise ConfigError(source, problems)
+    return RobotConfig(touch=touch, wheels=wheels, lights=lights, optical=optical, source=source)
+
+
+def example_toml() -> str:
+    """The defaults as a commented TOML file, for ``docs/robot.md`` and new robots."""
+    return _EXAMPLE
+
+
+_EXAMPLE = """\
+# yolo-robot robot configuration (/etc/yolo-robot/robot.toml).
+# Every key is optional; the values below are the defaults (the original wiring).
+# Pins are BCM GPIO numbers.
+
+[touch]
+pin = 16            # capacitive touch sensor output
+active_low = true   # pin low = touched
+pull = "up"         # up | down | none
+
+[wheels]
+pwm_pins = [19, 17, 20]          # speed (PWM) pin of wheel 1, 2, 3
+direction_pins = [26, 27, 21]    # direction pin of wheel 1, 2, 3
+frequency = 20                   # PWM frequency in Hz
+reverse = [false, false, false]  # flip a wheel wired the other way round
+watchdog_ms = 200                # stop the wheels if the control loop stalls this long
+
+[lights]
+pin = 12            # NeoPixel data pin (Pi 1-4: 10, 12, 18 or 21; Pi 5: any)
+count = 7           # pixels on the jewel
+order = "GRBW"      # SK6812 RGBW jewel; use "GRB" for an RGB-only strip
+frequency = 800000  # data rate in Hz (the only one the driver supports)
+dma = 10            # DMA channel (Pi 1-4)
+max_brightness = 1.0  # cap on all light, 0-1
+use_white = true    # put the common part of R, G, B on the white LED
+
+[optical]
+device = ""         # a name or /dev/input/eventN path; "" = first mouse-like device
+rescan_seconds = 1.0  # how often to look for it again while unplugged
+grab = false        # keep its motion from also moving a desktop pointer
+"""
