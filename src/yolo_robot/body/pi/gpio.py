@@ -1,0 +1,141 @@
+"""Touch and wheels through gpiozero: devices built from the pins in the config.
+
+gpiozero is imported only in ``open()``, and the pin factory is passed in (a
+``MockFactory`` in tests, ``None`` = gpiozero's default, lgpio on a current Pi), so this
+module imports anywhere and the drivers run in CI against mock pins.
+"""
+
+from __future__ import annotations
+
+import logging
+from typing import Any, Protocol
+
+from yolo_robot.body.base import TouchSensor, Wheels
+from yolo_robot.body.config import TouchConfig, WheelsConfig
+from yolo_robot.body.kinematics import WheelCommand
+from yolo_robot.errors import HardwareError
+
+__all__ = ["GpioTouch", "GpioWheels"]
+
+log = logging.getLogger(__name__)
+
+
+class _Input(Protocol):
+    @property
+    def is_active(self) -> bool: ...
+
+    def close(self) -> None: ...
+
+
+class _Output(Protocol):
+    value: float
+
+    def close(self) -> None: ...
+
+
+def _hardware_error(what: str, exc: Exception) -> HardwareError:
+    hint = ""
+    if type(exc).__name__ in ("BadPinFactory", "PinFactoryFallback"):
+        hint = " (no GPIO library found: install yolo-robot[pi], which brings lgpio)"
+    return HardwareError(f"{what}: {type(exc).__name__}: {exc}{hint}")
+
+
+class GpioTouch(TouchSensor):
+    """The capacitive touch sensor on one input pin (BCM 16, active low, by default)."""
+
+    def __init__(self, config: TouchConfig, *, pin_factory: Any = None) -> None:
+        self.config = config
+        self.pin_factory = pin_factory
+        self._dev: _Input | None = None
+
+    def open(self) -> None:
+        from gpiozero import DigitalInputDevice, GPIOZeroError  # noqa: PLC0415 - lazy: hardware library
+
+        c = self.config
+        pull_up = {"up": True, "down": False, "none": None}[c.pull]
+        # gpiozero infers the active level from a pull; without one it must be told.
+        active_state = None if pull_up is not None else not c.active_low
+        try:
+            self._dev = DigitalInputDevice(
+                c.pin, pull_up=pull_up, active_state=active_state, pin_factory=self.pin_factory
+            )
+        except (GPIOZeroError, OSError, RuntimeError) as exc:
+            raise _hardware_error(f"touch sensor on GPIO {c.pin}", exc) from exc
+
+    def is_touched(self) -> bool:
+        return self._dev is not None and bool(self._dev.is_active)
+
+    def close(self) -> None:
+        dev, self._dev = self._dev, None
+        if dev is not None:
+            dev.close()
+
+
+class GpioWheels(Wheels):
+    """The three wheel motors: a PWM speed pin and a direction pin each.
+
+    ``drive`` writes exactly the command's duties (0–1) and direction levels (high =
+    forward, unless the wheel is configured ``reverse``). Before ``open`` and after
+    ``close`` it does nothing, so a stop on any exit path is always safe to call.
+    """
+
+    def __init__(self, config: WheelsConfig, *, pin_factory: Any = None) -> None:
+        self.config = config
+        self.pin_factory = pin_factory
+        self._pwm: list[_Output] = []
+        self._dir: list[_Output] = []
+        self.command: WheelCommand | None = None
+
+    def open(self) -> None:
+        from gpiozero import DigitalOutputDevice, GPIOZeroError, PWMOutputDevice  # noqa: PLC0415 - lazy: hardware library
+
+        c = self.config
+        try:
+            for pwm_pin, dir_pin in zip(c.pwm_pins, c.direction_pins, strict=True):
+                self._dir.append(
+                    DigitalOutputDevice(dir_pin, initial_value=False, pin_factory=self.pin_factory)
+                )
+                self._pwm.append(
+                    PWMOutputDevice(
+                        pwm_pin,
+                        frequency=c.frequency,
+                        initial_value=0.0,
+                        pin_factory=self.pin_factory,
+                    )
+                )
+        except (GPIOZeroError, OSError, RuntimeError) as exc:
+            self.close()
+            raise _hardware_error(f"wheels on GPIO {c.pwm_pins}/{c.direction_pins}", exc) from exc
+
+    @property
+    def is_open(self) -> bool:
+        return len(self._pwm) == 3
+
+    def drive(self, command: WheelCommand) -> None:
+        if not self.is_open:
+            return
+        for i in range(3):
+            duty = min(max(command.duties[i], 0.0), 1.0)
+            forward = command.forward[i] != self.config.reverse[i]
+            self._dir[i].value = 1.0 if forward else 0.0
+            self._pwm[i].value = duty
+        self.command = command
+
+    def stop(self) -> None:
+        """Every speed pin to 0, then every direction pin low; tries all six pins."""
+        for dev in (*self._pwm, *self._dir):
+            try:
+                dev.value = 0.0
+            except Exception:
+                log.exception("could not set a wheel pin to 0")
+        self.command = None
+
+    def close(self) -> None:
+        self.stop()
+        for dev in (*self._pwm, *self._dir):
+            try:
+                dev.close()
+            except Exception:
+                log.exception("could not release a wheel pin")
+        self._pwm.clear()
+        self._dir.clear()

@@ -1,0 +1,131 @@
+"""The LED jewel through Adafruit's NeoPixel library over Blinka.
+
+The pixel values are computed here (:func:`pixel_values`, pure) and the library's own
+brightness stays at 1.0, so the spec's 0–255 levels land exactly on the LEDs. The pixel
+object is made by a factory passed in; the default one imports ``board``/``neopixel`` only
+when the lights are opened (tests pass a fake or Blinka's OS-agnostic mock board).
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any, Protocol
+
+from yolo_robot.body.base import Lights
+from yolo_robot.body.config import LightsConfig
+from yolo_robot.color import LightState
+from yolo_robot.errors import HardwareError
+
+__all__ = ["NeoPixelLights", "PixelStrip", "make_neopixel", "pixel_values"]
+
+log = logging.getLogger(__name__)
+
+
+class PixelStrip(Protocol):
+    """The part of ``neopixel.NeoPixel`` the lights use."""
+
+    def fill(self, color: Any) -> None: ...
+
+    def show(self) -> None: ...
+
+    def deinit(self) -> None: ...
+
+
+def pixel_values(state: LightState, config: LightsConfig) -> tuple[int, ...]:
+    """The byte values (R, G, B[, W]) every pixel gets for ``state``.
+
+    The emitted colour is colour × brightness/255 × max_brightness. On an RGBW part the
+    grey part common to R, G and B goes to the white LED (W = min(R, G, B), subtracted from
+    each), which is what the white LED is for: brighter, truer white at lower current.
+    """
+    k = config.max_brightness * 255.0
+    r, g, b = (round(min(max(c, 0.0), 1.0) * k) for c in state.emitted())
+    if not config.has_white:
+        return (r, g, b)
+    if not config.use_white:
+        return (r, g, b, 0)
+    w = min(r, g, b)
+    return (r - w, g - w, b - w, w)
+
+
+def _is_pi5() -> bool:
+    try:
+        model = Path("/proc/device-tree/model").read_bytes()
+    except OSError:
+        return False
+    return b"Raspberry Pi 5" in model
+
+
+def make_neopixel(config: LightsConfig, pin: Any = None) -> PixelStrip:
+    """A ``neopixel.NeoPixel`` for the config (``pin`` overrides ``board.D<pin>``)."""
+    import board  # noqa: PLC0415 - lazy: hardware library
+    import neopixel  # noqa: PLC0415 - lazy: hardware library
+
+    if pin is None:
+        pin = getattr(board, f"D{config.pin}", None)
+        if pin is None:
+            raise HardwareError(f"lights: this board has no pin D{config.pin}")
+    if config.dma != 10 and not _is_pi5():
+        # Blinka's rpi_ws281x driver (Pi 1–4) reads its DMA channel from this constant.
+        from adafruit_blinka.microcontroller.bcm283x import neopixel as ws  # noqa: PLC0415 - lazy: hardware library
+
+        ws.LED_DMA_NUM = config.dma
+    strip: PixelStrip = neopixel.NeoPixel(
+        pin,
+        config.count,
+        bpp=len(config.order),
+        brightness=1.0,
+        auto_write=False,
+        pixel_order=config.order,
+    )
+    return strip
+
+
+class NeoPixelLights(Lights):
+    """All pixels of the jewel one colour; writes only when the values change."""
+
+    def __init__(
+        self,
+        config: LightsConfig,
+        *,
+        pixels_factory: Callable[[LightsConfig], PixelStrip] | None = None,
+    ) -> None:
+        self.config = config
+        self.pixels_factory = pixels_factory or make_neopixel
+        self._pixels: PixelStrip | None = None
+        self.values: tuple[int, ...] | None = None
+
+    def open(self) -> None:
+        try:
+            self._pixels = self.pixels_factory(self.config)
+        except HardwareError:
+            raise
+        except (ImportError, OSError, RuntimeError, ValueError, NotImplementedError) as exc:
+            hint = " (the LED driver needs root on a Pi 1-4)" if "mmap" in str(exc) else ""
+            raise HardwareError(
+                f"lights on GPIO {self.config.pin}: {type(exc).__name__}: {exc}{hint}"
+            ) from exc
+        self.values = None
+        self.off()
+
+    def show(self, state: LightState) -> None:
+        if self._pixels is None:
+            return
+        values = pixel_values(state, self.config)
+        if values == self.values:
+            return
+        self._pixels.fill(values)
+        self._pixels.show()
+        self.values = values
+
+    def close(self) -> None:
+        pixels, self._pixels = self._pixels, None
+        if pixels is None:
+            return
+        try:
+            pixels.fill((0,) * len(self.config.order))
+            pixels.show()
+        finally:
+            pixels.deinit()

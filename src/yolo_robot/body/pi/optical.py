@@ -1,0 +1,203 @@
+"""The optical (mouse) sensor through evdev: non-blocking, and it survives unplugging.
+
+The device is chosen by path or name from the config, else the first device with relative
+X and Y axes (preferring one that also has a mouse button, as the original's BTN_MOUSE
+rule). Reads never block: evdev opens devices non-blocking and an empty queue raises
+``BlockingIOError``. When a read fails (ENODEV after an unplug) the sensor logs it, reports
+``available = False``, reads (0, 0), and looks for the device again every
+``rescan_seconds`` until it is back.
+
+How devices are listed and opened is passed in (default: ``evdev.list_devices`` and
+``evdev.InputDevice``), so tests use fake devices and need no ``/dev/uinput``.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import os
+import time
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from typing import Any, Protocol
+
+from yolo_robot.body.base import OpticalSensor
+from yolo_robot.body.config import OpticalConfig
+
+__all__ = ["BTN_MOUSE", "EV_KEY", "EV_REL", "REL_X", "REL_Y", "EvdevOptical", "InputDevice"]
+
+log = logging.getLogger(__name__)
+
+# Linux input event codes (linux/input-event-codes.h): kernel ABI, the same as evdev.ecodes.
+EV_SYN, EV_KEY, EV_REL = 0, 1, 2
+REL_X, REL_Y = 0, 1
+BTN_MOUSE = 0x110
+
+
+class InputDevice(Protocol):
+    """The part of ``evdev.InputDevice`` the sensor uses."""
+
+    @property
+    def path(self) -> str | bytes: ...
+
+    @property
+    def name(self) -> str: ...
+
+    def capabilities(self) -> Mapping[int, Sequence[Any]]: ...
+
+    def read(self) -> Iterable[Any]: ...
+
+    def grab(self) -> None: ...
+
+    def close(self) -> None: ...
+
+
+def _list_devices() -> list[str]:
+    import evdev  # noqa: PLC0415 - lazy: hardware library
+
+    return list(evdev.list_devices())
+
+
+def _open_device(path: str) -> InputDevice:
+    import evdev  # noqa: PLC0415 - lazy: hardware library
+
+    dev: InputDevice = evdev.InputDevice(path)
+    return dev
+
+
+def _codes(caps: Mapping[int, Sequence[Any]], kind: int) -> set[int]:
+    # capabilities() lists plain codes, or (code, AbsInfo) pairs for absolute axes.
+    return {c[0] if isinstance(c, tuple) else int(c) for c in caps.get(kind, ())}
+
+
+def is_pointer(dev: InputDevice) -> bool:
+    """Does the device report relative X and Y motion?"""
+    return {REL_X, REL_Y} <= _codes(dev.capabilities(), EV_REL)
+
+
+class EvdevOptical(OpticalSensor):
+    def __init__(
+        self,
+        config: OpticalConfig,
+        *,
+        list_devices: Callable[[], Sequence[str]] | None = None,
+        open_device: Callable[[str], InputDevice] | None = None,
+        clock: Callable[[], float] = time.monotonic,
+    ) -> None:
+        self.config = config
+        self.list_devices = list_devices or _list_devices
+        self.open_device = open_device or _open_device
+        self.clock = clock
+        self._dev: InputDevice | None = None
+        self._next_scan = float("-inf")
+        self._warned_missing = False
+
+    @property
+    def available(self) -> bool:
+        return self._dev is not None
+
+    @property
+    def device_name(self) -> str | None:
+        return None if self._dev is None else f"{self._dev.name} ({os.fsdecode(self._dev.path)})"
+
+    def open(self) -> None:
+        """Look for the sensor now; a missing sensor is logged, not an error."""
+        self._next_scan = float("-inf")
+        self._scan()
+
+    def read_motion(self) -> tuple[int, int]:
+        if self._dev is None:
+            self._scan()
+            if self._dev is None:
+                return (0, 0)
+        dx = dy = 0
+        try:
+            for ev in self._dev.read():
+                if ev.type == EV_REL:
+                    if ev.code == REL_X:
+                        dx += ev.value
+                    elif ev.code == REL_Y:
+                        dy += ev.value
+        except BlockingIOError:
+            pass  # nothing queued: the usual case between two ticks
+        except OSError as exc:
+            log.warning(
+                "optical sensor %s lost (%s); running without shapes until it is back",
+                self.device_name,
+                exc.strerror or exc,
+            )
+            self._drop()
+            self._next_scan = self.clock() + self.config.rescan_seconds
+        return (dx, dy)
+
+    def _drop(self) -> None:
+        dev, self._dev = self._dev, None
+        if dev is not None:
+            with contextlib.suppress(OSError):
+                dev.close()
+
+    def _scan(self) -> None:
+        now = self.clock()
+        if now < self._next_scan:
+            return
+        self._next_scan = now + self.config.rescan_seconds
+        dev = self._find()
+        if dev is None:
+            if not self._warned_missing:
+                want = self.config.device or "a device with relative X/Y axes"
+                log.warning("optical sensor not found (%s); will keep looking", want)
+                self._warned_missing = True
+            return
+        if self.config.grab:
+            try:
+                dev.grab()
+            except OSError as exc:
+                log.warning("could not grab %s: %s", dev.path, exc)
+        self._dev = dev
+        self._warned_missing = False
+        log.info("optical sensor: %s", self.device_name)
+
+    def _find(self) -> InputDevice | None:
+        want = self.config.device
+        if want.startswith("/"):
+            return self._try_open(want)
+        try:
+            paths = list(self.list_devices())
+        except OSError as exc:
+            log.warning("cannot list input devices: %s", exc)
+            return None
+        candidates: list[InputDevice] = []
+        for path in paths:
+            dev = self._try_open(path)
+            if dev is not None:
+                candidates.append(dev)
+        chosen = self._choose(candidates)
+        for dev in candidates:
+            if dev is not chosen:
+                dev.close()
+        return chosen
+
+    def _try_open(self, path: str) -> InputDevice | None:
+        try:
+            return self.open_device(path)
+        except OSError as exc:
+            log.debug("cannot open %s: %s", path, exc)
+            return None
+
+    def _choose(self, devices: Sequence[InputDevice]) -> InputDevice | None:
+        want = self.config.device
+        if want:
+            for dev in devices:
+                if dev.name == want:
+                    return dev
+            for dev in devices:
+                if want.lower() in dev.name.lower():
+                    return dev
+            return None
+        pointers = [d for d in devices if is_pointer(d)]
+        for dev in pointers:
+            if BTN_MOUSE in _codes(dev.capabilities(), EV_KEY):
+                return dev
+        return pointers[0] if pointers else None
+
+    def close(self) -> None:
+        self._drop()

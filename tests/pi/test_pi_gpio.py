@@ -1,0 +1,145 @@
+"""Touch and wheels on gpiozero mock pins: the pins show exactly what the kinematics says."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import pytest
+from gpiozero import DigitalOutputDevice
+
+from yolo_robot.body.config import RobotConfig, TouchConfig, WheelsConfig, parse_config
+from yolo_robot.body.kinematics import STOP, WheelCommand, wheel_command
+from yolo_robot.body.pi import GpioTouch, GpioWheels, PiBody
+from yolo_robot.body.pi.fakes import mock_wheel_pins, motor_pins_zero
+from yolo_robot.errors import HardwareError
+
+# The movement paths of spec §3, written out here independently of the behaviours module.
+PATHS: dict[str, list[tuple[float, float]]] = {
+    "straight": [(1, 0)],
+    "spikes": [(1, 1), (1, -1)],
+    "rect": [(1, 0), (0, 1), (1, 0), (0, -1)],
+    "forward_and_back": [(1, 0), (-1, 0)],
+    "circle": [(math.cos(2 * math.pi * i / 24), math.sin(2 * math.pi * i / 24)) for i in range(24)],
+    "loops": [
+        (20 * math.cos(2 * math.pi * i / 24) - 16, 20 * math.sin(2 * math.pi * i / 24))
+        for i in range(24)
+    ],
+    "curved": [(3.33, 20 * math.sin(2 * math.pi * i / 24)) for i in range(48)],
+}
+
+
+def expected(cmd: WheelCommand) -> list[tuple[float, bool]]:
+    return [(cmd.duties[i], cmd.forward[i]) for i in range(3)]
+
+
+def same(pins: list[tuple[float, bool]], want: list[tuple[float, bool]]) -> bool:
+    """Duties equal (to float rounding), direction pins exactly equal."""
+    return all(
+        abs(pd - wd) < 1e-9 and ph == wh for (pd, ph), (wd, wh) in zip(pins, want, strict=True)
+    )
+
+
+def vector_at(path: list[tuple[float, float]], direction: str, t: float, d: float) -> Any:
+    rep, within = divmod(t, d)
+    reverse = direction == "reverse" or (direction == "alternating" and int(rep) % 2 == 1)
+    steps = [(-x, -y) for x, y in reversed(path)] if reverse else path
+    return steps[min(int(within / (d / len(steps))), len(steps) - 1)]
+
+
+@pytest.mark.parametrize("shape", sorted(PATHS))
+@pytest.mark.parametrize("direction", ["forward", "reverse", "alternating"])
+def test_each_movement_reaches_the_pins_exactly(
+    body: PiBody, factory: Any, shape: str, direction: str
+) -> None:
+    speed, d = 70.0, 1.5
+    t = 0.0
+    while t < 2 * d:  # two repetitions, sampled at 50 Hz
+        x, y = vector_at(PATHS[shape], direction, t, d)
+        cmd = wheel_command(x, y, speed)
+        body.wheels.drive(cmd)
+        assert same(mock_wheel_pins(factory), expected(cmd)), (shape, t)
+        t += 0.02
+    body.wheels.stop()
+    assert motor_pins_zero(factory)
+
+
+def test_duty_and_frequency(body: PiBody, factory: Any) -> None:
+    cmd = wheel_command(1.0, 0.0, 90.0)
+    body.wheels.drive(cmd)
+    # x = 1: F = (-0.577, 0, 0.577) → wheels 1 and 3 at 90 %, opposite directions.
+    assert same(mock_wheel_pins(factory), [(0.9, False), (0.0, False), (0.9, True)])
+    assert all(factory.pin(p).frequency == 20 for p in (19, 17, 20))  # type: ignore[attr-defined]
+
+
+def test_speed_over_90_is_clipped(body: PiBody, factory: Any) -> None:
+    body.wheels.drive(wheel_command(0.0, 1.0, 180.0))
+    assert max(duty for duty, _ in mock_wheel_pins(factory)) == pytest.approx(0.9)
+
+
+def test_reverse_flips_one_direction_pin(factory: Any) -> None:
+    cfg = WheelsConfig(reverse=(False, True, False))
+    wheels = GpioWheels(cfg, pin_factory=factory)
+    wheels.open()
+    cmd = WheelCommand((0.5, 0.5, 0.5), (True, True, True))
+    wheels.drive(cmd)
+    assert [high for _, high in mock_wheel_pins(factory, cfg)] == [True, False, True]
+    wheels.close()
+    assert motor_pins_zero(factory, cfg)
+
+
+def test_wheels_do_nothing_before_open_and_after_close(factory: Any) -> None:
+    wheels = GpioWheels(WheelsConfig(), pin_factory=factory)
+    wheels.drive(wheel_command(1, 0, 50))  # not open: no pins claimed, no error
+    wheels.stop()
+    wheels.open()
+    wheels.close()
+    wheels.drive(wheel_command(1, 0, 50))
+    assert motor_pins_zero(factory)
+
+
+def test_touch_pin_low_is_touched(body: PiBody, factory: Any) -> None:
+    pin = factory.pin(16)  # type: ignore[attr-defined]
+    assert not body.touch.is_touched()  # pulled up: idle
+    pin.drive_low()
+    assert body.touch.is_touched()
+    pin.drive_high()
+    assert not body.touch.is_touched()
+
+
+def test_touch_active_high_without_pull(factory: Any) -> None:
+    touch = GpioTouch(TouchConfig(pin=5, active_low=False, pull="none"), pin_factory=factory)
+    touch.open()
+    factory.pin(5).drive_high()  # type: ignore[attr-defined]
+    assert touch.is_touched()
+    touch.close()
+    assert not touch.is_touched()
+
+
+def test_safe_stop_zeroes_every_motor_pin(body: PiBody, factory: Any) -> None:
+    body.wheels.drive(wheel_command(1, 1, 80))
+    body.safe_stop()
+    assert motor_pins_zero(factory)
+    assert body.lights.values == (0, 0, 0, 0)  # type: ignore[attr-defined]
+
+
+def test_a_pin_that_cannot_be_claimed_is_a_hardware_error(factory: Any) -> None:
+    squatter = DigitalOutputDevice(26, pin_factory=factory)  # someone else holds GPIO 26
+    wheels = GpioWheels(WheelsConfig(), pin_factory=factory)
+    with pytest.raises(HardwareError, match="wheels on GPIO"):
+        wheels.open()
+    assert not wheels.is_open
+    squatter.close()
+
+
+def test_config_pins_are_used(factory: Any) -> None:
+    cfg = parse_config({"wheels": {"pwm_pins": [5, 6, 13], "direction_pins": [22, 23, 24]}})
+    wheels = GpioWheels(cfg.wheels, pin_factory=factory)
+    wheels.open()
+    cmd = wheel_command(0.3, -0.7, 55)
+    wheels.drive(cmd)
+    assert same(mock_wheel_pins(factory, cfg.wheels), expected(cmd))
+    wheels.drive(STOP)
+    assert motor_pins_zero(factory, cfg.wheels)
+    wheels.close()
+    assert RobotConfig().wheels != cfg.wheels

@@ -1,0 +1,101 @@
+"""The optical sensor on fake evdev devices: choosing, non-blocking reads, unplug, replug."""
+
+from __future__ import annotations
+
+import logging
+from typing import Any
+
+import pytest
+
+from yolo_robot.body.config import OpticalConfig
+from yolo_robot.body.pi import EvdevOptical
+from yolo_robot.body.pi.fakes import Event, FakeDeviceTree, FakeInputDevice, motion
+
+try:  # real evdev events where evdev is installed, same-shaped tuples elsewhere
+    from evdev import InputEvent
+
+    def ev(type_: int, code: int, value: int) -> Any:
+        return InputEvent(0, 0, type_, code, value)
+except ImportError:  # pragma: no cover
+
+    def ev(type_: int, code: int, value: int) -> Any:
+        return Event(0, 0, type_, code, value)
+
+
+def sensor(tree: FakeDeviceTree, clock: Any, device: str = "") -> EvdevOptical:
+    s = EvdevOptical(
+        OpticalConfig(device=device),
+        list_devices=tree.list_devices,
+        open_device=tree.open_device,
+        clock=clock,
+    )
+    s.open()
+    return s
+
+
+def test_first_pointer_is_chosen_and_motion_summed(tree: FakeDeviceTree, clock: Any) -> None:
+    s = sensor(tree, clock)
+    assert s.available and s.device_name == "PixArt USB Optical Mouse (/dev/input/event3)"
+    assert tree.devices["/dev/input/event0"].closed  # the power button was put back
+    mouse = tree.devices["/dev/input/event3"]
+    mouse.push(ev(2, 0, 5), ev(2, 1, -3), ev(0, 0, 0), ev(2, 0, 7), ev(2, 8, 1), ev(0, 0, 0))
+    assert s.read_motion() == (12, -3)
+    assert s.read_motion() == (0, 0)  # empty queue: BlockingIOError inside, no wait
+
+
+def test_device_by_name_or_path(tree: FakeDeviceTree, clock: Any) -> None:
+    tree.plug(FakeInputDevice("/dev/input/event7", "Logitech Optical"))
+    assert sensor(tree, clock, "logitech").device_name == "Logitech Optical (/dev/input/event7)"
+    by_path = sensor(tree, clock, "/dev/input/event7")
+    assert by_path.available
+    assert not sensor(tree, clock, "/dev/input/event9").available
+    assert not sensor(tree, clock, "Trackball").available
+
+
+def test_a_mouse_button_is_preferred(tree: FakeDeviceTree, clock: Any) -> None:
+    tree.plug(FakeInputDevice("/dev/input/event1", "Wheel only", caps={2: [0, 1]}))
+    assert sensor(tree, clock).device_name == "PixArt USB Optical Mouse (/dev/input/event3)"
+
+
+def test_no_sensor_reads_zero(clock: Any, caplog: pytest.LogCaptureFixture) -> None:
+    caplog.set_level(logging.WARNING)
+    s = sensor(FakeDeviceTree(), clock)
+    assert not s.available and s.read_motion() == (0, 0)
+    assert "optical sensor not found" in caplog.text
+
+
+def test_unplug_and_replug(
+    tree: FakeDeviceTree, clock: Any, caplog: pytest.LogCaptureFixture
+) -> None:
+    caplog.set_level(logging.INFO)
+    s = sensor(tree, clock)
+    mouse = tree.devices["/dev/input/event3"]
+    mouse.push(*motion(4, 4))
+    assert s.read_motion() == (4, 4)
+
+    tree.unplug("/dev/input/event3")  # the next read fails with ENODEV
+    assert s.read_motion() == (0, 0)
+    assert not s.available and mouse.closed
+    assert "lost (No such device)" in caplog.text
+
+    opened = len(tree.opened)
+    clock.now += 0.5
+    assert s.read_motion() == (0, 0)
+    assert len(tree.opened) == opened  # rescans are rate-limited (1 s): reads stay cheap
+
+    replug = tree.plug(FakeInputDevice("/dev/input/event4", "PixArt USB Optical Mouse"))
+    clock.now += 0.6
+    replug.push(*motion(-2, 9))
+    assert s.read_motion() == (-2, 9)  # found again and read in the same call
+    assert s.available
+    assert "optical sensor: PixArt USB Optical Mouse (/dev/input/event4)" in caplog.text
+
+
+def test_grab_when_asked(tree: FakeDeviceTree, clock: Any) -> None:
+    s = EvdevOptical(
+        OpticalConfig(grab=True), list_devices=tree.list_devices, open_device=tree.open_device
+    )
+    s.open()
+    assert tree.devices["/dev/input/event3"].grabbed
+    s.close()
+    assert not s.available
