@@ -82,7 +82,7 @@ def test_driver_failure_is_a_hardware_error() -> None:
 )
 def test_real_neopixel_library_on_blinkas_mock_board() -> None:
     """The real NeoPixel + Blinka code path, on Blinka's mock board (never rpi_ws281x)."""
-    import board  # noqa: PLC0415 - only with Blinka's mock board selected
+    import board
 
     # Blinka's mock writer walks the buffer 3 bytes at a time, so give it a multiple of 3.
     cfg = LightsConfig(count=6)

@@ -49,7 +49,7 @@ class GpioTouch(TouchSensor):
         self._dev: _Input | None = None
 
     def open(self) -> None:
-        from gpiozero import DigitalInputDevice, GPIOZeroError  # noqa: PLC0415 - lazy: hardware library
+        from gpiozero import DigitalInputDevice, GPIOZeroError
 
         c = self.config
         pull_up = {"up": True, "down": False, "none": None}[c.pull]
@@ -87,7 +87,7 @@ class GpioWheels(Wheels):
         self.command: WheelCommand | None = None
 
     def open(self) -> None:
-        from gpiozero import DigitalOutputDevice, GPIOZeroError, PWMOutputDevice  # noqa: PLC0415 - lazy: hardware library
+        from gpiozero import DigitalOutputDevice, GPIOZeroError, PWMOutputDevice
 
         c = self.config
         try:

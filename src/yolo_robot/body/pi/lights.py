@@ -60,8 +60,8 @@ def _is_pi5() -> bool:
 
 def make_neopixel(config: LightsConfig, pin: Any = None) -> PixelStrip:
     """A ``neopixel.NeoPixel`` for the config (``pin`` overrides ``board.D<pin>``)."""
-    import board  # noqa: PLC0415 - lazy: hardware library
-    import neopixel  # noqa: PLC0415 - lazy: hardware library
+    import board
+    import neopixel
 
     if pin is None:
         pin = getattr(board, f"D{config.pin}", None)
@@ -69,7 +69,7 @@ def make_neopixel(config: LightsConfig, pin: Any = None) -> PixelStrip:
             raise HardwareError(f"lights: this board has no pin D{config.pin}")
     if config.dma != 10 and not _is_pi5():
         # Blinka's rpi_ws281x driver (Pi 1–4) reads its DMA channel from this constant.
-        from adafruit_blinka.microcontroller.bcm283x import neopixel as ws  # noqa: PLC0415 - lazy: hardware library
+        from adafruit_blinka.microcontroller.bcm283x import neopixel as ws
 
         ws.LED_DMA_NUM = config.dma
     strip: PixelStrip = neopixel.NeoPixel(

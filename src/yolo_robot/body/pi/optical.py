@@ -52,13 +52,13 @@ class InputDevice(Protocol):
 
 
 def _list_devices() -> list[str]:
-    import evdev  # noqa: PLC0415 - lazy: hardware library
+    import evdev
 
     return list(evdev.list_devices())
 
 
 def _open_device(path: str) -> InputDevice:
-    import evdev  # noqa: PLC0415 - lazy: hardware library
+    import evdev
 
     dev: InputDevice = evdev.InputDevice(path)
     return dev
