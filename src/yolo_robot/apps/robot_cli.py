@@ -1,0 +1,283 @@
+"""Commands for the real robot: ``run``, ``selftest``, ``stop-motors``, ``service``."""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import sys
+from pathlib import Path
+from typing import Any
+
+from yolo_robot.body.config import RobotConfig, load_config
+from yolo_robot.errors import ConfigError
+
+log = logging.getLogger("yolo_robot.robot")
+
+
+def register(sub: Any) -> None:
+    r = sub.add_parser(
+        "run",
+        help="run a character on the robot (the simulator when there is no robot)",
+        description="Run a character on the real robot in real time until the story ends. "
+        "With no robot hardware found, say so and run the simulator instead.",
+    )
+    r.add_argument("--character", "-c", default="exuberant", help="a shipped name or a .toml file")
+    r.add_argument(
+        "--config",
+        default=None,
+        help="robot config file (default: "
+        "$YOLO_ROBOT_CONFIG, else /etc/yolo-robot/robot.toml if present)",
+    )
+    r.add_argument(
+        "--body",
+        choices=("auto", "pi", "sim"),
+        default="auto",
+        help="auto (default): the robot if one is found, else the simulator",
+    )
+    r.add_argument("--seed", type=int, default=None, help="random seed (default: random, logged)")
+    r.add_argument("--log", default=None, help="write the JSON Lines session log to this file")
+    r.add_argument("--log-dir", default=None, help="write the session log into this directory")
+    r.add_argument("--rate", type=float, default=50.0, help="control rate in Hz (default 50)")
+    r.add_argument("--scenario", default="football", help="the simulated child, without a robot")
+    r.add_argument("--quiet", "-q", action="store_true", help="print only the summary")
+    r.set_defaults(func=cmd_run)
+
+    t = sub.add_parser(
+        "selftest",
+        help="guided check of the robot's lights, wheels, touch and optical sensor",
+        description="Cycle the lights, turn each wheel both ways, read touch and the optical "
+        "sensor live, print a pass/fail table. Exit 0 only if every check passes.",
+    )
+    t.add_argument("--config", default=None, help="robot config file")
+    t.add_argument(
+        "--yes",
+        "-y",
+        action="store_true",
+        help="do not ask whether lights and wheels were seen (nobody watching)",
+    )
+    t.add_argument(
+        "--timeout",
+        type=float,
+        default=15.0,
+        help="seconds to wait for the touch and for the push (default 15)",
+    )
+    t.add_argument("--stop", action="store_true", help="only stop the motors and blank the lights")
+    t.set_defaults(func=cmd_selftest)
+
+    s = sub.add_parser(
+        "stop-motors",
+        help="set every motor pin to 0 and blank the lights (safe after a crash)",
+    )
+    s.add_argument("--config", default=None, help="robot config file")
+    s.set_defaults(func=cmd_stop_motors)
+
+    v = sub.add_parser("service", help="start a character at power-up (systemd)")
+    vsub = v.add_subparsers(dest="action", metavar="ACTION", required=True)
+    i = vsub.add_parser("install", help="write, enable and start the systemd unit")
+    i.add_argument("--character", "-c", default=None, help="a shipped name or a .toml file")
+    i.add_argument("--config", default=None, help="robot config file for the service")
+    i.add_argument(
+        "--user",
+        default="root",
+        help="user to run as (default root: the LED driver of a Pi 1-4 needs it)",
+    )
+    i.add_argument("--no-start", action="store_true", help="enable only; start at next boot")
+    i.add_argument("--print", action="store_true", help="print the unit instead of installing")
+    i.add_argument("--root", default="/", help=argparse.SUPPRESS)
+    u = vsub.add_parser("uninstall", help="stop, disable and remove the unit")
+    u.add_argument("--root", default="/", help=argparse.SUPPRESS)
+    st = vsub.add_parser("status", help="is it installed, and what systemd says")
+    st.add_argument("--root", default="/", help=argparse.SUPPRESS)
+    v.set_defaults(func=cmd_service)
+
+
+def _logging() -> None:
+    logging.basicConfig(level=logging.INFO, format="yolo-robot: %(levelname)s: %(message)s")
+
+
+def cmd_run(args: argparse.Namespace, **inject: Any) -> int:
+    """``inject`` (tests): ``detection``, ``body``, ``clock``, ``max_seconds``."""
+    from yolo_robot.body.pi import detect
+
+    _logging()
+    if args.body == "sim":
+        return _simulate(args)
+    detection = inject.get("detection") or detect()
+    if args.body == "auto" and not detection.ok:
+        print(f"yolo-robot: {detection.summary()}; running the simulator instead", flush=True)
+        return _simulate(args)
+    return _run_robot(args, **inject)
+
+
+def _simulate(args: argparse.Namespace) -> int:
+    from yolo_robot.apps.simulate_cli import cmd_simulate
+
+    sim = argparse.Namespace(
+        character=args.character,
+        scenario=args.scenario,
+        seed=args.seed,
+        log=args.log,
+        realtime=False,
+        rate=args.rate,
+        quiet=args.quiet,
+        shapes_model=None,
+    )
+    return cmd_simulate(sim)
+
+
+def _run_robot(args: argparse.Namespace, **inject: Any) -> int:
+    import random
+
+    from yolo_robot.body.pi import build_pi_body
+    from yolo_robot.characters import find_character
+    from yolo_robot.clock import RealClock
+    from yolo_robot.log import SessionLog, format_event
+    from yolo_robot.session import Session
+    from yolo_robot.shapes import load_recognizer
+
+    # Everything that can be wrong in files is checked before any pin is claimed.
+    config = load_config(args.config)
+    character = find_character(args.character)
+    recognizer = load_recognizer(None)
+    body = inject.get("body") or build_pi_body(config)
+    seed = args.seed if args.seed is not None else random.SystemRandom().randrange(2**31)
+    log_path = args.log
+    if log_path is None and args.log_dir:
+        log_path = str(Path(args.log_dir) / _log_name(character.name, seed))
+    session_log = SessionLog(log_path)
+    if not args.quiet:
+        session_log.listeners.append(lambda r: print(format_event(r), flush=True))
+    session = Session(
+        character=character,
+        body=body,
+        clock=inject.get("clock") or RealClock(),
+        recognizer=recognizer,
+        seed=seed,
+        rate=args.rate,
+        log=session_log,
+        max_seconds=inject.get("max_seconds"),
+        handle_signals=True,
+        metadata={"robot_config": config.source},
+    )
+    print(f"yolo-robot: {character.name} on the robot, seed {seed}", flush=True)
+    result = session.run()
+    print(f"session ended: {result.reason} after {result.seconds:.1f} s, {result.ticks} ticks")
+    if log_path:
+        print(f"log written to {log_path}")
+    # A stop asked for (systemctl stop, Ctrl-C) is not a failure: systemd must not restart.
+    return 0 if result.reason in ("story_end", "sigterm", "sigint", "interrupted") else 1
+
+
+def _log_name(character: str, seed: int) -> str:
+    import time
+
+    safe = "".join(c if c.isalnum() or c in "-_" else "-" for c in character.lower())
+    return f"{time.strftime('%Y%m%d-%H%M%S')}-{safe}-seed{seed}.jsonl"
+
+
+def cmd_selftest(args: argparse.Namespace, **inject: Any) -> int:
+    """``inject`` (tests): ``body``, ``console``, ``clock``, ``sleep``."""
+    import time
+
+    from yolo_robot.apps.selftest import (
+        SelftestOptions,
+        TerminalConsole,
+        format_table,
+        run_selftest,
+    )
+    from yolo_robot.body.pi import build_pi_body, detect
+
+    if args.stop:
+        return cmd_stop_motors(args, **inject)
+    _logging()
+    body = inject.get("body")
+    if body is None:
+        detection = detect()
+        if not detection.ok:
+            print(f"yolo-robot: {detection.summary()}; nothing to test", file=sys.stderr)
+            return 2
+        body = build_pi_body(load_config(args.config))
+    options = SelftestOptions(
+        assume_yes=args.yes, touch_timeout=args.timeout, push_timeout=args.timeout
+    )
+    results = run_selftest(
+        body,
+        inject.get("console") or TerminalConsole(),
+        options,
+        clock=inject.get("clock") or time.monotonic,
+        sleep=inject.get("sleep") or time.sleep,
+    )
+    print(format_table(results))
+    return 0 if results and all(r.passed for r in results) else 1
+
+
+def _config_or_defaults(path: str | None) -> RobotConfig:
+    """For stopping, a broken config must not stop us: fall back to the original wiring."""
+    try:
+        return load_config(path)
+    except ConfigError as exc:
+        log.warning("%s; stopping the default pins instead", exc)
+        return RobotConfig()
+
+
+def cmd_stop_motors(args: argparse.Namespace, **inject: Any) -> int:
+    """Claim the motor pins, drive them to 0, blank the lights; each part on its own."""
+    from yolo_robot.body.pi import GpioWheels, NeoPixelLights
+
+    _logging()
+    config = _config_or_defaults(args.config)
+    factory = inject.get("pin_factory")
+    wheels = GpioWheels(config.wheels, pin_factory=factory)
+    code = 0
+    try:
+        wheels.open()
+        wheels.stop()
+        print("motors stopped")
+    except Exception as exc:  # noqa: BLE001 - report, then still try the lights
+        print(f"yolo-robot: could not stop the motors: {exc}", file=sys.stderr)
+        code = 1
+    finally:
+        wheels.close()
+    lights = NeoPixelLights(config.lights, pixels_factory=inject.get("pixels_factory"))
+    try:
+        lights.open()  # opening blanks them
+        print("lights off")
+    except Exception as exc:  # noqa: BLE001 - the motors matter more; say it and go on
+        print(f"yolo-robot: could not blank the lights: {exc}", file=sys.stderr)
+    finally:
+        lights.close()
+    return code
+
+
+def cmd_service(args: argparse.Namespace) -> int:
+    from yolo_robot.apps import service
+
+    root = Path(args.root)
+    if args.action == "install":
+        config = str(Path(args.config).resolve()) if args.config else None
+        character = args.character
+        if character and Path(character).suffix == ".toml":
+            character = str(Path(character).resolve())
+        if character:
+            from yolo_robot.characters import find_character
+
+            find_character(character)  # a bad character fails now, not at every boot
+        if config:
+            load_config(config)
+        spec = service.ServiceSpec(character=character, config=config, user=args.user)
+        if args.print:
+            print(service.unit_text(spec), end="")
+            return 0
+        path = service.install(spec, root=root, start=not args.no_start)
+        print(f"installed {path}")
+        if root == Path("/"):
+            print(
+                "the robot now runs its character at power-up; "
+                "`yolo-robot service status` shows how it is doing"
+            )
+        return 0
+    if args.action == "uninstall":
+        removed = service.uninstall(root=root)
+        print("removed" if removed else f"{service.UNIT_NAME} was not installed")
+        return 0
+    return service.status(root=root)

@@ -1,0 +1,155 @@
+"""The robot commands: service unit, stop-motors, run (on mock pins and the sim fallback)."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from yolo_robot.apps import service
+from yolo_robot.apps.cli import main
+from yolo_robot.apps.robot_cli import cmd_run, cmd_stop_motors
+from yolo_robot.body.pi import Detection, build_pi_body
+from yolo_robot.body.pi.fakes import FakeDeviceTree, FakePixels, motor_pins_zero
+from yolo_robot.clock import VirtualClock
+from yolo_robot.log import read_log
+
+PY = ("/opt/yolo/.venv/bin/python3", "-m", "yolo_robot.apps.cli")
+
+
+def test_unit_text() -> None:
+    text = service.unit_text(
+        service.ServiceSpec(command=PY, character="mickey", config="/etc/yolo-robot/robot.toml")
+    )
+    lines = text.splitlines()
+    assert "Restart=on-failure" in lines
+    assert (
+        "ExecStart=/opt/yolo/.venv/bin/python3 -m yolo_robot.apps.cli run --body pi "
+        "--log-dir /var/log/yolo-robot --config /etc/yolo-robot/robot.toml --character mickey"
+    ) in lines
+    assert (
+        "ExecStopPost=/opt/yolo/.venv/bin/python3 -m yolo_robot.apps.cli stop-motors "
+        "--config /etc/yolo-robot/robot.toml"
+    ) in lines
+    assert "WantedBy=multi-user.target" in lines and "User=root" in lines
+    assert service.unit_text(service.ServiceSpec(command=PY)) == service.unit_text(
+        service.ServiceSpec(command=PY)
+    )
+
+
+def test_unit_quotes_odd_arguments() -> None:
+    text = service.unit_text(service.ServiceSpec(command=PY, character='/home/pi/my "100%".toml'))
+    assert '--character "/home/pi/my \\"100%%\\".toml"' in text
+    with pytest.raises(service.ServiceError):
+        service.unit_text(service.ServiceSpec(command=PY, character="a\nb"))
+    with pytest.raises(service.ServiceError, match="absolute"):
+        service.unit_text(service.ServiceSpec(command=("yolo-robot",)))
+
+
+def test_install_status_uninstall_under_a_temporary_root(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    calls: list[list[str]] = []
+
+    def run(args: Any) -> int:
+        calls.append(list(args))
+        return 0
+
+    spec = service.ServiceSpec(command=PY, character="genie")
+    path = service.install(spec, root=tmp_path, run=run)
+    assert path == tmp_path / "etc/systemd/system/yolo-robot.service"
+    assert path.read_text() == service.unit_text(spec)
+    assert calls == []  # systemctl only for the real root
+    assert service.status(root=tmp_path, run=run) == 0
+    assert service.uninstall(root=tmp_path, run=run) and not path.exists()
+    assert service.status(root=tmp_path, run=run) == 3
+    assert not service.uninstall(root=tmp_path, run=run)
+    assert "not installed" in capsys.readouterr().out
+
+
+def test_service_command(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["service", "install", "--character", "mickey", "--root", str(tmp_path)]) == 0
+    unit = (tmp_path / "etc/systemd/system/yolo-robot.service").read_text()
+    assert "--character mickey" in unit and "ExecStopPost=" in unit
+    assert main(["service", "status", "--root", str(tmp_path)]) == 0
+    assert main(["service", "uninstall", "--root", str(tmp_path)]) == 0
+    assert main(["service", "install", "--character", "nobody", "--root", str(tmp_path)]) == 1
+    assert not (tmp_path / "etc/systemd/system/yolo-robot.service").exists()
+
+
+def test_stop_motors_zeroes_pins_and_blanks_lights(factory: Any) -> None:
+    """What ExecStopPost runs once the robot's process is gone (its pins free again)."""
+    made: list[FakePixels] = []
+
+    def strip(cfg: object) -> FakePixels:
+        made.append(FakePixels(7, 4))
+        made[-1].pixels = [(9, 9, 9, 9)] * 7
+        return made[-1]
+
+    args = argparse.Namespace(config=None)
+    assert cmd_stop_motors(args, pin_factory=factory, pixels_factory=strip) == 0
+    assert motor_pins_zero(factory)
+    assert made[0].pixels[0] == (0, 0, 0, 0) and made[0].deinited
+
+
+def test_stop_motors_survives_a_bad_config(factory: Any, tmp_path: Path) -> None:
+    bad = tmp_path / "robot.toml"
+    bad.write_text("[wheels]\npwm_pins = 3\n")
+    args = argparse.Namespace(config=str(bad))
+    assert cmd_stop_motors(args, pin_factory=factory, pixels_factory=lambda c: FakePixels(7)) == 0
+
+
+def run_args(**kw: Any) -> argparse.Namespace:
+    base: dict[str, Any] = dict(
+        character="mickey",
+        config=None,
+        body="auto",
+        seed=3,
+        log=None,
+        log_dir=None,
+        rate=50.0,
+        scenario="football",
+        quiet=True,
+    )
+    base.update(kw)
+    return argparse.Namespace(**base)
+
+
+def test_run_without_a_robot_says_so_and_simulates(capsys: pytest.CaptureFixture[str]) -> None:
+    code = cmd_run(run_args(character="hello-world"), detection=Detection(False, "Linux x86_64"))
+    out = capsys.readouterr().out.splitlines()
+    assert out[0] == (
+        "yolo-robot: no robot hardware found (this is not a Raspberry Pi: Linux x86_64); "
+        "running the simulator instead"
+    )
+    assert code == 0 and any("story_end" in line for line in out)
+
+
+def test_run_on_the_robot(factory: Any, tree: FakeDeviceTree, tmp_path: Path) -> None:
+    body = build_pi_body(
+        pin_factory=factory,
+        pixels_factory=lambda c: FakePixels(7),
+        list_devices=tree.list_devices,
+        open_device=tree.open_device,
+    )
+    code = cmd_run(
+        run_args(log_dir=str(tmp_path)),
+        detection=Detection(True, "Raspberry Pi 4 Model B"),
+        body=body,
+        clock=VirtualClock(),
+        max_seconds=2.0,
+    )
+    assert code == 1  # ended by the time limit, not the story: not a clean end
+    (log_file,) = tmp_path.glob("*-mickey-seed3.jsonl")
+    records = list(read_log(log_file))
+    assert records[0]["type"] == "session_start" and records[0]["body"] == "pi"
+    assert records[-1]["type"] == "session_end"
+    assert motor_pins_zero(factory)
+
+
+def test_run_checks_the_config_before_anything_moves(tmp_path: Path) -> None:
+    bad = tmp_path / "robot.toml"
+    bad.write_text("[touch]\npin = 99\n")
+    assert main(["run", "--body", "pi", "--config", str(bad)]) == 1
