@@ -136,8 +136,8 @@ class EventPrinter:
             if restart:
                 return
             self.write(format_event(held))
-        if r.get("type") == "behavior_end" and r.get("role") == "idle":
-            if r.get("outcome") == "completed":
-                self._held = r
-                return
+        idle_done = r.get("role") == "idle" and r.get("outcome") == "completed"
+        if r.get("type") == "behavior_end" and idle_done:
+            self._held = r
+            return
         self.write(format_event(r))
