@@ -5,6 +5,12 @@ tick and its random generator, it decides what runs and reports every decision a
 ``Event``. It fixes the published version's defects (spec §10): the hello plays fully
 before the first response, a light behaviour starts from what the lights show when it
 starts, a touch stops the wheels in the same tick, and each touch records its own path.
+
+Where the spec is silent it decides so: a touch that interrupts the hello keeps the first
+touch's response pending (it plays once the robot is free, so no long touch goes
+unanswered, and responses never stack); a touch during the goodbye interrupts it like any
+behaviour, and the goodbye starts again at the release, so the story never ends in a
+child's hands.
 """
 
 from __future__ import annotations
@@ -17,6 +23,7 @@ from typing import Any
 from yolo_robot.behaviors import STILL, Behavior, Motion, StartContext
 from yolo_robot.characters.model import Character
 from yolo_robot.color import OFF, LightState
+from yolo_robot.errors import CharacterError
 from yolo_robot.shapes.base import Point, Recognition, Recognizer
 from yolo_robot.vocab import Phase, Role, Shape, Technique
 
@@ -87,6 +94,9 @@ class Planner:
         *,
         window_seconds: float = WINDOW_SECONDS,
     ) -> None:
+        unplayable = character.problems()
+        if unplayable:
+            raise CharacterError(character.source or character.name, unplayable)
         self.character = character
         self.recognizer = recognizer
         self.rng = rng or random.Random(0)
@@ -192,20 +202,21 @@ class Planner:
         if sensors.touched and not self.held:
             self.held = True
             self._touch_start = now
-            self._pending_response = False
             self._emit(now, "touch_start")
             self._pos = (0, 0)
             self._window = [(0.0, 0.0)]
             self._touch_path = [(0.0, 0.0)]
             self._window_start = now
-            if not self.ending:
-                self._end(now, "interrupted")
-                self._start(
-                    now, self.character.general.puppeteer, Role.PUPPETEER, trigger="touch_start"
-                )
+            # A response still pending (a tap during the hello) is kept: responses don't
+            # stack, but no long touch goes unanswered.
+            self._end(now, "interrupted")
+            self._start(
+                now, self.character.general.puppeteer, Role.PUPPETEER, trigger="touch_start"
+            )
         elif self.held:
             self._record(sensors.motion)
-            if sensors.touched and now - self._window_start >= self.window_seconds - 1e-9:
+            window_due = now - self._window_start >= self.window_seconds - 1e-9
+            if sensors.touched and window_due and not self.ending:
                 self._classify(now, "held")
                 self._window = self._window[-1:]
                 self._window_start = now
@@ -226,21 +237,22 @@ class Planner:
             return
         try:
             result = self.recognizer.classify(self._window)
+            shape = result.shape if isinstance(result, Recognition) else None
+            if not isinstance(shape, Shape):
+                raise TypeError(f"the recogniser answered {result!r}, not a Recognition")
+            confidence = float(result.confidence)
         except Exception as exc:  # noqa: BLE001 - a recogniser fault must not stop the robot
             self._emit(now, "error", where="recognizer", message=repr(exc))
             return
-        self._recognised(now, result, window, len(self._window))
-
-    def _recognised(self, now: float, result: Recognition, window: str, points: int) -> None:
-        if result.recognised:
-            self.shape = result.shape
+        if shape is not Shape.NONE:
+            self.shape = shape
             self._emit(
                 now,
                 "shape",
-                shape=result.shape.value,
-                confidence=round(float(result.confidence), 4),
+                shape=shape.value,
+                confidence=round(confidence, 4),
                 window=window,
-                points=points,
+                points=len(self._window),
             )
 
     def _release(self, now: float) -> None:
@@ -249,11 +261,13 @@ class Planner:
         self._emit(now, "touch_end", duration=round(duration, 6))
         if self.current is not None and self.current.role is Role.PUPPETEER:
             self._end(now, "interrupted")
-        self._classify(now, "release")
         self.last_path = tuple(self._touch_path)
         self._attention_since = now
         if self.ending:
+            # A touch during the goodbye interrupted it; say goodbye again, from the start.
+            self._start(now, self.character.general.goodbye, Role.GOODBYE, trigger="release")
             return
+        self._classify(now, "release")
         if self.story_start is None:
             self.story_start = now
             self._set_phase(now, Phase.RISING_ACTION)
@@ -285,7 +299,7 @@ class Planner:
     # -- what runs next -------------------------------------------------------------------
     def _schedule(self, now: float) -> None:
         if self.ending:
-            if self.current is None:
+            if self.current is None and not self.held:
                 self.ended = True
                 self.end_reason = "story_end"
                 self.light = OFF

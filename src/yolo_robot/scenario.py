@@ -36,6 +36,8 @@ STROKE_RATE = 100.0
 #: Extent of a drag of size 1.0, in optical-sensor counts.
 STROKE_COUNTS = 1000.0
 _DO = ("hold", "drag", "release")
+#: A hold and the release next to it must be this far apart (more than a control tick).
+MIN_GAP = 0.05
 
 
 @dataclass(frozen=True)
@@ -238,19 +240,27 @@ def _check_order(actions: Sequence[ScenarioAction]) -> list[str]:
     held = False
     drag_until = -1.0
     last = -1.0
+    last_edge = -MIN_GAP
     for i, a in enumerate(actions):
         path = f"actions[{i}]"
         if a.at < last:
             problems.append(f"{path}.at: {a.at:g} s comes before the previous action ({last:g} s)")
         last = a.at
+        if a.do in ("hold", "release") and a.at - last_edge < MIN_GAP - 1e-9:
+            problems.append(
+                f"{path}: {a.do} at {a.at:g} s is less than {MIN_GAP:g} s after the "
+                f"{'release' if a.do == 'hold' else 'hold'} before it (the robot would not notice)"
+            )
         if a.do == "hold":
             if held:
                 problems.append(f"{path}: hold at {a.at:g} s but the robot is held already")
             held = True
+            last_edge = a.at
         elif a.do == "release":
             if not held:
                 problems.append(f"{path}: release at {a.at:g} s but the robot is not held")
             held = False
+            last_edge = a.at
         elif a.do == "drag":
             if not held:
                 problems.append(

@@ -100,6 +100,7 @@ class Session:
         self.now = 0.0
         self.ticks = 0
         self._stop_reason: str | None = None
+        self._finishing = False
         self._calls: queue.SimpleQueue[Callable[[], None]] = queue.SimpleQueue()
         self._light: LightState | None = None
         self._motion = STILL
@@ -142,8 +143,8 @@ class Session:
         skipped = 0
         wall0, cpu0 = time.monotonic(), time.process_time()
         self.log.open()
-        try:
-            with self._signals():
+        with self._signals():
+            try:
                 self.body.open()
                 self._write(self._start_event())
                 self.clock.start()
@@ -169,15 +170,15 @@ class Session:
                         behind = int(late * self.rate)
                         n += behind
                         skipped += behind
-        except _Stop as stop:
-            reason = str(stop)
-        except KeyboardInterrupt:
-            reason = "interrupted"
-        except BaseException as exc:
-            reason = f"error: {type(exc).__name__}: {exc}"
+            except _Stop as stop:
+                reason = str(stop)
+            except KeyboardInterrupt:
+                reason = "interrupted"
+            except BaseException as exc:
+                reason = f"error: {type(exc).__name__}: {exc}"
+                self._finish(reason)
+                raise
             self._finish(reason)
-            raise
-        self._finish(reason)
         wall, cpu = time.monotonic() - wall0, time.process_time() - cpu0
         timing = TimingStats(
             ticks=self.ticks,
@@ -213,7 +214,12 @@ class Session:
             listener(self, decision)
 
     def _finish(self, reason: str) -> None:
-        """Stop the robot first, then record why; neither may prevent the other."""
+        """Stop the robot first, then record why; neither may prevent the other.
+
+        Signals stay caught while this runs (a second Ctrl-C only records itself), so
+        nothing interrupts the stop half-way.
+        """
+        self._finishing = True
         self.body.safe_stop()
         try:
             for event in self.planner.stop(self.now, reason):
@@ -244,6 +250,8 @@ class Session:
 
         def handler(signum: int, frame: FrameType | None) -> None:
             name = signal.Signals(signum).name.lower()
+            if self._finishing:
+                return
             self._stop_reason = name
             raise _Stop(name)
 

@@ -212,7 +212,7 @@ def test_light_behaviours_start_from_what_the_lights_show() -> None:
     ch = character(
         'name = "fade"\n[general.hello]\n'
         'blink = { kind = "instant", color = "red", seconds = 1.0, end_color = "red" }\n'
-        '[general.idle]\n'
+        "[general.idle]\n"
         'blink = { kind = "linear", color = "blue", brightness = 255, seconds = 2.0 }\n'
     )
     p = play(ch, touches((1.0, 3.0)), max_seconds=6.0)
@@ -259,3 +259,61 @@ def test_every_shipped_character_plays_the_football_story_to_the_end(name: str) 
     p = play(name, find_scenario("football"), recognizer=FixedRecognizer(Shape.STRAIGHT))
     assert p.result.reason == "story_end"
     assert p.world.light.is_off and p.world.command.is_stopped
+
+
+def test_a_tap_during_the_hello_keeps_the_first_touch_response() -> None:
+    p = play(make_tester(), touches((1.0, 3.0), (4.0, 4.3)))
+    hello_end = p.of("behavior_end", role="hello")[0]
+    assert (hello_end["t"], hello_end["outcome"]) == (4.0, "interrupted")
+    responses = p.starts("social")
+    assert [e["t"] for e in responses][:1] == [4.3]
+    assert len([e for e in responses if e["t"] < 20]) == 1  # once, not twice
+
+
+def test_a_touch_during_the_goodbye_interrupts_it_and_it_starts_again_at_release() -> None:
+    p = play(make_tester(social=False), touches((1.0, 3.0), (183.5, 185.0)))
+    byes = p.starts("goodbye")
+    assert [e["t"] for e in byes] == [183.0, 185.0]
+    assert p.of("behavior_end", role="goodbye")[0]["outcome"] == "interrupted"
+    assert [e["t"] for e in p.starts("puppeteer")] == [1.0, 183.5]
+    assert not p.starts("social") and not p.starts("creativity")
+    assert p.of("session_end")[0]["t"] == 186.0
+
+
+class Broken:
+    def __init__(self, answer: object) -> None:
+        self.answer = answer
+
+    def classify(self, points: object) -> object:
+        if isinstance(self.answer, Exception):
+            raise self.answer
+        return self.answer
+
+
+@pytest.mark.parametrize("answer", [None, ("spikes", 0.9), ValueError("model file gone")])
+def test_a_faulty_recogniser_is_logged_and_the_story_goes_on(answer: object) -> None:
+    p = play(make_tester(), touches((1.0, 3.0), shape="spikes"), recognizer=Broken(answer))  # type: ignore[arg-type]
+    errors = p.of("error")
+    assert errors and errors[0]["where"] == "recognizer"
+    assert p.result.reason == "story_end"
+
+
+def test_characters_whose_hello_or_goodbye_never_ends_are_refused() -> None:
+    from yolo_robot.behaviors import Blink
+    from yolo_robot.characters import GeneralProfile
+    from yolo_robot.errors import CharacterError
+    from yolo_robot.planner import Planner
+
+    with pytest.raises(CharacterError) as info:
+        character(
+            'name = "stuck"\n[general.goodbye]\n'
+            'blink = { kind = "instant", color = "red", repetitions = 0 }\n'
+        )
+    assert info.value.problems == [
+        "general.goodbye: repeats forever (repetitions = 0); only the puppeteer and idle "
+        "behaviours may"
+    ]
+    forever = Blink("instant", "red", repetitions=0)
+    with pytest.raises(CharacterError, match=r"general\.hello: repeats forever"):
+        Planner(Character("py", GeneralProfile(hello=forever)))
+    Planner(Character("ok", GeneralProfile(puppeteer=forever, idle=forever)))

@@ -174,3 +174,14 @@ def test_real_time_runs_at_the_fixed_rate_without_busy_waiting() -> None:
     assert r.ticks == 26
     assert r.timing.wall_seconds >= 0.5
     assert r.timing.cpu_seconds < r.timing.wall_seconds  # it slept between ticks
+
+
+def test_a_hold_right_after_a_release_is_refused() -> None:
+    with pytest.raises(ScenarioError) as info:
+        scenario(touches((1.0, 3.0), (3.0, 4.0)))
+    assert info.value.problems == [
+        "actions[2]: hold at 3 s is less than 0.05 s after the release before it "
+        "(the robot would not notice)"
+    ]
+    with pytest.raises(ScenarioError, match=r"release at 5 s is less than 0\.05 s after the hold"):
+        scenario(touches((5.0, 5.0)))

@@ -300,16 +300,21 @@ def character_from_mapping(data: Mapping[str, Any], source: str = "<character>")
     general = _general(tables["general"], pr)
     social = _social(tables["social"], pr)
     creativity = _creativity(tables["creativity"], pr)
+    description = _get(data, "description", "", pr, _text, "")
     if pr.items:
         raise CharacterError(source, pr.items)
-    return Character(
+    character = Character(
         name=name,
         general=general,
         social=social,
         creativity=creativity,
-        description=_get(data, "description", "", pr, _text, ""),
+        description=description,
         source=source,
     )
+    unplayable = character.problems()
+    if unplayable:
+        raise CharacterError(source, unplayable)
+    return character
 
 
 def load_characters_text(text: str, source: str = "<character>") -> Character:

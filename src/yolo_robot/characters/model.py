@@ -105,3 +105,28 @@ class Character:
     creativity: CreativityProfile = field(default_factory=CreativityProfile)
     description: str = ""
     source: str = ""
+
+    def problems(self) -> list[str]:
+        """What makes this character unplayable, each with its key path (empty if none).
+
+        Only the puppeteer (ended by the release) and the idle behaviour (replaced by
+        whatever is due) may repeat forever: anything else that never ends would keep the
+        robot from answering, or the story from ending.
+        """
+        found = []
+        must_end: list[tuple[str, Behavior]] = [
+            ("general.hello", self.general.hello),
+            ("general.goodbye", self.general.goodbye),
+            ("social.attention", self.social.attention),
+        ]
+        must_end += [(f"social.behaviours[{i}]", b) for i, b in enumerate(self.social.behaviours)]
+        for phase in Phase.story():
+            for shape, b in self.creativity.phase(phase).responses.items():
+                must_end.append((f"creativity.{phase.value}.responses.{shape.value}", b))
+        for path, behavior in must_end:
+            if math.isinf(behavior.total_duration):
+                found.append(
+                    f"{path}: repeats forever (repetitions = 0); only the puppeteer and idle "
+                    "behaviours may"
+                )
+        return found
