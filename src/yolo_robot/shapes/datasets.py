@@ -1,0 +1,215 @@
+"""Labelled movement traces on disk: the original's training file and the project's JSONL.
+
+The original stored one Python literal per line (spec §9) and ``eval``-ed it; here each line
+goes through :func:`ast.literal_eval`, which cannot run code, and every bad line is reported
+with its number in one :class:`~yolo_robot.errors.TraceError`, so a file is fixed in one pass.
+
+The project's own format is JSON Lines, one trace per line::
+
+    {"label": "spikes", "points": [[0, 0], [5, 7], ...], "source": "synth:seed=1",
+     "timestamps": [0.0, 0.02, ...]}
+
+``timestamps`` is optional (seconds, one per point).
+"""
+
+from __future__ import annotations
+
+import ast
+import json
+import math
+import os
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from yolo_robot.errors import TraceError
+from yolo_robot.shapes.geometry import Array
+from yolo_robot.vocab import Shape
+
+__all__ = [
+    "Trace",
+    "labels_of",
+    "read_jsonl",
+    "read_original",
+    "read_traces",
+    "write_jsonl",
+]
+
+_MAX_PROBLEMS = 50
+
+
+@dataclass(frozen=True)
+class Trace:
+    """One recorded (or generated) movement with its label."""
+
+    label: Shape
+    points: Array
+    source: str = ""
+    timestamps: tuple[float, ...] | None = field(default=None)
+
+    def to_json(self) -> str:
+        """One JSONL line (integers stay integers, so files from the sensor stay compact)."""
+        pts = [[_num(x), _num(y)] for x, y in self.points.tolist()]
+        obj: dict[str, object] = {"label": self.label.value, "points": pts, "source": self.source}
+        if self.timestamps is not None:
+            obj["timestamps"] = [round(t, 6) for t in self.timestamps]
+        return json.dumps(obj, separators=(",", ":"))
+
+
+def _num(v: float) -> int | float:
+    return int(v) if float(v).is_integer() else v
+
+
+def labels_of(traces: Iterable[Trace]) -> list[Shape]:
+    return [t.label for t in traces]
+
+
+def _points(raw: object) -> Array | str:
+    """Validate a list of (x, y) numbers; a string return is the problem found."""
+    if not isinstance(raw, list | tuple):
+        return "points must be a list of [x, y] pairs"
+    out: list[tuple[float, float]] = []
+    for i, p in enumerate(raw):
+        if (
+            not isinstance(p, list | tuple)
+            or len(p) != 2
+            or not all(isinstance(c, int | float) and not isinstance(c, bool) for c in p)
+        ):
+            return f"point {i} is {p!r}, not an [x, y] pair of numbers"
+        x, y = float(p[0]), float(p[1])
+        if not (math.isfinite(x) and math.isfinite(y)):
+            return f"point {i} is not finite"
+        out.append((x, y))
+    if not out:
+        return "a trace needs at least one point"
+    return np.asarray(out, dtype=np.float64)
+
+
+def _label(raw: object) -> Shape | str:
+    try:
+        shape = Shape.parse(raw)
+    except ValueError:
+        return f"label {raw!r} is not one of {', '.join(s.value for s in Shape.drawable())}"
+    if shape is Shape.NONE:
+        return "label 'none' is not a shape to learn"
+    return shape
+
+
+def _raise_if(path: str, problems: list[str]) -> None:
+    if problems:
+        if len(problems) > _MAX_PROBLEMS:
+            extra = len(problems) - _MAX_PROBLEMS
+            problems = [*problems[:_MAX_PROBLEMS], f"... and {extra} more"]
+        raise TraceError(path, problems)
+
+
+def _read_lines(path: str | os.PathLike[str]) -> list[str]:
+    try:
+        with open(path, encoding="utf-8") as fh:
+            return fh.read().splitlines()
+    except UnicodeDecodeError as exc:
+        raise TraceError(str(path), [f"not UTF-8 text ({exc.reason})"]) from exc
+    except OSError as exc:
+        raise TraceError(str(path), [f"cannot read: {exc.strerror or exc}"]) from exc
+
+
+def read_original(path: str | os.PathLike[str]) -> list[Trace]:
+    """Read the original's format: ``[(x, y), ..., 'label']`` per line; blank lines skipped."""
+    name = str(path)
+    traces: list[Trace] = []
+    problems: list[str] = []
+    for no, line in enumerate(_read_lines(path), start=1):
+        text = line.strip()
+        if not text:
+            continue
+        try:
+            value = ast.literal_eval(text)
+        except (ValueError, SyntaxError, MemoryError, RecursionError):
+            problems.append(f"line {no}: not a Python literal list of points and a label")
+            continue
+        if not isinstance(value, list | tuple) or len(value) < 2:
+            problems.append(f"line {no}: expected [(x, y), ..., 'label']")
+            continue
+        label = _label(value[-1])
+        pts = _points(list(value[:-1]))
+        if not isinstance(label, Shape):
+            problems.append(f"line {no}: {label}")
+        if isinstance(pts, str):
+            problems.append(f"line {no}: {pts}")
+        if isinstance(label, Shape) and not isinstance(pts, str):
+            traces.append(Trace(label, pts, f"{Path(name).name}:{no}"))
+    _raise_if(name, problems)
+    return traces
+
+
+def read_jsonl(path: str | os.PathLike[str]) -> list[Trace]:
+    """Read the project's JSON Lines traces; blank lines skipped."""
+    name = str(path)
+    traces: list[Trace] = []
+    problems: list[str] = []
+    for no, line in enumerate(_read_lines(path), start=1):
+        text = line.strip()
+        if not text:
+            continue
+        try:
+            obj = json.loads(text)
+        except (json.JSONDecodeError, RecursionError) as exc:
+            msg = exc.msg if isinstance(exc, json.JSONDecodeError) else "nested too deeply"
+            problems.append(f"line {no}: not JSON ({msg})")
+            continue
+        if not isinstance(obj, dict):
+            problems.append(f"line {no}: expected an object with label and points")
+            continue
+        here: list[str] = []
+        label = _label(obj.get("label"))
+        pts = _points(obj.get("points"))
+        if not isinstance(label, Shape):
+            here.append(label)
+        if isinstance(pts, str):
+            here.append(pts)
+        source = obj.get("source", "")
+        if not isinstance(source, str):
+            here.append("source must be a string")
+        stamps_raw = obj.get("timestamps")
+        stamps: tuple[float, ...] | None = None
+        if stamps_raw is not None:
+            if not isinstance(stamps_raw, list) or not all(
+                isinstance(t, int | float) and not isinstance(t, bool) for t in stamps_raw
+            ):
+                here.append("timestamps must be a list of numbers")
+            elif not isinstance(pts, str) and len(stamps_raw) != len(pts):
+                here.append(f"{len(stamps_raw)} timestamps for {len(pts)} points")
+            else:
+                stamps = tuple(float(t) for t in stamps_raw)
+        if here:
+            problems.extend(f"line {no}: {p}" for p in here)
+            continue
+        assert isinstance(label, Shape) and not isinstance(pts, str)
+        traces.append(Trace(label, pts, str(source) or f"{Path(name).name}:{no}", stamps))
+    _raise_if(name, problems)
+    return traces
+
+
+def read_traces(path: str | os.PathLike[str]) -> list[Trace]:
+    """Read either format: ``.jsonl``/``.json`` as JSON Lines, anything else sniffed.
+
+    A file whose first non-blank character is ``{`` is JSON Lines, else the original format.
+    """
+    name = str(path)
+    if name.endswith((".jsonl", ".json")):
+        return read_jsonl(path)
+    for line in _read_lines(path):
+        if line.strip():
+            return read_jsonl(path) if line.lstrip().startswith("{") else read_original(path)
+    return []
+
+
+def write_jsonl(
+    path: str | os.PathLike[str], traces: Sequence[Trace], *, append: bool = False
+) -> None:
+    """Write traces as JSON Lines (``append`` adds to an existing recording file)."""
+    with open(path, "a" if append else "w", encoding="utf-8") as fh:
+        for t in traces:
+            fh.write(t.to_json() + "\n")

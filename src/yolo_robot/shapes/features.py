@@ -1,0 +1,382 @@
+"""Features of a movement path that survive a child's hand.
+
+Two sets:
+
+* :func:`cali_features` — the original's four CALI ratios (spec §9), faithfully: undefined
+  (``None``) when the path encloses no area, which is why the original cannot classify a
+  straight push.
+* :func:`path_features` — this project's set. The path is resampled by arc length (so speed
+  changes and hesitations vanish) and every feature is a ratio or a count, so it does not
+  depend on where the path starts, its size, its rotation or the direction of travel:
+  straightness, closure, aspect ratios, hull ratios, self-crossings, turning-angle
+  statistics at several scales, corner and reversal counts, a histogram of stroke
+  directions relative to the main axis, and the CALI ratios in log form.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+import numpy.typing as npt
+
+from yolo_robot.shapes.geometry import (
+    Array,
+    clean,
+    convex_hull,
+    min_area_rect,
+    min_enclosing_circle,
+    path_length,
+    polygon_area,
+    resample,
+    self_crossings,
+    simplify,
+)
+
+__all__ = [
+    "FEATURE_NAMES",
+    "MIN_EXTENT",
+    "N_RESAMPLE",
+    "cali_features",
+    "path_features",
+    "prepare",
+]
+
+#: Points after arc-length resampling: enough for 3-4 corners and 3 curls, cheap to process.
+N_RESAMPLE = 64
+
+#: Below this extent (sensor counts, under a millimetre of floor) a path is "too little
+#: motion"; the smallest real traces span only 16 counts.
+MIN_EXTENT = 12.0
+
+_TWO_PI = 2.0 * math.pi
+_TURN_BINS = np.array([15.0, 45.0, 90.0, 135.0])
+
+
+def cali_features(points: Sequence[Sequence[float]] | npt.ArrayLike) -> Array | None:
+    """The original's 4 features: P²/A, A_circle/A, P/P_rect, A²/(A_rect·A_circle).
+
+    ``A`` and ``P`` are the area and perimeter of the path closed back to its start (as
+    OpenCV's contour functions measure them). ``None`` when the area is 0.
+    """
+    p = clean(points)
+    if p.shape[0] < 3:
+        return None
+    area = polygon_area(p)
+    if not area > 1e-9:
+        return None
+    per = path_length(p) + float(np.hypot(*(p[-1] - p[0])))
+    hull = convex_hull(p)
+    rect_area, w, h = min_area_rect(hull)
+    radius = min_enclosing_circle(p)
+    circ_area = math.pi * radius * radius
+    rect_per = 2.0 * (w + h)
+    if rect_area <= 0 or circ_area <= 0 or rect_per <= 0:
+        return None
+    out = np.array(
+        [per * per / area, circ_area / area, per / rect_per, area * area / (rect_area * circ_area)]
+    )
+    return out if bool(np.all(np.isfinite(out))) else None
+
+
+def prepare(points: Sequence[Sequence[float]] | npt.ArrayLike) -> Array | None:
+    """Clean and resample a path; ``None`` when there is too little motion to judge."""
+    p = clean(points)
+    if p.shape[0] < 3:
+        return None
+    ext = p.max(axis=0) - p.min(axis=0)
+    if float(np.hypot(ext[0], ext[1])) < MIN_EXTENT:
+        return None
+    q = resample(p, N_RESAMPLE)
+    return np.asarray(q - q.mean(axis=0), dtype=np.float64)
+
+
+def _wrap(a: Array) -> Array:
+    return (a + math.pi) % _TWO_PI - math.pi
+
+
+def _turning(q: Array, w: int) -> Array:
+    """Turning angle at each interior point between the chords to ±w points away."""
+    a = q[w:-w] - q[: -2 * w]
+    b = q[2 * w :] - q[w:-w]
+    ang = np.arctan2(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0], np.einsum("ij,ij->i", a, b))
+    return np.asarray(ang, dtype=np.float64)
+
+
+def _peaks(a: Array, thr: float) -> Array:
+    """Local maxima of ``a`` above ``thr`` (plateaus count once)."""
+    if a.shape[0] < 3:
+        return np.zeros(0, dtype=np.float64)
+    pad = np.concatenate(([-np.inf], a, [-np.inf]))
+    m = (pad[1:-1] > pad[:-2]) & (pad[1:-1] >= pad[2:]) & (a > thr)
+    return a[m]
+
+
+def _reversals(s: Array, hyst: float) -> int:
+    """Direction changes of a 1-D signal, ignoring wiggles smaller than ``hyst``."""
+    count = 0
+    direction = 0
+    ref = float(s[0])
+    for v in s.tolist():
+        if direction >= 0 and v < ref - hyst:
+            if direction > 0:
+                count += 1
+            direction, ref = -1, v
+        elif direction <= 0 and v > ref + hyst:
+            if direction < 0:
+                count += 1
+            direction, ref = 1, v
+        elif (direction > 0 and v > ref) or (direction < 0 and v < ref):
+            ref = v
+    return count
+
+
+def _concentration(t: Array) -> float:
+    """Share of all turning done at the sharpest eighth of the points (corners vs. bends)."""
+    total = float(t.sum())
+    if t.size == 0 or total <= 0:
+        return 0.0
+    k = max(1, t.size // 8)
+    return float(np.sort(t)[-k:].sum()) / total
+
+
+def _strokes(q: Array, tol: float, *, mean_turn: bool = False) -> list[float]:
+    """The path as a hand's few straight strokes: their number, lengths and corner kinds.
+
+    Right corners (55-125 degrees) mark rects, sharp ones (> 125) spikes, alternating turn
+    signs zig-zags and staircases.
+    """
+    v = simplify(q, tol)
+    seg = np.diff(v, axis=0)
+    lens = np.sort(np.hypot(seg[:, 0], seg[:, 1]))[::-1]
+    total = float(lens.sum()) or 1.0
+    n = int(lens.shape[0])
+    if n >= 2:
+        ang = np.arctan2(seg[:, 1], seg[:, 0])
+        turn = _wrap(np.diff(ang))
+        a = np.degrees(np.abs(turn))
+        right = float(np.count_nonzero((a >= 55) & (a <= 125)))
+        sharp = float(np.count_nonzero(a > 125))
+        sig = np.sign(turn[a > 25])
+        alt = float(np.mean(sig[1:] != sig[:-1])) if sig.size > 1 else 0.0
+        mt = float(a.mean()) / 180.0
+    else:
+        right = sharp = alt = mt = 0.0
+    out = [
+        float(n),
+        float(lens[0]) / total,
+        float(lens[1]) / total if n > 1 else 0.0,
+        right,
+        sharp,
+        alt,
+    ]
+    if mean_turn:
+        out.append(mt)
+    return out
+
+
+def _log_ratio(x: float) -> float:
+    return math.log1p(min(max(x, 0.0), 1e12))
+
+
+FEATURE_NAMES: tuple[str, ...] = (
+    "straightness",
+    "closure",
+    "pca_aspect",
+    "rect_aspect",
+    "hull_over_rect",
+    "hull_over_circle",
+    "length_over_hull_perimeter",
+    "area_over_hull",
+    "max_chord_deviation",
+    "self_crossings",
+    "total_turning",
+    "net_turning",
+    "turning_consistency",
+    "winding_range",
+    "max_turn_w2",
+    "mean_abs_turn_w1",
+    "straight_fraction",
+    "turn_hist_0_15",
+    "turn_hist_15_45",
+    "turn_hist_45_90",
+    "turn_hist_90_135",
+    "turn_hist_135_180",
+    "corners_w2",
+    "corners_w4",
+    "sharp_corners_w2",
+    "sharp_corners_w4",
+    "right_corners_w4",
+    "curvature_sign_changes",
+    "reversals_major",
+    "reversals_minor",
+    "dir_hist_0_15",
+    "dir_hist_15_30",
+    "dir_hist_30_45",
+    "dir_hist_45_60",
+    "dir_hist_60_75",
+    "dir_hist_75_90",
+    "dir_entropy",
+    "turn_concentration_w2",
+    "turn_concentration_w4",
+    "dp_fine_segments",
+    "dp_fine_longest",
+    "dp_fine_second",
+    "dp_fine_right",
+    "dp_fine_sharp",
+    "dp_fine_alternation",
+    "dp_coarse_segments",
+    "dp_coarse_longest",
+    "dp_coarse_second",
+    "dp_coarse_right",
+    "dp_coarse_sharp",
+    "dp_coarse_alternation",
+    "dp_coarse_mean_turn",
+    "cali_p2_over_a",
+    "cali_circle_over_a",
+    "cali_p_over_rect_p",
+    "cali_a2_over_rect_circle",
+)
+
+
+def path_features(points: Sequence[Sequence[float]] | npt.ArrayLike) -> Array | None:
+    """The project's feature vector (see :data:`FEATURE_NAMES`); ``None`` if too little motion."""
+    q = prepare(points)
+    if q is None:
+        return None
+    return features_of_resampled(q)
+
+
+def features_of_resampled(q: Array) -> Array | None:
+    """Features of an already prepared (resampled, centred) path."""
+    seg = np.diff(q, axis=0)
+    seg_len = np.hypot(seg[:, 0], seg[:, 1])
+    length = float(seg_len.sum())
+    if not length > 0:
+        return None
+    q = q / length  # unit length: every distance below is a fraction of the path
+    seg = seg / length
+    chord = float(np.hypot(*(q[-1] - q[0])))
+
+    # shape of the point cloud
+    cov = np.cov(q.T)
+    ev = np.sort(np.linalg.eigvalsh(cov))
+    pca_aspect = math.sqrt(max(ev[0], 0.0) / ev[1]) if ev[1] > 0 else 0.0
+    _, evec = np.linalg.eigh(cov)
+    major = evec[:, 1]
+    minor = evec[:, 0]
+    hull = convex_hull(q)
+    hull_area = polygon_area(hull)
+    hull_per = path_length(np.vstack([hull, hull[:1]])) if hull.shape[0] > 1 else 0.0
+    rect_area, rw, rh = min_area_rect(hull)
+    radius = min_enclosing_circle(hull, is_hull=True)
+    diag = math.hypot(rw, rh)
+    rect_aspect = min(rw, rh) / max(rw, rh) if max(rw, rh) > 0 else 0.0
+    hull_over_rect = hull_area / rect_area if rect_area > 0 else 0.0
+    circ_area = math.pi * radius * radius
+    hull_over_circle = hull_area / circ_area if circ_area > 0 else 0.0
+    area = polygon_area(q)
+    area_over_hull = area / hull_area if hull_area > 0 else 0.0
+    if chord > 1e-9:
+        u = (q[-1] - q[0]) / chord
+        dev = np.abs((q[:, 0] - q[0, 0]) * u[1] - (q[:, 1] - q[0, 1]) * u[0])
+        max_dev = float(dev.max())
+    else:
+        max_dev = float(np.max(np.hypot(q[:, 0] - q[0, 0], q[:, 1] - q[0, 1])))
+
+    # turning
+    theta = np.arctan2(seg[:, 1], seg[:, 0])
+    tau1 = _wrap(np.diff(theta))
+    total_turn = float(np.sum(np.abs(tau1))) / _TWO_PI
+    net_turn = abs(float(np.sum(tau1))) / _TWO_PI
+    consistency = net_turn / total_turn if total_turn > 0 else 0.0
+    cum = np.concatenate(([0.0], np.cumsum(tau1)))
+    winding = float(cum.max() - cum.min()) / _TWO_PI
+    t2 = np.abs(_turning(q, 2))
+    t4s = _turning(q, 4)
+    t4 = np.abs(t4s)
+    deg = np.degrees(t2)
+    hist = np.bincount(np.digitize(deg, _TURN_BINS), minlength=5)[:5] / max(deg.shape[0], 1)
+    c2 = _peaks(t2, math.radians(45))
+    c4 = _peaks(t4, math.radians(45))
+    sharp2 = int(np.count_nonzero(c2 > math.radians(120)))
+    sharp4 = int(np.count_nonzero(c4 > math.radians(120)))
+    right4 = int(np.count_nonzero((c4 >= math.radians(55)) & (c4 <= math.radians(125))))
+    strong = t4s[t4 > math.radians(20)]
+    sign_changes = int(np.count_nonzero(np.diff(np.sign(strong)) != 0)) if strong.size > 1 else 0
+
+    # reversals along the main axes, with hysteresis of 5 % of the extent
+    pm = q @ major
+    pn = q @ minor
+    rev_major = _reversals(pm, 0.05 * max(float(np.ptp(pm)), 1e-12))
+    rev_minor = _reversals(pn, 0.05 * max(float(np.ptp(pm)), 1e-12))
+
+    # directions of strokes relative to the main axis, folded to 0-90 degrees
+    cosang = np.abs(seg @ major) / np.maximum(np.hypot(seg[:, 0], seg[:, 1]), 1e-15)
+    rel = np.degrees(np.arccos(np.clip(cosang, 0.0, 1.0)))
+    dbin = np.minimum((rel / 15.0).astype(np.int64), 5)
+    dcount = np.bincount(dbin, weights=seg_len, minlength=6)[:6]
+    dhist = dcount / max(float(dcount.sum()), 1e-15)
+    nz = dhist[dhist > 0]
+    dir_entropy = float(-np.sum(nz * np.log(nz)))
+
+    dp = [*_strokes(q, 0.03 * diag), *_strokes(q, 0.08 * diag, mean_turn=True)]
+    conc = [_concentration(t2), _concentration(t4)]
+
+    # the original's ratios on the resampled path, in log form (they span decades)
+    per = 1.0 + chord
+    if area > 1e-12 and rect_area > 0 and circ_area > 0:
+        cali = [
+            _log_ratio(per * per / area),
+            _log_ratio(circ_area / area),
+            _log_ratio(per / (2 * (rw + rh))),
+            _log_ratio(area * area / (rect_area * circ_area) * 1e6),
+        ]
+    else:
+        cali = [
+            _log_ratio(1e12),
+            _log_ratio(1e12),
+            _log_ratio(per / max(2 * (rw + rh), 1e-12)),
+            0.0,
+        ]
+
+    out = np.array(
+        [
+            chord,
+            chord / diag if diag > 0 else 0.0,
+            pca_aspect,
+            rect_aspect,
+            hull_over_rect,
+            hull_over_circle,
+            1.0 / hull_per if hull_per > 0 else 0.0,
+            area_over_hull,
+            max_dev,
+            float(self_crossings(q)),
+            total_turn,
+            net_turn,
+            consistency,
+            winding,
+            float(t2.max()) if t2.size else 0.0,
+            float(np.mean(np.abs(tau1))),
+            float(np.mean(t2 < math.radians(10))) if t2.size else 1.0,
+            *hist.tolist(),
+            float(c2.size),
+            float(c4.size),
+            float(sharp2),
+            float(sharp4),
+            float(right4),
+            float(sign_changes),
+            float(rev_major),
+            float(rev_minor),
+            *dhist.tolist(),
+            dir_entropy,
+            *conc,
+            *dp,
+            *cali,
+        ],
+        dtype=np.float64,
+    )
+    if not bool(np.all(np.isfinite(out))):
+        out = np.nan_to_num(out, nan=0.0, posinf=1e6, neginf=-1e6)
+    return out

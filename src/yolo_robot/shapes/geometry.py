@@ -1,0 +1,262 @@
+"""Plane geometry of movement paths, in plain numpy (no OpenCV on the robot).
+
+Everything here takes float64 arrays of shape (N, 2) that :func:`clean` has already made
+finite and bounded; the functions are total on those (no exceptions for N = 0, 1, 2 or
+collinear points), which is what lets the recognisers promise never to raise.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+__all__ = [
+    "MAX_POINTS",
+    "Array",
+    "clean",
+    "convex_hull",
+    "min_area_rect",
+    "min_enclosing_circle",
+    "path_length",
+    "polygon_area",
+    "resample",
+    "self_crossings",
+    "simplify",
+]
+
+Array = npt.NDArray[np.float64]
+
+#: Paths longer than this are subsampled evenly before anything else: classification time
+#: stays bounded for any input (a path of millions of points costs one strided copy).
+MAX_POINTS = 2048
+
+_LIMIT = 1e12  # coordinates beyond this are not sensor counts; such paths are rejected
+
+
+def clean(points: Sequence[Sequence[float]] | npt.ArrayLike) -> Array:
+    """Return the path as a finite float64 (N, 2) array, duplicates removed, bounded in size.
+
+    Rows with NaN/inf are dropped (a glitching sensor), huge inputs are subsampled to
+    :data:`MAX_POINTS`, and coordinates are shifted to start near 0 so that later sums of
+    squares cannot overflow. Anything that is not a list of pairs gives an empty array.
+    """
+    try:
+        arr = np.asarray(points, dtype=np.float64)
+    except (TypeError, ValueError, OverflowError):
+        return np.zeros((0, 2))
+    if arr.ndim != 2 or arr.shape[1] != 2 or arr.shape[0] == 0:
+        return np.zeros((0, 2))
+    if arr.shape[0] > 4 * MAX_POINTS:
+        idx = np.linspace(0, arr.shape[0] - 1, 4 * MAX_POINTS).astype(np.int64)
+        arr = arr[idx]
+    arr = arr[np.all(np.isfinite(arr), axis=1)]
+    arr = arr[np.all(np.abs(arr) < _LIMIT, axis=1)]
+    if arr.shape[0] == 0:
+        return np.zeros((0, 2))
+    arr = arr - arr[0]
+    keep = np.ones(arr.shape[0], dtype=bool)
+    keep[1:] = np.any(np.diff(arr, axis=0) != 0.0, axis=1)
+    arr = arr[keep]
+    if arr.shape[0] > MAX_POINTS:
+        idx = np.linspace(0, arr.shape[0] - 1, MAX_POINTS).astype(np.int64)
+        arr = arr[idx]
+    return np.ascontiguousarray(arr)
+
+
+def path_length(p: Array) -> float:
+    """Length of the open polyline."""
+    if p.shape[0] < 2:
+        return 0.0
+    return float(np.sum(np.hypot(*np.diff(p, axis=0).T)))
+
+
+def resample(p: Array, n: int) -> Array:
+    """``n`` points equally spaced along the arc length (speed changes of the hand vanish)."""
+    if p.shape[0] == 0:
+        return np.zeros((n, 2))
+    if p.shape[0] == 1:
+        return np.repeat(p, n, axis=0)
+    seg = np.hypot(*np.diff(p, axis=0).T)
+    cum = np.concatenate(([0.0], np.cumsum(seg)))
+    total = cum[-1]
+    if total <= 0.0:
+        return np.repeat(p[:1], n, axis=0)
+    t = np.linspace(0.0, total, n)
+    x = np.interp(t, cum, p[:, 0])
+    y = np.interp(t, cum, p[:, 1])
+    return np.stack([x, y], axis=1)
+
+
+def polygon_area(p: Array) -> float:
+    """Absolute shoelace area of the path closed back to its start (OpenCV's contourArea)."""
+    if p.shape[0] < 3:
+        return 0.0
+    x, y = p[:, 0], p[:, 1]
+    s = float(np.dot(x[:-1], y[1:]) - np.dot(y[:-1], x[1:])) + float(x[-1] * y[0] - y[-1] * x[0])
+    return 0.5 * abs(s)
+
+
+def convex_hull(p: Array) -> Array:
+    """Convex hull (Andrew's monotone chain), counter-clockwise, without repeated points."""
+    if p.shape[0] < 3:
+        return p.copy()
+    order = np.lexsort((p[:, 1], p[:, 0]))
+    pts = p[order]
+    keep = np.ones(pts.shape[0], dtype=bool)
+    keep[1:] = np.any(np.diff(pts, axis=0) != 0.0, axis=1)
+    pts = pts[keep]
+    if pts.shape[0] < 3:
+        return pts
+    lower: list[Any] = []
+    upper: list[Any] = []
+    rows = pts.tolist()
+
+    def cross(o: list[float], a: list[float], b: list[float]) -> float:
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    for q in rows:
+        while len(lower) >= 2 and cross(lower[-2], lower[-1], q) <= 0:
+            lower.pop()
+        lower.append(q)
+    for q in reversed(rows):
+        while len(upper) >= 2 and cross(upper[-2], upper[-1], q) <= 0:
+            upper.pop()
+        upper.append(q)
+    return np.asarray(lower[:-1] + upper[:-1], dtype=np.float64)
+
+
+def min_area_rect(hull: Array) -> tuple[float, float, float]:
+    """(area, width, height) of the minimum-area enclosing rectangle (rotating calipers).
+
+    The optimal rectangle has a side on a hull edge, so each edge direction is tried.
+    """
+    if hull.shape[0] == 0:
+        return 0.0, 0.0, 0.0
+    if hull.shape[0] < 3:
+        d = float(np.hypot(*(hull[-1] - hull[0])))
+        return 0.0, d, 0.0
+    edges = np.vstack([hull[1:], hull[:1]]) - hull
+    norms = np.hypot(edges[:, 0], edges[:, 1])
+    ok = norms > 0
+    u = edges[ok] / norms[ok, None]
+    v = np.stack([-u[:, 1], u[:, 0]], axis=1)
+    pu = hull @ u.T
+    pv = hull @ v.T
+    w = pu.max(axis=0) - pu.min(axis=0)
+    h = pv.max(axis=0) - pv.min(axis=0)
+    areas = w * h
+    i = int(np.argmin(areas))
+    return float(areas[i]), float(w[i]), float(h[i])
+
+
+def _perm(n: int) -> npt.NDArray[np.int64]:
+    """A fixed pseudo-random order (Welzl's expected linear time without global state)."""
+    return np.argsort((np.arange(n) * 0.6180339887498949) % 1.0, kind="stable")
+
+
+def _circle2(a: list[float], b: list[float]) -> tuple[float, float, float]:
+    cx, cy = (a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0
+    return cx, cy, math.hypot(a[0] - cx, a[1] - cy)
+
+
+def _circle3(a: list[float], b: list[float], c: list[float]) -> tuple[float, float, float] | None:
+    ax, ay = a
+    bx, by = b
+    cx, cy = c
+    d = 2.0 * (ax * (by - cy) + bx * (cy - ay) + cx * (ay - by))
+    if abs(d) < 1e-12:
+        return None
+    ux = (ax**2 + ay**2) * (by - cy) + (bx**2 + by**2) * (cy - ay) + (cx**2 + cy**2) * (ay - by)
+    uy = (ax**2 + ay**2) * (cx - bx) + (bx**2 + by**2) * (ax - cx) + (cx**2 + cy**2) * (bx - ax)
+    ux /= d
+    uy /= d
+    return ux, uy, math.hypot(ax - ux, ay - uy)
+
+
+def min_enclosing_circle(p: Array, *, is_hull: bool = False) -> float:
+    """Radius of the smallest circle holding all points (Welzl, iterative, on the hull).
+
+    Deterministic: the hull order is shuffled with a fixed seed.
+    """
+    hull = p if is_hull else convex_hull(p)
+    n = hull.shape[0]
+    if n == 0:
+        return 0.0
+    if n == 1:
+        return 0.0
+    pts = hull[_perm(n)].tolist()
+    eps = 1e-7
+
+    def inside(c: tuple[float, float, float], q: list[float]) -> bool:
+        return math.hypot(q[0] - c[0], q[1] - c[1]) <= c[2] * (1 + eps) + eps
+
+    c = _circle2(pts[0], pts[1])
+    for i in range(2, n):
+        if inside(c, pts[i]):
+            continue
+        c = _circle2(pts[0], pts[i])
+        for j in range(1, i):
+            if inside(c, pts[j]):
+                continue
+            c = _circle2(pts[i], pts[j])
+            for k in range(j):
+                if inside(c, pts[k]):
+                    continue
+                c3 = _circle3(pts[i], pts[j], pts[k])
+                if c3 is not None:
+                    c = c3
+    return c[2]
+
+
+def self_crossings(p: Array) -> int:
+    """How many times the polyline crosses itself (proper crossings of non-adjacent segments)."""
+    n = p.shape[0] - 1
+    if n < 3:
+        return 0
+    a = p[:-1]
+    b = p[1:]
+    d = b - a
+    # orientation of point q relative to segment i: cross(d_i, q - a_i)
+    o1 = d[:, None, 0] * (a[None, :, 1] - a[:, None, 1]) - d[:, None, 1] * (
+        a[None, :, 0] - a[:, None, 0]
+    )
+    o2 = d[:, None, 0] * (b[None, :, 1] - a[:, None, 1]) - d[:, None, 1] * (
+        b[None, :, 0] - a[:, None, 0]
+    )
+    straddle = (o1 * o2) < 0
+    both = straddle & straddle.T
+    upper = np.triu(both, k=2)
+    return int(np.count_nonzero(upper))
+
+
+def simplify(p: Array, tol: float) -> Array:
+    """Douglas-Peucker simplification: the few strokes a hand meant, without its wobble."""
+    n = p.shape[0]
+    if n < 3:
+        return p.copy()
+    keep = np.zeros(n, dtype=bool)
+    keep[0] = keep[-1] = True
+    stack = [(0, n - 1)]
+    while stack:
+        i, j = stack.pop()
+        if j <= i + 1:
+            continue
+        a = p[i]
+        d = p[j] - a
+        seg = p[i + 1 : j] - a
+        norm = math.hypot(float(d[0]), float(d[1]))
+        if norm > 0:
+            dist = np.abs(seg[:, 0] * d[1] - seg[:, 1] * d[0]) / norm
+        else:
+            dist = np.hypot(seg[:, 0], seg[:, 1])
+        k = int(np.argmax(dist))
+        if dist[k] > tol:
+            m = i + 1 + k
+            keep[m] = True
+            stack.append((i, m))
+            stack.append((m, j))
+    return p[keep]

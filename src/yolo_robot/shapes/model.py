@@ -1,0 +1,151 @@
+"""The project's recogniser: path features + a numpy tree ensemble, saved as one ``.npz``.
+
+A model file holds the forest's node table, the class names, the feature names it was
+trained with (checked on load, so a model from another feature set is refused rather than
+silently wrong), the confidence threshold and a short JSON description of how it was made.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from collections.abc import Sequence
+from importlib import resources
+from typing import Any
+
+import numpy as np
+
+from yolo_robot.errors import YoloError
+from yolo_robot.shapes.base import UNKNOWN, Point, Recognition
+from yolo_robot.shapes.features import FEATURE_NAMES, path_features
+from yolo_robot.shapes.forest import Forest
+from yolo_robot.shapes.geometry import Array
+from yolo_robot.vocab import Shape
+
+__all__ = [
+    "DEFAULT_MODEL",
+    "DEFAULT_THRESHOLD",
+    "ForestRecognizer",
+    "ModelError",
+    "load_recognizer",
+]
+
+#: File name of the model shipped in the package (``yolo_robot/shapes/models/``).
+DEFAULT_MODEL = "default.npz"
+
+#: Below this probability of the best class the recogniser says Shape.NONE.
+DEFAULT_THRESHOLD = 0.3
+
+_FORMAT = "yolo-shapes-forest/1"
+
+
+class ModelError(YoloError, ValueError):
+    """A shape model file is missing, unreadable or not a model of this version."""
+
+
+class ForestRecognizer:
+    """Recogniser: :func:`~yolo_robot.shapes.features.path_features` → :class:`Forest`.
+
+    ``allowed`` optionally restricts the answer to some shapes (e.g. the five the original
+    data knows), by taking the best of those classes' probabilities.
+    """
+
+    def __init__(
+        self,
+        forest: Forest,
+        classes: Sequence[Shape],
+        *,
+        threshold: float = DEFAULT_THRESHOLD,
+        info: dict[str, Any] | None = None,
+    ) -> None:
+        self.forest = forest
+        self.classes = tuple(classes)
+        self.threshold = float(threshold)
+        self.info: dict[str, Any] = dict(info or {})
+        self._mask: Array | None = None
+
+    def restricted(self, allowed: Sequence[Shape]) -> ForestRecognizer:
+        """A copy that only ever answers one of ``allowed``."""
+        r = ForestRecognizer(self.forest, self.classes, threshold=self.threshold, info=self.info)
+        r._mask = np.array([c in set(allowed) for c in self.classes], dtype=np.float64)
+        return r
+
+    def proba(self, points: Sequence[Point] | Array) -> Array | None:
+        """Class probabilities (order of :attr:`classes`), ``None`` for too little motion."""
+        f = path_features(points)
+        if f is None:
+            return None
+        return self.forest.predict_proba(f)
+
+    def classify(self, points: Sequence[Point] | Array) -> Recognition:
+        try:
+            p = self.proba(points)
+        except Exception:
+            return UNKNOWN
+        if p is None:
+            return UNKNOWN
+        if self._mask is not None:
+            p = p * self._mask
+        i = int(np.argmax(p))
+        conf = float(p[i])
+        if not conf >= self.threshold:
+            return Recognition(Shape.NONE, conf if math.isfinite(conf) else 0.0)
+        return Recognition(self.classes[i], conf)
+
+    def save(self, path: str | os.PathLike[str]) -> None:
+        """Write the model as a compressed ``.npz`` (no pickles: safe to load from anywhere)."""
+        arrays = self.forest.arrays()
+        meta = {
+            "format": _FORMAT,
+            "classes": [c.value for c in self.classes],
+            "features": list(FEATURE_NAMES),
+            "threshold": self.threshold,
+            "info": self.info,
+        }
+        arrays["meta"] = np.frombuffer(json.dumps(meta).encode("utf-8"), dtype=np.uint8)
+        with open(path, "wb") as fh:
+            np.savez_compressed(fh, allow_pickle=False, **arrays)
+
+
+def _load(source: Any, name: str) -> ForestRecognizer:
+    try:
+        with np.load(source, allow_pickle=False) as data:
+            meta = json.loads(bytes(np.asarray(data["meta"], dtype=np.uint8)).decode("utf-8"))
+            if not isinstance(meta, dict) or meta.get("format") != _FORMAT:
+                raise ModelError(f"{name}: not a yolo-robot shape model ({_FORMAT})")
+            if list(meta.get("features", [])) != list(FEATURE_NAMES):
+                raise ModelError(
+                    f"{name}: made for another feature set; "
+                    "retrain it with `yolo-robot shapes train`"
+                )
+            classes = [Shape.parse(c) for c in meta["classes"]]
+            forest = Forest.from_arrays(data)
+    except ModelError:
+        raise
+    except FileNotFoundError as exc:
+        raise ModelError(f"{name}: no such model file") from exc
+    except (OSError, ValueError, KeyError, TypeError, EOFError, UnicodeDecodeError) as exc:
+        raise ModelError(f"{name}: not a readable shape model ({exc})") from exc
+    if forest.value.shape[1] != len(classes) or int(forest.feature.max()) >= len(FEATURE_NAMES):
+        raise ModelError(f"{name}: model arrays do not match its classes and features")
+    info = meta.get("info", {})
+    return ForestRecognizer(
+        forest,
+        classes,
+        threshold=float(meta.get("threshold", DEFAULT_THRESHOLD)),
+        info=info if isinstance(info, dict) else {},
+    )
+
+
+def load_recognizer(path: str | os.PathLike[str] | None = None) -> ForestRecognizer:
+    """Load a shape model: ``None`` for the default shipped in the package, else a file.
+
+    Raises :class:`ModelError` (a :class:`~yolo_robot.errors.YoloError`) for a missing or
+    bad file.
+    """
+    if path is None:
+        ref = resources.files("yolo_robot.shapes").joinpath("models", DEFAULT_MODEL)
+        with resources.as_file(ref) as real:
+            return _load(str(real), f"default model {DEFAULT_MODEL}")
+    return _load(os.fspath(path), os.fspath(path))
