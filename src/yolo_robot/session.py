@@ -22,6 +22,7 @@ from types import FrameType
 from typing import Any
 
 from yolo_robot import __version__
+from yolo_robot.behaviors import STILL
 from yolo_robot.body.base import Body
 from yolo_robot.body.kinematics import WheelCommand, wheel_command
 from yolo_robot.characters.model import Character
@@ -101,8 +102,10 @@ class Session:
         self.now = 0.0
         self.ticks = 0
         self._stop_reason: str | None = None
+        self._finishing = False
         self._calls: queue.SimpleQueue[Callable[[], None]] = queue.SimpleQueue()
         self._light: LightState | None = None
+        self._motion = STILL
         self.wheels: WheelCommand = wheel_command(0, 0, 0)
 
     # -- control from other threads -------------------------------------------------------
@@ -145,8 +148,8 @@ class Session:
         skipped = 0
         wall0, cpu0 = time.monotonic(), time.process_time()
         self.log.open()
-        try:
-            with self._signals():
+        with self._signals():
+            try:
                 self.body.open()
                 self._write(self._start_event())
                 self.clock.start()
@@ -172,15 +175,15 @@ class Session:
                         behind = int(late * self.rate)
                         n += behind
                         skipped += behind
-        except _Stop as stop:
-            reason = str(stop)
-        except KeyboardInterrupt:
-            reason = "interrupted"
-        except BaseException as exc:
-            reason = f"error: {type(exc).__name__}: {exc}"
+            except _Stop as stop:
+                reason = str(stop)
+            except KeyboardInterrupt:
+                reason = "interrupted"
+            except BaseException as exc:
+                reason = f"error: {type(exc).__name__}: {exc}"
+                self._finish(reason)
+                raise
             self._finish(reason)
-            raise
-        self._finish(reason)
         wall, cpu = time.monotonic() - wall0, time.process_time() - cpu0
         timing = TimingStats(
             ticks=self.ticks,
@@ -202,7 +205,9 @@ class Session:
         self.body.advance(t)
         sensors = Sensors(self.body.touch.is_touched(), self.body.optical.read_motion())
         decision = self.planner.tick(t, sensors)
-        self.wheels = wheel_command(decision.motion.x, decision.motion.y, decision.motion.speed)
+        if decision.motion != self._motion:
+            m = self._motion = decision.motion
+            self.wheels = wheel_command(m.x, m.y, m.speed)
         self.body.wheels.drive(self.wheels)
         if decision.light != self._light:
             self.body.lights.show(decision.light)
@@ -214,7 +219,12 @@ class Session:
             listener(self, decision)
 
     def _finish(self, reason: str) -> None:
-        """Stop the robot first, then record why; neither may prevent the other."""
+        """Stop the robot first, then record why; neither may prevent the other.
+
+        Signals stay caught while this runs (a second Ctrl-C only records itself), so
+        nothing interrupts the stop half-way.
+        """
+        self._finishing = True
         self.body.safe_stop()
         try:
             for event in self.planner.stop(self.now, reason):
@@ -245,6 +255,8 @@ class Session:
 
         def handler(signum: int, frame: FrameType | None) -> None:
             name = signal.Signals(signum).name.lower()
+            if self._finishing:
+                return
             self._stop_reason = name
             raise _Stop(name)
 
