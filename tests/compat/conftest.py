@@ -10,8 +10,8 @@ import runpy
 from collections.abc import Callable
 
 import pytest
-from compat_support import EXAMPLES, Ran
 
+from tests.compat.compat_support import EXAMPLES, Ran
 from yolo_robot.log import read_log
 
 

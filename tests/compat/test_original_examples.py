@@ -12,8 +12,8 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-from compat_support import EXAMPLES, LONG_STORY, Ran
 
+from tests.compat.compat_support import EXAMPLES, LONG_STORY, Ran
 from yolo_robot.characters import find_character
 from yolo_robot.characters.builder import character_data, same_character
 

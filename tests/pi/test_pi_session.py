@@ -129,7 +129,9 @@ def brief_touch(t: float) -> bool:
     return 0.1 <= t < 0.3  # shorter than the minimum touch: only the hello follows
 
 
-@pytest.mark.parametrize("shape", sorted(MOVEMENTS))
+# The spec's fixed paths; movements that depend on the context (echo replays the child's
+# path) are tested where that context exists (tests/api/test_echo.py).
+@pytest.mark.parametrize("shape", sorted(SPEC_PATHS))
 @pytest.mark.parametrize("direction", ["forward", "reverse", "alternating"])
 def test_every_movement_reaches_the_pins_over_time(
     factory: Any, tree: FakeDeviceTree, shape: str, direction: str
