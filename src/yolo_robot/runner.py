@@ -72,13 +72,15 @@ def _pi_module() -> Any | None:
         return None
 
 
-def _hardware_detected(module: Any | None) -> bool:
+def _hardware_detected(module: Any | None) -> tuple[bool, str]:
+    """(robot found?, what was found, in words)."""
     if module is None or not hasattr(module, "detect"):
-        return False
+        return False, "the robot's drivers are not installed"
     try:
-        return bool(module.detect().ok)
-    except Exception:  # noqa: BLE001 - detection must never stop a simulated run
-        return False
+        found = module.detect()
+        return bool(found.ok), str(found.summary()) if hasattr(found, "summary") else ""
+    except Exception as exc:  # noqa: BLE001 - detection must never stop a simulated run
+        return False, f"hardware detection failed: {exc}"
 
 
 def select(env: Mapping[str, str] | None = None, say: Say = _stderr) -> Selection:
@@ -101,11 +103,12 @@ def select(env: Mapping[str, str] | None = None, say: Say = _stderr) -> Selectio
     if problems:
         raise ConfigError("environment", problems)
     if not body:
-        if _hardware_detected(_pi_module()):
+        found, summary = _hardware_detected(_pi_module())
+        if found:
             body = "pi"
         else:
             body = "sim"
-            say("yolo-robot: no robot hardware found; running in the simulator (body: sim)")
+            say(f"yolo-robot: {summary or 'no robot hardware found'}; running in the simulator")
     if not clock:
         clock = "real" if body == "pi" else "virtual"
     if body == "pi" and clock == "virtual":
