@@ -62,7 +62,7 @@ from yolo_robot.errors import (
     YoloError,
 )
 from yolo_robot.hooks import HOOK_EVENTS, HookEvent, Hooks
-from yolo_robot.runner import Interaction, interact, simulate
+from yolo_robot.runner import Interaction, Simulation, interact, simulate
 from yolo_robot.scenario import Scenario, find_scenario, load_scenario
 from yolo_robot.session import Session
 from yolo_robot.vocab import Direction, Phase, Role, Shape, Technique
@@ -99,6 +99,7 @@ __all__ = [
     "ScenarioError",
     "Session",
     "Shape",
+    "Simulation",
     "SocialProfile",
     "StartContext",
     "Technique",

@@ -28,7 +28,7 @@ import random
 import sys
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from yolo_robot.body.base import Body
 from yolo_robot.characters.model import Character
@@ -39,7 +39,11 @@ from yolo_robot.scenario import Scenario
 from yolo_robot.shapes.base import Point, Recognition, Recognizer
 from yolo_robot.vocab import Shape
 
-__all__ = ["Interaction", "Selection", "interact", "select", "simulate"]
+if TYPE_CHECKING:
+    from yolo_robot.body.sim import SimWorld
+    from yolo_robot.session import Session, SessionResult
+
+__all__ = ["Interaction", "Selection", "Simulation", "interact", "select", "simulate"]
 
 BODIES = ("pi", "sim")
 CLOCKS = ("real", "virtual")
@@ -148,9 +152,16 @@ class Interaction:
     """What :func:`interact` ran: the result, the session (its log records) and, in the
     simulator, the world (the robot's trail and light history)."""
 
-    result: Any
-    session: Any
-    world: Any | None
+    result: SessionResult
+    session: Session
+    world: SimWorld | None
+
+
+@dataclass
+class Simulation(Interaction):
+    """What :func:`simulate` ran; there is always a simulated world."""
+
+    world: SimWorld
 
 
 def interact(
@@ -178,7 +189,7 @@ def interact(
 
     out: Say = say or (lambda line: print(line, flush=True))
     sel = select(env, _stderr if say is None else out)
-    world = None
+    world: SimWorld | None = None
     max_seconds: float | None = None
     metadata: dict[str, Any] = {"entry": "interact"}
     if recognizer is None:
@@ -203,6 +214,9 @@ def interact(
             out("yolo-robot: no shape model installed; the simulated child's shapes stand in")
     if clock is None:
         clock = RealClock() if sel.clock == "real" else VirtualClock()
+    if max_seconds is None and clock.name == "virtual":
+        # no scripted child to end it: never spin forever in virtual time
+        max_seconds = character.creativity.total_seconds + 600.0
     log_path = sel.log
     if log_path is None and sel.body == "pi":
         log_path = default_log_name(character.name, sel.seed)
@@ -257,7 +271,7 @@ def simulate(
     recognizer: Recognizer | None = None,
     log: str | None = None,
     quiet: bool = True,
-) -> Interaction:
+) -> Simulation:
     """Play ``character`` in the simulator, in virtual time, whatever the environment says.
 
     The quickest way to try a character from Python or a notebook: it returns in about a
@@ -271,7 +285,7 @@ def simulate(
         "YOLO_ROBOT_LOG": log or "",
     }
     lines: list[str] = []
-    return interact(
+    ran = interact(
         character,
         hooks=hooks,
         recognizer=recognizer,
@@ -280,3 +294,5 @@ def simulate(
         say=lines.append if quiet else None,
         handle_signals=False,
     )
+    assert ran.world is not None  # the environment above selects the simulator
+    return Simulation(ran.result, ran.session, ran.world)
