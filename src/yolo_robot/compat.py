@@ -27,7 +27,7 @@ from yolo_robot.characters.model import CreativityProfile as _CreativityProfile
 from yolo_robot.characters.model import GeneralProfile as _GeneralProfile
 from yolo_robot.characters.model import PhaseProfile as _PhaseProfile
 from yolo_robot.characters.model import SocialProfile as _SocialProfile
-from yolo_robot.color import BLACK
+from yolo_robot.color import BLACK, parse_brightness
 from yolo_robot.color import Color as _EngineColor
 from yolo_robot.errors import BehaviorError
 from yolo_robot.hooks import Hooks
@@ -148,11 +148,43 @@ def _technique(value: object) -> Technique:
 
 
 # -- colours ---------------------------------------------------------------------------------
+#: Colour names as the ``colour`` package the original used understands them (web colours):
+#: note that "green" is the web's dark green, not the LED's full green ("lime").
+WEB_COLORS: dict[str, str] = {
+    "black": "#000000",
+    "silver": "#c0c0c0",
+    "gray": "#808080",
+    "grey": "#808080",
+    "white": "#ffffff",
+    "maroon": "#800000",
+    "red": "#ff0000",
+    "purple": "#800080",
+    "fuchsia": "#ff00ff",
+    "magenta": "#ff00ff",
+    "green": "#008000",
+    "lime": "#00ff00",
+    "olive": "#808000",
+    "yellow": "#ffff00",
+    "navy": "#000080",
+    "blue": "#0000ff",
+    "teal": "#008080",
+    "aqua": "#00ffff",
+    "cyan": "#00ffff",
+    "orange": "#ffa500",
+    "pink": "#ffc0cb",
+    "brown": "#a52a2a",
+    "gold": "#ffd700",
+    "violet": "#ee82ee",
+    "indigo": "#4b0082",
+    "turquoise": "#40e0d0",
+}
+
+
 class Color:
     """A colour as the ``colour`` package made it: ``Color(rgb=(r, g, b))``, each 0–1.
 
-    Also ``Color("red")``, ``Color("#ff0000")`` and ``Color(hex="#ff0000")``; exposes
-    ``red``, ``green``, ``blue``, ``rgb`` and ``hex`` like the original.
+    Also ``Color("red")`` (web colour names, as that package reads them), ``Color("#ff0000")``
+    and ``Color(hex="#ff0000")``; exposes ``red``, ``green``, ``blue``, ``rgb`` and ``hex``.
     """
 
     def __init__(
@@ -160,7 +192,7 @@ class Color:
         color: object = None,
         *,
         rgb: Iterable[float] | None = None,
-        hex: str | None = None,
+        hex: str | None = None,  # the colour package's keyword (shadows hex() here only)
     ) -> None:
         if rgb is not None:
             value: object = tuple(rgb)
@@ -168,6 +200,14 @@ class Color:
             value = hex
         elif color is None:
             value = (0.0, 0.0, 0.0)
+        elif isinstance(color, str) and not color.strip().startswith("#"):
+            key = color.strip().lower().replace(" ", "")
+            if key not in WEB_COLORS:
+                raise BehaviorError(
+                    f"{color!r} is not a colour name known here: use Color(rgb=(r, g, b)), "
+                    f"'#rrggbb', or one of {', '.join(sorted(WEB_COLORS))}"
+                )
+            value = WEB_COLORS[key]
         else:
             value = color.rgb if hasattr(color, "rgb") else color
         try:
@@ -220,12 +260,17 @@ def _color(value: object) -> _EngineColor:
     """Any colour a script may pass (ours, the colour package's, a tuple, a name)."""
     if value is None:
         return BLACK
-    if isinstance(value, Color):
-        return value.to_engine()
     if isinstance(value, _EngineColor):
         return value
+    if isinstance(value, Color):
+        return value.to_engine()
+    return Color(value).to_engine()
+
+
+def _brightness(value: object) -> float:
+    """A brightness: a ColorBrightness, a number 0–255 or a level name."""
     try:
-        return _EngineColor.parse(value.rgb if hasattr(value, "rgb") else value)
+        return parse_brightness(value)
     except ValueError as exc:
         raise BehaviorError(str(exc)) from None
 
@@ -259,7 +304,7 @@ class _BlinkBehavior(Blink):
         self,
         control: object,
         color: object,
-        brightness: float,
+        brightness: float | str,
         repetitions: float,
         duration: float,
         endColor: object = None,  # noqa: N803 - the original's keyword
@@ -268,7 +313,7 @@ class _BlinkBehavior(Blink):
         super().__init__(
             self.kind_name,
             _color(color),
-            float(brightness),
+            _brightness(brightness),
             _count(repetitions),
             duration,
             _color(endColor),

@@ -51,7 +51,7 @@ def test_star_import_gives_the_original_names() -> None:
 
 def test_enumerations_have_the_original_values() -> None:
     assert [int(e) for e in compat.ShapeType] == list(range(8))
-    assert compat.ShapeType.LOOPS == 3 and compat.ShapeType.FORWARD_AND_BACK == 7
+    assert int(compat.ShapeType.LOOPS) == 3 and int(compat.ShapeType.FORWARD_AND_BACK) == 7
     assert (compat.ColorBrightness.LOW, compat.ColorBrightness.MEDIUM) == (120, 180)
     assert int(compat.MovementDirection.ALTERNATING) == 3
     assert int(compat.StoryArcBehaviorType.CONTRAST) == 2
@@ -66,6 +66,24 @@ def test_color_takes_rgb_and_exposes_channels() -> None:
     assert compat.Color("red") == compat.Color(rgb=(1, 0, 0)) == EngineColor(1, 0, 0)
     with pytest.raises(BehaviorError):
         compat.Color(rgb=(2.0, 0.0, 0.0))
+
+
+def test_color_names_are_the_colour_packages() -> None:
+    # The original's colours came from the `colour` package, which reads web colour names.
+    assert compat.Color("green").rgb == pytest.approx((0.0, 128 / 255, 0.0))
+    assert compat.Color("lime").rgb == (0.0, 1.0, 0.0)
+    assert compat.Color("Orange").hex == "#ffa500"
+    with pytest.raises(BehaviorError, match="rgb="):
+        compat.Color("sea foam")
+
+
+def test_brightness_may_be_a_level_or_a_number() -> None:
+    white = compat.Color(rgb=(1, 1, 1))
+    for level, value in ((compat.ColorBrightness.MEDIUM, 180), (200, 200), ("low", 120)):
+        b = compat.BlinkBehaviorInstant(compat.Control(), white, level, 1, 1.0, None)
+        assert b.brightness == value
+    with pytest.raises(BehaviorError):
+        compat.BlinkBehaviorInstant(compat.Control(), white, 300, 1, 1.0, None)
 
 
 def test_behaviours_take_the_control_first() -> None:
