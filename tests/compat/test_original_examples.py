@@ -4,9 +4,12 @@ their story in virtual time, log what spec §6–7 says, and equal the shipped c
 from __future__ import annotations
 
 import itertools
+import json
 import os
+import signal
 import subprocess
 import sys
+import time
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -189,3 +192,35 @@ def test_a_script_runs_from_the_shell(tmp_path: Path) -> None:
 
 def test_every_example_is_tested() -> None:
     assert {p.stem for p in EXAMPLES.glob("*.py")} == set(STORIES)
+
+
+def test_ctrl_c_ends_a_real_time_script_cleanly(tmp_path: Path) -> None:
+    log = tmp_path / "interrupted.jsonl"
+    env = {
+        **os.environ,
+        "YOLO_ROBOT_BODY": "sim",
+        "YOLO_ROBOT_CLOCK": "real",
+        "YOLO_ROBOT_SEED": "1",
+        "YOLO_ROBOT_LOG": str(log),
+    }
+    proc = subprocess.Popen(
+        [sys.executable, str(EXAMPLES / "mickey.py")],
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        deadline = time.monotonic() + 60
+        while '"type":"touch_start"' not in (log.read_text() if log.exists() else ""):
+            assert time.monotonic() < deadline and proc.poll() is None
+            time.sleep(0.05)
+        proc.send_signal(signal.SIGINT)
+        out, _ = proc.communicate(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 0
+    assert "Current interaction finished due to user input!" in out
+    records = [json.loads(line) for line in log.read_text().splitlines()]
+    assert records[-1]["type"] == "session_end" and records[-1]["reason"] == "sigint"
