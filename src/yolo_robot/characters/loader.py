@@ -282,6 +282,9 @@ def _creativity(t: Mapping[str, Any], pr: _Problems) -> CreativityProfile:
 
 def character_from_mapping(data: Mapping[str, Any], source: str = "<character>") -> Character:
     """Build and validate a character from parsed TOML; raise listing every problem."""
+    from yolo_robot.plugins import load_plugins
+
+    load_plugins()  # behaviour kinds from installed packages are valid in every file
     pr = _Problems()
     sections = ("general", "social", "creativity")
     _check_keys(data, ("name", "description", *sections), "", pr)
