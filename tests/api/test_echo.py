@@ -32,7 +32,7 @@ from yolo_robot import (
     load_characters_text,
     simulate,
 )
-from yolo_robot.behaviors.echo import STEPS, echo_path, smooth_path
+from yolo_robot.behaviors.echo import STEPS, _resample, echo_path, shape_distance, smooth_path
 from yolo_robot.body.sim import COUNTS_PER_METRE
 from yolo_robot.scenario import parse_scenario
 from yolo_robot.shapes.base import Point, Recognition
@@ -46,43 +46,6 @@ class AlwaysLoops:
 
     def classify(self, points: Sequence[Point]) -> Recognition:
         return Recognition(Shape.LOOPS, 1.0)
-
-
-def _resample(pts: Sequence[Point], n: int) -> list[Point]:
-    cum = [0.0]
-    for (x0, y0), (x1, y1) in itertools.pairwise(pts):
-        cum.append(cum[-1] + math.hypot(x1 - x0, y1 - y0))
-    out, j = [], 0
-    for k in range(n):
-        s = cum[-1] * k / (n - 1)
-        while j < len(cum) - 2 and cum[j + 1] < s:
-            j += 1
-        seg = cum[j + 1] - cum[j]
-        f = (s - cum[j]) / seg if seg else 0.0
-        out.append(
-            (
-                pts[j][0] + (pts[j + 1][0] - pts[j][0]) * f,
-                pts[j][1] + (pts[j + 1][1] - pts[j][1]) * f,
-            )
-        )
-    return out
-
-
-def normalised(pts: Sequence[Point], n: int = 200) -> list[Point]:
-    """The path at unit size: centred on its bounding box, divided by the box's diagonal."""
-    dedup = [p for i, p in enumerate(pts) if i == 0 or p != pts[i - 1]]
-    r = _resample(dedup, n)
-    xs, ys = [p[0] for p in r], [p[1] for p in r]
-    cx, cy = (max(xs) + min(xs)) / 2, (max(ys) + min(ys)) / 2
-    diag = math.hypot(max(xs) - min(xs), max(ys) - min(ys))
-    return [((x - cx) / diag, (y - cy) / diag) for x, y in r]
-
-
-def distances(a: Sequence[Point], b: Sequence[Point]) -> tuple[float, float]:
-    """(Hausdorff, mean nearest-point distance) between two normalised paths."""
-    da = [min(math.dist(p, q) for q in b) for p in a]
-    db = [min(math.dist(p, q) for q in a) for p in b]
-    return max(*da, *db), (sum(da) + sum(db)) / (len(da) + len(db))
 
 
 def echo_run(drag: dict[str, Any], speed: float = 40, seconds: float = 6.0) -> dict[str, Any]:
@@ -141,7 +104,7 @@ def test_driven_path_matches_the_recorded_one(
 ) -> None:
     got = echo_run(drag, speed, seconds)
     assert got["end"] - got["start"] == pytest.approx(seconds, abs=0.03)
-    hausdorff, mean = distances(normalised(got["path"]), normalised(got["trail"]))
+    hausdorff, mean = shape_distance(got["path"], got["trail"])
     assert hausdorff <= HAUSDORFF_TOLERANCE
     assert mean <= MEAN_TOLERANCE
 
@@ -172,7 +135,7 @@ def test_jittery_sensor_paths_are_smoothed() -> None:
     smoothed = smooth_path(noisy)
     # measured: clean 3.9 rad, noisy 58 rad, smoothed 10.7 rad
     assert turning(smoothed) < turning(_resample(noisy, len(smoothed))) / 4
-    hausdorff, _ = distances(normalised(clean), normalised(smoothed))
+    hausdorff, _ = shape_distance(clean, smoothed)
     assert hausdorff < 0.03
 
 

@@ -33,7 +33,15 @@ from yolo_robot.behaviors.base import StartContext
 from yolo_robot.behaviors.motion import MOVEMENTS, register_movement
 from yolo_robot.body.kinematics import body_velocity, wheel_command
 
-__all__ = ["MIN_COUNTS", "SEGMENTS", "SMOOTHING", "STEPS", "echo_path", "smooth_path"]
+__all__ = [
+    "MIN_COUNTS",
+    "SEGMENTS",
+    "SMOOTHING",
+    "STEPS",
+    "echo_path",
+    "shape_distance",
+    "smooth_path",
+]
 
 #: Equal-length pieces the smoothed path is cut into.
 SEGMENTS = 60
@@ -124,6 +132,33 @@ def _echo_vectors(path: tuple[Vector, ...]) -> tuple[Vector, ...]:
         vectors.extend([direction] * (upto - done))
         done = upto
     return tuple(vectors)
+
+
+def _unit_size(pts: Sequence[Vector], n: int) -> list[Vector]:
+    dedup = [p for i, p in enumerate(pts) if i == 0 or p != pts[i - 1]]
+    r = _resample(dedup, n) if len(dedup) >= 2 else list(dedup)
+    xs, ys = [p[0] for p in r], [p[1] for p in r]
+    cx, cy = (max(xs) + min(xs)) / 2, (max(ys) + min(ys)) / 2
+    diag = math.hypot(max(xs) - min(xs), max(ys) - min(ys)) or 1.0
+    return [((x - cx) / diag, (y - cy) / diag) for x, y in r]
+
+
+def shape_distance(
+    recorded: Sequence[Vector], driven: Sequence[Vector], samples: int = 200
+) -> tuple[float, float]:
+    """How far a driven path is from the recorded one, up to position and size.
+
+    Both are resampled evenly, centred on their bounding boxes and divided by the boxes'
+    diagonals; the result is (largest, mean) distance between the two curves (the
+    symmetric Hausdorff distance and the mean nearest-point distance) as a fraction of the
+    figure's size. This is how the echo's fidelity is measured and stated.
+    """
+    if len(recorded) < 2 or len(driven) < 2:
+        return (math.inf, math.inf)
+    a, b = _unit_size(recorded, samples), _unit_size(driven, samples)
+    da = [min(math.dist(p, q) for q in b) for p in a]
+    db = [min(math.dist(p, q) for q in a) for p in b]
+    return max(*da, *db), (sum(da) + sum(db)) / (len(da) + len(db))
 
 
 def echo_path(ctx: StartContext) -> Sequence[Vector]:
