@@ -298,6 +298,8 @@ class Control:
 
 # -- behaviours ------------------------------------------------------------------------------
 class _BlinkBehavior(Blink):
+    """A light animation: ``(control, color, brightness, repetitions, duration, endColor)``."""
+
     kind_name: ClassVar[str]
 
     def __init__(
@@ -351,6 +353,9 @@ class BlinkBehaviorEaseInOut(_BlinkBehavior):
 
 
 class _MoveBehavior(Move):
+    """A movement: ``(control, speed, direction, repetitions, duration)``; speed in percent,
+    clipped to 90 as the original did."""
+
     shape_name: ClassVar[str]
 
     def __init__(
@@ -368,30 +373,44 @@ class _MoveBehavior(Move):
 
 
 class MoveBehaviorStraight(_MoveBehavior):
+    """A straight run."""
+
     shape_name = "straight"
 
 
 class MoveBehaviorSpikes(_MoveBehavior):
+    """A zig-zag: (1, 1), (1, −1)."""
+
     shape_name = "spikes"
 
 
 class MoveBehaviorRect(_MoveBehavior):
+    """A square wave (battlements), not a closed rectangle."""
+
     shape_name = "rect"
 
 
 class MoveBehaviorCircle(_MoveBehavior):
+    """A full circle in 24 steps."""
+
     shape_name = "circle"
 
 
 class MoveBehaviorLoops(_MoveBehavior):
+    """A row of curls: a circle with a drift."""
+
     shape_name = "loops"
 
 
 class MoveBehaviorCurved(_MoveBehavior):
+    """A sine wave, two periods."""
+
     shape_name = "curved"
 
 
 class MoveBehaviorForwardAndBack(_MoveBehavior):
+    """Out and back."""
+
     shape_name = "forward_and_back"
 
 
