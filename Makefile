@@ -5,7 +5,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 EXTRAS ?= dev
 
-.PHONY: sim demo test lint bench clean
+.PHONY: sim demo test lint bench docs clean
 
 $(BIN)/yolo-robot: pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -26,8 +26,12 @@ lint: $(BIN)/yolo-robot
 test: lint
 	$(BIN)/pytest -q
 
+# The documentation site (guide + API reference from the docstrings) into site/.
+docs: $(BIN)/yolo-robot
+	$(BIN)/mkdocs build --strict
+
 bench: $(BIN)/yolo-robot
 	$(BIN)/python benchmarks/session_speed.py
 
 clean:
-	rm -rf $(VENV) .pytest_cache .mypy_cache .ruff_cache
+	rm -rf $(VENV) .pytest_cache .mypy_cache .ruff_cache site
