@@ -2,6 +2,11 @@
 
 The field names are a stable schema that researchers' scripts rely on (docs/log-schema.md);
 listeners see the same events (the CLI prints them, the web panel streams them).
+
+Schema 2 (backwards compatible with 1: fields were only added) gives every event a
+sequence number ``seq`` and its wall time ``wall`` (ISO 8601 with offset), and a behaviour
+start the ``seq`` of the event that caused it (``cause``). A log is never overwritten:
+when the file exists, a new name is chosen beside it.
 """
 
 from __future__ import annotations
@@ -9,14 +14,15 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Callable, Iterator
+from datetime import datetime
 from pathlib import Path
 from typing import IO, Any
 
 from yolo_robot.planner import Event
 
-__all__ = ["SCHEMA_VERSION", "SessionLog", "format_event", "read_log"]
+__all__ = ["SCHEMA_VERSION", "SessionLog", "format_event", "read_log", "unique_path", "wall_now"]
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
 
 Listener = Callable[[dict[str, Any]], None]
 
@@ -31,23 +37,70 @@ def _clean(value: Any) -> Any:
     return value
 
 
-class SessionLog:
-    """Writes events to a JSONL file (if given) and passes them to listeners."""
+def wall_now() -> str:
+    """The wall time now, ISO 8601 with the local offset (what a video's clock is set to)."""
+    return datetime.now().astimezone().isoformat(timespec="milliseconds")
 
-    def __init__(self, path: str | Path | None = None) -> None:
+
+def unique_path(path: Path) -> Path:
+    """``path`` if free, else ``stem-2.ext``, ``stem-3.ext``…: a log never replaces another."""
+    if not path.exists():
+        return path
+    n = 2
+    while True:
+        candidate = path.with_name(f"{path.stem}-{n}{path.suffix}")
+        if not candidate.exists():
+            return candidate
+        n += 1
+
+
+class SessionLog:
+    """Writes events to a JSONL file (if given) and passes them to listeners.
+
+    Each event gets ``seq`` (0, 1, 2… in writing order) and ``wall``; an event's ``cause``
+    becomes the ``seq`` it was written with. ``wall_clock`` can be replaced (tests).
+    """
+
+    def __init__(
+        self, path: str | Path | None = None, *, wall_clock: Callable[[], str] = wall_now
+    ) -> None:
         self.path = Path(path) if path is not None else None
         self._file: IO[str] | None = None
         self.listeners: list[Listener] = []
         self.records: list[dict[str, Any]] = []
         self.keep = True
+        self.wall_clock = wall_clock
+        self._seq = 0
+        # id(event) -> (event, seq); the event is kept so its id cannot be reused.
+        self._seqs: dict[int, tuple[Event, int]] = {}
 
     def open(self) -> None:
         if self.path is not None and self._file is None:
             self.path.parent.mkdir(parents=True, exist_ok=True)
-            self._file = self.path.open("x" if not self.path.exists() else "a", encoding="utf-8")
+            # "x": refuse to open over an existing file even if one appeared just now.
+            while True:
+                self.path = unique_path(self.path)
+                try:
+                    self._file = self.path.open("x", encoding="utf-8")
+                    break
+                except FileExistsError:
+                    continue
+
+    def seq_of(self, event: Event) -> int | None:
+        """The sequence number ``event`` was written with (None if it was not)."""
+        entry = self._seqs.get(id(event))
+        return entry[1] if entry is not None and entry[0] is event else None
 
     def write(self, event: Event) -> dict[str, Any]:
-        record: dict[str, Any] = _clean(event.to_dict())
+        body = _clean(event.to_dict())
+        record: dict[str, Any] = {"seq": self._seq, "t": body.pop("t"), "wall": self.wall_clock()}
+        record.update(body)
+        if event.cause is not None:
+            cause = self.seq_of(event.cause)
+            if cause is not None:
+                record["cause"] = cause
+        self._seqs[id(event)] = (event, self._seq)
+        self._seq += 1
         if self.keep:
             self.records.append(record)
         if self._file is not None:

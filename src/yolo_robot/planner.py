@@ -35,6 +35,8 @@ class Event:
     t: float
     type: str
     fields: dict[str, Any] = field(default_factory=dict)
+    #: The event this one reacts to; the log writes its sequence number as ``cause``.
+    cause: Event | None = field(default=None, compare=False, repr=False)
 
     def to_dict(self) -> dict[str, Any]:
         return {"t": round(self.t, 6), "type": self.type, **self.fields}
@@ -86,6 +88,7 @@ class Planner:
         rng: random.Random | None = None,
         *,
         window_seconds: float = WINDOW_SECONDS,
+        sync: Behavior | None = None,
     ) -> None:
         self.character = character
         self.recognizer = recognizer
@@ -110,11 +113,26 @@ class Planner:
         self._attention_since = 0.0
         self._next_id = 1
         self._events: list[Event] = []
+        # Study mode: a light pattern to align the log with a video, played before the
+        # first touch and after the goodbye (``sync`` events carry the flash times).
+        self.sync = sync
+        self._sync_start_due = sync is not None and not sync.is_empty
+        self._sync_end_due = self._sync_start_due
+        # What each kind of start reacts to (its ``cause``), for response latencies.
+        self._touch_start_ev: Event | None = None
+        self._touch_end_ev: Event | None = None
+        self._response_cause: Event | None = None
+        self._attention_cause: Event | None = None
+        self._last_end_ev: Event | None = None
+        self._story_end_ev: Event | None = None
 
     # -- the tick -------------------------------------------------------------------------
     def tick(self, now: float, sensors: Sensors) -> Decision:
         if not self.ended:
             self._finish_if_over(now)
+            if self._sync_start_due:
+                self._sync_start_due = False
+                self._play_sync(now, "start")
             self._touch(now, sensors)
             self._story(now)
             self._schedule(now)
@@ -124,18 +142,47 @@ class Planner:
         events, self._events = tuple(self._events), []
         return Decision(self.light, motion, events, self.ended)
 
-    def _emit(self, now: float, type_: str, **fields: Any) -> None:
-        self._events.append(Event(now, type_, fields))
+    def _emit(self, now: float, type_: str, **fields: Any) -> Event:
+        event = Event(now, type_, fields)
+        self._events.append(event)
+        return event
+
+    def _play_sync(self, now: float, which: str) -> None:
+        """Flash the sync pattern; the ``sync`` event lists each flash's on/off times."""
+        assert self.sync is not None
+        flashes = getattr(self.sync, "flashes", ())
+        ev = self._emit(
+            now,
+            "sync",
+            which=which,
+            name=self.sync.name,
+            flashes=[[round(now + a, 6), round(now + b, 6)] for a, b in flashes],
+        )
+        self._start(now, self.sync, Role.SYNC, cause=ev, trigger=f"sync_{which}")
 
     # -- behaviours -----------------------------------------------------------------------
-    def _start(self, now: float, behavior: Behavior, role: Role, **info: Any) -> None:
+    def _start(
+        self,
+        now: float,
+        behavior: Behavior,
+        role: Role,
+        cause: Event | None = None,
+        **info: Any,
+    ) -> Event | None:
         if behavior.is_empty:
-            return
+            return None
         ctx = StartContext(light=self.light, path=self.last_path)
         run = Run(self._next_id, behavior, role, now, ctx, info)
         self._next_id += 1
         self.current = run
-        self._emit(now, "behavior_start", name=behavior.name, role=role.value, id=run.id, **info)
+        event = Event(
+            now,
+            "behavior_start",
+            {"name": behavior.name, "role": role.value, "id": run.id, **info},
+            cause=cause,
+        )
+        self._events.append(event)
+        return event
 
     def _end(self, now: float, outcome: str) -> None:
         run = self.current
@@ -145,7 +192,7 @@ class Planner:
         if out.light is not None:
             self.light = out.light
         self.current = None
-        self._emit(
+        self._last_end_ev = self._emit(
             now,
             "behavior_end",
             name=run.behavior.name,
@@ -193,7 +240,7 @@ class Planner:
             self.held = True
             self._touch_start = now
             self._pending_response = False
-            self._emit(now, "touch_start")
+            self._touch_start_ev = self._emit(now, "touch_start")
             self._pos = (0, 0)
             self._window = [(0.0, 0.0)]
             self._touch_path = [(0.0, 0.0)]
@@ -201,7 +248,11 @@ class Planner:
             if not self.ending:
                 self._end(now, "interrupted")
                 self._start(
-                    now, self.character.general.puppeteer, Role.PUPPETEER, trigger="touch_start"
+                    now,
+                    self.character.general.puppeteer,
+                    Role.PUPPETEER,
+                    cause=self._touch_start_ev,
+                    trigger="touch_start",
                 )
         elif self.held:
             self._record(sensors.motion)
@@ -229,11 +280,14 @@ class Planner:
         except Exception as exc:  # noqa: BLE001 - a recogniser fault must not stop the robot
             self._emit(now, "error", where="recognizer", message=repr(exc))
             return
-        self._recognised(now, result, window, len(self._window))
+        self._recognised(now, result, window, len(self._window), self._window_start)
 
-    def _recognised(self, now: float, result: Recognition, window: str, points: int) -> None:
+    def _recognised(
+        self, now: float, result: Recognition, window: str, points: int, since: float = -1.0
+    ) -> None:
         if result.recognised:
             self.shape = result.shape
+            extra = {"window_start": round(since, 6)} if since >= 0 else {}
             self._emit(
                 now,
                 "shape",
@@ -241,25 +295,34 @@ class Planner:
                 confidence=round(float(result.confidence), 4),
                 window=window,
                 points=points,
+                **extra,
             )
 
     def _release(self, now: float) -> None:
         self.held = False
         duration = now - self._touch_start
-        self._emit(now, "touch_end", duration=round(duration, 6))
+        self._touch_end_ev = self._emit(now, "touch_end", duration=round(duration, 6))
         if self.current is not None and self.current.role is Role.PUPPETEER:
             self._end(now, "interrupted")
         self._classify(now, "release")
         self.last_path = tuple(self._touch_path)
         self._attention_since = now
+        self._attention_cause = self._touch_end_ev
         if self.ending:
             return
         if self.story_start is None:
             self.story_start = now
             self._set_phase(now, Phase.RISING_ACTION)
-            self._start(now, self.character.general.hello, Role.HELLO, trigger="first_touch")
+            self._start(
+                now,
+                self.character.general.hello,
+                Role.HELLO,
+                cause=self._touch_end_ev,
+                trigger="first_touch",
+            )
         if duration > self.character.general.minimum_touch_seconds:
             self._pending_response = True
+            self._response_cause = self._touch_end_ev
 
     # -- story arc ------------------------------------------------------------------------
     def _set_phase(self, now: float, phase: Phase) -> None:
@@ -276,15 +339,26 @@ class Planner:
         if phase is None:
             self.ending = True
             self._pending_response = False
-            self._emit(now, "story_end", story_seconds=round(self.story_time(now), 6))
+            self._story_end_ev = self._emit(
+                now, "story_end", story_seconds=round(self.story_time(now), 6)
+            )
             self._end(now, "interrupted")
-            self._start(now, self.character.general.goodbye, Role.GOODBYE, trigger="story_end")
+            self._start(
+                now,
+                self.character.general.goodbye,
+                Role.GOODBYE,
+                cause=self._story_end_ev,
+                trigger="story_end",
+            )
         elif phase is not self.phase:
             self._set_phase(now, phase)
 
     # -- what runs next -------------------------------------------------------------------
     def _schedule(self, now: float) -> None:
         if self.ending:
+            if self.current is None and self._sync_end_due:
+                self._sync_end_due = False
+                self._play_sync(now, "end")
             if self.current is None:
                 self.ended = True
                 self.end_reason = "story_end"
@@ -305,9 +379,21 @@ class Planner:
         ):
             self._end(now, "interrupted")
             self._attention_since = now
-            self._start(now, social.attention, Role.ATTENTION, trigger="attention_timer")
+            self._attention_cause = self._start(
+                now,
+                social.attention,
+                Role.ATTENTION,
+                cause=self._attention_cause,
+                trigger="attention_timer",
+            )
         if self.current is None:
-            self._start(now, self.character.general.idle, Role.IDLE, trigger="nothing_due")
+            self._start(
+                now,
+                self.character.general.idle,
+                Role.IDLE,
+                cause=self._last_end_ev,
+                trigger="nothing_due",
+            )
 
     def _respond(self, now: float) -> None:
         social = self.character.social.behaviours
@@ -318,7 +404,14 @@ class Planner:
         if use_social:
             i = self.rng.randrange(len(social))
             self._end(now, "interrupted")
-            self._start(now, social[i], Role.SOCIAL, trigger="touch_end", index=i)
+            self._start(
+                now,
+                social[i],
+                Role.SOCIAL,
+                cause=self._response_cause,
+                trigger="touch_end",
+                index=i,
+            )
         elif creative is not None:
             technique, answered, behavior = creative
             self._end(now, "interrupted")
@@ -326,6 +419,7 @@ class Planner:
                 now,
                 behavior,
                 Role.CREATIVITY,
+                cause=self._response_cause,
                 trigger="touch_end",
                 technique=technique.value,
                 shape=self.shape.value,

@@ -15,6 +15,7 @@ import random
 import signal
 import threading
 import time
+import uuid
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -22,6 +23,7 @@ from types import FrameType
 from typing import Any
 
 from yolo_robot import __version__
+from yolo_robot.behaviors import Behavior
 from yolo_robot.body.base import Body
 from yolo_robot.body.kinematics import WheelCommand, wheel_command
 from yolo_robot.characters.model import Character
@@ -31,7 +33,7 @@ from yolo_robot.log import SCHEMA_VERSION, SessionLog
 from yolo_robot.planner import Decision, Event, Planner, Sensors
 from yolo_robot.shapes.base import Recognizer
 
-__all__ = ["DEFAULT_RATE", "Session", "SessionResult", "TimingStats"]
+__all__ = ["DEFAULT_RATE", "Session", "SessionResult", "TimingStats", "new_session_id"]
 
 DEFAULT_RATE = 50.0
 
@@ -70,6 +72,11 @@ def _percentile(values: list[float], q: float) -> float:
     return s[k]
 
 
+def new_session_id() -> str:
+    """A random session id: unique across robots and days, and says nothing about anyone."""
+    return uuid.uuid4().hex[:12]
+
+
 class _Stop(Exception):
     """Raised inside the loop to leave it at once (a signal or a stop request)."""
 
@@ -89,13 +96,19 @@ class Session:
     handle_signals: bool = False
     metadata: dict[str, Any] = field(default_factory=dict)
     tick_listeners: list[Callable[[Session, Decision], None]] = field(default_factory=list)
+    session_id: str = field(default_factory=new_session_id)
+    #: A light pattern flashed before the first touch and after the goodbye (study mode),
+    #: so that a video can be aligned with the log; None: no sync flashes.
+    sync: Behavior | None = None
 
     def __post_init__(self) -> None:
         if not self.rate > 0:
             raise ValueError("the control rate must be > 0 Hz")
         if self.seed is None:
             self.seed = random.SystemRandom().randrange(2**31)
-        self.planner = Planner(self.character, self.recognizer, random.Random(self.seed))
+        self.planner = Planner(
+            self.character, self.recognizer, random.Random(self.seed), sync=self.sync
+        )
         self.now = 0.0
         self.ticks = 0
         self._stop_reason: str | None = None
@@ -122,6 +135,9 @@ class Session:
             "session_start",
             {
                 "schema_version": SCHEMA_VERSION,
+                "session_id": self.session_id,
+                "started_at": self.log.wall_clock(),
+                "software": f"yolo-robot {__version__}",
                 "character": self.character.name,
                 "character_source": self.character.source,
                 "seed": self.seed,

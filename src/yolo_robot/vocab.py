@@ -85,6 +85,7 @@ class Role(_Word):
     SOCIAL = "social"
     CREATIVITY = "creativity"
     MANUAL = "manual"
+    SYNC = "sync"
 
 
 _W = TypeVar("_W", bound=_Word)

@@ -4,7 +4,14 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Callable
 from typing import Any
+
+#: Extensions of ``simulate`` registered by other command modules (e.g. the study options
+#: of research_cli): each is called with the parsed arguments before the log is opened (it
+#: may set ``args.log``) and returns keyword arguments for ``Session``; a "metadata" dict
+#: is merged into the session header instead of replacing it.
+SESSION_HOOKS: list[Callable[[argparse.Namespace], dict[str, Any]]] = []
 
 
 def register(sub: Any) -> None:
@@ -101,6 +108,12 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     recognizer = load_recognizer(args.shapes_model)
     seed = args.seed if args.seed is not None else random.SystemRandom().randrange(2**31)
     world = SimWorld(scenario.child_actions(random.Random(seed)))
+    extra: dict[str, Any] = {}
+    metadata: dict[str, Any] = {"scenario": scenario.name}
+    for hook in SESSION_HOOKS:
+        options = hook(args)
+        metadata.update(options.pop("metadata", {}))
+        extra.update(options)
     log = SessionLog(args.log)
     if not args.quiet:
         log.listeners.append(lambda r: print(format_event(r), flush=True))
@@ -115,7 +128,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         log=log,
         max_seconds=scenario.last_time + story + 600.0,
         handle_signals=True,
-        metadata={"scenario": scenario.name},
+        metadata=metadata,
+        **extra,
     )
     print(
         f"yolo-robot: {character.name} with scenario '{scenario.name}', seed {seed}, "
@@ -127,8 +141,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         f"session ended: {result.reason} after {result.seconds:.2f} s of session time, "
         f"{result.ticks} ticks, {result.events} events"
     )
-    if args.log:
-        print(f"log written to {args.log}")
+    if log.path is not None:
+        print(f"log written to {log.path}")
     if args.realtime:
         t = result.timing
         print(

@@ -1,0 +1,235 @@
+"""A session log read back as intervals on tiers: the common ground of every export.
+
+Each tier is what a video coder would annotate: the robot's behaviours (with role and,
+for creativity, technique), the child's touches, recognised shapes, story phases and sync
+flashes. Times stay in session seconds here; ``VideoSync`` maps them to video time.
+Logs of schema 1 (no ``seq``/``cause``) are read too; a log cut short (a crash) is read
+up to its last whole event, and what was still open is closed at the last time seen.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from yolo_robot.log import read_log
+
+__all__ = [
+    "RESPONSE_ROLES",
+    "TIERS",
+    "Interval",
+    "SessionData",
+    "VideoSync",
+    "load_session",
+    "session_from_records",
+]
+
+#: Tier names, in display order.
+TIERS: tuple[str, ...] = ("phase", "behaviour", "touch", "shape", "sync")
+#: Roles that answer a touch (spec §5 rule 5).
+RESPONSE_ROLES: tuple[str, ...] = ("social", "creativity")
+#: The planner's recognition window (seconds), for logs that do not say where one began.
+_WINDOW_SECONDS = 3.0
+
+
+@dataclass(frozen=True)
+class Interval:
+    """One annotation: a tier, an onset and duration (session seconds) and a value."""
+
+    tier: str
+    onset: float
+    duration: float
+    value: str
+    role: str = ""
+    technique: str = ""
+    phase: str = ""
+    detail: dict[str, Any] = field(default_factory=dict, compare=False)
+
+    @property
+    def end(self) -> float:
+        return self.onset + self.duration
+
+
+@dataclass(frozen=True)
+class VideoSync:
+    """Session time → video time: ``video = offset + scale · t`` (scale ≠ 1 is drift)."""
+
+    offset: float = 0.0
+    scale: float = 1.0
+
+    def __call__(self, t: float) -> float:
+        return self.offset + self.scale * t
+
+    @classmethod
+    def from_marks(cls, session: SessionData, video_start: float, video_end: float) -> VideoSync:
+        """Offset and drift from the video times of the first flash of each sync pattern."""
+        starts = [iv.onset for iv in session.tier("sync") if iv.detail.get("flash") == 1]
+        if len(starts) < 2:
+            raise ValueError("the log needs a start and an end sync pattern for two marks")
+        t0, t1 = starts[0], starts[-1]
+        scale = (video_end - video_start) / (t1 - t0)
+        return cls(video_start - scale * t0, scale)
+
+
+@dataclass
+class SessionData:
+    """One session: its header, its raw events and the intervals derived from them."""
+
+    path: Path | None
+    header: dict[str, Any]
+    records: list[dict[str, Any]]
+    intervals: list[Interval]
+    end_time: float
+    end_reason: str
+
+    @property
+    def participant(self) -> str:
+        return str(self.header.get("participant_id") or "")
+
+    @property
+    def session_id(self) -> str:
+        sid = self.header.get("session_id")
+        if sid:
+            return str(sid)
+        return self.path.stem if self.path is not None else ""
+
+    @property
+    def condition(self) -> str:
+        return str(self.header.get("condition") or "")
+
+    def tier(self, name: str) -> list[Interval]:
+        return [iv for iv in self.intervals if iv.tier == name]
+
+
+def load_session(path: str | Path) -> SessionData:
+    """Read a log file (tolerating a truncated last line) into a ``SessionData``."""
+    p = Path(path)
+    return session_from_records(list(read_log(p)), p)
+
+
+def _num(value: Any, default: float = 0.0) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        return default
+    return float(value)
+
+
+def session_from_records(
+    records: Sequence[dict[str, Any]], path: Path | None = None
+) -> SessionData:
+    """Derive the tiers from events, in the order they were logged."""
+    header: dict[str, Any] = {}
+    for r in records:
+        if r.get("type") == "session_start":
+            header = dict(r)
+            break
+    by_seq = {r["seq"]: r for r in records if isinstance(r.get("seq"), int)}
+    end_time = max((_num(r.get("t")) for r in records), default=0.0)
+    end_reason = "truncated"
+    out: list[Interval] = []
+    phase = "none"
+    phase_start = 0.0
+    touch_start: float | None = None
+    last_touch_end: dict[str, Any] | None = None
+    open_runs: dict[Any, tuple[dict[str, Any], str, float | None]] = {}
+    for r in records:
+        kind = r.get("type")
+        t = _num(r.get("t"))
+        if kind == "phase":
+            if phase != "none":
+                out.append(Interval("phase", phase_start, t - phase_start, phase))
+            phase, phase_start = str(r.get("phase")), t
+        elif kind == "story_end":
+            if phase != "none":
+                out.append(Interval("phase", phase_start, t - phase_start, phase))
+            phase = "none"
+        elif kind == "touch_start":
+            touch_start = t
+        elif kind == "touch_end":
+            start = touch_start if touch_start is not None else t - _num(r.get("duration"))
+            out.append(Interval("touch", start, t - start, "touch"))
+            touch_start = None
+            last_touch_end = r
+        elif kind == "shape":
+            since = _num(r.get("window_start"), -1.0)
+            if since < 0:
+                since = t - _WINDOW_SECONDS
+                if touch_start is not None:
+                    since = max(since, touch_start)
+            out.append(
+                Interval(
+                    "shape",
+                    since,
+                    t - since,
+                    str(r.get("shape")),
+                    phase=phase,
+                    detail={"confidence": r.get("confidence"), "window": r.get("window")},
+                )
+            )
+        elif kind == "sync":
+            for i, pair in enumerate(r.get("flashes") or [], start=1):
+                on, off = _num(pair[0]), _num(pair[1])
+                out.append(
+                    Interval(
+                        "sync",
+                        on,
+                        off - on,
+                        f"{r.get('which')} flash {i}",
+                        detail={"which": r.get("which"), "flash": i},
+                    )
+                )
+        elif kind == "behavior_start":
+            latency: float | None = None
+            cause = by_seq.get(r.get("cause")) if "cause" in r else None
+            if cause is None and "cause" not in r and r.get("trigger") == "touch_end":
+                cause = last_touch_end  # schema 1: the latest release is the cause
+            if cause is not None and cause.get("type") == "touch_end":
+                latency = round(t - _num(cause.get("t")), 6)
+            open_runs[r.get("id")] = (r, str(r.get("phase") or phase), latency)
+        elif kind == "behavior_end":
+            run = open_runs.pop(r.get("id"), None)
+            if run is not None and run[0].get("role") != "sync":  # flashes are the sync tier
+                out.append(_behaviour(run, t, str(r.get("outcome"))))
+        elif kind == "session_end":
+            end_reason = str(r.get("reason"))
+    for run in open_runs.values():
+        if run[0].get("role") != "sync":
+            out.append(_behaviour(run, end_time, "unfinished"))
+    if touch_start is not None:
+        out.append(Interval("touch", touch_start, end_time - touch_start, "touch"))
+    if phase != "none":
+        out.append(Interval("phase", phase_start, end_time - phase_start, phase))
+    out.sort(key=lambda iv: (TIERS.index(iv.tier) if iv.tier in TIERS else 99, iv.onset))
+    return SessionData(path, header, list(records), out, end_time, end_reason)
+
+
+def _behaviour(run: tuple[dict[str, Any], str, float | None], end: float, outcome: str) -> Interval:
+    r, phase, latency = run
+    onset = _num(r.get("t"))
+    role = str(r.get("role") or "")
+    return Interval(
+        "behaviour",
+        onset,
+        max(end - onset, 0.0),
+        str(r.get("name") or ""),
+        role=role,
+        technique=str(r.get("technique") or ""),
+        phase=phase,
+        detail={
+            "id": r.get("id"),
+            "trigger": r.get("trigger"),
+            "cause": r.get("cause"),
+            "latency": latency,
+            "outcome": outcome,
+            "shape": r.get("shape"),
+            "answered_with": r.get("answered_with"),
+            "seq": r.get("seq"),
+        },
+    )
+
+
+def sessions(paths: Iterable[str | Path]) -> list[SessionData]:
+    """Load several logs (in the order given)."""
+    return [load_session(p) for p in paths]

@@ -1,0 +1,95 @@
+"""Study metadata: pseudonymous codes, the session header, and log file names.
+
+Child data protection starts here: participants are codes (``P07``), never names, and a
+code without a digit is refused because it is most likely a name typed by mistake. Logs go
+to a local folder per participant (so deleting a child's data is one command) under names
+made of the code, the date and a random session id, so one never replaces another.
+"""
+
+from __future__ import annotations
+
+import re
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from yolo_robot.errors import YoloError
+
+__all__ = [
+    "DEFAULT_LOG_DIR",
+    "StudyError",
+    "StudyInfo",
+    "check_code",
+    "study_log_path",
+]
+
+DEFAULT_LOG_DIR = Path("logs")
+_CODE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,39}$")
+
+
+class StudyError(YoloError, ValueError):
+    """A study option is not acceptable (e.g. a participant id that looks like a name)."""
+
+
+def check_code(kind: str, value: str, *, need_digit: bool = False) -> str:
+    """Return ``value`` if it is a safe pseudonymous code, else raise ``StudyError``."""
+    if not _CODE.match(value):
+        raise StudyError(
+            f"{kind} {value!r}: use a short code of letters, digits, '-', '_' or '.' "
+            "(1–40 characters, no spaces)"
+        )
+    if need_digit and not any(c.isdigit() for c in value):
+        raise StudyError(
+            f"{kind} {value!r} has no digit and may be a name; use a pseudonymous code "
+            "such as P07 (names must never reach the log)"
+        )
+    return value
+
+
+@dataclass(frozen=True)
+class StudyInfo:
+    """What the experimenter gives for one session; all optional outside study mode."""
+
+    participant_id: str | None = None
+    condition: str | None = None
+    experimenter: str | None = None
+    study_mode: bool = False
+    sync: bool | None = None  # None: on in study mode, off otherwise
+
+    def __post_init__(self) -> None:
+        if self.participant_id is not None:
+            check_code("participant id", self.participant_id, need_digit=True)
+        if self.condition is not None:
+            check_code("condition", self.condition)
+        if self.experimenter is not None:
+            check_code("experimenter code", self.experimenter)
+        if self.study_mode and self.participant_id is None:
+            raise StudyError("study mode needs a participant id (e.g. --participant P07)")
+
+    @property
+    def sync_on(self) -> bool:
+        return self.study_mode if self.sync is None else self.sync
+
+    def header(self) -> dict[str, Any]:
+        """Fields for the ``session_start`` event (always present, null when not given)."""
+        return {
+            "participant_id": self.participant_id,
+            "condition": self.condition,
+            "experimenter": self.experimenter,
+            "study_mode": self.study_mode,
+            "sync": self.sync_on,
+        }
+
+
+def study_log_path(
+    participant_id: str | None,
+    session_id: str,
+    *,
+    folder: Path = DEFAULT_LOG_DIR,
+    when: float | None = None,
+) -> Path:
+    """``logs/P07/P07_20260514-101500_<session id>.jsonl``: unique and sortable by date."""
+    stamp = time.strftime("%Y%m%d-%H%M%S", time.localtime(when))
+    who = participant_id or "anonymous"
+    return folder / who / f"{who}_{stamp}_{session_id}.jsonl"

@@ -1,0 +1,143 @@
+"""The session log of schema 2: header, seq/wall/cause, sync, no overwrite, truncation."""
+
+from __future__ import annotations
+
+import json
+import random
+from datetime import datetime
+from pathlib import Path
+
+import pytest
+from research_helpers import run_session
+
+from yolo_robot.log import SCHEMA_VERSION, SessionLog, read_log
+from yolo_robot.planner import Event
+from yolo_robot.research.model import load_session
+from yolo_robot.research.study import StudyError, StudyInfo
+
+
+def test_header_and_every_event(tmp_path: Path) -> None:
+    study = StudyInfo("P07", "contrast-first", "E2", study_mode=True)
+    records = list(read_log(run_session(tmp_path, study=study)))
+    head = records[0]
+    assert head["type"] == "session_start" and head["schema_version"] == SCHEMA_VERSION == 2
+    for key in ("session_id", "software", "character", "seed", "started_at"):
+        assert head[key]
+    assert (head["participant_id"], head["condition"], head["experimenter"]) == (
+        "P07",
+        "contrast-first",
+        "E2",
+    )
+    assert datetime.fromisoformat(head["started_at"]).utcoffset() is not None
+    assert [r["seq"] for r in records] == list(range(len(records)))
+    for r in records:
+        assert isinstance(r["t"], float | int)
+        assert datetime.fromisoformat(r["wall"]).utcoffset() is not None
+    assert records[-1]["type"] == "session_end"
+
+
+def test_behaviours_pair_and_name_their_cause(tmp_path: Path) -> None:
+    records = list(read_log(run_session(tmp_path)))
+    by_seq = {r["seq"]: r for r in records}
+    starts = {r["id"]: r for r in records if r["type"] == "behavior_start"}
+    ends = {r["id"]: r for r in records if r["type"] == "behavior_end"}
+    assert starts.keys() == ends.keys()
+    for i, s in starts.items():
+        assert ends[i]["name"] == s["name"] and ends[i]["t"] >= s["t"]
+        assert "cause" in s, s
+        cause = by_seq[s["cause"]]
+        assert cause["seq"] < s["seq"] and cause["t"] <= s["t"]
+        expected = {
+            "touch_start": {"touch_start"},
+            "first_touch": {"touch_end"},
+            "touch_end": {"touch_end"},
+            "attention_timer": {"touch_end", "behavior_start"},
+            "nothing_due": {"behavior_end"},
+            "story_end": {"story_end"},
+            "sync_start": {"sync"},
+            "sync_end": {"sync"},
+        }[s["trigger"]]
+        assert cause["type"] in expected, (s, cause)
+    # a response's cause is the touch that earned it
+    for s in starts.values():
+        if s["role"] in ("social", "creativity"):
+            assert by_seq[s["cause"]]["duration"] > 1.0
+
+
+def test_sync_flashes_before_first_touch_and_after_goodbye(tmp_path: Path) -> None:
+    records = list(read_log(run_session(tmp_path)))
+    syncs = [r for r in records if r["type"] == "sync"]
+    assert [s["which"] for s in syncs] == ["start", "end"]
+    first_touch = next(r for r in records if r["type"] == "touch_start")
+    assert syncs[0]["t"] == 0.0 and syncs[0]["flashes"][-1][1] < first_touch["t"]
+    goodbye_end = next(r for r in records if r["type"] == "behavior_end" and r["role"] == "goodbye")
+    assert syncs[1]["t"] >= goodbye_end["t"]
+    assert len(syncs[0]["flashes"]) == 3
+    sync_ends = [r for r in records if r["type"] == "behavior_end" and r["role"] == "sync"]
+    assert [r["outcome"] for r in sync_ends] == ["completed", "completed"]
+    # nothing but the sync runs before the first touch (spec §5 rule 1, study-mode exception)
+    before = [r for r in records if r["type"] == "behavior_start" and r["t"] < first_touch["t"]]
+    assert [r["role"] for r in before] == ["sync"]
+
+
+def test_no_sync_outside_study_mode(tmp_path: Path) -> None:
+    records = list(read_log(run_session(tmp_path, study=StudyInfo())))
+    assert not [r for r in records if r["type"] == "sync"]
+    assert records[0]["participant_id"] is None
+
+
+def test_no_name_anywhere_when_none_given(tmp_path: Path) -> None:
+    path = run_session(tmp_path, study=StudyInfo(), name="session.jsonl")
+    text = path.read_text()
+    for word in ('name": "Emma', "participant_name", "child_name"):
+        assert word not in text
+    head = json.loads(text.splitlines()[0])
+    assert head["participant_id"] is None and head["experimenter"] is None
+
+
+@pytest.mark.parametrize("bad", ["Emma", "Emma Smith", "", "P 07", "x" * 41])
+def test_name_like_participant_ids_are_refused(bad: str) -> None:
+    with pytest.raises(StudyError):
+        StudyInfo(participant_id=bad)
+
+
+def test_study_mode_needs_a_participant() -> None:
+    with pytest.raises(StudyError):
+        StudyInfo(study_mode=True)
+
+
+def test_logs_are_never_overwritten(tmp_path: Path) -> None:
+    first = run_session(tmp_path, name="same.jsonl")
+    before = first.read_bytes()
+    second = run_session(tmp_path, name="same.jsonl")
+    assert second != first and second.exists()
+    assert first.read_bytes() == before
+    assert second.name == "same-2.jsonl"
+
+
+def test_cause_only_for_written_events(tmp_path: Path) -> None:
+    log = SessionLog(tmp_path / "x.jsonl", wall_clock=lambda: "2026-01-01T00:00:00.000+01:00")
+    log.open()
+    a = Event(0.0, "touch_end", {"duration": 2.0})
+    log.write(a)
+    rec = log.write(Event(0.5, "behavior_start", {"id": 1}, cause=a))
+    orphan = log.write(Event(0.6, "behavior_start", {"id": 2}, cause=Event(0.0, "x")))
+    log.close()
+    assert rec["cause"] == 0 and "cause" not in orphan
+    assert rec["wall"] == "2026-01-01T00:00:00.000+01:00"
+
+
+def test_log_cut_at_any_byte_is_read(tmp_path: Path) -> None:
+    path = run_session(tmp_path, scenario="taps")
+    data = path.read_bytes()
+    full = list(read_log(path))
+    rng = random.Random(5)
+    cuts = [rng.randrange(1, len(data)) for _ in range(40)] + [len(data) - 1, 1]
+    for cut in cuts:
+        part = tmp_path / f"cut{cut}.jsonl"
+        part.write_bytes(data[:cut])
+        got = list(read_log(part))
+        assert got == full[: len(got)]
+        assert len(got) >= data[:cut].count(b"\n") - 1
+        session = load_session(part)  # every reader builds on read_log
+        assert session.end_reason in ("truncated", full[-1]["reason"])
