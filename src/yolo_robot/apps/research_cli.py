@@ -1,0 +1,202 @@
+"""Research commands: ``export``, ``report``, ``replay``, ``participants``, and the study
+options of ``simulate`` (``--participant --condition --experimenter --study-mode``).
+
+Everything heavy (pympi-ling, matplotlib) is imported inside the command functions, so
+registering these commands costs nothing at start-up.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+_TARGETS = ("elan", "boris", "csv", "bids")
+
+
+def register(sub: Any) -> None:
+    _extend_simulate(sub)
+
+    e = sub.add_parser(
+        "export",
+        help="export session logs for ELAN, BORIS, R/pandas (CSV) or BIDS",
+        description="Convert session logs into annotation files a coder or analyst opens.",
+    )
+    e.add_argument("logs", nargs="+", metavar="LOG", help="session log(s) (.jsonl)")
+    e.add_argument("--to", required=True, choices=_TARGETS, help="the format to write")
+    e.add_argument(
+        "--out",
+        default=None,
+        help="folder for the files (default: beside the log, or beside the video with --video)",
+    )
+    e.add_argument(
+        "--video",
+        default=None,
+        help="the session's video, linked from the ELAN file and named in BORIS",
+    )
+    e.add_argument(
+        "--offset", type=float, default=0.0, help="video time (s) at session time 0 (default 0)"
+    )
+    e.add_argument(
+        "--sync-marks",
+        type=float,
+        nargs=2,
+        default=None,
+        metavar=("START", "END"),
+        help="video times (s) of the first flash of the start and end sync "
+        "patterns: sets offset and drift (overrides --offset)",
+    )
+    e.add_argument("--force", action="store_true", help="replace existing output files")
+    e.set_defaults(func=cmd_export)
+
+    r = sub.add_parser(
+        "report",
+        help="an offline HTML report of session logs (timelines and figures)",
+        description="Write report.html (no network needed to view it) with a timeline and "
+        "the usual figures per session, and the same figures by condition.",
+    )
+    r.add_argument("logs", nargs="+", metavar="LOG")
+    r.add_argument("--out", default="report", help="output folder (default: ./report)")
+    r.set_defaults(func=cmd_report)
+
+    p = sub.add_parser("replay", help="print a recorded session as it happened, in time")
+    p.add_argument("log", metavar="LOG")
+    p.add_argument("--speed", type=float, default=1.0, help="times faster than real (default 1)")
+    p.add_argument("--fast", action="store_true", help="no waiting: print everything at once")
+    p.set_defaults(func=cmd_replay)
+
+    q = sub.add_parser("participants", help="list or delete participants' session logs")
+    qsub = q.add_subparsers(dest="participants_command", metavar="ACTION", required=True)
+    ql = qsub.add_parser("list", help="participants with logs, and how many sessions each")
+    ql.add_argument("--logs", default="logs", help="the log folder (default: ./logs)")
+    ql.set_defaults(func=cmd_participants_list)
+    qd = qsub.add_parser("delete", help="delete every session log of one participant")
+    qd.add_argument("participant", help="the participant id (e.g. P07)")
+    qd.add_argument("--logs", default="logs", help="the log folder (default: ./logs)")
+    qd.add_argument("--yes", action="store_true", help="delete without asking")
+    qd.set_defaults(func=cmd_participants_delete)
+
+
+# -- simulate: study options ------------------------------------------------------------
+def _extend_simulate(sub: Any) -> None:
+    from yolo_robot.apps import simulate_cli
+
+    sim = sub.choices.get("simulate")
+    if sim is None:
+        return
+    g = sim.add_argument_group("study", "metadata for research sessions (codes, never names)")
+    g.add_argument("--participant", default=None, help="pseudonymous participant id, e.g. P07")
+    g.add_argument("--condition", default=None, help="study condition, e.g. contrast-first")
+    g.add_argument("--experimenter", default=None, help="experimenter code, e.g. E2")
+    g.add_argument(
+        "--study-mode",
+        action="store_true",
+        help="a study session: participant required, sync flashes on, log under "
+        "logs/<participant>/",
+    )
+    g.add_argument(
+        "--sync",
+        dest="sync",
+        action="store_true",
+        default=None,
+        help="flash the video-sync pattern at start and end",
+    )
+    g.add_argument(
+        "--no-sync", dest="sync", action="store_false", help="no sync flashes, even in study mode"
+    )
+    if _study_hook not in simulate_cli.SESSION_HOOKS:
+        simulate_cli.SESSION_HOOKS.append(_study_hook)
+
+
+def _study_hook(args: argparse.Namespace) -> dict[str, Any]:
+    """Turn the study options into Session settings (see simulate_cli.SESSION_HOOKS)."""
+    from yolo_robot.research.study import StudyInfo, study_log_path
+    from yolo_robot.research.sync import SyncFlash
+    from yolo_robot.session import new_session_id
+
+    info = StudyInfo(
+        participant_id=getattr(args, "participant", None),
+        condition=getattr(args, "condition", None),
+        experimenter=getattr(args, "experimenter", None),
+        study_mode=bool(getattr(args, "study_mode", False)),
+        sync=getattr(args, "sync", None),
+    )
+    session_id = new_session_id()
+    options: dict[str, Any] = {"session_id": session_id, "metadata": info.header()}
+    if info.sync_on:
+        options["sync"] = SyncFlash()
+    character = str(getattr(args, "character", "") or "")
+    if info.study_mode and character.endswith(".toml"):
+        # a path can hold a user name (/home/<name>/...): keep only the file name
+        options["metadata"]["character_source"] = Path(character).name
+    if args.log is None and (info.study_mode or info.participant_id is not None):
+        args.log = str(study_log_path(info.participant_id, session_id))
+    return options
+
+
+# -- commands ---------------------------------------------------------------------------
+def cmd_export(args: argparse.Namespace) -> int:
+    from yolo_robot.research.exports import export_logs
+
+    written = export_logs(
+        [Path(p) for p in args.logs],
+        args.to,
+        out=Path(args.out) if args.out else None,
+        video=Path(args.video) if args.video else None,
+        offset=args.offset,
+        sync_marks=tuple(args.sync_marks) if args.sync_marks else None,
+        force=args.force,
+    )
+    for path in written:
+        print(path)
+    return 0
+
+
+def cmd_report(args: argparse.Namespace) -> int:
+    from yolo_robot.research.report import write_report
+
+    path = write_report([Path(p) for p in args.logs], Path(args.out))
+    print(f"report written to {path}")
+    return 0
+
+
+def cmd_replay(args: argparse.Namespace) -> int:
+    from yolo_robot.log import format_event
+    from yolo_robot.research.replay import replay
+
+    replay(
+        Path(args.log),
+        lambda r: print(format_event(r), flush=True),
+        speed=args.speed,
+        fast=args.fast,
+    )
+    return 0
+
+
+def cmd_participants_list(args: argparse.Namespace) -> int:
+    from yolo_robot.research.participants import find_sessions_by_participant
+
+    found = find_sessions_by_participant(Path(args.logs))
+    for pid, paths in sorted(found.items()):
+        print(f"{pid or '(none)':12s}  {len(paths)} session(s)")
+    return 0
+
+
+def cmd_participants_delete(args: argparse.Namespace) -> int:
+    from yolo_robot.research.participants import delete_participant, participant_files
+
+    files = participant_files(Path(args.logs), args.participant)
+    if not files:
+        print(f"no files of participant {args.participant} under {args.logs}")
+        return 0
+    for f in files:
+        print(f"  {f}")
+    if not args.yes:
+        answer = input(f"delete these {len(files)} file(s)? [y/N] ")
+        if answer.strip().lower() not in ("y", "yes"):
+            print("nothing deleted")
+            return 1
+    deleted = delete_participant(Path(args.logs), args.participant)
+    print(f"deleted {len(deleted)} file(s) of participant {args.participant}", file=sys.stderr)
+    return 0

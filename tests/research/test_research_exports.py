@@ -1,0 +1,206 @@
+"""Every export read back by the tool's own reader and compared with the log itself."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+from typing import Any
+
+import pytest
+from research_helpers import run_session
+
+from yolo_robot.apps.cli import main
+from yolo_robot.log import read_log
+from yolo_robot.research.elan import check_eaf
+from yolo_robot.research.exports import (
+    BORIS_COLUMNS,
+    CSV_COLUMNS,
+    ExportError,
+    check_boris,
+    export_logs,
+)
+from yolo_robot.research.model import VideoSync, load_session
+
+
+@pytest.fixture(scope="module")
+def log(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    return run_session(tmp_path_factory.mktemp("exp"), "football", seed=4)
+
+
+def _raw(log: Path) -> list[dict[str, Any]]:
+    return list(read_log(log))
+
+
+def _raw_touches(records: list[dict[str, Any]]) -> list[tuple[float, float]]:
+    """(start, end) of each touch, straight from the events."""
+    starts = [r["t"] for r in records if r["type"] == "touch_start"]
+    ends = [r["t"] for r in records if r["type"] == "touch_end"]
+    return list(zip(starts, ends, strict=True))
+
+
+def _raw_behaviours(records: list[dict[str, Any]]) -> list[tuple[float, float, str, str]]:
+    ends = {r["id"]: r["t"] for r in records if r["type"] == "behavior_end"}
+    return [
+        (r["t"], ends[r["id"]], r["name"], r["role"])
+        for r in records
+        if r["type"] == "behavior_start" and r["role"] != "sync"
+    ]
+
+
+def test_csv_is_tidy_and_matches_the_log(log: Path, tmp_path: Path) -> None:
+    (out,) = export_logs([log], "csv", out=tmp_path, offset=2.5)
+    with out.open(newline="") as f:
+        reader = csv.DictReader(f)
+        assert tuple(reader.fieldnames or ()) == CSV_COLUMNS
+        rows = list(reader)
+    records = _raw(log)
+    head = records[0]
+    assert {(r["participant"], r["session"], r["condition"]) for r in rows} == {
+        (head["participant_id"], head["session_id"], head["condition"])
+    }
+    touches = [
+        v
+        for r in rows
+        if r["tier"] == "touch"
+        for v in (float(r["onset"]), float(r["onset"]) + float(r["duration"]))
+    ]
+    expected = [v + 2.5 for pair in _raw_touches(records) for v in pair]
+    assert touches == pytest.approx(expected, abs=1e-3)
+    behaviours = [
+        (float(r["onset"]), r["value"], r["role"], r["technique"])
+        for r in rows
+        if r["tier"] == "behaviour"
+    ]
+    raw = _raw_behaviours(records)
+    assert [(b[1], b[2]) for b in behaviours] == [(b[2], b[3]) for b in raw]
+    assert [b[0] for b in behaviours] == pytest.approx([b[0] + 2.5 for b in raw], abs=1e-3)
+    techniques = [r.get("technique", "") for r in records if r["type"] == "behavior_start"]
+    assert sorted(b[3] for b in behaviours if b[3]) == sorted(t for t in techniques if t)
+    shapes = [r["value"] for r in rows if r["tier"] == "shape"]
+    assert shapes == [r["shape"] for r in records if r["type"] == "shape"]
+    phases = [r["value"] for r in rows if r["tier"] == "phase"]
+    assert phases == [r["phase"] for r in records if r["type"] == "phase"]
+
+
+def test_bids_events(log: Path, tmp_path: Path) -> None:
+    tsv, sidecar = export_logs([log], "bids", out=tmp_path)
+    assert tsv.name.startswith("sub-P07_ses-") and tsv.name.endswith("_task-yolostory_events.tsv")
+    with tsv.open(newline="") as f:
+        rows = list(csv.DictReader(f, delimiter="\t"))
+    assert list(rows[0])[:3] == ["onset", "duration", "trial_type"]
+    onsets = [float(r["onset"]) for r in rows]
+    assert onsets == sorted(onsets)
+    assert all(v != "" for r in rows for v in r.values())  # BIDS: n/a, never empty
+    desc = json.loads(sidecar.read_text())
+    assert set(rows[0]) - {"onset", "duration"} <= set(desc)
+    assert sum(r["trial_type"] == "touch" for r in rows) == len(_raw_touches(_raw(log)))
+
+
+def test_boris_passes_the_import_check_and_pairs_states(log: Path, tmp_path: Path) -> None:
+    (out,) = export_logs([log], "boris", out=tmp_path)
+    assert check_boris(out) == []
+    with out.open(newline="") as f:
+        rows = list(csv.reader(f, delimiter="\t"))
+    assert tuple(rows[0]) == BORIS_COLUMNS
+    body = rows[1:]
+    touch = [(float(r[0]), r[5]) for r in body if r[1] == "child" and r[2] == "touch"]
+    expected = []
+    for a, b in _raw_touches(_raw(log)):
+        expected += [(a, "START"), (b, "STOP")]
+    assert touch == expected
+    robot = [r for r in body if r[1] == "robot" and r[2] != "sync"]
+    assert sum(r[5] == "START" for r in robot) == len(_raw_behaviours(_raw(log)))
+    assert sum(r[5] == "POINT" for r in body) == 6  # 3 flashes at start, 3 at the end
+
+
+def test_boris_check_catches_problems(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.tsv"
+    bad.write_text(
+        "\t".join(BORIS_COLUMNS)
+        + "\n1.0\tchild\ttouch\t\t\tSTART\n0.5\tchild\ttouch\t\t\tSTART\nx\tc\tt\t\t\tSTOP\n"
+    )
+    problems = check_boris(bad)
+    assert any("before" in p for p in problems)
+    assert any("started again" in p for p in problems)
+    assert any("not a number" in p for p in problems)
+    assert any("never stopped" in p for p in problems)
+
+
+def test_elan_read_back_by_pympi(log: Path, tmp_path: Path) -> None:
+    from pympi.Elan import Eaf
+
+    video = tmp_path / "P07-session.mp4"
+    video.write_bytes(b"")
+    (out,) = export_logs([log], "elan", video=video, offset=12.345)
+    assert out == tmp_path / "P07-session.eaf"  # next to the video
+    assert check_eaf(out) == []
+    eaf = Eaf(str(out))
+    assert set(eaf.get_tier_names()) == {
+        "robot behaviour",
+        "robot role",
+        "robot technique",
+        "child touch",
+        "shape",
+        "phase",
+        "sync",
+    }
+    (linked,) = eaf.get_linked_files()
+    assert linked["MEDIA_URL"] == video.resolve().as_uri()
+    records = _raw(log)
+    touches = sorted(eaf.get_annotation_data_for_tier("child touch"))
+    expected = [
+        (round((a + 12.345) * 1000), round((b + 12.345) * 1000)) for a, b in _raw_touches(records)
+    ]
+    assert [(a, b) for a, b, _ in touches] == expected
+    assert all(isinstance(a, int) for a, _, _ in touches)
+    behaviours = sorted(eaf.get_annotation_data_for_tier("robot behaviour"))
+    raw = _raw_behaviours(records)
+    assert [v for _, _, v in behaviours] == [b[2] for b in raw]
+    roles = sorted(eaf.get_ref_annotation_data_for_tier("robot role"))
+    assert [r[2] for r in roles] == [b[3] for b in raw]
+    techniques = [r[2] for r in eaf.get_ref_annotation_data_for_tier("robot technique")]
+    assert sorted(techniques) == sorted(
+        r["technique"] for r in records if r["type"] == "behavior_start" and "technique" in r
+    )
+    flashes = sorted(eaf.get_annotation_data_for_tier("sync"))
+    syncs = [r for r in records if r["type"] == "sync"]
+    assert [a for a, _, _ in flashes] == [
+        round((f[0] + 12.345) * 1000) for s in syncs for f in s["flashes"]
+    ]
+
+
+def test_elan_check_catches_problems(log: Path, tmp_path: Path) -> None:
+    (out,) = export_logs([log], "elan", out=tmp_path)
+    text = out.read_text()
+    broken = tmp_path / "broken.eaf"
+    broken.write_text(
+        text.replace('LINGUISTIC_TYPE_REF="yolo-interval"', 'LINGUISTIC_TYPE_REF="x"', 1)
+    )
+    assert any("LINGUISTIC_TYPE_REF" in p for p in check_eaf(broken))
+    broken.write_text(text.replace('TIME_SLOT_ID="ts2"', 'TIME_SLOT_ID="ts3"', 1))
+    assert any("duplicate" in p for p in check_eaf(broken))
+
+
+def test_sync_marks_give_offset_and_drift(log: Path) -> None:
+    session = load_session(log)
+    starts = [iv.onset for iv in session.tier("sync") if iv.detail["flash"] == 1]
+    sync = VideoSync.from_marks(session, 10.0, 10.0 + (starts[1] - starts[0]) * 1.001)
+    assert sync(starts[0]) == pytest.approx(10.0)
+    assert sync.scale == pytest.approx(1.001)
+
+
+def test_exports_do_not_replace_files(log: Path, tmp_path: Path) -> None:
+    (out,) = export_logs([log], "csv", out=tmp_path)
+    out.write_text("coder's edits")
+    with pytest.raises(ExportError):
+        export_logs([log], "csv", out=tmp_path)
+    assert out.read_text() == "coder's edits"
+    export_logs([log], "csv", out=tmp_path, force=True)
+    assert out.read_text() != "coder's edits"
+
+
+def test_export_command(log: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["export", str(log), "--to", "boris", "--out", str(tmp_path)]) == 0
+    assert capsys.readouterr().out.strip().endswith(".boris.tsv")
+    assert main(["export", str(log), "--to", "boris", "--out", str(tmp_path)]) == 1
