@@ -1,0 +1,83 @@
+"""Replay in time, and deleting one participant's data (and nobody else's)."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+from research_helpers import run_session
+
+from yolo_robot.apps.cli import main
+from yolo_robot.log import read_log
+from yolo_robot.research.participants import (
+    delete_participant,
+    find_sessions_by_participant,
+    participant_files,
+)
+from yolo_robot.research.replay import replay, replay_timed
+from yolo_robot.research.study import StudyInfo
+
+
+class FakeTime:
+    def __init__(self) -> None:
+        self.now = 100.0
+        self.slept: list[float] = []
+
+    def clock(self) -> float:
+        return self.now
+
+    def sleep(self, s: float) -> None:
+        self.slept.append(s)
+        self.now += s
+
+
+def test_replay_waits_until_each_event_is_due() -> None:
+    records = [{"t": 0.0, "type": "a"}, {"t": 1.0, "type": "b"}, {"t": 3.0, "type": "c"}]
+    ft = FakeTime()
+    got = list(replay_timed(records, speed=2.0, sleep=ft.sleep, clock=ft.clock))
+    assert got == records
+    assert ft.slept == pytest.approx([0.5, 1.0])
+    ft2 = FakeTime()
+    assert list(replay_timed(records, fast=True, sleep=ft2.sleep, clock=ft2.clock)) == records
+    assert ft2.slept == []
+
+
+def test_replay_command_prints_the_session(
+    shipped_logs: list[Path], capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["replay", str(shipped_logs[1]), "--fast"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert len(lines) == len(list(read_log(shipped_logs[1])))
+    assert any("touch" in line for line in lines)
+
+
+def test_replay_function_for_the_panel(shipped_logs: list[Path]) -> None:
+    seen: list[str] = []
+    n = replay(shipped_logs[0], lambda r: seen.append(r["type"]), fast=True)
+    assert n == len(seen) and seen[0] == "session_start"
+
+
+def test_delete_a_participant(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    logs = tmp_path / "logs"
+    (logs / "P01").mkdir(parents=True)
+    (logs / "P02").mkdir(parents=True)
+    a = run_session(logs / "P01", "taps", study=StudyInfo("P01", study_mode=True))
+    b = run_session(logs / "P02", "taps", study=StudyInfo("P02", study_mode=True))
+    stray = run_session(logs, "taps", study=StudyInfo("P01"), name="elsewhere.jsonl")
+    assert main(["export", str(a), "--to", "csv"]) == 0
+    assert main(["export", str(a), "--to", "bids"]) == 0
+    found = find_sessions_by_participant(logs)
+    assert sorted(found["P01"]) == sorted([a, stray]) and found["P02"] == [b]
+    doomed = participant_files(logs, "P01")
+    assert a.with_suffix(".csv") in doomed and any(p.name.startswith("sub-P01") for p in doomed)
+    assert main(["participants", "delete", "P01", "--logs", str(logs), "--yes"]) == 0
+    assert not a.exists() and not stray.exists() and not (logs / "P01").exists()
+    assert b.exists()
+    assert "P01" not in find_sessions_by_participant(logs)
+    assert not list(logs.rglob("*P01*"))
+    capsys.readouterr()
+    assert main(["participants", "list", "--logs", str(logs)]) == 0
+    assert "P02" in capsys.readouterr().out
+    shutil.rmtree(logs)
+    assert delete_participant(tmp_path, "P02") == []
