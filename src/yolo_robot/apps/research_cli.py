@@ -105,11 +105,11 @@ def _extend_simulate(sub: Any) -> None:
     g.add_argument(
         "--no-sync", dest="sync", action="store_false", help="no sync flashes, even in study mode"
     )
-    if _study_hook not in simulate_cli.SESSION_HOOKS:
-        simulate_cli.SESSION_HOOKS.append(_study_hook)
+    if study_session_options not in simulate_cli.SESSION_HOOKS:
+        simulate_cli.SESSION_HOOKS.append(study_session_options)
 
 
-def _study_hook(args: argparse.Namespace) -> dict[str, Any]:
+def study_session_options(args: argparse.Namespace) -> dict[str, Any]:
     """Turn the study options into Session settings (see simulate_cli.SESSION_HOOKS)."""
     from yolo_robot.research.study import StudyInfo, study_log_path
     from yolo_robot.research.sync import SyncFlash
