@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import random
+import re
 from datetime import datetime
 from pathlib import Path
 
@@ -141,3 +142,27 @@ def test_log_cut_at_any_byte_is_read(tmp_path: Path) -> None:
         assert len(got) >= data[:cut].count(b"\n") - 1
         session = load_session(part)  # every reader builds on read_log
         assert session.end_reason in ("truncated", full[-1]["reason"])
+
+
+def test_every_field_and_type_is_documented(shipped_logs: list[Path]) -> None:
+    doc = (Path(__file__).parents[2] / "docs" / "log-schema.md").read_text()
+    documented = set(re.findall(r"`([a-z_]+)`", doc))
+    for log in shipped_logs:
+        for r in read_log(log):
+            assert r["type"] in documented, r["type"]
+            missing = set(r) - documented
+            assert not missing, (r["type"], missing)
+
+
+def test_no_free_text_when_no_participant_given(tmp_path: Path) -> None:
+    """Without study options, no field can carry a person's name: all are null or known."""
+    path = run_session(tmp_path, study=StudyInfo(), name="anon.jsonl")
+    head = next(read_log(path))
+    assert all(head[k] is None for k in ("participant_id", "condition", "experimenter"))
+    allowed_free = {"wall", "started_at", "session_id", "software", "versions", "message"}
+    words = {"session_start", "sync", "touch_start", "touch_end", "shape", "phase"}
+    for r in read_log(path):
+        for k, v in r.items():
+            if isinstance(v, str) and k not in allowed_free:
+                assert re.fullmatch(r"[a-z0-9_.\[\]+()#,-]+", v.lower()), (k, v)
+        assert r["type"] in words | {"behavior_start", "behavior_end", "story_end", "session_end"}
