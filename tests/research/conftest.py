@@ -5,8 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from research_helpers import run_session
 
+from tests.research.research_helpers import run_session
 from yolo_robot.research.study import StudyInfo
 
 

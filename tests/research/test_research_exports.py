@@ -8,8 +8,8 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-from research_helpers import run_session
 
+from tests.research.research_helpers import run_session
 from yolo_robot.apps.cli import main
 from yolo_robot.log import read_log
 from yolo_robot.research.elan import check_eaf

@@ -9,8 +9,8 @@ from datetime import datetime
 from pathlib import Path
 
 import pytest
-from research_helpers import run_session
 
+from tests.research.research_helpers import run_session
 from yolo_robot.log import SCHEMA_VERSION, SessionLog, read_log
 from yolo_robot.planner import Event
 from yolo_robot.research.model import load_session

@@ -6,8 +6,8 @@ import shutil
 from pathlib import Path
 
 import pytest
-from research_helpers import run_session
 
+from tests.research.research_helpers import run_session
 from yolo_robot.apps.cli import main
 from yolo_robot.log import read_log
 from yolo_robot.research.participants import (

@@ -19,6 +19,7 @@ from yolo_robot.errors import YoloError
 
 COMMAND_MODULES: tuple[str, ...] = (
     "yolo_robot.apps.simulate_cli",
+    "yolo_robot.apps.robot_cli",
     "yolo_robot.apps.research_cli",
 )
 
