@@ -26,6 +26,9 @@ def shared_dir() -> Path:
     return Path(os.environ.get("YOLO_SHARED_DIR", REPO.parent / "shared"))
 
 
+_PER_RUN = frozenset({"seq", "wall", "session_id", "started_at"})
+
+
 @dataclass
 class Played:
     session: Session
@@ -34,6 +37,13 @@ class Played:
 
     @property
     def events(self) -> list[dict[str, Any]]:
+        """The logged events without what differs between identical runs or only numbers
+        them (schema 2's ``seq``, ``wall``, ``session_id``, ``started_at``; tested in
+        tests/research); ``records`` has them all."""
+        return [{k: v for k, v in r.items() if k not in _PER_RUN} for r in self.session.log.records]
+
+    @property
+    def records(self) -> list[dict[str, Any]]:
         return self.session.log.records
 
     def of(self, type_: str, **match: Any) -> list[dict[str, Any]]:
