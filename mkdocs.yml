@@ -12,6 +12,7 @@ nav:
   - New behaviour kinds: extending.md
   - Event hooks: hooks.md
   - Build and run the robot: robot.md
+  - Running a study: study.md
   - Session log schema: log-schema.md
   - API reference: api.md
 plugins:
