@@ -35,6 +35,7 @@ __all__ = ["HOOK_EVENTS", "Hook", "HookEvent", "Hooks"]
 #: The event types a hook can be registered for (the session log's event types).
 HOOK_EVENTS: tuple[str, ...] = (
     "session_start",
+    "sync",
     "touch_start",
     "touch_end",
     "shape",
