@@ -8,10 +8,11 @@ how late it woke, so the loop's timing can be measured.
 
 from __future__ import annotations
 
+import threading
 import time
 from abc import ABC, abstractmethod
 
-__all__ = ["Clock", "RealClock", "VirtualClock"]
+__all__ = ["AdjustableClock", "Clock", "RealClock", "VirtualClock"]
 
 
 class Clock(ABC):
@@ -69,3 +70,95 @@ class RealClock(Clock):
         if delay > 0:
             time.sleep(delay)
         return max(0.0, self.now() - t) / self.speed
+
+
+class AdjustableClock(Clock):
+    """A real clock whose speed can change and which can pause, from any thread.
+
+    The web panel needs this: a person watching the simulator wants 1×, 2× or 10× and a
+    pause without restarting the story. Session time stays continuous across every change
+    (it never jumps), and a paused clock holds the loop in ``wait_until`` without spinning.
+    ``interrupt`` lets a waiting loop go at once, so a STOP is seen even while paused.
+    """
+
+    name = "real"
+
+    def __init__(self, speed: float = 1.0, *, paused: bool = False) -> None:
+        _check_speed(speed)
+        self._cond = threading.Condition()
+        self._speed = float(speed)
+        self._paused = paused
+        self._base_t = 0.0
+        self._base_wall = time.monotonic()
+        self._interrupted = False
+
+    def _now(self) -> float:
+        if self._paused:
+            return self._base_t
+        return self._base_t + (time.monotonic() - self._base_wall) * self._speed
+
+    def _rebase(self) -> None:
+        self._base_t = self._now()
+        self._base_wall = time.monotonic()
+
+    def start(self) -> None:
+        with self._cond:
+            self._base_t = 0.0
+            self._base_wall = time.monotonic()
+            self._cond.notify_all()
+
+    def now(self) -> float:
+        with self._cond:
+            return self._now()
+
+    @property
+    def speed(self) -> float:
+        return self._speed
+
+    @property
+    def paused(self) -> bool:
+        return self._paused
+
+    def set_speed(self, speed: float) -> None:
+        _check_speed(speed)
+        with self._cond:
+            self._rebase()
+            self._speed = float(speed)
+            self._cond.notify_all()
+
+    def pause(self) -> None:
+        with self._cond:
+            self._rebase()
+            self._paused = True
+            self._cond.notify_all()
+
+    def resume(self) -> None:
+        with self._cond:
+            self._rebase()
+            self._paused = False
+            self._cond.notify_all()
+
+    def interrupt(self) -> None:
+        """Make the current (or next) ``wait_until`` return at once, once."""
+        with self._cond:
+            self._interrupted = True
+            self._cond.notify_all()
+
+    def wait_until(self, t: float) -> float:
+        with self._cond:
+            while True:
+                if self._interrupted:
+                    self._interrupted = False
+                    return 0.0
+                now = self._now()
+                if now >= t:
+                    return (now - t) / self._speed
+                if self._paused:
+                    self._cond.wait()
+                else:
+                    self._cond.wait((t - now) / self._speed)
+
+
+def _check_speed(speed: float) -> None:
+    if not (isinstance(speed, int | float) and 0 < speed < float("inf")):
+        raise ValueError("clock speed must be a finite number > 0")

@@ -102,6 +102,8 @@ class Session:
         self._calls: queue.SimpleQueue[Callable[[], None]] = queue.SimpleQueue()
         self._light: LightState | None = None
         self.wheels: WheelCommand = wheel_command(0, 0, 0)
+        #: What the body reported in the latest tick (a live sensor view reads it).
+        self.sensors = Sensors()
 
     # -- control from other threads -------------------------------------------------------
     def request_stop(self, reason: str = "stop") -> None:
@@ -196,6 +198,7 @@ class Session:
                 break
         self.body.advance(t)
         sensors = Sensors(self.body.touch.is_touched(), self.body.optical.read_motion())
+        self.sensors = sensors
         decision = self.planner.tick(t, sensors)
         self.wheels = wheel_command(decision.motion.x, decision.motion.y, decision.motion.speed)
         self.body.wheels.drive(self.wheels)
