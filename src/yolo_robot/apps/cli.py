@@ -17,7 +17,7 @@ from collections.abc import Callable, Sequence
 from yolo_robot import __version__
 from yolo_robot.errors import YoloError
 
-COMMAND_MODULES: tuple[str, ...] = ("yolo_robot.apps.simulate_cli",)
+COMMAND_MODULES: tuple[str, ...] = ("yolo_robot.apps.simulate_cli", "yolo_robot.apps.web_cli")
 
 
 def build_parser() -> argparse.ArgumentParser:

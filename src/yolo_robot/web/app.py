@@ -1,0 +1,272 @@
+"""The ASGI app of the panel: the page, a small HTTP API and the state WebSocket.
+
+``create_app(controller)`` works for any controller, so the simulator (``yolo-robot sim``)
+and a real robot's panel (``yolo-robot run --panel``) serve the same page.
+
+Each WebSocket has a sender task that streams the controller's latest snapshot at a fixed
+frame rate. It only ever reads the newest snapshot, so a slow client skips frames instead
+of queueing them, and the session thread never waits for any client.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import hmac
+import ipaddress
+import json
+from collections.abc import AsyncIterator, Iterable
+from contextlib import asynccontextmanager
+from http.cookies import SimpleCookie
+from importlib import resources
+from typing import Any
+from urllib.parse import parse_qs, urlsplit
+
+from starlette.applications import Starlette
+from starlette.requests import Request
+from starlette.responses import HTMLResponse, JSONResponse, PlainTextResponse, Response
+from starlette.routing import Mount, Route, WebSocketRoute
+from starlette.staticfiles import StaticFiles
+from starlette.types import ASGIApp, Receive, Scope, Send
+from starlette.websockets import WebSocket, WebSocketDisconnect
+
+from yolo_robot.web.controller import PanelController
+from yolo_robot.web.protocol import ProtocolError, error_reply, handle, parse_message
+
+__all__ = ["DEFAULT_FRAME_RATE", "LOOPBACK_HOSTS", "TOKEN_COOKIE", "create_app", "is_loopback"]
+
+#: State frames per second sent to each page (the control loop runs at its own rate).
+DEFAULT_FRAME_RATE = 60.0
+#: When nothing changes (stopped, paused), a frame this often keeps the page's clock honest.
+HEARTBEAT_SECONDS = 0.5
+TOKEN_COOKIE = "yolo_token"
+LOOPBACK_HOSTS = ("127.0.0.1", "localhost", "::1")
+#: Events a newly connected page gets from before it connected.
+BACKLOG_EVENTS = 200
+
+
+def is_loopback(host: str) -> bool:
+    """True for addresses only this machine can reach (no token needed there)."""
+    if host == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(host.strip("[]")).is_loopback
+    except ValueError:
+        return False
+
+
+def _host_name(host_header: str) -> str:
+    """The host of a Host header or URL netloc, without port; IPv6 without brackets."""
+    h = host_header.strip().lower()
+    if h.startswith("["):
+        return h[1 : h.find("]")] if "]" in h else h
+    return h.rsplit(":", 1)[0] if h.count(":") == 1 else h
+
+
+class Guard:
+    """Checks every HTTP request and WebSocket before the app sees it.
+
+    - Host must be one we serve under (stops DNS-rebinding pages from reaching a loopback
+      panel);
+    - a WebSocket or a state-changing request from another origin is refused (WebSockets
+      have no same-origin rule of their own, so any web page could otherwise drive the robot);
+    - with a token, each request carries it (``?token=`` or the cookie set by the page).
+    """
+
+    def __init__(
+        self, app: ASGIApp, token: str | None, allowed_hosts: Iterable[str] | None
+    ) -> None:
+        self.app = app
+        self.token = token
+        self.allowed = None if allowed_hosts is None else {h.lower() for h in allowed_hosts}
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] not in ("http", "websocket"):
+            await self.app(scope, receive, send)
+            return
+        headers = {k.decode("latin-1"): v.decode("latin-1") for k, v in scope["headers"]}
+        problem = self._problem(scope, headers)
+        if problem is None:
+            await self.app(scope, receive, send)
+        elif scope["type"] == "websocket":
+            await send({"type": "websocket.close", "code": 1008, "reason": problem})
+        else:
+            await PlainTextResponse(problem, status_code=403)(scope, receive, send)
+
+    def _problem(self, scope: Scope, headers: dict[str, str]) -> str | None:
+        host = headers.get("host", "")
+        if self.allowed is not None and _host_name(host) not in self.allowed:
+            return "unknown host"
+        origin = headers.get("origin")
+        unsafe = scope["type"] == "websocket" or scope.get("method") not in ("GET", "HEAD")
+        if unsafe and origin is not None and urlsplit(origin).netloc.lower() != host.lower():
+            return "cross-origin request refused"
+        if self.token is not None and not self._has_token(scope, headers):
+            return "access token missing or wrong: open the URL printed by the server"
+        return None
+
+    def _has_token(self, scope: Scope, headers: dict[str, str]) -> bool:
+        assert self.token is not None
+        query = parse_qs(scope.get("query_string", b"").decode("latin-1"))
+        candidates = list(query.get("token", []))
+        if "cookie" in headers:
+            cookie: SimpleCookie = SimpleCookie()
+            with contextlib.suppress(Exception):  # a malformed cookie is just no token
+                cookie.load(headers["cookie"])
+            if TOKEN_COOKIE in cookie:
+                candidates.append(cookie[TOKEN_COOKIE].value)
+        return any(hmac.compare_digest(c.encode(), self.token.encode()) for c in candidates)
+
+
+def _index_html() -> str:
+    return (resources.files("yolo_robot.web") / "static" / "index.html").read_text("utf-8")
+
+
+def create_app(
+    controller: PanelController,
+    *,
+    token: str | None = None,
+    allowed_hosts: Iterable[str] | None = LOOPBACK_HOSTS,
+    frame_rate: float = DEFAULT_FRAME_RATE,
+    title: str = "YOLO",
+) -> ASGIApp:
+    """The panel app for one controller.
+
+    ``allowed_hosts=None`` accepts any Host header (only sensible with a token);
+    ``token`` is required on every request when given.
+    """
+    if not frame_rate > 0:
+        raise ValueError("frame rate must be > 0")
+    page = _index_html().replace("{{title}}", title)
+
+    async def index(request: Request) -> Response:
+        response = HTMLResponse(page, headers=_security_headers())
+        if token is not None:
+            response.set_cookie(TOKEN_COOKIE, token, httponly=True, samesite="strict")
+        return response
+
+    async def state(request: Request) -> Response:
+        return JSONResponse(controller.snapshot())
+
+    async def config(request: Request) -> Response:
+        return JSONResponse(controller.config())
+
+    async def log(request: Request) -> Response:
+        name = "".join(c if c.isalnum() else "-" for c in controller.character.name.lower())
+        return Response(
+            controller.log_jsonl(),
+            media_type="application/x-ndjson",
+            headers={"Content-Disposition": f'attachment; filename="yolo-{name}.jsonl"'},
+        )
+
+    async def stop(request: Request) -> Response:
+        controller.stop()
+        return JSONResponse({"type": "ok", "request": "stop"})
+
+    async def ws(websocket: WebSocket) -> None:
+        await websocket.accept()
+        replies: asyncio.Queue[dict[str, Any]] = asyncio.Queue(maxsize=256)
+        sender = asyncio.create_task(_stream(websocket, controller, replies, frame_rate))
+        try:
+            while True:
+                message = await websocket.receive()
+                if message["type"] == "websocket.disconnect":
+                    break
+                raw = message.get("text")
+                if raw is None:
+                    raw = message.get("bytes") or b""
+                try:
+                    command = parse_message(raw)
+                except ProtocolError as exc:
+                    reply = error_reply(str(exc))
+                else:
+                    # In a worker thread: a restart may join the old session thread.
+                    reply = await asyncio.to_thread(handle, controller, command)
+                with contextlib.suppress(asyncio.QueueFull):  # a flooding client loses replies
+                    replies.put_nowait(reply)
+        except WebSocketDisconnect:
+            pass
+        finally:
+            sender.cancel()
+            with contextlib.suppress(asyncio.CancelledError, Exception):
+                await sender
+
+    @asynccontextmanager
+    async def lifespan(app: Starlette) -> AsyncIterator[None]:
+        yield
+        await asyncio.to_thread(controller.shutdown)
+
+    static = StaticFiles(packages=[("yolo_robot.web", "static")])
+    app = Starlette(
+        routes=[
+            Route("/", index),
+            Route("/api/state", state),
+            Route("/api/config", config),
+            Route("/api/log", log),
+            Route("/api/stop", stop, methods=["POST"]),
+            WebSocketRoute("/ws", ws),
+            Mount("/static", static, name="static"),
+        ],
+        lifespan=lifespan,
+    )
+    return Guard(app, token, allowed_hosts)
+
+
+def _security_headers() -> dict[str, str]:
+    return {
+        "Content-Security-Policy": "default-src 'self'; connect-src 'self'; img-src 'self' data:;"
+        " style-src 'self'; script-src 'self'; frame-ancestors 'none'",
+        "X-Content-Type-Options": "nosniff",
+        "Referrer-Policy": "no-referrer",
+    }
+
+
+async def _stream(
+    websocket: WebSocket,
+    controller: PanelController,
+    replies: asyncio.Queue[dict[str, Any]],
+    frame_rate: float,
+) -> None:
+    """Send replies as they come and a state frame every period when something changed."""
+    loop = asyncio.get_running_loop()
+    period = 1.0 / frame_rate
+    config_version = -1
+    generation = -1
+    trail_index = 0
+    event_seq = max(0, controller.event_seq - BACKLOG_EVENTS)
+    snap_seq = -1
+    last_sent = 0.0
+    due = loop.time()
+    while True:
+        wait = due - loop.time()
+        if wait > 0:
+            try:
+                reply = await asyncio.wait_for(replies.get(), wait)
+            except TimeoutError:
+                pass
+            else:
+                await websocket.send_text(json.dumps(reply))
+                continue
+        now = loop.time()
+        due = max(due + period, now)
+        if controller.config_version != config_version:
+            config = controller.config()
+            config_version = config["version"]
+            await websocket.send_text(json.dumps({"type": "config", **config}))
+        snap = controller.snapshot()
+        reset = snap["generation"] != generation
+        if reset:
+            generation = snap["generation"]
+            trail_index = 0
+        trail = controller.trail_since(generation, trail_index)
+        trail_index += len(trail)
+        events = controller.events_since(event_seq)
+        if events:
+            event_seq = events[-1]["seq"]
+        unchanged = snap["seq"] == snap_seq and not trail and not events and not reset
+        if unchanged and now - last_sent < HEARTBEAT_SECONDS:
+            continue
+        snap_seq = snap["seq"]
+        last_sent = now
+        frame = {"type": "state", **snap, "reset": reset, "trail": trail, "events": events}
+        await websocket.send_text(json.dumps(frame))

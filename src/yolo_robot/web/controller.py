@@ -1,0 +1,513 @@
+"""The panel's controller: runs sessions in a background thread and shows them to the page.
+
+The web layer never touches the engine directly. It calls this controller, which is safe to
+call from any thread: every change to a running session goes through ``Session.call_soon``
+(it runs in the loop's own thread at the next tick), and what the page shows is a snapshot
+dict that the loop publishes each tick by one reference assignment. So the loop never waits
+for the page, and a slow or gone browser can only miss snapshots, never stall the robot.
+
+The same controller wraps any ``Body``: the simulator (where the page is the child's hand)
+or a real robot (where the page watches, triggers behaviours and can always STOP it).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+import threading
+import time
+from collections import deque
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from yolo_robot.behaviors import Behavior
+from yolo_robot.body.base import Body
+from yolo_robot.body.sim import COUNTS_PER_METRE, ROBOT_DIAMETER, SimBody, SimWorld
+from yolo_robot.characters import Character, find_character, list_characters
+from yolo_robot.characters.loader import load_characters_text
+from yolo_robot.clock import AdjustableClock, Clock, RealClock
+from yolo_robot.errors import CharacterError, YoloError
+from yolo_robot.log import SessionLog, format_event
+from yolo_robot.planner import Decision
+from yolo_robot.session import DEFAULT_RATE, Session
+from yolo_robot.shapes.base import Recognizer
+from yolo_robot.vocab import Phase, Shape
+
+__all__ = [
+    "MAX_MOVE_COUNTS",
+    "MAX_UPLOAD_BYTES",
+    "SPEEDS",
+    "PanelController",
+    "PanelError",
+    "behaviour_catalogue",
+]
+
+#: Time speeds the page may choose (a simulated body only).
+SPEEDS: tuple[float, ...] = (1.0, 2.0, 10.0)
+#: Largest character upload accepted, in bytes of UTF-8 text.
+MAX_UPLOAD_BYTES = 64 * 1024
+#: Largest hand movement in one message, in sensor counts (half a metre): more is absurd.
+MAX_MOVE_COUNTS = 2000.0
+#: How many recent events a newly connected page gets, and how many are kept at most.
+EVENT_BACKLOG = 2000
+
+
+class PanelError(YoloError, ValueError):
+    """A request from the page that cannot be done; its message goes back to the page."""
+
+
+def behaviour_catalogue(character: Character) -> dict[str, Behavior]:
+    """Every non-empty behaviour of a character, by a stable id the page can name.
+
+    The page may only trigger behaviours by these ids, so nothing it sends is ever
+    interpreted as code, a path or a new behaviour.
+    """
+    out: dict[str, Behavior] = {}
+    g = character.general
+    for key, b in (
+        ("hello", g.hello),
+        ("goodbye", g.goodbye),
+        ("puppeteer", g.puppeteer),
+        ("idle", g.idle),
+        ("attention", character.social.attention),
+    ):
+        if not b.is_empty:
+            out[key] = b
+    for i, b in enumerate(character.social.behaviours, start=1):
+        if not b.is_empty:
+            out[f"social.{i}"] = b
+    for phase in Phase.story():
+        responses = character.creativity.phase(phase).responses
+        for shape in Shape.drawable():
+            r = responses.get(shape)
+            if r is not None and not r.is_empty:
+                out[f"{phase.value}.{shape.value}"] = r
+    return out
+
+
+def _hex(rgb: tuple[float, float, float]) -> str:
+    return "#" + "".join(f"{min(255, max(0, round(c * 255))):02x}" for c in rgb)
+
+
+def _safe_label(name: str) -> str:
+    """A file name from the page reduced to something harmless to display."""
+    cleaned = re.sub(r"[^A-Za-z0-9._ -]", "", name)[:80].strip()
+    return cleaned or "upload.toml"
+
+
+@dataclass
+class _Live:
+    """One session and what belongs to it."""
+
+    session: Session
+    clock: Clock
+    world: SimWorld | None
+    thread: threading.Thread
+    generation: int
+
+
+class PanelController:
+    """Starts, stops and steers sessions of one character on one kind of body."""
+
+    def __init__(
+        self,
+        character: Character | str = "exuberant",
+        *,
+        make_body: Callable[[], Body] | None = None,
+        recognizer: Recognizer | None = None,
+        rate: float = DEFAULT_RATE,
+        seed: int | None = None,
+        adjustable_time: bool | None = None,
+        log_dir: str | Path | None = None,
+    ) -> None:
+        self.character = find_character(character) if isinstance(character, str) else character
+        self._make_body = make_body or (lambda: SimBody(SimWorld()))
+        self.simulated = make_body is None
+        self.recognizer = recognizer
+        self.rate = rate
+        self.seed = seed
+        #: Speed and pause only make sense where no real wheels turn.
+        self.adjustable_time = self.simulated if adjustable_time is None else adjustable_time
+        self.log_dir = Path(log_dir) if log_dir is not None else None
+        self._lock = threading.RLock()
+        self._start_lock = threading.Lock()
+        self._live: _Live | None = None
+        self._generation = 0
+        self._speed = 1.0
+        self._paused = False
+        self._held = False
+        self._status = "stopped"
+        self._end_reason = ""
+        self._snapshot: dict[str, Any] = {}
+        self._snap_seq = 0
+        self._events: deque[dict[str, Any]] = deque(maxlen=EVENT_BACKLOG)
+        self._event_seq = 0
+        self._last_shape: dict[str, Any] | None = None
+        self._catalogue = behaviour_catalogue(self.character)
+        self.config_version = 1
+        self._publish_idle()
+
+    # -- sessions -------------------------------------------------------------------------
+    def start(self) -> None:
+        """Start a new session (stopping the one that runs, if any)."""
+        with self._start_lock:
+            with self._lock:
+                old, self._live = self._live, None
+            if old is not None:
+                # Joined outside the data lock: the old loop takes it to publish its end.
+                self._end(old, "restart", wait=True)
+            with self._lock:
+                self._begin()
+
+    def _begin(self) -> None:
+        self._generation += 1
+        body = self._make_body()
+        world = body.world if isinstance(body, SimBody) else None
+        clock: Clock
+        if self.adjustable_time:
+            clock = AdjustableClock(self._speed, paused=self._paused)
+        else:
+            clock = RealClock()
+        log = SessionLog(self._log_path())
+        log.listeners.append(self._on_event)
+        session = Session(
+            character=self.character,
+            body=body,
+            clock=clock,
+            recognizer=self.recognizer,
+            seed=self.seed,
+            rate=self.rate,
+            log=log,
+            metadata={"app": "web-panel"},
+        )
+        session.tick_listeners.append(self._on_tick)
+        self._events.clear()
+        self._last_shape = None
+        self._held = False
+        thread = threading.Thread(
+            target=self._run, args=(session,), name="yolo-session", daemon=True
+        )
+        live = _Live(session, clock, world, thread, self._generation)
+        self._live = live
+        self._status = "running"
+        self._end_reason = ""
+        self._publish(session, live)
+        thread.start()
+
+    def _log_path(self) -> Path | None:
+        if self.log_dir is None:
+            return None
+        stamp = time.strftime("%Y%m%d-%H%M%S")
+        safe = "".join(c if c.isalnum() else "-" for c in self.character.name.lower())
+        return self.log_dir / f"{stamp}-{safe}-web-{self._generation}.jsonl"
+
+    def _run(self, session: Session) -> None:
+        reason = "error"
+        try:
+            reason = session.run().reason
+        except Exception as exc:  # noqa: BLE001 - shown in the page; the body is already safe
+            reason = f"error: {type(exc).__name__}: {exc}"
+        with self._lock:
+            live = self._live
+            if live is not None and live.session is session:
+                self._status = "ended"
+                self._end_reason = reason
+                self._held = False
+                self._publish(session, live)
+
+    def stop(self, reason: str = "panel_stop") -> None:
+        """Stop the wheels and end the session now; safe to call at any time, repeatedly."""
+        live = self._live
+        if live is not None:
+            self._end(live, reason, wait=False)
+
+    @staticmethod
+    def _end(live: _Live, reason: str, *, wait: bool) -> None:
+        live.session.request_stop(reason)
+        if isinstance(live.clock, AdjustableClock):
+            live.clock.interrupt()
+        if wait and live.thread.is_alive():
+            live.thread.join(timeout=5.0)
+
+    def shutdown(self) -> None:
+        """Stop the session and wait for its thread (the server is going away)."""
+        with self._start_lock:
+            live = self._live
+            if live is not None:
+                self._end(live, "shutdown", wait=True)
+
+    @property
+    def running(self) -> bool:
+        live = self._live
+        return live is not None and live.thread.is_alive()
+
+    def wait_ended(self, timeout: float = 5.0) -> bool:
+        """Wait for the session thread to finish (tests, shutdown)."""
+        live = self._live
+        if live is None:
+            return True
+        live.thread.join(timeout)
+        return not live.thread.is_alive()
+
+    # -- characters -----------------------------------------------------------------------
+    def character_names(self) -> list[str]:
+        return list_characters()
+
+    def choose_character(self, name: str) -> None:
+        """Switch to a shipped character by name (never a path) and start afresh."""
+        if name not in list_characters():
+            raise PanelError(f"no character named {name!r}")
+        self._apply_character(find_character(name))
+
+    def upload_character(self, text: str, filename: str = "upload.toml") -> Character:
+        """Validate an uploaded character; apply it only when it has no problem at all."""
+        if len(text.encode("utf-8")) > MAX_UPLOAD_BYTES:
+            raise PanelError(f"the file is larger than {MAX_UPLOAD_BYTES // 1024} KiB")
+        try:
+            character = load_characters_text(text, _safe_label(filename))
+        except CharacterError as exc:
+            raise PanelError(str(exc)) from None
+        self._apply_character(character)
+        return character
+
+    def _apply_character(self, character: Character) -> None:
+        with self._lock:
+            self.character = character
+            self._catalogue = behaviour_catalogue(character)
+            self.config_version += 1
+        self.start()
+
+    # -- the child's hand (simulated body) ---------------------------------------------------
+    def _world(self) -> tuple[Session, SimWorld]:
+        live = self._live
+        if live is None or not live.thread.is_alive():
+            raise PanelError("no session is running: press Start")
+        if live.world is None:
+            raise PanelError("this is a real robot: touch the robot itself, not the page")
+        return live.session, live.world
+
+    def hold(self) -> None:
+        session, world = self._world()
+        self._held = True
+        session.call_soon(world.hold)
+
+    def release(self) -> None:
+        session, world = self._world()
+        self._held = False
+        session.call_soon(world.release)
+
+    def move(self, dx: float, dy: float) -> None:
+        """Move the held robot by a hand movement in optical-sensor counts."""
+        for v in (dx, dy):
+            if not (math.isfinite(v) and abs(v) <= MAX_MOVE_COUNTS):
+                raise PanelError(f"a move is at most {MAX_MOVE_COUNTS:g} counts per message")
+        session, world = self._world()
+        if not self._held:
+            raise PanelError("hold the robot before moving it")
+        session.call_soon(lambda: world.nudge(dx, dy))
+
+    # -- time -----------------------------------------------------------------------------
+    def _adjustable(self) -> AdjustableClock | None:
+        if not self.adjustable_time:
+            raise PanelError("time speed and pause are only for the simulator")
+        live = self._live
+        return live.clock if live is not None and isinstance(live.clock, AdjustableClock) else None
+
+    def set_speed(self, speed: float) -> None:
+        if speed not in SPEEDS:
+            raise PanelError(f"speed must be one of {', '.join(f'{s:g}' for s in SPEEDS)}")
+        clock = self._adjustable()
+        self._speed = float(speed)
+        if clock is not None:
+            clock.set_speed(speed)
+        self._republish()
+
+    def set_paused(self, paused: bool) -> None:
+        clock = self._adjustable()
+        self._paused = paused
+        if clock is not None:
+            if paused:
+                clock.pause()
+            else:
+                clock.resume()
+        self._republish()
+
+    # -- Wizard of Oz -----------------------------------------------------------------------
+    def play(self, behaviour_id: str) -> None:
+        """Play one of the character's behaviours now, interrupting what runs."""
+        behavior = self._catalogue.get(behaviour_id)
+        if behavior is None:
+            raise PanelError(f"the character has no behaviour {behaviour_id!r}")
+        live = self._live
+        if live is None or not live.thread.is_alive():
+            raise PanelError("no session is running: press Start")
+        session = live.session
+        session.call_soon(lambda: session.planner.play(session.now, behavior))
+
+    # -- what the page sees -----------------------------------------------------------------
+    def config(self) -> dict[str, Any]:
+        """What the page needs to draw its controls; changes with ``config_version``."""
+        return {
+            "version": self.config_version,
+            "character": self.character.name,
+            "character_source": self.character.source,
+            "characters": list_characters(),
+            "behaviours": [
+                {"id": k, "name": b.name, "seconds": _seconds(b.total_duration)}
+                for k, b in self._catalogue.items()
+            ],
+            "simulated": self.simulated,
+            "adjustable_time": self.adjustable_time,
+            "speeds": list(SPEEDS),
+            "robot_diameter": ROBOT_DIAMETER,
+            "counts_per_metre": COUNTS_PER_METRE,
+            "max_move_counts": MAX_MOVE_COUNTS,
+            "max_upload_bytes": MAX_UPLOAD_BYTES,
+            "story_seconds": self.character.creativity.total_seconds,
+            "recognizer": self.recognizer is not None,
+        }
+
+    def snapshot(self) -> dict[str, Any]:
+        """The latest published state (a dict that is never mutated after publication)."""
+        return self._snapshot
+
+    @property
+    def snapshot_seq(self) -> int:
+        return self._snap_seq
+
+    @property
+    def event_seq(self) -> int:
+        return self._event_seq
+
+    def events_since(self, seq: int, limit: int = 200) -> list[dict[str, Any]]:
+        """Events (each with its ``seq``) newer than ``seq``, oldest first, at most ``limit``."""
+        with self._lock:
+            newer = [e for e in self._events if e["seq"] > seq]
+        return newer[:limit]
+
+    def trail_since(self, generation: int, index: int, limit: int = 4000) -> list[list[float]]:
+        """Points of the path the simulated robot drove, from ``index`` on (if still current)."""
+        live = self._live
+        if live is None or live.world is None or live.generation != generation:
+            return []
+        trail = live.world.trail[index : index + limit]
+        return [[round(x, 4), round(y, 4)] for _, x, y in trail]
+
+    def log_records(self) -> list[dict[str, Any]]:
+        live = self._live
+        return list(live.session.log.records) if live is not None else []
+
+    def log_jsonl(self) -> str:
+        return "".join(
+            json.dumps(r, ensure_ascii=False, separators=(",", ":")) + "\n"
+            for r in self.log_records()
+        )
+
+    # -- publication (session thread) -------------------------------------------------------
+    def _on_event(self, record: dict[str, Any]) -> None:
+        if record.get("type") == "shape":
+            self._last_shape = {
+                "shape": record.get("shape"),
+                "confidence": record.get("confidence"),
+                "t": record.get("t"),
+            }
+        with self._lock:
+            self._event_seq += 1
+            self._events.append({"seq": self._event_seq, "text": format_event(record), **record})
+
+    def _on_tick(self, session: Session, decision: Decision) -> None:
+        live = self._live
+        if live is not None and live.session is session:
+            self._publish(session, live)
+
+    def _republish(self) -> None:
+        live = self._live
+        if live is not None:
+            self._publish(live.session, live)
+        else:
+            self._publish_idle()
+
+    def _status_fields(self) -> dict[str, Any]:
+        return {
+            "status": self._status,
+            "end_reason": self._end_reason,
+            "speed": self._speed,
+            "paused": self._paused,
+            "character": self.character.name,
+            "generation": self._generation,
+            "config_version": self.config_version,
+        }
+
+    def _publish_idle(self) -> None:
+        self._snap_seq += 1
+        self._snapshot = {
+            "seq": self._snap_seq,
+            **self._status_fields(),
+            "t": 0.0,
+            "held": False,
+            "light": {"color": "#000000", "brightness": 0.0, "emitted": "#000000"},
+            "robot": {"x": 0.0, "y": 0.0} if self.simulated else None,
+            "trail_len": 0,
+            "wheels": [0.0, 0.0, 0.0],
+            "sensors": {"touched": False, "motion": [0, 0]},
+            "phase": Phase.NONE.value,
+            "story_time": 0.0,
+            "time_left": self.character.creativity.total_seconds,
+            "behavior": None,
+            "shape": None,
+        }
+
+    def _publish(self, session: Session, live: _Live) -> None:
+        planner = session.planner
+        now = session.now
+        light = planner.light
+        run = planner.current
+        story = planner.story_time(now)
+        total = self.character.creativity.total_seconds
+        world = live.world
+        shape: dict[str, Any] | None = None
+        if planner.shape is not Shape.NONE:
+            shape = {"shape": planner.shape.value, "confidence": None}
+            if self._last_shape is not None and self._last_shape["shape"] == planner.shape.value:
+                shape = dict(self._last_shape)
+        self._snap_seq += 1
+        self._snapshot = {
+            "seq": self._snap_seq,
+            **self._status_fields(),
+            "t": round(now, 4),
+            "held": planner.held,
+            "light": {
+                "color": light.color.hex(),
+                "brightness": round(light.brightness, 1),
+                "emitted": _hex(light.emitted()),
+            },
+            "robot": None if world is None else {"x": round(world.x, 4), "y": round(world.y, 4)},
+            "trail_len": 0 if world is None else len(world.trail),
+            "wheels": [round(d, 3) for d in session.wheels.signed()],
+            "sensors": {
+                "touched": session.sensors.touched,
+                "motion": list(session.sensors.motion),
+            },
+            "phase": planner.phase.value,
+            "story_time": round(story, 3),
+            "time_left": round(max(0.0, total - story), 3),
+            "behavior": None
+            if run is None
+            else {
+                "id": run.id,
+                "name": run.behavior.name,
+                "role": run.role.value,
+                "elapsed": round(run.elapsed(now), 3),
+                "seconds": _seconds(run.behavior.total_duration),
+                "info": dict(run.info),
+            },
+            "shape": shape,
+        }
+
+
+def _seconds(value: float) -> float | None:
+    """A duration for JSON: ``None`` for forever."""
+    return round(value, 3) if math.isfinite(value) else None

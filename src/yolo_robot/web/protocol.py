@@ -1,0 +1,154 @@
+"""The messages the page may send, and their strict validation.
+
+Every message is a JSON object with a ``type`` and exactly the fields of that type (plus an
+optional ``id`` the reply echoes). Anything else — not JSON, unknown type, missing, extra or
+mistyped fields, absurd numbers, huge strings — is refused with one error message back, and
+nothing reaches the session. Names the page sends are looked up in fixed tables by the
+controller, never used as file paths.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+from yolo_robot.web.controller import MAX_UPLOAD_BYTES, PanelController, PanelError
+
+__all__ = ["MAX_MESSAGE_BYTES", "Command", "ProtocolError", "handle", "parse_message"]
+
+#: Largest message accepted (an upload with JSON escaping fits; more is refused unread).
+MAX_MESSAGE_BYTES = 4 * MAX_UPLOAD_BYTES + 4096
+MAX_NAME = 100
+
+
+class ProtocolError(ValueError):
+    """A message that is not one the page may send."""
+
+
+def _number(v: Any) -> float:
+    if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+        raise ProtocolError("must be a finite number")
+    return float(v)
+
+
+def _bool(v: Any) -> bool:
+    if not isinstance(v, bool):
+        raise ProtocolError("must be true or false")
+    return v
+
+
+def _name(v: Any) -> str:
+    if not isinstance(v, str) or not 0 < len(v) <= MAX_NAME:
+        raise ProtocolError(f"must be a string of 1–{MAX_NAME} characters")
+    return v
+
+
+def _text(v: Any) -> str:
+    if not isinstance(v, str):
+        raise ProtocolError("must be a string")
+    if len(v) > MAX_UPLOAD_BYTES:
+        raise ProtocolError(f"is larger than {MAX_UPLOAD_BYTES // 1024} KiB")
+    return v
+
+
+Field = Callable[[Any], Any]
+
+#: type → {field: parser}; every field is required, no other field is allowed.
+SCHEMA: Mapping[str, Mapping[str, Field]] = {
+    "hold": {},
+    "release": {},
+    "move": {"dx": _number, "dy": _number},
+    "start": {},
+    "stop": {},
+    "speed": {"value": _number},
+    "pause": {"paused": _bool},
+    "character": {"name": _name},
+    "upload": {"filename": _name, "text": _text},
+    "play": {"behavior": _name},
+    "ping": {},
+}
+
+
+@dataclass(frozen=True)
+class Command:
+    type: str
+    args: dict[str, Any]
+    id: int | str | None = None
+
+
+def parse_message(raw: str | bytes) -> Command:
+    """Validate one message from the page; raise ProtocolError saying what is wrong."""
+    if len(raw) > MAX_MESSAGE_BYTES:
+        raise ProtocolError(f"message larger than {MAX_MESSAGE_BYTES} bytes")
+    try:
+        data = json.loads(raw)
+    except (ValueError, UnicodeDecodeError):
+        raise ProtocolError("not a JSON message") from None
+    if not isinstance(data, dict):
+        raise ProtocolError("a message must be a JSON object")
+    kind = data.get("type")
+    if not isinstance(kind, str) or kind not in SCHEMA:
+        shown = str(kind)[:40]
+        raise ProtocolError(f"unknown message type {shown!r}: use one of {', '.join(SCHEMA)}")
+    ident = data.get("id")
+    if ident is not None and (
+        isinstance(ident, bool)
+        or not isinstance(ident, int | str)
+        or (isinstance(ident, str) and len(ident) > 64)
+    ):
+        raise ProtocolError("id must be a number or a short string")
+    fields = SCHEMA[kind]
+    extra = sorted(set(data) - set(fields) - {"type", "id"})
+    if extra:
+        raise ProtocolError(f"{kind}: unexpected field(s) {', '.join(e[:40] for e in extra)}")
+    args: dict[str, Any] = {}
+    for key, parse in fields.items():
+        if key not in data:
+            raise ProtocolError(f"{kind}: missing field {key!r}")
+        try:
+            args[key] = parse(data[key])
+        except ProtocolError as exc:
+            raise ProtocolError(f"{kind}.{key} {exc}") from None
+    return Command(kind, args, ident)
+
+
+def handle(controller: PanelController, command: Command) -> dict[str, Any]:
+    """Do one valid command; the reply for the page (``ok``, or an ``error`` it can show)."""
+    a = command.args
+    extra: dict[str, Any] = {}
+    try:
+        match command.type:
+            case "hold":
+                controller.hold()
+            case "release":
+                controller.release()
+            case "move":
+                controller.move(a["dx"], a["dy"])
+            case "start":
+                controller.start()
+            case "stop":
+                controller.stop()
+            case "speed":
+                controller.set_speed(a["value"])
+            case "pause":
+                controller.set_paused(a["paused"])
+            case "character":
+                controller.choose_character(a["name"])
+            case "upload":
+                extra["character"] = controller.upload_character(a["text"], a["filename"]).name
+            case "play":
+                controller.play(a["behavior"])
+            case "ping":
+                pass
+    except PanelError as exc:
+        return error_reply(str(exc), command.type, command.id)
+    return {"type": "ok", "request": command.type, "id": command.id, **extra}
+
+
+def error_reply(
+    message: str, request: str | None = None, ident: int | str | None = None
+) -> dict[str, Any]:
+    return {"type": "error", "request": request, "id": ident, "message": message}
