@@ -66,9 +66,7 @@ def cmd_sim(args: argparse.Namespace) -> int:
         log_dir=args.log_dir,
     )
     controller.start()
-    return serve_panel(
-        controller, host=args.host, port=args.port, open_browser=not args.no_browser
-    )
+    return serve_panel(controller, host=args.host, port=args.port, open_browser=not args.no_browser)
 
 
 def _has_browser() -> bool:
@@ -124,8 +122,11 @@ def serve_panel(
     url = panel_url(host, sock.getsockname()[1], token)
     print(f"yolo-robot: the panel is at {url}", flush=True)
     if not loopback:
-        print("yolo-robot: reachable from the network; share the URL (with its token) only "
-              "with people allowed to drive the robot", flush=True)
+        print(
+            "yolo-robot: reachable from the network; share the URL (with its token) only "
+            "with people allowed to drive the robot",
+            flush=True,
+        )
     print("yolo-robot: press Ctrl-C to stop", flush=True)
     config = uvicorn.Config(
         app,

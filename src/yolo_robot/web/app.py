@@ -178,7 +178,7 @@ def create_app(
                 try:
                     command = parse_message(raw)
                 except ProtocolError as exc:
-                    reply = error_reply(str(exc))
+                    reply = error_reply(str(exc), exc.request)
                 else:
                     # In a worker thread: a restart may join the old session thread.
                     reply = await asyncio.to_thread(handle, controller, command)

@@ -25,7 +25,11 @@ MAX_NAME = 100
 
 
 class ProtocolError(ValueError):
-    """A message that is not one the page may send."""
+    """A message that is not one the page may send (``request``: its type, when known)."""
+
+    def __init__(self, message: str, request: str | None = None) -> None:
+        super().__init__(message)
+        self.request = request
 
 
 def _number(v: Any) -> float:
@@ -99,19 +103,20 @@ def parse_message(raw: str | bytes) -> Command:
         or not isinstance(ident, int | str)
         or (isinstance(ident, str) and len(ident) > 64)
     ):
-        raise ProtocolError("id must be a number or a short string")
+        raise ProtocolError("id must be a number or a short string", kind)
     fields = SCHEMA[kind]
     extra = sorted(set(data) - set(fields) - {"type", "id"})
     if extra:
-        raise ProtocolError(f"{kind}: unexpected field(s) {', '.join(e[:40] for e in extra)}")
+        shown = ", ".join(e[:40] for e in extra[:5])
+        raise ProtocolError(f"{kind}: unexpected field(s) {shown}", kind)
     args: dict[str, Any] = {}
     for key, parse in fields.items():
         if key not in data:
-            raise ProtocolError(f"{kind}: missing field {key!r}")
+            raise ProtocolError(f"{kind}: missing field {key!r}", kind)
         try:
             args[key] = parse(data[key])
         except ProtocolError as exc:
-            raise ProtocolError(f"{kind}.{key} {exc}") from None
+            raise ProtocolError(f"{kind}.{key} {exc}", kind) from None
     return Command(kind, args, ident)
 
 

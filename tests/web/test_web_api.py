@@ -1,0 +1,402 @@
+"""The panel's HTTP API and WebSocket protocol, in-process (Starlette's TestClient)."""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
+from typing import Any
+
+import pytest
+from starlette.testclient import TestClient
+from starlette.websockets import WebSocketDisconnect
+from web_support import BASE, WS_URL, LiveServer
+
+from yolo_robot.shapes.base import Point, Recognition
+from yolo_robot.vocab import Shape
+from yolo_robot.web.app import create_app
+from yolo_robot.web.controller import MAX_UPLOAD_BYTES, PanelController, behaviour_catalogue
+from yolo_robot.web.protocol import MAX_MESSAGE_BYTES
+
+GOOD_TOML = """
+name = "Tester"
+[general]
+puppeteer = { blink = { kind = "instant", color = "green", brightness = "high", repetitions = 0, seconds = 1.0 } }
+"""  # noqa: E501
+
+
+class WS:
+    """A WebSocket test session with helpers that skip frames until a condition holds."""
+
+    def __init__(self, raw: Any) -> None:
+        self.raw = raw
+        self.state: dict[str, Any] = {}
+        self.events: list[dict[str, Any]] = []
+
+    def send(self, **msg: Any) -> None:
+        self.raw.send_text(json.dumps(msg))
+
+    def next(self) -> dict[str, Any]:
+        msg: dict[str, Any] = json.loads(self.raw.receive_text())
+        if msg["type"] == "state":
+            self.state = msg
+            self.events.extend(msg["events"])
+        return msg
+
+    def reply(self, request: str | None = None, limit: int = 400) -> dict[str, Any]:
+        for _ in range(limit):
+            msg = self.next()
+            if msg["type"] in ("ok", "error") and (request is None or msg["request"] == request):
+                return msg
+        raise AssertionError(f"no reply to {request}")
+
+    def until(self, cond: Callable[[dict[str, Any]], bool], seconds: float = 5.0) -> dict[str, Any]:
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline:
+            msg = self.next()
+            if msg["type"] == "state" and cond(msg):
+                return msg
+        raise AssertionError(f"condition not met in {seconds} s; last state {self.state}")
+
+
+@contextmanager
+def connect(client: TestClient, url: str = WS_URL) -> Iterator[WS]:
+    with client.websocket_connect(url) as raw:
+        yield WS(raw)
+
+
+def test_page_and_static_assets_are_served(client: TestClient) -> None:
+    r = client.get("/")
+    assert r.status_code == 200
+    assert '<canvas id="mat"' in r.text
+    assert "Content-Security-Policy" in r.headers
+    assert client.get("/static/app.js").status_code == 200
+    assert client.get("/static/style.css").status_code == 200
+    assert client.get("/static/../controller.py").status_code == 404
+
+
+def test_config_lists_characters_and_behaviours(client: TestClient) -> None:
+    cfg = client.get("/api/config").json()
+    assert "mickey" in cfg["characters"]
+    assert cfg["character"] == "Exuberant"
+    ids = [b["id"] for b in cfg["behaviours"]]
+    assert {"hello", "puppeteer", "social.1", "climax.spikes"} <= set(ids)
+    assert cfg["simulated"] and cfg["adjustable_time"]
+
+
+def test_state_streams_at_30_fps_or_more(client: TestClient) -> None:
+    with connect(client) as ws:
+        ws.until(lambda s: s["status"] == "running")
+        t0, n = time.monotonic(), 0
+        while time.monotonic() - t0 < 1.0:
+            if ws.next()["type"] == "state":
+                n += 1
+        assert n >= 30, f"only {n} state frames in one second"
+
+
+def test_hold_plays_the_puppeteer_in_white(client: TestClient) -> None:
+    with connect(client) as ws:
+        ws.send(type="hold")
+        assert ws.reply("hold")["type"] == "ok"
+        s = ws.until(lambda s: s["held"])
+        assert s["behavior"]["role"] == "puppeteer"
+        assert s["light"]["emitted"] == "#ffffff"
+        assert s["wheels"] == [0.0, 0.0, 0.0]
+
+
+def test_moves_while_held_reach_the_engine_as_counts(
+    client: TestClient, controller: PanelController
+) -> None:
+    with connect(client) as ws:
+        ws.send(type="hold")
+        ws.until(lambda s: s["held"])
+        for _ in range(10):
+            ws.send(type="move", dx=40.0, dy=-20.0)
+        s = ws.until(lambda s: s["robot"]["x"] > 0.09)
+        assert s["robot"]["x"] == pytest.approx(400 / 4000, abs=1e-3)
+        assert s["robot"]["y"] == pytest.approx(-200 / 4000, abs=1e-3)
+        ws.send(type="release")
+        s = ws.until(lambda s: not s["held"])
+        assert any(e["type"] == "touch_end" for e in ws.events)
+        assert len(s["trail"]) > 0 or s["trail_len"] > 1
+
+
+def test_a_long_touch_gets_hello_then_a_response(client: TestClient) -> None:
+    with connect(client) as ws:
+        ws.send(type="speed", value=10)
+        ws.send(type="hold")
+        ws.until(lambda s: s["held"])
+        time.sleep(0.15)  # 1.5 s of session time: longer than the minimum touch
+        ws.send(type="release")
+        ws.until(lambda s: s["behavior"] is not None and s["behavior"]["role"] == "hello")
+        s = ws.until(lambda s: s["behavior"] is not None and s["behavior"]["role"] == "social", 5.0)
+        assert s["phase"] == "rising_action"
+        assert s["time_left"] < 9 * 60
+
+
+BAD_MESSAGES: list[tuple[str, str]] = [
+    ("not json at all", "not a JSON message"),
+    ("[1, 2]", "JSON object"),
+    ('{"type": "explode"}', "unknown message type"),
+    ('{"no": "type"}', "unknown message type"),
+    ('{"type": "move", "dx": 1}', "missing field 'dy'"),
+    ('{"type": "move", "dx": "1", "dy": 0}', "finite number"),
+    ('{"type": "move", "dx": 1e308, "dy": 0}', "at most"),
+    ('{"type": "move", "dx": NaN, "dy": 0}', "finite number"),
+    ('{"type": "move", "dx": true, "dy": 0}', "finite number"),
+    ('{"type": "hold", "extra": 1}', "unexpected field"),
+    ('{"type": "speed", "value": 3}', "speed must be one of"),
+    ('{"type": "speed", "value": -10}', "speed must be one of"),
+    ('{"type": "pause", "paused": "yes"}', "true or false"),
+    ('{"type": "character", "name": "../../../etc/passwd"}', "no character named"),
+    ('{"type": "character", "name": "/etc/passwd.toml"}', "no character named"),
+    ('{"type": "character", "name": ""}', "string of 1"),
+    ('{"type": "play", "behavior": "rm -rf /"}', "no behaviour"),
+    ('{"type": "play", "behavior": 5}', "must be a string"),
+    ('{"type": "ping", "id": {"a": 1}}', "id must be"),
+    ('{"type": "move", "dx": 1, "dy": 1}', "hold the robot"),
+]
+
+
+@pytest.mark.parametrize(("raw", "expected"), BAD_MESSAGES)
+def test_bad_messages_get_an_error_and_leave_the_session_unharmed(
+    client: TestClient, controller: PanelController, raw: str, expected: str
+) -> None:
+    with connect(client) as ws:
+        ws.raw.send_text(raw)
+        reply = ws.reply()
+        assert reply["type"] == "error"
+        assert expected in reply["message"]
+        ticks = ws.until(lambda s: True)["t"]
+        assert ws.until(lambda s: s["t"] > ticks)["status"] == "running"
+        assert controller.running
+        assert controller.character.name == "Exuberant"
+
+
+def test_oversized_message_is_refused(client: TestClient) -> None:
+    with connect(client) as ws:
+        ws.raw.send_text(json.dumps({"type": "ping", "pad": "x" * MAX_MESSAGE_BYTES}))
+        assert "larger than" in ws.reply()["message"]
+        ws.send(type="ping")
+        assert ws.reply("ping")["type"] == "ok"
+
+
+def test_oversized_upload_is_refused_and_nothing_applied(
+    client: TestClient, controller: PanelController
+) -> None:
+    with connect(client) as ws:
+        ws.send(type="upload", filename="big.toml", text="#" * (MAX_UPLOAD_BYTES + 1))
+        reply = ws.reply("upload")
+        assert reply["type"] == "error" and "KiB" in reply["message"]
+    assert controller.character.name == "Exuberant"
+
+
+def test_bad_upload_reports_every_problem_and_applies_nothing(
+    client: TestClient, controller: PanelController
+) -> None:
+    generation = controller.snapshot()["generation"]
+    bad = 'name = "Broken"\n[general]\nhello = { move = { shape = "loop" } }\n'
+    with connect(client) as ws:
+        ws.send(type="upload", filename="../../broken.toml", text=bad)
+        reply = ws.reply("upload")
+    assert reply["type"] == "error"
+    assert "broken.toml:" in reply["message"]
+    assert "'loop' is not one of" in reply["message"]
+    assert "/" not in reply["message"].split(":")[0]
+    assert controller.character.name == "Exuberant"
+    assert controller.snapshot()["generation"] == generation
+
+
+def test_good_upload_becomes_the_character(client: TestClient, controller: PanelController) -> None:
+    with connect(client) as ws:
+        ws.send(type="upload", filename="tester.toml", text=GOOD_TOML)
+        reply = ws.reply("upload")
+        assert reply == {"type": "ok", "request": "upload", "id": None, "character": "Tester"}
+        ws.until(lambda s: s["character"] == "Tester")
+        ws.send(type="hold")
+        s = ws.until(lambda s: s["held"])
+        assert s["light"]["emitted"] == "#00ff00"
+
+
+def test_choosing_a_character_starts_a_new_session(
+    client: TestClient, controller: PanelController
+) -> None:
+    with connect(client) as ws:
+        first = ws.until(lambda s: True)["generation"]
+        ws.send(type="character", name="mickey")
+        assert ws.reply("character")["type"] == "ok"
+        s = ws.until(lambda s: s["generation"] > first)
+        assert s["character"] == "Mickey" and s["reset"]
+        cfg = client.get("/api/config").json()
+        assert cfg["character"] == "Mickey"
+
+
+def test_wizard_of_oz_play_starts_the_behaviour_now(client: TestClient) -> None:
+    with connect(client) as ws:
+        ws.send(type="play", behavior="social.1")
+        assert ws.reply("play")["type"] == "ok"
+        s = ws.until(lambda s: s["behavior"] is not None and s["behavior"]["role"] == "manual")
+        assert s["behavior"]["info"] == {"trigger": "manual"}
+        ws.until(lambda s: any(w != 0 for w in s["wheels"]))
+
+
+def test_pause_freezes_session_time_and_speed_changes_it(client: TestClient) -> None:
+    with connect(client) as ws:
+        ws.send(type="pause", paused=True)
+        assert ws.reply("pause")["type"] == "ok"
+        frozen = ws.until(lambda s: s["paused"])["t"]
+        time.sleep(0.2)
+        assert ws.until(lambda s: True)["t"] == pytest.approx(frozen, abs=0.05)
+        ws.send(type="speed", value=10)
+        ws.send(type="pause", paused=False)
+        s = ws.until(lambda s: not s["paused"] and s["speed"] == 10)
+        t0, w0 = s["t"], time.monotonic()
+        s = ws.until(lambda s: s["t"] > t0 + 2.0)
+        assert s["t"] - t0 == pytest.approx(10 * (time.monotonic() - w0), rel=0.3)
+
+
+def test_stop_ends_the_session_and_stops_the_wheels(
+    client: TestClient, controller: PanelController
+) -> None:
+    with connect(client) as ws:
+        ws.send(type="play", behavior="social.1")
+        ws.until(lambda s: any(w != 0 for w in s["wheels"]))
+        ws.send(type="stop")
+        s = ws.until(lambda s: s["status"] == "ended")
+        assert s["end_reason"] == "panel_stop"
+        assert controller.wait_ended()
+        world = controller._live.world if controller._live else None
+        assert world is not None and world.command.is_stopped and world.light.is_off
+        ws.send(type="hold")
+        assert "press Start" in ws.reply("hold")["message"]
+        ws.send(type="start")
+        assert ws.until(lambda s: s["status"] == "running")["reset"]
+
+
+def test_stop_over_http_while_paused(client: TestClient, controller: PanelController) -> None:
+    controller.set_paused(True)
+    assert client.post("/api/stop").json()["type"] == "ok"
+    assert controller.wait_ended(2.0)
+    assert client.get("/api/state").json()["end_reason"] == "panel_stop"
+
+
+def test_log_download_is_jsonl_of_the_session(client: TestClient) -> None:
+    with connect(client) as ws:
+        ws.send(type="hold")
+        ws.until(lambda s: s["held"])
+    r = client.get("/api/log")
+    assert r.headers["content-type"].startswith("application/x-ndjson")
+    assert "attachment" in r.headers["content-disposition"]
+    records = [json.loads(line) for line in r.text.splitlines()]
+    assert records[0]["type"] == "session_start"
+    assert records[0]["app"] == "web-panel"
+    assert any(rec["type"] == "touch_start" for rec in records)
+
+
+class SpikesRecognizer:
+    """Stands in for the colleague's recogniser: every path is spikes."""
+
+    def __init__(self) -> None:
+        self.calls = 0
+
+    def classify(self, points: Sequence[Point]) -> Recognition:
+        self.calls += 1
+        return Recognition(Shape.SPIKES, 0.875)
+
+
+def test_recognised_shape_and_creativity_response_reach_the_page() -> None:
+    recognizer = SpikesRecognizer()
+    controller = PanelController("exuberant", recognizer=recognizer, seed=3)
+    controller.start()
+    try:
+        with TestClient(create_app(controller), base_url=BASE) as client, connect(client) as ws:
+            ws.send(type="speed", value=10)
+            ws.send(type="hold")
+            ws.until(lambda s: s["held"])
+            for i in range(30):
+                ws.send(type="move", dx=30.0, dy=60.0 if i % 6 < 3 else -60.0)
+                time.sleep(0.01)
+            ws.send(type="release")
+            s = ws.until(lambda s: s["shape"] is not None)
+            assert s["shape"]["shape"] == "spikes"
+            assert s["shape"]["confidence"] == 0.875
+            assert recognizer.calls >= 1
+            ws.until(
+                lambda s: (
+                    s["behavior"] is not None and s["behavior"]["role"] in ("social", "creativity")
+                ),
+                8.0,
+            )
+            assert any(e["type"] == "shape" for e in ws.events)
+    finally:
+        controller.shutdown()
+
+
+def test_catalogue_skips_empty_behaviours() -> None:
+    from yolo_robot.characters import find_character
+
+    cat = behaviour_catalogue(find_character("hello-world"))
+    assert list(cat) == ["hello"]
+
+
+# -- security -------------------------------------------------------------------------------
+
+
+def test_unknown_host_is_refused(controller: PanelController) -> None:
+    with TestClient(create_app(controller), base_url="http://evil.example") as client:
+        assert client.get("/").status_code == 403
+        with pytest.raises(WebSocketDisconnect), client.websocket_connect("ws://evil.example/ws"):
+            pass
+
+
+def test_cross_origin_websocket_and_post_are_refused(client: TestClient) -> None:
+    with (
+        pytest.raises(WebSocketDisconnect),
+        client.websocket_connect(WS_URL, headers={"origin": "http://evil.example"}),
+    ):
+        pass
+    r = client.post("/api/stop", headers={"origin": "http://evil.example"})
+    assert r.status_code == 403
+    with client.websocket_connect(WS_URL, headers={"origin": BASE}) as raw:
+        raw.send_text('{"type": "ping"}')
+
+
+def test_token_is_required_on_http_and_websocket(controller: PanelController) -> None:
+    app = create_app(controller, token="s3cret", allowed_hosts=None)
+    with TestClient(app, base_url="http://192.0.2.1") as client:
+        assert client.get("/").status_code == 403
+        assert client.get("/api/state").status_code == 403
+        assert client.get("/?token=wrong").status_code == 403
+        with pytest.raises(WebSocketDisconnect), client.websocket_connect("ws://192.0.2.1/ws"):
+            pass
+        r = client.get("/?token=s3cret")
+        assert r.status_code == 200
+        assert "yolo_token" in r.headers["set-cookie"]
+        assert "HttpOnly" in r.headers["set-cookie"]
+        # the page's later requests carry the cookie
+        assert client.get("/static/app.js").status_code == 200
+        with client.websocket_connect("ws://192.0.2.1/ws?token=s3cret") as raw:
+            raw.send_text('{"type": "ping"}')
+
+
+def test_a_client_that_never_reads_does_not_stall_the_loop() -> None:
+    """A real server and a socket that never reads: the loop keeps its rate."""
+    from websockets.sync.client import connect as ws_connect
+
+    controller = PanelController("exuberant", seed=5)
+    server = LiveServer(controller)
+    controller.start()
+    try:
+        url = server.url.replace("http", "ws") + "ws"
+        with ws_connect(url, max_size=None) as stuck:
+            stuck.send('{"type": "hold"}')
+            live = controller._live
+            assert live is not None
+            t0, n0 = time.monotonic(), live.session.ticks
+            time.sleep(1.5)
+            rate = (live.session.ticks - n0) / (time.monotonic() - t0)
+        assert rate >= 0.9 * controller.rate
+        assert controller.snapshot()["held"]
+    finally:
+        server.close()
