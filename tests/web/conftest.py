@@ -59,7 +59,7 @@ def page(browser: Any, live_server: LiveServer) -> Iterator[Any]:
     c.set_paused(False)
     c.set_speed(1.0)
     c.choose_character("exuberant")
-    context = browser.new_context(viewport={"width": 1280, "height": 800}, bypass_csp=True)
+    context = browser.new_context(viewport={"width": 1280, "height": 900}, bypass_csp=True)
     p = context.new_page()
     p.goto(live_server.url)
     p.wait_for_function("window.yolo && yolo.config && yolo.state && yolo.frames > 2")

@@ -81,7 +81,7 @@ def test_config_lists_characters_and_behaviours(client: TestClient) -> None:
     assert "mickey" in cfg["characters"]
     assert cfg["character"] == "Exuberant"
     ids = [b["id"] for b in cfg["behaviours"]]
-    assert {"hello", "puppeteer", "social.1", "climax.spikes"} <= set(ids)
+    assert {"hello", "puppeteer", "social.0", "climax.spikes"} <= set(ids)
     assert cfg["simulated"] and cfg["adjustable_time"]
 
 
@@ -234,7 +234,7 @@ def test_choosing_a_character_starts_a_new_session(
 
 def test_wizard_of_oz_play_starts_the_behaviour_now(client: TestClient) -> None:
     with connect(client) as ws:
-        ws.send(type="play", behavior="social.1")
+        ws.send(type="play", behavior="social.0")
         assert ws.reply("play")["type"] == "ok"
         s = ws.until(lambda s: s["behavior"] is not None and s["behavior"]["role"] == "manual")
         assert s["behavior"]["info"] == {"trigger": "manual"}
@@ -260,7 +260,7 @@ def test_stop_ends_the_session_and_stops_the_wheels(
     client: TestClient, controller: PanelController
 ) -> None:
     with connect(client) as ws:
-        ws.send(type="play", behavior="social.1")
+        ws.send(type="play", behavior="social.0")
         ws.until(lambda s: any(w != 0 for w in s["wheels"]))
         ws.send(type="stop")
         s = ws.until(lambda s: s["status"] == "ended")

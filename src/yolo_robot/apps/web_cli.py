@@ -79,7 +79,9 @@ def _has_browser() -> bool:
 def bind(host: str, port: int) -> socket.socket:
     """Bind the listening socket first, so the printed URL has the real port."""
     family = socket.AF_INET6 if ":" in host else socket.AF_INET
-    sock = socket.socket(family, socket.SOCK_STREAM)
+    # proto=IPPROTO_TCP matters: asyncio sets TCP_NODELAY on accepted connections only for
+    # sockets made with it, and without NODELAY Nagle + delayed ACK add ~40 ms to a frame.
+    sock = socket.socket(family, socket.SOCK_STREAM, socket.IPPROTO_TCP)
     sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
     try:
         sock.bind((host, port))

@@ -166,7 +166,14 @@ def create_app(
     async def ws(websocket: WebSocket) -> None:
         await websocket.accept()
         replies: asyncio.Queue[dict[str, Any]] = asyncio.Queue(maxsize=256)
-        sender = asyncio.create_task(_stream(websocket, controller, replies, frame_rate))
+        loop = asyncio.get_running_loop()
+        woken = asyncio.Event()
+
+        def wake() -> None:  # session thread: only schedules, never waits
+            loop.call_soon_threadsafe(woken.set)
+
+        controller.wakers.append(wake)
+        sender = asyncio.create_task(_stream(websocket, controller, replies, frame_rate, woken))
         try:
             while True:
                 message = await websocket.receive()
@@ -187,6 +194,7 @@ def create_app(
         except WebSocketDisconnect:
             pass
         finally:
+            controller.wakers.remove(wake)
             sender.cancel()
             with contextlib.suppress(asyncio.CancelledError, Exception):
                 await sender
@@ -226,8 +234,13 @@ async def _stream(
     controller: PanelController,
     replies: asyncio.Queue[dict[str, Any]],
     frame_rate: float,
+    woken: asyncio.Event,
 ) -> None:
-    """Send replies as they come and a state frame every period when something changed."""
+    """Send replies as they come and a state frame every period when something changed.
+
+    ``woken`` is set when a touch or a new behaviour happened: that frame goes out at once
+    instead of at the next period, which is what makes touch → white light quick.
+    """
     loop = asyncio.get_running_loop()
     period = 1.0 / frame_rate
     config_version = -1
@@ -239,14 +252,12 @@ async def _stream(
     due = loop.time()
     while True:
         wait = due - loop.time()
-        if wait > 0:
-            try:
-                reply = await asyncio.wait_for(replies.get(), wait)
-            except TimeoutError:
-                pass
-            else:
+        if wait > 0 and not woken.is_set():
+            reply = await _next_reply(replies, woken, wait)
+            if reply is not None:
                 await websocket.send_text(json.dumps(reply))
                 continue
+        woken.clear()
         now = loop.time()
         due = max(due + period, now)
         if controller.config_version != config_version:
@@ -270,3 +281,20 @@ async def _stream(
         last_sent = now
         frame = {"type": "state", **snap, "reset": reset, "trail": trail, "events": events}
         await websocket.send_text(json.dumps(frame))
+
+
+async def _next_reply(
+    replies: asyncio.Queue[dict[str, Any]], woken: asyncio.Event, timeout: float
+) -> dict[str, Any] | None:
+    """A reply if one comes within ``timeout``; None on timeout or when woken first."""
+    getter = asyncio.ensure_future(replies.get())
+    waker = asyncio.ensure_future(woken.wait())
+    try:
+        await asyncio.wait({getter, waker}, timeout=timeout, return_when="FIRST_COMPLETED")
+    finally:
+        # Not awaited: awaiting here could swallow a cancellation of this task. A cancelled
+        # Queue.get leaves its item in the queue, so no reply is lost.
+        waker.cancel()
+        if not getter.done():
+            getter.cancel()
+    return getter.result() if getter.done() and not getter.cancelled() else None

@@ -12,6 +12,7 @@ or a real robot (where the page watches, triggers behaviours and can always STOP
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import re
@@ -76,7 +77,7 @@ def behaviour_catalogue(character: Character) -> dict[str, Behavior]:
     ):
         if not b.is_empty:
             out[key] = b
-    for i, b in enumerate(character.social.behaviours, start=1):
+    for i, b in enumerate(character.social.behaviours):  # 0-based, as the log's ``index``
         if not b.is_empty:
             out[f"social.{i}"] = b
     for phase in Phase.story():
@@ -143,11 +144,16 @@ class PanelController:
         self._end_reason = ""
         self._snapshot: dict[str, Any] = {}
         self._snap_seq = 0
+        self._wake_key: tuple[bool, int, str] = (False, 0, "")
         self._events: deque[dict[str, Any]] = deque(maxlen=EVENT_BACKLOG)
         self._event_seq = 0
         self._last_shape: dict[str, Any] | None = None
         self._catalogue = behaviour_catalogue(self.character)
         self.config_version = 1
+        #: Called (from the session thread) when something a person reacts to changes: a
+        #: touch, a new behaviour, the session's status. They must only schedule work
+        #: elsewhere and return at once (the app wakes its senders with them).
+        self.wakers: list[Callable[[], None]] = []
         self._publish_idle()
 
     # -- sessions -------------------------------------------------------------------------
@@ -216,7 +222,7 @@ class PanelController:
                 self._status = "ended"
                 self._end_reason = reason
                 self._held = False
-                self._publish(session, live)
+                self._publish(session, live, stopped=True)
 
     def stop(self, reason: str = "panel_stop") -> None:
         """Stop the wheels and end the session now; safe to call at any time, repeatedly."""
@@ -460,7 +466,13 @@ class PanelController:
             "shape": None,
         }
 
-    def _publish(self, session: Session, live: _Live) -> None:
+    def _wake(self) -> None:
+        for waker in list(self.wakers):
+            with contextlib.suppress(Exception):  # a gone page must never hurt the loop
+                waker()
+
+    def _publish(self, session: Session, live: _Live, *, stopped: bool = False) -> None:
+        """Build and publish the snapshot; ``stopped``: the body has been safely stopped."""
         planner = session.planner
         now = session.now
         light = planner.light
@@ -486,7 +498,9 @@ class PanelController:
             },
             "robot": None if world is None else {"x": round(world.x, 4), "y": round(world.y, 4)},
             "trail_len": 0 if world is None else len(world.trail),
-            "wheels": [round(d, 3) for d in session.wheels.signed()],
+            "wheels": [0.0, 0.0, 0.0]
+            if stopped
+            else [round(d, 3) for d in session.wheels.signed()],
             "sensors": {
                 "touched": session.sensors.touched,
                 "motion": list(session.sensors.motion),
@@ -506,6 +520,10 @@ class PanelController:
             },
             "shape": shape,
         }
+        key = (planner.held, run.id if run is not None else 0, self._status)
+        if key != self._wake_key:
+            self._wake_key = key
+            self._wake()
 
 
 def _seconds(value: float) -> float | None:

@@ -83,7 +83,7 @@
     if (b.role === "creativity") {
       return `creativity: ${i.technique} of ${i.shape} → ${i.answered_with}`;
     }
-    if (b.role === "social") return `social #${i.index + 1} (after a touch)`;
+    if (b.role === "social") return `social [${i.index}] (answer to a touch)`;
     if (i.trigger === "manual") return `${b.role} (Wizard of Oz)`;
     return `${b.role}${i.trigger ? " (" + i.trigger.replace(/_/g, " ") + ")" : ""}`;
   }

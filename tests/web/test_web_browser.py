@@ -1,0 +1,141 @@
+"""End to end in Debian's headless chromium (Playwright for Python): the page as a child uses it.
+
+The screenshots in docs/img/ come from here, so the README always shows the real page.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import pytest
+from web_support import IMG, LiveServer
+
+from yolo_robot.shapes import load_recognizer
+
+pytestmark = pytest.mark.browser
+
+WHITE = "#ffffff"
+
+
+def robot(page: Any) -> tuple[float, float]:
+    pos = page.evaluate("yolo.robotClientPos()")
+    return pos["x"], pos["y"]
+
+
+def light_is(page: Any, colour: str, timeout: float = 2000) -> None:
+    page.wait_for_function(
+        "c => document.documentElement.dataset.light === c", arg=colour, timeout=timeout
+    )
+
+
+def role_is(page: Any, roles: tuple[str, ...], timeout: float = 5000) -> str:
+    page.wait_for_function(
+        "roles => roles.includes(document.getElementById('behavior-name').dataset.role)",
+        arg=list(roles),
+        timeout=timeout,
+    )
+    return str(page.get_attribute("#behavior-name", "data-role"))
+
+
+def zigzag(page: Any, strokes: int = 8, step_ms: int = 10) -> None:
+    """Drag the held robot in a zig-zag, as a child drawing spikes."""
+    x, y = robot(page)
+    for i in range(strokes):
+        tx, ty = x + 45, y + (70 if i % 2 == 0 else -70)
+        for k in range(1, 9):
+            page.mouse.move(x + (tx - x) * k / 8, y + (ty - y) * k / 8)
+            page.wait_for_timeout(step_ms)
+        x, y = tx, ty
+
+
+def test_page_loads_and_shows_the_robot(page: Any) -> None:
+    assert page.title().startswith("YOLO")
+    assert page.text_content("#character-name") == "Exuberant"
+    assert page.text_content("#conn") == "connected"
+    box = page.locator("#mat").bounding_box()
+    pos = page.evaluate("yolo.robotClientPos()")
+    assert box["x"] < pos["x"] < box["x"] + box["width"]
+    assert box["y"] < pos["y"] < box["y"] + box["height"]
+    # to scale: 12 cm across, on a mat about 3 m wide
+    assert pos["radius"] * 2 == pytest.approx(0.12 * box["width"] / 3.0, rel=0.35)
+    assert page.is_visible("#stop")
+
+
+def test_holding_the_robot_turns_it_white_within_100_ms(page: Any) -> None:
+    x, y = robot(page)
+    page.mouse.move(x, y)
+    page.mouse.down()
+    light_is(page, WHITE)
+    delay = page.evaluate("yolo.whiteAt - yolo.touchDownAt")
+    assert 0 <= delay < 100, f"touch → white took {delay:.0f} ms"
+    assert page.text_content("#touched") == "yes"
+    page.mouse.up()
+    page.wait_for_function("document.getElementById('touched').textContent === 'no'")
+
+
+def test_zigzag_while_held_gets_a_response(page: Any, live_server: LiveServer) -> None:
+    page.click("button.speed[data-speed='10']")
+    page.wait_for_selector("button.speed[data-speed='10'][aria-pressed='true']")
+    x, y = robot(page)
+    page.mouse.move(x, y)
+    page.mouse.down()
+    light_is(page, WHITE)
+    zigzag(page)
+    page.mouse.up()
+    # the first touch is greeted (hello); then the answer to the zig-zag comes
+    role = role_is(page, ("social", "creativity"), timeout=10000)
+    assert role in ("social", "creativity")
+    assert page.evaluate("yolo.trail.length") > 20
+    events = page.locator("#events li").all_text_contents()
+    assert any("release after" in e for e in events)
+    assert any("hello" in e for e in events)
+    IMG.mkdir(parents=True, exist_ok=True)
+    page.screenshot(path=str(IMG / "web-panel.png"))
+    if load_recognizer() is None:
+        pytest.skip(
+            "no shape recogniser yet (yolo_robot.shapes.load_recognizer() returns None): "
+            "the response was checked, the recognised shape cannot be"
+        )
+    page.wait_for_function("document.getElementById('shape').textContent !== 'none yet'")
+    assert page.text_content("#confidence") != "—"
+
+
+def test_switching_character(page: Any) -> None:
+    page.select_option("#character-select", "mickey")
+    page.wait_for_function("document.getElementById('character-name').textContent === 'Mickey'")
+    page.wait_for_function("[...document.querySelectorAll('#behavior-select option')].length > 3")
+    x, y = robot(page)
+    page.mouse.move(x, y)
+    page.mouse.down()
+    light_is(page, "#ff0000")  # Mickey's puppeteer is red
+    page.mouse.up()
+
+
+def test_bad_upload_shows_its_error_and_changes_nothing(page: Any) -> None:
+    bad = b'name = "Broken"\n[general.hello]\nmove = { shape = "loop", speed = 500 }\n'
+    page.set_input_files(
+        "#upload", files=[{"name": "broken.toml", "mimeType": "text/plain", "buffer": bad}]
+    )
+    page.wait_for_selector("#upload-error:not([hidden])")
+    text = page.text_content("#upload-error") or ""
+    assert "broken.toml:" in text and "'loop' is not one of" in text
+    assert page.text_content("#character-name") == "Exuberant"
+    page.screenshot(path=str(IMG / "web-upload-error.png"), clip=_controls_clip(page))
+
+
+def _controls_clip(page: Any) -> dict[str, float]:
+    box = page.locator("#controls").bounding_box()
+    return {"x": box["x"], "y": box["y"], "width": box["width"], "height": box["height"]}
+
+
+def test_stop_stops_a_moving_robot(page: Any, live_server: LiveServer) -> None:
+    page.select_option("#behavior-select", "social.0")
+    page.click("#play")
+    page.wait_for_function("yolo.state.wheels.some(w => w !== 0)")
+    page.click("#stop")
+    page.wait_for_function("document.getElementById('status').textContent === 'ended: panel_stop'")
+    assert page.evaluate("yolo.state.wheels") == [0, 0, 0]
+    light_is(page, "#000000")
+    assert live_server.controller.wait_ended()
+    page.click("#start")
+    page.wait_for_function("document.getElementById('status').textContent === 'running'")
