@@ -103,6 +103,20 @@ def panel_url(host: str, port: int, token: str | None) -> str:
     return f"http://{shown}:{port}/" + (f"?token={token}" if token else "")
 
 
+def panel_security(host: str) -> tuple[str | None, tuple[str, ...] | None]:
+    """(token, allowed Host names) for serving on ``host``.
+
+    On loopback no token is needed, but only loopback Host names are accepted (a DNS-rebinding
+    page cannot reach the panel). Beyond loopback a fresh random token is required on every
+    request, and any Host is accepted (the robot may be reached by any of its names).
+    """
+    from yolo_robot.web.app import LOOPBACK_HOSTS, is_loopback
+
+    if is_loopback(host):
+        return None, (*LOOPBACK_HOSTS, host)
+    return secrets.token_urlsafe(18), None
+
+
 def serve_panel(
     controller: PanelController,
     *,
@@ -114,16 +128,14 @@ def serve_panel(
     """Serve the panel for ``controller`` until Ctrl-C; the robot is stopped on exit."""
     import uvicorn
 
-    from yolo_robot.web.app import LOOPBACK_HOSTS, create_app, is_loopback
+    from yolo_robot.web.app import create_app
 
-    loopback = is_loopback(host)
-    token = None if loopback else secrets.token_urlsafe(18)
-    allowed = (*LOOPBACK_HOSTS, host) if loopback else None
+    token, allowed = panel_security(host)
     app = create_app(controller, token=token, allowed_hosts=allowed, title=title)
     sock = bind(host, port)
     url = panel_url(host, sock.getsockname()[1], token)
     print(f"yolo-robot: the panel is at {url}", flush=True)
-    if not loopback:
+    if token is not None:
         print(
             "yolo-robot: reachable from the network; share the URL (with its token) only "
             "with people allowed to drive the robot",
