@@ -400,3 +400,37 @@ def test_a_client_that_never_reads_does_not_stall_the_loop() -> None:
         assert controller.snapshot()["held"]
     finally:
         server.close()
+
+
+def test_the_same_app_drives_any_body_and_stop_stops_its_wheels() -> None:
+    """What ``run --panel`` needs: a real body, watched and triggered, always stoppable."""
+    from yolo_robot.body.fake import FakeBody
+
+    body = FakeBody()
+    controller = PanelController("exuberant", make_body=lambda: body, seed=2)
+    controller.start()
+    try:
+        with TestClient(create_app(controller), base_url=BASE) as client, connect(client) as ws:
+            cfg = client.get("/api/config").json()
+            assert not cfg["simulated"] and not cfg["adjustable_time"]
+            ws.send(type="hold")
+            assert "real robot" in ws.reply("hold")["message"]
+            ws.send(type="speed", value=2)
+            assert "only for the simulator" in ws.reply("speed")["message"]
+            body.touch.touched = True  # the child touches the real robot
+            s = ws.until(lambda s: s["held"])
+            assert s["sensors"]["touched"] and s["robot"] is None
+            assert s["light"]["emitted"] == "#ffffff"
+            body.touch.touched = False
+            ws.until(lambda s: s["behavior"] is not None and s["behavior"]["role"] == "hello")
+            ws.send(type="play", behavior="social.0")
+            assert ws.reply("play")["type"] == "ok"
+            ws.until(lambda s: any(w != 0 for w in s["wheels"]))
+            assert not body.wheels.command.is_stopped
+            ws.send(type="stop")
+            s = ws.until(lambda s: s["status"] == "ended")
+            assert controller.wait_ended()
+            assert body.wheels.command.is_stopped and body.lights.state.is_off
+            assert s["wheels"] == [0.0, 0.0, 0.0]
+    finally:
+        controller.shutdown()
