@@ -118,6 +118,10 @@
     $("light-swatch").style.background = emitted;
     $("light-text").textContent = s.light.brightness > 0 ? `${s.light.color} × ${Math.round(s.light.brightness)}` : "off";
     $("touched").textContent = s.held ? "yes" : "no";
+    $("wheels").textContent = s.wheels.every((w) => w === 0)
+      ? "stopped"
+      : s.wheels.map((w) => `${Math.round(w * 100)}%`).join(" ");
+    $("optical").textContent = `${s.sensors.motion[0]}, ${s.sensors.motion[1]} counts`;
     if (s.shape) {
       $("shape").textContent = s.shape.shape;
       $("confidence").textContent = s.shape.confidence === null ? "—" : `${Math.round(s.shape.confidence * 100)} %`;
