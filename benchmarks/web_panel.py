@@ -2,7 +2,7 @@
 
 Run: ``.venv/bin/python benchmarks/web_panel.py [--seconds 5] [--touches 20]``
 
-It serves the simulator on a free loopback port with uvicorn (as ``yolo-robot sim`` does),
+It starts ``yolo-robot sim`` on a free loopback port in its own process (as a user would),
 then
 1. counts the state frames a WebSocket client receives per second, and the control loop's
    ticks per second meanwhile (with a second client that never reads, to show a stuck
@@ -17,17 +17,15 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
+import signal
 import statistics
-import threading
+import subprocess
+import sys
 import time
 from pathlib import Path
 
-import uvicorn
 from websockets.sync.client import connect
-
-from yolo_robot.apps.web_cli import bind
-from yolo_robot.web.app import create_app
-from yolo_robot.web.controller import PanelController
 
 CHROMIUM = Path("/usr/bin/chromium")
 CHROMIUM_ARGS = [
@@ -41,28 +39,29 @@ CHROMIUM_ARGS = [
 ]
 
 
-def serve(controller: PanelController) -> tuple[uvicorn.Server, str, threading.Thread]:
-    sock = bind("127.0.0.1", 0)
-    url = f"http://127.0.0.1:{sock.getsockname()[1]}/"
-    config = uvicorn.Config(
-        create_app(controller), log_level="warning", ws="websockets-sansio", lifespan="off"
+def start_sim() -> tuple[subprocess.Popen[str], str]:
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "yolo_robot.apps.cli", "sim", "--no-browser", "--port", "0"],
+        stdout=subprocess.PIPE,
+        text=True,
+        env=env,
     )
-    server = uvicorn.Server(config)
-    thread = threading.Thread(target=server.run, kwargs={"sockets": [sock]}, daemon=True)
-    thread.start()
-    while not server.started:
-        time.sleep(0.01)
-    return server, url, thread
+    assert proc.stdout is not None
+    line = proc.stdout.readline()
+    url = line.split(" at ")[1].strip().replace("localhost", "127.0.0.1")
+    return proc, url
 
 
-def update_rate(controller: PanelController, url: str, seconds: float) -> None:
+def update_rate(url: str, seconds: float) -> None:
     ws_url = url.replace("http", "ws") + "ws"
-    live = controller._live
-    assert live is not None
     with connect(ws_url) as ws, connect(ws_url):  # the second one never reads
-        for _ in range(5):
-            ws.recv()
-        t0, n, ticks0 = time.monotonic(), 0, live.session.ticks
+        first: dict[str, object] = {}
+        while not first:
+            msg = json.loads(ws.recv())
+            if msg["type"] == "state" and msg["status"] == "running":
+                first = msg
+        t0, n, last_msg = time.monotonic(), 0, first
         gaps: list[float] = []
         last = t0
         while time.monotonic() - t0 < seconds:
@@ -71,16 +70,16 @@ def update_rate(controller: PanelController, url: str, seconds: float) -> None:
                 now = time.monotonic()
                 n += 1
                 gaps.append(now - last)
-                last = now
+                last, last_msg = now, msg
         wall = time.monotonic() - t0
-        ticks = live.session.ticks - ticks0
+    ticks = int(last_msg["ticks"]) - int(first["ticks"])  # type: ignore[call-overload]
     print(f"state updates: {n / wall:.1f} per second over {wall:.1f} s (one reading client)")
     print(
         f"  gap between updates: median {1000 * statistics.median(gaps):.1f} ms, "
         f"max {1000 * max(gaps):.1f} ms"
     )
     print(
-        f"control loop meanwhile: {ticks / wall:.1f} ticks/s (target {controller.rate:g} Hz), "
+        f"control loop meanwhile: {ticks / wall:.1f} ticks/s (target 50 Hz), "
         "with a second client connected that never reads"
     )
 
@@ -124,22 +123,19 @@ def touch_latency(url: str, touches: int) -> None:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser = argparse.ArgumentParser(description=(__doc__ or "").split("\n")[0])
     parser.add_argument("--seconds", type=float, default=5.0)
     parser.add_argument("--touches", type=int, default=20)
     args = parser.parse_args()
-    # Exuberant's puppeteer is white at full brightness (#ffffff); nothing else it shows is,
-    # so each touch's white is unambiguous.
-    controller = PanelController("exuberant", seed=1)
-    controller.start()
-    server, url, thread = serve(controller)
+    # Exuberant (the default character): its puppeteer is white at full brightness
+    # (#ffffff) and nothing else it shows is, so each touch's white is unambiguous.
+    proc, url = start_sim()
     try:
-        update_rate(controller, url, args.seconds)
+        update_rate(url, args.seconds)
         touch_latency(url, args.touches)
     finally:
-        server.should_exit = True
-        thread.join(5)
-        controller.shutdown()
+        proc.send_signal(signal.SIGINT)
+        proc.wait(10)
 
 
 if __name__ == "__main__":

@@ -1,4 +1,4 @@
-"""Fixtures for the web panel: controllers, a live server in a thread, a headless chromium."""
+"""Fixtures for the web panel: controllers, a ``yolo-robot sim`` process, headless chromium."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ pytest.importorskip("starlette")
 pytest.importorskip("uvicorn")
 
 from starlette.testclient import TestClient
-from web_support import BASE, CHROMIUM, CHROMIUM_ARGS, LiveServer
+from web_support import BASE, CHROMIUM, CHROMIUM_ARGS, SimProcess
 
 from yolo_robot.web.app import create_app
 from yolo_robot.web.controller import PanelController
@@ -32,8 +32,8 @@ def client(controller: PanelController) -> Iterator[TestClient]:
 
 
 @pytest.fixture(scope="session")
-def live_server() -> Iterator[LiveServer]:
-    server = LiveServer(PanelController("exuberant", seed=11))
+def sim() -> Iterator[SimProcess]:
+    server = SimProcess("--seed", "11")
     yield server
     server.close()
 
@@ -53,15 +53,14 @@ def browser() -> Iterator[Any]:
 
 
 @pytest.fixture
-def page(browser: Any, live_server: LiveServer) -> Iterator[Any]:
+def page(browser: Any, sim: SimProcess) -> Iterator[Any]:
     """A fresh page on a fresh session of Exuberant at 1× speed."""
-    c = live_server.controller
-    c.set_paused(False)
-    c.set_speed(1.0)
-    c.choose_character("exuberant")
+    for msg in ({"type": "pause", "paused": False}, {"type": "speed", "value": 1}):
+        assert sim.command(**msg)["type"] == "ok"
+    assert sim.command(type="character", name="exuberant")["type"] == "ok"
     context = browser.new_context(viewport={"width": 1280, "height": 900}, bypass_csp=True)
     p = context.new_page()
-    p.goto(live_server.url)
+    p.goto(sim.url)
     p.wait_for_function("window.yolo && yolo.config && yolo.state && yolo.frames > 2")
     yield p
     context.close()

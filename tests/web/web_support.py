@@ -60,3 +60,71 @@ class LiveServer:
         self.thread.join(10)
         self.sock.close()
         self.controller.shutdown()
+
+
+class SimProcess:
+    """A real ``yolo-robot sim`` in its own process, steered over its own API.
+
+    The browser tests use it rather than an in-process server: Playwright's client and the
+    server would otherwise share one interpreter (and its GIL), which adds tens of ms of
+    jitter that a real panel does not have.
+    """
+
+    def __init__(self, *args: str) -> None:
+        import os
+        import subprocess
+        import sys
+
+        env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+        cmd = [sys.executable, "-m", "yolo_robot.apps.cli", "sim", "--no-browser", "--port", "0"]
+        self.proc = subprocess.Popen(
+            [*cmd, *args], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env
+        )
+        assert self.proc.stdout is not None
+        line = self.proc.stdout.readline()
+        if " at http" not in line:
+            self.proc.kill()
+            raise RuntimeError(f"yolo-robot sim did not start: {line!r}")
+        self.url = line.split(" at ")[1].strip().replace("localhost", "127.0.0.1")
+        self.ws_url = self.url.replace("http", "ws") + "ws"
+
+    def command(self, **msg: Any) -> dict[str, Any]:
+        """Send one message over a WebSocket and return its reply."""
+        import json
+
+        from websockets.sync.client import connect
+
+        with connect(self.ws_url) as ws:
+            ws.send(json.dumps(msg))
+            while True:
+                reply: dict[str, Any] = json.loads(ws.recv(timeout=10))
+                if reply["type"] in ("ok", "error"):
+                    return reply
+
+    def state(self) -> dict[str, Any]:
+        import json
+        import urllib.request
+
+        with urllib.request.urlopen(self.url + "api/state", timeout=5) as r:
+            data: dict[str, Any] = json.loads(r.read())
+            return data
+
+    def wait_status(self, status: str, seconds: float = 5.0) -> dict[str, Any]:
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline:
+            s = self.state()
+            if s["status"] == status:
+                return s
+            time.sleep(0.05)
+        raise AssertionError(f"status {status!r} not reached")
+
+    def close(self) -> None:
+        import signal
+        import subprocess
+
+        self.proc.send_signal(signal.SIGINT)
+        try:
+            self.proc.communicate(timeout=10)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            self.proc.wait()

@@ -453,6 +453,7 @@ class PanelController:
             "seq": self._snap_seq,
             **self._status_fields(),
             "t": 0.0,
+            "ticks": 0,
             "held": False,
             "light": {"color": "#000000", "brightness": 0.0, "emitted": "#000000"},
             "robot": {"x": 0.0, "y": 0.0} if self.simulated else None,
@@ -490,6 +491,7 @@ class PanelController:
             "seq": self._snap_seq,
             **self._status_fields(),
             "t": round(now, 4),
+            "ticks": session.ticks,
             "held": planner.held,
             "light": {
                 "color": light.color.hex(),
