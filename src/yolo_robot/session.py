@@ -15,6 +15,7 @@ import random
 import signal
 import threading
 import time
+import uuid
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -22,6 +23,7 @@ from types import FrameType
 from typing import Any
 
 from yolo_robot import __version__
+from yolo_robot.behaviors import STILL, Behavior
 from yolo_robot.body.base import Body
 from yolo_robot.body.kinematics import WheelCommand, wheel_command
 from yolo_robot.characters.model import Character
@@ -31,7 +33,7 @@ from yolo_robot.log import SCHEMA_VERSION, SessionLog
 from yolo_robot.planner import Decision, Event, Planner, Sensors
 from yolo_robot.shapes.base import Recognizer
 
-__all__ = ["DEFAULT_RATE", "Session", "SessionResult", "TimingStats"]
+__all__ = ["DEFAULT_RATE", "Session", "SessionResult", "TimingStats", "new_session_id"]
 
 DEFAULT_RATE = 50.0
 
@@ -70,6 +72,11 @@ def _percentile(values: list[float], q: float) -> float:
     return s[k]
 
 
+def new_session_id() -> str:
+    """A random session id: unique across robots and days, and says nothing about anyone."""
+    return uuid.uuid4().hex[:12]
+
+
 class _Stop(Exception):
     """Raised inside the loop to leave it at once (a signal or a stop request)."""
 
@@ -89,18 +96,26 @@ class Session:
     handle_signals: bool = False
     metadata: dict[str, Any] = field(default_factory=dict)
     tick_listeners: list[Callable[[Session, Decision], None]] = field(default_factory=list)
+    session_id: str = field(default_factory=new_session_id)
+    #: A light pattern flashed before the first touch and after the goodbye (study mode),
+    #: so that a video can be aligned with the log; None: no sync flashes.
+    sync: Behavior | None = None
 
     def __post_init__(self) -> None:
         if not self.rate > 0:
             raise ValueError("the control rate must be > 0 Hz")
         if self.seed is None:
             self.seed = random.SystemRandom().randrange(2**31)
-        self.planner = Planner(self.character, self.recognizer, random.Random(self.seed))
+        self.planner = Planner(
+            self.character, self.recognizer, random.Random(self.seed), sync=self.sync
+        )
         self.now = 0.0
         self.ticks = 0
         self._stop_reason: str | None = None
+        self._finishing = False
         self._calls: queue.SimpleQueue[Callable[[], None]] = queue.SimpleQueue()
         self._light: LightState | None = None
+        self._motion = STILL
         self.wheels: WheelCommand = wheel_command(0, 0, 0)
         #: What the body reported in the latest tick (a live sensor view reads it).
         self.sensors = Sensors()
@@ -124,6 +139,9 @@ class Session:
             "session_start",
             {
                 "schema_version": SCHEMA_VERSION,
+                "session_id": self.session_id,
+                "started_at": self.log.wall_clock(),
+                "software": f"yolo-robot {__version__}",
                 "character": self.character.name,
                 "character_source": self.character.source,
                 "seed": self.seed,
@@ -142,8 +160,8 @@ class Session:
         skipped = 0
         wall0, cpu0 = time.monotonic(), time.process_time()
         self.log.open()
-        try:
-            with self._signals():
+        with self._signals():
+            try:
                 self.body.open()
                 self._write(self._start_event())
                 self.clock.start()
@@ -169,15 +187,15 @@ class Session:
                         behind = int(late * self.rate)
                         n += behind
                         skipped += behind
-        except _Stop as stop:
-            reason = str(stop)
-        except KeyboardInterrupt:
-            reason = "interrupted"
-        except BaseException as exc:
-            reason = f"error: {type(exc).__name__}: {exc}"
+            except _Stop as stop:
+                reason = str(stop)
+            except KeyboardInterrupt:
+                reason = "interrupted"
+            except BaseException as exc:
+                reason = f"error: {type(exc).__name__}: {exc}"
+                self._finish(reason)
+                raise
             self._finish(reason)
-            raise
-        self._finish(reason)
         wall, cpu = time.monotonic() - wall0, time.process_time() - cpu0
         timing = TimingStats(
             ticks=self.ticks,
@@ -200,7 +218,9 @@ class Session:
         sensors = Sensors(self.body.touch.is_touched(), self.body.optical.read_motion())
         self.sensors = sensors
         decision = self.planner.tick(t, sensors)
-        self.wheels = wheel_command(decision.motion.x, decision.motion.y, decision.motion.speed)
+        if decision.motion != self._motion:
+            m = self._motion = decision.motion
+            self.wheels = wheel_command(m.x, m.y, m.speed)
         self.body.wheels.drive(self.wheels)
         if decision.light != self._light:
             self.body.lights.show(decision.light)
@@ -212,7 +232,12 @@ class Session:
             listener(self, decision)
 
     def _finish(self, reason: str) -> None:
-        """Stop the robot first, then record why; neither may prevent the other."""
+        """Stop the robot first, then record why; neither may prevent the other.
+
+        Signals stay caught while this runs (a second Ctrl-C only records itself), so
+        nothing interrupts the stop half-way.
+        """
+        self._finishing = True
         self.body.safe_stop()
         try:
             for event in self.planner.stop(self.now, reason):
@@ -243,6 +268,8 @@ class Session:
 
         def handler(signum: int, frame: FrameType | None) -> None:
             name = signal.Signals(signum).name.lower()
+            if self._finishing:
+                return
             self._stop_reason = name
             raise _Stop(name)
 

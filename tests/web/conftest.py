@@ -11,8 +11,8 @@ pytest.importorskip("starlette")
 pytest.importorskip("uvicorn")
 
 from starlette.testclient import TestClient
-from web_support import BASE, CHROMIUM, CHROMIUM_ARGS, SimProcess
 
+from tests.web.web_support import BASE, CHROMIUM, CHROMIUM_ARGS, SimProcess
 from yolo_robot.web.app import create_app
 from yolo_robot.web.controller import PanelController
 

@@ -11,8 +11,8 @@ from typing import Any
 import pytest
 from starlette.testclient import TestClient
 from starlette.websockets import WebSocketDisconnect
-from web_support import BASE, WS_URL, LiveServer
 
+from tests.web.web_support import BASE, WS_URL, LiveServer
 from yolo_robot.shapes.base import Point, Recognition
 from yolo_robot.vocab import Shape
 from yolo_robot.web.app import create_app
@@ -228,6 +228,10 @@ def test_choosing_a_character_starts_a_new_session(
         assert ws.reply("character")["type"] == "ok"
         s = ws.until(lambda s: s["generation"] > first)
         assert s["character"] == "Mickey" and s["reset"]
+        # the new session's events reach the page too (the log's seq restarts at 0)
+        ws.events.clear()
+        ws.send(type="hold")
+        ws.until(lambda s: any(e["type"] == "touch_start" for e in ws.events))
         cfg = client.get("/api/config").json()
         assert cfg["character"] == "Mickey"
 

@@ -8,8 +8,8 @@ from __future__ import annotations
 from typing import Any
 
 import pytest
-from web_support import IMG, SimProcess
 
+from tests.web.web_support import IMG, SimProcess
 from yolo_robot.shapes import load_recognizer
 
 pytestmark = pytest.mark.browser

@@ -271,9 +271,7 @@ async def _stream(
             trail_index = 0
         trail = controller.trail_since(generation, trail_index)
         trail_index += len(trail)
-        events = controller.events_since(event_seq)
-        if events:
-            event_seq = events[-1]["seq"]
+        events, event_seq = controller.events_since(event_seq)
         unchanged = snap["seq"] == snap_seq and not trail and not events and not reset
         if unchanged and now - last_sent < HEARTBEAT_SECONDS:
             continue

@@ -145,7 +145,7 @@ class PanelController:
         self._snapshot: dict[str, Any] = {}
         self._snap_seq = 0
         self._wake_key: tuple[bool, int, str] = (False, 0, "")
-        self._events: deque[dict[str, Any]] = deque(maxlen=EVENT_BACKLOG)
+        self._events: deque[tuple[int, dict[str, Any]]] = deque(maxlen=EVENT_BACKLOG)
         self._event_seq = 0
         self._last_shape: dict[str, Any] | None = None
         self._catalogue = behaviour_catalogue(self.character)
@@ -388,11 +388,16 @@ class PanelController:
     def event_seq(self) -> int:
         return self._event_seq
 
-    def events_since(self, seq: int, limit: int = 200) -> list[dict[str, Any]]:
-        """Events (each with its ``seq``) newer than ``seq``, oldest first, at most ``limit``."""
+    def events_since(self, after: int, limit: int = 200) -> tuple[list[dict[str, Any]], int]:
+        """Log events the panel numbered after ``after`` (oldest first, at most ``limit``),
+        and the number of the last one returned (``after`` when none).
+
+        The panel numbers events itself, across sessions: the log's own ``seq`` starts
+        again at 0 with each session.
+        """
         with self._lock:
-            newer = [e for e in self._events if e["seq"] > seq]
-        return newer[:limit]
+            newer = [(n, e) for n, e in self._events if n > after][:limit]
+        return [e for _, e in newer], (newer[-1][0] if newer else after)
 
     def trail_since(self, generation: int, index: int, limit: int = 4000) -> list[list[float]]:
         """Points of the path the simulated robot drove, from ``index`` on (if still current)."""
@@ -422,7 +427,7 @@ class PanelController:
             }
         with self._lock:
             self._event_seq += 1
-            self._events.append({"seq": self._event_seq, "text": format_event(record), **record})
+            self._events.append((self._event_seq, {**record, "text": format_event(record)}))
 
     def _on_tick(self, session: Session, decision: Decision) -> None:
         live = self._live
