@@ -41,7 +41,7 @@ def zigzag(page: Any, strokes: int = 8, step_ms: int = 10) -> None:
     """Drag the held robot in a zig-zag, as a child drawing spikes."""
     x, y = robot(page)
     for i in range(strokes):
-        tx, ty = x + 45, y + (70 if i % 2 == 0 else -70)
+        tx, ty = x + 50, y + (80 if i % 2 == 0 else -80)
         for k in range(1, 9):
             page.mouse.move(x + (tx - x) * k / 8, y + (ty - y) * k / 8)
             page.wait_for_timeout(step_ms)
@@ -85,14 +85,16 @@ def test_holding_the_robot_turns_it_white_within_100_ms(page: Any) -> None:
 
 
 def test_zigzag_while_held_gets_a_response(page: Any) -> None:
-    page.click("button.speed[data-speed='10']")
-    page.wait_for_selector("button.speed[data-speed='10'][aria-pressed='true']")
+    # Drawn at 1× so the recogniser's windows (3 s of story time) see the gesture as a
+    # child makes it; then 10× so the hello and the answer come quickly.
     x, y = robot(page)
     page.mouse.move(x, y)
     page.mouse.down()
     light_is(page, WHITE)
-    zigzag(page)
+    zigzag(page, strokes=4, step_ms=40)
     page.mouse.up()
+    page.click("button.speed[data-speed='10']")
+    page.wait_for_selector("button.speed[data-speed='10'][aria-pressed='true']")
     # the first touch is greeted (hello); then the answer to the zig-zag comes
     role = role_is(page, ("social", "creativity"), timeout=10000)
     assert role in ("social", "creativity")
