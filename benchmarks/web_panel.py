@@ -115,7 +115,10 @@ def touch_latency(url: str, touches: int) -> None:
             )
         browser.close()
     first, rest = delays[0], delays[1:] or delays
-    print(f"touch → white light in the page: first (cold) touch {first:.1f} ms")
+    print(
+        f"touch → white light in the page: first touch, right after the page loaded "
+        f"(browser still starting up), {first:.1f} ms"
+    )
     print(
         f"  next {len(rest)} touches: median {statistics.median(rest):.1f} ms, "
         f"p95 {sorted(rest)[int(0.95 * (len(rest) - 1))]:.1f} ms, max {max(rest):.1f} ms"
