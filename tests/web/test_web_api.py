@@ -122,6 +122,17 @@ def test_moves_while_held_reach_the_engine_as_counts(
         assert len(s["trail"]) > 0 or s["trail_len"] > 1
 
 
+def test_a_page_that_goes_away_while_holding_lets_go(
+    client: TestClient, controller: PanelController
+) -> None:
+    with connect(client) as ws:
+        ws.send(type="hold")
+        ws.until(lambda s: s["held"])
+    with connect(client) as ws:
+        ws.until(lambda s: not s["held"])
+        assert any(e["type"] == "touch_end" for e in ws.events)
+
+
 def test_a_long_touch_gets_hello_then_a_response(client: TestClient) -> None:
     with connect(client) as ws:
         ws.send(type="speed", value=10)

@@ -173,6 +173,7 @@ def create_app(
             loop.call_soon_threadsafe(woken.set)
 
         controller.wakers.append(wake)
+        holding = False  # this page holds the robot: let go if the page goes away
         sender = asyncio.create_task(_stream(websocket, controller, replies, frame_rate, woken))
         try:
             while True:
@@ -189,12 +190,17 @@ def create_app(
                 else:
                     # In a worker thread: a restart may join the old session thread.
                     reply = await asyncio.to_thread(handle, controller, command)
+                    if reply["type"] == "ok" and command.type in ("hold", "release"):
+                        holding = command.type == "hold"
                 with contextlib.suppress(asyncio.QueueFull):  # a flooding client loses replies
                     replies.put_nowait(reply)
         except WebSocketDisconnect:
             pass
         finally:
             controller.wakers.remove(wake)
+            if holding:
+                with contextlib.suppress(Exception):  # the session may be gone already
+                    controller.release()
             sender.cancel()
             with contextlib.suppress(asyncio.CancelledError, Exception):
                 await sender
