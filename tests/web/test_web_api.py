@@ -404,15 +404,17 @@ def test_a_client_that_never_reads_does_not_stall_the_loop() -> None:
     controller.start()
     try:
         url = server.url.replace("http", "ws") + "ws"
-        with ws_connect(url, max_size=None) as stuck:
+        # max_queue=1: after one unread message the client stops reading the socket, so
+        # the server's writes back up in TCP as with a frozen browser tab.
+        with ws_connect(url, max_size=None, max_queue=1, close_timeout=1) as stuck:
             stuck.send('{"type": "hold"}')
             live = controller._live
             assert live is not None
             t0, n0 = time.monotonic(), live.session.ticks
             time.sleep(1.5)
             rate = (live.session.ticks - n0) / (time.monotonic() - t0)
+            assert controller.snapshot()["held"]
         assert rate >= 0.9 * controller.rate
-        assert controller.snapshot()["held"]
     finally:
         server.close()
 
