@@ -170,3 +170,32 @@ def test_page_works_under_its_own_content_security_policy(browser: Any, sim: Sim
         assert not [m for m in messages if "Content Security Policy" in m or "Error" in m]
     finally:
         context.close()
+
+
+def test_a_finger_works_like_a_mouse(browser: Any, sim: SimProcess) -> None:
+    """Tablets: a touch screen's press, drag and lift reach the robot as pointer events."""
+    assert sim.command(type="character", name="exuberant")["type"] == "ok"
+    context = browser.new_context(
+        viewport={"width": 1024, "height": 768}, has_touch=True, bypass_csp=True
+    )
+    try:
+        p = context.new_page()
+        p.goto(sim.url)
+        p.wait_for_function("window.yolo && yolo.config && yolo.state && yolo.frames > 2")
+        cdp = context.new_cdp_session(p)
+        x, y = robot(p)
+
+        def touch(kind: str, px: float, py: float) -> None:
+            points = [] if kind == "touchEnd" else [{"x": px, "y": py}]
+            cdp.send("Input.dispatchTouchEvent", {"type": kind, "touchPoints": points})
+
+        touch("touchStart", x, y)
+        light_is(p, WHITE)
+        for k in range(1, 21):
+            touch("touchMove", x + 4 * k, y)
+            p.wait_for_timeout(10)
+        p.wait_for_function("yolo.state.robot.x > 0.1")
+        touch("touchEnd", x + 80, y)
+        p.wait_for_function("document.getElementById('touched').textContent === 'no'")
+    finally:
+        context.close()
