@@ -1,11 +1,12 @@
-# Two commands on a fresh machine: `make sim` (play with YOLO, no robot needed) and
-# `make test` (the whole test suite with lint and type checks). Both make the venv first.
+# Two commands on a fresh machine: `make sim` (play with YOLO in the browser, no robot
+# needed) and `make test` (the whole test suite with lint and type checks). Both make the
+# venv first.
 PY ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 EXTRAS ?= dev
 
-.PHONY: sim demo test lint bench docs clean
+.PHONY: sim story demo test lint bench docs screenshots clean
 
 $(BIN)/yolo-robot: pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -13,11 +14,15 @@ $(BIN)/yolo-robot: pyproject.toml
 	$(BIN)/pip install --quiet -e '.[$(EXTRAS)]'
 	touch $@
 
-# The main job: a scripted story in the simulator, printed as it happens.
+# The main job: YOLO in the browser (the simulator and control panel) on localhost.
 sim: $(BIN)/yolo-robot
+	$(BIN)/yolo-robot sim
+
+# A scripted story in the simulator, printed in the terminal as it happens.
+story: $(BIN)/yolo-robot
 	$(BIN)/yolo-robot simulate --character exuberant --scenario football --seed 7
 
-demo: sim
+demo: story
 
 lint: $(BIN)/yolo-robot
 	$(BIN)/ruff check .
@@ -32,6 +37,10 @@ docs: $(BIN)/yolo-robot
 
 bench: $(BIN)/yolo-robot
 	$(BIN)/python benchmarks/session_speed.py
+
+# Retake the README's screenshots of the web panel (the browser tests take them).
+screenshots: $(BIN)/yolo-robot
+	YOLO_UPDATE_SCREENSHOTS=1 $(BIN)/pytest -q tests/web/test_web_browser.py
 
 clean:
 	rm -rf $(VENV) .pytest_cache .mypy_cache .ruff_cache site

@@ -119,6 +119,8 @@ class Session:
         self._light: LightState | None = None
         self._motion = STILL
         self.wheels: WheelCommand = wheel_command(0, 0, 0)
+        #: What the body reported in the latest tick (a live sensor view reads it).
+        self.sensors = Sensors()
 
     # -- control from other threads -------------------------------------------------------
     def request_stop(self, reason: str = "stop") -> None:
@@ -219,6 +221,7 @@ class Session:
                 break
         self.body.advance(t)
         sensors = Sensors(self.body.touch.is_touched(), self.body.optical.read_motion())
+        self.sensors = sensors
         decision = self.planner.tick(t, sensors)
         if decision.motion != self._motion:
             m = self._motion = decision.motion

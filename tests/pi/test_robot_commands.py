@@ -112,6 +112,7 @@ def run_args(**kw: Any) -> argparse.Namespace:
         rate=50.0,
         scenario="football",
         quiet=True,
+        panel=False,
     )
     base.update(kw)
     return argparse.Namespace(**base)
@@ -153,3 +154,36 @@ def test_run_checks_the_config_before_anything_moves(tmp_path: Path) -> None:
     bad = tmp_path / "robot.toml"
     bad.write_text("[touch]\npin = 99\n")
     assert main(["run", "--body", "pi", "--config", str(bad)]) == 1
+
+
+def test_run_panel_steers_the_robot_or_the_simulator(
+    factory: Any, tree: FakeDeviceTree, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    pytest.importorskip("starlette")
+    from yolo_robot.apps import web_cli
+    from yolo_robot.web.controller import PanelController
+
+    served: list[tuple[PanelController, str]] = []
+
+    def fake_serve(controller: PanelController, **kw: Any) -> int:
+        served.append((controller, kw["title"]))
+        controller.shutdown()
+        return 0
+
+    monkeypatch.setattr(web_cli, "serve_panel", fake_serve)
+
+    def make_body() -> Any:
+        return build_pi_body(
+            pin_factory=factory,
+            pixels_factory=lambda c: FakePixels(7),
+            list_devices=tree.list_devices,
+            open_device=tree.open_device,
+        )
+
+    args = run_args(panel=True, host="127.0.0.1", port=0, no_browser=True)
+    assert cmd_run(args, detection=Detection(True, "Raspberry Pi 5"), make_body=make_body) == 0
+    assert cmd_run(args, detection=Detection(False, "Linux x86_64")) == 0
+    (robot, robot_title), (sim, sim_title) = served
+    assert not robot.simulated and robot_title == "YOLO robot"
+    assert sim.simulated and sim_title == "YOLO"
+    assert motor_pins_zero(factory)

@@ -80,11 +80,18 @@ def register(sub: Any) -> None:
 
 # -- simulate: study options ------------------------------------------------------------
 def _extend_simulate(sub: Any) -> None:
+    """Add the study options to every session command (``simulate``, and ``run`` on a robot)."""
     from yolo_robot.apps import simulate_cli
 
-    sim = sub.choices.get("simulate")
-    if sim is None:
-        return
+    for name in ("simulate", "run"):
+        parser = sub.choices.get(name)
+        if parser is not None:
+            _add_study_arguments(parser)
+    if study_session_options not in simulate_cli.SESSION_HOOKS:
+        simulate_cli.SESSION_HOOKS.append(study_session_options)
+
+
+def _add_study_arguments(sim: Any) -> None:
     g = sim.add_argument_group("study", "metadata for research sessions (codes, never names)")
     g.add_argument("--participant", default=None, help="pseudonymous participant id, e.g. P07")
     g.add_argument("--condition", default=None, help="study condition, e.g. contrast-first")
@@ -105,8 +112,6 @@ def _extend_simulate(sub: Any) -> None:
     g.add_argument(
         "--no-sync", dest="sync", action="store_false", help="no sync flashes, even in study mode"
     )
-    if study_session_options not in simulate_cli.SESSION_HOOKS:
-        simulate_cli.SESSION_HOOKS.append(study_session_options)
 
 
 def study_session_options(args: argparse.Namespace) -> dict[str, Any]:

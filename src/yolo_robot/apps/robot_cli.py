@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from yolo_robot.apps.simulate_cli import SESSION_HOOKS
 from yolo_robot.body.config import RobotConfig, load_config
 from yolo_robot.errors import ConfigError
 
@@ -40,6 +41,14 @@ def register(sub: Any) -> None:
     r.add_argument("--rate", type=float, default=50.0, help="control rate in Hz (default 50)")
     r.add_argument("--scenario", default="football", help="the simulated child, without a robot")
     r.add_argument("--quiet", "-q", action="store_true", help="print only the summary")
+    r.add_argument(
+        "--panel",
+        action="store_true",
+        help="serve the web control panel for the robot (live sensors, triggers, STOP)",
+    )
+    from yolo_robot.apps.web_cli import add_panel_arguments
+
+    add_panel_arguments(r)
     r.set_defaults(func=cmd_run)
 
     t = sub.add_parser(
@@ -101,12 +110,45 @@ def cmd_run(args: argparse.Namespace, **inject: Any) -> int:
 
     _logging()
     if args.body == "sim":
-        return _simulate(args)
+        return _panel(args, None) if args.panel else _simulate(args)
     detection = inject.get("detection") or detect()
     if args.body == "auto" and not detection.ok:
         print(f"yolo-robot: {detection.summary()}; running the simulator instead", flush=True)
-        return _simulate(args)
+        return _panel(args, None) if args.panel else _simulate(args)
+    if args.panel:
+        return _panel(args, load_config(args.config), **inject)
     return _run_robot(args, **inject)
+
+
+def _panel(args: argparse.Namespace, config: RobotConfig | None, **inject: Any) -> int:
+    """The web panel, steering the robot (``config``) or, without one, the simulator."""
+    from yolo_robot.apps.web_cli import serve_panel
+    from yolo_robot.body.pi import build_pi_body
+    from yolo_robot.characters import find_character
+    from yolo_robot.shapes import load_recognizer
+    from yolo_robot.web.controller import PanelController
+
+    character = find_character(args.character)
+    make_body = None
+    if config is not None:
+        robot_config = config
+        make_body = inject.get("make_body") or (lambda: build_pi_body(robot_config))
+    controller = PanelController(
+        character,
+        make_body=make_body,
+        recognizer=load_recognizer(None),
+        rate=args.rate,
+        seed=args.seed,
+        log_dir=args.log_dir,
+    )
+    controller.start()
+    return serve_panel(
+        controller,
+        host=args.host,
+        port=args.port,
+        open_browser=not args.no_browser,
+        title="YOLO robot" if config is not None else "YOLO",
+    )
 
 
 def _simulate(args: argparse.Namespace) -> int:
@@ -141,6 +183,12 @@ def _run_robot(args: argparse.Namespace, **inject: Any) -> int:
     recognizer = load_recognizer(None)
     body = inject.get("body") or build_pi_body(config)
     seed = args.seed if args.seed is not None else random.SystemRandom().randrange(2**31)
+    extra: dict[str, Any] = {}
+    metadata: dict[str, Any] = {"robot_config": config.source}
+    for hook in SESSION_HOOKS:  # study options (participant, condition, sync flashes)
+        options = hook(args)
+        metadata.update(options.pop("metadata", {}))
+        extra.update(options)
     log_path = args.log
     if log_path is None and args.log_dir:
         log_path = str(Path(args.log_dir) / _log_name(character.name, seed))
@@ -157,7 +205,8 @@ def _run_robot(args: argparse.Namespace, **inject: Any) -> int:
         log=session_log,
         max_seconds=inject.get("max_seconds"),
         handle_signals=True,
-        metadata={"robot_config": config.source},
+        metadata=metadata,
+        **extra,
     )
     print(f"yolo-robot: {character.name} on the robot, seed {seed}", flush=True)
     result = session.run()

@@ -1,0 +1,66 @@
+"""Fixtures for the web panel: controllers, a ``yolo-robot sim`` process, headless chromium."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from typing import Any
+
+import pytest
+
+pytest.importorskip("starlette")
+pytest.importorskip("uvicorn")
+
+from starlette.testclient import TestClient
+
+from tests.web.web_support import BASE, CHROMIUM, CHROMIUM_ARGS, SimProcess
+from yolo_robot.web.app import create_app
+from yolo_robot.web.controller import PanelController
+
+
+@pytest.fixture
+def controller() -> Iterator[PanelController]:
+    c = PanelController("exuberant", seed=7)
+    c.start()
+    yield c
+    c.shutdown()
+
+
+@pytest.fixture
+def client(controller: PanelController) -> Iterator[TestClient]:
+    with TestClient(create_app(controller), base_url=BASE) as tc:
+        yield tc
+
+
+@pytest.fixture(scope="session")
+def sim() -> Iterator[SimProcess]:
+    server = SimProcess("--seed", "11")
+    yield server
+    server.close()
+
+
+@pytest.fixture(scope="session")
+def browser() -> Iterator[Any]:
+    if not CHROMIUM.exists():
+        pytest.skip("Debian's chromium is not installed (apt-get install -y chromium)")
+    try:
+        from playwright.sync_api import sync_playwright
+    except ImportError:
+        pytest.skip("the playwright Python package is not installed")
+    with sync_playwright() as pw:
+        b = pw.chromium.launch(executable_path=str(CHROMIUM), args=CHROMIUM_ARGS)
+        yield b
+        b.close()
+
+
+@pytest.fixture
+def page(browser: Any, sim: SimProcess) -> Iterator[Any]:
+    """A fresh page on a fresh session of Exuberant at 1× speed."""
+    for msg in ({"type": "pause", "paused": False}, {"type": "speed", "value": 1}):
+        assert sim.command(**msg)["type"] == "ok"
+    assert sim.command(type="character", name="exuberant")["type"] == "ok"
+    context = browser.new_context(viewport={"width": 1280, "height": 900}, bypass_csp=True)
+    p = context.new_page()
+    p.goto(sim.url)
+    p.wait_for_function("window.yolo && yolo.config && yolo.state && yolo.frames > 2")
+    yield p
+    context.close()

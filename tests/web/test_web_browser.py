@@ -1,0 +1,201 @@
+"""End to end in Debian's headless chromium (Playwright for Python): the page as a child uses it.
+
+The screenshots in docs/img/ come from here, so the README always shows the real page.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import pytest
+
+from tests.web.web_support import IMG, SimProcess
+from yolo_robot.shapes import load_recognizer
+
+pytestmark = pytest.mark.browser
+
+WHITE = "#ffffff"
+
+
+def robot(page: Any) -> tuple[float, float]:
+    pos = page.evaluate("yolo.robotClientPos()")
+    return pos["x"], pos["y"]
+
+
+def light_is(page: Any, colour: str, timeout: float = 2000) -> None:
+    page.wait_for_function(
+        "c => document.documentElement.dataset.light === c", arg=colour, timeout=timeout
+    )
+
+
+def role_is(page: Any, roles: tuple[str, ...], timeout: float = 5000) -> str:
+    page.wait_for_function(
+        "roles => roles.includes(document.getElementById('behavior-name').dataset.role)",
+        arg=list(roles),
+        timeout=timeout,
+    )
+    return str(page.get_attribute("#behavior-name", "data-role"))
+
+
+def zigzag(page: Any, strokes: int = 8, step_ms: int = 10) -> None:
+    """Drag the held robot in a zig-zag, as a child drawing spikes."""
+    x, y = robot(page)
+    for i in range(strokes):
+        tx, ty = x + 50, y + (80 if i % 2 == 0 else -80)
+        for k in range(1, 9):
+            page.mouse.move(x + (tx - x) * k / 8, y + (ty - y) * k / 8)
+            page.wait_for_timeout(step_ms)
+        x, y = tx, ty
+
+
+def test_page_loads_and_shows_the_robot(page: Any) -> None:
+    assert page.title().startswith("YOLO")
+    assert page.text_content("#character-name") == "Exuberant"
+    assert page.text_content("#conn") == "connected"
+    box = page.locator("#mat").bounding_box()
+    pos = page.evaluate("yolo.robotClientPos()")
+    assert box["x"] < pos["x"] < box["x"] + box["width"]
+    assert box["y"] < pos["y"] < box["y"] + box["height"]
+    # to scale: 12 cm across, on a mat about 3 m wide
+    assert pos["radius"] * 2 == pytest.approx(0.12 * box["width"] / 3.0, rel=0.35)
+    assert page.is_visible("#stop")
+
+
+def test_holding_the_robot_turns_it_white_within_100_ms(page: Any) -> None:
+    """Pointer down on the robot → the page shows the white puppeteer light, in page time.
+
+    The median of three touches is held to 100 ms, each one is reported: on a shared
+    machine one touch can land while another job has the CPU (seen on the 2-core dev box at
+    load 6), which says nothing about the panel. benchmarks/web_panel.py gives the spread.
+    """
+    delays: list[float] = []
+    for _ in range(3):
+        x, y = robot(page)
+        page.mouse.move(x, y)
+        page.mouse.down()
+        light_is(page, WHITE)
+        delays.append(float(page.evaluate("yolo.whiteAt - yolo.touchDownAt")))
+        assert page.text_content("#touched") == "yes"
+        page.mouse.up()
+        page.wait_for_function("document.getElementById('touched').textContent === 'no'")
+        page.wait_for_function("document.documentElement.dataset.light !== '#ffffff'")
+    print("touch → white (ms):", ", ".join(f"{d:.1f}" for d in delays))
+    assert all(d >= 0 for d in delays)
+    assert sorted(delays)[1] < 100, f"touch → white took {delays} ms"
+
+
+def test_zigzag_while_held_gets_a_response(page: Any) -> None:
+    # Drawn at 1× so the recogniser's windows (3 s of story time) see the gesture as a
+    # child makes it; then 10× so the hello and the answer come quickly.
+    x, y = robot(page)
+    page.mouse.move(x, y)
+    page.mouse.down()
+    light_is(page, WHITE)
+    zigzag(page, strokes=4, step_ms=40)
+    page.mouse.up()
+    page.click("button.speed[data-speed='10']")
+    page.wait_for_selector("button.speed[data-speed='10'][aria-pressed='true']")
+    # the first touch is greeted (hello); then the answer to the zig-zag comes
+    role = role_is(page, ("social", "creativity"), timeout=10000)
+    assert role in ("social", "creativity")
+    assert page.evaluate("yolo.trail.length") > 20
+    events = page.locator("#events li").all_text_contents()
+    assert any("release after" in e for e in events)
+    assert any("hello" in e for e in events)
+    IMG.mkdir(parents=True, exist_ok=True)
+    page.screenshot(path=str(IMG / "web-panel.png"))
+    if load_recognizer() is None:
+        pytest.skip(
+            "no shape recogniser yet (yolo_robot.shapes.load_recognizer() returns None): "
+            "the response was checked, the recognised shape cannot be"
+        )
+    page.wait_for_function("document.getElementById('shape').textContent !== 'none yet'")
+    assert page.text_content("#confidence") != "—"
+
+
+def test_switching_character(page: Any) -> None:
+    page.select_option("#character-select", "mickey")
+    page.wait_for_function("document.getElementById('character-name').textContent === 'Mickey'")
+    page.wait_for_function("[...document.querySelectorAll('#behavior-select option')].length > 3")
+    x, y = robot(page)
+    page.mouse.move(x, y)
+    page.mouse.down()
+    light_is(page, "#ff0000")  # Mickey's puppeteer is red
+    page.mouse.up()
+
+
+def test_bad_upload_shows_its_error_and_changes_nothing(page: Any) -> None:
+    bad = b'name = "Broken"\n[general.hello]\nmove = { shape = "loop", speed = 500 }\n'
+    page.set_input_files(
+        "#upload", files=[{"name": "broken.toml", "mimeType": "text/plain", "buffer": bad}]
+    )
+    page.wait_for_selector("#upload-error:not([hidden])")
+    text = page.text_content("#upload-error") or ""
+    assert "broken.toml:" in text and "'loop' is not one of" in text
+    assert page.text_content("#character-name") == "Exuberant"
+    page.screenshot(path=str(IMG / "web-upload-error.png"), clip=_controls_clip(page))
+
+
+def _controls_clip(page: Any) -> dict[str, float]:
+    box = page.locator("#controls").bounding_box()
+    return {"x": box["x"], "y": box["y"], "width": box["width"], "height": box["height"]}
+
+
+def test_stop_stops_a_moving_robot(page: Any, sim: SimProcess) -> None:
+    page.select_option("#behavior-select", "social.0")
+    page.click("#play")
+    page.wait_for_function("yolo.state.wheels.some(w => w !== 0)")
+    page.click("#stop")
+    page.wait_for_function("document.getElementById('status').textContent === 'ended: panel_stop'")
+    assert page.evaluate("yolo.state.wheels") == [0, 0, 0]
+    light_is(page, "#000000")
+    assert sim.wait_status("ended")["end_reason"] == "panel_stop"
+    page.click("#start")
+    page.wait_for_function("document.getElementById('status').textContent === 'running'")
+
+
+def test_page_works_under_its_own_content_security_policy(browser: Any, sim: SimProcess) -> None:
+    """The other tests bypass the CSP (Playwright evaluates strings); this one does not."""
+    assert sim.command(type="character", name="exuberant")["type"] == "ok"
+    context = browser.new_context(viewport={"width": 1280, "height": 900})
+    try:
+        p = context.new_page()
+        messages: list[str] = []
+        p.on("console", lambda m: messages.append(m.text))
+        p.on("pageerror", lambda e: messages.append(str(e)))
+        p.goto(sim.url)
+        p.wait_for_selector("#conn.on")
+        p.wait_for_selector("#status[data-status='running']", timeout=5000)
+        p.wait_for_selector("#behavior-select option", state="attached", timeout=5000)
+        assert not [m for m in messages if "Content Security Policy" in m or "Error" in m]
+    finally:
+        context.close()
+
+
+def test_a_finger_works_like_a_mouse(browser: Any, sim: SimProcess) -> None:
+    """Tablets: a touch screen's press, drag and lift reach the robot as pointer events."""
+    assert sim.command(type="character", name="exuberant")["type"] == "ok"
+    context = browser.new_context(
+        viewport={"width": 1024, "height": 768}, has_touch=True, bypass_csp=True
+    )
+    try:
+        p = context.new_page()
+        p.goto(sim.url)
+        p.wait_for_function("window.yolo && yolo.config && yolo.state && yolo.frames > 2")
+        cdp = context.new_cdp_session(p)
+        x, y = robot(p)
+
+        def touch(kind: str, px: float, py: float) -> None:
+            points = [] if kind == "touchEnd" else [{"x": px, "y": py}]
+            cdp.send("Input.dispatchTouchEvent", {"type": kind, "touchPoints": points})
+
+        touch("touchStart", x, y)
+        light_is(p, WHITE)
+        for k in range(1, 21):
+            touch("touchMove", x + 4 * k, y)
+            p.wait_for_timeout(10)
+        p.wait_for_function("yolo.state.robot.x > 0.1")
+        touch("touchEnd", x + 80, y)
+        p.wait_for_function("document.getElementById('touched').textContent === 'no'")
+    finally:
+        context.close()
