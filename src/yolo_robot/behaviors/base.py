@@ -109,6 +109,7 @@ class SimpleBehavior(Behavior):
             raise BehaviorError(f"seconds must be a number > 0, got {seconds!r}")
         self.repetitions = repetitions
         self.seconds = float(seconds)
+        self._total = math.inf if repetitions == 0 else repetitions * self.seconds
         self.name = name or self.default_name()
 
     def default_name(self) -> str:
@@ -116,7 +117,10 @@ class SimpleBehavior(Behavior):
 
     @property
     def total_duration(self) -> float:
-        return math.inf if self.repetitions == 0 else self.repetitions * self.seconds
+        return self._total
+
+    def is_over(self, t: float) -> bool:
+        return t >= self._total
 
     def split(self, t: float) -> tuple[int, float]:
         """(repetition index, fraction 0–1 of that repetition) at time ``t``."""

@@ -22,6 +22,8 @@ class Composed(Behavior):
         for p in parts:
             flat.extend(p.parts)
         self._parts = tuple(flat)
+        # Parts never change, so the length is known once (it is asked every tick).
+        self._total = max((p.total_duration for p in self._parts), default=0.0)
         self.name = name or ("+".join(p.name for p in self._parts) or "nothing")
 
     @property
@@ -34,7 +36,7 @@ class Composed(Behavior):
 
     @property
     def total_duration(self) -> float:
-        return max((p.total_duration for p in self._parts), default=0.0)
+        return self._total
 
     def sample(self, t: float, ctx: StartContext) -> Output:
         light = None
