@@ -151,3 +151,32 @@ def test_modern_examples_run(script: str, capsys: pytest.CaptureFixture[str]) ->
         LIGHT_KINDS.pop("strobe", None)
     out = capsys.readouterr().out
     assert "story_end" in out or "touches" in out
+
+
+def test_a_list_is_a_composed_behaviour_wherever_a_behaviour_goes() -> None:
+    from yolo_robot import Blink, Character, GeneralProfile, Move, SocialProfile
+    from yolo_robot.characters.builder import every
+    from yolo_robot.characters.model import CreativityProfile, PhaseProfile
+    from yolo_robot.errors import BehaviorError
+    from yolo_robot.vocab import Shape
+
+    blink = Blink("instant", "red", "high", 1, 1.0)
+    move = Move("circle", 40, "forward", 1, 2.0)
+    listed = Character(
+        "listed",
+        GeneralProfile(hello=[blink, move]),
+        SocialProfile(behaviours=[[blink, move]]),
+        CreativityProfile(rising_action=PhaseProfile(responses=every([blink, move]))),
+    )
+    added = Character(
+        "listed",
+        GeneralProfile(hello=blink + move),
+        SocialProfile(behaviours=(blink + move,)),
+        CreativityProfile(rising_action=PhaseProfile(responses=every(blink + move))),
+    )
+    for ch in (listed, added):
+        assert ch.general.hello.parts == (blink, move)
+        assert ch.social.behaviours[0].total_duration == 2.0
+        assert ch.creativity.rising_action.responses[Shape.LOOPS].parts == (blink, move)
+    with pytest.raises(BehaviorError, match=r"general\.hello: expected a behaviour"):
+        GeneralProfile(hello="blink red")  # type: ignore[arg-type]

@@ -106,3 +106,16 @@ def test_environment_variable_names_the_file(
 
 def test_example_is_valid_toml() -> None:
     assert set(tomllib.loads(example_toml())) == {"touch", "wheels", "lights", "optical"}
+
+
+def test_the_optical_sensor_mounting_turns_counts_into_the_robot_frame(tmp_path: Path) -> None:
+    from yolo_robot.body.config import OpticalConfig
+
+    f = tmp_path / "robot.toml"
+    f.write_text("[optical]\nswap_xy = true\ninvert_y = true\n")
+    optical = load_config(f).optical
+    assert optical.to_robot(3, 5) == (5, -3)
+    assert OpticalConfig().to_robot(3, 5) == (3, 5)  # by default, counts as they come
+    f.write_text('[optical]\ninvert_x = "yes"\n')
+    with pytest.raises(ConfigError, match=r"optical\.invert_x"):
+        load_config(f)

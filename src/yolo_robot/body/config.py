@@ -97,6 +97,20 @@ class OpticalConfig:
     rescan_seconds: float = 1.0
     #: Take the device for ourselves so it does not also move a desktop pointer.
     grab: bool = False
+    #: How the sensor sits under the robot: its counts are turned into the frame the wheels
+    #: drive in (the kinematics' x and y) by swapping, then inverting, axes. The defaults
+    #: take the counts as they come, as the original did; set them to the way your sensor
+    #: is mounted, so that echo replays the child's path the right way round (push the
+    #: robot forward in the self-test: the reading should grow in x).
+    swap_xy: bool = False
+    invert_x: bool = False
+    invert_y: bool = False
+
+    def to_robot(self, dx: int, dy: int) -> tuple[int, int]:
+        """Sensor counts → the robot's frame, as mounted."""
+        if self.swap_xy:
+            dx, dy = dy, dx
+        return (-dx if self.invert_x else dx, -dy if self.invert_y else dy)
 
 
 @dataclass(frozen=True, slots=True)
@@ -290,6 +304,9 @@ def parse_config(data: Mapping[str, Any], source: str = "<config>") -> RobotConf
         device=r.get("device", o.device, _string),
         rescan_seconds=r.get("rescan_seconds", o.rescan_seconds, _number(0.1, 60)),
         grab=r.get("grab", o.grab, _bool),
+        swap_xy=r.get("swap_xy", o.swap_xy, _bool),
+        invert_x=r.get("invert_x", o.invert_x, _bool),
+        invert_y=r.get("invert_y", o.invert_y, _bool),
     )
     r.finish()
 
@@ -345,4 +362,7 @@ use_white = true    # put the common part of R, G, B on the white LED
 device = ""         # a name or /dev/input/eventN path; "" = first mouse-like device
 rescan_seconds = 1.0  # how often to look for it again while unplugged
 grab = false        # keep its motion from also moving a desktop pointer
+swap_xy = false     # the sensor is mounted turned by 90 degrees
+invert_x = false    # its x counts backwards
+invert_y = false    # its y counts the other way round
 """

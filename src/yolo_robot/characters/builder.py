@@ -14,11 +14,11 @@ as a file that loads back to the same character.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 from yolo_robot.behaviors import Behavior, Blink, Move
-from yolo_robot.characters.model import Character, PhaseProfile
+from yolo_robot.characters.model import Character, PhaseProfile, as_behavior
 from yolo_robot.color import Brightness, Color
 from yolo_robot.vocab import Phase, Shape
 
@@ -31,9 +31,9 @@ __all__ = [
 ]
 
 
-def every(behavior: Behavior) -> dict[Shape, Behavior]:
+def every(behavior: Behavior | Sequence[Behavior]) -> dict[Shape, Behavior]:
     """The same response for every drawable shape (the files' ``responses.every``)."""
-    return dict.fromkeys(Shape.drawable(), behavior)
+    return dict.fromkeys(Shape.drawable(), as_behavior(behavior, "every"))
 
 
 def _part(b: Behavior) -> dict[str, Any]:

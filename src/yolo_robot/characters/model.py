@@ -7,7 +7,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
 
-from yolo_robot.behaviors import NOTHING, Behavior
+from yolo_robot.behaviors import NOTHING, Behavior, Composed
+from yolo_robot.errors import BehaviorError
 from yolo_robot.vocab import Phase, Shape, Technique
 
 __all__ = ["Character", "CreativityProfile", "GeneralProfile", "PhaseProfile", "SocialProfile"]
@@ -24,6 +25,10 @@ class GeneralProfile:
     minimum_touch_seconds: float = 1.0
     name: str = "general"
 
+    def __post_init__(self) -> None:
+        for slot in ("hello", "goodbye", "puppeteer", "idle"):
+            object.__setattr__(self, slot, as_behavior(getattr(self, slot), f"general.{slot}"))
+
 
 @dataclass(frozen=True)
 class SocialProfile:
@@ -34,9 +39,30 @@ class SocialProfile:
     behaviours: tuple[Behavior, ...] = ()
     name: str = "social"
 
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "attention", as_behavior(self.attention, "social.attention"))
+        object.__setattr__(
+            self,
+            "behaviours",
+            tuple(
+                as_behavior(b, f"social.behaviours[{i}]") for i, b in enumerate(self.behaviours)
+            ),
+        )
 
-def _freeze(m: Mapping[Shape, Behavior]) -> Mapping[Shape, Behavior]:
-    return MappingProxyType(dict(m))
+
+def as_behavior(value: object, where: str) -> Behavior:
+    """A behaviour, or a list of them run together (the files' arrays): one obvious form."""
+    if isinstance(value, Behavior):
+        return value
+    if isinstance(value, list | tuple) and all(isinstance(v, Behavior) for v in value):
+        return Composed(value)
+    raise BehaviorError(f"{where}: expected a behaviour or a list of behaviours, got {value!r}")
+
+
+def _freeze(m: Mapping[Shape, Behavior], where: str) -> Mapping[Shape, Behavior]:
+    return MappingProxyType(
+        {Shape.parse(k): as_behavior(v, f"{where}.{k}") for k, v in dict(m).items()}
+    )
 
 
 @dataclass(frozen=True)
@@ -45,10 +71,10 @@ class PhaseProfile:
 
     minutes: float = 5.0
     technique: Technique = Technique.MIRROR
-    responses: Mapping[Shape, Behavior] = field(default_factory=lambda: _freeze({}))
+    responses: Mapping[Shape, Behavior] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "responses", _freeze(self.responses))
+        object.__setattr__(self, "responses", _freeze(self.responses, "responses"))
 
 
 @dataclass(frozen=True)

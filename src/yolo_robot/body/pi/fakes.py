@@ -10,7 +10,7 @@
 from __future__ import annotations
 
 import errno
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, NamedTuple
 
@@ -46,15 +46,26 @@ class Event(NamedTuple):
     value: int
 
 
-def motion(dx: int, dy: int, t: float = 0.0) -> list[Event]:
-    """The events a mouse sends for one motion report: REL_X, REL_Y, SYN_REPORT."""
+def motion(dx: int, dy: int, t: float = 0.0) -> list[Any]:
+    """The events a mouse sends for one motion report: REL_X, REL_Y, SYN_REPORT.
+
+    Real ``evdev.InputEvent`` objects where python-evdev is installed (the driver then sees
+    exactly what the kernel gives it); look-alike tuples elsewhere.
+    """
+    make: Callable[..., Any] = Event
+    try:
+        from evdev import InputEvent
+
+        make = InputEvent
+    except ImportError:
+        pass
     sec, usec = int(t), int((t % 1) * 1e6)
     out = []
     if dx:
-        out.append(Event(sec, usec, EV_REL, REL_X, dx))
+        out.append(make(sec, usec, EV_REL, REL_X, dx))
     if dy:
-        out.append(Event(sec, usec, EV_REL, REL_Y, dy))
-    out.append(Event(sec, usec, EV_SYN, 0, 0))
+        out.append(make(sec, usec, EV_REL, REL_Y, dy))
+    out.append(make(sec, usec, EV_SYN, 0, 0))
     return out
 
 

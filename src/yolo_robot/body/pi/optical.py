@@ -127,7 +127,7 @@ class EvdevOptical(OpticalSensor):
             )
             self._drop()
             self._next_scan = self.clock() + self.config.rescan_seconds
-        return (dx, dy)
+        return self.config.to_robot(dx, dy)
 
     def _drop(self) -> None:
         dev, self._dev = self._dev, None
