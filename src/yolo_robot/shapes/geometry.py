@@ -104,6 +104,7 @@ def convex_hull(p: Array) -> Array:
     """Convex hull (Andrew's monotone chain), counter-clockwise, without repeated points."""
     if p.shape[0] < 3:
         return p.copy()
+    p = _drop_interior(p)
     order = np.lexsort((p[:, 1], p[:, 0]))
     pts = p[order]
     keep = np.ones(pts.shape[0], dtype=bool)
@@ -127,6 +128,28 @@ def convex_hull(p: Array) -> Array:
             upper.pop()
         upper.append(q)
     return np.asarray(lower[:-1] + upper[:-1], dtype=np.float64)
+
+
+_OCTAGON = np.array([[1, 0], [1, 1], [0, 1], [-1, 1], [-1, 0], [-1, -1], [0, -1], [1, -1]], float)
+
+
+def _drop_interior(p: Array) -> Array:
+    """Akl-Toussaint: points strictly inside the octagon of extremes are not on the hull."""
+    if p.shape[0] < 16:
+        return p
+    ext = p[np.argmax(p @ _OCTAGON.T, axis=0)]  # counter-clockwise by direction
+    keep = np.ones(ext.shape[0], dtype=bool)
+    keep[1:] = np.any(np.diff(ext, axis=0) != 0, axis=1)
+    ext = ext[keep]
+    if ext.shape[0] > 1 and np.all(ext[-1] == ext[0]):
+        ext = ext[:-1]
+    if ext.shape[0] < 3:
+        return p
+    a = ext
+    d = np.vstack([ext[1:], ext[:1]]) - ext
+    cr = d[None, :, 0] * (p[:, None, 1] - a[None, :, 1]) - d[None, :, 1] * (p[:, None, 0] - a[None, :, 0])
+    inside = np.all(cr > 0, axis=1)
+    return p[~inside]
 
 
 def min_area_rect(hull: Array) -> tuple[float, float, float]:
@@ -234,29 +257,40 @@ def self_crossings(p: Array) -> int:
 
 
 def simplify(p: Array, tol: float) -> Array:
-    """Douglas-Peucker simplification: the few strokes a hand meant, without its wobble."""
+    """Douglas-Peucker simplification: the few strokes a hand meant, without its wobble.
+
+    Plain Python on lists: for the ~64 points of a resampled path that is several times
+    faster than numpy, whose per-call overhead dominates on such small slices.
+    """
     n = p.shape[0]
     if n < 3:
         return p.copy()
-    keep = np.zeros(n, dtype=bool)
+    xs: list[float] = p[:, 0].tolist()
+    ys: list[float] = p[:, 1].tolist()
+    keep = [False] * n
     keep[0] = keep[-1] = True
     stack = [(0, n - 1)]
     while stack:
         i, j = stack.pop()
         if j <= i + 1:
             continue
-        a = p[i]
-        d = p[j] - a
-        seg = p[i + 1 : j] - a
-        norm = math.hypot(float(d[0]), float(d[1]))
+        ax, ay = xs[i], ys[i]
+        dx, dy = xs[j] - ax, ys[j] - ay
+        norm = math.hypot(dx, dy)
+        best, arg = -1.0, i + 1
         if norm > 0:
-            dist = np.abs(seg[:, 0] * d[1] - seg[:, 1] * d[0]) / norm
+            for m in range(i + 1, j):
+                d = abs((xs[m] - ax) * dy - (ys[m] - ay) * dx)
+                if d > best:
+                    best, arg = d, m
+            best /= norm
         else:
-            dist = np.hypot(seg[:, 0], seg[:, 1])
-        k = int(np.argmax(dist))
-        if dist[k] > tol:
-            m = i + 1 + k
-            keep[m] = True
-            stack.append((i, m))
-            stack.append((m, j))
-    return p[keep]
+            for m in range(i + 1, j):
+                d = math.hypot(xs[m] - ax, ys[m] - ay)
+                if d > best:
+                    best, arg = d, m
+        if best > tol:
+            keep[arg] = True
+            stack.append((i, arg))
+            stack.append((arg, j))
+    return p[np.asarray(keep)]

@@ -68,22 +68,25 @@ def _turns_path(turns_deg: list[float], lengths: list[float], rng: _Gen, round_m
 
 
 def _spikes(rng: _Gen) -> Array:
-    n = int(rng.choice([2, 3, 4, 5], p=[0.2, 0.4, 0.3, 0.1]))
-    amp = 1.0
-    pitch = float(rng.uniform(0.08, 1.0)) * amp
-    verts = []
-    x = 0.0
-    for i in range(n + 1):
-        side = 0.5 if i % 2 == 0 else -0.5
-        verts.append((x + rng.normal(0, 0.05), side * amp * rng.uniform(0.7, 1.3)))
-        x += pitch * rng.uniform(0.6, 1.4)
-    return _poly(verts, rng, 0.06)
+    """V, N, W and longer zig-zags: straight strokes joined by sharp reversals."""
+    n = int(rng.choice([2, 3, 4, 5], p=[0.3, 0.4, 0.25, 0.05]))
+    sign = rng.choice([-1, 1])
+    lo, hi = (115, 172) if rng.random() < 0.85 else (95, 125)  # some are squarer
+    turns = [sign * (-1) ** i * float(rng.uniform(lo, hi)) for i in range(n - 1)]
+    lengths = [float(rng.uniform(0.35, 1.0)) for _ in range(n)]
+    return _turns_path(turns, lengths, rng, 0.04)
 
 
 def _curved(rng: _Gen) -> Array:
-    kind = rng.choice(3, p=[0.5, 0.35, 0.15])
+    kind = rng.choice(4, p=[0.3, 0.3, 0.25, 0.15])
     n = 200
     s = np.linspace(0.0, 1.0, n)
+    if kind == 3:  # a bent line: fairly straight ends, one wide bend (many children's arcs)
+        turn = math.radians(rng.uniform(35, 150)) * rng.choice([-1, 1])
+        c = rng.uniform(0.3, 0.7)
+        w = rng.uniform(0.08, 0.25)
+        g = np.exp(-0.5 * ((s - c) / w) ** 2)
+        return _from_curvature(turn * g / (g.sum() / n) + rng.normal(0, 0.3))
     if kind == 0:  # one arc, curvature possibly ramping
         turn = math.radians(rng.uniform(50, 210))
         ramp = rng.uniform(-0.8, 0.8)
@@ -149,40 +152,40 @@ def _rect(rng: _Gen) -> Array:
     kind = rng.choice(5, p=[0.3, 0.25, 0.2, 0.1, 0.15])
 
     def turn() -> float:
-        return float(rng.normal(90, 14))
+        return float(rng.normal(90, 10))
 
     if kind == 0:  # U / C bracket
         side = rng.uniform(0.3, 1.2)
         lengths = [side * rng.uniform(0.7, 1.3), 1.0, side * rng.uniform(0.7, 1.3)]
         sign = rng.choice([-1, 1])
-        return _turns_path([sign * turn(), sign * turn()], lengths, rng, 0.15)
+        return _turns_path([sign * turn(), sign * turn()], lengths, rng, 0.05)
     if kind == 1:  # staircase
         n = int(rng.integers(3, 7))
         sign = rng.choice([-1, 1])
         turns = [sign * turn() * (1 if i % 2 == 0 else -1) for i in range(n - 1)]
         lengths = [float(rng.uniform(0.4, 1.0)) for _ in range(n)]
-        return _turns_path(turns, lengths, rng, 0.15)
+        return _turns_path(turns, lengths, rng, 0.05)
     if kind == 2:  # L, often with a hook
         lengths = [1.0, float(rng.uniform(0.4, 1.1))]
         sign = rng.choice([-1, 1])
         turns = [sign * turn()]
-        if rng.random() < 0.6:
+        if rng.random() < 0.9:
             lengths.append(float(rng.uniform(0.1, 0.4)))
             turns.append(sign * turn() * rng.choice([-1, 1]))
-        return _turns_path(turns, lengths, rng, 0.15)
+        return _turns_path(turns, lengths, rng, 0.05)
     if kind == 3:  # a (nearly) closed rectangle
         w, h = 1.0, float(rng.uniform(0.4, 1.0))
         n = int(rng.choice([4, 5]))
         lengths = [w, h, w, h, w * 0.3][:n]
         sign = rng.choice([-1, 1])
-        return _turns_path([sign * turn() for _ in range(n - 1)], lengths, rng, 0.12)
+        return _turns_path([sign * turn() for _ in range(n - 1)], lengths, rng, 0.05)
     # the robot's square wave (battlements)
     n = int(rng.integers(4, 9))
     pattern = [1, -1, -1, 1]
     sign = rng.choice([-1, 1])
     turns = [sign * pattern[i % 4] * turn() for i in range(n - 1)]
     lengths = [float(rng.uniform(0.5, 1.0)) for _ in range(n)]
-    return _turns_path(turns, lengths, rng, 0.12)
+    return _turns_path(turns, lengths, rng, 0.05)
 
 
 def _circle(rng: _Gen) -> Array:
@@ -246,7 +249,7 @@ def _hand(shape: Shape, rng: _Gen, extent: float, variation: float) -> Array:
     normal = np.vstack([seg[:1], seg])[:, ::-1] * np.array([-1.0, 1.0])
     normal = normal / np.maximum(np.hypot(normal[:, 0], normal[:, 1]), 1e-12)[:, None]
     wobble = np.zeros(p.shape[0])
-    amp = rng.uniform(0.0, 0.025) * variation
+    amp = rng.uniform(0.0, 0.012 if shape is Shape.STRAIGHT else 0.02) * variation
     for _ in range(3):
         f = rng.uniform(0.5, 5.0)
         wobble += amp * rng.uniform(0.3, 1.0) * np.sin(2 * math.pi * f * arc + rng.uniform(0, 6.3))
