@@ -147,9 +147,11 @@ def _drop_interior(p: Array) -> Array:
         return p
     a = ext
     d = np.vstack([ext[1:], ext[:1]]) - ext
-    cr = d[None, :, 0] * (p[:, None, 1] - a[None, :, 1]) - d[None, :, 1] * (p[:, None, 0] - a[None, :, 0])
+    cr = d[None, :, 0] * (p[:, None, 1] - a[None, :, 1]) - d[None, :, 1] * (
+        p[:, None, 0] - a[None, :, 0]
+    )
     inside = np.all(cr > 0, axis=1)
-    return p[~inside]
+    return np.asarray(p[~inside], dtype=np.float64)
 
 
 def min_area_rect(hull: Array) -> tuple[float, float, float]:
@@ -293,4 +295,4 @@ def simplify(p: Array, tol: float) -> Array:
             keep[arg] = True
             stack.append((i, arg))
             stack.append((arg, j))
-    return p[np.asarray(keep)]
+    return np.asarray(p[np.asarray(keep)], dtype=np.float64)

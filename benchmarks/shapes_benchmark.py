@@ -1,0 +1,117 @@
+"""Shape recognition benchmark on the real traces: who recognises children's paths best?
+
+    .venv/bin/python benchmarks/shapes_benchmark.py [--repeats 10] [--seed 0] [--data FILE]
+
+Repeated stratified 10-fold cross-validation on ``../shared/data/yolo-traces/dev.txt``
+(213 real traces of the original robot; override the shared folder with $YOLO_SHARED_DIR),
+every method on the same folds:
+
+(a) the original's method: 4 CALI ratios + KNN, k = 3, trained on the training folds;
+(b) Protractor (the $1 family), templates = the training folds;
+(c) this project's recogniser (path features + extra-trees), trained on the training folds;
+(d) the default model shipped in the package (synthetic traces only, never saw a real one),
+    scored on the same test folds, over its seven shapes and restricted to the five shapes
+    the real data knows.
+
+Prints accuracy mean ± std over the repeats and the median time of one classification.
+Needs the ``train`` extra (scikit-learn) for (c).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from yolo_robot.shapes import OriginalRecognizer, load_recognizer
+from yolo_robot.shapes.datasets import read_original
+from yolo_robot.shapes.evaluation import Trainer, cross_validate
+from yolo_robot.shapes.geometry import Array
+from yolo_robot.shapes.model import DEFAULT_MODEL
+from yolo_robot.shapes.protractor import ProtractorRecognizer
+from yolo_robot.shapes.training import train_forest
+from yolo_robot.vocab import Shape
+
+FIVE = (Shape.SPIKES, Shape.CURVED, Shape.LOOPS, Shape.STRAIGHT, Shape.RECT)
+
+
+def dev_file() -> Path:
+    shared = os.environ.get("YOLO_SHARED_DIR")
+    base = Path(shared) if shared else Path(__file__).resolve().parents[1] / ".." / "shared"
+    return base / "data" / "yolo-traces" / "dev.txt"
+
+
+def trainers(seed: int) -> dict[str, Trainer]:
+    default = load_recognizer()
+    default5 = default.restricted(FIVE)
+
+    def original(x: Sequence[Array], y: Sequence[Shape]) -> OriginalRecognizer:
+        return OriginalRecognizer(k=3).fit(x, y)
+
+    def protractor(x: Sequence[Array], y: Sequence[Shape]) -> ProtractorRecognizer:
+        return ProtractorRecognizer().fit(x, y)
+
+    def project(x: Sequence[Array], y: Sequence[Shape]) -> object:
+        return train_forest(x, y, seed=seed)
+
+    return {
+        "(a) original: 4 CALI ratios + KNN k=3": original,
+        "(b) Protractor ($1 family)": protractor,
+        "(c) project recogniser, trained on train folds": project,  # type: ignore[dict-item]
+        "(d) default model (synthetic only), 7 shapes": lambda x, y: default,
+        "(d) default model (synthetic only), 5 shapes": lambda x, y: default5,
+    }
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description="shape recognition benchmark on real traces")
+    ap.add_argument("--repeats", type=int, default=10)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--data", type=Path, default=None)
+    args = ap.parse_args(argv)
+    path = args.data or dev_file()
+    if not path.exists():
+        print(f"no real traces at {path} (set YOLO_SHARED_DIR); nothing to measure")
+        return 2
+    traces = read_original(path)
+    x = [t.points for t in traces]
+    y = [t.label for t in traces]
+
+    t0 = time.perf_counter()
+    load_recognizer()
+    load_ms = (time.perf_counter() - t0) * 1e3
+    loads = []
+    for _ in range(20):
+        t0 = time.perf_counter()
+        load_recognizer()
+        loads.append((time.perf_counter() - t0) * 1e3)
+
+    t0 = time.perf_counter()
+    res = cross_validate(trainers(args.seed), x, y, k=10, repeats=args.repeats, seed=args.seed)
+    took = time.perf_counter() - t0
+    print(f"{len(traces)} real traces from {path}")
+    print(
+        f"{args.repeats} x stratified 10-fold CV, seed {args.seed}, "
+        f"same folds for all ({took:.0f} s)"
+    )
+    print()
+    print(f"{'method':52s} {'accuracy':>16s} {'median classify':>16s}")
+    for name, r in res.items():
+        acc = f"{100 * r.mean:5.1f} % ± {100 * r.std:3.1f}"
+        print(f"{name:52s} {acc:>16s} {r.median_us:12.0f} µs")
+    size = Path(__file__).resolve().parents[1] / "src/yolo_robot/shapes/models" / DEFAULT_MODEL
+    kb = size.stat().st_size / 1024 if size.exists() else float("nan")
+    print()
+    print(
+        f"default model: {kb:.0f} KB; load {load_ms:.1f} ms first, {np.median(loads):.1f} ms median"
+    )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

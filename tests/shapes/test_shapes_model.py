@@ -1,0 +1,75 @@
+"""The shipped default model and model files."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from yolo_robot.errors import YoloError
+from yolo_robot.shapes import ModelError, OriginalRecognizer, Recognizer, load_recognizer, synth
+from yolo_robot.shapes.features import FEATURE_NAMES, path_features
+from yolo_robot.shapes.forest import Forest
+from yolo_robot.vocab import Shape
+
+
+def test_default_model_recognises_every_synthetic_shape() -> None:
+    rec = load_recognizer()
+    assert isinstance(rec, Recognizer)
+    assert set(rec.classes) == set(Shape.drawable())
+    rng = np.random.default_rng(123)  # not the training seed
+    for shape in Shape.drawable():
+        got = [rec.classify(synth.generate(shape, rng)).shape for _ in range(12)]  # type: ignore[arg-type]
+        assert got.count(shape) >= 8, (shape, got)
+
+
+def test_original_recogniser_works_untrained() -> None:
+    rec = OriginalRecognizer(k=3)
+    rng = np.random.default_rng(8)
+    right = sum(
+        rec.classify(synth.generate(s, rng)).shape is s  # type: ignore[arg-type]
+        for s in Shape.drawable()
+        for _ in range(5)
+    )
+    assert right >= 10  # well above chance (5 of 35), far from perfect: it is the baseline
+
+
+def test_bad_model_files_raise_model_error(tmp_path: Path) -> None:
+    with pytest.raises(ModelError):
+        load_recognizer(tmp_path / "missing.npz")
+    junk = tmp_path / "junk.npz"
+    junk.write_bytes(b"not a zip file at all")
+    with pytest.raises(ModelError) as err:
+        load_recognizer(junk)
+    assert isinstance(err.value, YoloError) and str(junk) in str(err.value)
+    other = tmp_path / "other.npz"
+    np.savez(other, a=np.zeros(3))
+    with pytest.raises(ModelError):
+        load_recognizer(other)
+
+
+def test_save_and_load_round_trip(tmp_path: Path) -> None:
+    rec = load_recognizer()
+    out = tmp_path / "copy.npz"
+    rec.save(out)
+    back = load_recognizer(out)
+    p = synth.generate(Shape.LOOPS, np.random.default_rng(0))
+    assert back.classify(p).shape is rec.classify(p).shape  # type: ignore[arg-type]
+    assert back.threshold == rec.threshold and back.classes == rec.classes
+
+
+def test_forest_export_matches_scikit_learn() -> None:
+    pytest.importorskip("sklearn")
+    from sklearn.ensemble import ExtraTreesClassifier  # noqa: PLC0415 - optional
+
+    x, y = synth.dataset(15, np.random.default_rng(1))
+    feats = np.array([path_features(p) for p in x])
+    assert feats.shape[1] == len(FEATURE_NAMES)
+    m = ExtraTreesClassifier(n_estimators=7, random_state=0).fit(
+        feats.astype(np.float32), [s.value for s in y]
+    )
+    forest = Forest.from_sklearn(m)
+    want = m.predict_proba(feats.astype(np.float32))
+    got = forest.predict_proba_many(feats)
+    np.testing.assert_allclose(got, want, atol=2e-3)
