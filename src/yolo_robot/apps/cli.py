@@ -16,7 +16,7 @@ from collections.abc import Callable, Sequence
 from yolo_robot import __version__
 from yolo_robot.errors import YoloError
 
-COMMAND_MODULES: tuple[str, ...] = ("yolo_robot.apps.simulate_cli",)
+COMMAND_MODULES: tuple[str, ...] = ("yolo_robot.apps.simulate_cli", "yolo_robot.apps.shapes_cli")
 
 
 def build_parser() -> argparse.ArgumentParser:

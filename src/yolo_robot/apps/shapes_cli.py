@@ -1,0 +1,259 @@
+"""``yolo-robot shapes``: train, evaluate, classify and record movement shapes.
+
+    yolo-robot shapes train --data FILE... [--synthetic N] --out MODEL
+    yolo-robot shapes evaluate --data FILE [--model MODEL | --original] [--json]
+    yolo-robot shapes classify FILE [--model MODEL]
+    yolo-robot shapes record --label NAME [--out FILE] [--device PATH] [--seconds S]
+
+Trace files are the original's format or the project's JSON Lines (see
+``yolo_robot.shapes.datasets``). numpy and the recognisers are imported inside the
+commands, so ``yolo-robot --help`` stays fast.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import json
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from yolo_robot.body.base import OpticalSensor
+from yolo_robot.errors import HardwareError, TraceError
+from yolo_robot.vocab import Shape
+
+__all__ = ["record_trace", "register"]
+
+
+def register(sub: Any) -> None:
+    """Add the ``shapes`` command group to the top parser's sub-parsers."""
+    p = sub.add_parser("shapes", help="train, evaluate, classify and record movement shapes")
+    ssub = p.add_subparsers(dest="shapes_command", metavar="SUBCOMMAND", required=True)
+
+    t = ssub.add_parser("train", help="train a shape model from trace files")
+    t.add_argument("--data", nargs="*", default=[], type=Path, metavar="FILE")
+    t.add_argument(
+        "--synthetic",
+        type=int,
+        default=0,
+        metavar="N",
+        help="also train on N synthetic traces per shape (all seven shapes)",
+    )
+    t.add_argument("--seed", type=int, default=0)
+    t.add_argument(
+        "--threshold",
+        type=float,
+        default=None,
+        help="confidence below which the model answers 'none'",
+    )
+    t.add_argument("--out", type=Path, required=True, metavar="MODEL")
+    t.set_defaults(func=cmd_train)
+
+    e = ssub.add_parser("evaluate", help="accuracy, per-class precision/recall, confusion, time")
+    e.add_argument("--data", required=True, type=Path, metavar="FILE")
+    e.add_argument("--model", type=Path, default=None, help="model file (default: shipped)")
+    e.add_argument(
+        "--original",
+        action="store_true",
+        help="evaluate the original's method (trained on synthetic traces)",
+    )
+    e.add_argument("--json", action="store_true", help="print the report as JSON")
+    e.set_defaults(func=cmd_evaluate)
+
+    c = ssub.add_parser("classify", help="classify the traces of a file")
+    c.add_argument("file", type=Path, help="trace file, or a JSON list of [x, y] points")
+    c.add_argument("--model", type=Path, default=None)
+    c.set_defaults(func=cmd_classify)
+
+    r = ssub.add_parser("record", help="record a labelled trace from the optical sensor / a mouse")
+    r.add_argument("--label", required=True, help=f"one of {Shape.choices()}")
+    r.add_argument("--out", type=Path, default=Path("recordings.jsonl"))
+    r.add_argument("--device", default=None, help="evdev device (default: the first mouse)")
+    r.add_argument("--seconds", type=float, default=5.0, help="how long to record")
+    r.add_argument("--rate", type=float, default=50.0, help="samples per second")
+    r.set_defaults(func=cmd_record)
+
+
+def _recognizer(model: Path | None) -> Any:
+    from yolo_robot.shapes import load_recognizer  # noqa: PLC0415 - lazy (numpy)
+
+    return load_recognizer(model)
+
+
+def cmd_train(args: argparse.Namespace) -> int:
+    import numpy as np  # noqa: PLC0415 - lazy
+
+    from yolo_robot.shapes import synth  # noqa: PLC0415 - lazy
+    from yolo_robot.shapes.datasets import read_traces  # noqa: PLC0415 - lazy
+
+    try:
+        import sklearn  # noqa: F401, PLC0415 - only to fail early with a clear message
+
+        from yolo_robot.shapes.training import train_forest  # noqa: PLC0415 - lazy
+    except ImportError:
+        print(
+            "yolo-robot: training needs scikit-learn: pip install 'yolo-robot[train]'",
+            file=sys.stderr,
+        )
+        return 1
+    x: list[Any] = []
+    y: list[Shape] = []
+    for f in args.data:
+        for tr in read_traces(f):
+            x.append(tr.points)
+            y.append(tr.label)
+    if args.synthetic > 0:
+        sx, sy = synth.dataset(args.synthetic, np.random.default_rng(args.seed))
+        x += sx
+        y += sy
+    if not x:
+        print(
+            "yolo-robot: nothing to train on: give --data FILE... and/or --synthetic N",
+            file=sys.stderr,
+        )
+        return 2
+    kw: dict[str, Any] = {}
+    if args.threshold is not None:
+        kw["threshold"] = args.threshold
+    info = {"data": [str(f) for f in args.data], "synthetic_per_shape": args.synthetic}
+    model = train_forest(x, y, seed=args.seed, info=info, **kw)
+    model.save(args.out)
+    print(
+        f"trained on {len(x)} traces ({', '.join(c.value for c in model.classes)}); "
+        f"wrote {args.out}"
+    )
+    return 0
+
+
+def cmd_evaluate(args: argparse.Namespace) -> int:
+    from yolo_robot.shapes import OriginalRecognizer  # noqa: PLC0415 - lazy
+    from yolo_robot.shapes.datasets import read_traces  # noqa: PLC0415 - lazy
+    from yolo_robot.shapes.evaluation import evaluate  # noqa: PLC0415 - lazy
+
+    traces = read_traces(args.data)
+    rec = OriginalRecognizer(k=3) if args.original else _recognizer(args.model)
+    rep = evaluate(rec, [t.points for t in traces], [t.label for t in traces])
+    if args.json:
+        print(json.dumps(rep.as_dict(), indent=2))
+        return 0
+    print(
+        f"{len(traces)} traces, accuracy {100 * rep.accuracy:.1f} %, "
+        f"median classification {rep.median_us:.0f} µs"
+    )
+    print(f"{'shape':18s} {'precision':>9s} {'recall':>7s}")
+    for name, (pr, rc) in rep.precision_recall().items():
+        print(f"{name:18s} {pr:9.2f} {rc:7.2f}")
+    cols = [c.value[:8] for c in rep.classes] + ["none"]
+    print("confusion (rows: true, columns: recognised)")
+    print(" " * 18 + " ".join(f"{c:>8s}" for c in cols))
+    for c, row in zip(rep.classes, rep.confusion.tolist(), strict=True):
+        print(f"{c.value:18s}" + " ".join(f"{v:8d}" for v in row))
+    return 0
+
+
+def _points_file(path: Path) -> list[Any] | None:
+    """A bare JSON list of [x, y] points, or None when the file is something else."""
+    try:
+        obj = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError, RecursionError):
+        return None
+    if isinstance(obj, list) and all(isinstance(p, list | tuple) and len(p) == 2 for p in obj):
+        return obj
+    return None
+
+
+def cmd_classify(args: argparse.Namespace) -> int:
+    from yolo_robot.shapes.datasets import read_traces  # noqa: PLC0415 - lazy
+
+    rec = _recognizer(args.model)
+    pts = _points_file(args.file)
+    if pts is not None:
+        r = rec.classify(pts)
+        print(f"{r.shape.value} {r.confidence:.2f}")
+        return 0
+    for tr in read_traces(args.file):
+        r = rec.classify(tr.points)
+        print(f"{tr.source}: {r.shape.value} {r.confidence:.2f} (labelled {tr.label.value})")
+    return 0
+
+
+def record_trace(
+    sensor: OpticalSensor,
+    label: Shape,
+    *,
+    seconds: float,
+    rate: float = 50.0,
+    clock: Callable[[], float] = time.monotonic,
+    sleep: Callable[[float], None] = time.sleep,
+) -> Any:
+    """Sum the sensor's motion into positions for ``seconds``; a Trace of the changes.
+
+    Positions are sampled at ``rate`` Hz, as the planner does, and kept only when they
+    change (the original's duplicate removal), with their time since the start.
+    """
+    import numpy as np  # noqa: PLC0415 - lazy
+
+    from yolo_robot.shapes.datasets import Trace  # noqa: PLC0415 - lazy
+
+    period = 1.0 / max(rate, 1.0)
+    start = clock()
+    x = y = 0
+    pts: list[tuple[int, int]] = [(0, 0)]
+    stamps: list[float] = [0.0]
+    while True:
+        now = clock() - start
+        if now >= seconds:
+            break
+        dx, dy = sensor.read_motion()
+        if dx or dy:
+            x, y = x + int(dx), y + int(dy)
+            pts.append((x, y))
+            stamps.append(round(now, 4))
+        sleep(period)
+    source = f"recorded {time.strftime('%Y-%m-%dT%H:%M:%S')}"
+    return Trace(label, np.asarray(pts, dtype=np.float64), source, tuple(stamps))
+
+
+def _open_sensor(args: argparse.Namespace) -> OpticalSensor:
+    injected = getattr(args, "sensor", None)
+    if injected is not None:
+        return injected  # type: ignore[no-any-return]
+    try:  # by name: the Raspberry Pi drivers are optional and imported only when used
+        evdev_optical = importlib.import_module("yolo_robot.body.pi.optical").EvdevOptical
+    except (ImportError, AttributeError) as exc:
+        raise HardwareError(f"no evdev optical sensor support here ({exc})") from exc
+    sensor: OpticalSensor = evdev_optical(args.device)
+    opener = getattr(sensor, "open", None)
+    if callable(opener):
+        opener()
+    return sensor
+
+
+def cmd_record(args: argparse.Namespace) -> int:
+    from yolo_robot.shapes.datasets import write_jsonl  # noqa: PLC0415 - lazy
+
+    try:
+        label = Shape.parse(args.label)
+    except ValueError as exc:
+        raise TraceError("--label", [str(exc)]) from exc
+    if label is Shape.NONE:
+        raise TraceError("--label", ["'none' is not a shape to record"])
+    sensor = _open_sensor(args)
+    print(
+        f"move the robot (or mouse) in a {label.value} for {args.seconds:g} s ...", file=sys.stderr
+    )
+    try:
+        trace = record_trace(sensor, label, seconds=args.seconds, rate=args.rate)
+    finally:
+        closer = getattr(sensor, "close", None)
+        if callable(closer) and getattr(args, "sensor", None) is None:
+            closer()
+    if len(trace.points) < 3:
+        print("yolo-robot: no motion recorded; nothing saved", file=sys.stderr)
+        return 1
+    write_jsonl(args.out, [trace], append=True)
+    print(f"saved {len(trace.points)} points labelled {label.value} to {args.out}")
+    return 0
