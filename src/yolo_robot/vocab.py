@@ -12,7 +12,7 @@ from typing import Self, TypeVar
 __all__ = ["Direction", "Phase", "Role", "Shape", "Technique", "parse_enum"]
 
 
-class _Word(str, Enum):
+class _Word(str, Enum):  # noqa: UP042 - StrEnum changes format() and str() of members
     """A vocabulary word; parses leniently and lists its members in errors."""
 
     @classmethod
@@ -32,7 +32,7 @@ class _Word(str, Enum):
         return ", ".join(m.value for m in cls)
 
     def __str__(self) -> str:
-        return self.value
+        return str(self.value)
 
 
 class Shape(_Word):

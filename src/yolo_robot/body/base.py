@@ -8,6 +8,7 @@ tick so simulated devices can move their world forward, and ``safe_stop`` on eve
 
 from __future__ import annotations
 
+import contextlib
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 
@@ -81,10 +82,8 @@ class Body:
         Called on every exit path, so it tries each device even if another fails.
         """
         for action in (self.wheels.stop, self.lights.off):
-            try:
+            with contextlib.suppress(Exception):  # the stop must reach every device
                 action()
-            except Exception:  # noqa: BLE001 - the stop must reach every device
-                pass
 
     def close(self) -> None:
         """Stop, then release the hardware."""
