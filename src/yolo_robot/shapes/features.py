@@ -260,12 +260,18 @@ def features_of_resampled(q: Array) -> Array | None:
     chord = float(np.hypot(*(q[-1] - q[0])))
 
     # shape of the point cloud
-    cov = np.cov(q.T)
-    ev = np.sort(np.linalg.eigvalsh(cov))
-    pca_aspect = math.sqrt(max(ev[0], 0.0) / ev[1]) if ev[1] > 0 else 0.0
-    _, evec = np.linalg.eigh(cov)
-    major = evec[:, 1]
-    minor = evec[:, 0]
+    # principal axes of the 2x2 covariance in closed form (numpy's eigh costs more here)
+    c = q - q.mean(axis=0)
+    sxx = float(np.dot(c[:, 0], c[:, 0]))
+    syy = float(np.dot(c[:, 1], c[:, 1]))
+    sxy = float(np.dot(c[:, 0], c[:, 1]))
+    half = math.hypot((sxx - syy) / 2.0, sxy)
+    l1 = (sxx + syy) / 2.0 + half
+    l2 = (sxx + syy) / 2.0 - half
+    pca_aspect = math.sqrt(max(l2, 0.0) / l1) if l1 > 0 else 0.0
+    phi = 0.5 * math.atan2(2.0 * sxy, sxx - syy)
+    major = np.array([math.cos(phi), math.sin(phi)])
+    minor = np.array([-major[1], major[0]])
     hull = convex_hull(q)
     hull_area = polygon_area(hull)
     hull_per = path_length(np.vstack([hull, hull[:1]])) if hull.shape[0] > 1 else 0.0

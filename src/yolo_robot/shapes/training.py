@@ -19,10 +19,10 @@ _ORDER = [s.value for s in Shape]
 
 #: Chosen by repeated cross-validation on the development traces (see docs/shapes.md).
 FOREST_PARAMS: dict[str, Any] = {
-    "n_estimators": 200,
+    "n_estimators": 150,
     "max_features": 0.3,
     "min_samples_leaf": 1,
-    "max_depth": None,
+    "max_depth": 10,
 }
 
 
