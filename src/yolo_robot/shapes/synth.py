@@ -71,7 +71,7 @@ def _spikes(rng: _Gen) -> Array:
     """V, N, W and longer zig-zags: straight strokes joined by sharp reversals."""
     n = int(rng.choice([2, 3, 4, 5], p=[0.3, 0.4, 0.25, 0.05]))
     sign = rng.choice([-1, 1])
-    lo, hi = (115, 172) if rng.random() < 0.85 else (95, 125)  # some are squarer
+    lo, hi = (115, 172) if rng.random() < 0.75 else (95, 125)  # some are squarer
     turns = [sign * (-1) ** i * float(rng.uniform(lo, hi)) for i in range(n - 1)]
     lengths = [float(rng.uniform(0.35, 1.0)) for _ in range(n)]
     return _turns_path(turns, lengths, rng, 0.04)
@@ -149,7 +149,7 @@ def _straight(rng: _Gen) -> Array:
 
 
 def _rect(rng: _Gen) -> Array:
-    kind = rng.choice(5, p=[0.3, 0.25, 0.2, 0.1, 0.15])
+    kind = rng.choice(5, p=[0.35, 0.25, 0.25, 0.1, 0.05])
 
     def turn() -> float:
         return float(rng.normal(90, 10))
@@ -160,7 +160,7 @@ def _rect(rng: _Gen) -> Array:
         sign = rng.choice([-1, 1])
         return _turns_path([sign * turn(), sign * turn()], lengths, rng, 0.05)
     if kind == 1:  # staircase
-        n = int(rng.integers(3, 7))
+        n = int(rng.integers(3, 5))
         sign = rng.choice([-1, 1])
         turns = [sign * turn() * (1 if i % 2 == 0 else -1) for i in range(n - 1)]
         lengths = [float(rng.uniform(0.4, 1.0)) for _ in range(n)]
