@@ -21,7 +21,7 @@ DEFAULT_PER_CLASS = 1000
 DEFAULT_SEED = 2026
 
 #: Smaller than the cross-validated forest: the default model ships in the wheel.
-DEFAULT_MODEL_PARAMS = {"n_estimators": 80, "max_depth": 12, "min_samples_leaf": 4}
+DEFAULT_MODEL_PARAMS = {"n_estimators": 80, "max_depth": 12, "min_samples_leaf": 2}
 
 
 def build(per_class: int = DEFAULT_PER_CLASS, seed: int = DEFAULT_SEED) -> object:
