@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -112,22 +111,26 @@ def convex_hull(p: Array) -> Array:
     pts = pts[keep]
     if pts.shape[0] < 3:
         return pts
-    lower: list[Any] = []
-    upper: list[Any] = []
-    rows = pts.tolist()
-
-    def cross(o: list[float], a: list[float], b: list[float]) -> float:
-        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-
-    for q in rows:
-        while len(lower) >= 2 and cross(lower[-2], lower[-1], q) <= 0:
+    xs: list[float] = pts[:, 0].tolist()
+    ys: list[float] = pts[:, 1].tolist()
+    n = len(xs)
+    lower: list[int] = []
+    upper: list[int] = []
+    for i in range(n):  # cross products inlined: this loop is the hot spot of the features
+        while len(lower) >= 2:
+            o, a = lower[-2], lower[-1]
+            if (xs[a] - xs[o]) * (ys[i] - ys[o]) - (ys[a] - ys[o]) * (xs[i] - xs[o]) > 0:
+                break
             lower.pop()
-        lower.append(q)
-    for q in reversed(rows):
-        while len(upper) >= 2 and cross(upper[-2], upper[-1], q) <= 0:
+        lower.append(i)
+    for i in range(n - 1, -1, -1):
+        while len(upper) >= 2:
+            o, a = upper[-2], upper[-1]
+            if (xs[a] - xs[o]) * (ys[i] - ys[o]) - (ys[a] - ys[o]) * (xs[i] - xs[o]) > 0:
+                break
             upper.pop()
-        upper.append(q)
-    return np.asarray(lower[:-1] + upper[:-1], dtype=np.float64)
+        upper.append(i)
+    return np.asarray(pts[lower[:-1] + upper[:-1]], dtype=np.float64)
 
 
 _OCTAGON = np.array([[1, 0], [1, 1], [0, 1], [-1, 1], [-1, 0], [-1, -1], [0, -1], [1, -1]], float)
@@ -135,7 +138,7 @@ _OCTAGON = np.array([[1, 0], [1, 1], [0, 1], [-1, 1], [-1, 0], [-1, -1], [0, -1]
 
 def _drop_interior(p: Array) -> Array:
     """Akl-Toussaint: points strictly inside the octagon of extremes are not on the hull."""
-    if p.shape[0] < 16:
+    if p.shape[0] < 256:  # below this the filter costs more than it saves
         return p
     ext = p[np.argmax(p @ _OCTAGON.T, axis=0)]  # counter-clockwise by direction
     keep = np.ones(ext.shape[0], dtype=bool)
