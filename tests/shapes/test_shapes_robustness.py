@@ -82,3 +82,8 @@ def test_millions_of_points_are_subsampled() -> None:
     pts = np.stack([t * 40 - 300 * np.sin(t), -300 * np.cos(t)], axis=1)
     _check(DEFAULT.classify(pts))  # type: ignore[arg-type]
     _check(ORIGINAL.classify(pts))  # type: ignore[arg-type]
+
+
+def test_a_python_list_of_millions_is_subsampled_before_conversion() -> None:
+    pts = [(float(i % 5000), float((i // 5000) * 40)) for i in range(1_000_000)]
+    _check(DEFAULT.classify(pts))

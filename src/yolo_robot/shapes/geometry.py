@@ -43,6 +43,10 @@ def clean(points: Sequence[Sequence[float]] | npt.ArrayLike) -> Array:
     :data:`MAX_POINTS`, and coordinates are shifted to start near 0 so that later sums of
     squares cannot overflow. Anything that is not a list of pairs gives an empty array.
     """
+    if not isinstance(points, np.ndarray) and isinstance(points, Sequence):
+        n = len(points)
+        if n > 4 * MAX_POINTS:  # subsample before converting: a list of millions is slow
+            points = points[:: n // (4 * MAX_POINTS) + 1]
     try:
         arr = np.asarray(points, dtype=np.float64)
     except (TypeError, ValueError, OverflowError):
