@@ -22,6 +22,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "yolo_robot.apps.robot_cli",
     "yolo_robot.apps.research_cli",
     "yolo_robot.apps.web_cli",
+    "yolo_robot.apps.shapes_cli",
 )
 
 
