@@ -87,3 +87,13 @@ def test_the_console_script_starts_and_exits_quietly_into_a_closed_pipe() -> Non
     )
     assert proc.stdout.count("\n") == 2
     assert "Traceback" not in proc.stderr
+
+
+def test_the_engine_and_the_cli_start_without_numpy_or_hardware_libraries() -> None:
+    code = (
+        "import sys, yolo_robot, yolo_robot.session, yolo_robot.apps.cli as c; c.build_parser(); "
+        "heavy = {'numpy', 'gpiozero', 'evdev', 'board', 'neopixel', 'starlette', 'matplotlib'}; "
+        "print(sorted(heavy & set(sys.modules)))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
