@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 from collections.abc import Callable, Iterator
 from datetime import datetime
 from pathlib import Path
@@ -54,6 +55,20 @@ def unique_path(path: Path) -> Path:
         n += 1
 
 
+def _fsync_dir(folder: Path) -> None:
+    """Make a new directory entry durable (POSIX); a no-op where directories can't be opened."""
+    try:
+        fd = os.open(folder, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
+
+
 class SessionLog:
     """Writes events to a JSONL file (if given) and passes them to listeners.
 
@@ -62,9 +77,16 @@ class SessionLog:
     """
 
     def __init__(
-        self, path: str | Path | None = None, *, wall_clock: Callable[[], str] = wall_now
+        self,
+        path: str | Path | None = None,
+        *,
+        wall_clock: Callable[[], str] = wall_now,
+        fsync: bool = False,
     ) -> None:
         self.path = Path(path) if path is not None else None
+        #: Also ``os.fsync`` after each event, so a power cut loses at most the event being
+        #: written (a flush alone leaves it in the OS cache). On by default in study mode.
+        self.fsync = fsync
         self._file: IO[str] | None = None
         self.listeners: list[Listener] = []
         self.records: list[dict[str, Any]] = []
@@ -85,6 +107,8 @@ class SessionLog:
                     break
                 except FileExistsError:
                     continue
+            if self.fsync:
+                _fsync_dir(self.path.parent)  # the new file's name must survive too
 
     def seq_of(self, event: Event) -> int | None:
         """The sequence number ``event`` was written with (None if it was not)."""
@@ -106,6 +130,8 @@ class SessionLog:
         if self._file is not None:
             self._file.write(json.dumps(record, ensure_ascii=False, separators=(",", ":")) + "\n")
             self._file.flush()
+            if self.fsync:
+                os.fsync(self._file.fileno())
         for listener in self.listeners:
             listener(record)
         return record

@@ -112,11 +112,21 @@ def _add_study_arguments(sim: Any) -> None:
     g.add_argument(
         "--no-sync", dest="sync", action="store_false", help="no sync flashes, even in study mode"
     )
+    g.add_argument(
+        "--fsync",
+        dest="fsync",
+        action="store_true",
+        default=None,
+        help="fsync the log after every event (survives power loss; default in study mode)",
+    )
+    g.add_argument(
+        "--no-fsync", dest="fsync", action="store_false", help="flush only, even in study mode"
+    )
 
 
 def study_session_options(args: argparse.Namespace) -> dict[str, Any]:
     """Turn the study options into Session settings (see simulate_cli.SESSION_HOOKS)."""
-    from yolo_robot.research.study import StudyInfo, study_log_path
+    from yolo_robot.research.study import DEFAULT_LOG_DIR, StudyInfo, study_log_path
     from yolo_robot.research.sync import SyncFlash
     from yolo_robot.session import new_session_id
 
@@ -135,8 +145,12 @@ def study_session_options(args: argparse.Namespace) -> dict[str, Any]:
     if info.study_mode and character.endswith(".toml"):
         # a path can hold a user name (/home/<name>/...): keep only the file name
         options["metadata"]["character_source"] = Path(character).name
+    fsync = getattr(args, "fsync", None)
+    args.log_fsync = info.study_mode if fsync is None else bool(fsync)
     if args.log is None and (info.study_mode or info.participant_id is not None):
-        args.log = str(study_log_path(info.participant_id, session_id))
+        log_dir = getattr(args, "log_dir", None)
+        folder = Path(log_dir) if log_dir else DEFAULT_LOG_DIR
+        args.log = str(study_log_path(info.participant_id, session_id, folder=folder))
     return options
 
 

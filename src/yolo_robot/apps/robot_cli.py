@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from yolo_robot.apps.simulate_cli import SESSION_HOOKS
+from yolo_robot.apps.simulate_cli import SESSION_HOOKS, STUDY_OPTIONS, session_log_name
 from yolo_robot.body.config import RobotConfig, load_config
 from yolo_robot.errors import ConfigError
 
@@ -154,15 +154,19 @@ def _panel(args: argparse.Namespace, config: RobotConfig | None, **inject: Any) 
 def _simulate(args: argparse.Namespace) -> int:
     from yolo_robot.apps.simulate_cli import cmd_simulate
 
+    # The study options travel too: a study run on the simulator must log like one on the
+    # robot (header, sync flashes, logs/<participant>/), not silently lose them.
     sim = argparse.Namespace(
         character=args.character,
         scenario=args.scenario,
         seed=args.seed,
         log=args.log,
+        log_dir=getattr(args, "log_dir", None),
         realtime=False,
         rate=args.rate,
         quiet=args.quiet,
         shapes_model=None,
+        **{k: getattr(args, k, None) for k in STUDY_OPTIONS},
     )
     return cmd_simulate(sim)
 
@@ -191,8 +195,8 @@ def _run_robot(args: argparse.Namespace, **inject: Any) -> int:
         extra.update(options)
     log_path = args.log
     if log_path is None and args.log_dir:
-        log_path = str(Path(args.log_dir) / _log_name(character.name, seed))
-    session_log = SessionLog(log_path)
+        log_path = str(Path(args.log_dir) / session_log_name(character.name, seed))
+    session_log = SessionLog(log_path, fsync=bool(getattr(args, "log_fsync", False)))
     if not args.quiet:
         session_log.listeners.append(lambda r: print(format_event(r), flush=True))
     session = Session(
@@ -215,13 +219,6 @@ def _run_robot(args: argparse.Namespace, **inject: Any) -> int:
         print(f"log written to {log_path}")
     # A stop asked for (systemctl stop, Ctrl-C) is not a failure: systemd must not restart.
     return 0 if result.reason in ("story_end", "sigterm", "sigint", "interrupted") else 1
-
-
-def _log_name(character: str, seed: int) -> str:
-    import time
-
-    safe = "".join(c if c.isalnum() or c in "-_" else "-" for c in character.lower())
-    return f"{time.strftime('%Y%m%d-%H%M%S')}-{safe}-seed{seed}.jsonl"
 
 
 def cmd_selftest(args: argparse.Namespace, **inject: Any) -> int:

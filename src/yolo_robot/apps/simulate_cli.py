@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 #: Extensions of ``simulate`` registered by other command modules (e.g. the study options
@@ -12,6 +13,24 @@ from typing import Any
 #: may set ``args.log``) and returns keyword arguments for ``Session``; a "metadata" dict
 #: is merged into the session header instead of replacing it.
 SESSION_HOOKS: list[Callable[[argparse.Namespace], dict[str, Any]]] = []
+#: The study options (research_cli adds them to the parsers); commands that hand over to
+#: ``cmd_simulate`` with their own Namespace copy these so the hooks still see them.
+STUDY_OPTIONS: tuple[str, ...] = (
+    "participant",
+    "condition",
+    "experimenter",
+    "study_mode",
+    "sync",
+    "fsync",
+)
+
+
+def session_log_name(character: str, seed: int) -> str:
+    """``20260514-101500-mickey-seed3.jsonl``: the log name when only a folder is given."""
+    import time
+
+    safe = "".join(c if c.isalnum() or c in "-_" else "-" for c in character.lower())
+    return f"{time.strftime('%Y%m%d-%H%M%S')}-{safe}-seed{seed}.jsonl"
 
 
 def register(sub: Any) -> None:
@@ -35,6 +54,11 @@ def register(sub: Any) -> None:
     )
     p.add_argument("--seed", type=int, default=None, help="random seed (default: random, logged)")
     p.add_argument("--log", default=None, help="write the JSON Lines session log here")
+    p.add_argument(
+        "--log-dir",
+        default=None,
+        help="write the log into this folder (in study mode: DIR/<participant>/)",
+    )
     p.add_argument(
         "--realtime",
         action="store_true",
@@ -114,7 +138,10 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         options = hook(args)
         metadata.update(options.pop("metadata", {}))
         extra.update(options)
-    log = SessionLog(args.log)
+    log_dir = getattr(args, "log_dir", None)
+    if args.log is None and log_dir:
+        args.log = str(Path(log_dir) / session_log_name(character.name, seed))
+    log = SessionLog(args.log, fsync=bool(getattr(args, "log_fsync", False)))
     if not args.quiet:
         log.listeners.append(EventPrinter(lambda line: print(line, flush=True)))
     story = character.creativity.total_seconds
