@@ -20,8 +20,9 @@ from yolo_robot.errors import YoloError
 COMMAND_MODULES: tuple[str, ...] = (
     "yolo_robot.apps.simulate_cli",
     "yolo_robot.apps.robot_cli",
-    "yolo_robot.apps.research_cli",
     "yolo_robot.apps.web_cli",
+    # last: it adds the study options to the session commands registered before it
+    "yolo_robot.apps.research_cli",
 )
 
 

@@ -10,7 +10,10 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from yolo_robot.research.study import StudyInfo
 
 _TARGETS = ("elan", "boris", "csv", "bids")
 
@@ -80,10 +83,11 @@ def register(sub: Any) -> None:
 
 # -- simulate: study options ------------------------------------------------------------
 def _extend_simulate(sub: Any) -> None:
-    """Add the study options to every session command (``simulate``, and ``run`` on a robot)."""
+    """Add the study options to every session command: ``simulate``, ``run`` (robot, its
+    simulator fallback and its panel) and ``sim`` (the web panel)."""
     from yolo_robot.apps import simulate_cli
 
-    for name in ("simulate", "run"):
+    for name in ("simulate", "run", "sim"):
         parser = sub.choices.get(name)
         if parser is not None:
             _add_study_arguments(parser)
@@ -124,19 +128,26 @@ def _add_study_arguments(sim: Any) -> None:
     )
 
 
-def study_session_options(args: argparse.Namespace) -> dict[str, Any]:
-    """Turn the study options into Session settings (see simulate_cli.SESSION_HOOKS)."""
-    from yolo_robot.research.study import DEFAULT_LOG_DIR, StudyInfo, study_log_path
-    from yolo_robot.research.sync import SyncFlash
-    from yolo_robot.session import new_session_id
+def study_info(args: argparse.Namespace) -> StudyInfo:
+    """The parsed study options (validated: a code that may be a name is refused)."""
+    from yolo_robot.research.study import StudyInfo
 
-    info = StudyInfo(
+    return StudyInfo(
         participant_id=getattr(args, "participant", None),
         condition=getattr(args, "condition", None),
         experimenter=getattr(args, "experimenter", None),
         study_mode=bool(getattr(args, "study_mode", False)),
         sync=getattr(args, "sync", None),
     )
+
+
+def study_session_options(args: argparse.Namespace) -> dict[str, Any]:
+    """Turn the study options into Session settings (see simulate_cli.SESSION_HOOKS)."""
+    from yolo_robot.research.study import DEFAULT_LOG_DIR, study_log_path
+    from yolo_robot.research.sync import SyncFlash
+    from yolo_robot.session import new_session_id
+
+    info = study_info(args)
     session_id = new_session_id()
     options: dict[str, Any] = {"session_id": session_id, "metadata": info.header()}
     if info.sync_on:

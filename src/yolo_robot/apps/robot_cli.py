@@ -122,6 +122,7 @@ def cmd_run(args: argparse.Namespace, **inject: Any) -> int:
 
 def _panel(args: argparse.Namespace, config: RobotConfig | None, **inject: Any) -> int:
     """The web panel, steering the robot (``config``) or, without one, the simulator."""
+    from yolo_robot.apps.research_cli import study_info
     from yolo_robot.apps.web_cli import serve_panel
     from yolo_robot.body.pi import build_pi_body
     from yolo_robot.characters import find_character
@@ -140,6 +141,8 @@ def _panel(args: argparse.Namespace, config: RobotConfig | None, **inject: Any) 
         rate=args.rate,
         seed=args.seed,
         log_dir=args.log_dir,
+        study=study_info(args),
+        fsync=getattr(args, "fsync", None),
     )
     controller.start()
     return serve_panel(

@@ -53,6 +53,7 @@ def add_panel_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def cmd_sim(args: argparse.Namespace) -> int:
+    from yolo_robot.apps.research_cli import study_info
     from yolo_robot.characters import find_character
     from yolo_robot.shapes import load_recognizer
     from yolo_robot.web.controller import PanelController
@@ -64,6 +65,8 @@ def cmd_sim(args: argparse.Namespace) -> int:
         rate=args.rate,
         seed=args.seed,
         log_dir=args.log_dir,
+        study=study_info(args),
+        fsync=getattr(args, "fsync", None),
     )
     controller.start()
     return serve_panel(controller, host=args.host, port=args.port, open_browser=not args.no_browser)

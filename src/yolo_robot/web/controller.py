@@ -22,7 +22,7 @@ from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from yolo_robot.behaviors import Behavior
 from yolo_robot.body.base import Body
@@ -33,9 +33,12 @@ from yolo_robot.clock import AdjustableClock, Clock, RealClock
 from yolo_robot.errors import CharacterError, YoloError
 from yolo_robot.log import SessionLog, format_event
 from yolo_robot.planner import Decision
-from yolo_robot.session import DEFAULT_RATE, Session
+from yolo_robot.session import DEFAULT_RATE, Session, new_session_id
 from yolo_robot.shapes.base import Recognizer
 from yolo_robot.vocab import Phase, Shape
+
+if TYPE_CHECKING:
+    from yolo_robot.research.study import StudyInfo
 
 __all__ = [
     "MAX_MOVE_COUNTS",
@@ -123,8 +126,14 @@ class PanelController:
         seed: int | None = None,
         adjustable_time: bool | None = None,
         log_dir: str | Path | None = None,
+        study: StudyInfo | None = None,
+        fsync: bool | None = None,
     ) -> None:
         self.character = find_character(character) if isinstance(character, str) else character
+        #: The study metadata of every session started here (header, sync, log name).
+        self.study = study
+        #: fsync the log per event; None: in study mode only (a power cut keeps every event)
+        self.fsync = fsync
         self._make_body = make_body or (lambda: SimBody(SimWorld()))
         self.simulated = make_body is None
         self.recognizer = recognizer
@@ -177,7 +186,22 @@ class PanelController:
             clock = AdjustableClock(self._speed, paused=self._paused)
         else:
             clock = RealClock()
-        log = SessionLog(self._log_path())
+        session_id = new_session_id()
+        metadata: dict[str, Any] = {"app": "web-panel"}
+        sync: Behavior | None = None
+        study = self.study
+        if study is not None:
+            metadata.update(study.header())
+            if study.sync_on:
+                from yolo_robot.research.sync import SyncFlash
+
+                sync = SyncFlash()
+            source = self.character.source
+            if study.study_mode and source.endswith(".toml"):
+                # a path can hold a user name (/home/<name>/...): keep only the file name
+                metadata["character_source"] = Path(source).name
+        fsync = self.fsync if self.fsync is not None else bool(study and study.study_mode)
+        log = SessionLog(self._log_path(session_id), fsync=fsync)
         log.listeners.append(self._on_event)
         session = Session(
             character=self.character,
@@ -187,7 +211,9 @@ class PanelController:
             seed=self.seed,
             rate=self.rate,
             log=log,
-            metadata={"app": "web-panel"},
+            metadata=metadata,
+            session_id=session_id,
+            sync=sync,
         )
         session.tick_listeners.append(self._on_tick)
         self._events.clear()
@@ -203,7 +229,13 @@ class PanelController:
         self._publish(session, live)
         thread.start()
 
-    def _log_path(self) -> Path | None:
+    def _log_path(self, session_id: str) -> Path | None:
+        study = self.study
+        if study is not None and (study.study_mode or study.participant_id is not None):
+            from yolo_robot.research.study import DEFAULT_LOG_DIR, study_log_path
+
+            folder = self.log_dir if self.log_dir is not None else DEFAULT_LOG_DIR
+            return study_log_path(study.participant_id, session_id, folder=folder)
         if self.log_dir is None:
             return None
         stamp = time.strftime("%Y%m%d-%H%M%S")
@@ -374,6 +406,7 @@ class PanelController:
             "max_upload_bytes": MAX_UPLOAD_BYTES,
             "story_seconds": self.character.creativity.total_seconds,
             "recognizer": self.recognizer is not None,
+            "study": None if self.study is None else self.study.header(),
         }
 
     def snapshot(self) -> dict[str, Any]:
