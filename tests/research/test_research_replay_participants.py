@@ -81,3 +81,47 @@ def test_delete_a_participant(tmp_path: Path, capsys: pytest.CaptureFixture[str]
     assert "P02" in capsys.readouterr().out
     shutil.rmtree(logs)
     assert delete_participant(tmp_path, "P02") == []
+
+
+def test_delete_searches_more_folders_and_names_what_it_cannot_reach(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    pytest.importorskip("pympi")
+    logs, videos, reports, usb = (tmp_path / d for d in ("logs", "videos", "reports", "usb"))
+    for d in (logs / "P01", logs / "P02", videos, usb):
+        d.mkdir(parents=True)
+    a = run_session(logs / "P01", "taps", study=StudyInfo("P01", study_mode=True))
+    b = run_session(logs / "P02", "taps", study=StudyInfo("P02", study_mode=True))
+    (videos / "child-a.mp4").write_bytes(b"")
+    (videos / "child-b.mp4").write_bytes(b"")
+    for log, video in ((a, "child-a.mp4"), (b, "child-b.mp4")):
+        assert main(["export", str(log), "--to", "elan", "--video", str(videos / video)]) == 0
+    # an export to a drive that is later unplugged: known, but out of reach
+    assert main(["export", str(a), "--to", "csv", "--out", str(usb)]) == 0
+    shutil.rmtree(usb)
+    assert main(["report", str(a), str(b), "--out", str(reports)]) == 0
+    # a table someone made by hand from both children's logs
+    (videos / "notes.csv").write_text("participant,score\nP01,3\nP02,4\n", encoding="utf-8")
+    capsys.readouterr()
+
+    # the ELAN file beside the video is named after the video, but the export recorded it
+    assert videos / "child-a.eaf" in participant_files(logs, "P01")
+    # a coder's copy saved under another name is found only by searching (its session id)
+    coded = videos / "coding" / "child-a-coded-by-E2.eaf"
+    coded.parent.mkdir()
+    shutil.copy(videos / "child-a.eaf", coded)
+    assert coded not in participant_files(logs, "P01")
+    assert coded in participant_files(logs, "P01", [videos])
+    also = ["--also", str(videos), "--also", str(reports)]
+    code = main(["participants", "delete", "P01", "--logs", str(logs), *also, "--yes"])
+    assert code == 0
+    err = capsys.readouterr().err
+    assert not a.exists() and not (videos / "child-a.eaf").exists() and not coded.exists()
+    assert b.exists() and (videos / "child-b.eaf").exists()  # the other child's stay
+    assert (reports / "report.html").exists() and (videos / "notes.csv").exists()
+    warnings = [line for line in err.splitlines() if "warning" in line]
+    assert any(str(reports / "report.html") in w and "regenerate" in w for w in warnings)
+    assert any(str(usb / f"{a.stem}.csv") in w and "cannot be reached" in w for w in warnings)
+    assert any(str(videos / "notes.csv") in w and "mentions P01" in w for w in warnings)
+    assert not any("figures.json" in w for w in warnings)  # part of the report named above
+    assert "only " in warnings[-1] and "session ids" in warnings[-1]

@@ -77,6 +77,14 @@ def register(sub: Any) -> None:
     qd = qsub.add_parser("delete", help="delete every session log of one participant")
     qd.add_argument("participant", help="the participant id (e.g. P07)")
     qd.add_argument("--logs", default="logs", help="the log folder (default: ./logs)")
+    qd.add_argument(
+        "--also",
+        action="append",
+        default=[],
+        metavar="DIR",
+        help="also search this folder for the participant's exports (ELAN files beside "
+        "videos, reports); repeatable",
+    )
     qd.add_argument("--yes", action="store_true", help="delete without asking")
     qd.set_defaults(func=cmd_participants_delete)
 
@@ -214,11 +222,27 @@ def cmd_participants_list(args: argparse.Namespace) -> int:
 
 
 def cmd_participants_delete(args: argparse.Namespace) -> int:
-    from yolo_robot.research.participants import delete_participant, participant_files
+    from yolo_robot.research.participants import (
+        SHARED_KINDS,
+        delete_participant,
+        leftovers,
+        participant_files,
+        recorded_exports,
+        session_ids,
+    )
 
-    files = participant_files(Path(args.logs), args.participant)
+    logs, pid = Path(args.logs), args.participant
+    also = [Path(d) for d in args.also]
+    for d in also:
+        if not d.is_dir():
+            print(f"yolo-robot: warning: --also {d} is not a folder; not searched", file=sys.stderr)
+    files = participant_files(logs, pid, also)
+    own_logs = [f for f in files if f.suffix == ".jsonl"]
+    ids = session_ids(own_logs)
+    known = recorded_exports(own_logs)
+    searched = ", ".join(str(d) for d in [logs, *also])
     if not files:
-        print(f"no files of participant {args.participant} under {args.logs}")
+        print(f"no files of participant {pid} under {searched}")
         return 0
     for f in files:
         print(f"  {f}")
@@ -227,6 +251,28 @@ def cmd_participants_delete(args: argparse.Namespace) -> int:
         if answer.strip().lower() not in ("y", "yes"):
             print("nothing deleted")
             return 1
-    deleted = delete_participant(Path(args.logs), args.participant)
-    print(f"deleted {len(deleted)} file(s) of participant {args.participant}", file=sys.stderr)
+    deleted = delete_participant(logs, pid, also)
+    print(f"deleted {len(deleted)} file(s) of participant {pid}", file=sys.stderr)
+
+    def warn(text: str) -> None:
+        print(f"yolo-robot: warning: {text}", file=sys.stderr)
+
+    gone = {p.resolve() for p in deleted}
+    reported = {p.parent for kind, p in known if kind in SHARED_KINDS}  # report folders
+    for kind, path in known:
+        if kind in SHARED_KINDS:
+            warn(f"{path} ({kind}) holds {pid}'s data with other sessions: regenerate it")
+        elif not path.exists() and path not in gone:
+            warn(
+                f"{path} ({kind} export) was made from {pid}'s session but cannot be reached "
+                "(moved, renamed, or on a drive not mounted): delete it by hand"
+            )
+    for path in leftovers([logs, *also], pid, ids, skip=deleted):
+        if path.resolve().parent not in reported:
+            warn(f"{path} still mentions {pid} or one of its sessions: edit or regenerate it")
+    warn(
+        f"only {searched} were searched: videos, copies and exports written elsewhere "
+        f"(--out, beside videos; other computers) are yours to delete. Search them for "
+        f"{pid} and the session ids {', '.join(ids) or '(none)'} (or pass --also DIR)"
+    )
     return 0

@@ -257,8 +257,11 @@ def export_logs(
     force: bool = False,
 ) -> list[Path]:
     """Export each log as ``to`` (elan, boris, csv, bids); returns the files written."""
+    from yolo_robot.research.participants import record_export
+
     written: list[Path] = []
     for log in logs:
+        before = len(written)
         session = load_session(log)
         sync = (
             VideoSync.from_marks(session, *sync_marks)
@@ -282,4 +285,6 @@ def export_logs(
             written.append(write_eaf(session, _target(folder / name, force), sync, video=video))
         else:
             raise ExportError(f"unknown export format {to!r}")
+        for path in written[before:]:  # so that deleting the participant finds them
+            record_export(log, to, path)
     return written

@@ -193,6 +193,10 @@ def write_report(logs: Sequence[Path], out: Path) -> Path:
     parts.append("</section></body></html>")
     page = out / "report.html"
     page.write_text("\n".join(parts), encoding="utf-8")
+    from yolo_robot.research.participants import record_export
+
+    for log in logs:  # a report holds several children: deletion names it, never deletes it
+        record_export(log, "report", page)
     (out / "figures.json").write_text(
         json.dumps(
             {
