@@ -5,6 +5,8 @@ The screenshots in docs/img/ come from here, so the README always shows the real
 
 from __future__ import annotations
 
+import math
+import statistics
 from typing import Any
 
 import pytest
@@ -15,6 +17,7 @@ from yolo_robot.shapes import load_recognizer
 pytestmark = pytest.mark.browser
 
 WHITE = "#ffffff"
+TOUCHES = 10
 
 
 def robot(page: Any) -> tuple[float, float]:
@@ -64,12 +67,14 @@ def test_page_loads_and_shows_the_robot(page: Any) -> None:
 def test_holding_the_robot_turns_it_white_within_100_ms(page: Any) -> None:
     """Pointer down on the robot → the page shows the white puppeteer light, in page time.
 
-    The median of three touches is held to 100 ms, each one is reported: on a shared
-    machine one touch can land while another job has the CPU (seen on the 2-core dev box at
-    load 6), which says nothing about the panel. benchmarks/web_panel.py gives the spread.
+    Ten touches: the median is held to 100 ms and the 90th percentile to 150 ms, every one
+    is reported. Not each one under 100 ms: on this shared 2-core machine a touch now and
+    then lands while another job has the CPU (measured: worst of 10 touches 32-51 ms at
+    load 2.5, 91 ms with three CPU hogs beside the test, medians 16-29 ms), which says
+    nothing about the panel. benchmarks/web_panel.py gives the spread.
     """
     delays: list[float] = []
-    for _ in range(3):
+    for _ in range(TOUCHES):
         x, y = robot(page)
         page.mouse.move(x, y)
         page.mouse.down()
@@ -81,36 +86,40 @@ def test_holding_the_robot_turns_it_white_within_100_ms(page: Any) -> None:
         page.wait_for_function("document.documentElement.dataset.light !== '#ffffff'")
     print("touch → white (ms):", ", ".join(f"{d:.1f}" for d in delays))
     assert all(d >= 0 for d in delays)
-    assert sorted(delays)[1] < 100, f"touch → white took {delays} ms"
+    ranked = sorted(delays)
+    median, p90 = statistics.median(ranked), ranked[math.ceil(0.9 * len(ranked)) - 1]
+    assert median < 100, f"median touch → white {median:.1f} ms: {delays}"
+    assert p90 < 150, f"90th percentile touch → white {p90:.1f} ms: {delays}"
 
 
-def test_zigzag_while_held_gets_a_response(page: Any) -> None:
+def test_zigzag_while_held_gets_a_creativity_response(page: Any) -> None:
+    """Neutral has no social behaviours, so the answer to a recognised zig-zag can only be
+    a creativity response: the one thing the page must show here."""
+    if load_recognizer() is None:
+        pytest.skip("no shape recogniser (yolo_robot.shapes.load_recognizer() returns None)")
+    page.select_option("#character-select", "neutral")
+    page.wait_for_function("document.getElementById('character-name').textContent === 'Neutral'")
     # Drawn at 1× so the recogniser's windows (3 s of story time) see the gesture as a
     # child makes it; then 10× so the hello and the answer come quickly.
     x, y = robot(page)
     page.mouse.move(x, y)
     page.mouse.down()
-    light_is(page, WHITE)
+    page.wait_for_function("document.getElementById('touched').textContent === 'yes'")
     zigzag(page, strokes=4, step_ms=40)
     page.mouse.up()
     page.click("button.speed[data-speed='10']")
     page.wait_for_selector("button.speed[data-speed='10'][aria-pressed='true']")
     # the first touch is greeted (hello); then the answer to the zig-zag comes
-    role = role_is(page, ("social", "creativity"), timeout=10000)
-    assert role in ("social", "creativity")
+    assert role_is(page, ("creativity",), timeout=15000) == "creativity"
     assert page.evaluate("yolo.trail.length") > 20
     events = page.locator("#events li").all_text_contents()
     assert any("release after" in e for e in events)
     assert any("hello" in e for e in events)
-    IMG.mkdir(parents=True, exist_ok=True)
-    page.screenshot(path=str(IMG / "web-panel.png"))
-    if load_recognizer() is None:
-        pytest.skip(
-            "no shape recogniser yet (yolo_robot.shapes.load_recognizer() returns None): "
-            "the response was checked, the recognised shape cannot be"
-        )
+    assert any("creativity" in e and "mirror of" in e for e in events), events[-10:]
     page.wait_for_function("document.getElementById('shape').textContent !== 'none yet'")
     assert page.text_content("#confidence") != "—"
+    IMG.mkdir(parents=True, exist_ok=True)
+    page.screenshot(path=str(IMG / "web-panel.png"))
 
 
 def test_switching_character(page: Any) -> None:
