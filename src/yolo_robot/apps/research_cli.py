@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:
     from yolo_robot.research.study import StudyInfo
 
-_TARGETS = ("elan", "boris", "csv", "bids")
+_TARGETS = ("elan", "boris", "boris-project", "csv", "bids")
 
 
 def register(sub: Any) -> None:

@@ -256,7 +256,9 @@ def export_logs(
     sync_marks: tuple[float, float] | None = None,
     force: bool = False,
 ) -> list[Path]:
-    """Export each log as ``to`` (elan, boris, csv, bids); returns the files written."""
+    """Export each log as ``to`` (elan, boris, boris-project, csv, bids); returns the
+    files written. A BORIS project is one file per log (one observation each), so that
+    deleting a participant's data never has to edit a file shared with another child."""
     from yolo_robot.research.participants import record_export
 
     written: list[Path] = []
@@ -278,6 +280,11 @@ def export_logs(
             written.extend(write_bids(session, folder, sync))
         elif to == "boris":
             written.append(write_boris(session, _target(folder / f"{stem}.boris.tsv", force), sync))
+        elif to == "boris-project":
+            from yolo_robot.research.boris import write_boris_project
+
+            target = _target(folder / f"{stem}.boris", force)
+            written.append(write_boris_project([session], target, sync, video=video))
         elif to == "elan":
             from yolo_robot.research.elan import write_eaf
 
