@@ -63,10 +63,21 @@ def register(sub: Any) -> None:
     r.add_argument("--out", default="report", help="output folder (default: ./report)")
     r.set_defaults(func=cmd_report)
 
-    p = sub.add_parser("replay", help="print a recorded session as it happened, in time")
+    p = sub.add_parser(
+        "replay",
+        help="replay a recorded session in time: printed, or in the web panel (--panel)",
+    )
     p.add_argument("log", metavar="LOG")
     p.add_argument("--speed", type=float, default=1.0, help="times faster than real (default 1)")
     p.add_argument("--fast", action="store_true", help="no waiting: print everything at once")
+    p.add_argument(
+        "--panel",
+        action="store_true",
+        help="show it in the web panel (read-only: lights, behaviour, phase, shape, events)",
+    )
+    from yolo_robot.apps.web_cli import add_panel_arguments
+
+    add_panel_arguments(p)
     p.set_defaults(func=cmd_replay)
 
     q = sub.add_parser("participants", help="list or delete participants' session logs")
@@ -200,8 +211,25 @@ def cmd_report(args: argparse.Namespace) -> int:
 
 
 def cmd_replay(args: argparse.Namespace) -> int:
-    from yolo_robot.log import format_event
+    from yolo_robot.log import format_event, read_log
     from yolo_robot.research.replay import replay
+
+    if args.panel:
+        from yolo_robot.apps import web_cli
+        from yolo_robot.errors import YoloError
+        from yolo_robot.web.replay import ReplayController
+
+        if not args.speed > 0:
+            raise YoloError("--speed must be > 0")
+        controller = ReplayController(read_log(Path(args.log)), speed=args.speed)
+        controller.start()
+        return web_cli.serve_panel(
+            controller,
+            host=args.host,
+            port=args.port,
+            open_browser=not args.no_browser,
+            title="YOLO replay",
+        )
 
     replay(
         Path(args.log),

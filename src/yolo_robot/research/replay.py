@@ -1,20 +1,27 @@
-"""Replay a recorded session in time: for the terminal here, for the web panel later.
+"""Replay a recorded session in time: printed in the terminal, or shown in the web panel.
 
-``replay_timed`` is the reusable part: it yields each event with its session time, waiting
-(through an injectable ``sleep``) until it is due at the chosen speed, so the web panel can
-stream the same events to a browser that the command prints.
+``replay_timed`` yields each event with its session time, waiting (through an injectable
+``sleep``) until it is due at the chosen speed. ``ReplayFeed`` gives the panel's view at
+any session time (phase, behaviour and why, lights re-sampled from the logged behaviour
+parts, touch, shape, events so far); ``yolo_robot.web.replay`` streams it to the page.
 """
 
 from __future__ import annotations
 
+import bisect
+import math
 import time
 from collections.abc import Callable, Iterable, Iterator
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from yolo_robot.behaviors.base import Behavior, StartContext
+from yolo_robot.color import OFF, LightState
+from yolo_robot.errors import YoloError
 from yolo_robot.log import read_log
 
-__all__ = ["replay", "replay_timed"]
+__all__ = ["ReplayFeed", "behaviour_from_parts", "replay", "replay_timed"]
 
 
 def replay_timed(
@@ -56,3 +63,163 @@ def replay(
         emit(r)
         n += 1
     return n
+
+
+# -- the panel's replay: what the page showed at session time t ----------------------------
+_INFO_KEYS = ("trigger", "technique", "shape", "answered_with", "phase", "index")
+
+
+def _num(value: Any) -> float | None:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return None
+    f = float(value)
+    return f if math.isfinite(f) else None
+
+
+def behaviour_from_parts(parts: Any) -> Behavior:
+    """The light side of a logged behaviour, rebuilt from its ``parts`` (blinks and sync
+    flashes; movements and anything unknown leave the lights alone)."""
+    from yolo_robot.behaviors import Blink, Composed
+    from yolo_robot.research.sync import SyncFlash
+
+    built: list[Behavior] = []
+    for p in parts if isinstance(parts, list) else []:
+        if not isinstance(p, dict):
+            continue
+        try:
+            if "blink" in p:
+                built.append(
+                    Blink(
+                        str(p["blink"]),
+                        str(p.get("color", "#000000")),
+                        float(p.get("brightness", 255.0)),
+                        int(p.get("repetitions", 1)),
+                        float(p.get("seconds", 1.0)),
+                        str(p.get("end_color", "#000000")),
+                    )
+                )
+            elif "sync" in p:
+                built.append(SyncFlash([(float(a), float(b)) for a, b in p["sync"]]))
+        except (KeyError, TypeError, ValueError, YoloError):
+            continue  # a part this version cannot rebuild: its light is not shown
+    return Composed(built)
+
+
+@dataclass
+class _Run:
+    start: float
+    end: float | None
+    record: dict[str, Any]
+    behaviour: Behavior
+    ctx: StartContext
+    end_light: LightState
+
+
+class ReplayFeed:
+    """A recorded session as the panel's state at any session time: phase, behaviour and
+    why, lights (re-sampled from the logged parts), touch, shape, and the events so far.
+
+    Built in one pass over the records, so a cut-off log (no ``behavior_end``, no
+    ``session_end``) is fine: what was running just runs on to the last time seen.
+    """
+
+    def __init__(self, records: Iterable[dict[str, Any]]) -> None:
+        self.records: list[dict[str, Any]] = []
+        for r in records:
+            t = _num(r.get("t"))
+            if t is not None and isinstance(r.get("type"), str):
+                self.records.append({**r, "t": t})
+        self.records.sort(key=lambda r: r["t"])  # stable: same-time events keep their order
+        self.times: list[float] = [float(r["t"]) for r in self.records]
+        self.end_time = self.times[-1] if self.times else 0.0
+        self.header = next((r for r in self.records if r["type"] == "session_start"), {})
+        self.runs: list[_Run] = []
+        light = OFF
+        current: _Run | None = None
+        for r in self.records:
+            kind, t = r["type"], r["t"]
+            if kind == "behavior_start":
+                if current is not None:  # a start without an end: the old one stopped here
+                    current.end = t
+                    light = self._light(current, t)
+                beh = behaviour_from_parts(r.get("parts"))
+                ctx = StartContext(light=light)
+                end_out = beh.end_output(0.0, ctx).light if not beh.is_empty else None
+                current = _Run(t, None, r, beh, ctx, end_out or light)
+                self.runs.append(current)
+            elif kind == "behavior_end" and current is not None:
+                if r.get("id") in (None, current.record.get("id")):
+                    current.end = t
+                    light = current.end_light
+                    current = None
+            elif kind == "session_end":
+                light = OFF
+        self._starts = [run.start for run in self.runs]
+
+    @staticmethod
+    def _light(run: _Run, t: float) -> LightState:
+        if run.behaviour.is_empty:
+            return run.ctx.light
+        out = run.behaviour.sample(max(0.0, t - run.start), run.ctx).light
+        return out if out is not None else run.ctx.light
+
+    def _last(self, t: float, kinds: tuple[str, ...]) -> dict[str, Any] | None:
+        n = bisect.bisect_right(self.times, t)
+        for i in range(n - 1, -1, -1):
+            record: dict[str, Any] = self.records[i]
+            if record["type"] in kinds:
+                return record
+        return None
+
+    def events_until(self, t: float, after: int = 0) -> list[dict[str, Any]]:
+        """Records ``after``… up to session time ``t`` (by position in the log)."""
+        return self.records[after : bisect.bisect_right(self.times, t)]
+
+    def state_at(self, t: float) -> dict[str, Any]:
+        """The panel's view at session time ``t`` (the keys the page reads)."""
+        light = OFF
+        behaviour: dict[str, Any] | None = None
+        i = bisect.bisect_right(self._starts, t) - 1
+        ended = self._last(t, ("session_end",)) is not None
+        if i >= 0:
+            run = self.runs[i]
+            running = (run.end is None and not ended) or (run.end is not None and t < run.end)
+            if running:
+                light = self._light(run, t)
+                r = run.record
+                seconds = run.behaviour.total_duration
+                behaviour = {
+                    "id": r.get("id"),
+                    "name": r.get("name"),
+                    "role": r.get("role"),
+                    "elapsed": round(t - run.start, 3),
+                    "seconds": round(seconds, 3) if math.isfinite(seconds) else None,
+                    "info": {k: r[k] for k in _INFO_KEYS if k in r},
+                }
+            elif not ended:
+                light = run.end_light
+        touch = self._last(t, ("touch_start", "touch_end"))
+        phase = self._last(t, ("phase",))
+        shape = self._last(t, ("shape",))
+        story_start = next((r["t"] for r in self.records if r["type"] == "phase"), None)
+        story_time = 0.0 if story_start is None else max(0.0, t - story_start)
+        return {
+            "t": round(t, 4),
+            "held": touch is not None and touch["type"] == "touch_start",
+            "light": {
+                "color": light.color.hex(),
+                "brightness": round(light.brightness, 1),
+                "emitted": _hex(light.emitted()),
+            },
+            "phase": str(phase.get("phase")) if phase else "none",
+            "story_time": round(story_time, 3),
+            "behavior": behaviour,
+            "shape": None
+            if shape is None
+            else {"shape": shape.get("shape"), "confidence": shape.get("confidence")},
+            "ended": ended or t >= self.end_time,
+        }
+
+
+def _hex(rgb: tuple[float, float, float]) -> str:
+    return "#" + "".join(f"{min(255, max(0, round(c * 255))):02x}" for c in rgb)
