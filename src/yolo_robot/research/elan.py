@@ -3,9 +3,11 @@
 Tiers: ``robot behaviour`` (the behaviour's name) with two symbolic-association children,
 ``robot role`` and ``robot technique``; ``child touch``; ``shape``; ``phase``; ``sync``.
 Times are whole milliseconds of video time (``VideoSync``); the video is linked, so the
-file opens next to it ready to code. The EAF XSD is not shipped and there is no network,
-so ``check_eaf`` verifies what the schema and ELAN require structurally (element order,
-required attributes, unique ids, references that resolve, start < end).
+file opens next to it ready to code. The EAF XSD is not shipped by any installed package
+and there is no network, so ``check_eaf`` verifies what the schema and ELAN require of the
+parts written here, structurally (element order, required attributes, unique ids,
+references that resolve, start < end); it is not XSD validation (docs/study.md says what
+is and is not verified).
 """
 
 from __future__ import annotations
