@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 import statistics
+from pathlib import Path
 from typing import Any
 
 import pytest
@@ -208,3 +209,37 @@ def test_a_finger_works_like_a_mouse(browser: Any, sim: SimProcess) -> None:
         p.wait_for_function("document.getElementById('touched').textContent === 'no'")
     finally:
         context.close()
+
+
+def test_study_codes_in_the_page(
+    browser: Any, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The participant field refuses what may be a name, and sets a code for the session."""
+    from tests.web.web_support import LiveServer
+    from yolo_robot.web.controller import PanelController
+
+    monkeypatch.chdir(tmp_path)  # a participant's logs go to ./logs/<participant>/
+    controller = PanelController("hello-world", seed=2)
+    controller.start()
+    server = LiveServer(controller)
+    context = browser.new_context(viewport={"width": 1280, "height": 900}, bypass_csp=True)
+    try:
+        page = context.new_page()
+        page.goto(server.url)
+        page.wait_for_function("window.yolo && yolo.config && yolo.state")
+        page.fill("#participant", "Emma")
+        page.click("#study-apply")
+        page.wait_for_selector("#message:not([hidden])")
+        assert "may be a name" in (page.text_content("#message") or "")
+        assert controller.study is None
+        page.fill("#participant", "P21")
+        page.fill("#condition", "contrast-first")
+        page.click("#study-apply")
+        page.wait_for_function("yolo.config.study && yolo.config.study.participant_id === 'P21'")
+        assert page.input_value("#condition") == "contrast-first"
+        assert controller.study is not None and controller.study.participant_id == "P21"
+    finally:
+        context.close()
+        server.close()
+        controller.shutdown()
+    assert list((tmp_path / "logs" / "P21").glob("P21_*.jsonl"))

@@ -97,3 +97,59 @@ def test_panel_commands_take_the_study_options(
     assert main([*base, "--participant", "Emma"]) == 1
     assert "may be a name" in capsys.readouterr().err
     assert len(served) == 1
+
+
+def test_the_page_sets_validated_codes_for_the_next_sessions(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from starlette.testclient import TestClient
+
+    from tests.web.web_support import BASE, WS_URL
+    from yolo_robot.web.app import create_app
+
+    monkeypatch.chdir(tmp_path)
+    study = StudyInfo(experimenter="E4", sync=False)
+    c = PanelController("hello-world", seed=3, study=study)
+    c.start()
+    try:
+        with (
+            TestClient(create_app(c), base_url=BASE) as client,
+            client.websocket_connect(WS_URL) as ws,
+        ):
+
+            def ask(**msg: Any) -> dict[str, Any]:
+                ws.send_json({"type": "study", **msg})
+                while (reply := ws.receive_json())["type"] not in ("ok", "error"):
+                    pass
+                return reply
+
+            bad = ask(participant="Emma", condition="")
+            assert bad["type"] == "error" and "may be a name" in bad["message"]
+            assert c.study == study  # nothing changed
+            assert ask(participant="P 07", condition="")["type"] == "error"
+            assert ask(participant="P12", condition="mirror-first")["type"] == "ok"
+            assert c.study == StudyInfo("P12", "mirror-first", "E4", sync=False)
+            assert client.get("/api/config").json()["study"]["participant_id"] == "P12"
+            _wait_for(lambda: bool(c.log_records()))
+            head = c.log_records()[0]
+            assert (head["participant_id"], head["condition"], head["experimenter"]) == (
+                "P12",
+                "mirror-first",
+                "E4",
+            )
+            assert ask(participant="", condition="")["type"] == "ok"  # back to anonymous
+            assert c.study == StudyInfo(None, None, "E4", sync=False)
+    finally:
+        c.shutdown()
+    # the session with a participant code was logged under logs/P12/
+    (log,) = (tmp_path / "logs" / "P12").glob("P12_*.jsonl")
+    assert next(read_log(log))["condition"] == "mirror-first"
+
+
+def test_study_mode_keeps_needing_a_participant(tmp_path: Path) -> None:
+    from yolo_robot.web.controller import PanelError
+
+    c = PanelController("hello-world", log_dir=tmp_path, study=StudyInfo("P01", study_mode=True))
+    with pytest.raises(PanelError, match="needs a participant"):
+        c.set_study("", "c1")
+    assert c.study is not None and c.study.participant_id == "P01"

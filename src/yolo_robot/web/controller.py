@@ -318,6 +318,31 @@ class PanelController:
             self.config_version += 1
         self.start()
 
+    # -- study codes ----------------------------------------------------------------------
+    def set_study(self, participant: str, condition: str) -> None:
+        """Set the participant and condition codes ("" for none) and start a new session
+        with them, so that its header and log name are right from the first event. The
+        codes are checked as on the command line: a participant without a digit is refused
+        (it may be a name); experimenter, study mode and sync stay as the command gave them.
+        """
+        from yolo_robot.research.study import StudyError, StudyInfo
+
+        old = self.study or StudyInfo()
+        try:
+            study = StudyInfo(
+                participant_id=participant or None,
+                condition=condition or None,
+                experimenter=old.experimenter,
+                study_mode=old.study_mode,
+                sync=old.sync,
+            )
+        except StudyError as exc:
+            raise PanelError(str(exc)) from None
+        with self._lock:
+            self.study = study
+            self.config_version += 1
+        self.start()
+
     # -- the child's hand (simulated body) ---------------------------------------------------
     def _world(self) -> tuple[Session, SimWorld]:
         live = self._live

@@ -58,6 +58,13 @@ def _text(v: Any) -> str:
     return v
 
 
+def _code(v: Any) -> str:
+    """A study code as typed ("" for none); the controller checks it is a safe code."""
+    if not isinstance(v, str) or len(v) > 40:
+        raise ProtocolError("must be a string of at most 40 characters")
+    return v.strip()
+
+
 Field = Callable[[Any], Any]
 
 #: type → {field: parser}; every field is required, no other field is allowed.
@@ -72,6 +79,7 @@ SCHEMA: Mapping[str, Mapping[str, Field]] = {
     "character": {"name": _name},
     "upload": {"filename": _name, "text": _text},
     "play": {"behavior": _name},
+    "study": {"participant": _code, "condition": _code},
     "ping": {},
 }
 
@@ -146,6 +154,8 @@ def handle(controller: PanelController, command: Command) -> dict[str, Any]:
                 extra["character"] = controller.upload_character(a["text"], a["filename"]).name
             case "play":
                 controller.play(a["behavior"])
+            case "study":
+                controller.set_study(a["participant"], a["condition"])
             case "ping":
                 pass
     except PanelError as exc:

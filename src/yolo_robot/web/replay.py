@@ -180,3 +180,6 @@ class ReplayController(PanelController):
 
     def set_paused(self, paused: bool) -> None:
         raise PanelError(_READ_ONLY)
+
+    def set_study(self, participant: str, condition: str) -> None:
+        raise PanelError(_READ_ONLY)

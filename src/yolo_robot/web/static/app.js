@@ -66,6 +66,10 @@
       const secs = b.seconds === null ? "forever" : `${b.seconds} s`;
       bsel.add(new Option(`${b.id} — ${b.name} (${secs})`, b.id));
     }
+    const study = cfg.study || {};
+    $("participant").value = study.participant_id || "";
+    $("condition").value = study.condition || "";
+    $("study-form").hidden = Boolean(cfg.replay);
     $("time-controls").hidden = !cfg.adjustable_time;
     $("recognizer-note").hidden = cfg.recognizer;
     $("hint").hidden = !cfg.simulated;
@@ -355,6 +359,10 @@
     }
   });
   $("start").addEventListener("click", () => send({ type: "start" }));
+  $("study-form").addEventListener("submit", (ev) => {
+    ev.preventDefault();  // codes only: the server refuses anything that may be a name
+    send({ type: "study", participant: $("participant").value.trim(), condition: $("condition").value.trim() });
+  });
   $("end").addEventListener("click", () => send({ type: "stop" }));
   $("character-select").addEventListener("change", (ev) => {
     if (ev.target.value) send({ type: "character", name: ev.target.value });
