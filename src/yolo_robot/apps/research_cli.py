@@ -10,9 +10,12 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-_TARGETS = ("elan", "boris", "csv", "bids")
+if TYPE_CHECKING:
+    from yolo_robot.research.study import StudyInfo
+
+_TARGETS = ("elan", "boris", "boris-project", "csv", "bids")
 
 
 def register(sub: Any) -> None:
@@ -60,10 +63,21 @@ def register(sub: Any) -> None:
     r.add_argument("--out", default="report", help="output folder (default: ./report)")
     r.set_defaults(func=cmd_report)
 
-    p = sub.add_parser("replay", help="print a recorded session as it happened, in time")
+    p = sub.add_parser(
+        "replay",
+        help="replay a recorded session in time: printed, or in the web panel (--panel)",
+    )
     p.add_argument("log", metavar="LOG")
     p.add_argument("--speed", type=float, default=1.0, help="times faster than real (default 1)")
     p.add_argument("--fast", action="store_true", help="no waiting: print everything at once")
+    p.add_argument(
+        "--panel",
+        action="store_true",
+        help="show it in the web panel (read-only: lights, behaviour, phase, shape, events)",
+    )
+    from yolo_robot.apps.web_cli import add_panel_arguments
+
+    add_panel_arguments(p)
     p.set_defaults(func=cmd_replay)
 
     q = sub.add_parser("participants", help="list or delete participants' session logs")
@@ -74,16 +88,25 @@ def register(sub: Any) -> None:
     qd = qsub.add_parser("delete", help="delete every session log of one participant")
     qd.add_argument("participant", help="the participant id (e.g. P07)")
     qd.add_argument("--logs", default="logs", help="the log folder (default: ./logs)")
+    qd.add_argument(
+        "--also",
+        action="append",
+        default=[],
+        metavar="DIR",
+        help="also search this folder for the participant's exports (ELAN files beside "
+        "videos, reports); repeatable",
+    )
     qd.add_argument("--yes", action="store_true", help="delete without asking")
     qd.set_defaults(func=cmd_participants_delete)
 
 
 # -- simulate: study options ------------------------------------------------------------
 def _extend_simulate(sub: Any) -> None:
-    """Add the study options to every session command (``simulate``, and ``run`` on a robot)."""
+    """Add the study options to every session command: ``simulate``, ``run`` (robot, its
+    simulator fallback and its panel) and ``sim`` (the web panel)."""
     from yolo_robot.apps import simulate_cli
 
-    for name in ("simulate", "run"):
+    for name in ("simulate", "run", "sim"):
         parser = sub.choices.get(name)
         if parser is not None:
             _add_study_arguments(parser)
@@ -112,21 +135,38 @@ def _add_study_arguments(sim: Any) -> None:
     g.add_argument(
         "--no-sync", dest="sync", action="store_false", help="no sync flashes, even in study mode"
     )
+    g.add_argument(
+        "--fsync",
+        dest="fsync",
+        action="store_true",
+        default=None,
+        help="fsync the log after every event (survives power loss; default in study mode)",
+    )
+    g.add_argument(
+        "--no-fsync", dest="fsync", action="store_false", help="flush only, even in study mode"
+    )
 
 
-def study_session_options(args: argparse.Namespace) -> dict[str, Any]:
-    """Turn the study options into Session settings (see simulate_cli.SESSION_HOOKS)."""
-    from yolo_robot.research.study import StudyInfo, study_log_path
-    from yolo_robot.research.sync import SyncFlash
-    from yolo_robot.session import new_session_id
+def study_info(args: argparse.Namespace) -> StudyInfo:
+    """The parsed study options (validated: a code that may be a name is refused)."""
+    from yolo_robot.research.study import StudyInfo
 
-    info = StudyInfo(
+    return StudyInfo(
         participant_id=getattr(args, "participant", None),
         condition=getattr(args, "condition", None),
         experimenter=getattr(args, "experimenter", None),
         study_mode=bool(getattr(args, "study_mode", False)),
         sync=getattr(args, "sync", None),
     )
+
+
+def study_session_options(args: argparse.Namespace) -> dict[str, Any]:
+    """Turn the study options into Session settings (see simulate_cli.SESSION_HOOKS)."""
+    from yolo_robot.research.study import DEFAULT_LOG_DIR, study_log_path
+    from yolo_robot.research.sync import SyncFlash
+    from yolo_robot.session import new_session_id
+
+    info = study_info(args)
     session_id = new_session_id()
     options: dict[str, Any] = {"session_id": session_id, "metadata": info.header()}
     if info.sync_on:
@@ -135,8 +175,12 @@ def study_session_options(args: argparse.Namespace) -> dict[str, Any]:
     if info.study_mode and character.endswith(".toml"):
         # a path can hold a user name (/home/<name>/...): keep only the file name
         options["metadata"]["character_source"] = Path(character).name
+    fsync = getattr(args, "fsync", None)
+    args.log_fsync = info.study_mode if fsync is None else bool(fsync)
     if args.log is None and (info.study_mode or info.participant_id is not None):
-        args.log = str(study_log_path(info.participant_id, session_id))
+        log_dir = getattr(args, "log_dir", None)
+        folder = Path(log_dir) if log_dir else DEFAULT_LOG_DIR
+        args.log = str(study_log_path(info.participant_id, session_id, folder=folder))
     return options
 
 
@@ -167,8 +211,25 @@ def cmd_report(args: argparse.Namespace) -> int:
 
 
 def cmd_replay(args: argparse.Namespace) -> int:
-    from yolo_robot.log import format_event
+    from yolo_robot.log import format_event, read_log
     from yolo_robot.research.replay import replay
+
+    if args.panel:
+        from yolo_robot.apps import web_cli
+        from yolo_robot.errors import YoloError
+        from yolo_robot.web.replay import ReplayController
+
+        if not args.speed > 0:
+            raise YoloError("--speed must be > 0")
+        controller = ReplayController(read_log(Path(args.log)), speed=args.speed)
+        controller.start()
+        return web_cli.serve_panel(
+            controller,
+            host=args.host,
+            port=args.port,
+            open_browser=not args.no_browser,
+            title="YOLO replay",
+        )
 
     replay(
         Path(args.log),
@@ -189,11 +250,27 @@ def cmd_participants_list(args: argparse.Namespace) -> int:
 
 
 def cmd_participants_delete(args: argparse.Namespace) -> int:
-    from yolo_robot.research.participants import delete_participant, participant_files
+    from yolo_robot.research.participants import (
+        SHARED_KINDS,
+        delete_participant,
+        leftovers,
+        participant_files,
+        recorded_exports,
+        session_ids,
+    )
 
-    files = participant_files(Path(args.logs), args.participant)
+    logs, pid = Path(args.logs), args.participant
+    also = [Path(d) for d in args.also]
+    for d in also:
+        if not d.is_dir():
+            print(f"yolo-robot: warning: --also {d} is not a folder; not searched", file=sys.stderr)
+    files = participant_files(logs, pid, also)
+    own_logs = [f for f in files if f.suffix == ".jsonl"]
+    ids = session_ids(own_logs)
+    known = recorded_exports(own_logs)
+    searched = ", ".join(str(d) for d in [logs, *also])
     if not files:
-        print(f"no files of participant {args.participant} under {args.logs}")
+        print(f"no files of participant {pid} under {searched}")
         return 0
     for f in files:
         print(f"  {f}")
@@ -202,6 +279,28 @@ def cmd_participants_delete(args: argparse.Namespace) -> int:
         if answer.strip().lower() not in ("y", "yes"):
             print("nothing deleted")
             return 1
-    deleted = delete_participant(Path(args.logs), args.participant)
-    print(f"deleted {len(deleted)} file(s) of participant {args.participant}", file=sys.stderr)
+    deleted = delete_participant(logs, pid, also)
+    print(f"deleted {len(deleted)} file(s) of participant {pid}", file=sys.stderr)
+
+    def warn(text: str) -> None:
+        print(f"yolo-robot: warning: {text}", file=sys.stderr)
+
+    gone = {p.resolve() for p in deleted}
+    reported = {p.parent for kind, p in known if kind in SHARED_KINDS}  # report folders
+    for kind, path in known:
+        if kind in SHARED_KINDS:
+            warn(f"{path} ({kind}) holds {pid}'s data with other sessions: regenerate it")
+        elif not path.exists() and path not in gone:
+            warn(
+                f"{path} ({kind} export) was made from {pid}'s session but cannot be reached "
+                "(moved, renamed, or on a drive not mounted): delete it by hand"
+            )
+    for path in leftovers([logs, *also], pid, ids, skip=deleted):
+        if path.resolve().parent not in reported:
+            warn(f"{path} still mentions {pid} or one of its sessions: edit or regenerate it")
+    warn(
+        f"only {searched} were searched: videos, copies and exports written elsewhere "
+        f"(--out, beside videos; other computers) are yours to delete. Search them for "
+        f"{pid} and the session ids {', '.join(ids) or '(none)'} (or pass --also DIR)"
+    )
     return 0
