@@ -247,3 +247,11 @@ def test_colours_as_names_hex_or_rgb() -> None:
 def test_unknown_character_name_lists_the_choices() -> None:
     with pytest.raises(CharacterError, match="use one of aloof, barbie"):
         find_character("donald")
+
+
+def test_the_readme_character_example_is_valid() -> None:
+    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
+    start = readme.index('```toml\nname = "Firefly"') + len("```toml\n")
+    ch = character(readme[start : readme.index("```", start)])
+    assert ch.name == "Firefly" and len(ch.social.behaviours) == 1
+    assert ch.creativity.total_seconds == (2 + 3 + 5) * 60
