@@ -23,20 +23,10 @@ import statistics
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 from websockets.sync.client import connect
 
-CHROMIUM = Path("/usr/bin/chromium")
-CHROMIUM_ARGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-]
+from yolo_robot.web.browser import CHROMIUM, CHROMIUM_ARGS
 
 
 def start_sim() -> tuple[subprocess.Popen[str], str]:

@@ -9,7 +9,7 @@ import pytest
 
 from yolo_robot.body.kinematics import WheelCommand
 from yolo_robot.body.sim import SimBody, SimWorld
-from yolo_robot.characters import Character
+from yolo_robot.characters import Character, list_characters
 from yolo_robot.color import BLACK, WHITE, Color, LightState
 from yolo_robot.scenario import parse_scenario
 from yolo_robot.session import Session
@@ -239,20 +239,7 @@ def test_played_helper_counts(tmp_log: object) -> None:
     assert p.of("session_end")[0]["reason"] == "time_limit"
 
 
-@pytest.mark.parametrize(
-    "name",
-    [
-        "exuberant",
-        "harmonious",
-        "aloof",
-        "neutral",
-        "hello-world",
-        "mickey",
-        "barbie",
-        "bugs-bunny",
-        "genie",
-    ],
-)
+@pytest.mark.parametrize("name", list_characters())
 def test_every_shipped_character_plays_the_football_story_to_the_end(name: str) -> None:
     from yolo_robot.scenario import find_scenario
 

@@ -12,8 +12,9 @@ pytest.importorskip("uvicorn")
 
 from starlette.testclient import TestClient
 
-from tests.web.web_support import BASE, CHROMIUM, CHROMIUM_ARGS, SimProcess
+from tests.web.web_support import BASE, SimProcess
 from yolo_robot.web.app import create_app
+from yolo_robot.web.browser import CHROMIUM, CHROMIUM_ARGS
 from yolo_robot.web.controller import PanelController
 
 

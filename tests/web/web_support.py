@@ -12,16 +12,6 @@ from typing import Any
 from yolo_robot.web.app import create_app
 from yolo_robot.web.controller import PanelController
 
-CHROMIUM = Path("/usr/bin/chromium")
-CHROMIUM_ARGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-]
 REPO = Path(__file__).resolve().parents[2]
 # The README's screenshots: the browser tests always take them; they replace the committed
 # ones only when asked (make screenshots), so a test run leaves the work tree clean.
