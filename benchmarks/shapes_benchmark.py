@@ -9,7 +9,9 @@ every method on the same folds:
 (a) the original's method: 4 CALI ratios + KNN, k = 3, trained on the training folds;
 (b) Protractor (the $1 family), templates = the training folds;
 (c) this project's recogniser (path features + extra-trees), trained on the training folds;
-(d) the default model shipped in the package (synthetic traces only, never saw a real one),
+(c') the same plus the rocket head (MiniRocket-style features + ridge), averaged 50/50;
+(d) the default model shipped in the package (synthetic traces only, never saw a real one;
+    forest + rocket head),
     scored on the same test folds, over its seven shapes and restricted to the five shapes
     the real data knows.
 
@@ -59,10 +61,14 @@ def trainers(seed: int) -> dict[str, Trainer]:
     def project(x: Sequence[Array], y: Sequence[Shape]) -> object:
         return train_forest(x, y, seed=seed)
 
+    def project_rocket(x: Sequence[Array], y: Sequence[Shape]) -> object:
+        return train_forest(x, y, seed=seed, rocket=True)
+
     return {
         "(a) original: 4 CALI ratios + KNN k=3": original,
         "(b) Protractor ($1 family)": protractor,
         "(c) project recogniser, trained on train folds": project,  # type: ignore[dict-item]
+        "(c') forest + rocket head, trained on train folds": project_rocket,  # type: ignore[dict-item]
         "(d) default model (synthetic only), 7 shapes": lambda x, y: default,
         "(d) default model (synthetic only), 5 shapes": lambda x, y: default5,
     }

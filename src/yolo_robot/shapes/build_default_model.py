@@ -20,6 +20,9 @@ __all__ = ["DEFAULT_PER_CLASS", "DEFAULT_SEED", "build", "main"]
 DEFAULT_PER_CLASS = 1000
 DEFAULT_SEED = 2026
 
+#: Since format 2 the default model also has a rocket head (MiniRocket-style features +
+#: ridge), averaged 50/50 with the forest: it transfers from synthetic to real traces better
+#: than the forest alone (see docs/shapes.md).
 #: Smaller than the cross-validated forest: the default model ships in the wheel.
 DEFAULT_MODEL_PARAMS = {"n_estimators": 80, "max_depth": 12, "min_samples_leaf": 2}
 
@@ -35,6 +38,7 @@ def build(per_class: int = DEFAULT_PER_CLASS, seed: int = DEFAULT_SEED) -> objec
         labels,
         seed=seed,
         params=DEFAULT_MODEL_PARAMS,
+        rocket=True,
         info={"data": f"synthetic: {per_class} per shape, seed {seed}"},
     )
 
@@ -52,7 +56,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     assert isinstance(model, ForestRecognizer)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     model.save(args.out)
-    print(f"wrote {args.out} ({args.out.stat().st_size // 1024} KB, {model.forest.n_nodes} nodes)")
+    head = model.rocket.rocket.n_features if model.rocket is not None else 0
+    print(
+        f"wrote {args.out} ({args.out.stat().st_size // 1024} KB, "
+        f"{model.forest.n_nodes} nodes, {head} rocket features)"
+    )
     return 0
 
 

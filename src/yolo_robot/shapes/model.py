@@ -1,5 +1,9 @@
 """The project's recogniser: path features + a numpy tree ensemble, saved as one ``.npz``.
 
+Optionally (format 2) a second member: MiniRocket-style convolutional features of the
+resampled path and a linear head (:mod:`yolo_robot.shapes.rocket`); the answer is then the
+weighted mean of both members' class probabilities. Format 1 files (forest only) still load.
+
 A model file holds the forest's node table, the class names, the feature names it was
 trained with (checked on load, so a model from another feature set is refused rather than
 silently wrong), the confidence threshold and a short JSON description of how it was made.
@@ -18,9 +22,10 @@ import numpy as np
 
 from yolo_robot.errors import YoloError
 from yolo_robot.shapes.base import UNKNOWN, Point, Recognition
-from yolo_robot.shapes.features import FEATURE_NAMES, path_features
+from yolo_robot.shapes.features import FEATURE_NAMES, features_of_resampled, prepare
 from yolo_robot.shapes.forest import Forest
 from yolo_robot.shapes.geometry import Array
+from yolo_robot.shapes.rocket import CHANNELS, RocketHead, channels
 from yolo_robot.vocab import Shape
 
 __all__ = [
@@ -37,7 +42,9 @@ DEFAULT_MODEL = "default.npz"
 #: Below this probability of the best class the recogniser says Shape.NONE.
 DEFAULT_THRESHOLD = 0.3
 
-_FORMAT = "yolo-shapes-forest/1"
+_FORMAT = "yolo-shapes-forest/1"  # forest only
+_FORMAT2 = "yolo-shapes-forest/2"  # forest + optional rocket head
+_FORMATS = (_FORMAT, _FORMAT2)
 
 
 class ModelError(YoloError, ValueError):
@@ -58,8 +65,12 @@ class ForestRecognizer:
         *,
         threshold: float = DEFAULT_THRESHOLD,
         info: dict[str, Any] | None = None,
+        rocket: RocketHead | None = None,
+        rocket_weight: float = 0.5,
     ) -> None:
         self.forest = forest
+        self.rocket = rocket
+        self.rocket_weight = float(rocket_weight)
         self.classes = tuple(classes)
         self.threshold = float(threshold)
         self.info: dict[str, Any] = dict(info or {})
@@ -67,16 +78,32 @@ class ForestRecognizer:
 
     def restricted(self, allowed: Sequence[Shape]) -> ForestRecognizer:
         """A copy that only ever answers one of ``allowed``."""
-        r = ForestRecognizer(self.forest, self.classes, threshold=self.threshold, info=self.info)
+        r = ForestRecognizer(
+            self.forest,
+            self.classes,
+            threshold=self.threshold,
+            info=self.info,
+            rocket=self.rocket,
+            rocket_weight=self.rocket_weight,
+        )
         r._mask = np.array([c in set(allowed) for c in self.classes], dtype=np.float64)
         return r
 
     def proba(self, points: Sequence[Point] | Array) -> Array | None:
         """Class probabilities (order of :attr:`classes`), ``None`` for too little motion."""
-        f = path_features(points)
+        q = prepare(points)
+        if q is None:
+            return None
+        f = features_of_resampled(q)
         if f is None:
             return None
-        return self.forest.predict_proba(f)
+        p = self.forest.predict_proba(f)
+        if self.rocket is not None:
+            sig = channels(q)
+            if sig is not None:
+                w = self.rocket_weight
+                p = (1.0 - w) * p + w * self.rocket.proba(sig)
+        return p
 
     def classify(self, points: Sequence[Point] | Array) -> Recognition:
         try:
@@ -96,13 +123,17 @@ class ForestRecognizer:
     def save(self, path: str | os.PathLike[str]) -> None:
         """Write the model as a compressed ``.npz`` (no pickles: safe to load from anywhere)."""
         arrays = self.forest.arrays()
-        meta = {
-            "format": _FORMAT,
+        meta: dict[str, Any] = {
+            "format": _FORMAT if self.rocket is None else _FORMAT2,
             "classes": [c.value for c in self.classes],
             "features": list(FEATURE_NAMES),
             "threshold": self.threshold,
             "info": self.info,
         }
+        if self.rocket is not None:
+            arrays.update(self.rocket.arrays())
+            meta["rocket_channels"] = list(CHANNELS)
+            meta["rocket_weight"] = self.rocket_weight
         arrays["meta"] = np.frombuffer(json.dumps(meta).encode("utf-8"), dtype=np.uint8)
         with open(path, "wb") as fh:
             np.savez_compressed(fh, allow_pickle=False, **arrays)
@@ -112,7 +143,7 @@ def _load(source: Any, name: str) -> ForestRecognizer:
     try:
         with np.load(source, allow_pickle=False) as data:
             meta = json.loads(bytes(np.asarray(data["meta"], dtype=np.uint8)).decode("utf-8"))
-            if not isinstance(meta, dict) or meta.get("format") != _FORMAT:
+            if not isinstance(meta, dict) or meta.get("format") not in _FORMATS:
                 raise ModelError(f"{name}: not a yolo-robot shape model ({_FORMAT})")
             if list(meta.get("features", [])) != list(FEATURE_NAMES):
                 raise ModelError(
@@ -121,6 +152,11 @@ def _load(source: Any, name: str) -> ForestRecognizer:
                 )
             classes = [Shape.parse(c) for c in meta["classes"]]
             forest = Forest.from_arrays(data)
+            rocket = None
+            if "rocket_coef" in data.files:
+                if list(meta.get("rocket_channels", [])) != list(CHANNELS):
+                    raise ModelError(f"{name}: made for other rocket channels; retrain it")
+                rocket = RocketHead.from_arrays(data)
     except ModelError:
         raise
     except FileNotFoundError as exc:
@@ -129,12 +165,16 @@ def _load(source: Any, name: str) -> ForestRecognizer:
         raise ModelError(f"{name}: not a readable shape model ({exc})") from exc
     if forest.value.shape[1] != len(classes) or int(forest.feature.max()) >= len(FEATURE_NAMES):
         raise ModelError(f"{name}: model arrays do not match its classes and features")
+    if rocket is not None and rocket.coef.shape[0] != len(classes):
+        raise ModelError(f"{name}: rocket head does not match its classes")
     info = meta.get("info", {})
     return ForestRecognizer(
         forest,
         classes,
         threshold=float(meta.get("threshold", DEFAULT_THRESHOLD)),
         info=info if isinstance(info, dict) else {},
+        rocket=rocket,
+        rocket_weight=float(meta.get("rocket_weight", 0.5)),
     )
 
 

@@ -7,13 +7,14 @@ from typing import Any
 
 import numpy as np
 
-from yolo_robot.shapes.features import FEATURE_NAMES, path_features
+from yolo_robot.shapes.features import FEATURE_NAMES, N_RESAMPLE, path_features, prepare
 from yolo_robot.shapes.forest import Forest
 from yolo_robot.shapes.geometry import Array
 from yolo_robot.shapes.model import DEFAULT_THRESHOLD, ForestRecognizer
+from yolo_robot.shapes.rocket import CHANNELS, Rocket, RocketHead, channels
 from yolo_robot.vocab import Shape
 
-__all__ = ["FOREST_PARAMS", "feature_matrix", "train_forest"]
+__all__ = ["FOREST_PARAMS", "feature_matrix", "signal_tensor", "train_forest", "train_rocket_head"]
 
 _ORDER = [s.value for s in Shape]
 
@@ -39,6 +40,47 @@ def feature_matrix(traces: Sequence[Array]) -> tuple[Array, Array]:
     return x, keep
 
 
+def signal_tensor(traces: Sequence[Array]) -> tuple[Array, Array]:
+    """Rocket input signals (N, C, L) of the traces with enough motion, and the kept mask."""
+    rows: list[Array] = []
+    keep = np.zeros(len(traces), dtype=bool)
+    for i, t in enumerate(traces):
+        q = prepare(t)
+        sig = channels(q) if q is not None else None
+        if sig is not None:
+            rows.append(sig)
+            keep[i] = True
+    x = np.asarray(rows, dtype=np.float64).reshape(-1, len(CHANNELS), N_RESAMPLE)
+    return x, keep
+
+
+def train_rocket_head(
+    signals: Array, cls_index: Array, n_classes: int, *, seed: int = 0
+) -> RocketHead:
+    """Fit the rocket transform (biases from up to 300 of the signals) and a ridge head."""
+    from sklearn.linear_model import RidgeClassifierCV
+    from sklearn.preprocessing import StandardScaler
+
+    rng = np.random.default_rng(seed)
+    ref = signals[np.sort(rng.permutation(signals.shape[0])[:300])]
+    rocket = Rocket.fit(ref, seed=seed)
+    f = rocket.transform(signals)
+    sc = StandardScaler().fit(f)
+    ridge = RidgeClassifierCV(alphas=np.logspace(-1, 5, 13)).fit(sc.transform(f), cls_index)
+    coef = np.zeros((n_classes, f.shape[1]))
+    icpt = np.full(n_classes, -1.0)
+    present = ridge.classes_.astype(np.int64)
+    w = np.atleast_2d(ridge.coef_)
+    b = np.atleast_1d(ridge.intercept_)
+    if present.shape[0] == 2:  # binary ridge gives one score: +s for class 1, -s for class 0
+        w = np.vstack([-w, w])
+        b = np.concatenate([-b, b])
+    scale = np.where(sc.scale_ > 0, sc.scale_, 1.0)
+    coef[present] = w / scale
+    icpt[present] = b - (w / scale) @ sc.mean_
+    return RocketHead(rocket, coef.astype(np.float32), icpt.astype(np.float32))
+
+
 def train_forest(
     traces: Sequence[Array],
     labels: Sequence[Shape],
@@ -47,8 +89,14 @@ def train_forest(
     threshold: float = DEFAULT_THRESHOLD,
     params: dict[str, Any] | None = None,
     info: dict[str, Any] | None = None,
+    rocket: bool = False,
+    rocket_weight: float = 0.5,
 ) -> ForestRecognizer:
-    """Fit an extra-trees ensemble on the traces' features and export it to numpy."""
+    """Fit an extra-trees ensemble on the traces' features and export it to numpy.
+
+    With ``rocket``, also fit a :class:`~yolo_robot.shapes.rocket.RocketHead` on the same
+    traces; the recogniser averages both (``rocket_weight`` for the rocket head).
+    """
     from sklearn.ensemble import ExtraTreesClassifier
 
     x, keep = feature_matrix(traces)
@@ -69,7 +117,18 @@ def train_forest(
         "seed": seed,
         "n": int(x.shape[0]),
     }
+    head = None
+    if rocket:
+        sig, skeep = signal_tensor(traces)
+        y_sig = np.array([classes.index(v) for v in y_all[skeep]])
+        head = train_rocket_head(sig, y_sig, len(classes), seed=seed)
+        meta["rocket"] = {"trainer": "sklearn.RidgeClassifierCV", "weight": rocket_weight}
     meta.update(info or {})
     return ForestRecognizer(
-        forest, [Shape.parse(c) for c in classes], threshold=threshold, info=meta
+        forest,
+        [Shape.parse(c) for c in classes],
+        threshold=threshold,
+        info=meta,
+        rocket=head,
+        rocket_weight=rocket_weight,
     )
