@@ -244,25 +244,25 @@ def min_enclosing_circle(p: Array, *, is_hull: bool = False) -> float:
     return c[2]
 
 
+_TRIU2: dict[int, npt.NDArray[np.bool_]] = {}
+
+
 def self_crossings(p: Array) -> int:
     """How many times the polyline crosses itself (proper crossings of non-adjacent segments)."""
     n = p.shape[0] - 1
     if n < 3:
         return 0
-    a = p[:-1]
-    b = p[1:]
-    d = b - a
-    # orientation of point q relative to segment i: cross(d_i, q - a_i)
-    o1 = d[:, None, 0] * (a[None, :, 1] - a[:, None, 1]) - d[:, None, 1] * (
-        a[None, :, 0] - a[:, None, 0]
-    )
-    o2 = d[:, None, 0] * (b[None, :, 1] - a[:, None, 1]) - d[:, None, 1] * (
-        b[None, :, 0] - a[:, None, 0]
-    )
-    straddle = (o1 * o2) < 0
-    both = straddle & straddle.T
-    upper = np.triu(both, k=2)
-    return int(np.count_nonzero(upper))
+    d = p[1:] - p[:-1]
+    # orientation of every point k relative to segment i: cross(d_i, p_k - a_i)
+    c = d[:, 0] * p[:-1, 1] - d[:, 1] * p[:-1, 0]
+    o = np.outer(d[:, 0], p[:, 1]) - np.outer(d[:, 1], p[:, 0]) - c[:, None]
+    straddle = (o[:, :-1] * o[:, 1:]) < 0  # segment j's ends on both sides of segment i
+    upper = _TRIU2.get(n)
+    if upper is None:
+        upper = np.triu(np.ones((n, n), dtype=bool), k=2)
+        if n <= 512:
+            _TRIU2[n] = upper
+    return int(np.count_nonzero(straddle & straddle.T & upper))
 
 
 def simplify(p: Array, tol: float) -> Array:
