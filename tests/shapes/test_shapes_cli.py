@@ -74,6 +74,14 @@ def test_train_writes_a_loadable_model(traces_file: Path, tmp_path: Path) -> Non
     assert set(rec.classes) == set(Shape.drawable())
 
 
+def test_train_with_the_rocket_head(tmp_path: Path) -> None:
+    pytest.importorskip("sklearn")
+    out = tmp_path / "m.npz"
+    assert _run(["shapes", "train", "--synthetic", "6", "--rocket", "--out", str(out)]) == 0
+    rec = load_recognizer(out)
+    assert rec.rocket is not None and set(rec.classes) == set(Shape.drawable())
+
+
 def test_train_without_data_fails_cleanly(tmp_path: Path) -> None:
     pytest.importorskip("sklearn")
     assert _run(["shapes", "train", "--out", str(tmp_path / "m.npz")]) == 2

@@ -44,6 +44,12 @@ def register(sub: Any) -> None:
     )
     t.add_argument("--seed", type=int, default=0)
     t.add_argument(
+        "--rocket",
+        action="store_true",
+        help="add the rocket head (convolutional features + ridge) to the forest, as the "
+        "default model has",
+    )
+    t.add_argument(
         "--threshold",
         type=float,
         default=None,
@@ -119,7 +125,7 @@ def cmd_train(args: argparse.Namespace) -> int:
     if args.threshold is not None:
         kw["threshold"] = args.threshold
     info = {"data": [str(f) for f in args.data], "synthetic_per_shape": args.synthetic}
-    model = train_forest(x, y, seed=args.seed, info=info, **kw)
+    model = train_forest(x, y, seed=args.seed, info=info, rocket=args.rocket, **kw)
     model.save(args.out)
     print(
         f"trained on {len(x)} traces ({', '.join(c.value for c in model.classes)}); "
