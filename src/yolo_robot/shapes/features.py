@@ -159,7 +159,7 @@ def _strokes(q: Array, tol: float, *, mean_turn: bool = False) -> list[float]:
         right = float(np.count_nonzero((a >= 55) & (a <= 125)))
         sharp = float(np.count_nonzero(a > 125))
         sig = np.sign(turn[a > 25])
-        alt = float(np.mean(sig[1:] != sig[:-1])) if sig.size > 1 else 0.0
+        alt = np.count_nonzero(sig[1:] != sig[:-1]) / (sig.size - 1) if sig.size > 1 else 0.0
         mt = float(a.mean()) / 180.0
     else:
         right = sharp = alt = mt = 0.0
@@ -364,8 +364,8 @@ def features_of_resampled(q: Array) -> Array | None:
             consistency,
             winding,
             float(t2.max()) if t2.size else 0.0,
-            float(np.mean(np.abs(tau1))),
-            float(np.mean(t2 < math.radians(10))) if t2.size else 1.0,
+            float(np.abs(tau1).sum()) / max(tau1.size, 1),
+            np.count_nonzero(t2 < math.radians(10)) / t2.size if t2.size else 1.0,
             *hist.tolist(),
             float(c2.size),
             float(c4.size),

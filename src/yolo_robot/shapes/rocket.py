@@ -50,31 +50,49 @@ _KERNELS = np.array(
 def channels(q: Array) -> Array | None:
     """The (len(CHANNELS), n) signals of a resampled path (n ≥ 3), ``None`` if it has no length."""
     seg = np.diff(q, axis=0)
-    length = float(np.hypot(seg[:, 0], seg[:, 1]).sum())
+    seg_len = np.hypot(seg[:, 0], seg[:, 1])
+    length = float(seg_len.sum())
     if not length > 0 or not math.isfinite(length):
         return None
-    c = (q - q.mean(axis=0)) / length
-    seg = seg / length
-    sxx = float(np.dot(c[:, 0], c[:, 0]))
-    syy = float(np.dot(c[:, 1], c[:, 1]))
-    sxy = float(np.dot(c[:, 0], c[:, 1]))
+    c = (q - q.mean(axis=0)) * (1.0 / length)
+    cx, cy = c[:, 0], c[:, 1]
+    sxx = float(np.dot(cx, cx))
+    syy = float(np.dot(cy, cy))
+    sxy = float(np.dot(cx, cy))
     phi = 0.5 * math.atan2(2.0 * sxy, sxx - syy)
     cp, sp = math.cos(phi), math.sin(phi)
-    u = c[:, 0] * cp + c[:, 1] * sp
-    v = c[:, 1] * cp - c[:, 0] * sp
+    n = q.shape[0]
+    out = np.empty((len(CHANNELS), n))
+    u = out[0]
+    v = out[1]
+    np.multiply(cx, 4.0 * cp, out=u)
+    u += (4.0 * sp) * cy
+    np.multiply(cy, 4.0 * cp, out=v)
+    v -= (4.0 * sp) * cx
     if u[0] > u[-1]:
-        u = -u
-    if float(np.sum(v**3)) < 0:
-        v = -v
+        u *= -1.0
+    if float(np.dot(v * v, v)) < 0:
+        v *= -1.0
     theta = np.arctan2(seg[:, 1], seg[:, 0])
-    tau = (np.diff(theta) + math.pi) % (2.0 * math.pi) - math.pi
-    tau = np.concatenate((tau[:1], tau, tau[-1:]))
-    cum = np.cumsum(tau)
-    cum = cum - cum.mean()
-    dist = np.hypot(c[:, 0], c[:, 1])
-    cosd = np.abs(np.cos(np.concatenate((theta[:1], theta)) - phi))
-    out = np.stack([4.0 * u, 4.0 * v, tau, cum / (2.0 * math.pi), 4.0 * dist, cosd, tau * tau])
-    return np.asarray(np.nan_to_num(out, nan=0.0, posinf=0.0, neginf=0.0), dtype=np.float64)
+    tau = out[2]
+    tau[1:-1] = np.diff(theta)
+    tau[1:-1] += math.pi
+    np.remainder(tau[1:-1], 2.0 * math.pi, out=tau[1:-1])
+    tau[1:-1] -= math.pi
+    tau[0] = tau[1]
+    tau[-1] = tau[-2]
+    cum = out[3]
+    np.cumsum(tau, out=cum)
+    cum -= cum.mean()
+    cum *= 1.0 / (2.0 * math.pi)
+    np.multiply(np.hypot(cx, cy), 4.0, out=out[4])
+    cosd = out[5]
+    cosd[1:] = np.abs(seg[:, 0] * cp + seg[:, 1] * sp) / np.maximum(seg_len, 1e-300)
+    cosd[0] = cosd[1]
+    np.multiply(tau, tau, out=out[6])
+    if not bool(np.isfinite(out).all()):
+        out = np.nan_to_num(out, nan=0.0, posinf=0.0, neginf=0.0)
+    return out
 
 
 _PER_CHANNEL = 84 // len(CHANNELS)  # 12 kernels per channel and dilation
@@ -142,11 +160,27 @@ class Rocket:
         within = pos.reshape(n, rows, -1) - n_len * row
         return np.asarray((n_len - within).reshape(n, -1) / n_len, dtype=np.float64)
 
+    @cached_property
+    def _single(self) -> tuple[Array, Array, Array]:
+        """Row offsets, offset biases and their row bases for one signal (run-time path)."""
+        rows = self.order.size
+        off = (4.0 * _CLIP) * np.arange(rows, dtype=np.float64)[:, None]
+        q = self.bias.shape[-1]
+        return off, (self._bias_rows + off).ravel(), np.repeat(np.arange(rows), q)
+
+    def _ppv_one(self, z: Array) -> Array:
+        off, boff, base = self._single
+        n_len = z.shape[-1]
+        zs = np.sort(z, axis=-1)
+        zs += off
+        within = np.searchsorted(zs.ravel(), boff, "right") - n_len * base
+        return np.asarray((n_len - within) * (1.0 / n_len), dtype=np.float64)
+
     def transform(self, x: Array) -> Array:
         """Features of one (C, L) signal, or rows of many (N, C, L)."""
         xa = np.asarray(x, dtype=np.float64)
         if xa.ndim == 2:
-            return np.asarray(self._ppv(self._conv(xa[None]))[0], dtype=np.float64)
+            return self._ppv_one(self._conv(xa[None])[0])
         parts = [self._ppv(self._conv(xa[i : i + 128])) for i in range(0, xa.shape[0], 128)]
         if not parts:
             return np.zeros((0, self.n_features))
@@ -208,9 +242,13 @@ class RocketHead:
     intercept: npt.NDArray[np.float32]  # (K,)
     scale: float = 3.0
 
+    @cached_property
+    def _coef_t(self) -> Array:
+        return np.ascontiguousarray(self.coef.T, dtype=np.float64)
+
     def scores(self, signals: Array) -> Array:
         f = self.rocket.transform(signals)
-        return np.asarray(f @ self.coef.T.astype(np.float64) + self.intercept, dtype=np.float64)
+        return np.asarray(f @ self._coef_t + self.intercept, dtype=np.float64)
 
     def proba(self, signals: Array) -> Array:
         s = self.scale * self.scores(signals)
