@@ -104,3 +104,20 @@ def test_training_with_a_rocket_head() -> None:
         for _ in range(3)
     )
     assert right >= 12
+
+
+def test_bad_rocket_weight_is_refused(tmp_path: Path) -> None:
+    import json
+
+    rec = load_recognizer()
+    out = tmp_path / "m.npz"
+    rec.save(out)
+    with np.load(out) as data:
+        arrays = {k: data[k] for k in data.files}
+    meta = json.loads(bytes(arrays["meta"]).decode())
+    meta["rocket_weight"] = float("nan")
+    arrays["meta"] = np.frombuffer(json.dumps(meta).encode(), dtype=np.uint8)
+    bad = tmp_path / "bad.npz"
+    np.savez(bad, **arrays)
+    with pytest.raises(ModelError):
+        load_recognizer(bad)

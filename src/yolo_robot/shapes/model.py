@@ -167,6 +167,9 @@ def _load(source: Any, name: str) -> ForestRecognizer:
         raise ModelError(f"{name}: model arrays do not match its classes and features")
     if rocket is not None and rocket.coef.shape[0] != len(classes):
         raise ModelError(f"{name}: rocket head does not match its classes")
+    weight = meta.get("rocket_weight", 0.5)
+    if not isinstance(weight, int | float) or not 0.0 <= float(weight) <= 1.0:
+        raise ModelError(f"{name}: rocket weight must be a number in [0, 1]")
     info = meta.get("info", {})
     return ForestRecognizer(
         forest,
@@ -174,7 +177,7 @@ def _load(source: Any, name: str) -> ForestRecognizer:
         threshold=float(meta.get("threshold", DEFAULT_THRESHOLD)),
         info=info if isinstance(info, dict) else {},
         rocket=rocket,
-        rocket_weight=float(meta.get("rocket_weight", 0.5)),
+        rocket_weight=float(weight),
     )
 
 

@@ -269,6 +269,12 @@ class RocketHead:
         coef = np.asarray(data[f"{prefix}coef"], dtype=np.float32)
         intercept = np.asarray(data[f"{prefix}intercept"], dtype=np.float32).reshape(-1)
         scale = float(np.asarray(data[f"{prefix}scale"]).reshape(-1)[0])
-        if coef.ndim != 2 or coef.shape != (intercept.shape[0], rocket.n_features):
+        if (
+            coef.ndim != 2
+            or coef.shape != (intercept.shape[0], rocket.n_features)
+            or not math.isfinite(scale)
+            or not bool(np.all(np.isfinite(coef)))
+            or not bool(np.all(np.isfinite(intercept)))
+        ):
             raise ValueError("rocket head arrays are inconsistent")
         return cls(rocket, coef, intercept, scale)
