@@ -8,6 +8,7 @@ on a Raspberry Pi class CPU for a hundred trees.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -36,13 +37,19 @@ class Forest:
     roots: npt.NDArray[np.int32]
     depth: int
 
+    @cached_property
+    def _walk(self) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp], npt.NDArray[np.intp]]:
+        """(children interleaved as [left, right] per node, split features, roots) as intp."""
+        children = np.stack([self.left, self.right], axis=1).ravel().astype(np.intp)
+        return children, self.feature.astype(np.intp), self.roots.astype(np.intp)
+
     def predict_proba(self, x: Array) -> Array:
         """Mean class probabilities over the trees for one feature vector."""
         xf = np.asarray(x, dtype=np.float32)
-        node = self.roots.copy()
-        for _ in range(self.depth):
-            go_left = xf[self.feature[node]] <= self.threshold[node]
-            node = np.where(go_left, self.left[node], self.right[node])
+        children, feature, node = self._walk
+        threshold = self.threshold
+        for _ in range(self.depth):  # left when x <= threshold (NaN goes right), as before
+            node = children[2 * node + 1 - (xf[feature[node]] <= threshold[node])]
         proba = self.value[node].astype(np.float64).mean(axis=0)
         return np.asarray(proba, dtype=np.float64)
 
