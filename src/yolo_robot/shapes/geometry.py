@@ -252,10 +252,13 @@ def self_crossings(p: Array) -> int:
     n = p.shape[0] - 1
     if n < 3:
         return 0
-    d = p[1:] - p[:-1]
-    # orientation of every point k relative to segment i: cross(d_i, p_k - a_i)
-    c = d[:, 0] * p[:-1, 1] - d[:, 1] * p[:-1, 0]
-    o = np.outer(d[:, 0], p[:, 1]) - np.outer(d[:, 1], p[:, 0]) - c[:, None]
+    a = p[:-1]
+    d = p[1:] - a
+    # orientation of every point k relative to segment i: cross(d_i, p_k - a_i), computed
+    # as before (differences first), once for all points instead of once per segment end
+    o = d[:, None, 0] * (p[None, :, 1] - a[:, None, 1]) - d[:, None, 1] * (
+        p[None, :, 0] - a[:, None, 0]
+    )
     straddle = (o[:, :-1] * o[:, 1:]) < 0  # segment j's ends on both sides of segment i
     upper = _TRIU2.get(n)
     if upper is None:
