@@ -11,9 +11,11 @@ when the file exists, a new name is chosen beside it.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import os
+import sys
 from collections.abc import Callable, Iterator
 from datetime import datetime
 from pathlib import Path
@@ -132,8 +134,18 @@ class SessionLog:
             self._file.flush()
             if self.fsync:
                 os.fsync(self._file.fileno())
-        for listener in self.listeners:
-            listener(record)
+        for listener in list(self.listeners):
+            try:
+                listener(record)
+            except Exception as exc:  # noqa: BLE001 - a display must never stop the robot
+                # A closed terminal or pipe, a panel bug: drop that listener, keep logging.
+                self.listeners.remove(listener)
+                with contextlib.suppress(Exception):
+                    print(
+                        f"yolo-robot: a log listener failed ({type(exc).__name__}: {exc}); "
+                        "it gets no more events, the session goes on",
+                        file=sys.stderr,
+                    )
         return record
 
     def close(self) -> None:

@@ -198,9 +198,12 @@ class Session:
                 reason = "interrupted"
             except BaseException as exc:
                 reason = f"error: {type(exc).__name__}: {exc}"
-                self._finish(reason)
                 raise
-            self._finish(reason)
+            finally:
+                # Whatever happened above, even a second signal while handling the first,
+                # the robot is stopped and the end is logged before anything else.
+                self._finishing = True
+                self._finish(reason)
         wall, cpu = time.monotonic() - wall0, time.process_time() - cpu0
         timing = TimingStats(
             ticks=self.ticks,

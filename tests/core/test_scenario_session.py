@@ -185,3 +185,23 @@ def test_a_hold_right_after_a_release_is_refused() -> None:
     ]
     with pytest.raises(ScenarioError, match=r"release at 5 s is less than 0\.05 s after the hold"):
         scenario(touches((5.0, 5.0)))
+
+
+def test_a_failing_log_listener_is_dropped_and_the_story_goes_on(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    log = SessionLog()
+    seen: list[str] = []
+
+    def display(record: dict[str, object]) -> None:
+        seen.append(str(record["type"]))
+        if record["type"] == "touch_start":
+            raise BrokenPipeError("the terminal went away")
+
+    log.listeners.append(display)
+    sc = scenario(touches((1.0, 3.0)))
+    world = SimWorld(sc.child_actions(random.Random(1)))  # type: ignore[attr-defined]
+    r = Session(find_character("exuberant"), SimBody(world), seed=1, log=log).run()
+    assert r.reason == "story_end"
+    assert seen[-1] == "touch_start" and log.records[-1]["type"] == "session_end"
+    assert "a log listener failed (BrokenPipeError" in capsys.readouterr().err

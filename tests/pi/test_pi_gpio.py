@@ -143,3 +143,17 @@ def test_config_pins_are_used(factory: Any) -> None:
     assert motor_pins_zero(factory, cfg.wheels)
     wheels.close()
     assert RobotConfig().wheels != cfg.wheels
+
+
+def test_an_unchanged_command_writes_no_pin(factory: Any) -> None:
+    wheels = GpioWheels(WheelsConfig(), pin_factory=factory)
+    wheels.open()
+    cmd = wheel_command(1, 0, 90)
+    wheels.drive(cmd)
+    pin = factory.pin(19)
+    pin.state = 0.123  # anything written now would overwrite this
+    wheels.drive(cmd)
+    assert pin.state == 0.123
+    wheels.drive(wheel_command(0, 1, 60))
+    assert pin.state != 0.123
+    wheels.close()

@@ -87,19 +87,28 @@ class Move(SimpleBehavior):
         self.requested_speed = float(speed)
         self.speed = clip_speed(float(speed))
         self._path = MOVEMENTS[key]
+        self._memo: tuple[StartContext, bool, Sequence[Vector]] | None = None
         super().__init__(repetitions, seconds, name)
 
     def default_name(self) -> str:
         return f"move.{self.shape}"
 
     def vectors(self, rep: int, ctx: StartContext) -> Sequence[Vector]:
-        """The vectors of repetition ``rep``: REVERSE negates and reverses the path."""
-        path = self._path(ctx)
+        """The vectors of repetition ``rep``: REVERSE negates and reverses the path.
+
+        A run's context never changes, so the path of the last (context, direction) is
+        kept: sampling at 50 Hz must not rebuild a path (echo's can be thousands long).
+        """
         reverse = self.direction is Direction.REVERSE or (
             self.direction is Direction.ALTERNATING and rep % 2 == 1
         )
+        memo = self._memo
+        if memo is not None and memo[0] is ctx and memo[1] == reverse:
+            return memo[2]
+        path = self._path(ctx)
         if reverse:
-            return [(-x, -y) for x, y in reversed(path)]
+            path = [(-x, -y) for x, y in reversed(path)]
+        self._memo = (ctx, reverse, path)
         return path
 
     def sample(self, t: float, ctx: StartContext) -> Output:

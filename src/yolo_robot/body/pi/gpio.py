@@ -112,7 +112,9 @@ class GpioWheels(Wheels):
         return len(self._pwm) == 3
 
     def drive(self, command: WheelCommand) -> None:
-        if not self.is_open:
+        # The session drives every tick (that feeds the watchdog); the pins are written
+        # only when the command changes.
+        if not self.is_open or command == self.command:
             return
         for i in range(3):
             duty = min(max(command.duties[i], 0.0), 1.0)
