@@ -289,7 +289,13 @@ class Session:
                 signal.signal(s, h)
 
 
-def default_log_name(character: str, seed: int) -> str:
+def session_log_name(character: str, seed: int) -> str:
+    """``20260514-101500-mickey-seed3.jsonl``: the log name when only a folder is given."""
     stamp = time.strftime("%Y%m%d-%H%M%S")
     safe = "".join(c if c.isalnum() or c in "-_" else "-" for c in character.lower())
-    return os.path.join("logs", f"{stamp}-{safe}-seed{seed}.jsonl")
+    return f"{stamp}-{safe}-seed{seed}.jsonl"
+
+
+def default_log_name(character: str, seed: int) -> str:
+    """The log path when none is given: ``logs/<session_log_name>``."""
+    return os.path.join("logs", session_log_name(character, seed))

@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from yolo_robot.apps.simulate_cli import SESSION_HOOKS, STUDY_OPTIONS, session_log_name
+from yolo_robot.apps.simulate_cli import SESSION_HOOKS, STUDY_OPTIONS
 from yolo_robot.body.config import RobotConfig, load_config
 from yolo_robot.errors import ConfigError
 
@@ -181,7 +181,7 @@ def _run_robot(args: argparse.Namespace, **inject: Any) -> int:
     from yolo_robot.characters import find_character
     from yolo_robot.clock import RealClock
     from yolo_robot.log import SessionLog, format_event
-    from yolo_robot.session import Session
+    from yolo_robot.session import Session, session_log_name
     from yolo_robot.shapes import load_recognizer
 
     # Everything that can be wrong in files is checked before any pin is claimed.

@@ -25,14 +25,6 @@ STUDY_OPTIONS: tuple[str, ...] = (
 )
 
 
-def session_log_name(character: str, seed: int) -> str:
-    """``20260514-101500-mickey-seed3.jsonl``: the log name when only a folder is given."""
-    import time
-
-    safe = "".join(c if c.isalnum() or c in "-_" else "-" for c in character.lower())
-    return f"{time.strftime('%Y%m%d-%H%M%S')}-{safe}-seed{seed}.jsonl"
-
-
 def register(sub: Any) -> None:
     p = sub.add_parser(
         "simulate",
@@ -124,7 +116,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     from yolo_robot.clock import RealClock, VirtualClock
     from yolo_robot.log import EventPrinter, SessionLog
     from yolo_robot.scenario import find_scenario
-    from yolo_robot.session import Session
+    from yolo_robot.session import Session, session_log_name
     from yolo_robot.shapes import load_recognizer
 
     character = find_character(args.character)
