@@ -73,3 +73,30 @@ def test_the_thread_stops_a_stalled_real_body(body: PiBody, factory: Any) -> Non
 def test_body_wheels_are_watched(body: PiBody) -> None:
     assert isinstance(body.wheels, WatchdogWheels)
     assert body.wheels.timeout == 0.2
+
+
+def test_stop_gets_through_while_another_thread_holds_the_lock() -> None:
+    import threading
+
+    from yolo_robot.body.fake import FakeWheels
+    from yolo_robot.body.kinematics import wheel_command
+    from yolo_robot.body.watchdog import WatchdogWheels
+
+    inner = FakeWheels()
+    wd = WatchdogWheels(inner)
+    wd.drive(wheel_command(1, 0, 90))
+    held = threading.Event()
+    release = threading.Event()
+
+    def stuck_in_drive() -> None:
+        with wd._lock:
+            held.set()
+            release.wait(5)
+
+    t = threading.Thread(target=stuck_in_drive)
+    t.start()
+    held.wait(5)
+    wd.stop()
+    assert inner.command.is_stopped
+    release.set()
+    t.join()

@@ -52,9 +52,14 @@ class WatchdogWheels(Wheels):
                 self._stalled = False
 
     def stop(self) -> None:
-        with self._lock:
+        """Stop now, even if another thread is stuck inside ``drive`` holding the lock."""
+        got = self._lock.acquire(timeout=0.05)
+        try:
             self.inner.stop()
             self._moving = False
+        finally:
+            if got:
+                self._lock.release()
 
     def check(self) -> bool:
         """Stop the wheels if they move and were not driven in time; True if it stopped them.

@@ -68,12 +68,6 @@ class PiBody(Body):
         assert self.gpio_wheels is not None
         return self.gpio_wheels
 
-    def safe_stop(self) -> None:
-        super().safe_stop()
-        if self.gpio_wheels is not None:
-            # Past the watchdog's lock too: this must work even if the loop hung mid-drive.
-            _quietly(self.gpio_wheels.stop)
-
     def close(self) -> None:
         self.safe_stop()
         if self.watchdog is not None:
