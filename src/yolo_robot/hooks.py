@@ -133,12 +133,7 @@ class Hooks:
         hooks = self._hooks.get(event.type)
         if not hooks:
             return []
-        behavior = None
-        if event.type == "behavior_start" and session is not None:
-            run = getattr(getattr(session, "planner", None), "current", None)
-            if run is not None and run.id == event.fields.get("id"):
-                behavior = run.behavior
-        hook_event = HookEvent(event.type, event.t, dict(event.fields), session, behavior)
+        hook_event = HookEvent(event.type, event.t, dict(event.fields), session, event.behavior)
         errors: list[Event] = []
         for fn in list(hooks):
             try:

@@ -44,6 +44,8 @@ class Event:
     fields: dict[str, Any] = field(default_factory=dict)
     #: The event this one reacts to; the log writes its sequence number as ``cause``.
     cause: Event | None = field(default=None, compare=False, repr=False)
+    #: For ``behavior_start``: the behaviour itself (for hooks; not logged).
+    behavior: Behavior | None = field(default=None, compare=False, repr=False)
 
     def to_dict(self) -> dict[str, Any]:
         return {"t": round(self.t, 6), "type": self.type, **self.fields}
@@ -196,6 +198,7 @@ class Planner:
                 "parts": [p.describe() for p in behavior.parts],
             },
             cause=cause,
+            behavior=behavior,
         )
         self._events.append(event)
         return event

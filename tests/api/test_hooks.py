@@ -108,3 +108,24 @@ def test_original_scripts_get_hooks_through_the_agent(monkeypatch: pytest.Monkey
     agent.hooks.touch_start(lambda e: touches.append(e.t))
     agent.interact(generalProfile="NEUTRAL")
     assert touches and touches[0] == pytest.approx(1.0, abs=0.05)
+
+
+def test_each_start_hook_gets_its_own_behaviour_when_two_start_in_one_tick() -> None:
+    from yolo_robot import Blink, Session
+    from yolo_robot.body.fake import FakeBody
+
+    hooks = Hooks(strict=True)
+    got: list[tuple[str, str | None]] = []
+    hooks.behavior_start(lambda e: got.append((e.fields["name"], e.behavior and e.behavior.name)))
+    body = FakeBody()
+    session = Session(find_character("exuberant"), body, seed=1, hooks=hooks, max_seconds=1.0)
+    wink = Blink("instant", "green", name="wink")
+
+    def at_half_second(s: Session, decision: object) -> None:
+        if s.now == 0.48:  # in the next tick: a manual trigger, then the touch
+            s.planner.play(0.5, wink)
+            body.touch.touched = True
+
+    session.tick_listeners.append(at_half_second)
+    session.run()
+    assert got[:2] == [("wink", "wink"), ("puppeteer", "puppeteer")]
