@@ -99,3 +99,37 @@ def test_grab_when_asked(tree: FakeDeviceTree, clock: Any) -> None:
     assert tree.devices["/dev/input/event3"].grabbed
     s.close()
     assert not s.available
+
+
+def test_a_missing_sensor_is_looked_for_outside_the_control_loop(
+    tree: FakeDeviceTree, clock: Any
+) -> None:
+    import threading
+
+    gate = threading.Event()
+    inner_open = tree.open_device
+
+    def slow_open(path: str) -> Any:
+        gate.wait(5)  # listing and opening devices can take long; the loop must not wait
+        return inner_open(path)
+
+    s = EvdevOptical(
+        OpticalConfig(),
+        list_devices=tree.list_devices,
+        open_device=slow_open,
+        clock=clock,
+        background=True,
+    )
+    gate.set()
+    s.open()  # the first look, at start, is in line
+    tree.unplug("/dev/input/event3")
+    assert s.read_motion() == (0, 0) and not s.available
+    replug = tree.plug(FakeInputDevice("/dev/input/event4", "PixArt USB Optical Mouse"))
+    gate.clear()
+    clock.now += 1.1
+    assert s.read_motion() == (0, 0)  # returns at once: the search runs in its thread
+    gate.set()
+    assert s._searching is not None
+    s._searching.join(5)
+    replug.push(*motion(3, -1))
+    assert s.read_motion() == (3, -1) and s.available

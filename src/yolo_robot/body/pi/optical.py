@@ -16,6 +16,7 @@ from __future__ import annotations
 import contextlib
 import logging
 import os
+import threading
 import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from typing import Any, Protocol
@@ -82,14 +83,21 @@ class EvdevOptical(OpticalSensor):
         list_devices: Callable[[], Sequence[str]] | None = None,
         open_device: Callable[[str], InputDevice] | None = None,
         clock: Callable[[], float] = time.monotonic,
+        background: bool = False,
     ) -> None:
+        """``background``: look for a missing sensor in a helper thread, so that listing and
+        opening input devices never makes a control tick late (the robot sets it; tests
+        scan in line, deterministically)."""
         self.config = config
         self.list_devices = list_devices or _list_devices
         self.open_device = open_device or _open_device
         self.clock = clock
+        self.background = background
         self._dev: InputDevice | None = None
         self._next_scan = float("-inf")
         self._warned_missing = False
+        self._found: InputDevice | None = None
+        self._searching: threading.Thread | None = None
 
     @property
     def available(self) -> bool:
@@ -102,7 +110,7 @@ class EvdevOptical(OpticalSensor):
     def open(self) -> None:
         """Look for the sensor now; a missing sensor is logged, not an error."""
         self._next_scan = float("-inf")
-        self._scan()
+        self._scan(in_line=True)
 
     def read_motion(self) -> tuple[int, int]:
         if self._dev is None:
@@ -135,18 +143,43 @@ class EvdevOptical(OpticalSensor):
             with contextlib.suppress(OSError):
                 dev.close()
 
-    def _scan(self) -> None:
+    def _scan(self, in_line: bool = False) -> None:
+        found, self._found = self._found, None
+        if found is not None:
+            self._use(found)
+            return
         now = self.clock()
         if now < self._next_scan:
             return
         self._next_scan = now + self.config.rescan_seconds
+        if self.background and not in_line:
+            if self._searching is None or not self._searching.is_alive():
+                self._searching = threading.Thread(
+                    target=self._search, name="yolo-optical-scan", daemon=True
+                )
+                self._searching.start()
+            return
         dev = self._find()
         if dev is None:
-            if not self._warned_missing:
-                want = self.config.device or "a device with relative X/Y axes"
-                log.warning("optical sensor not found (%s); will keep looking", want)
-                self._warned_missing = True
+            self._missing()
             return
+        self._use(dev)
+
+    def _search(self) -> None:
+        """The helper thread: find the sensor; the loop takes it up at its next read."""
+        dev = self._find()
+        if dev is None:
+            self._missing()
+        else:
+            self._found = dev
+
+    def _missing(self) -> None:
+        if not self._warned_missing:
+            want = self.config.device or "a device with relative X/Y axes"
+            log.warning("optical sensor not found (%s); will keep looking", want)
+            self._warned_missing = True
+
+    def _use(self, dev: InputDevice) -> None:
         if self.config.grab:
             try:
                 dev.grab()

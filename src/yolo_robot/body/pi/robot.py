@@ -110,7 +110,11 @@ def build_pi_body(
     return PiBody(
         touch=GpioTouch(config.touch, pin_factory=pin_factory),
         optical=EvdevOptical(
-            config.optical, list_devices=list_devices, open_device=open_device, clock=clock
+            config.optical,
+            list_devices=list_devices,
+            open_device=open_device,
+            clock=clock,
+            background=True,
         ),
         wheels=guard if guard is not None else gpio_wheels,
         lights=NeoPixelLights(config.lights, pixels_factory=pixels_factory),
