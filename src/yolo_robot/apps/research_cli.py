@@ -162,25 +162,21 @@ def study_info(args: argparse.Namespace) -> StudyInfo:
 
 def study_session_options(args: argparse.Namespace) -> dict[str, Any]:
     """Turn the study options into Session settings (see simulate_cli.SESSION_HOOKS)."""
-    from yolo_robot.research.study import DEFAULT_LOG_DIR, study_log_path
     from yolo_robot.research.sync import SyncFlash
     from yolo_robot.session import new_session_id
 
     info = study_info(args)
     session_id = new_session_id()
-    options: dict[str, Any] = {"session_id": session_id, "metadata": info.header()}
+    character = str(getattr(args, "character", "") or "")
+    options: dict[str, Any] = {"session_id": session_id, "metadata": info.header_for(character)}
     if info.sync_on:
         options["sync"] = SyncFlash()
-    character = str(getattr(args, "character", "") or "")
-    if info.study_mode and character.endswith(".toml"):
-        # a path can hold a user name (/home/<name>/...): keep only the file name
-        options["metadata"]["character_source"] = Path(character).name
     fsync = getattr(args, "fsync", None)
     args.log_fsync = info.study_mode if fsync is None else bool(fsync)
-    if args.log is None and (info.study_mode or info.participant_id is not None):
-        log_dir = getattr(args, "log_dir", None)
-        folder = Path(log_dir) if log_dir else DEFAULT_LOG_DIR
-        args.log = str(study_log_path(info.participant_id, session_id, folder=folder))
+    log_dir = getattr(args, "log_dir", None)
+    study_log = info.log_path(session_id, Path(log_dir) if log_dir else None)
+    if args.log is None and study_log is not None:
+        args.log = str(study_log)
     return options
 
 

@@ -81,6 +81,20 @@ class StudyInfo:
             "sync": self.sync_on,
         }
 
+    def header_for(self, character_source: str) -> dict[str, Any]:
+        """The header, with a character file named by its file name only in study mode
+        (a path can hold a user name: /home/<name>/...)."""
+        header = self.header()
+        if self.study_mode and character_source.endswith(".toml"):
+            header["character_source"] = Path(character_source).name
+        return header
+
+    def log_path(self, session_id: str, folder: Path | None = None) -> Path | None:
+        """Where a study session's log goes (None: not a study session, the caller decides)."""
+        if not (self.study_mode or self.participant_id is not None):
+            return None
+        return study_log_path(self.participant_id, session_id, folder=folder or DEFAULT_LOG_DIR)
+
 
 def study_log_path(
     participant_id: str | None,

@@ -191,15 +191,11 @@ class PanelController:
         sync: Behavior | None = None
         study = self.study
         if study is not None:
-            metadata.update(study.header())
+            metadata.update(study.header_for(self.character.source))
             if study.sync_on:
                 from yolo_robot.research.sync import SyncFlash
 
                 sync = SyncFlash()
-            source = self.character.source
-            if study.study_mode and source.endswith(".toml"):
-                # a path can hold a user name (/home/<name>/...): keep only the file name
-                metadata["character_source"] = Path(source).name
         fsync = self.fsync if self.fsync is not None else bool(study and study.study_mode)
         log = SessionLog(self._log_path(session_id), fsync=fsync)
         log.listeners.append(self._on_event)
@@ -230,12 +226,9 @@ class PanelController:
         thread.start()
 
     def _log_path(self, session_id: str) -> Path | None:
-        study = self.study
-        if study is not None and (study.study_mode or study.participant_id is not None):
-            from yolo_robot.research.study import DEFAULT_LOG_DIR, study_log_path
-
-            folder = self.log_dir if self.log_dir is not None else DEFAULT_LOG_DIR
-            return study_log_path(study.participant_id, session_id, folder=folder)
+        study_log = None if self.study is None else self.study.log_path(session_id, self.log_dir)
+        if study_log is not None:
+            return study_log
         if self.log_dir is None:
             return None
         stamp = time.strftime("%Y%m%d-%H%M%S")
