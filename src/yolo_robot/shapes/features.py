@@ -15,6 +15,7 @@ Two sets:
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Sequence
 
@@ -31,7 +32,7 @@ from yolo_robot.shapes.geometry import (
     polygon_area,
     resample,
     self_crossings,
-    simplify,
+    simplify_scales,
 )
 
 __all__ = [
@@ -141,32 +142,51 @@ def _concentration(t: Array) -> float:
     return float(np.sort(t)[-k:].sum()) / total
 
 
-def _strokes(q: Array, tol: float, *, mean_turn: bool = False) -> list[float]:
+def _sum(values: list[float]) -> float:
+    """Sum in numpy's order (sequential below 8 terms): the same bits as the vectorised form."""
+    if len(values) < 8:
+        total = 0.0
+        for v in values:
+            total += v
+        return total
+    return float(np.sum(np.asarray(values)))
+
+
+def _strokes(v: Array, *, mean_turn: bool = False) -> list[float]:
     """The path as a hand's few straight strokes: their number, lengths and corner kinds.
 
     Right corners (55-125 degrees) mark rects, sharp ones (> 125) spikes, alternating turn
-    signs zig-zags and staircases.
+    signs zig-zags and staircases. The simplified path has a handful of vertices, so after
+    two vectorised calls the rest is plain Python (numpy's per-call cost dominates there).
     """
-    v = simplify(q, tol)
-    seg = np.diff(v, axis=0)
-    lens = np.sort(np.hypot(seg[:, 0], seg[:, 1]))[::-1]
-    total = float(lens.sum()) or 1.0
-    n = int(lens.shape[0])
+    seg = v[1:] - v[:-1]
+    seg_len: list[float] = np.hypot(seg[:, 0], seg[:, 1]).tolist()
+    lens = sorted(seg_len, reverse=True)
+    total = _sum(lens) or 1.0
+    n = len(lens)
+    right = sharp = alt = mt = 0.0
     if n >= 2:
-        ang = np.arctan2(seg[:, 1], seg[:, 0])
-        turn = _wrap(np.diff(ang))
-        a = np.degrees(np.abs(turn))
-        right = float(np.count_nonzero((a >= 55) & (a <= 125)))
-        sharp = float(np.count_nonzero(a > 125))
-        sig = np.sign(turn[a > 25])
-        alt = np.count_nonzero(sig[1:] != sig[:-1]) / (sig.size - 1) if sig.size > 1 else 0.0
-        mt = float(a.mean()) / 180.0
-    else:
-        right = sharp = alt = mt = 0.0
+        ang: list[float] = np.arctan2(seg[:, 1], seg[:, 0]).tolist()
+        signs: list[float] = []
+        degs: list[float] = []
+        for a0, a1 in itertools.pairwise(ang):
+            turn = (a1 - a0 + math.pi) % _TWO_PI - math.pi
+            a = math.degrees(abs(turn))
+            degs.append(a)
+            if 55 <= a <= 125:
+                right += 1.0
+            elif a > 125:
+                sharp += 1.0
+            if a > 25:
+                signs.append(1.0 if turn > 0 else -1.0 if turn < 0 else 0.0)
+        if len(signs) > 1:
+            changes = sum(1 for s0, s1 in itertools.pairwise(signs) if s0 != s1)
+            alt = changes / (len(signs) - 1)
+        mt = _sum(degs) / len(degs) / 180.0
     out = [
         float(n),
-        float(lens[0]) / total,
-        float(lens[1]) / total if n > 1 else 0.0,
+        lens[0] / total,
+        lens[1] / total if n > 1 else 0.0,
         right,
         sharp,
         alt,
@@ -250,7 +270,7 @@ def path_features(points: Sequence[Sequence[float]] | npt.ArrayLike) -> Array | 
 
 def features_of_resampled(q: Array) -> Array | None:
     """Features of an already prepared (resampled, centred) path."""
-    seg = np.diff(q, axis=0)
+    seg = q[1:] - q[:-1]
     seg_len = np.hypot(seg[:, 0], seg[:, 1])
     length = float(seg_len.sum())
     if not length > 0:
@@ -274,7 +294,11 @@ def features_of_resampled(q: Array) -> Array | None:
     minor = np.array([-major[1], major[0]])
     hull = convex_hull(q)
     hull_area = polygon_area(hull)
-    hull_per = path_length(np.vstack([hull, hull[:1]])) if hull.shape[0] > 1 else 0.0
+    if hull.shape[0] > 1:
+        he = np.concatenate([hull[1:], hull[:1]]) - hull
+        hull_per = float(np.sum(np.hypot(he[:, 0], he[:, 1])))
+    else:
+        hull_per = 0.0
     rect_area, rw, rh = min_area_rect(hull)
     radius = min_enclosing_circle(hull, is_hull=True)
     diag = math.hypot(rw, rh)
@@ -293,12 +317,12 @@ def features_of_resampled(q: Array) -> Array | None:
 
     # turning
     theta = np.arctan2(seg[:, 1], seg[:, 0])
-    tau1 = _wrap(np.diff(theta))
+    tau1 = _wrap(theta[1:] - theta[:-1])
     total_turn = float(np.sum(np.abs(tau1))) / _TWO_PI
     net_turn = abs(float(np.sum(tau1))) / _TWO_PI
     consistency = net_turn / total_turn if total_turn > 0 else 0.0
-    cum = np.concatenate(([0.0], np.cumsum(tau1)))
-    winding = float(cum.max() - cum.min()) / _TWO_PI
+    cum = np.cumsum(tau1)
+    winding = (max(float(cum.max()), 0.0) - min(float(cum.min()), 0.0)) / _TWO_PI
     t2 = np.abs(_turning(q, 2))
     t4s = _turning(q, 4)
     t4 = np.abs(t4s)
@@ -315,8 +339,9 @@ def features_of_resampled(q: Array) -> Array | None:
     # reversals along the main axes, with hysteresis of 5 % of the extent
     pm = q @ major
     pn = q @ minor
-    rev_major = _reversals(pm, 0.05 * max(float(np.ptp(pm)), 1e-12))
-    rev_minor = _reversals(pn, 0.05 * max(float(np.ptp(pm)), 1e-12))
+    hyst = 0.05 * max(float(pm.max()) - float(pm.min()), 1e-12)
+    rev_major = _reversals(pm, hyst)
+    rev_minor = _reversals(pn, hyst)
 
     # directions of strokes relative to the main axis, folded to 0-90 degrees
     cosang = np.abs(seg @ major) / np.maximum(np.hypot(seg[:, 0], seg[:, 1]), 1e-15)
@@ -327,7 +352,8 @@ def features_of_resampled(q: Array) -> Array | None:
     nz = dhist[dhist > 0]
     dir_entropy = float(-np.sum(nz * np.log(nz)))
 
-    dp = [*_strokes(q, 0.03 * diag), *_strokes(q, 0.08 * diag, mean_turn=True)]
+    fine, coarse = simplify_scales(q, (0.03 * diag, 0.08 * diag))
+    dp = [*_strokes(fine), *_strokes(coarse, mean_turn=True)]
     conc = [_concentration(t2), _concentration(t4)]
 
     # the original's ratios on the resampled path, in log form (they span decades)

@@ -25,6 +25,7 @@ __all__ = [
     "resample",
     "self_crossings",
     "simplify",
+    "simplify_scales",
 ]
 
 Array = npt.NDArray[np.float64]
@@ -56,13 +57,16 @@ def clean(points: Sequence[Sequence[float]] | npt.ArrayLike) -> Array:
     if arr.shape[0] > 4 * MAX_POINTS:
         idx = np.linspace(0, arr.shape[0] - 1, 4 * MAX_POINTS).astype(np.int64)
         arr = arr[idx]
-    arr = arr[np.all(np.isfinite(arr), axis=1)]
-    arr = arr[np.all(np.abs(arr) < _LIMIT, axis=1)]
-    if arr.shape[0] == 0:
-        return np.zeros((0, 2))
+    ok = np.abs(arr) < _LIMIT  # False for NaN and inf too
+    ok = ok[:, 0] & ok[:, 1]
+    if not ok.all():
+        arr = arr[ok]
+        if arr.shape[0] == 0:
+            return np.zeros((0, 2))
     arr = arr - arr[0]
+    d = arr[1:] - arr[:-1]
     keep = np.ones(arr.shape[0], dtype=bool)
-    keep[1:] = np.any(np.diff(arr, axis=0) != 0.0, axis=1)
+    keep[1:] = (d[:, 0] != 0.0) | (d[:, 1] != 0.0)
     arr = arr[keep]
     if arr.shape[0] > MAX_POINTS:
         idx = np.linspace(0, arr.shape[0] - 1, MAX_POINTS).astype(np.int64)
@@ -83,15 +87,18 @@ def resample(p: Array, n: int) -> Array:
         return np.zeros((n, 2))
     if p.shape[0] == 1:
         return np.repeat(p, n, axis=0)
-    seg = np.hypot(*np.diff(p, axis=0).T)
-    cum = np.concatenate(([0.0], np.cumsum(seg)))
-    total = cum[-1]
+    d = p[1:] - p[:-1]
+    cum = np.empty(p.shape[0])
+    cum[0] = 0.0
+    np.cumsum(np.hypot(d[:, 0], d[:, 1]), out=cum[1:])
+    total = float(cum[-1])
     if total <= 0.0:
         return np.repeat(p[:1], n, axis=0)
     t = np.linspace(0.0, total, n)
-    x = np.interp(t, cum, p[:, 0])
-    y = np.interp(t, cum, p[:, 1])
-    return np.stack([x, y], axis=1)
+    out = np.empty((n, 2))
+    out[:, 0] = np.interp(t, cum, p[:, 0])
+    out[:, 1] = np.interp(t, cum, p[:, 1])
+    return out
 
 
 def polygon_area(p: Array) -> float:
@@ -108,33 +115,27 @@ def convex_hull(p: Array) -> Array:
     if p.shape[0] < 3:
         return p.copy()
     p = _drop_interior(p)
-    order = np.lexsort((p[:, 1], p[:, 0]))
-    pts = p[order]
+    pts = p[np.lexsort((p[:, 1], p[:, 0]))]
+    d = pts[1:] - pts[:-1]
     keep = np.ones(pts.shape[0], dtype=bool)
-    keep[1:] = np.any(np.diff(pts, axis=0) != 0.0, axis=1)
+    keep[1:] = (d[:, 0] != 0.0) | (d[:, 1] != 0.0)
     pts = pts[keep]
     if pts.shape[0] < 3:
         return pts
-    xs: list[float] = pts[:, 0].tolist()
-    ys: list[float] = pts[:, 1].tolist()
-    n = len(xs)
-    lower: list[int] = []
-    upper: list[int] = []
-    for i in range(n):  # cross products inlined: this loop is the hot spot of the features
-        while len(lower) >= 2:
-            o, a = lower[-2], lower[-1]
-            if (xs[a] - xs[o]) * (ys[i] - ys[o]) - (ys[a] - ys[o]) * (xs[i] - xs[o]) > 0:
-                break
-            lower.pop()
-        lower.append(i)
-    for i in range(n - 1, -1, -1):
-        while len(upper) >= 2:
-            o, a = upper[-2], upper[-1]
-            if (xs[a] - xs[o]) * (ys[i] - ys[o]) - (ys[a] - ys[o]) * (xs[i] - xs[o]) > 0:
-                break
-            upper.pop()
-        upper.append(i)
-    return np.asarray(pts[lower[:-1] + upper[:-1]], dtype=np.float64)
+    ordered: list[list[float]] = pts.tolist()
+    lower: list[list[float]] = []
+    upper: list[list[float]] = []
+    # plain Python on the point lists, cross products inlined: this is the features' hot spot
+    for chain, seq in ((lower, ordered), (upper, ordered[::-1])):
+        for pt in seq:
+            x, y = pt
+            while len(chain) >= 2:
+                (ox, oy), (ax, ay) = chain[-2], chain[-1]
+                if (ax - ox) * (y - oy) - (ay - oy) * (x - ox) > 0:
+                    break
+                chain.pop()
+            chain.append(pt)
+    return np.array(lower[:-1] + upper[:-1], dtype=np.float64)
 
 
 _OCTAGON = np.array([[1, 0], [1, 1], [0, 1], [-1, 1], [-1, 0], [-1, -1], [0, -1], [1, -1]], float)
@@ -269,21 +270,30 @@ def self_crossings(p: Array) -> int:
 
 
 def simplify(p: Array, tol: float) -> Array:
-    """Douglas-Peucker simplification: the few strokes a hand meant, without its wobble.
+    """Douglas-Peucker simplification: the few strokes a hand meant, without its wobble."""
+    return simplify_scales(p, (tol,))[0]
 
-    Plain Python on lists: for the ~64 points of a resampled path that is several times
-    faster than numpy, whose per-call overhead dominates on such small slices.
+
+def simplify_scales(p: Array, tols: Sequence[float]) -> list[Array]:
+    """Douglas-Peucker at several tolerances for the price of the smallest one.
+
+    The point a segment splits at does not depend on the tolerance, so the recursion for a
+    larger tolerance is the top of the one for the smallest: a point survives tolerance
+    ``t`` when its own split distance and every ancestor's exceed ``t``. Plain Python on
+    lists: for the ~64 points of a resampled path that is several times faster than numpy,
+    whose per-call overhead dominates on such small slices.
     """
     n = p.shape[0]
     if n < 3:
-        return p.copy()
+        return [p.copy() for _ in tols]
+    low = min(tols)
     xs: list[float] = p[:, 0].tolist()
     ys: list[float] = p[:, 1].tolist()
-    keep = [False] * n
-    keep[0] = keep[-1] = True
-    stack = [(0, n - 1)]
+    reach = [0.0] * n  # smallest split distance from the root down to this point
+    reach[0] = reach[-1] = math.inf
+    stack = [(0, n - 1, math.inf)]
     while stack:
-        i, j = stack.pop()
+        i, j, up = stack.pop()
         if j <= i + 1:
             continue
         ax, ay = xs[i], ys[i]
@@ -301,8 +311,10 @@ def simplify(p: Array, tol: float) -> Array:
                 d = math.hypot(xs[m] - ax, ys[m] - ay)
                 if d > best:
                     best, arg = d, m
-        if best > tol:
-            keep[arg] = True
-            stack.append((i, arg))
-            stack.append((arg, j))
-    return np.asarray(p[np.asarray(keep)], dtype=np.float64)
+        if best > low:
+            r = min(best, up)
+            reach[arg] = r
+            stack.append((i, arg, r))
+            stack.append((arg, j, r))
+    kept = np.asarray(reach)
+    return [np.asarray(p[kept > t], dtype=np.float64) for t in tols]
