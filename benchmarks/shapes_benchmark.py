@@ -9,13 +9,15 @@ every method on the same folds:
 (a) the original's method: 4 CALI ratios + KNN, k = 3, trained on the training folds;
 (b) Protractor (the $1 family), templates = the training folds;
 (c) this project's recogniser (path features + extra-trees), trained on the training folds;
-(c') the same plus the rocket head (MiniRocket-style features + ridge), averaged 50/50;
+(c') the same plus the rocket head (MiniRocket-style features + ridge), averaged 50/50,
+     the head answering alone when it is sure (the cascade, docs/shapes.md);
 (d) the default model shipped in the package (synthetic traces only, never saw a real one;
     forest + rocket head),
     scored on the same test folds, over its seven shapes and restricted to the five shapes
-    the real data knows.
+    the real data knows, with the cascade and without it (always the 50/50 blend).
 
-Prints accuracy mean ± std over the repeats and the median time of one classification.
+Prints accuracy mean ± std over the repeats and the median and 90th-percentile time of one
+classification (the cascade makes the times bimodal: the head alone, or both members).
 Needs the ``train`` extra (scikit-learn) for (c).
 """
 
@@ -34,7 +36,7 @@ from yolo_robot.shapes import OriginalRecognizer, load_recognizer
 from yolo_robot.shapes.datasets import read_original
 from yolo_robot.shapes.evaluation import Trainer, cross_validate
 from yolo_robot.shapes.geometry import Array
-from yolo_robot.shapes.model import DEFAULT_MODEL
+from yolo_robot.shapes.model import DEFAULT_MODEL, ForestRecognizer
 from yolo_robot.shapes.protractor import ProtractorRecognizer
 from yolo_robot.shapes.training import train_forest
 from yolo_robot.vocab import Shape
@@ -51,6 +53,14 @@ def dev_file() -> Path:
 def trainers(seed: int) -> dict[str, Trainer]:
     default = load_recognizer()
     default5 = default.restricted(FIVE)
+    blend5 = ForestRecognizer(
+        default.forest,
+        default.classes,
+        threshold=default.threshold,
+        rocket=default.rocket,
+        rocket_weight=default.rocket_weight,
+        rocket_margin=None,
+    ).restricted(FIVE)
 
     def original(x: Sequence[Array], y: Sequence[Shape]) -> OriginalRecognizer:
         return OriginalRecognizer(k=3).fit(x, y)
@@ -71,6 +81,7 @@ def trainers(seed: int) -> dict[str, Trainer]:
         "(c') forest + rocket head, trained on train folds": project_rocket,  # type: ignore[dict-item]
         "(d) default model (synthetic only), 7 shapes": lambda x, y: default,
         "(d) default model (synthetic only), 5 shapes": lambda x, y: default5,
+        "(d) default model, 5 shapes, always blend": lambda x, y: blend5,
     }
 
 
@@ -106,10 +117,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         f"same folds for all ({took:.0f} s)"
     )
     print()
-    print(f"{'method':52s} {'accuracy':>16s} {'median classify':>16s}")
+    print(f"{'method':52s} {'accuracy':>16s} {'median':>9s} {'p90':>9s}")
     for name, r in res.items():
         acc = f"{100 * r.mean:5.1f} % ± {100 * r.std:3.1f}"
-        print(f"{name:52s} {acc:>16s} {r.median_us:12.0f} µs")
+        print(f"{name:52s} {acc:>16s} {r.median_us:6.0f} µs {r.p90_us:6.0f} µs")
     size = Path(__file__).resolve().parents[1] / "src/yolo_robot/shapes/models" / DEFAULT_MODEL
     kb = size.stat().st_size / 1024 if size.exists() else float("nan")
     print()

@@ -121,3 +121,68 @@ def test_bad_rocket_weight_is_refused(tmp_path: Path) -> None:
     np.savez(bad, **arrays)
     with pytest.raises(ModelError):
         load_recognizer(bad)
+
+
+def _rewrite_meta(src: Path, dst: Path, **changes: object) -> None:
+    import json
+
+    with np.load(src) as data:
+        arrays = {k: data[k] for k in data.files}
+    meta = json.loads(bytes(arrays["meta"]).decode())
+    meta.update(changes)
+    arrays["meta"] = np.frombuffer(json.dumps(meta).encode(), dtype=np.uint8)
+    np.savez(dst, **arrays)
+
+
+def test_cascade_answers_from_a_sure_head_and_blends_otherwise() -> None:
+    rec = load_recognizer()
+    assert rec.rocket is not None and rec.rocket_margin == 0.5
+    x, _ = synth.dataset(15, np.random.default_rng(11))
+    sure = unsure = 0
+    for p in x:
+        q = prepare(p)
+        assert q is not None
+        sig = channels(q)
+        assert sig is not None
+        head = rec.rocket.proba(sig)
+        blend = rec.proba(p, cascade=False)
+        got = rec.proba(p)
+        assert blend is not None and got is not None
+        top = np.sort(head)
+        if top[-1] - top[-2] >= 0.5:
+            sure += 1
+            np.testing.assert_array_equal(got, head)
+        else:
+            unsure += 1
+            np.testing.assert_array_equal(got, blend)
+            assert not np.array_equal(got, head)
+    assert sure > 0 and unsure > 0  # both branches were taken
+
+
+def test_margin_none_always_blends_and_restriction_keeps_the_margin(tmp_path: Path) -> None:
+    rec = load_recognizer()
+    out = tmp_path / "m.npz"
+    rec.save(out)
+    assert load_recognizer(out).rocket_margin == 0.5
+    old = tmp_path / "old.npz"
+    _rewrite_meta(out, old, rocket_margin=None)
+    blend_only = load_recognizer(old)
+    assert blend_only.rocket_margin is None
+    five = rec.restricted([Shape.SPIKES, Shape.CURVED, Shape.LOOPS, Shape.STRAIGHT, Shape.RECT])
+    assert five.rocket_margin == 0.5
+    x, _ = synth.dataset(5, np.random.default_rng(12))
+    for p in x:
+        a = blend_only.proba(p)
+        b = rec.proba(p, cascade=False)
+        assert a is not None and b is not None
+        np.testing.assert_array_equal(a, b)
+
+
+@pytest.mark.parametrize("margin", [-0.1, 1.5, "0.5", True])
+def test_bad_rocket_margin_is_refused(tmp_path: Path, margin: object) -> None:
+    out = tmp_path / "m.npz"
+    load_recognizer().save(out)
+    bad = tmp_path / "bad.npz"
+    _rewrite_meta(out, bad, rocket_margin=margin)
+    with pytest.raises(ModelError, match="rocket margin"):
+        load_recognizer(bad)

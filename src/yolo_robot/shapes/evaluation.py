@@ -110,6 +110,10 @@ class CVResult:
     def median_us(self) -> float:
         return float(np.median(self.latencies_us)) if self.latencies_us else 0.0
 
+    @property
+    def p90_us(self) -> float:
+        return float(np.percentile(self.latencies_us, 90)) if self.latencies_us else 0.0
+
 
 def cross_validate(
     trainers: dict[str, Trainer],

@@ -2,7 +2,10 @@
 
 Optionally (format 2) a second member: MiniRocket-style convolutional features of the
 resampled path and a linear head (:mod:`yolo_robot.shapes.rocket`); the answer is then the
-weighted mean of both members' class probabilities. Format 1 files (forest only) still load.
+weighted mean of both members' class probabilities. The head is the cheaper member (about a
+third of the time), so it runs first and, when it is sure (its best class ahead of the next
+by at least ``rocket_margin``), it answers alone and the path features are never computed.
+Format 1 files (forest only) still load.
 
 A model file holds the forest's node table, the class names, the feature names it was
 trained with (checked on load, so a model from another feature set is refused rather than
@@ -30,6 +33,7 @@ from yolo_robot.vocab import Shape
 
 __all__ = [
     "DEFAULT_MODEL",
+    "DEFAULT_ROCKET_MARGIN",
     "DEFAULT_THRESHOLD",
     "ForestRecognizer",
     "ModelError",
@@ -41,6 +45,10 @@ DEFAULT_MODEL = "default.npz"
 
 #: Below this probability of the best class the recogniser says Shape.NONE.
 DEFAULT_THRESHOLD = 0.3
+
+#: The rocket head answers alone when its best class leads the next by this much: on the
+#: development traces the blend then never disagreed with it (docs/shapes.md).
+DEFAULT_ROCKET_MARGIN = 0.5
 
 _FORMAT = "yolo-shapes-forest/1"  # forest only
 _FORMAT2 = "yolo-shapes-forest/2"  # forest + optional rocket head
@@ -67,10 +75,13 @@ class ForestRecognizer:
         info: dict[str, Any] | None = None,
         rocket: RocketHead | None = None,
         rocket_weight: float = 0.5,
+        rocket_margin: float | None = None,
     ) -> None:
         self.forest = forest
         self.rocket = rocket
         self.rocket_weight = float(rocket_weight)
+        #: ``None``: always blend both members (files made before the cascade).
+        self.rocket_margin = None if rocket_margin is None else float(rocket_margin)
         self.classes = tuple(classes)
         self.threshold = float(threshold)
         self.info: dict[str, Any] = dict(info or {})
@@ -85,24 +96,36 @@ class ForestRecognizer:
             info=self.info,
             rocket=self.rocket,
             rocket_weight=self.rocket_weight,
+            rocket_margin=self.rocket_margin,
         )
         r._mask = np.array([c in set(allowed) for c in self.classes], dtype=np.float64)
         return r
 
-    def proba(self, points: Sequence[Point] | Array) -> Array | None:
-        """Class probabilities (order of :attr:`classes`), ``None`` for too little motion."""
+    def proba(self, points: Sequence[Point] | Array, *, cascade: bool = True) -> Array | None:
+        """Class probabilities (order of :attr:`classes`), ``None`` for too little motion.
+
+        With ``cascade`` a sure rocket head answers alone (see the module docstring);
+        ``cascade=False`` always gives the blend of both members.
+        """
         q = prepare(points)
         if q is None:
             return None
+        head = None
+        if self.rocket is not None:
+            sig = channels(q)
+            if sig is not None:
+                head = self.rocket.proba(sig)
+                if cascade and self.rocket_margin is not None:
+                    top = np.sort(head if self._mask is None else head * self._mask)
+                    if top[-1] - top[-2] >= self.rocket_margin:
+                        return head
         f = features_of_resampled(q)
         if f is None:
             return None
         p = self.forest.predict_proba(f)
-        if self.rocket is not None:
-            sig = channels(q)
-            if sig is not None:
-                w = self.rocket_weight
-                p = (1.0 - w) * p + w * self.rocket.proba(sig)
+        if head is not None:
+            w = self.rocket_weight
+            p = (1.0 - w) * p + w * head
         return p
 
     def classify(self, points: Sequence[Point] | Array) -> Recognition:
@@ -134,6 +157,7 @@ class ForestRecognizer:
             arrays.update(self.rocket.arrays())
             meta["rocket_channels"] = list(CHANNELS)
             meta["rocket_weight"] = self.rocket_weight
+            meta["rocket_margin"] = self.rocket_margin
         arrays["meta"] = np.frombuffer(json.dumps(meta).encode("utf-8"), dtype=np.uint8)
         with open(path, "wb") as fh:
             np.savez_compressed(fh, allow_pickle=False, **arrays)
@@ -170,6 +194,13 @@ def _load(source: Any, name: str) -> ForestRecognizer:
     weight = meta.get("rocket_weight", 0.5)
     if not isinstance(weight, int | float) or not 0.0 <= float(weight) <= 1.0:
         raise ModelError(f"{name}: rocket weight must be a number in [0, 1]")
+    margin = meta.get("rocket_margin")
+    if margin is not None and (
+        isinstance(margin, bool)
+        or not isinstance(margin, int | float)
+        or not 0.0 <= float(margin) <= 1.0
+    ):
+        raise ModelError(f"{name}: rocket margin must be null or a number in [0, 1]")
     info = meta.get("info", {})
     return ForestRecognizer(
         forest,
@@ -178,6 +209,7 @@ def _load(source: Any, name: str) -> ForestRecognizer:
         info=info if isinstance(info, dict) else {},
         rocket=rocket,
         rocket_weight=float(weight),
+        rocket_margin=None if margin is None else float(margin),
     )
 
 

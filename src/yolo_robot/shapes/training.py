@@ -10,7 +10,7 @@ import numpy as np
 from yolo_robot.shapes.features import FEATURE_NAMES, N_RESAMPLE, path_features, prepare
 from yolo_robot.shapes.forest import Forest
 from yolo_robot.shapes.geometry import Array
-from yolo_robot.shapes.model import DEFAULT_THRESHOLD, ForestRecognizer
+from yolo_robot.shapes.model import DEFAULT_ROCKET_MARGIN, DEFAULT_THRESHOLD, ForestRecognizer
 from yolo_robot.shapes.rocket import CHANNELS, Rocket, RocketHead, channels
 from yolo_robot.vocab import Shape
 
@@ -91,11 +91,13 @@ def train_forest(
     info: dict[str, Any] | None = None,
     rocket: bool = False,
     rocket_weight: float = 0.5,
+    rocket_margin: float | None = DEFAULT_ROCKET_MARGIN,
 ) -> ForestRecognizer:
     """Fit an extra-trees ensemble on the traces' features and export it to numpy.
 
     With ``rocket``, also fit a :class:`~yolo_robot.shapes.rocket.RocketHead` on the same
-    traces; the recogniser averages both (``rocket_weight`` for the rocket head).
+    traces; the recogniser averages both (``rocket_weight`` for the rocket head), except
+    when the head alone is sure by ``rocket_margin`` (``None``: always average).
     """
     from sklearn.ensemble import ExtraTreesClassifier
 
@@ -122,7 +124,11 @@ def train_forest(
         sig, skeep = signal_tensor(traces)
         y_sig = np.array([classes.index(v) for v in y_all[skeep]])
         head = train_rocket_head(sig, y_sig, len(classes), seed=seed)
-        meta["rocket"] = {"trainer": "sklearn.RidgeClassifierCV", "weight": rocket_weight}
+        meta["rocket"] = {
+            "trainer": "sklearn.RidgeClassifierCV",
+            "weight": rocket_weight,
+            "margin": rocket_margin,
+        }
     meta.update(info or {})
     return ForestRecognizer(
         forest,
@@ -131,4 +137,5 @@ def train_forest(
         info=meta,
         rocket=head,
         rocket_weight=rocket_weight,
+        rocket_margin=rocket_margin if head is not None else None,
     )
