@@ -8,6 +8,9 @@ module imports anywhere and the drivers run in CI against mock pins.
 from __future__ import annotations
 
 import logging
+import warnings
+from collections.abc import Iterator
+from contextlib import contextmanager
 from typing import Any, Protocol
 
 from yolo_robot.body.base import TouchSensor, Wheels
@@ -40,6 +43,25 @@ def _hardware_error(what: str, exc: Exception) -> HardwareError:
     return HardwareError(f"{what}: {type(exc).__name__}: {exc}{hint}")
 
 
+@contextmanager
+def _quiet_fallbacks() -> Iterator[None]:
+    """gpiozero warns once per pin library it cannot load; say it once, in the log.
+
+    Off a Pi those warnings only repeat what the HardwareError then says; on a Pi that
+    fell back to an older library the log line tells the maker which one is missing.
+    """
+    from gpiozero import PinFactoryFallback
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", PinFactoryFallback)
+        yield
+    for w in caught:
+        if issubclass(w.category, PinFactoryFallback):
+            log.info("gpiozero: %s", w.message)
+        else:
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+
+
 class GpioTouch(TouchSensor):
     """The capacitive touch sensor on one input pin (BCM 16, active low, by default)."""
 
@@ -56,9 +78,10 @@ class GpioTouch(TouchSensor):
         # gpiozero infers the active level from a pull; without one it must be told.
         active_state = None if pull_up is not None else not c.active_low
         try:
-            self._dev = DigitalInputDevice(
-                c.pin, pull_up=pull_up, active_state=active_state, pin_factory=self.pin_factory
-            )
+            with _quiet_fallbacks():
+                self._dev = DigitalInputDevice(
+                    c.pin, pull_up=pull_up, active_state=active_state, pin_factory=self.pin_factory
+                )
         except (GPIOZeroError, OSError, RuntimeError) as exc:
             raise _hardware_error(f"touch sensor on GPIO {c.pin}", exc) from exc
 
@@ -87,25 +110,29 @@ class GpioWheels(Wheels):
         self.command: WheelCommand | None = None
 
     def open(self) -> None:
-        from gpiozero import DigitalOutputDevice, GPIOZeroError, PWMOutputDevice
+        from gpiozero import GPIOZeroError
 
         c = self.config
         try:
-            for pwm_pin, dir_pin in zip(c.pwm_pins, c.direction_pins, strict=True):
-                self._dir.append(
-                    DigitalOutputDevice(dir_pin, initial_value=False, pin_factory=self.pin_factory)
-                )
-                self._pwm.append(
-                    PWMOutputDevice(
-                        pwm_pin,
-                        frequency=c.frequency,
-                        initial_value=0.0,
-                        pin_factory=self.pin_factory,
-                    )
-                )
+            with _quiet_fallbacks():
+                self._open_pins()
         except (GPIOZeroError, OSError, RuntimeError) as exc:
             self.close()
             raise _hardware_error(f"wheels on GPIO {c.pwm_pins}/{c.direction_pins}", exc) from exc
+
+    def _open_pins(self) -> None:
+        from gpiozero import DigitalOutputDevice, PWMOutputDevice
+
+        c = self.config
+        for pwm_pin, dir_pin in zip(c.pwm_pins, c.direction_pins, strict=True):
+            self._dir.append(
+                DigitalOutputDevice(dir_pin, initial_value=False, pin_factory=self.pin_factory)
+            )
+            self._pwm.append(
+                PWMOutputDevice(
+                    pwm_pin, frequency=c.frequency, initial_value=0.0, pin_factory=self.pin_factory
+                )
+            )
 
     @property
     def is_open(self) -> bool:
