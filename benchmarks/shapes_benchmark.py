@@ -36,7 +36,7 @@ from yolo_robot.shapes import OriginalRecognizer, load_recognizer
 from yolo_robot.shapes.datasets import read_original
 from yolo_robot.shapes.evaluation import Trainer, cross_validate
 from yolo_robot.shapes.geometry import Array
-from yolo_robot.shapes.model import DEFAULT_MODEL, ForestRecognizer
+from yolo_robot.shapes.model import DEFAULT_MODEL
 from yolo_robot.shapes.protractor import ProtractorRecognizer
 from yolo_robot.shapes.training import train_forest
 from yolo_robot.vocab import Shape
@@ -53,14 +53,7 @@ def dev_file() -> Path:
 def trainers(seed: int) -> dict[str, Trainer]:
     default = load_recognizer()
     default5 = default.restricted(FIVE)
-    blend5 = ForestRecognizer(
-        default.forest,
-        default.classes,
-        threshold=default.threshold,
-        rocket=default.rocket,
-        rocket_weight=default.rocket_weight,
-        rocket_margin=None,
-    ).restricted(FIVE)
+    blend5 = default.with_rocket_margin(None).restricted(FIVE)
 
     def original(x: Sequence[Array], y: Sequence[Shape]) -> OriginalRecognizer:
         return OriginalRecognizer(k=3).fit(x, y)

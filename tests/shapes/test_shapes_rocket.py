@@ -170,6 +170,7 @@ def test_margin_none_always_blends_and_restriction_keeps_the_margin(tmp_path: Pa
     assert blend_only.rocket_margin is None
     five = rec.restricted([Shape.SPIKES, Shape.CURVED, Shape.LOOPS, Shape.STRAIGHT, Shape.RECT])
     assert five.rocket_margin == 0.5
+    assert rec.with_rocket_margin(None).rocket_margin is None and rec.rocket_margin == 0.5
     x, _ = synth.dataset(5, np.random.default_rng(12))
     for p in x:
         a = blend_only.proba(p)

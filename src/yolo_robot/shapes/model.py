@@ -14,6 +14,7 @@ silently wrong), the confidence threshold and a short JSON description of how it
 
 from __future__ import annotations
 
+import copy
 import json
 import math
 import os
@@ -89,16 +90,14 @@ class ForestRecognizer:
 
     def restricted(self, allowed: Sequence[Shape]) -> ForestRecognizer:
         """A copy that only ever answers one of ``allowed``."""
-        r = ForestRecognizer(
-            self.forest,
-            self.classes,
-            threshold=self.threshold,
-            info=self.info,
-            rocket=self.rocket,
-            rocket_weight=self.rocket_weight,
-            rocket_margin=self.rocket_margin,
-        )
+        r = copy.copy(self)  # members are never mutated, so they can be shared
         r._mask = np.array([c in set(allowed) for c in self.classes], dtype=np.float64)
+        return r
+
+    def with_rocket_margin(self, margin: float | None) -> ForestRecognizer:
+        """A copy with another cascade margin (``None``: always blend both members)."""
+        r = copy.copy(self)
+        r.rocket_margin = None if margin is None else float(margin)
         return r
 
     def proba(self, points: Sequence[Point] | Array, *, cascade: bool = True) -> Array | None:
