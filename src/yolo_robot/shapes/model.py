@@ -48,7 +48,8 @@ DEFAULT_MODEL = "default.npz"
 DEFAULT_THRESHOLD = 0.3
 
 #: The rocket head answers alone when its best class leads the next by this much: on the
-#: development traces the blend then never disagreed with it (docs/shapes.md).
+#: 213 development traces the blend then disagreed with it once, and the head was right
+#: (docs/shapes.md, "How it works").
 DEFAULT_ROCKET_MARGIN = 0.5
 
 _FORMAT = "yolo-shapes-forest/1"  # forest only
