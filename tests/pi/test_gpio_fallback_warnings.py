@@ -11,7 +11,9 @@ from gpiozero import PinFactoryFallback
 from yolo_robot.body.pi.gpio import _quiet_fallbacks
 
 
-def test_fallback_warnings_are_logged_not_shown(caplog: pytest.LogCaptureFixture) -> None:
+def test_a_fallback_that_worked_is_one_warning_in_the_log(
+    caplog: pytest.LogCaptureFixture,
+) -> None:
     caplog.set_level(logging.INFO, logger="yolo_robot.body.pi.gpio")
     with warnings.catch_warnings(record=True) as shown:
         warnings.simplefilter("always")
@@ -19,6 +21,29 @@ def test_fallback_warnings_are_logged_not_shown(caplog: pytest.LogCaptureFixture
             warnings.warn(
                 "Falling back from lgpio: No module named 'lgpio'", PinFactoryFallback, stacklevel=1
             )
+            warnings.warn(
+                "Falling back from rpigpio: No module named 'RPi'", PinFactoryFallback, stacklevel=1
+            )
             warnings.warn("something else", UserWarning, stacklevel=1)
     assert [str(w.message) for w in shown] == ["something else"]
-    assert "gpiozero: Falling back from lgpio: No module named 'lgpio'" in caplog.messages
+    assert [(r.levelname, r.getMessage()) for r in caplog.records] == [
+        (
+            "WARNING",
+            "gpiozero: Falling back from lgpio: No module named 'lgpio'; "
+            "Falling back from rpigpio: No module named 'RPi'",
+        )
+    ]
+
+
+def test_fallbacks_go_to_the_debug_log_when_opening_fails(
+    caplog: pytest.LogCaptureFixture,
+) -> None:
+    caplog.set_level(logging.DEBUG, logger="yolo_robot.body.pi.gpio")
+    with pytest.raises(RuntimeError, match="no pin library"), warnings.catch_warnings():
+        warnings.simplefilter("error")  # a fallback warning reaching the terminal would fail
+        with _quiet_fallbacks():
+            warnings.warn("Falling back from rpigpio", PinFactoryFallback, stacklevel=1)
+            raise RuntimeError("no pin library")
+    assert [(r.levelname, r.getMessage()) for r in caplog.records] == [
+        ("DEBUG", "gpiozero: Falling back from rpigpio")
+    ]

@@ -45,21 +45,30 @@ def _hardware_error(what: str, exc: Exception) -> HardwareError:
 
 @contextmanager
 def _quiet_fallbacks() -> Iterator[None]:
-    """gpiozero warns once per pin library it cannot load; say it once, in the log.
+    """gpiozero warns once per pin library it cannot load; say it in one log line instead.
 
-    Off a Pi those warnings only repeat what the HardwareError then says; on a Pi that
-    fell back to an older library the log line tells the maker which one is missing.
+    When no library loads, the HardwareError already says what to install, so the
+    fallbacks go to the debug log; when an older library was used, one warning names
+    the ones that were missing (docs/robot.md installs lgpio, the current Pi default).
     """
     from gpiozero import PinFactoryFallback
 
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", PinFactoryFallback)
-        yield
-    for w in caught:
-        if issubclass(w.category, PinFactoryFallback):
-            log.info("gpiozero: %s", w.message)
-        else:
-            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    caught: list[warnings.WarningMessage] = []
+    opened = False
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", PinFactoryFallback)
+            yield
+        opened = True
+    finally:  # the filters are restored here, so other warnings show as usual
+        fallbacks = [str(w.message) for w in caught if issubclass(w.category, PinFactoryFallback)]
+        if fallbacks:
+            log.log(
+                logging.WARNING if opened else logging.DEBUG, "gpiozero: %s", "; ".join(fallbacks)
+            )
+        for w in caught:
+            if not issubclass(w.category, PinFactoryFallback):
+                warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
 
 
 class GpioTouch(TouchSensor):
