@@ -1,5 +1,6 @@
 from __future__ import annotations
 
+import argparse
 import json
 import subprocess
 import sys
@@ -86,7 +87,54 @@ def test_the_console_script_starts_and_exits_quietly_into_a_closed_pipe() -> Non
         check=False,
     )
     assert proc.stdout.count("\n") == 2
-    assert "Traceback" not in proc.stderr
+    assert proc.stderr == ""  # no traceback, no "a log listener failed" either
+
+
+def test_check_takes_a_shipped_name_as_simulate_does(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["check", "mickey"]) == 0
+    assert capsys.readouterr().out.startswith("mickey: valid — Mickey, story of")
+    assert main(["check", "mickeyy"]) == 1
+    assert "mickeyy: no such character: use one of aloof, barbie" in capsys.readouterr().err
+
+
+def test_check_names_the_path_as_given(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "chars").mkdir()
+    (tmp_path / "chars" / "bad.toml").write_text('name = "B"\n[general.hello]\nmove = 3\n')
+    assert main(["check", "./chars/bad.toml"]) == 1
+    assert capsys.readouterr().err.startswith("./chars/bad.toml: general.hello.move")
+    assert main(["check", "chars/missing.toml"]) == 1
+    assert "chars/missing.toml: cannot read file" in capsys.readouterr().err
+
+
+def test_a_typo_in_an_option_prints_that_subcommands_usage(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    with pytest.raises(SystemExit) as exit_info:
+        main(["simulate", "--chracter", "mickey"])
+    assert exit_info.value.code == 2
+    err = capsys.readouterr().err
+    assert err.startswith("usage: yolo-robot simulate [-h] [--character CHARACTER]")
+    assert "yolo-robot simulate: error: unrecognized arguments: --chracter mickey" in err
+    with pytest.raises(SystemExit):
+        main(["service", "install", "--usr", "pi"])
+    assert "usage: yolo-robot service install [-h]" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("command", ["check", "characters", "scenarios", "report", "replay"])
+def test_every_subcommand_says_what_it_does_and_what_its_arguments_are(
+    command: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from yolo_robot.apps.cli import build_parser
+
+    parser = build_parser()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    p = sub.choices[command]
+    assert p.description and len(p.description) > 40, command
+    helpless = [a.dest for a in p._actions if not a.help]
+    assert helpless == [], f"{command}: arguments without help: {helpless}"
 
 
 def test_the_engine_and_the_cli_start_without_numpy_or_hardware_libraries() -> None:

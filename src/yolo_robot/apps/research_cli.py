@@ -59,15 +59,17 @@ def register(sub: Any) -> None:
         description="Write report.html (no network needed to view it) with a timeline and "
         "the usual figures per session, and the same figures by condition.",
     )
-    r.add_argument("logs", nargs="+", metavar="LOG")
+    r.add_argument("logs", nargs="+", metavar="LOG", help="session log(s) (.jsonl)")
     r.add_argument("--out", default="report", help="output folder (default: ./report)")
     r.set_defaults(func=cmd_report)
 
     p = sub.add_parser(
         "replay",
         help="replay a recorded session in time: printed, or in the web panel (--panel)",
+        description="Play a session log back at its own pace (or --speed times faster): "
+        "its events printed as they happened, or shown read-only in the web panel.",
     )
-    p.add_argument("log", metavar="LOG")
+    p.add_argument("log", metavar="LOG", help="a session log (.jsonl)")
     p.add_argument("--speed", type=float, default=1.0, help="times faster than real (default 1)")
     p.add_argument("--fast", action="store_true", help="no waiting: print everything at once")
     p.add_argument(

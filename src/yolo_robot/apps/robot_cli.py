@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from yolo_robot.apps.simulate_cli import SESSION_HOOKS, STUDY_OPTIONS
+from yolo_robot.apps.simulate_cli import SESSION_HOOKS, STUDY_OPTIONS, StdoutLines
 from yolo_robot.body.config import RobotConfig, load_config
 from yolo_robot.errors import ConfigError
 
@@ -201,7 +201,8 @@ def _run_robot(args: argparse.Namespace, **inject: Any) -> int:
         log_path = str(Path(args.log_dir) / session_log_name(character.name, seed))
     session_log = SessionLog(log_path, fsync=bool(getattr(args, "log_fsync", False)))
     if not args.quiet:
-        session_log.listeners.append(lambda r: print(format_event(r), flush=True))
+        out = StdoutLines()  # a closed pipe silences the printing, never the robot
+        session_log.listeners.append(lambda r: out(format_event(r)))
     session = Session(
         character=character,
         body=body,

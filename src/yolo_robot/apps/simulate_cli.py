@@ -61,15 +61,64 @@ def register(sub: Any) -> None:
     p.add_argument("--shapes-model", default=None, help="a shape model made by 'shapes train'")
     p.set_defaults(func=cmd_simulate)
 
-    c = sub.add_parser("characters", help="list the shipped characters")
+    c = sub.add_parser(
+        "characters",
+        help="list the shipped characters",
+        description="List the characters that come with yolo-robot, one a line: the name "
+        "to give to --character, and what the character is like.",
+    )
     c.set_defaults(func=cmd_characters)
 
-    k = sub.add_parser("check", help="validate a character file (exit 0 when valid)")
-    k.add_argument("file")
+    k = sub.add_parser(
+        "check",
+        help="validate a character (exit 0 when valid)",
+        description="Load a character as a session would and list every problem it has, "
+        "each naming the file and the field. Exit 0 when it is valid, 1 when not.",
+    )
+    k.add_argument(
+        "file",
+        metavar="CHARACTER",
+        help="a character file (.toml), or the name of a shipped one (e.g. mickey)",
+    )
     k.set_defaults(func=cmd_check)
 
-    s = sub.add_parser("scenarios", help="list the shipped scenarios")
+    s = sub.add_parser(
+        "scenarios",
+        help="list the shipped scenarios",
+        description="List the scripted children that come with yolo-robot, one a line: "
+        "the name to give to 'simulate --scenario', and what the child does.",
+    )
     s.set_defaults(func=cmd_scenarios)
+
+
+class StdoutLines:
+    """Prints event lines; when the reader goes away (``| head``) it stops printing quietly.
+
+    A ``BrokenPipeError`` inside a log listener would otherwise cost the listener with a
+    warning; here stdout is pointed at the null device instead, the session (and its log)
+    goes on to its end, and ``closed`` tells the command to exit as Unix tools do.
+    """
+
+    def __init__(self) -> None:
+        self.closed = False
+
+    def __call__(self, line: str) -> None:
+        if self.closed:
+            return
+        try:
+            print(line, flush=True)
+        except BrokenPipeError:
+            self.closed = True
+            silence_stdout()
+
+
+def silence_stdout() -> None:
+    """Point stdout at the null device (what is still buffered goes nowhere, quietly)."""
+    import os
+
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())
+    os.close(devnull)
 
 
 def cmd_characters(args: argparse.Namespace) -> int:
@@ -91,11 +140,15 @@ def cmd_scenarios(args: argparse.Namespace) -> int:
 
 
 def cmd_check(args: argparse.Namespace) -> int:
-    from yolo_robot.characters import load_character
+    from yolo_robot.characters import find_character, load_character
     from yolo_robot.errors import CharacterError
 
+    path = Path(args.file)
     try:
-        ch = load_character(args.file)
+        if path.suffix != ".toml" and not path.exists():
+            ch = find_character(args.file)  # a shipped name, as 'simulate -c mickey' takes
+        else:
+            ch = load_character(args.file, label=args.file)
     except CharacterError as exc:
         print(exc, file=sys.stderr)
         print(f"{len(exc.problems)} problem(s); the character was not loaded.", file=sys.stderr)
@@ -134,8 +187,9 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     if args.log is None and log_dir:
         args.log = str(Path(log_dir) / session_log_name(character.name, seed))
     log = SessionLog(args.log, fsync=bool(getattr(args, "log_fsync", False)))
+    out = StdoutLines()
     if not args.quiet:
-        log.listeners.append(EventPrinter(lambda line: print(line, flush=True)))
+        log.listeners.append(EventPrinter(out))
     story = character.creativity.total_seconds
     session = Session(
         character=character,
@@ -156,6 +210,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         flush=True,
     )
     result = session.run()
+    if out.closed:
+        raise BrokenPipeError  # the reader left (``| head``): the CLI exits quietly
     print(
         f"session ended: {result.reason} after {result.seconds:.2f} s of session time, "
         f"{result.ticks} ticks, {result.events} events"

@@ -329,16 +329,18 @@ def load_characters_text(text: str, source: str = "<character>") -> Character:
     return character_from_mapping(data, source)
 
 
-def load_character(path: str | Path) -> Character:
-    """A character from a TOML file, validated; errors name the file."""
+def load_character(path: str | Path, *, label: str | None = None) -> Character:
+    """A character from a TOML file, validated; errors name the file (its name, or
+    ``label``: ``yolo-robot check`` names the path as the user typed it)."""
     p = Path(path)
+    name = p.name if label is None else label
     try:
         text = p.read_text(encoding="utf-8")
     except OSError as exc:
-        raise CharacterError(p.name, [f"cannot read file: {exc.strerror or exc}"]) from None
+        raise CharacterError(name, [f"cannot read file: {exc.strerror or exc}"]) from None
     except UnicodeDecodeError:
-        raise CharacterError(p.name, ["not a UTF-8 text file"]) from None
-    return load_characters_text(text, p.name)
+        raise CharacterError(name, ["not a UTF-8 text file"]) from None
+    return load_characters_text(text, name)
 
 
 def _shipped() -> dict[str, resources.abc.Traversable]:
