@@ -68,13 +68,23 @@ def test_tutorial_file_is_the_sum_of_its_parts_and_checks(
     assert "valid" in capsys.readouterr().out
 
 
-def test_tutorial_python_runs_and_equals_the_file(tmp_path: Path) -> None:
+def test_tutorial_python_runs_and_equals_the_file(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """pirate.py is written as the page says; each later block runs on its own, as a
+    second script beside it would (so each must import what it uses)."""
     (complete,) = [b for b in blocks("tutorial.md", "toml") if b.startswith("# file:")]
     (tmp_path / "pirate.toml").write_text(complete, encoding="utf-8")
+    script, *others = blocks("tutorial.md", "python")
+    assert script.startswith("# file: pirate.py")
+    (tmp_path / "pirate.py").write_text(script, encoding="utf-8")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.delitem(sys.modules, "pirate", raising=False)
     namespace: dict[str, Any] = {"__name__": "tutorial"}
     with inside(tmp_path):
-        for code in blocks("tutorial.md", "python"):
-            exec(compile(code, "tutorial.md", "exec"), namespace)
+        exec(compile(script, "pirate.py", "exec"), namespace)
+        for code in others:
+            exec(compile(code, "tutorial.md", "exec"), {"__name__": "tutorial"})
         assert same_character(namespace["pirate"], load_character("pirate.toml"))
     ran = namespace["simulate"](namespace["pirate"], "football", seed=1)
     echoes = [
