@@ -14,8 +14,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from yolo_robot.events import Event, EventType
 from yolo_robot.log import SessionLog
-from yolo_robot.planner import Event
 
 
 def per_event(folder: Path, n: int, fsync: bool) -> list[float]:
@@ -24,7 +24,7 @@ def per_event(folder: Path, n: int, fsync: bool) -> list[float]:
         log = SessionLog(Path(d) / "bench.jsonl", fsync=fsync)
         log.keep = False
         log.open()
-        event = Event(1.0, "touch_end", {"duration": 0.5})
+        event = Event(1.0, EventType.TOUCH_END, {"duration": 0.5})
         times = []
         for _ in range(n):
             t0 = time.perf_counter()

@@ -28,24 +28,12 @@ from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any, overload
 
-from yolo_robot.planner import Event
+from yolo_robot.events import Event, EventType
 
 __all__ = ["HOOK_EVENTS", "Hook", "HookEvent", "Hooks"]
 
-#: The event types a hook can be registered for (the session log's event types).
-HOOK_EVENTS: tuple[str, ...] = (
-    "session_start",
-    "sync",
-    "touch_start",
-    "touch_end",
-    "shape",
-    "phase",
-    "behavior_start",
-    "behavior_end",
-    "story_end",
-    "session_end",
-    "error",
-)
+#: The event types a hook can be registered for: every type the session log has.
+HOOK_EVENTS: tuple[str, ...] = tuple(EventType)
 
 
 @dataclass(frozen=True)
@@ -81,7 +69,7 @@ class Hooks:
     """A registry of functions to call on session events."""
 
     strict: bool = False
-    _hooks: dict[str, list[Hook]] = field(default_factory=dict)
+    _hooks: dict[EventType, list[Hook]] = field(default_factory=dict)
 
     @overload
     def on(self, event_type: str) -> Callable[[Hook], Hook]: ...
@@ -89,41 +77,43 @@ class Hooks:
     def on(self, event_type: str, fn: Hook) -> Hook: ...
 
     def on(self, event_type: str, fn: Hook | None = None) -> Hook | Callable[[Hook], Hook]:
-        """Register ``fn`` for ``event_type``; without ``fn``, return a decorator."""
+        """Register ``fn`` for ``event_type`` (an :class:`EventType` or its log name);
+        without ``fn``, return a decorator."""
         if event_type not in HOOK_EVENTS:
             raise ValueError(f"{event_type!r} is not one of {', '.join(HOOK_EVENTS)}")
+        kind = EventType(event_type)
         if fn is None:
-            return lambda f: self._add(event_type, f)
-        return self._add(event_type, fn)
+            return lambda f: self._add(kind, f)
+        return self._add(kind, fn)
 
-    def _add(self, event_type: str, fn: Hook) -> Hook:
+    def _add(self, event_type: EventType, fn: Hook) -> Hook:
         self._hooks.setdefault(event_type, []).append(fn)
         return fn
 
     # Named decorators for the events study scripts use most (they read well in a script).
     def touch_start(self, fn: Hook) -> Hook:
         """Call ``fn`` when the child starts holding the robot."""
-        return self._add("touch_start", fn)
+        return self._add(EventType.TOUCH_START, fn)
 
     def touch_end(self, fn: Hook) -> Hook:
         """Call ``fn`` when the child lets go (``event["duration"]`` in seconds)."""
-        return self._add("touch_end", fn)
+        return self._add(EventType.TOUCH_END, fn)
 
     def shape_recognised(self, fn: Hook) -> Hook:
         """Call ``fn`` when a shape is recognised (``event["shape"]``, ``["confidence"]``)."""
-        return self._add("shape", fn)
+        return self._add(EventType.SHAPE, fn)
 
     def phase_change(self, fn: Hook) -> Hook:
         """Call ``fn`` when the story enters a phase (``event["phase"]``)."""
-        return self._add("phase", fn)
+        return self._add(EventType.PHASE, fn)
 
     def behavior_start(self, fn: Hook) -> Hook:
         """Call ``fn`` when a behaviour starts (``event["role"]``, ``event.behavior``)."""
-        return self._add("behavior_start", fn)
+        return self._add(EventType.BEHAVIOR_START, fn)
 
     def behavior_end(self, fn: Hook) -> Hook:
         """Call ``fn`` when a behaviour ends (``event["outcome"]``: completed/interrupted)."""
-        return self._add("behavior_end", fn)
+        return self._add(EventType.BEHAVIOR_END, fn)
 
     def __bool__(self) -> bool:
         return any(self._hooks.values())
@@ -145,6 +135,10 @@ class Hooks:
                 print(f"yolo-robot: hook {name} failed on {event.type}:", file=sys.stderr)
                 traceback.print_exc(file=sys.stderr)
                 errors.append(
-                    Event(event.t, "error", {"where": "hook", "hook": name, "message": repr(exc)})
+                    Event(
+                        event.t,
+                        EventType.ERROR,
+                        {"where": "hook", "hook": name, "message": repr(exc)},
+                    )
                 )
         return errors

@@ -21,7 +21,7 @@ from datetime import datetime
 from pathlib import Path
 from typing import IO, Any
 
-from yolo_robot.planner import Event
+from yolo_robot.events import Event, EventType
 
 __all__ = ["SCHEMA_VERSION", "SessionLog", "format_event", "read_log", "unique_path", "wall_now"]
 
@@ -176,31 +176,31 @@ def format_event(r: dict[str, Any]) -> str:
     t = r.get("t", 0.0)
     kind = r.get("type", "?")
     stamp = f"{int(t // 60):02d}:{t % 60:06.3f}"
-    if kind == "behavior_start":
+    if kind == EventType.BEHAVIOR_START:
         extra = ""
         if r.get("role") == "creativity":
             extra = f" ({r.get('technique')} of {r.get('shape')} → {r.get('answered_with')})"
         text = f"▶ {r.get('role')}: {r.get('name')}{extra}"
-    elif kind == "behavior_end":
+    elif kind == EventType.BEHAVIOR_END:
         text = f"■ {r.get('role')}: {r.get('name')} {r.get('outcome')}"
-    elif kind == "touch_start":
+    elif kind == EventType.TOUCH_START:
         text = "✋ touch"
-    elif kind == "touch_end":
+    elif kind == EventType.TOUCH_END:
         text = f"✋ release after {r.get('duration', 0):.2f} s"
-    elif kind == "shape":
+    elif kind == EventType.SHAPE:
         text = f"◆ shape {r.get('shape')} ({r.get('confidence', 0):.2f}, {r.get('window')})"
-    elif kind == "phase":
+    elif kind == EventType.PHASE:
         text = f"— phase {r.get('phase')} —"
-    elif kind == "session_start":
+    elif kind == EventType.SESSION_START:
         text = (
             f"session start: {r.get('character')} ({r.get('character_source')}), seed "
             f"{r.get('seed')}, {r.get('clock')} clock at {r.get('rate')} Hz, body {r.get('body')}"
         )
-    elif kind == "session_end":
+    elif kind == EventType.SESSION_END:
         text = f"session end: {r.get('reason')}"
-    elif kind == "story_end":
+    elif kind == EventType.STORY_END:
         text = "— the story ends —"
-    elif kind == "sync":
+    elif kind == EventType.SYNC:
         flashes = r.get("flashes") or []
         text = f"✦ sync flashes ({r.get('which')}): {len(flashes)}"
     else:
@@ -223,7 +223,7 @@ class EventPrinter:
         held, self._held = self._held, None
         if held is not None:
             restart = (
-                r.get("type") == "behavior_start"
+                r.get("type") == EventType.BEHAVIOR_START
                 and r.get("role") == "idle"
                 and r.get("t") == held.get("t")
             )
@@ -231,7 +231,7 @@ class EventPrinter:
                 return
             self.write(format_event(held))
         idle_done = r.get("role") == "idle" and r.get("outcome") == "completed"
-        if r.get("type") == "behavior_end" and idle_done:
+        if r.get("type") == EventType.BEHAVIOR_END and idle_done:
             self._held = r
             return
         self.write(format_event(r))

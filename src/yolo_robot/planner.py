@@ -24,31 +24,16 @@ from yolo_robot.behaviors import STILL, Behavior, Motion, StartContext
 from yolo_robot.characters.model import Character
 from yolo_robot.color import OFF, LightState
 from yolo_robot.errors import CharacterError
+from yolo_robot.events import Event, EventType
 from yolo_robot.shapes.base import Point, Recognition, Recognizer
 from yolo_robot.vocab import Phase, Role, Shape, Technique
 
-__all__ = ["Decision", "Event", "Planner", "Run", "Sensors"]
+__all__ = ["ActiveBehavior", "Decision", "Planner", "Sensors"]
 
 #: Seconds of motion in one recognition window while the robot is held (spec §5).
 WINDOW_SECONDS = 3.0
 #: Fewer distinct positions than this is too little motion to classify.
 MIN_WINDOW_POINTS = 8
-
-
-@dataclass(frozen=True, slots=True)
-class Event:
-    """One thing that happened, at session time ``t``, with its fields (the log schema)."""
-
-    t: float
-    type: str
-    fields: dict[str, Any] = field(default_factory=dict)
-    #: The event this one reacts to; the log writes its sequence number as ``cause``.
-    cause: Event | None = field(default=None, compare=False, repr=False)
-    #: For ``behavior_start``: the behaviour itself (for hooks; not logged).
-    behavior: Behavior | None = field(default=None, compare=False, repr=False)
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"t": round(self.t, 6), "type": self.type, **self.fields}
 
 
 @dataclass(frozen=True, slots=True)
@@ -60,7 +45,7 @@ class Sensors:
 
 
 @dataclass
-class Run:
+class ActiveBehavior:
     """A behaviour that has started: when, why, and from what the lights showed."""
 
     id: int
@@ -106,7 +91,7 @@ class Planner:
         self.recognizer = recognizer
         self.rng = rng or random.Random(0)
         self.window_seconds = window_seconds
-        self.current: Run | None = None
+        self.current: ActiveBehavior | None = None
         self.light: LightState = OFF
         self.shape: Shape = Shape.NONE
         self.phase: Phase = Phase.NONE
@@ -154,7 +139,7 @@ class Planner:
         events, self._events = tuple(self._events), []
         return Decision(self.light, motion, events, self.ended)
 
-    def _emit(self, now: float, type_: str, **fields: Any) -> Event:
+    def _emit(self, now: float, type_: EventType, **fields: Any) -> Event:
         event = Event(now, type_, fields)
         self._events.append(event)
         return event
@@ -165,7 +150,7 @@ class Planner:
         flashes = getattr(self.sync, "flashes", ())
         ev = self._emit(
             now,
-            "sync",
+            EventType.SYNC,
             which=which,
             name=self.sync.name,
             flashes=[[round(now + a, 6), round(now + b, 6)] for a, b in flashes],
@@ -184,12 +169,12 @@ class Planner:
         if behavior.is_empty:
             return None
         ctx = StartContext(light=self.light, path=self.last_path)
-        run = Run(self._next_id, behavior, role, now, ctx, info)
+        run = ActiveBehavior(self._next_id, behavior, role, now, ctx, info)
         self._next_id += 1
         self.current = run
         event = Event(
             now,
-            "behavior_start",
+            EventType.BEHAVIOR_START,
             {
                 "name": behavior.name,
                 "role": role.value,
@@ -213,7 +198,7 @@ class Planner:
         self.current = None
         self._last_end_ev = self._emit(
             now,
-            "behavior_end",
+            EventType.BEHAVIOR_END,
             name=run.behavior.name,
             role=run.role.value,
             id=run.id,
@@ -258,7 +243,7 @@ class Planner:
         if sensors.touched and not self.held:
             self.held = True
             self._touch_start = now
-            self._touch_start_ev = self._emit(now, "touch_start")
+            self._touch_start_ev = self._emit(now, EventType.TOUCH_START)
             self._pos = (0, 0)
             self._window = [(0.0, 0.0)]
             self._touch_path = [(0.0, 0.0)]
@@ -302,13 +287,13 @@ class Planner:
                 raise TypeError(f"the recogniser answered {result!r}, not a Recognition")
             confidence = float(result.confidence)
         except Exception as exc:  # noqa: BLE001 - a recogniser fault must not stop the robot
-            self._emit(now, "error", where="recognizer", message=repr(exc))
+            self._emit(now, EventType.ERROR, where="recognizer", message=repr(exc))
             return
         if shape is not Shape.NONE:
             self.shape = shape
             self._emit(
                 now,
-                "shape",
+                EventType.SHAPE,
                 shape=shape.value,
                 confidence=round(confidence, 4),
                 window=window,
@@ -319,7 +304,7 @@ class Planner:
     def _release(self, now: float) -> None:
         self.held = False
         duration = now - self._touch_start
-        self._touch_end_ev = self._emit(now, "touch_end", duration=round(duration, 6))
+        self._touch_end_ev = self._emit(now, EventType.TOUCH_END, duration=round(duration, 6))
         if self.current is not None and self.current.role is Role.PUPPETEER:
             self._end(now, "interrupted")
         self.last_path = tuple(self._touch_path)
@@ -353,7 +338,7 @@ class Planner:
     # -- story arc ------------------------------------------------------------------------
     def _set_phase(self, now: float, phase: Phase) -> None:
         self.phase = phase
-        self._emit(now, "phase", phase=phase.value)
+        self._emit(now, EventType.PHASE, phase=phase.value)
 
     def story_time(self, now: float) -> float:
         return 0.0 if self.story_start is None else now - self.story_start
@@ -366,7 +351,7 @@ class Planner:
             self.ending = True
             self._pending_response = False
             self._story_end_ev = self._emit(
-                now, "story_end", story_seconds=round(self.story_time(now), 6)
+                now, EventType.STORY_END, story_seconds=round(self.story_time(now), 6)
             )
             self._end(now, "interrupted")
             self._start(

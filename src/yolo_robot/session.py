@@ -29,9 +29,10 @@ from yolo_robot.body.kinematics import WheelCommand, wheel_command
 from yolo_robot.characters.model import Character
 from yolo_robot.clock import Clock, VirtualClock
 from yolo_robot.color import LightState
+from yolo_robot.events import Event, EventType
 from yolo_robot.hooks import Hooks
 from yolo_robot.log import SCHEMA_VERSION, SessionLog
-from yolo_robot.planner import Decision, Event, Planner, Sensors
+from yolo_robot.planner import Decision, Planner, Sensors
 from yolo_robot.shapes.base import Recognizer
 
 __all__ = ["DEFAULT_RATE", "Session", "SessionResult", "TimingStats", "new_session_id"]
@@ -141,7 +142,7 @@ class Session:
     def _start_event(self) -> Event:
         return Event(
             0.0,
-            "session_start",
+            EventType.SESSION_START,
             {
                 "schema_version": SCHEMA_VERSION,
                 "session_id": self.session_id,
@@ -253,7 +254,7 @@ class Session:
             self._write(
                 Event(
                     self.now,
-                    "session_end",
+                    EventType.SESSION_END,
                     {
                         "reason": reason,
                         "ticks": self.ticks,

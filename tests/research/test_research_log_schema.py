@@ -11,8 +11,8 @@ from pathlib import Path
 import pytest
 
 from tests.research.research_helpers import run_session
+from yolo_robot.events import Event, EventType
 from yolo_robot.log import SCHEMA_VERSION, SessionLog, read_log
-from yolo_robot.planner import Event
 from yolo_robot.research.model import load_session
 from yolo_robot.research.study import StudyError, StudyInfo
 
@@ -119,10 +119,12 @@ def test_logs_are_never_overwritten(tmp_path: Path) -> None:
 def test_cause_only_for_written_events(tmp_path: Path) -> None:
     log = SessionLog(tmp_path / "x.jsonl", wall_clock=lambda: "2026-01-01T00:00:00.000+01:00")
     log.open()
-    a = Event(0.0, "touch_end", {"duration": 2.0})
+    a = Event(0.0, EventType.TOUCH_END, {"duration": 2.0})
     log.write(a)
-    rec = log.write(Event(0.5, "behavior_start", {"id": 1}, cause=a))
-    orphan = log.write(Event(0.6, "behavior_start", {"id": 2}, cause=Event(0.0, "x")))
+    rec = log.write(Event(0.5, EventType.BEHAVIOR_START, {"id": 1}, cause=a))
+    orphan = log.write(
+        Event(0.6, EventType.BEHAVIOR_START, {"id": 2}, cause=Event(0.0, EventType.ERROR))
+    )
     log.close()
     assert rec["cause"] == 0 and "cause" not in orphan
     assert rec["wall"] == "2026-01-01T00:00:00.000+01:00"

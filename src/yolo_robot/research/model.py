@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from yolo_robot.events import EventType
 from yolo_robot.log import read_log
 
 __all__ = [
@@ -122,7 +123,7 @@ def session_from_records(
     """Derive the tiers from events, in the order they were logged."""
     header: dict[str, Any] = {}
     for r in records:
-        if r.get("type") == "session_start":
+        if r.get("type") == EventType.SESSION_START:
             header = dict(r)
             break
     by_seq = {r["seq"]: r for r in records if isinstance(r.get("seq"), int)}
@@ -137,22 +138,22 @@ def session_from_records(
     for r in records:
         kind = r.get("type")
         t = _num(r.get("t"))
-        if kind == "phase":
+        if kind == EventType.PHASE:
             if phase != "none":
                 out.append(Interval("phase", phase_start, t - phase_start, phase))
             phase, phase_start = str(r.get("phase")), t
-        elif kind == "story_end":
+        elif kind == EventType.STORY_END:
             if phase != "none":
                 out.append(Interval("phase", phase_start, t - phase_start, phase))
             phase = "none"
-        elif kind == "touch_start":
+        elif kind == EventType.TOUCH_START:
             touch_start = t
-        elif kind == "touch_end":
+        elif kind == EventType.TOUCH_END:
             start = touch_start if touch_start is not None else t - _num(r.get("duration"))
             out.append(Interval("touch", start, t - start, "touch"))
             touch_start = None
             last_touch_end = r
-        elif kind == "shape":
+        elif kind == EventType.SHAPE:
             since = _num(r.get("window_start"), -1.0)
             if since < 0:
                 since = t - _WINDOW_SECONDS
@@ -168,7 +169,7 @@ def session_from_records(
                     detail={"confidence": r.get("confidence"), "window": r.get("window")},
                 )
             )
-        elif kind == "sync":
+        elif kind == EventType.SYNC:
             for i, pair in enumerate(r.get("flashes") or [], start=1):
                 on, off = _num(pair[0]), _num(pair[1])
                 out.append(
@@ -180,19 +181,19 @@ def session_from_records(
                         detail={"which": r.get("which"), "flash": i},
                     )
                 )
-        elif kind == "behavior_start":
+        elif kind == EventType.BEHAVIOR_START:
             latency: float | None = None
             cause = by_seq.get(r.get("cause")) if "cause" in r else None
             if cause is None and "cause" not in r and r.get("trigger") == "touch_end":
                 cause = last_touch_end  # schema 1: the latest release is the cause
-            if cause is not None and cause.get("type") == "touch_end":
+            if cause is not None and cause.get("type") == EventType.TOUCH_END:
                 latency = round(t - _num(cause.get("t")), 6)
             open_runs[r.get("id")] = (r, str(r.get("phase") or phase), latency)
-        elif kind == "behavior_end":
+        elif kind == EventType.BEHAVIOR_END:
             run = open_runs.pop(r.get("id"), None)
             if run is not None and run[0].get("role") != "sync":  # flashes are the sync tier
                 out.append(_behaviour(run, t, str(r.get("outcome"))))
-        elif kind == "session_end":
+        elif kind == EventType.SESSION_END:
             end_reason = str(r.get("reason"))
     for run in open_runs.values():
         if run[0].get("role") != "sync":

@@ -20,6 +20,8 @@ import xml.etree.ElementTree as ET
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 
+from yolo_robot.events import EventType
+
 __all__ = [
     "delete_participant",
     "find_sessions_by_participant",
@@ -47,7 +49,7 @@ def _header(log: Path) -> dict[str, object] | None:
         head = json.loads(first)
     except (OSError, ValueError):
         return None
-    if not isinstance(head, dict) or head.get("type") != "session_start":
+    if not isinstance(head, dict) or head.get("type") != EventType.SESSION_START:
         return None
     return head
 

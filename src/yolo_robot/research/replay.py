@@ -19,6 +19,7 @@ from typing import Any
 from yolo_robot.behaviors.base import Behavior, StartContext
 from yolo_robot.color import OFF, LightState
 from yolo_robot.errors import YoloError
+from yolo_robot.events import EventType
 from yolo_robot.log import read_log
 
 __all__ = ["ReplayFeed", "behaviour_from_parts", "replay", "replay_timed"]
@@ -132,13 +133,13 @@ class ReplayFeed:
         self.records.sort(key=lambda r: r["t"])  # stable: same-time events keep their order
         self.times: list[float] = [float(r["t"]) for r in self.records]
         self.end_time = self.times[-1] if self.times else 0.0
-        self.header = next((r for r in self.records if r["type"] == "session_start"), {})
+        self.header = next((r for r in self.records if r["type"] == EventType.SESSION_START), {})
         self.runs: list[_Run] = []
         light = OFF
         current: _Run | None = None
         for r in self.records:
             kind, t = r["type"], r["t"]
-            if kind == "behavior_start":
+            if kind == EventType.BEHAVIOR_START:
                 if current is not None:  # a start without an end: the old one stopped here
                     current.end = t
                     light = self._light(current, t)
@@ -147,12 +148,12 @@ class ReplayFeed:
                 end_out = beh.end_output(0.0, ctx).light if not beh.is_empty else None
                 current = _Run(t, None, r, beh, ctx, end_out or light)
                 self.runs.append(current)
-            elif kind == "behavior_end" and current is not None:
+            elif kind == EventType.BEHAVIOR_END and current is not None:
                 if r.get("id") in (None, current.record.get("id")):
                     current.end = t
                     light = current.end_light
                     current = None
-            elif kind == "session_end":
+            elif kind == EventType.SESSION_END:
                 light = OFF
         self._starts = [run.start for run in self.runs]
 
@@ -180,7 +181,7 @@ class ReplayFeed:
         light = OFF
         behaviour: dict[str, Any] | None = None
         i = bisect.bisect_right(self._starts, t) - 1
-        ended = self._last(t, ("session_end",)) is not None
+        ended = self._last(t, (EventType.SESSION_END,)) is not None
         if i >= 0:
             run = self.runs[i]
             running = (run.end is None and not ended) or (run.end is not None and t < run.end)
@@ -198,14 +199,14 @@ class ReplayFeed:
                 }
             elif not ended:
                 light = run.end_light
-        touch = self._last(t, ("touch_start", "touch_end"))
-        phase = self._last(t, ("phase",))
-        shape = self._last(t, ("shape",))
-        story_start = next((r["t"] for r in self.records if r["type"] == "phase"), None)
+        touch = self._last(t, (EventType.TOUCH_START, EventType.TOUCH_END))
+        phase = self._last(t, (EventType.PHASE,))
+        shape = self._last(t, (EventType.SHAPE,))
+        story_start = next((r["t"] for r in self.records if r["type"] == EventType.PHASE), None)
         story_time = 0.0 if story_start is None else max(0.0, t - story_start)
         return {
             "t": round(t, 4),
-            "held": touch is not None and touch["type"] == "touch_start",
+            "held": touch is not None and touch["type"] == EventType.TOUCH_START,
             "light": {
                 "color": light.color.hex(),
                 "brightness": round(light.brightness, 1),

@@ -31,6 +31,7 @@ from yolo_robot.characters import Character, find_character, list_characters
 from yolo_robot.characters.loader import load_characters_text
 from yolo_robot.clock import AdjustableClock, Clock, RealClock
 from yolo_robot.errors import CharacterError, YoloError
+from yolo_robot.events import EventType
 from yolo_robot.log import SessionLog, format_event
 from yolo_robot.planner import Decision
 from yolo_robot.session import DEFAULT_RATE, Session, new_session_id
@@ -470,7 +471,7 @@ class PanelController:
 
     # -- publication (session thread) -------------------------------------------------------
     def _on_event(self, record: dict[str, Any]) -> None:
-        if record.get("type") == "shape":
+        if record.get("type") == EventType.SHAPE:
             self._last_shape = {
                 "shape": record.get("shape"),
                 "confidence": record.get("confidence"),

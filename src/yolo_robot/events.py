@@ -1,0 +1,51 @@
+"""What happens in a session, as data: the event types of the log and the ``Event`` record.
+
+One list of event types (:class:`EventType`) serves the planner and the session that emit
+them, the log that writes them, the hooks that react to them, the web panel that streams
+them and the research tools that read logs back. Its values are the log schema's ``type``
+strings (docs/log-schema.md), so ``EventType.TOUCH_START == "touch_start"`` and a record
+read back from a file compares equal to the enum member.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from enum import StrEnum
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from yolo_robot.behaviors.base import Behavior
+
+__all__ = ["Event", "EventType"]
+
+
+class EventType(StrEnum):
+    """The ``type`` of a session-log event (the log schema spells them, so do these)."""
+
+    SESSION_START = "session_start"
+    SYNC = "sync"
+    TOUCH_START = "touch_start"
+    TOUCH_END = "touch_end"
+    SHAPE = "shape"
+    PHASE = "phase"
+    BEHAVIOR_START = "behavior_start"
+    BEHAVIOR_END = "behavior_end"
+    STORY_END = "story_end"
+    SESSION_END = "session_end"
+    ERROR = "error"
+
+
+@dataclass(frozen=True, slots=True)
+class Event:
+    """One thing that happened, at session time ``t``, with its fields (the log schema)."""
+
+    t: float
+    type: EventType
+    fields: dict[str, Any] = field(default_factory=dict)
+    #: The event this one reacts to; the log writes its sequence number as ``cause``.
+    cause: Event | None = field(default=None, compare=False, repr=False)
+    #: For ``behavior_start``: the behaviour itself (for hooks; not logged).
+    behavior: Behavior | None = field(default=None, compare=False, repr=False)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"t": round(self.t, 6), "type": str(self.type), **self.fields}
