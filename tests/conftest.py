@@ -11,7 +11,7 @@ from typing import Any
 import pytest
 
 from yolo_robot.body.sim import SimBody, SimWorld
-from yolo_robot.characters import Character, find_character, load_characters_text
+from yolo_robot.characters import Character, find_character, load_character_text
 from yolo_robot.log import SessionLog
 from yolo_robot.scenario import Scenario, parse_scenario
 from yolo_robot.session import Session, SessionResult
@@ -86,7 +86,7 @@ def play(
 
 
 def character(text: str) -> Character:
-    return load_characters_text(text, "test.toml")
+    return load_character_text(text, "test.toml")
 
 
 def touches(*spans: tuple[float, float], shape: str | None = None) -> str:

@@ -18,7 +18,7 @@ from yolo_robot import (
     MOVEMENTS,
     LightState,
     StartContext,
-    load_characters_text,
+    load_character_text,
     register_light_kind,
     register_movement,
     simulate,
@@ -55,7 +55,7 @@ move = { shape = "triangle", speed = 60, direction = "forward", repetitions = 2,
 blink = { kind = "strobe", color = "yellow", brightness = "high", repetitions = 2, seconds = 3.0 }
 """
 
-spinner = load_characters_text(SPINNER, "spinner.toml")
+spinner = load_character_text(SPINNER, "spinner.toml")
 
 if __name__ == "__main__":
     ran = simulate(spinner, "football", seed=1, quiet=False)

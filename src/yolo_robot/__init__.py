@@ -44,9 +44,10 @@ from yolo_robot.characters import (
     find_character,
     list_characters,
     load_character,
+    load_character_text,
     load_characters_text,
 )
-from yolo_robot.characters.builder import (
+from yolo_robot.characters.serialize import (
     character_data,
     character_to_toml,
     every,
@@ -62,7 +63,7 @@ from yolo_robot.errors import (
     YoloError,
 )
 from yolo_robot.hooks import HOOK_EVENTS, HookEvent, Hooks
-from yolo_robot.runner import Interaction, Simulation, interact, simulate
+from yolo_robot.launch import Interaction, Simulation, interact, simulate
 from yolo_robot.scenario import Scenario, find_scenario, load_scenario
 from yolo_robot.session import Session
 from yolo_robot.vocab import Direction, Phase, Role, Shape, Technique
@@ -113,6 +114,7 @@ __all__ = [
     "interact",
     "list_characters",
     "load_character",
+    "load_character_text",
     "load_characters_text",
     "load_scenario",
     "register_light_kind",

@@ -704,9 +704,9 @@ class Agent:
 
         Blocks until the story ends or Ctrl-C, then the lights are off; the body, clock
         and simulated child come from the ``YOLO_ROBOT_*`` environment variables
-        (``yolo_robot.runner``). Returns the session's result.
+        (``yolo_robot.launch``). Returns the session's result.
         """
-        from yolo_robot.runner import interact
+        from yolo_robot.launch import interact
 
         social = socialProfile if socialProfile is not None else personalityProfile
         character = self.character(generalProfile, social, creativityProfile)

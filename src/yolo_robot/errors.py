@@ -2,7 +2,10 @@
 
 Every error the package raises derives from :class:`YoloError`, so callers can catch the
 project's failures in one place; each leaf also derives from the builtin that describes it
-best (gpiozero's pattern), so generic ``except ValueError`` code keeps working.
+best (gpiozero's pattern), so generic ``except ValueError`` code keeps working. They are
+all declared here, the errors of the apps and the research tools too, so the whole family
+can be read in one place; the modules that raise them re-export them under their old
+names (``yolo_robot.shapes.model.ModelError`` is this module's ``ModelError``).
 """
 
 from __future__ import annotations
@@ -13,9 +16,15 @@ __all__ = [
     "BehaviorError",
     "CharacterError",
     "ConfigError",
+    "ExportError",
     "HardwareError",
     "InputFileError",
+    "ModelError",
+    "PanelError",
+    "ProtocolError",
     "ScenarioError",
+    "ServiceError",
+    "StudyError",
     "TraceError",
     "YoloError",
 ]
@@ -61,3 +70,31 @@ class BehaviorError(YoloError, ValueError):
 
 class HardwareError(YoloError, OSError):
     """The robot's hardware is missing or failed."""
+
+
+class ModelError(YoloError, ValueError):
+    """A shape model file is missing, unreadable or not a model of this version."""
+
+
+class ExportError(YoloError, ValueError):
+    """An export cannot be written as asked (e.g. it would replace an existing file)."""
+
+
+class StudyError(YoloError, ValueError):
+    """A study option is not acceptable (e.g. a participant id that looks like a name)."""
+
+
+class PanelError(YoloError, ValueError):
+    """A request from the page that cannot be done; its message goes back to the page."""
+
+
+class ProtocolError(YoloError, ValueError):
+    """A message that is not one the page may send (``request``: its type, when known)."""
+
+    def __init__(self, message: str, request: str | None = None) -> None:
+        super().__init__(message)
+        self.request = request
+
+
+class ServiceError(YoloError, OSError):
+    """The service could not be installed or removed."""

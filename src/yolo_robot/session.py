@@ -25,12 +25,12 @@ from typing import Any
 from yolo_robot import __version__
 from yolo_robot.behaviors import STILL, Behavior
 from yolo_robot.body.base import Body
-from yolo_robot.body.kinematics import WheelCommand, wheel_command
 from yolo_robot.characters.model import Character
 from yolo_robot.clock import Clock, VirtualClock
 from yolo_robot.color import LightState
 from yolo_robot.events import Event, EventType
 from yolo_robot.hooks import Hooks
+from yolo_robot.kinematics import WheelCommand, wheel_command
 from yolo_robot.log import SCHEMA_VERSION, SessionLog
 from yolo_robot.planner import Decision, Planner, Sensors
 from yolo_robot.shapes.base import Recognizer

@@ -15,7 +15,7 @@ from typing import Any
 
 import pytest
 
-from yolo_robot import LIGHT_KINDS, MOVEMENTS, load_character, load_characters_text, same_character
+from yolo_robot import LIGHT_KINDS, MOVEMENTS, load_character, load_character_text, same_character
 from yolo_robot.apps.cli import main as cli
 
 REPO = Path(__file__).resolve().parents[2]
@@ -60,7 +60,7 @@ def test_tutorial_file_is_the_sum_of_its_parts_and_checks(
     tomls = blocks("tutorial.md", "toml")
     (complete,) = [b for b in tomls if b.startswith("# file: pirate.toml")]
     parts = "\n".join(b for b in tomls if not b.startswith("# file:"))
-    assert same_character(load_characters_text(parts), load_characters_text(complete))
+    assert same_character(load_character_text(parts), load_character_text(complete))
     (tmp_path / "pirate.toml").write_text(complete, encoding="utf-8")
     with inside(tmp_path):
         assert cli(["check", "pirate.toml"]) == 0

@@ -29,7 +29,7 @@ from yolo_robot import (
     StartContext,
     Technique,
     every,
-    load_characters_text,
+    load_character_text,
     simulate,
 )
 from yolo_robot.behaviors.echo import STEPS, _resample, echo_path, shape_distance, smooth_path
@@ -155,7 +155,7 @@ def test_one_repetition_has_steps_vectors_and_reverse_goes_back() -> None:
 
 
 def test_echo_in_a_character_file() -> None:
-    ch = load_characters_text(
+    ch = load_character_text(
         """
 name = "Parrot"
 

@@ -26,7 +26,7 @@ from yolo_robot import (
     every,
     find_character,
     list_characters,
-    load_characters_text,
+    load_character_text,
     same_character,
     simulate,
 )
@@ -73,7 +73,7 @@ def test_a_difference_is_seen() -> None:
 def test_every_shipped_character_round_trips_through_python(name: str) -> None:
     shipped = find_character(name)
     text = character_to_toml(shipped)
-    again = load_characters_text(text, f"{name}-again.toml")
+    again = load_character_text(text, f"{name}-again.toml")
     assert same_character(again, shipped)
     assert again.name == shipped.name
 
@@ -90,7 +90,7 @@ def test_building_reads_like_the_file() -> None:
             rising_action=PhaseProfile(1.0, Technique.MIRROR, every(answer)),
         ),
     )
-    from_file = load_characters_text(
+    from_file = load_character_text(
         """
 name = "Carrot"
 [general.hello]
@@ -131,7 +131,7 @@ def test_a_new_movement_and_light_kind_reach_files_planner_and_simulator() -> No
         gap = abs(trail[-1][0] - trail[0][0]) + abs(trail[-1][1] - trail[0][1])
         assert span > 0.1 and gap < 0.05 * span
         # and a file naming it now loads
-        ch = load_characters_text(
+        ch = load_character_text(
             '[general.idle]\nmove = { shape = "triangle", speed = 40 }\n'.replace(
                 "[general.idle]", 'name = "T"\n[general.idle]'
             )
@@ -155,8 +155,8 @@ def test_modern_examples_run(script: str, capsys: pytest.CaptureFixture[str]) ->
 
 def test_a_list_is_a_composed_behaviour_wherever_a_behaviour_goes() -> None:
     from yolo_robot import Blink, Character, GeneralProfile, Move, SocialProfile
-    from yolo_robot.characters.builder import every
     from yolo_robot.characters.model import CreativityProfile, PhaseProfile
+    from yolo_robot.characters.serialize import every
     from yolo_robot.errors import BehaviorError
     from yolo_robot.vocab import Shape
 

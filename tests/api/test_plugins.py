@@ -10,7 +10,7 @@ from collections.abc import Iterator, Sequence
 
 import pytest
 
-from yolo_robot import MOVEMENTS, StartContext, load_characters_text, plugins, register_movement
+from yolo_robot import MOVEMENTS, StartContext, load_character_text, plugins, register_movement
 
 
 @pytest.fixture
@@ -44,11 +44,11 @@ def fake_plugin(monkeypatch: pytest.MonkeyPatch) -> Iterator[types.ModuleType]:
 def test_a_plugin_kind_is_valid_in_files(
     fake_plugin: types.ModuleType, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    ch = load_characters_text('name = "H"\n[general.idle]\nmove = { shape = "hexagon" }\n')
+    ch = load_character_text('name = "H"\n[general.idle]\nmove = { shape = "hexagon" }\n')
     assert ch.general.idle.parts[0].shape == "hexagon"  # type: ignore[attr-defined]
     results = plugins.load_plugins()
     assert results["hexagon"] == "ok"
     assert results["broken"].startswith("RuntimeError")
     assert "half-installed" in capsys.readouterr().err  # said once, then skipped
-    load_characters_text('name = "again"\n')
+    load_character_text('name = "again"\n')
     assert "half-installed" not in capsys.readouterr().err

@@ -8,7 +8,7 @@ from typing import Any
 
 import pytest
 
-from yolo_robot import compat, runner
+from yolo_robot import compat, launch
 from yolo_robot.behaviors import Blink, Composed, Move, StartContext
 from yolo_robot.color import Color as EngineColor
 from yolo_robot.color import LightState
@@ -183,7 +183,7 @@ def test_presets_and_defaults() -> None:
 # -- the environment ---------------------------------------------------------------------
 def test_environment_is_checked_all_at_once() -> None:
     with pytest.raises(ConfigError) as err:
-        runner.select(
+        launch.env_settings(
             {"YOLO_ROBOT_BODY": "mars", "YOLO_ROBOT_CLOCK": "fast", "YOLO_ROBOT_SEED": "x"}
         )
     assert len(err.value.problems) == 3
@@ -192,28 +192,30 @@ def test_environment_is_checked_all_at_once() -> None:
 def test_without_hardware_it_says_so_once_and_simulates(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
-    monkeypatch.setattr(runner, "_pi_module", lambda: None)
+    monkeypatch.setattr(launch, "_pi_module", lambda: None)
     said: list[str] = []
-    sel = runner.select({}, said.append)
+    sel = launch.env_settings({}, said.append)
     assert (sel.body, sel.clock, sel.scenario) == ("sim", "virtual", "football")
     assert len(said) == 1 and "simulator" in said[0]
 
 
 def test_detected_hardware_selects_the_pi(monkeypatch: pytest.MonkeyPatch) -> None:
     fake = types.SimpleNamespace(detect=lambda: types.SimpleNamespace(ok=True))
-    monkeypatch.setattr(runner, "_pi_module", lambda: fake)
-    sel = runner.select({"YOLO_ROBOT_SCENARIO": "taps", "YOLO_ROBOT_SEED": "5"}, lambda s: None)
+    monkeypatch.setattr(launch, "_pi_module", lambda: fake)
+    sel = launch.env_settings(
+        {"YOLO_ROBOT_SCENARIO": "taps", "YOLO_ROBOT_SEED": "5"}, lambda s: None
+    )
     assert (sel.body, sel.clock, sel.scenario, sel.seed) == ("pi", "real", None, 5)
     with pytest.raises(ConfigError):
-        runner.select({"YOLO_ROBOT_CLOCK": "virtual"}, lambda s: None)
+        launch.env_settings({"YOLO_ROBOT_CLOCK": "virtual"}, lambda s: None)
 
 
 def test_asking_for_the_pi_without_its_drivers_is_an_error(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
-    monkeypatch.setattr(runner, "_pi_module", lambda: None)
+    monkeypatch.setattr(launch, "_pi_module", lambda: None)
     with pytest.raises(HardwareError, match="yolo-robot\\[pi\\]"):
-        runner._build_pi_body()
+        launch._build_pi_body()
 
 
 def test_the_pi_body_is_built_by_the_drivers(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -226,14 +228,14 @@ def test_the_pi_body_is_built_by_the_drivers(monkeypatch: pytest.MonkeyPatch) ->
         return FakeBody()
 
     monkeypatch.setattr(
-        runner, "_pi_module", lambda: types.SimpleNamespace(build_pi_body=build_pi_body)
+        launch, "_pi_module", lambda: types.SimpleNamespace(build_pi_body=build_pi_body)
     )
-    assert isinstance(runner._build_pi_body(), FakeBody) and len(built) == 1
+    assert isinstance(launch._build_pi_body(), FakeBody) and len(built) == 1
 
 
 def test_scripted_shapes_answer_with_the_latest_drag() -> None:
     now = [0.0]
-    shapes = runner.ScriptedShapes([(5.0, Shape.LOOPS), (1.0, Shape.SPIKES)], lambda: now[0])
+    shapes = launch.ScriptedShapes([(5.0, Shape.LOOPS), (1.0, Shape.SPIKES)], lambda: now[0])
     assert not shapes.classify([]).recognised
     now[0] = 2.0
     assert shapes.classify([]).shape is Shape.SPIKES

@@ -18,7 +18,7 @@ import pytest
 
 from tests.compat.compat_support import EXAMPLES, LONG_STORY, Ran
 from yolo_robot.characters import find_character
-from yolo_robot.characters.builder import character_data, same_character
+from yolo_robot.characters.serialize import character_data, same_character
 
 RED = [1.0, 0.0, 0.0]
 WHITE = [1.0, 1.0, 1.0]

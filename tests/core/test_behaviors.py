@@ -3,9 +3,9 @@ import math
 import pytest
 
 from yolo_robot.behaviors import NOTHING, Blink, Composed, Move, StartContext
-from yolo_robot.body.kinematics import wheel_command
 from yolo_robot.color import BLACK, WHITE, Color, LightState
 from yolo_robot.errors import BehaviorError, YoloError
+from yolo_robot.kinematics import wheel_command
 
 RED = Color(1, 0, 0)
 BLUE = Color(0, 0, 1)

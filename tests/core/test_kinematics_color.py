@@ -2,8 +2,8 @@ import math
 
 import pytest
 
-from yolo_robot.body.kinematics import STOP, body_velocity, clip_speed, wheel_command
 from yolo_robot.color import BLACK, Brightness, Color, LightState, parse_brightness
+from yolo_robot.kinematics import STOP, body_velocity, clip_speed, wheel_command
 
 
 def test_straight_drives_the_outer_wheels_against_each_other() -> None:

@@ -7,10 +7,10 @@ import tomllib
 
 import pytest
 
-from yolo_robot.body.kinematics import WheelCommand
 from yolo_robot.body.sim import SimBody, SimWorld
 from yolo_robot.characters import Character, list_characters
 from yolo_robot.color import BLACK, WHITE, Color, LightState
+from yolo_robot.kinematics import WheelCommand
 from yolo_robot.scenario import parse_scenario
 from yolo_robot.session import Session
 from yolo_robot.shapes.base import FixedRecognizer

@@ -11,11 +11,11 @@ import pytest
 from gpiozero import DigitalOutputDevice
 
 from yolo_robot.body.config import LightsConfig, RobotConfig
-from yolo_robot.body.kinematics import wheel_command
 from yolo_robot.body.pi import PiBody, build_pi_body, detect
 from yolo_robot.body.pi.fakes import FakeDeviceTree, FakePixels, motor_pins_zero
 from yolo_robot.color import Color, LightState
 from yolo_robot.errors import HardwareError
+from yolo_robot.kinematics import wheel_command
 
 
 def test_close_stops_motors_blanks_lights_releases_pins(

@@ -9,10 +9,10 @@ import pytest
 from gpiozero import DigitalOutputDevice
 
 from yolo_robot.body.config import RobotConfig, TouchConfig, WheelsConfig, parse_config
-from yolo_robot.body.kinematics import STOP, WheelCommand, wheel_command
 from yolo_robot.body.pi import GpioTouch, GpioWheels, PiBody
 from yolo_robot.body.pi.fakes import mock_wheel_pins, motor_pins_zero
 from yolo_robot.errors import HardwareError
+from yolo_robot.kinematics import STOP, WheelCommand, wheel_command
 
 # The movement paths of spec §3, written out here independently of the behaviours module.
 PATHS: dict[str, list[tuple[float, float]]] = {

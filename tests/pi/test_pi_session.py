@@ -12,11 +12,11 @@ from typing import Any
 import pytest
 
 from yolo_robot.behaviors.motion import MOVEMENTS, Move
-from yolo_robot.body.kinematics import wheel_command
 from yolo_robot.body.pi import PiBody, build_pi_body
 from yolo_robot.body.pi.fakes import FakeDeviceTree, FakePixels, mock_wheel_pins, motor_pins_zero
-from yolo_robot.characters.loader import load_characters_text
+from yolo_robot.characters.loader import load_character_text
 from yolo_robot.clock import VirtualClock
+from yolo_robot.kinematics import wheel_command
 from yolo_robot.planner import Decision
 from yolo_robot.session import Session
 
@@ -102,7 +102,7 @@ def run(
             extra(s)
 
     session = Session(
-        character=load_characters_text(text),
+        character=load_character_text(text),
         body=body,
         clock=VirtualClock(),
         seed=1,

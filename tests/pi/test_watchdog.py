@@ -7,10 +7,10 @@ import time
 from typing import Any
 
 from yolo_robot.body.fake import FakeWheels
-from yolo_robot.body.kinematics import STOP, wheel_command
 from yolo_robot.body.pi import PiBody
 from yolo_robot.body.pi.fakes import motor_pins_zero
 from yolo_robot.body.watchdog import WatchdogWheels
+from yolo_robot.kinematics import STOP, wheel_command
 
 GO = wheel_command(1, 0, 50)
 
@@ -79,8 +79,8 @@ def test_stop_gets_through_while_another_thread_holds_the_lock() -> None:
     import threading
 
     from yolo_robot.body.fake import FakeWheels
-    from yolo_robot.body.kinematics import wheel_command
     from yolo_robot.body.watchdog import WatchdogWheels
+    from yolo_robot.kinematics import wheel_command
 
     inner = FakeWheels()
     wd = WatchdogWheels(inner)

@@ -7,11 +7,11 @@ import random
 from collections.abc import Sequence
 from pathlib import Path
 
+from yolo_robot.behaviors.sync import SyncFlash
 from yolo_robot.body.sim import SimBody, SimWorld
 from yolo_robot.characters import find_character
 from yolo_robot.log import SessionLog
 from yolo_robot.research.study import StudyInfo
-from yolo_robot.research.sync import SyncFlash
 from yolo_robot.scenario import find_scenario
 from yolo_robot.session import Session
 from yolo_robot.shapes.base import Point, Recognition

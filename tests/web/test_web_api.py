@@ -16,7 +16,7 @@ from tests.web.web_support import BASE, WS_URL, LiveServer
 from yolo_robot.shapes.base import Point, Recognition
 from yolo_robot.vocab import Shape
 from yolo_robot.web.app import create_app
-from yolo_robot.web.controller import MAX_UPLOAD_BYTES, PanelController, behaviour_catalogue
+from yolo_robot.web.controller import MAX_UPLOAD_BYTES, PanelController, behavior_catalogue
 from yolo_robot.web.protocol import MAX_MESSAGE_BYTES
 
 GOOD_TOML = """
@@ -351,7 +351,7 @@ def test_recognised_shape_and_creativity_response_reach_the_page() -> None:
 def test_catalogue_skips_empty_behaviours() -> None:
     from yolo_robot.characters import find_character
 
-    cat = behaviour_catalogue(find_character("hello-world"))
+    cat = behavior_catalogue(find_character("hello-world"))
     assert list(cat) == ["hello"]
 
 

@@ -13,12 +13,12 @@ from tests.research.research_helpers import StubRecognizer
 from tests.web.web_support import WS_URL
 from yolo_robot.apps import web_cli
 from yolo_robot.apps.cli import main
+from yolo_robot.behaviors.sync import SyncFlash
 from yolo_robot.body.sim import SimBody, SimWorld
 from yolo_robot.characters import find_character
 from yolo_robot.log import SessionLog, read_log
 from yolo_robot.planner import Decision
 from yolo_robot.research.replay import ReplayFeed
-from yolo_robot.research.sync import SyncFlash
 from yolo_robot.scenario import find_scenario
 from yolo_robot.session import Session
 from yolo_robot.web.app import create_app

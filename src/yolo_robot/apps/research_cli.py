@@ -164,7 +164,7 @@ def study_info(args: argparse.Namespace) -> StudyInfo:
 
 def study_session_options(args: argparse.Namespace) -> dict[str, Any]:
     """Turn the study options into Session settings (see simulate_cli.SESSION_HOOKS)."""
-    from yolo_robot.research.sync import SyncFlash
+    from yolo_robot.behaviors.sync import SyncFlash
     from yolo_robot.session import new_session_id
 
     info = study_info(args)

@@ -16,9 +16,9 @@ from dataclasses import dataclass
 from typing import Protocol
 
 from yolo_robot.body.base import Body
-from yolo_robot.body.kinematics import WheelCommand
 from yolo_robot.color import Brightness, Color, LightState
 from yolo_robot.errors import HardwareError
+from yolo_robot.kinematics import WheelCommand
 
 __all__ = [
     "CheckResult",

@@ -16,7 +16,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from yolo_robot.errors import YoloError
+from yolo_robot.errors import ServiceError
 
 __all__ = [
     "UNIT_NAME",
@@ -32,10 +32,6 @@ UNIT_NAME = "yolo-robot.service"
 UNIT_DIR = Path("etc/systemd/system")
 
 Runner = Callable[[Sequence[str]], int]
-
-
-class ServiceError(YoloError, OSError):
-    """The service could not be installed or removed."""
 
 
 @dataclass(frozen=True, slots=True)

@@ -31,7 +31,7 @@ from functools import lru_cache
 
 from yolo_robot.behaviors.base import StartContext
 from yolo_robot.behaviors.motion import MOVEMENTS, register_movement
-from yolo_robot.body.kinematics import body_velocity, wheel_command
+from yolo_robot.kinematics import body_velocity, wheel_command
 
 __all__ = [
     "MIN_COUNTS",

@@ -12,8 +12,8 @@ import math
 from collections.abc import Callable, Sequence
 
 from yolo_robot.behaviors.base import STILL, Motion, Output, SimpleBehavior, StartContext
-from yolo_robot.body.kinematics import clip_speed
 from yolo_robot.errors import BehaviorError
+from yolo_robot.kinematics import clip_speed
 from yolo_robot.vocab import Direction
 
 __all__ = ["MOVEMENTS", "Move", "MovementPath", "register_movement"]

@@ -12,8 +12,8 @@ import contextlib
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 
-from yolo_robot.body.kinematics import STOP, WheelCommand
 from yolo_robot.color import OFF, LightState
+from yolo_robot.kinematics import STOP, WheelCommand
 
 __all__ = ["Body", "Lights", "OpticalSensor", "TouchSensor", "Wheels"]
 

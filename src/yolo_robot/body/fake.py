@@ -5,8 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from yolo_robot.body.base import Body, Lights, OpticalSensor, TouchSensor, Wheels
-from yolo_robot.body.kinematics import STOP, WheelCommand
 from yolo_robot.color import OFF, LightState
+from yolo_robot.kinematics import STOP, WheelCommand
 
 __all__ = ["FakeBody", "FakeLights", "FakeOptical", "FakeTouch", "FakeWheels"]
 

@@ -15,8 +15,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 from yolo_robot.body.base import Body, Lights, OpticalSensor, TouchSensor, Wheels
-from yolo_robot.body.kinematics import STOP, WheelCommand, body_velocity
 from yolo_robot.color import OFF, LightState
+from yolo_robot.kinematics import STOP, WheelCommand, body_velocity
 
 __all__ = [
     "COUNTS_PER_METRE",

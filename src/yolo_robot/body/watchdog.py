@@ -15,7 +15,7 @@ import time
 from collections.abc import Callable
 
 from yolo_robot.body.base import Wheels
-from yolo_robot.body.kinematics import WheelCommand
+from yolo_robot.kinematics import WheelCommand
 
 __all__ = ["WatchdogWheels"]
 

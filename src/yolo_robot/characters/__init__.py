@@ -5,6 +5,7 @@ from yolo_robot.characters.loader import (
     find_character,
     list_characters,
     load_character,
+    load_character_text,
     load_characters_text,
 )
 from yolo_robot.characters.model import (
@@ -25,5 +26,6 @@ __all__ = [
     "find_character",
     "list_characters",
     "load_character",
+    "load_character_text",
     "load_characters_text",
 ]

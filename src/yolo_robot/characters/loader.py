@@ -31,6 +31,7 @@ __all__ = [
     "find_character",
     "list_characters",
     "load_character",
+    "load_character_text",
     "load_characters_text",
 ]
 
@@ -320,13 +321,17 @@ def character_from_mapping(data: Mapping[str, Any], source: str = "<character>")
     return character
 
 
-def load_characters_text(text: str, source: str = "<character>") -> Character:
+def load_character_text(text: str, source: str = "<character>") -> Character:
     """A character from TOML text (an upload, a test), validated."""
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise CharacterError(source, [f"not valid TOML: {exc}"]) from None
     return character_from_mapping(data, source)
+
+
+#: The former name (it loads one character); kept for scripts written against it.
+load_characters_text = load_character_text
 
 
 def load_character(path: str | Path, *, label: str | None = None) -> Character:
@@ -340,7 +345,7 @@ def load_character(path: str | Path, *, label: str | None = None) -> Character:
         raise CharacterError(name, [f"cannot read file: {exc.strerror or exc}"]) from None
     except UnicodeDecodeError:
         raise CharacterError(name, ["not a UTF-8 text file"]) from None
-    return load_characters_text(text, name)
+    return load_character_text(text, name)
 
 
 def _shipped() -> dict[str, resources.abc.Traversable]:
@@ -359,7 +364,7 @@ def find_character(name_or_path: str | Path) -> Character:
     key = str(name_or_path).strip().lower().replace("_", "-").replace(" ", "-")
     if key in shipped:
         f = shipped[key]
-        return load_characters_text(f.read_text(encoding="utf-8"), f.name)
+        return load_character_text(f.read_text(encoding="utf-8"), f.name)
     p = Path(name_or_path)
     if p.suffix == ".toml" or p.exists():
         return load_character(p)

@@ -14,7 +14,7 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
-from yolo_robot.errors import YoloError
+from yolo_robot.errors import ExportError
 from yolo_robot.research.model import Interval, SessionData, VideoSync, load_session
 
 __all__ = [
@@ -47,10 +47,6 @@ CSV_COLUMNS: tuple[str, ...] = (
 #: The columns of a BORIS event file, in order (Status: START/STOP pairs, or POINT).
 BORIS_COLUMNS: tuple[str, ...] = ("Time", "Subject", "Behavior", "Modifiers", "Comment", "Status")
 _BORIS_STATUS = ("START", "STOP", "POINT")
-
-
-class ExportError(YoloError, ValueError):
-    """An export cannot be written as asked (e.g. it would replace an existing file)."""
 
 
 def _s(t: float) -> float:

@@ -192,12 +192,12 @@ def session_from_records(
         elif kind == EventType.BEHAVIOR_END:
             run = open_runs.pop(r.get("id"), None)
             if run is not None and run[0].get("role") != "sync":  # flashes are the sync tier
-                out.append(_behaviour(run, t, str(r.get("outcome"))))
+                out.append(_behavior(run, t, str(r.get("outcome"))))
         elif kind == EventType.SESSION_END:
             end_reason = str(r.get("reason"))
     for run in open_runs.values():
         if run[0].get("role") != "sync":
-            out.append(_behaviour(run, end_time, "unfinished"))
+            out.append(_behavior(run, end_time, "unfinished"))
     if touch_start is not None:
         out.append(Interval("touch", touch_start, end_time - touch_start, "touch"))
     if phase != "none":
@@ -206,7 +206,7 @@ def session_from_records(
     return SessionData(path, header, list(records), out, end_time, end_reason)
 
 
-def _behaviour(run: tuple[dict[str, Any], str, float | None], end: float, outcome: str) -> Interval:
+def _behavior(run: tuple[dict[str, Any], str, float | None], end: float, outcome: str) -> Interval:
     r, phase, latency = run
     onset = _num(r.get("t"))
     role = str(r.get("role") or "")

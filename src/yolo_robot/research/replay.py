@@ -22,7 +22,7 @@ from yolo_robot.errors import YoloError
 from yolo_robot.events import EventType
 from yolo_robot.log import read_log
 
-__all__ = ["ReplayFeed", "behaviour_from_parts", "replay", "replay_timed"]
+__all__ = ["ReplayFeed", "behavior_from_parts", "behaviour_from_parts", "replay", "replay_timed"]
 
 
 def replay_timed(
@@ -77,11 +77,11 @@ def _num(value: Any) -> float | None:
     return f if math.isfinite(f) else None
 
 
-def behaviour_from_parts(parts: Any) -> Behavior:
+def behavior_from_parts(parts: Any) -> Behavior:
     """The light side of a logged behaviour, rebuilt from its ``parts`` (blinks and sync
     flashes; movements and anything unknown leave the lights alone)."""
     from yolo_robot.behaviors import Blink, Composed
-    from yolo_robot.research.sync import SyncFlash
+    from yolo_robot.behaviors.sync import SyncFlash
 
     built: list[Behavior] = []
     for p in parts if isinstance(parts, list) else []:
@@ -106,12 +106,16 @@ def behaviour_from_parts(parts: Any) -> Behavior:
     return Composed(built)
 
 
+#: The former spelling, kept for scripts that import it.
+behaviour_from_parts = behavior_from_parts
+
+
 @dataclass
 class _Run:
     start: float
     end: float | None
     record: dict[str, Any]
-    behaviour: Behavior
+    behavior: Behavior
     ctx: StartContext
     end_light: LightState
 
@@ -143,7 +147,7 @@ class ReplayFeed:
                 if current is not None:  # a start without an end: the old one stopped here
                     current.end = t
                     light = self._light(current, t)
-                beh = behaviour_from_parts(r.get("parts"))
+                beh = behavior_from_parts(r.get("parts"))
                 ctx = StartContext(light=light)
                 end_out = beh.end_output(0.0, ctx).light if not beh.is_empty else None
                 current = _Run(t, None, r, beh, ctx, end_out or light)
@@ -159,9 +163,9 @@ class ReplayFeed:
 
     @staticmethod
     def _light(run: _Run, t: float) -> LightState:
-        if run.behaviour.is_empty:
+        if run.behavior.is_empty:
             return run.ctx.light
-        out = run.behaviour.sample(max(0.0, t - run.start), run.ctx).light
+        out = run.behavior.sample(max(0.0, t - run.start), run.ctx).light
         return out if out is not None else run.ctx.light
 
     def _last(self, t: float, kinds: tuple[str, ...]) -> dict[str, Any] | None:
@@ -179,7 +183,7 @@ class ReplayFeed:
     def state_at(self, t: float) -> dict[str, Any]:
         """The panel's view at session time ``t`` (the keys the page reads)."""
         light = OFF
-        behaviour: dict[str, Any] | None = None
+        behavior: dict[str, Any] | None = None
         i = bisect.bisect_right(self._starts, t) - 1
         ended = self._last(t, (EventType.SESSION_END,)) is not None
         if i >= 0:
@@ -188,8 +192,8 @@ class ReplayFeed:
             if running:
                 light = self._light(run, t)
                 r = run.record
-                seconds = run.behaviour.total_duration
-                behaviour = {
+                seconds = run.behavior.total_duration
+                behavior = {
                     "id": r.get("id"),
                     "name": r.get("name"),
                     "role": r.get("role"),
@@ -214,7 +218,7 @@ class ReplayFeed:
             },
             "phase": str(phase.get("phase")) if phase else "none",
             "story_time": round(story_time, 3),
-            "behavior": behaviour,
+            "behavior": behavior,
             "shape": None
             if shape is None
             else {"shape": shape.get("shape"), "confidence": shape.get("confidence")},

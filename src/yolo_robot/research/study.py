@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from yolo_robot.errors import YoloError
+from yolo_robot.errors import StudyError
 
 __all__ = [
     "DEFAULT_LOG_DIR",
@@ -26,10 +26,6 @@ __all__ = [
 
 DEFAULT_LOG_DIR = Path("logs")
 _CODE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,39}$")
-
-
-class StudyError(YoloError, ValueError):
-    """A study option is not acceptable (e.g. a participant id that looks like a name)."""
 
 
 def check_code(kind: str, value: str, *, need_digit: bool = False) -> str:

@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from yolo_robot.errors import YoloError
+from yolo_robot.errors import ModelError
 from yolo_robot.shapes.base import UNKNOWN, Point, Recognition
 from yolo_robot.shapes.features import FEATURE_NAMES, features_of_resampled, prepare
 from yolo_robot.shapes.forest import Forest
@@ -55,10 +55,6 @@ DEFAULT_ROCKET_MARGIN = 0.5
 _FORMAT = "yolo-shapes-forest/1"  # forest only
 _FORMAT2 = "yolo-shapes-forest/2"  # forest + optional rocket head
 _FORMATS = (_FORMAT, _FORMAT2)
-
-
-class ModelError(YoloError, ValueError):
-    """A shape model file is missing, unreadable or not a model of this version."""
 
 
 class ForestRecognizer:

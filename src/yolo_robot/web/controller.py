@@ -28,9 +28,9 @@ from yolo_robot.behaviors import Behavior
 from yolo_robot.body.base import Body
 from yolo_robot.body.sim import COUNTS_PER_METRE, ROBOT_DIAMETER, SimBody, SimWorld
 from yolo_robot.characters import Character, find_character, list_characters
-from yolo_robot.characters.loader import load_characters_text
+from yolo_robot.characters.loader import load_character_text
 from yolo_robot.clock import AdjustableClock, Clock, RealClock
-from yolo_robot.errors import CharacterError, YoloError
+from yolo_robot.errors import CharacterError, PanelError
 from yolo_robot.events import EventType
 from yolo_robot.log import SessionLog, format_event
 from yolo_robot.planner import Decision
@@ -47,7 +47,7 @@ __all__ = [
     "SPEEDS",
     "PanelController",
     "PanelError",
-    "behaviour_catalogue",
+    "behavior_catalogue",
 ]
 
 #: Time speeds the page may choose (a simulated body only).
@@ -60,11 +60,7 @@ MAX_MOVE_COUNTS = 2000.0
 EVENT_BACKLOG = 2000
 
 
-class PanelError(YoloError, ValueError):
-    """A request from the page that cannot be done; its message goes back to the page."""
-
-
-def behaviour_catalogue(character: Character) -> dict[str, Behavior]:
+def behavior_catalogue(character: Character) -> dict[str, Behavior]:
     """Every non-empty behaviour of a character, by a stable id the page can name.
 
     The page may only trigger behaviours by these ids, so nothing it sends is ever
@@ -158,7 +154,7 @@ class PanelController:
         self._events: deque[tuple[int, dict[str, Any]]] = deque(maxlen=EVENT_BACKLOG)
         self._event_seq = 0
         self._last_shape: dict[str, Any] | None = None
-        self._catalogue = behaviour_catalogue(self.character)
+        self._catalogue = behavior_catalogue(self.character)
         self.config_version = 1
         #: Called (from the session thread) when something a person reacts to changes: a
         #: touch, a new behaviour, the session's status. They must only schedule work
@@ -194,7 +190,7 @@ class PanelController:
         if study is not None:
             metadata.update(study.header_for(self.character.source))
             if study.sync_on:
-                from yolo_robot.research.sync import SyncFlash
+                from yolo_robot.behaviors.sync import SyncFlash
 
                 sync = SyncFlash()
         fsync = self.fsync if self.fsync is not None else bool(study and study.study_mode)
@@ -299,7 +295,7 @@ class PanelController:
         if len(text.encode("utf-8")) > MAX_UPLOAD_BYTES:
             raise PanelError(f"the file is larger than {MAX_UPLOAD_BYTES // 1024} KiB")
         try:
-            character = load_characters_text(text, _safe_label(filename))
+            character = load_character_text(text, _safe_label(filename))
         except CharacterError as exc:
             raise PanelError(str(exc)) from None
         self._apply_character(character)
@@ -308,7 +304,7 @@ class PanelController:
     def _apply_character(self, character: Character) -> None:
         with self._lock:
             self.character = character
-            self._catalogue = behaviour_catalogue(character)
+            self._catalogue = behavior_catalogue(character)
             self.config_version += 1
         self.start()
 
@@ -393,11 +389,11 @@ class PanelController:
         self._republish()
 
     # -- Wizard of Oz -----------------------------------------------------------------------
-    def play(self, behaviour_id: str) -> None:
+    def play(self, behavior_id: str) -> None:
         """Play one of the character's behaviours now, interrupting what runs."""
-        behavior = self._catalogue.get(behaviour_id)
+        behavior = self._catalogue.get(behavior_id)
         if behavior is None:
-            raise PanelError(f"the character has no behaviour {behaviour_id!r}")
+            raise PanelError(f"the character has no behaviour {behavior_id!r}")
         live = self._live
         if live is None or not live.thread.is_alive():
             raise PanelError("no session is running: press Start")

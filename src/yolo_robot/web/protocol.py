@@ -15,6 +15,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from yolo_robot.errors import ProtocolError
 from yolo_robot.web.controller import MAX_UPLOAD_BYTES, PanelController, PanelError
 
 __all__ = ["MAX_MESSAGE_BYTES", "Command", "ProtocolError", "handle", "parse_message"]
@@ -22,14 +23,6 @@ __all__ = ["MAX_MESSAGE_BYTES", "Command", "ProtocolError", "handle", "parse_mes
 #: Largest message accepted (an upload with JSON escaping fits; more is refused unread).
 MAX_MESSAGE_BYTES = 4 * MAX_UPLOAD_BYTES + 4096
 MAX_NAME = 100
-
-
-class ProtocolError(ValueError):
-    """A message that is not one the page may send (``request``: its type, when known)."""
-
-    def __init__(self, message: str, request: str | None = None) -> None:
-        super().__init__(message)
-        self.request = request
 
 
 def _number(v: Any) -> float:

@@ -92,7 +92,7 @@ class ReplayController(PanelController):
                 self._shown += 1
             view = self.feed.state_at(t)
             total = self.character.creativity.total_seconds
-            behaviour = view["behavior"]
+            behavior = view["behavior"]
             self._snap_seq += 1
             self._snapshot = {
                 "seq": self._snap_seq,
@@ -108,7 +108,7 @@ class ReplayController(PanelController):
                 "replay": True,
                 **{k: v for k, v in view.items() if k != "ended"},
             }
-            key = (view["held"], behaviour["id"] if behaviour else 0, self._status)
+            key = (view["held"], behavior["id"] if behavior else 0, self._status)
         if key != self._wake_key:
             self._wake_key = key
             self._wake()
@@ -166,7 +166,7 @@ class ReplayController(PanelController):
     def move(self, dx: float, dy: float) -> None:
         raise PanelError(_READ_ONLY)
 
-    def play(self, behaviour_id: str) -> None:
+    def play(self, behavior_id: str) -> None:
         raise PanelError(_READ_ONLY)
 
     def choose_character(self, name: str) -> None:

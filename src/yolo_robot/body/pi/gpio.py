@@ -15,8 +15,8 @@ from typing import Any, Protocol
 
 from yolo_robot.body.base import TouchSensor, Wheels
 from yolo_robot.body.config import TouchConfig, WheelsConfig
-from yolo_robot.body.kinematics import WheelCommand
 from yolo_robot.errors import HardwareError
+from yolo_robot.kinematics import WheelCommand
 
 __all__ = ["GpioTouch", "GpioWheels"]
 

@@ -3,7 +3,9 @@
 A pattern of full-white flashes on dark (short, short, long by default) is unlike anything
 a character does, so it is easy to spot frame by frame; it is played before the first
 touch and after the goodbye, and the ``sync`` events carry each flash's on/off times, so
-two marks in the video give both the offset and the drift of the video clock.
+two marks in the video give both the offset and the drift of the video clock. It is a
+behaviour like any other (the planner plays it in the ``sync`` role); the research tools
+read its times back from the log.
 """
 
 from __future__ import annotations

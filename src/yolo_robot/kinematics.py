@@ -1,4 +1,8 @@
-"""Kinematics of the three omni wheels (spec §1): a pure function, shared by every body."""
+"""Kinematics of the three omni wheels (spec §1): arithmetic, shared by every layer.
+
+It sits below the behaviours (which clip speeds and turn paths into motions with it) and
+the bodies (which turn motions into wheel duties), so neither needs the other.
+"""
 
 from __future__ import annotations
 
