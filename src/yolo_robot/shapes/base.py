@@ -32,8 +32,9 @@ UNKNOWN = Recognition(Shape.NONE, 0.0)
 class Recognizer(Protocol):
     """Classifies a movement path (positions in optical-sensor counts).
 
-    Implementations never raise on any path: too little motion, degenerate or non-finite
-    input gives ``Recognition(Shape.NONE, confidence)``.
+    Implementations never raise because of the path: too little motion, degenerate or
+    non-finite input gives ``Recognition(Shape.NONE, confidence)``. An exception is a bug
+    in the recogniser (the planner logs it as an ``error`` event and carries on).
     """
 
     def classify(self, points: Sequence[Point]) -> Recognition: ...

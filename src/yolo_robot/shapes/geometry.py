@@ -7,6 +7,7 @@ collinear points), which is what lets the recognisers promise never to raise.
 
 from __future__ import annotations
 
+import logging
 import math
 from collections.abc import Sequence
 
@@ -34,6 +35,8 @@ Array = npt.NDArray[np.float64]
 #: stays bounded for any input (a path of millions of points costs one strided copy).
 MAX_POINTS = 2048
 
+log = logging.getLogger(__name__)
+
 _LIMIT = 1e12  # coordinates beyond this are not sensor counts; such paths are rejected
 
 
@@ -42,17 +45,24 @@ def clean(points: Sequence[Sequence[float]] | npt.ArrayLike) -> Array:
 
     Rows with NaN/inf are dropped (a glitching sensor), huge inputs are subsampled to
     :data:`MAX_POINTS`, and coordinates are shifted to start near 0 so that later sums of
-    squares cannot overflow. Anything that is not a list of pairs gives an empty array.
+    squares cannot overflow. Anything that is not a list of real number pairs gives an
+    empty array (logged at debug level): this is where a bad path's errors are caught.
     """
     if not isinstance(points, np.ndarray) and isinstance(points, Sequence):
         n = len(points)
         if n > 4 * MAX_POINTS:  # subsample before converting: a list of millions is slow
             points = points[:: n // (4 * MAX_POINTS) + 1]
+    if isinstance(points, np.ndarray) and np.iscomplexobj(points):
+        log.debug("path of complex numbers: treated as no motion")
+        return np.zeros((0, 2))
     try:
         arr = np.asarray(points, dtype=np.float64)
-    except (TypeError, ValueError, OverflowError):
+    except (TypeError, ValueError, OverflowError) as exc:
+        log.debug("path is not a list of number pairs (%s): treated as no motion", exc)
         return np.zeros((0, 2))
     if arr.ndim != 2 or arr.shape[1] != 2 or arr.shape[0] == 0:
+        if arr.size:
+            log.debug("path of shape %s, not (N, 2): treated as no motion", arr.shape)
         return np.zeros((0, 2))
     if arr.shape[0] > 4 * MAX_POINTS:
         idx = np.linspace(0, arr.shape[0] - 1, 4 * MAX_POINTS).astype(np.int64)

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import copy
 import json
+import logging
 import math
 import os
 from collections.abc import Sequence
@@ -55,6 +56,8 @@ DEFAULT_ROCKET_MARGIN = 0.5
 _FORMAT = "yolo-shapes-forest/1"  # forest only
 _FORMAT2 = "yolo-shapes-forest/2"  # forest + optional rocket head
 _FORMATS = (_FORMAT, _FORMAT2)
+
+log = logging.getLogger(__name__)
 
 
 class ForestRecognizer:
@@ -125,9 +128,18 @@ class ForestRecognizer:
         return p
 
     def classify(self, points: Sequence[Point] | Array) -> Recognition:
+        """The best class and its probability; Shape.NONE when unsure or too little motion.
+
+        Input that is not a path (not number pairs, NaN/inf rows) is handled where it is
+        read (:func:`~yolo_robot.shapes.geometry.clean`). The one error a path can still
+        cause is numpy's FloatingPointError, when the caller has set numpy to raise and an
+        extreme path under/overflows: that is logged and answered Shape.NONE. Anything else
+        is a bug and is raised (the planner logs it as an ``error`` event and carries on).
+        """
         try:
             p = self.proba(points)
-        except Exception:  # noqa: BLE001 - classify never raises, whatever the input
+        except FloatingPointError as exc:
+            log.warning("shape recogniser: numeric error on a path (%s): answered none", exc)
             return UNKNOWN
         if p is None:
             return UNKNOWN

@@ -2,12 +2,13 @@
 
 Kept for two reasons: it is the baseline every claim is measured against, and it is the
 "first recogniser" the planner can use before a trained model exists. Unlike the original
-it reads its data once, never raises, and answers Shape.NONE for a path without area
-(the original crashes there). Features are used unscaled, as the original did.
+it reads its data once, does not crash on bad input, and answers Shape.NONE for a path
+without area (the original crashes there). Features are used unscaled, as the original did.
 """
 
 from __future__ import annotations
 
+import logging
 from collections import Counter
 from collections.abc import Sequence
 
@@ -19,6 +20,8 @@ from yolo_robot.shapes.geometry import Array
 from yolo_robot.vocab import Shape
 
 __all__ = ["OriginalRecognizer"]
+
+log = logging.getLogger(__name__)
 
 
 class OriginalRecognizer:
@@ -62,13 +65,19 @@ class OriginalRecognizer:
             self.fit(traces, labels)
 
     def classify(self, points: Sequence[Point]) -> Recognition:
+        """Majority of the k nearest; Shape.NONE for a path without area.
+
+        As for ``ForestRecognizer.classify``: only numpy's FloatingPointError (numpy set to
+        raise, an extreme path) is caught and logged; any other exception is a bug.
+        """
+        self._ensure_fitted()  # training is not the path's doing: its errors are raised
         try:
             return self._classify(points)
-        except Exception:  # noqa: BLE001 - classify never raises, whatever the input
+        except FloatingPointError as exc:
+            log.warning("original recogniser: numeric error on a path (%s): answered none", exc)
             return UNKNOWN
 
     def _classify(self, points: Sequence[Point]) -> Recognition:
-        self._ensure_fitted()
         f = cali_features(points)
         x = self._x
         if f is None or x is None or x.shape[0] == 0:
