@@ -19,24 +19,47 @@ from yolo_robot.log import read_log
 PY = ("/opt/yolo/.venv/bin/python3", "-m", "yolo_robot.apps.cli")
 
 
+EXPECTED_UNIT = """\
+# Written by `yolo-robot service install`; remove with `yolo-robot service uninstall`.
+[Unit]
+Description=YOLO robot: {what}
+After=local-fs.target systemd-udevd.service
+StartLimitIntervalSec=120
+StartLimitBurst=5
+
+[Service]
+Type=simple
+User=root
+ExecStart=/opt/yolo/.venv/bin/python3 -m yolo_robot.apps.cli run --body pi --log-dir \
+/var/log/yolo-robot{run_args}
+ExecStopPost=/opt/yolo/.venv/bin/python3 -m yolo_robot.apps.cli stop-motors{stop_args}
+Restart=on-failure
+RestartSec=3
+KillSignal=SIGTERM
+TimeoutStopSec=5
+Environment=PYTHONUNBUFFERED=1
+LogsDirectory=yolo-robot
+
+[Install]
+WantedBy=multi-user.target
+"""
+
+
 def test_unit_text() -> None:
+    """Line by line what systemd gets, with a character and config and without them."""
     text = service.unit_text(
         service.ServiceSpec(command=PY, character="mickey", config="/etc/yolo-robot/robot.toml")
     )
-    lines = text.splitlines()
-    assert "Restart=on-failure" in lines
-    assert (
-        "ExecStart=/opt/yolo/.venv/bin/python3 -m yolo_robot.apps.cli run --body pi "
-        "--log-dir /var/log/yolo-robot --config /etc/yolo-robot/robot.toml --character mickey"
-    ) in lines
-    assert (
-        "ExecStopPost=/opt/yolo/.venv/bin/python3 -m yolo_robot.apps.cli stop-motors "
-        "--config /etc/yolo-robot/robot.toml"
-    ) in lines
-    assert "WantedBy=multi-user.target" in lines and "User=root" in lines
-    assert service.unit_text(service.ServiceSpec(command=PY)) == service.unit_text(
-        service.ServiceSpec(command=PY)
-    )
+    assert text.splitlines() == EXPECTED_UNIT.format(
+        what="mickey",
+        run_args=" --config /etc/yolo-robot/robot.toml --character mickey",
+        stop_args=" --config /etc/yolo-robot/robot.toml",
+    ).splitlines()
+    bare = service.unit_text(service.ServiceSpec(command=PY))
+    assert bare.splitlines() == EXPECTED_UNIT.format(
+        what="the default character", run_args="", stop_args=""
+    ).splitlines()
+    assert bare.endswith("\n")
 
 
 def test_unit_quotes_odd_arguments() -> None:
