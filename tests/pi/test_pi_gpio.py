@@ -8,6 +8,8 @@ from typing import Any
 import pytest
 from gpiozero import DigitalOutputDevice
 
+from yolo_robot.behaviors.base import StartContext
+from yolo_robot.behaviors.motion import Move
 from yolo_robot.body.config import RobotConfig, TouchConfig, WheelsConfig, parse_config
 from yolo_robot.body.pi import GpioTouch, GpioWheels, PiBody
 from yolo_robot.body.pi.fakes import mock_wheel_pins, motor_pins_zero
@@ -52,14 +54,19 @@ def vector_at(path: list[tuple[float, float]], direction: str, t: float, d: floa
 def test_each_movement_reaches_the_pins_exactly(
     body: PiBody, factory: Any, shape: str, direction: str
 ) -> None:
+    """A real Move, sampled at 50 Hz and converted as the session does, drives the pins;
+    they must show the spec's path (written out above) in the right direction."""
     speed, d = 70.0, 1.5
+    move = Move(shape, speed, direction, repetitions=2, seconds=d)
+    ctx = StartContext()
     t = 0.0
-    while t < 2 * d:  # two repetitions, sampled at 50 Hz
+    while t < 2 * d:
+        m = move.sample(t, ctx).motion
+        body.wheels.drive(wheel_command(m.x, m.y, m.speed))  # what Session.step does
         x, y = vector_at(PATHS[shape], direction, t, d)
-        cmd = wheel_command(x, y, speed)
-        body.wheels.drive(cmd)
-        assert same(mock_wheel_pins(factory), expected(cmd)), (shape, t)
+        assert same(mock_wheel_pins(factory), expected(wheel_command(x, y, speed))), (shape, t)
         t += 0.02
+    assert move.sample(2 * d, ctx).motion.is_still
     body.wheels.stop()
     assert motor_pins_zero(factory)
 
