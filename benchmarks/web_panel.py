@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import signal
 import statistics
@@ -109,9 +110,12 @@ def touch_latency(url: str, touches: int) -> None:
         f"touch → white light in the page: first touch, right after the page loaded "
         f"(browser still starting up), {first:.1f} ms"
     )
+    ranked = sorted(rest)
+    p90 = ranked[math.ceil(0.9 * len(ranked)) - 1]
     print(
         f"  next {len(rest)} touches: median {statistics.median(rest):.1f} ms, "
-        f"p95 {sorted(rest)[int(0.95 * (len(rest) - 1))]:.1f} ms, max {max(rest):.1f} ms"
+        f"p90 {p90:.1f} ms, p95 {ranked[int(0.95 * (len(ranked) - 1))]:.1f} ms, "
+        f"max {max(rest):.1f} ms (target: median < 100 ms, p90 < 150 ms)"
     )
 
 
