@@ -3,8 +3,11 @@
 Tolerance, measured on the simulated body: after bringing the recorded touch path and the
 robot's driven trail to the same position and size (centre and diagonal of their bounding
 boxes), the largest distance between them (Hausdorff) is within 5 % of the figure's size
-and the mean distance within 1.5 %. What remains is the smoothing rounding off sharp
-corners and the control tick sampling the replay.
+and the mean distance within 1.5 %. Those ignore the order of the points, so the direction
+of travel is checked too: the k-th of 200 evenly spaced points of the trail is on average
+within 3 % of the k-th point of the recorded path (``travel_distance``; measured at most
+1.4 %, and 12-56 % for the same trail reversed). What remains is the smoothing rounding
+off sharp corners and the control tick sampling the replay.
 """
 
 from __future__ import annotations
@@ -32,13 +35,21 @@ from yolo_robot import (
     load_character_text,
     simulate,
 )
-from yolo_robot.behaviors.echo import STEPS, _resample, echo_path, shape_distance, smooth_path
+from yolo_robot.behaviors.echo import (
+    STEPS,
+    _resample,
+    echo_path,
+    shape_distance,
+    smooth_path,
+    travel_distance,
+)
 from yolo_robot.body.sim import COUNTS_PER_METRE
 from yolo_robot.scenario import parse_scenario
 from yolo_robot.shapes.base import Point, Recognition
 
 HAUSDORFF_TOLERANCE = 0.05
 MEAN_TOLERANCE = 0.015
+TRAVEL_TOLERANCE = 0.03
 
 
 class AlwaysLoops:
@@ -107,6 +118,19 @@ def test_driven_path_matches_the_recorded_one(
     hausdorff, mean = shape_distance(got["path"], got["trail"])
     assert hausdorff <= HAUSDORFF_TOLERANCE
     assert mean <= MEAN_TOLERANCE
+    assert travel_distance(got["path"], got["trail"]) <= TRAVEL_TOLERANCE
+    # the check sees direction: the same trail driven backwards is far off
+    assert travel_distance(got["path"], got["trail"][::-1]) > 3 * TRAVEL_TOLERANCE
+
+
+def test_travel_distance_sees_direction_and_start_where_shape_distance_cannot() -> None:
+    square = [(0.0, 0.0), (100.0, 0.0), (100.0, 100.0), (0.0, 100.0), (0.0, 0.0)]
+    backwards = square[::-1]
+    from_a_corner = square[1:] + square[1:2]
+    for other in (backwards, from_a_corner):
+        assert shape_distance(square, other)[0] < 0.01  # the same figure
+        assert travel_distance(square, other) > 0.2
+    assert travel_distance(square, [(2 * x + 7, 2 * y - 3) for x, y in square]) < 1e-9
 
 
 def test_size_follows_the_robots_speed() -> None:

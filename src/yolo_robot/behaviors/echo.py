@@ -41,6 +41,7 @@ __all__ = [
     "echo_path",
     "shape_distance",
     "smooth_path",
+    "travel_distance",
 ]
 
 #: Equal-length pieces the smoothed path is cut into.
@@ -159,6 +160,23 @@ def shape_distance(
     da = [min(math.dist(p, q) for q in b) for p in a]
     db = [min(math.dist(p, q) for q in a) for p in b]
     return max(*da, *db), (sum(da) + sum(db)) / (len(da) + len(db))
+
+
+def travel_distance(
+    recorded: Sequence[Vector], driven: Sequence[Vector], samples: int = 200
+) -> float:
+    """Like :func:`shape_distance`, but along the way: the direction of travel counts.
+
+    Both paths are resampled evenly and brought to the same position and size, then the
+    k-th point of one is compared with the k-th point of the other; the result is the
+    mean of those distances as a fraction of the figure's size. The same figure driven
+    backwards (or from another starting point) is far off here, though its
+    :func:`shape_distance` is 0.
+    """
+    if len(recorded) < 2 or len(driven) < 2:
+        return math.inf
+    a, b = _unit_size(recorded, samples), _unit_size(driven, samples)
+    return sum(math.dist(p, q) for p, q in zip(a, b, strict=True)) / samples
 
 
 def echo_path(ctx: StartContext) -> Sequence[Vector]:
