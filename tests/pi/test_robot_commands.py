@@ -50,15 +50,21 @@ def test_unit_text() -> None:
     text = service.unit_text(
         service.ServiceSpec(command=PY, character="mickey", config="/etc/yolo-robot/robot.toml")
     )
-    assert text.splitlines() == EXPECTED_UNIT.format(
-        what="mickey",
-        run_args=" --config /etc/yolo-robot/robot.toml --character mickey",
-        stop_args=" --config /etc/yolo-robot/robot.toml",
-    ).splitlines()
+    assert (
+        text.splitlines()
+        == EXPECTED_UNIT.format(
+            what="mickey",
+            run_args=" --config /etc/yolo-robot/robot.toml --character mickey",
+            stop_args=" --config /etc/yolo-robot/robot.toml",
+        ).splitlines()
+    )
     bare = service.unit_text(service.ServiceSpec(command=PY))
-    assert bare.splitlines() == EXPECTED_UNIT.format(
-        what="the default character", run_args="", stop_args=""
-    ).splitlines()
+    assert (
+        bare.splitlines()
+        == EXPECTED_UNIT.format(
+            what="the default character", run_args="", stop_args=""
+        ).splitlines()
+    )
     assert bare.endswith("\n")
 
 
