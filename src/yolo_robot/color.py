@@ -7,10 +7,11 @@ scaled by brightness/255; keeping both lets behaviours interpolate each as the s
 
 from __future__ import annotations
 
-import math
 import re
 from dataclasses import dataclass
 from enum import IntEnum
+
+from yolo_robot.checks import show
 
 __all__ = ["BLACK", "WHITE", "Brightness", "Color", "LightState", "parse_brightness"]
 
@@ -54,10 +55,10 @@ class Color:
     def __post_init__(self) -> None:
         for name in ("red", "green", "blue"):
             v = getattr(self, name)
-            if not isinstance(v, int | float) or isinstance(v, bool) or not math.isfinite(v):
-                raise ValueError(f"colour channel {name} must be a number, got {v!r}")
-            if not 0.0 <= v <= 1.0:
-                raise ValueError(f"colour channel {name} must be within 0–1, got {v!r}")
+            if not isinstance(v, int | float) or isinstance(v, bool) or v != v:  # noqa: PLR0124 - NaN
+                raise ValueError(f"colour channel {name} must be a number, got {show(v)}")
+            if not 0.0 <= v <= 1.0:  # compared before float(): 10**400 is out of range
+                raise ValueError(f"colour channel {name} must be within 0–1, got {show(v)}")
             object.__setattr__(self, name, float(v))
 
     @classmethod
@@ -87,7 +88,7 @@ class Color:
                 h = m.group(1)
                 return cls(int(h[0:2], 16) / 255, int(h[2:4], 16) / 255, int(h[4:6], 16) / 255)
             raise ValueError(
-                f"{value!r} is not a colour: use a name ({', '.join(sorted(NAMED_COLORS))}), "
+                f"{show(value)} is not a colour: use a name ({', '.join(sorted(NAMED_COLORS))}), "
                 "'#rrggbb', or [r, g, b] with each 0–1"
             )
         if isinstance(value, list | tuple):
@@ -95,7 +96,7 @@ class Color:
                 raise ValueError(f"an RGB colour has 3 channels, got {len(value)}")
             r, g, b = value
             return cls(r, g, b)
-        raise ValueError(f"{value!r} is not a colour")
+        raise ValueError(f"{show(value)} is not a colour")
 
     def lerp(self, other: Color, p: float) -> Color:
         """The colour a fraction ``p`` of the way from this one to ``other``."""
@@ -133,13 +134,13 @@ def parse_brightness(value: object) -> float:
             return float(Brightness[value.strip().upper()])
         except KeyError:
             raise ValueError(
-                f"{value!r} is not a brightness: use none, low, medium, high or 0–255"
+                f"{show(value)} is not a brightness: use none, low, medium, high or 0–255"
             ) from None
     if isinstance(value, int | float) and not isinstance(value, bool):
-        if math.isfinite(value) and 0 <= value <= 255:
+        if 0 <= value <= 255:  # NaN fails this too; no float() of a huge int before it
             return float(value)
-        raise ValueError(f"brightness must be within 0–255, got {value!r}")
-    raise ValueError(f"{value!r} is not a brightness")
+        raise ValueError(f"brightness must be within 0–255, got {show(value)}")
+    raise ValueError(f"{show(value)} is not a brightness")
 
 
 @dataclass(frozen=True, slots=True)

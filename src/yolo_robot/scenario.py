@@ -11,7 +11,6 @@ from __future__ import annotations
 import itertools
 import math
 import random
-import tomllib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -19,6 +18,17 @@ from typing import Any
 
 from yolo_robot.behaviors.motion import MOVEMENTS
 from yolo_robot.body.sim import ChildAction, Stroke
+from yolo_robot.checks import (
+    Invalid,
+    Problems,
+    list_of,
+    load_toml_file,
+    number,
+    one_of,
+    parse_toml,
+    show,
+    text,
+)
 from yolo_robot.errors import ScenarioError
 from yolo_robot.vocab import Shape
 
@@ -145,94 +155,73 @@ def _child_shape(shape: Shape, rng: random.Random) -> list[tuple[float, float]]:
 
 
 # -- parsing --------------------------------------------------------------------------------
-def _num(v: Any) -> float | None:
-    if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
-        return None
-    return float(v)
+_AT = number(0, 86400, what="a time in seconds")
+_SECONDS = number(0, 600, low_open=True, what="a duration in seconds")
+_SIZE = number(0, 20, low_open=True, what="a size")
+_COORD = number(-1e7, 1e7, what="a sensor count")
+_POINTS = list_of(
+    list_of(_COORD, length=2, what="an [x, y] pair"),
+    min_length=2,
+    max_length=100_000,
+    what="a list of [x, y] pairs",
+)
+_ALLOWED = ("at", "do", "shape", "points", "seconds", "size")
+
+
+def _drawable(v: object) -> Shape:
+    shape = Shape.parse(v)
+    if shape is Shape.NONE:
+        raise Invalid(f"{show(v)} is not one of {', '.join(s.value for s in Shape.drawable())}")
+    return shape
 
 
 def parse_scenario(data: Mapping[str, Any], source: str = "<scenario>") -> Scenario:
     """Build and validate a scenario from parsed TOML; raise listing every problem."""
-    problems: list[str] = []
-    for key in data:
-        if key not in ("name", "description", "actions"):
-            problems.append(f"{key}: unknown key (allowed: name, description, actions)")
+    pr = Problems()
+    pr.check_keys(data, ("name", "description", "actions"), "")
     raw = data.get("actions")
     if not isinstance(raw, list) or not raw:
-        problems.append("actions: missing or empty (need an array of [[actions]] tables)")
-        raise ScenarioError(source, problems)
+        pr.add("actions", "missing or empty (need an array of [[actions]] tables)")
+        pr.raise_for(ScenarioError, source)
+        raise AssertionError  # unreachable: raise_for raised
+    name = pr.get(data, "name", "", text(200), Path(source).stem)
+    description = pr.get(data, "description", "", text(10_000), "")
     actions: list[ScenarioAction] = []
     for i, item in enumerate(raw):
         path = f"actions[{i}]"
         if not isinstance(item, Mapping):
-            problems.append(f"{path}: expected a table, got {item!r}")
+            pr.add(path, f"expected a table, got {show(item)}")
             continue
-        allowed = ("at", "do", "shape", "points", "seconds", "size")
-        before = len(problems)
-        for key in item:
-            if key not in allowed:
-                problems.append(f"{path}.{key}: unknown key (allowed: {', '.join(allowed)})")
-        at = _num(item.get("at"))
-        if at is None or at < 0 or at > 86400:
-            problems.append(f"{path}.at: {item.get('at')!r} must be a time in seconds, 0–86400")
-        do = item.get("do")
-        if do not in _DO:
-            problems.append(f"{path}.do: {do!r} is not one of {', '.join(_DO)}")
+        before = len(pr)
+        pr.check_keys(item, _ALLOWED, path)
+        if "at" not in item:
+            pr.add(f"{path}.at", "missing (required)")
+        at = pr.get(item, "at", path, _AT, 0.0)
+        do = pr.get(item, "do", path, one_of(_DO, normalise=str), "")
+        if "do" not in item:
+            pr.add(f"{path}.do", f"missing (one of {', '.join(_DO)})")
         shape: Shape | None = None
         points: tuple[tuple[float, float], ...] = ()
-        seconds = _num(item.get("seconds", 3.0))
-        size = _num(item.get("size", 1.0))
+        seconds, size = 3.0, 1.0
         if do == "drag":
             if ("shape" in item) == ("points" in item):
-                problems.append(f"{path}: a drag needs exactly one of shape or points")
-            if "shape" in item:
-                try:
-                    shape = Shape.parse(item["shape"])
-                    if shape is Shape.NONE:
-                        raise ValueError
-                except ValueError:
-                    problems.append(
-                        f"{path}.shape: {item['shape']!r} is not one of "
-                        f"{', '.join(s.value for s in Shape.drawable())}"
-                    )
-            if "points" in item:
-                pts = item["points"]
-                ok = (
-                    isinstance(pts, list)
-                    and len(pts) >= 2
-                    and all(
-                        isinstance(p, list)
-                        and len(p) == 2
-                        and all(_num(c) is not None for c in p)
-                        and all(abs(float(c)) < 1e7 for c in p)
-                        for p in pts
-                    )
-                )
-                if not ok:
-                    problems.append(
-                        f"{path}.points: need at least two [x, y] pairs of numbers "
-                        "(sensor counts, each below 10 million)"
-                    )
-                else:
-                    points = tuple((float(p[0]), float(p[1])) for p in pts)
-            if seconds is None or not 0 < seconds <= 600:
-                problems.append(f"{path}.seconds: {item.get('seconds')!r} must be > 0 and ≤ 600")
-            if size is None or not 0 < size <= 20:
-                problems.append(f"{path}.size: {item.get('size')!r} must be > 0 and ≤ 20")
-        else:
+                pr.add(path, "a drag needs exactly one of shape or points")
+            shape = pr.get(item, "shape", path, _drawable, None)
+            pts: list[list[float]] = pr.get(item, "points", path, _POINTS, [])
+            points = tuple((p[0], p[1]) for p in pts)
+            seconds = pr.get(item, "seconds", path, _SECONDS, 3.0)
+            size = pr.get(item, "size", path, _SIZE, 1.0)
+        elif do:
             for key in ("shape", "points", "seconds", "size"):
                 if key in item:
-                    problems.append(f"{path}.{key}: only a drag takes {key}")
-        if len(problems) == before and at is not None and isinstance(do, str):
-            actions.append(ScenarioAction(at, do, shape, points, seconds or 3.0, size or 1.0))
-    if not problems:
-        problems.extend(_check_order(actions))
-    if problems:
-        raise ScenarioError(source, problems)
-    name = data.get("name", Path(source).stem)
-    return Scenario(
-        tuple(actions), name=str(name), description=str(data.get("description", "")), source=source
-    )
+                    pr.add(f"{path}.{key}", f"only a drag takes {key}")
+        if len(pr) == before:
+            actions.append(ScenarioAction(at, do, shape, points, seconds, size))
+    if not pr:
+        for problem in _check_order(actions):
+            pr.items.append(problem)
+    pr.raise_for(ScenarioError, source)
+    return Scenario(tuple(actions), name=name, description=description, source=source)
 
 
 def _check_order(actions: Sequence[ScenarioAction]) -> list[str]:
@@ -276,14 +265,9 @@ def _check_order(actions: Sequence[ScenarioAction]) -> list[str]:
 
 
 def load_scenario(path: str | Path) -> Scenario:
+    """A scenario file, checked; every problem names the file and the place."""
     p = Path(path)
-    try:
-        data = tomllib.loads(p.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise ScenarioError(p.name, [f"cannot read file: {exc.strerror or exc}"]) from None
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise ScenarioError(p.name, [f"not valid TOML: {exc}"]) from None
-    return parse_scenario(data, p.name)
+    return parse_scenario(load_toml_file(p, ScenarioError, p.name), p.name)
 
 
 def _shipped() -> dict[str, Any]:
@@ -304,13 +288,17 @@ def find_scenario(name_or_path: str | Path) -> Scenario:
     if key in shipped:
         f = shipped[key]
         try:
-            data = tomllib.loads(f.read_text(encoding="utf-8"))
-        except tomllib.TOMLDecodeError as exc:
-            raise ScenarioError(f.name, [f"not valid TOML: {exc}"]) from None
+            data = parse_toml(f.read_text(encoding="utf-8"))
+        except Invalid as exc:
+            raise ScenarioError(f.name, [str(exc)]) from None
         return parse_scenario(data, f.name)
     p = Path(name_or_path)
     if p.suffix == ".toml" or p.exists():
         return load_scenario(p)
     raise ScenarioError(
-        key, [f"no such scenario: use one of {', '.join(sorted(shipped))} or a .toml file"]
+        "scenario",
+        [
+            f"no such scenario {show(key)}: use one of {', '.join(sorted(shipped))} "
+            "or a .toml file"
+        ],
     )

@@ -43,7 +43,7 @@ def test_scenario_errors_name_the_file_the_action_and_the_problem() -> None:
             '[[actions]]\nat = 3.0\ndo = "release"\nshape = "spikes"\n'
         )
     problems = info.value.problems
-    assert "actions[1].at: -2 must be a time in seconds, 0–86400" in problems
+    assert "actions[1].at: must be a time in seconds from 0 to 86400, got -2" in problems
     assert "actions[1].do: 'jump' is not one of hold, drag, release" in problems
     assert any(p.startswith("actions[2].shape: 'loop' is not one of spikes") for p in problems)
     assert "actions[3].shape: only a drag takes shape" in problems

@@ -12,15 +12,26 @@ pixels to it, which is why it "misbehaved unless given more pixels than it has" 
 
 from __future__ import annotations
 
-import math
 import os
-import tomllib
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
+from yolo_robot.checks import (
+    Problems,
+    boolean,
+    integer,
+    join,
+    list_of,
+    load_toml_file,
+    number,
+    one_of,
+    text,
+)
 from yolo_robot.errors import ConfigError
+
+T = TypeVar("T")
 
 __all__ = [
     "DEFAULT_CONFIG_PATH",
@@ -139,127 +150,62 @@ def load_config(path: str | Path | None = None) -> RobotConfig:
         if path is None:
             return RobotConfig()
     p = Path(path)
-    try:
-        data = tomllib.loads(p.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise ConfigError(str(p), [f"cannot read the file: {exc.strerror or exc}"]) from exc
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(str(p), [f"not valid TOML: {exc}"]) from exc
+    data = load_toml_file(p, ConfigError)
     return parse_config(data, source=str(p))
 
 
 class _Reader:
-    """Takes values out of one table, collecting problems instead of stopping at the first."""
+    """Takes values out of one table into a shared :class:`Problems`; then flags the rest."""
 
-    def __init__(self, table: Mapping[str, Any], path: str, problems: list[str]) -> None:
+    def __init__(self, table: Mapping[str, Any], path: str, problems: Problems) -> None:
         self.table = table
         self.path = path
         self.problems = problems
-        self.used: set[str] = set()
+        self.used: list[str] = []
 
-    def key(self, name: str) -> str:
-        return f"{self.path}.{name}"
-
-    def get(self, name: str, default: Any, check: Callable[[str, Any], Any]) -> Any:
-        self.used.add(name)
-        if name not in self.table:
-            return default
-        try:
-            return check(self.key(name), self.table[name])
-        except ValueError as exc:
-            self.problems.extend(str(exc).split("\n"))
-            return default
+    def get(self, name: str, default: T, check: Callable[[Any], T]) -> T:
+        self.used.append(name)
+        return self.problems.get(self.table, name, self.path, check, default)
 
     def finish(self) -> None:
-        for extra in sorted(set(self.table) - self.used):
-            self.problems.append(
-                f"{self.key(extra)}: unknown key (known: {', '.join(sorted(self.used))})"
+        for extra in sorted(set(self.table) - set(self.used)):
+            self.problems.add(
+                join(self.path, extra), f"unknown key (known: {', '.join(sorted(self.used))})"
             )
 
 
-def _bool(key: str, v: Any) -> bool:
-    if not isinstance(v, bool):
-        raise ValueError(f"{key}: must be true or false, got {v!r}")
-    return v
+_bool = boolean
 
 
-def _number(lo: float, hi: float) -> Callable[[str, Any], float]:
-    def check(key: str, v: Any) -> float:
-        ok = isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
-        if not ok or not lo <= v <= hi:
-            raise ValueError(f"{key}: must be a number from {lo:g} to {hi:g}, got {v!r}")
-        return float(v)
-
-    return check
+def _pin(v: Any) -> int:
+    return integer(
+        _GPIO_RANGE.start, _GPIO_RANGE.stop - 1, what="a BCM GPIO number"
+    )(v)
 
 
-def _int(lo: int, hi: int) -> Callable[[str, Any], int]:
-    def check(key: str, v: Any) -> int:
-        if not isinstance(v, int) or isinstance(v, bool) or not lo <= v <= hi:
-            raise ValueError(f"{key}: must be a whole number from {lo} to {hi}, got {v!r}")
-        return v
-
-    return check
+def _choice(choices: tuple[str, ...], upper: bool = False) -> Callable[[Any], str]:
+    return one_of(choices, normalise=(lambda s: s.strip().upper()) if upper else str.strip)
 
 
-def _pin(key: str, v: Any) -> int:
-    if not isinstance(v, int) or isinstance(v, bool) or v not in _GPIO_RANGE:
-        raise ValueError(
-            f"{key}: must be a BCM GPIO number from {_GPIO_RANGE.start} to "
-            f"{_GPIO_RANGE.stop - 1}, got {v!r}"
-        )
-    return v
+def _triple(item: Callable[[Any], T]) -> Callable[[Any], tuple[T, T, T]]:
+    parse = list_of(item, length=3, what="a list (one value per wheel)")
 
-
-def _choice(choices: tuple[str, ...], upper: bool = False) -> Callable[[str, Any], str]:
-    def check(key: str, v: Any) -> str:
-        s = v.strip() if isinstance(v, str) else None
-        if s is not None:
-            s = s.upper() if upper else s.lower()
-        if s not in choices:
-            raise ValueError(f"{key}: {v!r} is not one of {', '.join(choices)}")
-        return s
-
-    return check
-
-
-def _string(key: str, v: Any) -> str:
-    if not isinstance(v, str):
-        raise ValueError(f"{key}: must be a string, got {v!r}")
-    return v.strip()
-
-
-def _triple(item: Callable[[str, Any], Any]) -> Callable[[str, Any], tuple[Any, Any, Any]]:
-    def check(key: str, v: Any) -> tuple[Any, Any, Any]:
-        if not isinstance(v, list) or len(v) != 3:
-            raise ValueError(f"{key}: must be a list of 3 values (one per wheel), got {v!r}")
-        errors: list[str] = []
-        out: list[Any] = []
-        for i, x in enumerate(v):
-            try:
-                out.append(item(f"{key}[{i}]", x))
-            except ValueError as exc:
-                errors.append(str(exc))
-        if errors:
-            raise ValueError("\n".join(errors))
+    def check(v: Any) -> tuple[T, T, T]:
+        out = parse(v)
         return (out[0], out[1], out[2])
 
     return check
 
 
-def _table(data: Mapping[str, Any], name: str, problems: list[str]) -> Mapping[str, Any]:
-    v = data.get(name, {})
-    if not isinstance(v, dict):
-        problems.append(f"{name}: must be a table ([{name}]), got {v!r}")
-        return {}
-    return v
+def _table(data: Mapping[str, Any], name: str, problems: Problems) -> Mapping[str, Any]:
+    return problems.table(data.get(name, {}), name, f"a table ([{name}])")
 
 
 def parse_config(data: Mapping[str, Any], source: str = "<config>") -> RobotConfig:
     """Check a parsed TOML document; raise :class:`ConfigError` listing every problem."""
-    problems: list[str] = []
+    problems = Problems()
     for extra in sorted(set(data) - {"touch", "wheels", "lights", "optical"}):
-        problems.append(f"{extra}: unknown section (known: lights, optical, touch, wheels)")
+        problems.add(join("", extra), "unknown section (known: lights, optical, touch, wheels)")
 
     r = _Reader(_table(data, "touch", problems), "touch", problems)
     d = TouchConfig()
@@ -270,18 +216,18 @@ def parse_config(data: Mapping[str, Any], source: str = "<config>") -> RobotConf
     )
     r.finish()
     if touch.pull == "up" and not touch.active_low:
-        problems.append("touch.pull: 'up' needs active_low = true (pulled up reads as idle)")
+        problems.add("touch.pull", "'up' needs active_low = true (pulled up reads as idle)")
     if touch.pull == "down" and touch.active_low:
-        problems.append("touch.pull: 'down' needs active_low = false (pulled down reads idle)")
+        problems.add("touch.pull", "'down' needs active_low = false (pulled down reads idle)")
 
     r = _Reader(_table(data, "wheels", problems), "wheels", problems)
     w = WheelsConfig()
     wheels = WheelsConfig(
         pwm_pins=r.get("pwm_pins", w.pwm_pins, _triple(_pin)),
         direction_pins=r.get("direction_pins", w.direction_pins, _triple(_pin)),
-        frequency=r.get("frequency", w.frequency, _number(1, 10_000)),
+        frequency=r.get("frequency", w.frequency, number(1, 10_000)),
         reverse=r.get("reverse", w.reverse, _triple(_bool)),
-        watchdog_ms=r.get("watchdog_ms", w.watchdog_ms, _number(20, 5_000)),
+        watchdog_ms=r.get("watchdog_ms", w.watchdog_ms, number(20, 5_000)),
     )
     r.finish()
 
@@ -289,11 +235,11 @@ def parse_config(data: Mapping[str, Any], source: str = "<config>") -> RobotConf
     li = LightsConfig()
     lights = LightsConfig(
         pin=r.get("pin", li.pin, _pin),
-        count=r.get("count", li.count, _int(1, 1024)),
+        count=r.get("count", li.count, integer(1, 1024)),
         order=r.get("order", li.order, _choice(_PIXEL_ORDERS, upper=True)),
-        frequency=r.get("frequency", li.frequency, _int(800_000, 800_000)),
-        dma=r.get("dma", li.dma, _int(0, 14)),
-        max_brightness=r.get("max_brightness", li.max_brightness, _number(0, 1)),
+        frequency=r.get("frequency", li.frequency, integer(800_000, 800_000)),
+        dma=r.get("dma", li.dma, integer(0, 14)),
+        max_brightness=r.get("max_brightness", li.max_brightness, number(0, 1)),
         use_white=r.get("use_white", li.use_white, _bool),
     )
     r.finish()
@@ -301,8 +247,8 @@ def parse_config(data: Mapping[str, Any], source: str = "<config>") -> RobotConf
     r = _Reader(_table(data, "optical", problems), "optical", problems)
     o = OpticalConfig()
     optical = OpticalConfig(
-        device=r.get("device", o.device, _string),
-        rescan_seconds=r.get("rescan_seconds", o.rescan_seconds, _number(0.1, 60)),
+        device=r.get("device", o.device, text(4096, strip=True)),
+        rescan_seconds=r.get("rescan_seconds", o.rescan_seconds, number(0.1, 60)),
         grab=r.get("grab", o.grab, _bool),
         swap_xy=r.get("swap_xy", o.swap_xy, _bool),
         invert_x=r.get("invert_x", o.invert_x, _bool),
@@ -320,10 +266,9 @@ def parse_config(data: Mapping[str, Any], source: str = "<config>") -> RobotConf
     users.setdefault(lights.pin, []).append("lights.pin")
     for pin, keys in sorted(users.items()):
         if len(keys) > 1:
-            problems.append(f"{keys[0]}: GPIO {pin} is also used by {', '.join(keys[1:])}")
+            problems.add(keys[0], f"GPIO {pin} is also used by {', '.join(keys[1:])}")
 
-    if problems:
-        raise ConfigError(source, problems)
+    problems.raise_for(ConfigError, source)
     return RobotConfig(touch=touch, wheels=wheels, lights=lights, optical=optical, source=source)
 
 

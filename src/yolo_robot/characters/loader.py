@@ -8,7 +8,6 @@ ever runs.
 from __future__ import annotations
 
 import math
-import tomllib
 from collections.abc import Callable, Iterator, Mapping
 from importlib import resources
 from pathlib import Path
@@ -22,8 +21,21 @@ from yolo_robot.characters.model import (
     PhaseProfile,
     SocialProfile,
 )
+from yolo_robot.checks import (
+    Invalid,
+    Problems,
+    integer,
+    join,
+    name_key,
+    number,
+    one_of,
+    parse_toml,
+    read_text,
+    show,
+    text,
+)
 from yolo_robot.color import Color, parse_brightness
-from yolo_robot.errors import BehaviorError, CharacterError
+from yolo_robot.errors import CharacterError
 from yolo_robot.vocab import Direction, Phase, Shape, Technique
 
 __all__ = [
@@ -40,88 +52,39 @@ T = TypeVar("T")
 EVERY = "every"
 
 
-class _Problems:
-    """Collects problems, each prefixed with the key path where it was found."""
-
-    def __init__(self) -> None:
-        self.items: list[str] = []
-
-    def add(self, path: str, message: str) -> None:
-        self.items.append(f"{path}: {message}" if path else message)
-
-
-def _join(path: str, key: str | int) -> str:
-    if isinstance(key, int):
-        return f"{path}[{key}]"
-    return f"{path}.{key}" if path else key
+_Problems = Problems
+_join = join
 
 
 def _check_keys(
-    table: Mapping[str, Any], allowed: tuple[str, ...], path: str, pr: _Problems
+    table: Mapping[str, Any], allowed: tuple[str, ...], path: str, pr: Problems
 ) -> None:
-    for key in table:
-        if key not in allowed:
-            pr.add(_join(path, key), f"unknown key (allowed: {', '.join(allowed)})")
+    pr.check_keys(table, allowed, path)
 
 
 def _get(
     table: Mapping[str, Any],
     key: str,
     path: str,
-    pr: _Problems,
+    pr: Problems,
     parse: Callable[[Any], T],
     default: T,
 ) -> T:
-    if key not in table:
-        return default
-    try:
-        return parse(table[key])
-    except (ValueError, TypeError, BehaviorError) as exc:
-        pr.add(_join(path, key), str(exc))
-        return default
+    return pr.get(table, key, path, parse, default)
 
 
 def _number(
     low: float, high: float = math.inf, *, strict_low: bool = False
 ) -> Callable[[Any], float]:
-    def parse(v: Any) -> float:
-        if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
-            raise ValueError(f"{v!r} is not a number")
-        if (v <= low if strict_low else v < low) or v > high:
-            op = ">" if strict_low else "≥"
-            bound = f"{op} {low:g}" + (f" and ≤ {high:g}" if high != math.inf else "")
-            raise ValueError(f"{v!r} is out of range (must be {bound})")
-        return float(v)
-
-    return parse
+    return number(low, high, low_open=strict_low)
 
 
-def _whole(v: Any) -> int:
-    if isinstance(v, bool) or not isinstance(v, int) or v < 0:
-        raise ValueError(f"{v!r} is not a whole number ≥ 0 (0 = repeat forever)")
-    return v
-
-
-def _text(v: Any) -> str:
-    if not isinstance(v, str):
-        raise ValueError(f"{v!r} is not a string")
-    return v
+_whole = integer(0, 1_000_000, what="a whole number (0 = repeat forever)")
+_text = text(10_000)
 
 
 def _one_of(choices: Mapping[str, Any] | tuple[str, ...]) -> Callable[[Any], str]:
-    names = tuple(choices)
-
-    def parse(v: Any) -> str:
-        key = (
-            str(v).strip().lower().replace("-", "_").replace(" ", "_")
-            if isinstance(v, str)
-            else None
-        )
-        if key not in names:
-            raise ValueError(f"{v!r} is not one of {', '.join(names)}")
-        return key
-
-    return parse
+    return one_of(choices)
 
 
 _BLINK_KEYS = ("kind", "color", "brightness", "repetitions", "seconds", "end_color", "name")
@@ -137,9 +100,9 @@ def _tables(value: Any, path: str, pr: _Problems) -> Iterator[tuple[str, Mapping
             if isinstance(item, Mapping):
                 yield p, item
             else:
-                pr.add(p, f"expected a table, got {item!r}")
+                pr.add(p, f"expected a table, got {show(item)}")
     else:
-        pr.add(path, f"expected a table or an array of tables, got {value!r}")
+        pr.add(path, f"expected a table or an array of tables, got {show(value)}")
 
 
 def _require(table: Mapping[str, Any], keys: tuple[str, ...], path: str, pr: _Problems) -> bool:
@@ -183,7 +146,7 @@ def _move(table: Mapping[str, Any], path: str, pr: _Problems) -> Behavior | None
 def _behavior(value: Any, path: str, pr: _Problems, default_name: str) -> Behavior:
     """A behaviour table: ``blink`` and/or ``move`` (each a table or array), or empty."""
     if not isinstance(value, Mapping):
-        pr.add(path, f"expected a behaviour table (with blink and/or move), got {value!r}")
+        pr.add(path, f"expected a behaviour table (with blink and/or move), got {show(value)}")
         return NOTHING
     _check_keys(value, ("blink", "move", "name"), path, pr)
     parts: list[Behavior] = []
@@ -221,7 +184,7 @@ def _social(t: Mapping[str, Any], pr: _Problems) -> SocialProfile:
     if "behaviours" in t:
         items = t["behaviours"]
         if not isinstance(items, list):
-            pr.add("social.behaviours", f"expected an array of behaviour tables, got {items!r}")
+            pr.add("social.behaviours", f"expected an array of behaviour tables, got {show(items)}")
         else:
             for i, item in enumerate(items):
                 listed.append(_behavior(item, f"social.behaviours[{i}]", pr, f"social[{i}]"))
@@ -238,7 +201,7 @@ def _social(t: Mapping[str, Any], pr: _Problems) -> SocialProfile:
 def _phase(t: Any, phase: Phase, pr: _Problems) -> PhaseProfile:
     path = f"creativity.{phase.value}"
     if not isinstance(t, Mapping):
-        pr.add(path, f"expected a table, got {t!r}")
+        pr.add(path, f"expected a table, got {show(t)}")
         return PhaseProfile()
     _check_keys(t, ("minutes", "technique", "responses"), path, pr)
     minutes = _get(t, "minutes", path, pr, _number(0, 24 * 60), 5.0)
@@ -247,7 +210,7 @@ def _phase(t: Any, phase: Phase, pr: _Problems) -> PhaseProfile:
     raw = t.get("responses", {})
     rpath = f"{path}.responses"
     if not isinstance(raw, Mapping):
-        pr.add(rpath, f"expected a table of shape = behaviour, got {raw!r}")
+        pr.add(rpath, f"expected a table of shape = behaviour, got {show(raw)}")
         raw = {}
     if EVERY in raw:
         every = _behavior(raw[EVERY], _join(rpath, EVERY), pr, f"creativity.{phase.value}.every")
@@ -262,7 +225,8 @@ def _phase(t: Any, phase: Phase, pr: _Problems) -> PhaseProfile:
         except ValueError:
             pr.add(
                 _join(rpath, key),
-                f"{key!r} is not one of {', '.join(s.value for s in Shape.drawable())}, {EVERY}",
+                f"{show(key)} is not one of "
+                f"{', '.join(s.value for s in Shape.drawable())}, {EVERY}",
             )
             continue
         responses[shape] = _behavior(
@@ -298,15 +262,14 @@ def character_from_mapping(data: Mapping[str, Any], source: str = "<character>")
     for s in sections:
         value = data.get(s, {})
         if not isinstance(value, Mapping):
-            pr.add(s, f"expected a table, got {value!r}")
+            pr.add(s, f"expected a table, got {show(value)}")
             value = {}
         tables[s] = value
     general = _general(tables["general"], pr)
     social = _social(tables["social"], pr)
     creativity = _creativity(tables["creativity"], pr)
     description = _get(data, "description", "", pr, _text, "")
-    if pr.items:
-        raise CharacterError(source, pr.items)
+    pr.raise_for(CharacterError, source)
     character = Character(
         name=name,
         general=general,
@@ -324,9 +287,9 @@ def character_from_mapping(data: Mapping[str, Any], source: str = "<character>")
 def load_character_text(text: str, source: str = "<character>") -> Character:
     """A character from TOML text (an upload, a test), validated."""
     try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise CharacterError(source, [f"not valid TOML: {exc}"]) from None
+        data = parse_toml(text)
+    except Invalid as exc:
+        raise CharacterError(source, [str(exc)]) from None
     return character_from_mapping(data, source)
 
 
@@ -340,12 +303,10 @@ def load_character(path: str | Path, *, label: str | None = None) -> Character:
     p = Path(path)
     name = p.name if label is None else label
     try:
-        text = p.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise CharacterError(name, [f"cannot read file: {exc.strerror or exc}"]) from None
-    except UnicodeDecodeError:
-        raise CharacterError(name, ["not a UTF-8 text file"]) from None
-    return load_character_text(text, name)
+        content = read_text(p)
+    except Invalid as exc:
+        raise CharacterError(name, [str(exc)]) from None
+    return load_character_text(content, name)
 
 
 def _shipped() -> dict[str, resources.abc.Traversable]:
@@ -361,7 +322,7 @@ def list_characters() -> list[str]:
 def find_character(name_or_path: str | Path) -> Character:
     """A shipped character by name (``mickey``), or a character file by path."""
     shipped = _shipped()
-    key = str(name_or_path).strip().lower().replace("_", "-").replace(" ", "-")
+    key = name_key(str(name_or_path)).replace("_", "-")
     if key in shipped:
         f = shipped[key]
         return load_character_text(f.read_text(encoding="utf-8"), f.name)
@@ -369,6 +330,9 @@ def find_character(name_or_path: str | Path) -> Character:
     if p.suffix == ".toml" or p.exists():
         return load_character(p)
     raise CharacterError(
-        str(name_or_path),
-        [f"no such character: use one of {', '.join(sorted(shipped))} or a .toml file"],
+        "character",
+        [
+            f"no such character {show(str(name_or_path))}: use one of "
+            f"{', '.join(sorted(shipped))} or a .toml file"
+        ],
     )

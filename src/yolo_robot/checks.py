@@ -1,0 +1,460 @@
+"""The one toolkit every reader of user input uses: files, parsed data, problems, limits.
+
+A reader (character, scenario, robot config, trace file, model file, session log, web
+message) turns *any* input into either a valid object or the project's own error naming the
+source and the place — never a Python traceback. The pieces:
+
+* :func:`read_text` / :func:`read_bytes`: a file's content, or a problem (missing, a folder,
+  unreadable, larger than the reader's limit, not UTF-8 — with the line of the bad byte).
+* :func:`parse_toml` / :func:`parse_json`: text → data, total: syntax errors, numbers with
+  more digits than Python reads (4300), nesting deeper than :data:`MAX_DEPTH`, ``NaN`` in
+  JSON and lone surrogates all become an :class:`Invalid` saying so.
+* :class:`Problems`: collects every problem with its key path (``general.hello.blink[1]
+  .seconds``), so a file is fixed in one pass and nothing half-valid is used.
+* typed parsers (:func:`number`, :func:`integer`, :func:`boolean`, :func:`text`,
+  :func:`one_of`, :func:`list_of`): each takes any value and returns the typed value or
+  raises :class:`Invalid`; a 400-digit integer is "out of range", never an OverflowError.
+* :func:`show` / :func:`escape`: values in messages are shortened and their control
+  characters escaped, so a name cannot forge output lines or colour a terminal.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import sys
+import tomllib
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from pathlib import Path
+from typing import Any, NoReturn, TypeVar
+
+from yolo_robot.errors import InputFileError
+
+__all__ = [
+    "MAX_DEPTH",
+    "MAX_FILE_BYTES",
+    "MAX_MESSAGE_LENGTH",
+    "Invalid",
+    "Problems",
+    "boolean",
+    "check_depth",
+    "escape",
+    "integer",
+    "join",
+    "list_of",
+    "name_key",
+    "number",
+    "one_of",
+    "parse_json",
+    "parse_toml",
+    "read_bytes",
+    "read_text",
+    "show",
+    "text",
+]
+
+T = TypeVar("T")
+
+#: Deepest nesting of arrays/tables/objects any reader accepts (the shipped files use 5).
+MAX_DEPTH = 32
+#: Largest text file (character, scenario, robot config) read, in bytes.
+MAX_FILE_BYTES = 1 * 1024 * 1024
+#: Longest value shown in a message before it is cut.
+MAX_MESSAGE_LENGTH = 60
+
+
+class Invalid(ValueError):
+    """A value (or text) that is not what a reader accepts; ``at`` adds to the key path.
+
+    ``items`` holds (sub-path, message) pairs, so one list parser can report each bad
+    element at its own place.
+    """
+
+    def __init__(self, message: str = "", at: str = "", *, items: Sequence[tuple[str, str]] = ()):
+        self.items = list(items) if items else [(at, message)]
+        super().__init__("; ".join(f"{a}: {m}" if a else m for a, m in self.items))
+
+
+# -- showing values in messages --------------------------------------------------------------
+def escape(value: str) -> str:
+    """``value`` with control characters (ANSI escapes, newlines, NUL…) written as escapes.
+
+    For printing user-given names and descriptions: printed raw, ``"\\x1b[2J"`` clears the
+    terminal and a newline can forge an output line.
+    """
+    if value.isprintable():
+        return value
+    out = []
+    for ch in value:
+        if ch.isprintable() or ch == " ":
+            out.append(ch)
+        else:
+            out.append(ch.encode("unicode_escape", "backslashreplace").decode("ascii"))
+    return "".join(out)
+
+
+def show(value: Any, limit: int = MAX_MESSAGE_LENGTH) -> str:
+    """A short, printable ``repr`` of any value for a message (never raises)."""
+    if isinstance(value, int) and not isinstance(value, bool):
+        digits = _digits(value)
+        if digits > 20:
+            return f"a {digits}-digit {'negative ' if value < 0 else ''}number"
+    try:
+        text = repr(value)
+    except Exception:  # noqa: BLE001 - a message must never fail
+        text = f"<{type(value).__name__}>"
+    text = escape(text)
+    if len(text) > limit:
+        text = text[: limit - 1] + "…"
+    return text
+
+
+def _digits(value: int) -> int:
+    # bit_length bounds the digits without converting (str() refuses > 4300 digits).
+    return max(1, int(abs(value).bit_length() * 0.30103) + 1)
+
+
+# -- key paths and problems ------------------------------------------------------------------
+def join(path: str, key: str | int) -> str:
+    """``path`` + a key (``a.b``) or an index (``a[2]``); keys are shown escaped."""
+    if isinstance(key, int):
+        return f"{path}[{key}]"
+    k = show(key)[1:-1] if not key.isprintable() or len(key) > MAX_MESSAGE_LENGTH else key
+    return f"{path}.{k}" if path else k
+
+
+class Problems:
+    """Every problem found in one input, each with its key path; raise them all at once."""
+
+    def __init__(self) -> None:
+        self.items: list[str] = []
+
+    def __bool__(self) -> bool:
+        return bool(self.items)
+
+    def __len__(self) -> int:
+        return len(self.items)
+
+    def add(self, path: str, message: str) -> None:
+        self.items.append(f"{path}: {message}" if path else message)
+
+    def add_invalid(self, path: str, exc: Invalid) -> None:
+        for at, message in exc.items:
+            if not at:
+                where = path
+            elif at.startswith("[") or not path:
+                where = path + at
+            else:
+                where = f"{path}.{at}"
+            self.add(where, message)
+
+    def get(
+        self,
+        table: Mapping[str, Any],
+        key: str,
+        path: str,
+        parse: Callable[[Any], T],
+        default: T,
+    ) -> T:
+        """``parse(table[key])``, or ``default`` when absent or wrong (the problem noted)."""
+        if key not in table:
+            return default
+        return self.value(table[key], join(path, key), parse, default)
+
+    def value(self, value: Any, path: str, parse: Callable[[Any], T], default: T) -> T:
+        """``parse(value)``, or ``default`` with the problem noted at ``path``."""
+        try:
+            return parse(value)
+        except Invalid as exc:
+            self.add_invalid(path, exc)
+        except (ValueError, TypeError, ArithmeticError) as exc:
+            # Domain parsers (Color.parse, Shape.parse…) raise ValueError with a message.
+            self.add(path, _clean_message(exc))
+        return default
+
+    def check_keys(self, table: Mapping[str, Any], allowed: Iterable[str], path: str) -> None:
+        names = tuple(allowed)
+        for key in table:
+            if key not in names:
+                self.add(join(path, key), f"unknown key (allowed: {', '.join(names)})")
+
+    def require(self, table: Mapping[str, Any], keys: Iterable[str], path: str) -> bool:
+        missing = [k for k in keys if k not in table]
+        for k in missing:
+            self.add(join(path, k), "missing (required)")
+        return not missing
+
+    def table(self, value: Any, path: str, what: str = "a table") -> Mapping[str, Any]:
+        """``value`` if it is a table, else ``{}`` with the problem noted."""
+        if isinstance(value, Mapping):
+            return value
+        self.add(path, f"expected {what}, got {show(value)}")
+        return {}
+
+    def raise_for(self, error: type[InputFileError], source: str, limit: int = 50) -> None:
+        """Raise ``error(source, problems)`` if any (at most ``limit`` listed, then a count)."""
+        if self.items:
+            items = self.items
+            if len(items) > limit:
+                items = [*items[:limit], f"... and {len(items) - limit} more problems"]
+            raise error(source, items)
+
+
+def _clean_message(exc: BaseException) -> str:
+    text = str(exc) or type(exc).__name__
+    if "integer string conversion" in text:  # int() refusing a number of > 4300 digits
+        return f"a number has more than {sys.get_int_max_str_digits()} digits"
+    return escape(text if len(text) <= 300 else text[:299] + "…")
+
+
+def fail(error: type[InputFileError], source: str, message: str) -> NoReturn:
+    raise error(source, [message])
+
+
+# -- typed parsers: any value in, the typed value or Invalid out -----------------------------
+def _is_number(v: Any) -> bool:
+    return isinstance(v, int | float) and not isinstance(v, bool)
+
+
+def _bound(lo: float, hi: float, low_open: bool) -> str:
+    if hi == math.inf:
+        return f"{'>' if low_open else '≥'} {lo:g}"
+    if low_open:
+        return f"> {lo:g} and ≤ {hi:g}"
+    return f"from {lo:g} to {hi:g}"
+
+
+def number(
+    lo: float = -math.inf, hi: float = math.inf, *, low_open: bool = False, what: str = "a number"
+) -> Callable[[Any], float]:
+    """A finite number in [lo, hi] (or (lo, hi] with ``low_open``) as a float."""
+
+    def parse(v: Any) -> float:
+        if not _is_number(v):
+            raise Invalid(f"must be {what}, got {show(v)}")
+        # Compare before converting: float() of a 400-digit integer overflows.
+        if isinstance(v, float) and not math.isfinite(v):
+            raise Invalid(f"must be a finite number, got {show(v)}")
+        inside = (lo < v if low_open else lo <= v) and v <= hi
+        if not inside:
+            raise Invalid(f"must be {what} {_bound(lo, hi, low_open)}, got {show(v)}")
+        return float(v)
+
+    return parse
+
+
+def integer(lo: int, hi: int, *, what: str = "a whole number") -> Callable[[Any], int]:
+    """A whole number in [lo, hi] (``true``/``false`` and ``2.0`` are not whole numbers)."""
+
+    def parse(v: Any) -> int:
+        if not isinstance(v, int) or isinstance(v, bool) or not lo <= v <= hi:
+            raise Invalid(f"must be {what} from {lo} to {hi}, got {show(v)}")
+        return v
+
+    return parse
+
+
+def boolean(v: Any) -> bool:
+    if not isinstance(v, bool):
+        raise Invalid(f"must be true or false, got {show(v)}")
+    return v
+
+
+def text(
+    max_length: int = 10_000, *, strip: bool = False, non_empty: bool = False
+) -> Callable[[Any], str]:
+    """A string of at most ``max_length`` characters, valid Unicode (no lone surrogates)."""
+
+    def parse(v: Any) -> str:
+        if not isinstance(v, str):
+            raise Invalid(f"must be a string, got {show(v)}")
+        if len(v) > max_length:
+            raise Invalid(f"must be at most {max_length} characters, got {len(v)}")
+        if not _encodable(v):
+            raise Invalid("is not valid Unicode (it holds a lone surrogate)")
+        s = v.strip() if strip else v
+        if non_empty and not s.strip():
+            raise Invalid("must not be empty")
+        return s
+
+    return parse
+
+
+def _encodable(s: str) -> bool:
+    try:
+        s.encode("utf-8")
+    except UnicodeEncodeError:
+        return False
+    return True
+
+
+def name_key(value: str) -> str:
+    """The one normalisation of names users type: ``Ease-In`` / ``ease in`` → ``ease_in``."""
+    return value.strip().lower().replace("-", "_").replace(" ", "_")
+
+
+def one_of(
+    choices: Iterable[str], *, normalise: Callable[[str], str] = name_key
+) -> Callable[[Any], str]:
+    """One of ``choices`` (looked up through ``normalise``); the message lists them.
+
+    ``choices`` may be a live registry (a dict): kinds registered later are accepted too.
+    """
+
+    def parse(v: Any) -> str:
+        names = tuple(choices)
+        key = normalise(v) if isinstance(v, str) else None
+        if key not in names:
+            raise Invalid(f"{show(v)} is not one of {', '.join(names)}")
+        return key
+
+    return parse
+
+
+def list_of(
+    item: Callable[[Any], T],
+    *,
+    length: int | None = None,
+    min_length: int = 0,
+    max_length: int = 1_000_000,
+    what: str = "a list",
+) -> Callable[[Any], list[T]]:
+    """A list whose every element ``item`` accepts; each bad element reported at ``[i]``."""
+
+    def parse(v: Any) -> list[T]:
+        if not isinstance(v, list | tuple):
+            raise Invalid(f"must be {what}, got {show(v)}")
+        n = len(v)
+        if length is not None and n != length:
+            raise Invalid(f"must be {what} of {length} values, got {show(v)}")
+        if not min_length <= n <= max_length:
+            raise Invalid(f"must be {what} of {min_length} to {max_length} values, got {n}")
+        out: list[T] = []
+        bad: list[tuple[str, str]] = []
+        for i, x in enumerate(v):
+            try:
+                out.append(item(x))
+            except Invalid as exc:
+                for a, m in exc.items:
+                    bad.append((f"[{i}]" + (f".{a}" if a and not a.startswith("[") else a), m))
+            except (ValueError, TypeError, ArithmeticError) as exc:
+                bad.append((f"[{i}]", _clean_message(exc)))
+        if bad:
+            raise Invalid(items=bad)
+        return out
+
+    return parse
+
+
+# -- files and text → data --------------------------------------------------------------------
+def read_bytes(path: str | os.PathLike[str], max_bytes: int) -> bytes:
+    """A file's bytes; :class:`Invalid` saying why not (missing, a folder, too large…)."""
+    p = Path(path)
+    try:
+        with p.open("rb") as f:
+            data = f.read(max_bytes + 1)
+    except FileNotFoundError:
+        raise Invalid("cannot read file: no such file") from None
+    except IsADirectoryError:
+        raise Invalid("cannot read file: it is a folder") from None
+    except PermissionError:
+        raise Invalid("cannot read file: permission denied") from None
+    except OSError as exc:
+        raise Invalid(f"cannot read file: {escape(exc.strerror or str(exc))}") from None
+    if len(data) > max_bytes:
+        raise Invalid(f"larger than {_size(max_bytes)} (the most this reader accepts)")
+    return data
+
+
+def _size(n: int) -> str:
+    for unit, k in (("GiB", 1 << 30), ("MiB", 1 << 20), ("KiB", 1 << 10)):
+        if n >= k:
+            return f"{n / k:g} {unit}"
+    return f"{n} bytes"
+
+
+def decode(data: bytes) -> str:
+    """UTF-8 text (a BOM is dropped); :class:`Invalid` naming the line of a bad byte."""
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line = data.count(b"\n", 0, exc.start) + 1
+        raise Invalid(
+            f"not UTF-8 text (byte 0x{data[exc.start]:02x} on line {line}); save it as UTF-8"
+        ) from None
+
+
+def read_text(path: str | os.PathLike[str], max_bytes: int = MAX_FILE_BYTES) -> str:
+    """A UTF-8 text file's content; :class:`Invalid` saying why it cannot be read."""
+    return decode(read_bytes(path, max_bytes))
+
+
+def check_depth(data: Any, max_depth: int = MAX_DEPTH) -> None:
+    """Raise :class:`Invalid` if ``data`` nests deeper than ``max_depth`` or holds a string
+    that is not valid Unicode (a lone surrogate, which JSON's ``\\ud800`` can make)."""
+    stack: list[tuple[Any, int]] = [(data, 0)]
+    while stack:
+        value, depth = stack.pop()
+        if isinstance(value, str):
+            if not value.isascii() and not _encodable(value):
+                raise Invalid("holds a string that is not valid Unicode (a lone surrogate)")
+        elif isinstance(value, Mapping | list | tuple):
+            if depth >= max_depth:
+                raise Invalid(f"nested more than {max_depth} levels deep")
+            if isinstance(value, Mapping):
+                for k, v in value.items():
+                    stack.append((k, depth + 1))
+                    stack.append((v, depth + 1))
+            else:
+                stack.extend((v, depth + 1) for v in value)
+
+
+def parse_toml(source_text: str, max_depth: int = MAX_DEPTH) -> dict[str, Any]:
+    """TOML text → a table; :class:`Invalid` for anything tomllib or the limits refuse."""
+    try:
+        data = tomllib.loads(source_text)
+    except tomllib.TOMLDecodeError as exc:
+        raise Invalid(f"not valid TOML: {exc}") from None
+    except RecursionError:
+        raise Invalid(f"not valid TOML: nested more than {max_depth} levels deep") from None
+    except ValueError as exc:  # int() refusing more than 4300 digits, and the like
+        raise Invalid(f"not valid TOML: {_clean_message(exc)}") from None
+    check_depth(data, max_depth)
+    return data
+
+
+def _no_constant(name: str) -> NoReturn:
+    raise Invalid(f"{name} is not a JSON number")
+
+
+def parse_json(source_text: str | bytes, max_depth: int = MAX_DEPTH) -> Any:
+    """JSON text → data; :class:`Invalid` for syntax, NaN/Infinity, huge numbers, depth."""
+    try:
+        data = json.loads(source_text, parse_constant=_no_constant)
+    except Invalid:
+        raise
+    except json.JSONDecodeError as exc:
+        raise Invalid(f"not JSON ({exc.msg} at character {exc.pos + 1})") from None
+    except RecursionError:
+        raise Invalid(f"not JSON this reader accepts: nested more than {max_depth} deep") from None
+    except UnicodeDecodeError:
+        raise Invalid("not UTF-8 text") from None
+    except ValueError as exc:  # more than 4300 digits
+        raise Invalid(f"not JSON this reader accepts: {_clean_message(exc)}") from None
+    check_depth(data, max_depth)
+    return data
+
+
+def load_toml_file(
+    path: str | os.PathLike[str],
+    error: type[InputFileError],
+    source: str | None = None,
+    max_bytes: int = MAX_FILE_BYTES,
+) -> dict[str, Any]:
+    """A TOML file's table, or ``error(source, [why])`` — the one way readers open TOML."""
+    name = source if source is not None else str(path)
+    try:
+        return parse_toml(read_text(path, max_bytes))
+    except Invalid as exc:
+        raise error(name, [str(exc)]) from None
