@@ -425,7 +425,7 @@ def parse_toml(source_text: str, max_depth: int = MAX_DEPTH) -> dict[str, Any]:
 
 
 def _no_constant(name: str) -> NoReturn:
-    raise Invalid(f"{name} is not a JSON number")
+    raise Invalid(f"{name} is not a finite number (JSON has no {name})")
 
 
 def parse_json(source_text: str | bytes, max_depth: int = MAX_DEPTH) -> Any:

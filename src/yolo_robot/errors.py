@@ -19,6 +19,7 @@ __all__ = [
     "ExportError",
     "HardwareError",
     "InputFileError",
+    "LogError",
     "ModelError",
     "PanelError",
     "ProtocolError",
@@ -62,6 +63,10 @@ class TraceError(InputFileError):
 
 class ConfigError(InputFileError):
     """A robot configuration file is invalid."""
+
+
+class LogError(InputFileError):
+    """A session log cannot be read: not a log, or a damaged line (named by its number)."""
 
 
 class BehaviorError(YoloError, ValueError):

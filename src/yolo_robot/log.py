@@ -21,6 +21,19 @@ from datetime import datetime
 from pathlib import Path
 from typing import IO, Any
 
+from yolo_robot.checks import (
+    Invalid,
+    Problems,
+    decode,
+    integer,
+    list_of,
+    number,
+    parse_json,
+    read_bytes,
+    show,
+    text,
+)
+from yolo_robot.errors import LogError
 from yolo_robot.events import Event, EventType
 
 __all__ = ["SCHEMA_VERSION", "SessionLog", "format_event", "read_log", "unique_path", "wall_now"]
@@ -154,21 +167,89 @@ class SessionLog:
             self._file = None
 
 
+#: Largest session log read (a 2-hour session at 50 Hz with every event is about 20 MiB).
+MAX_LOG_BYTES = 512 * 1024 * 1024
+#: Largest session time accepted in a log: 10 million seconds (about 115 days).
+MAX_SESSION_SECONDS = 1e7
+#: Fields an event of a type must carry, and what each must be (checked on reading, so a
+#: report or an export never meets an event it cannot use).
+_TIME = number(0, MAX_SESSION_SECONDS, what="a session time in seconds")
+_NAME = text(10_000)
+_REQUIRED: dict[str, dict[str, Callable[[Any], Any]]] = {
+    "touch_end": {"duration": number(0, MAX_SESSION_SECONDS, what="a duration in seconds")},
+    "shape": {"shape": _NAME, "confidence": number(0, 1, what="a confidence")},
+    "phase": {"phase": _NAME},
+    "behavior_start": {"role": _NAME, "name": _NAME},
+    "behavior_end": {"role": _NAME, "name": _NAME},
+    "sync": {"which": _NAME, "flashes": list_of(list_of(_TIME, length=2))},
+}
+
+
+def _event_problems(record: Any) -> list[str]:
+    if not isinstance(record, dict):
+        return [f"expected a JSON object (one event), got {show(record)}"]
+    pr = Problems()
+    kind = record.get("type")
+    if not isinstance(kind, str):
+        pr.add(
+            "type",
+            "missing: not a session event"
+            if kind is None
+            else f"must be a string, got {show(kind)}",
+        )
+    if "t" not in record:
+        pr.add("t", "missing (the session time of the event)")
+    else:
+        pr.value(record["t"], "t", _TIME, 0.0)
+    if "seq" in record:
+        pr.value(record["seq"], "seq", integer(0, 2**53), 0)
+    for key, parse in _REQUIRED.get(kind, {}).items() if isinstance(kind, str) else ():
+        if key not in record:
+            pr.add(key, f"missing (a {kind} event has it)")
+        else:
+            pr.value(record[key], key, parse, None)
+    return pr.items
+
+
 def read_log(path: str | Path) -> Iterator[dict[str, Any]]:
-    """Events of a log file; a truncated last line (a crash mid-write) is skipped."""
-    with Path(path).open(encoding="utf-8", errors="replace") as f:
-        lines = f.read().split("\n")
-    for i, line in enumerate(lines):
-        if not line.strip():
+    """Events of a log file, each checked; a truncated last line (a crash mid-write) is
+    skipped, anything else wrong is a :class:`LogError` naming the file and the line.
+
+    The whole file is checked before the first event is given, so a report or an export
+    never writes half a result from a damaged log.
+    """
+    name = str(path)
+    try:
+        data = read_bytes(path, MAX_LOG_BYTES)
+    except Invalid as exc:
+        raise LogError(name, [str(exc)]) from None
+    lines = data.split(b"\n")
+    # The last line with content may be cut short by a crash: that one alone is skipped.
+    last = max((i for i, line in enumerate(lines) if line.strip()), default=-1)
+    records: list[dict[str, Any]] = []
+    pr = Problems()
+    for i, raw in enumerate(lines):
+        if not raw.strip():
             continue
         try:
-            record = json.loads(line)
-        except json.JSONDecodeError:
-            if i >= len(lines) - 2:
-                return
-            raise
-        if isinstance(record, dict):
-            yield record
+            record = parse_json(decode(raw))
+        except Invalid as exc:
+            if i == last and not raw.endswith(b"}"):
+                break  # truncated while being written
+            pr.add(f"line {i + 1}", str(exc))
+            continue
+        found = _event_problems(record)
+        if found:
+            for problem in found:
+                pr.add(f"line {i + 1}", problem)
+            continue
+        records.append(record)
+    if pr and not records:
+        pr.items.insert(0, "no session events (is this a session log?)")
+    elif not pr and not records:
+        pr.add("", "no session events in the file (it is empty)")
+    pr.raise_for(LogError, name, limit=20)
+    return iter(records)
 
 
 def format_event(r: dict[str, Any]) -> str:

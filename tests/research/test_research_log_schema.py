@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 from tests.research.research_helpers import run_session
+from yolo_robot.errors import LogError
 from yolo_robot.events import Event, EventType
 from yolo_robot.log import SCHEMA_VERSION, SessionLog, read_log
 from yolo_robot.research.model import load_session
@@ -139,6 +140,10 @@ def test_log_cut_at_any_byte_is_read(tmp_path: Path) -> None:
     for cut in cuts:
         part = tmp_path / f"cut{cut}.jsonl"
         part.write_bytes(data[:cut])
+        if b"\n" not in data[:cut]:  # not even the header is whole: nothing to read
+            with pytest.raises(LogError, match="no session events"):
+                read_log(part)
+            continue
         got = list(read_log(part))
         assert got == full[: len(got)]
         assert len(got) >= data[:cut].count(b"\n") - 1

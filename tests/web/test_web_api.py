@@ -162,7 +162,7 @@ BAD_MESSAGES: list[tuple[str, str]] = [
     ('{"type": "pause", "paused": "yes"}', "true or false"),
     ('{"type": "character", "name": "../../../etc/passwd"}', "no character named"),
     ('{"type": "character", "name": "/etc/passwd.toml"}', "no character named"),
-    ('{"type": "character", "name": ""}', "string of 1"),
+    ('{"type": "character", "name": ""}', "must not be empty"),
     ('{"type": "play", "behavior": "rm -rf /"}', "no behaviour"),
     ('{"type": "play", "behavior": 5}', "must be a string"),
     ('{"type": "ping", "id": {"a": 1}}', "id must be"),
@@ -451,3 +451,50 @@ def test_the_same_app_drives_any_body_and_stop_stops_its_wheels() -> None:
             assert s["wheels"] == [0.0, 0.0, 0.0]
     finally:
         controller.shutdown()
+
+
+# -- bad input that used to crash (issue 13) -------------------------------------------------
+HOSTILE_MESSAGES = [
+    ("[" * 2000 + "]" * 2000, "nested more than"),
+    ('{"type": "move", "dx": ' + "9" * 5000 + ', "dy": 0}', "more than 4300 digits"),
+    ('{"type": "upload", "filename": "a.toml", "text": "\\ud800"}', "not valid Unicode"),
+    ('{"type": "character", "name": "\\u001b[2J"}', "no character named"),
+]
+
+
+@pytest.mark.parametrize(("raw", "expected"), HOSTILE_MESSAGES)
+def test_hostile_messages_get_one_error_and_the_connection_stays(
+    client: TestClient, raw: str, expected: str
+) -> None:
+    with connect(client) as ws:
+        ws.raw.send_text(raw)
+        reply = ws.reply()
+        assert reply["type"] == "error"
+        assert expected in reply["message"]
+        assert "\x1b" not in reply["message"]
+        ws.send(type="ping")
+        assert ws.reply("ping")["type"] == "ok"
+
+
+def test_a_handler_that_crashes_gets_one_error_reply_and_one_log_line(
+    client: TestClient, controller: PanelController, monkeypatch: pytest.MonkeyPatch, caplog: Any
+) -> None:
+    def broken(behaviour_id: str) -> None:
+        raise KeyError("boom")
+
+    monkeypatch.setattr(controller, "play", broken)
+    with connect(client) as ws, caplog.at_level("ERROR", logger="yolo_robot.web"):
+        ws.send(type="play", behavior="hello", id=3)
+        reply = ws.reply("play")
+        assert reply == {
+            "type": "error",
+            "request": "play",
+            "id": 3,
+            "message": "play: could not be done (KeyError); see the server log",
+        }
+        ws.send(type="ping")
+        assert ws.reply("ping")["type"] == "ok"
+    records = [r for r in caplog.records if r.name == "yolo_robot.web"]
+    assert len(records) == 1
+    assert records[0].exc_info is None  # one line, no traceback
+    assert "'play' message failed (KeyError" in records[0].getMessage()

@@ -15,6 +15,7 @@ import contextlib
 import hmac
 import ipaddress
 import json
+import logging
 from collections.abc import AsyncIterator, Iterable
 from contextlib import asynccontextmanager
 from http.cookies import SimpleCookie
@@ -30,8 +31,11 @@ from starlette.staticfiles import StaticFiles
 from starlette.types import ASGIApp, Receive, Scope, Send
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
+from yolo_robot.checks import show
 from yolo_robot.web.controller import PanelController
-from yolo_robot.web.protocol import ProtocolError, error_reply, handle, parse_message
+from yolo_robot.web.protocol import Command, ProtocolError, error_reply, handle, parse_message
+
+_LOG = logging.getLogger("yolo_robot.web")
 
 __all__ = ["DEFAULT_FRAME_RATE", "LOOPBACK_HOSTS", "TOKEN_COOKIE", "create_app", "is_loopback"]
 
@@ -189,7 +193,7 @@ def create_app(
                     reply = error_reply(str(exc), exc.request)
                 else:
                     # In a worker thread: a restart may join the old session thread.
-                    reply = await asyncio.to_thread(handle, controller, command)
+                    reply = await _handle_safely(controller, command)
                     if reply["type"] == "ok" and command.type in ("hold", "release"):
                         holding = command.type == "hold"
                 with contextlib.suppress(asyncio.QueueFull):  # a flooding client loses replies
@@ -224,6 +228,25 @@ def create_app(
         lifespan=lifespan,
     )
     return Guard(app, token, allowed_hosts)
+
+
+async def _handle_safely(controller: PanelController, command: Command) -> dict[str, Any]:
+    """``handle`` in a worker thread; a handler that fails gets one error reply and one
+    log line (no traceback), and the page's connection stays open (docs/web.md)."""
+    try:
+        return await asyncio.to_thread(handle, controller, command)
+    except Exception as exc:  # noqa: BLE001 - one bad message must not drop the page
+        _LOG.error(
+            "web: the %r message failed (%s: %s); replied with an error, connection kept",
+            command.type,
+            type(exc).__name__,
+            show(str(exc), 200),
+        )
+        return error_reply(
+            f"{command.type}: could not be done ({type(exc).__name__}); see the server log",
+            command.type,
+            command.id,
+        )
 
 
 def _security_headers() -> dict[str, str]:

@@ -9,14 +9,13 @@ controller, never used as file paths.
 
 from __future__ import annotations
 
-import json
-import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from yolo_robot.errors import ProtocolError
-from yolo_robot.web.controller import MAX_UPLOAD_BYTES, PanelController, PanelError
+from yolo_robot.checks import Invalid, boolean, number, parse_json, show, text
+from yolo_robot.errors import ProtocolError, YoloError
+from yolo_robot.web.controller import MAX_UPLOAD_BYTES, PanelController
 
 __all__ = ["MAX_MESSAGE_BYTES", "Command", "ProtocolError", "handle", "parse_message"]
 
@@ -25,37 +24,23 @@ MAX_MESSAGE_BYTES = 4 * MAX_UPLOAD_BYTES + 4096
 MAX_NAME = 100
 
 
-def _number(v: Any) -> float:
-    if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
-        raise ProtocolError("must be a finite number")
-    return float(v)
-
-
-def _bool(v: Any) -> bool:
-    if not isinstance(v, bool):
-        raise ProtocolError("must be true or false")
-    return v
-
-
-def _name(v: Any) -> str:
-    if not isinstance(v, str) or not 0 < len(v) <= MAX_NAME:
-        raise ProtocolError(f"must be a string of 1–{MAX_NAME} characters")
-    return v
+_number = number(what="a finite number")
+_bool = boolean
+_name = text(MAX_NAME, non_empty=True)
+_upload_text = text(MAX_UPLOAD_BYTES)
 
 
 def _text(v: Any) -> str:
-    if not isinstance(v, str):
-        raise ProtocolError("must be a string")
-    if len(v) > MAX_UPLOAD_BYTES:
-        raise ProtocolError(f"is larger than {MAX_UPLOAD_BYTES // 1024} KiB")
-    return v
+    if isinstance(v, str) and len(v) > MAX_UPLOAD_BYTES:
+        raise Invalid(f"is larger than {MAX_UPLOAD_BYTES // 1024} KiB")
+    return _upload_text(v)
+
+_raw_code = text(40)
 
 
 def _code(v: Any) -> str:
     """A study code as typed ("" for none); the controller checks it is a safe code."""
-    if not isinstance(v, str) or len(v) > 40:
-        raise ProtocolError("must be a string of at most 40 characters")
-    return v.strip()
+    return _raw_code(v).strip()
 
 
 Field = Callable[[Any], Any]
@@ -89,15 +74,19 @@ def parse_message(raw: str | bytes) -> Command:
     if len(raw) > MAX_MESSAGE_BYTES:
         raise ProtocolError(f"message larger than {MAX_MESSAGE_BYTES} bytes")
     try:
-        data = json.loads(raw)
-    except (ValueError, UnicodeDecodeError):
-        raise ProtocolError("not a JSON message") from None
+        data = parse_json(raw)
+    except Invalid as exc:
+        message = str(exc)
+        if message.startswith("not JSON"):
+            message = "not a JSON message" + message[len("not JSON") :]
+        raise ProtocolError(message) from None
     if not isinstance(data, dict):
         raise ProtocolError("a message must be a JSON object")
     kind = data.get("type")
     if not isinstance(kind, str) or kind not in SCHEMA:
-        shown = str(kind)[:40]
-        raise ProtocolError(f"unknown message type {shown!r}: use one of {', '.join(SCHEMA)}")
+        raise ProtocolError(
+            f"unknown message type {show(kind, 40)}: use one of {', '.join(SCHEMA)}"
+        )
     ident = data.get("id")
     if ident is not None and (
         isinstance(ident, bool)
@@ -108,7 +97,7 @@ def parse_message(raw: str | bytes) -> Command:
     fields = SCHEMA[kind]
     extra = sorted(set(data) - set(fields) - {"type", "id"})
     if extra:
-        shown = ", ".join(e[:40] for e in extra[:5])
+        shown = ", ".join(show(e, 40)[1:-1] for e in extra[:5])
         raise ProtocolError(f"{kind}: unexpected field(s) {shown}", kind)
     args: dict[str, Any] = {}
     for key, parse in fields.items():
@@ -116,8 +105,8 @@ def parse_message(raw: str | bytes) -> Command:
             raise ProtocolError(f"{kind}: missing field {key!r}", kind)
         try:
             args[key] = parse(data[key])
-        except ProtocolError as exc:
-            raise ProtocolError(f"{kind}.{key} {exc}", kind) from None
+        except (Invalid, ProtocolError) as exc:
+            raise ProtocolError(f"{kind}.{key}: {exc}", kind) from None
     return Command(kind, args, ident)
 
 
@@ -151,7 +140,7 @@ def handle(controller: PanelController, command: Command) -> dict[str, Any]:
                 controller.set_study(a["participant"], a["condition"])
             case "ping":
                 pass
-    except PanelError as exc:
+    except YoloError as exc:  # PanelError, and any project error a handler lets through
         return error_reply(str(exc), command.type, command.id)
     return {"type": "ok", "request": command.type, "id": command.id, **extra}
 
