@@ -21,6 +21,7 @@ from yolo_robot.body.sim import ChildAction, Stroke
 from yolo_robot.checks import (
     Invalid,
     Problems,
+    escape,
     list_of,
     load_toml_file,
     number,
@@ -296,9 +297,6 @@ def find_scenario(name_or_path: str | Path) -> Scenario:
     if p.suffix == ".toml" or p.exists():
         return load_scenario(p)
     raise ScenarioError(
-        "scenario",
-        [
-            f"no such scenario {show(key)}: use one of {', '.join(sorted(shipped))} "
-            "or a .toml file"
-        ],
+        escape(key),
+        [f"no such scenario: use one of {', '.join(sorted(shipped))} or a .toml file"],
     )

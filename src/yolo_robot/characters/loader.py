@@ -24,6 +24,7 @@ from yolo_robot.characters.model import (
 from yolo_robot.checks import (
     Invalid,
     Problems,
+    escape,
     integer,
     join,
     name_key,
@@ -330,9 +331,6 @@ def find_character(name_or_path: str | Path) -> Character:
     if p.suffix == ".toml" or p.exists():
         return load_character(p)
     raise CharacterError(
-        "character",
-        [
-            f"no such character {show(str(name_or_path))}: use one of "
-            f"{', '.join(sorted(shipped))} or a .toml file"
-        ],
+        escape(str(name_or_path)),
+        [f"no such character: use one of {', '.join(sorted(shipped))} or a .toml file"],
     )
