@@ -178,6 +178,8 @@ class Session:
                     late = self.clock.wait_until(t)
                     if real:
                         lateness.append(late)
+                    if self._stop_reason is not None:  # came while waiting: no more drive
+                        raise _Stop(self._stop_reason)
                     self.now = t
                     self._tick(t)
                     if self.planner.ended:

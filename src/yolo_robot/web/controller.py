@@ -141,6 +141,11 @@ class PanelController:
         self.log_dir = Path(log_dir) if log_dir is not None else None
         self._lock = threading.RLock()
         self._start_lock = threading.Lock()
+        #: Guards ``_stop_epoch`` and the hand-over of ``_live`` to a new session, and
+        #: nothing slow: ``stop()`` takes only this lock, so it never waits for a restart.
+        self._stop_lock = threading.Lock()
+        #: Bumped by every ``stop()``: a start that began before the latest stop is void.
+        self._stop_epoch = 0
         self._live: _Live | None = None
         self._generation = 0
         self._speed = 1.0
@@ -148,6 +153,7 @@ class PanelController:
         self._held = False
         self._status = "stopped"
         self._end_reason = ""
+        self._stop_reason = "panel_stop"
         self._snapshot: dict[str, Any] = {}
         self._snap_seq = 0
         self._wake_key: tuple[bool, int, str] = (False, 0, "")
@@ -164,19 +170,40 @@ class PanelController:
 
     # -- sessions -------------------------------------------------------------------------
     def start(self) -> None:
-        """Start a new session (stopping the one that runs, if any)."""
+        """Start a new session (stopping the one that runs, if any).
+
+        A ``stop()`` that arrives at any moment of a restart (while the old session is
+        joined, the body made, the new thread started) wins: no session of this start
+        runs after it. The epoch read here is what a later stop invalidates.
+        """
+        with self._stop_lock:
+            epoch = self._stop_epoch
         with self._start_lock:
             with self._lock:
                 old, self._live = self._live, None
             if old is not None:
                 # Joined outside the data lock: the old loop takes it to publish its end.
                 self._end(old, "restart", wait=True)
+            if self._stop_epoch != epoch:
+                with self._lock:
+                    self._cancelled()
+                return
+            # Made outside the data lock: opening a robot may take a while, and the page's
+            # event loop takes that lock (a STOP over HTTP must be answered meanwhile).
+            body = self._make_body()
             with self._lock:
-                self._begin()
+                self._begin(epoch, body)
 
-    def _begin(self) -> None:
+    def _cancelled(self) -> None:
+        """A stop came during the restart: no new session; the page shows the stop."""
+        self._status = "ended"
+        self._end_reason = self._stop_reason
+        self._held = False
+        self._publish_idle()
+        self._wake()
+
+    def _begin(self, epoch: int, body: Body) -> None:
         self._generation += 1
-        body = self._make_body()
         world = body.world if isinstance(body, SimBody) else None
         clock: Clock
         if self.adjustable_time:
@@ -216,7 +243,13 @@ class PanelController:
             target=self._run, args=(session,), name="yolo-session", daemon=True
         )
         live = _Live(session, clock, world, thread, self._generation)
-        self._live = live
+        with self._stop_lock:
+            # Checked and handed over in one step with stop()'s bump-and-read: either the
+            # stop sees this session (and ends it), or this sees the stop.
+            stopped_meanwhile = self._stop_epoch != epoch
+            self._live = live
+        if stopped_meanwhile:
+            session.request_stop(self._stop_reason)
         self._status = "running"
         self._end_reason = ""
         self._publish(session, live)
@@ -247,8 +280,15 @@ class PanelController:
                 self._publish(session, live, stopped=True)
 
     def stop(self, reason: str = "panel_stop") -> None:
-        """Stop the wheels and end the session now; safe to call at any time, repeatedly."""
-        live = self._live
+        """Stop the wheels and end the session now; safe to call at any time, repeatedly.
+
+        Also voids every start in progress (see ``start``), so a STOP is never lost in a
+        restart. Never waits for a restart or a session thread.
+        """
+        with self._stop_lock:
+            self._stop_epoch += 1
+            self._stop_reason = reason
+            live = self._live
         if live is not None:
             self._end(live, reason, wait=False)
 
