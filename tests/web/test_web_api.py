@@ -122,6 +122,36 @@ def test_moves_while_held_reach_the_engine_as_counts(
         assert len(s["trail"]) > 0 or s["trail_len"] > 1
 
 
+def test_the_trail_says_which_points_the_hand_made_and_when() -> None:
+    """Two colours on the mat: the child's drags (held) and the robot's own driving."""
+    from yolo_robot.body.kinematics import WheelCommand
+    from yolo_robot.body.sim import SimWorld
+
+    world = SimWorld()
+    world.hold()
+    world.nudge(400.0, 0.0)  # the hand: 10 cm to the right
+    world.release()
+    world.command = WheelCommand((0.5, 0.5, 0.0), (True, False, False))
+    world.advance(1.0)  # the wheels drive it on
+    assert world.trail_by_hand == [False, True, False]
+    assert world.trail[1] == (0.0, pytest.approx(0.1), 0.0)
+    assert world.trail[2][1:] != world.trail[1][1:]  # driven away from where the hand left it
+
+
+def test_trail_points_carry_time_and_hand(client: TestClient, controller: PanelController) -> None:
+    with connect(client) as ws:
+        ws.send(type="hold")
+        ws.until(lambda s: s["held"])
+        ws.send(type="move", dx=400.0, dy=0.0)
+        ws.until(lambda s: s["robot"]["x"] > 0.09)
+        ws.send(type="release")
+        ws.until(lambda s: not s["held"])
+    trail = controller.trail_since(controller.snapshot()["generation"], 0)
+    assert trail[0] == [0.0, 0.0, 0.0, 0]
+    dragged = [p for p in trail if p[0] == pytest.approx(0.1) and p[1] == 0.0]
+    assert dragged and dragged[0][3] == 1 and dragged[0][2] >= 0.0
+
+
 def test_a_page_that_goes_away_while_holding_lets_go(
     client: TestClient, controller: PanelController
 ) -> None:

@@ -85,6 +85,9 @@ class SimWorld:
     command: WheelCommand = STOP
     light: LightState = OFF
     trail: list[tuple[float, float, float]] = field(default_factory=list)
+    #: Parallel to ``trail``: True where a hand moved the robot (it was held), False where
+    #: its wheels drove it (the panel draws the two in different colours).
+    trail_by_hand: list[bool] = field(default_factory=list)
     lights_log: list[tuple[float, LightState]] = field(default_factory=list)
     _next: int = 0
     _stroke: Stroke | None = None
@@ -96,6 +99,7 @@ class SimWorld:
     def __post_init__(self) -> None:
         self.actions = sorted(self.actions, key=lambda a: a.at)
         self.trail.append((0.0, self.x, self.y))
+        self.trail_by_hand.append(False)
 
     def advance(self, now: float) -> None:
         """Move the world to ``now``: wheels first, then the child's actions due by then."""
@@ -136,6 +140,7 @@ class SimWorld:
         self._counts = (cx + (x - self.x) * COUNTS_PER_METRE, cy + (y - self.y) * COUNTS_PER_METRE)
         if math.hypot(x - self.trail[-1][1], y - self.trail[-1][2]) >= 0.001:
             self.trail.append((self.now, x, y))
+            self.trail_by_hand.append(self.touched)
         self.x, self.y = x, y
 
     def take_counts(self) -> tuple[int, int]:

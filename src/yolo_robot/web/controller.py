@@ -488,12 +488,19 @@ class PanelController:
         return [e for _, e in newer], (newer[-1][0] if newer else after)
 
     def trail_since(self, generation: int, index: int, limit: int = 4000) -> list[list[float]]:
-        """Points of the path the simulated robot drove, from ``index`` on (if still current)."""
+        """Points of the simulated robot's path from ``index`` on (if still current), each
+        ``[x, y, t, by_hand]``: metres, session seconds (the page fades old points), and 1
+        where the child's hand moved it, 0 where its wheels drove it."""
         live = self._live
         if live is None or live.world is None or live.generation != generation:
             return []
-        trail = live.world.trail[index : index + limit]
-        return [[round(x, 4), round(y, 4)] for _, x, y in trail]
+        world = live.world
+        trail = world.trail[index : index + limit]
+        hands = world.trail_by_hand[index : index + limit]
+        return [
+            [round(x, 4), round(y, 4), round(t, 3), int(hand)]
+            for (t, x, y), hand in zip(trail, hands, strict=False)
+        ]
 
     def log_records(self) -> list[dict[str, Any]]:
         live = self._live
