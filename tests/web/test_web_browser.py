@@ -102,6 +102,10 @@ def test_zigzag_while_held_gets_a_creativity_response(page: Any) -> None:
     page.wait_for_selector("button.speed[data-speed='10'][aria-pressed='true']")
     # the first touch is greeted (hello); then the answer to the zig-zag comes
     assert role_is(page, ("creativity",), timeout=15000) == "creativity"
+    # plain words for a parent, the log's name kept in the tooltip
+    doing = page.text_content("#behavior-name") or ""
+    assert doing.startswith("Answering your ") and " with " in doing, doing
+    assert "creativity" in (page.get_attribute("#behavior-name", "title") or "")
     assert page.evaluate("yolo.trail.length") > 20
     events = page.locator("#events li").all_text_contents()
     assert any("release after" in e for e in events)
@@ -146,12 +150,13 @@ def test_stop_stops_a_moving_robot(page: Any, sim: SimProcess) -> None:
     page.click("#play")
     page.wait_for_function("yolo.state.wheels.some(w => w !== 0)")
     page.click("#stop")
-    page.wait_for_function("document.getElementById('status').textContent === 'ended: panel_stop'")
+    page.wait_for_function("document.getElementById('status').textContent === 'Stopped'")
+    assert page.get_attribute("#status", "title") == "ended: panel_stop"
     assert page.evaluate("yolo.state.wheels") == [0, 0, 0]
     light_is(page, "#000000")
     assert sim.wait_status("ended")["end_reason"] == "panel_stop"
     page.click("#start")
-    page.wait_for_function("document.getElementById('status').textContent === 'running'")
+    page.wait_for_selector("#status[data-status='running']")
 
 
 def test_page_works_under_its_own_content_security_policy(browser: Any, sim: SimProcess) -> None:
@@ -217,10 +222,11 @@ def test_study_codes_in_the_page(
         page = context.new_page()
         page.goto(server.url)
         page.wait_for_function("window.yolo && yolo.config && yolo.state")
+        page.click("#study summary")  # the study form is folded away until asked for
         page.fill("#participant", "Emma")
         page.click("#study-apply")
-        page.wait_for_selector("#message:not([hidden])")
-        assert "may be a name" in (page.text_content("#message") or "")
+        page.wait_for_selector("#study-error:not([hidden])")
+        assert "may be a name" in (page.text_content("#study-error") or "")
         assert controller.study is None
         page.fill("#participant", "P21")
         page.fill("#condition", "contrast-first")

@@ -4,15 +4,105 @@
 
 (() => {
   const $ = (id) => document.getElementById(id);
-  const VIEW_W = 3.0; // metres of mat across the canvas
+  const VIEW_W = 3.0; // metres of mat across the canvas (mouse screens)
   const VIEW_H = 2.0;
+  const FINGER_PX = 48; // the robot's size on a touch screen: above the 44 px touch target
+  const TRAIL_FADE_S = 60; // session seconds for a trail point to fade to its faintest
+  const TRAIL_MAX = 20000;
+  const KEY_STEP_M = 0.01; // one arrow press drags the robot 1 cm (5 cm with Shift)
 
   const yolo = {
     state: null, config: null, ws: null, trail: [], generation: -1,
     touchDownAt: null, whiteAt: null, frames: 0, errors: [],
-    center: { x: 0, y: 0 }, scale: 100, holding: false,
+    center: { x: 0, y: 0 }, scale: 100, zoom: 1, holding: false, holdBy: null,
   };
   window.yolo = yolo;
+  const touchScreen = () => window.matchMedia("(pointer: coarse)").matches || navigator.maxTouchPoints > 0;
+
+  // ---- plain words (the log's names stay in the tooltips and the researcher view) ----------
+  const SHAPE = {
+    spikes: "zig-zag", curved: "wave", loops: "loops", straight: "straight line",
+    rect: "rectangle", circle: "circle", forward_and_back: "forward-and-back", none: "no clear shape",
+  };
+  const A_SHAPE = {
+    spikes: "a zig-zag", curved: "a wave", loops: "loops", straight: "a straight line",
+    rect: "a rectangle", circle: "a circle", forward_and_back: "a forward-and-back",
+  };
+  const PHASE = {
+    none: "not begun: the first touch starts it", rising_action: "beginning (rising action)",
+    climax: "climax", falling_action: "ending (falling action)",
+  };
+  const ENDED = {
+    panel_stop: "Stopped", story_end: "Story finished", restart: "Restarted", shutdown: "Server stopped",
+    time_limit: "Time limit reached", interrupted: "Stopped", sigint: "Stopped", sigterm: "Stopped",
+    replay_end: "Replay finished", replay_stopped: "Replay stopped",
+  };
+  const ROLE = {
+    hello: "Saying hello: the story begins", goodbye: "Saying goodbye: the story is over",
+    puppeteer: "Being held: it glows while you hold it", idle: "Waiting quietly",
+    attention: "Calling for attention: nobody has touched it for a while",
+    sync: "Flashing the video-sync pattern",
+  };
+
+  function shapeName(s) { return SHAPE[s] || String(s).replace(/_/g, " "); }
+  function aShape(s) { return A_SHAPE[s] || shapeName(s); }
+
+  function doingWords(b) {
+    if (!b) return "Nothing";
+    const i = b.info || {};
+    if (b.role === "creativity") {
+      const how = i.technique === "contrast" ? "contrast: a surprise" : i.technique || "";
+      return `Answering your ${shapeName(i.shape)} with ${aShape(i.answered_with)}${how ? ` (${how})` : ""}`;
+    }
+    if (b.role === "social") return `Answering your touch (friendly move ${Number(i.index) + 1})`;
+    if (b.role === "manual" || i.trigger === "manual") return "Playing the behaviour you chose (Wizard of Oz)";
+    return ROLE[b.role] || b.role;
+  }
+
+  function technical(b) {
+    if (!b) return "";
+    const i = b.info || {};
+    let why = b.role;
+    if (b.role === "creativity") why = `creativity: ${i.technique} of ${i.shape} → ${i.answered_with}`;
+    else if (b.role === "social") why = `social [${i.index}] (answer to a touch)`;
+    else if (i.trigger === "manual") why = `${b.role} (Wizard of Oz)`;
+    else if (i.trigger) why = `${b.role} (${i.trigger.replace(/_/g, " ")})`;
+    return `${b.name} — ${why}`;
+  }
+
+  function statusWords(s) {
+    if (s.status === "running") {
+      if (s.paused) return "Paused";
+      if (s.held) return "Held";
+      if (s.phase === "none" && s.story_time === 0) return "Waiting for a touch";
+      return "Playing";
+    }
+    if (s.status === "ended") {
+      const r = s.end_reason || "";
+      if (ENDED[r]) return ENDED[r];
+      return r.startsWith("error") ? "Stopped by an error" : "Ended";
+    }
+    return "Not started";
+  }
+
+  function lightWords(light) {
+    const v = light.brightness;
+    if (!(v > 0) || light.emitted === "#000000") return "off";
+    const words = v >= 200 ? "bright" : v >= 100 ? "medium" : "dim";
+    return document.body.classList.contains("researcher") ? `${light.color} × ${Math.round(v)}` : words;
+  }
+
+  function behaviourOption(b) {
+    const secs = b.seconds === null ? "until stopped" : `${b.seconds} s`;
+    let words = ROLE[b.id] ? ROLE[b.id].split(":")[0] : b.id;
+    const social = /^social\.(\d+)$/.exec(b.id);
+    const answer = /^(\w+)\.(\w+)$/.exec(b.id);
+    if (social) words = `Friendly move ${Number(social[1]) + 1}`;
+    else if (answer && PHASE[answer[1]]) words = `${PHASE[answer[1]].split(" (")[0]}: answer to ${aShape(answer[2])}`;
+    const o = new Option(`${words} (${secs})`, b.id);
+    o.title = `${b.id}: ${b.name}`;
+    return o;
+  }
 
   // ---- connection ------------------------------------------------------------------
   let nextId = 1;
@@ -62,34 +152,26 @@
     }
     const bsel = $("behavior-select");
     bsel.replaceChildren();
-    for (const b of cfg.behaviours) {
-      const secs = b.seconds === null ? "forever" : `${b.seconds} s`;
-      bsel.add(new Option(`${b.id} — ${b.name} (${secs})`, b.id));
-    }
+    for (const b of cfg.behaviours) bsel.add(behaviourOption(b));
     const study = cfg.study || {};
     $("participant").value = study.participant_id || "";
     $("condition").value = study.condition || "";
-    $("study-form").hidden = Boolean(cfg.replay);
+    const codes = [study.participant_id, study.condition].filter(Boolean);
+    $("study-summary").textContent = codes.length ? codes.join(" · ") : "none";
+    $("study").hidden = Boolean(cfg.replay);
     $("time-controls").hidden = !cfg.adjustable_time;
     $("recognizer-note").hidden = cfg.recognizer;
-    $("hint").hidden = !cfg.simulated;
+    $("mat-tools").hidden = false;
+    $("clear-trail").hidden = !cfg.simulated;
+    $("legend").hidden = !cfg.simulated;
+    resize();
+    updateHint();
   }
 
   function fmtTime(s) {
     if (s === null || s === undefined) return "—";
     const m = Math.floor(s / 60);
     return `${m}:${(s - m * 60).toFixed(1).padStart(4, "0")}`;
-  }
-
-  function why(b) {
-    if (!b) return "—";
-    const i = b.info || {};
-    if (b.role === "creativity") {
-      return `creativity: ${i.technique} of ${i.shape} → ${i.answered_with}`;
-    }
-    if (b.role === "social") return `social [${i.index}] (answer to a touch)`;
-    if (i.trigger === "manual") return `${b.role} (Wizard of Oz)`;
-    return `${b.role}${i.trigger ? " (" + i.trigger.replace(/_/g, " ") + ")" : ""}`;
   }
 
   function onState(s) {
@@ -100,6 +182,7 @@
       $("events").replaceChildren();
     }
     for (const p of s.trail) yolo.trail.push(p);
+    if (yolo.trail.length > TRAIL_MAX) yolo.trail.splice(0, yolo.trail.length - TRAIL_MAX);
     yolo.state = s;
     const emitted = s.light.emitted;
     document.documentElement.dataset.light = emitted;
@@ -107,30 +190,41 @@
       yolo.whiteAt = performance.now();
     }
     $("character-name").textContent = s.character;
-    const paused = s.paused && s.status === "running" ? " (paused)" : "";
-    $("status").textContent = s.status === "ended" ? `ended: ${s.end_reason}` : s.status + paused;
-    $("status").dataset.status = s.status;
-    $("phase").textContent = s.phase.replace(/_/g, " ");
+    const st = $("status");
+    st.textContent = statusWords(s);
+    st.title = s.status === "ended" ? `ended: ${s.end_reason}` : s.status + (s.paused ? " (paused)" : "");
+    st.dataset.status = s.status;
+    st.dataset.reason = s.end_reason || "";
+    const finished = s.status === "ended" && s.end_reason === "story_end";
+    $("phase").textContent = finished ? "the end" : PHASE[s.phase] || s.phase.replace(/_/g, " ");
+    $("phase").title = s.phase;
     $("time-left").textContent = fmtTime(s.time_left);
     $("session-time").textContent = fmtTime(s.t);
     const total = s.story_time + s.time_left;
     $("story-bar").style.width = total > 0 ? `${(100 * s.story_time) / total}%` : "0";
     const b = s.behavior;
-    $("behavior-name").textContent = b ? b.name : "—";
-    $("behavior-name").dataset.role = b ? b.role : "";
-    $("behavior-why").textContent = why(b);
+    const name = $("behavior-name");
+    name.textContent = doingWords(b);
+    name.title = technical(b);
+    name.dataset.role = b ? b.role : "";
+    $("behavior-why").textContent = technical(b) || "—";
     $("light-swatch").style.background = emitted;
-    $("light-text").textContent = s.light.brightness > 0 ? `${s.light.color} × ${Math.round(s.light.brightness)}` : "off";
+    const lt = $("light-text");
+    lt.textContent = lightWords(s.light);
+    lt.title = `${s.light.color} × ${Math.round(s.light.brightness)} (emitted ${emitted})`;
     $("touched").textContent = s.held ? "yes" : "no";
+    $("mat-box").dataset.held = String(Boolean(s.held));
     $("wheels").textContent = s.wheels.every((w) => w === 0)
       ? "stopped"
       : s.wheels.map((w) => `${Math.round(w * 100)}%`).join(" ");
     $("optical").textContent = `${s.sensors.motion[0]}, ${s.sensors.motion[1]} counts`;
     if (s.shape) {
-      $("shape").textContent = s.shape.shape;
+      $("shape").textContent = shapeName(s.shape.shape);
+      $("shape").title = s.shape.shape;
       $("confidence").textContent = s.shape.confidence === null ? "—" : `${Math.round(s.shape.confidence * 100)} %`;
     } else {
       $("shape").textContent = "none yet";
+      $("shape").title = "";
       $("confidence").textContent = "—";
     }
     for (const btn of document.querySelectorAll("button.speed")) {
@@ -140,6 +234,10 @@
     $("pause").textContent = s.paused ? "Resume" : "Pause";
     $("end").disabled = s.status !== "running";
     if (s.events.length) addEvents(s.events);
+    // A message on the mat goes once what it asked for is done.
+    if (matReason === "ended" && s.status === "running") hideMat();
+    if (matReason === "paused" && !(s.paused && s.status === "running")) hideMat();
+    updateHint();
   }
 
   function addEvents(events) {
@@ -153,36 +251,134 @@
     while (list.children.length > 300) list.lastChild.remove();
   }
 
-  function showMessage(text) {
+  let messageRequest = null;
+  function showMessage(text, request) {
     const m = $("message");
     m.textContent = text;
     m.hidden = false;
+    messageRequest = request || null;
     clearTimeout(showMessage.timer);
-    showMessage.timer = setTimeout(() => { m.hidden = true; }, 6000);
+    showMessage.timer = setTimeout(() => { m.hidden = true; }, 8000);
   }
 
+  function flash(el, text, seconds) {
+    el.textContent = text;
+    el.hidden = false;
+    clearTimeout(el.timer);
+    el.timer = setTimeout(() => { el.hidden = true; }, seconds * 1000);
+  }
+
+  const HAND = ["hold", "move", "release"];
   function onError(msg) {
     yolo.errors.push(msg);
     if (msg.request === "upload") {
       $("upload-error").textContent = msg.message;
       $("upload-error").hidden = false;
       $("upload-ok").hidden = true;
+    } else if (msg.request === "study") {
+      $("study").open = true;
+      $("study-error").textContent = msg.message;
+      $("study-error").hidden = false;
+      $("study-ok").hidden = true;
+    } else if (HAND.includes(msg.request)) {
+      if (msg.request === "hold" || !matReason) {
+        const ended = /no session is running/.test(msg.message);
+        showMat(ended ? "No story is running now." : msg.message, ended ? "start" : null, "error");
+      }
     } else {
-      showMessage(msg.message);
+      showMessage(msg.message, msg.request);
     }
   }
 
+  let pendingStudy = null;
   function onOk(msg) {
+    if (msg.request && msg.request === messageRequest) $("message").hidden = true;
     if (msg.request === "upload") {
       $("upload-error").hidden = true;
-      $("upload-ok").textContent = `loaded ${msg.character}`;
-      $("upload-ok").hidden = false;
+      flash($("upload-ok"), `Loaded ${msg.character}: a new session started with it.`, 10);
+    } else if (msg.request === "character") {
+      $("upload-error").hidden = true;
+    } else if (msg.request === "study") {
+      $("study-error").hidden = true;
+      const p = pendingStudy || { participant: "", condition: "" };
+      const codes = [`participant ${p.participant || "none"}`, `condition ${p.condition || "none"}`];
+      flash($("study-ok"), `Codes set (${codes.join(", ")}): a new session started with them.`, 10);
     }
+  }
+
+  // ---- messages on the mat, where the finger is ----------------------------------------
+  let matReason = null;
+  function showMat(text, action, reason) {
+    $("mat-message-text").textContent = text;
+    const btn = $("mat-action");
+    btn.hidden = !action;
+    btn.dataset.action = action || "";
+    btn.textContent = action === "start" ? "Start a new story" : action === "resume" ? "Resume" : "";
+    $("mat-message").hidden = false;
+    matReason = reason;
+  }
+  function hideMat() {
+    $("mat-message").hidden = true;
+    matReason = null;
+  }
+  $("mat-action").addEventListener("click", () => {
+    const action = $("mat-action").dataset.action;
+    if (action === "start") send({ type: "start" });
+    else if (action === "resume") send({ type: "pause", paused: false });
+    hideMat();
+    canvas.focus({ preventScroll: true });
+  });
+
+  // Why a touch cannot happen now (null: it can).
+  function cannotTouch() {
+    const s = yolo.state;
+    if (!s) return null;
+    if (s.status !== "running") {
+      const words = s.status === "ended" && s.end_reason === "story_end"
+        ? "The story is finished." : s.status === "ended" ? "The robot was stopped." : "No story is running.";
+      showMat(`${words} Press Start to play again.`, "start", "ended");
+      return "ended";
+    }
+    if (s.paused) {
+      showMat("Paused: the robot cannot feel touches now. Press Resume to go on.", "resume", "paused");
+      return "paused";
+    }
+    return null;
+  }
+
+  function updateHint() {
+    const h = $("hint");
+    const cfg = yolo.config;
+    const s = yolo.state;
+    h.hidden = !cfg || !cfg.simulated;
+    let text = "Press and hold the robot to touch it; drag while holding to move it; let go to release. Keyboard: focus the mat, hold Space, arrow keys drag.";
+    let strong = false;
+    if (s && s.status !== "running") {
+      text = "The story is over: press Start (on the mat, or in Controls) to play again.";
+      strong = true;
+    } else if (s && s.paused) {
+      text = "Paused: touches wait until you press Resume.";
+      strong = true;
+    } else if (yolo.holding) {
+      text = yolo.holdBy === "key"
+        ? "Holding the robot: arrow keys drag it (Shift: further), let go of Space to release."
+        : "Holding the robot: drag to move it, let go to release.";
+      strong = true;
+    }
+    if (h.textContent !== text) h.textContent = text;
+    h.classList.toggle("strong", strong);
   }
 
   // ---- the mat ------------------------------------------------------------------------
   const canvas = $("mat");
   const ctx = canvas.getContext("2d");
+
+  function fitScale(r) {
+    const fit = Math.min(r.width / VIEW_W, r.height / VIEW_H);
+    const d = yolo.config ? yolo.config.robot_diameter : 0.12;
+    const floor = touchScreen() ? FINGER_PX / d : 0;
+    return { fit: Math.max(fit, floor), floor };
+  }
 
   function resize() {
     const r = canvas.getBoundingClientRect();
@@ -190,8 +386,22 @@
     canvas.width = Math.round(r.width * dpr);
     canvas.height = Math.round(r.height * dpr);
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-    yolo.scale = Math.min(r.width / VIEW_W, r.height / VIEW_H);
+    const { fit, floor } = fitScale(r);
+    yolo.scale = Math.max(fit * yolo.zoom, floor);
+    $("zoom-out").disabled = yolo.scale <= floor * 1.001 || yolo.zoom <= 0.5;
+    $("zoom-in").disabled = yolo.zoom >= 4;
   }
+
+  function zoomBy(f) {
+    yolo.zoom = Math.min(4, Math.max(0.5, yolo.zoom * f));
+    const r = canvas.getBoundingClientRect();
+    const { fit, floor } = fitScale(r);
+    if (fit * yolo.zoom < floor) yolo.zoom = floor / fit;
+    resize();
+  }
+  $("zoom-in").addEventListener("click", () => zoomBy(1.25));
+  $("zoom-out").addEventListener("click", () => zoomBy(0.8));
+  $("clear-trail").addEventListener("click", () => { yolo.trail = []; });
 
   function toScreen(x, y) {
     const r = canvas.getBoundingClientRect();
@@ -216,19 +426,75 @@
     return (d / 2) * yolo.scale;
   }
 
-  function follow() {
+  // The view follows the robot: when it leaves the middle of the view, pan smoothly to it.
+  let panning = false;
+  function follow(r) {
     const p = robotPos();
-    const hx = VIEW_W / 2 - 0.2;
-    const hy = VIEW_H / 2 - 0.2;
-    if (Math.abs(p.x - yolo.center.x) > hx || Math.abs(p.y - yolo.center.y) > hy) {
-      yolo.center = { x: p.x, y: p.y };
+    const hx = r.width / 2 / yolo.scale;
+    const hy = r.height / 2 / yolo.scale;
+    const dx = p.x - yolo.center.x;
+    const dy = p.y - yolo.center.y;
+    if (Math.abs(dx) > hx * 0.6 || Math.abs(dy) > hy * 0.6) panning = true;
+    if (!panning) return;
+    if (Math.hypot(dx, dy) < 0.005 || Math.abs(dx) > hx * 3 || Math.abs(dy) > hy * 3) {
+      yolo.center = { x: p.x, y: p.y }; // arrived, or too far to glide
+      panning = false;
+      return;
     }
+    yolo.center = { x: yolo.center.x + dx * 0.2, y: yolo.center.y + dy * 0.2 };
+  }
+
+  // A scale bar of a round length, at most about 120 px long.
+  function scaleBar() {
+    const lengths = [1, 0.5, 0.2, 0.1, 0.05];
+    const m = lengths.find((l) => l * yolo.scale <= 120) || 0.05;
+    return { metres: m, px: m * yolo.scale, label: m >= 1 ? `${m} m` : `${Math.round(m * 100)} cm` };
+  }
+  yolo.scaleBarRect = () => {
+    const r = canvas.getBoundingClientRect();
+    const bar = scaleBar();
+    return { left: r.left + 12, right: r.left + 12 + Math.max(bar.px, 40), top: r.bottom - 34, bottom: r.bottom - 10 };
+  };
+
+  function drawTrail() {
+    const t = yolo.state ? yolo.state.t : 0;
+    const pts = yolo.trail;
+    if (pts.length < 2) return;
+    ctx.lineWidth = 3;
+    ctx.lineJoin = "round";
+    ctx.lineCap = "round";
+    // Runs of points with the same hand and fade level are drawn as one path.
+    let i = 1;
+    while (i < pts.length) {
+      const hand = pts[i][3] === 1;
+      const level = fade(t, pts[i][2]);
+      ctx.strokeStyle = hand ? "#d9480f" : "#1864ab";
+      ctx.globalAlpha = level;
+      ctx.beginPath();
+      const [ax, ay] = toScreen(pts[i - 1][0], pts[i - 1][1]);
+      ctx.moveTo(ax, ay);
+      while (i < pts.length && (pts[i][3] === 1) === hand && fade(t, pts[i][2]) === level) {
+        const [sx, sy] = toScreen(pts[i][0], pts[i][1]);
+        ctx.lineTo(sx, sy);
+        i++;
+      }
+      ctx.stroke();
+    }
+    ctx.globalAlpha = 1;
+    ctx.lineWidth = 1;
+  }
+  yolo.trailAlpha = (age) => fade(age, 0);
+  function fade(now, t) {
+    if (t === undefined) return 0.8;
+    const age = Math.max(0, now - t);
+    return Math.max(0.15, Math.round(10 * (1 - age / TRAIL_FADE_S)) / 10);
   }
 
   function draw() {
     const r = canvas.getBoundingClientRect();
-    if (Math.round(r.width * (window.devicePixelRatio || 1)) !== canvas.width) resize();
-    if (!yolo.holding) follow();
+    if (Math.round(r.width * (window.devicePixelRatio || 1)) !== canvas.width ||
+        Math.round(r.height * (window.devicePixelRatio || 1)) !== canvas.height) resize();
+    if (!(yolo.holding && yolo.holdBy === "pointer")) follow(r);
     ctx.clearRect(0, 0, r.width, r.height);
     ctx.fillStyle = "#e9e3d3";
     ctx.fillRect(0, 0, r.width, r.height);
@@ -246,21 +512,7 @@
       ctx.strokeStyle = j % 10 === 0 ? "#cbbf9f" : "#ddd4bd";
       ctx.beginPath(); ctx.moveTo(0, sy); ctx.lineTo(r.width, sy); ctx.stroke();
     }
-    // the trail
-    if (yolo.trail.length > 1) {
-      ctx.strokeStyle = "rgba(107, 63, 160, 0.75)";
-      ctx.lineWidth = 2.5;
-      ctx.lineJoin = "round";
-      ctx.beginPath();
-      const [ax, ay] = toScreen(yolo.trail[0][0], yolo.trail[0][1]);
-      ctx.moveTo(ax, ay);
-      for (const [x, y] of yolo.trail) {
-        const [sx, sy] = toScreen(x, y);
-        ctx.lineTo(sx, sy);
-      }
-      ctx.stroke();
-      ctx.lineWidth = 1;
-    }
+    drawTrail();
     // the robot, to scale, glowing in its light
     const p = robotPos();
     const [sx, sy] = toScreen(p.x, p.y);
@@ -277,26 +529,41 @@
       ctx.beginPath(); ctx.arc(sx, sy, rad * 3.2, 0, Math.PI * 2); ctx.fill();
       ctx.globalAlpha = 1;
     }
+    if (s && s.held) {
+      // Held: a thick dark-and-orange double ring and a "held" tag, plain on the beige mat.
+      ctx.lineWidth = 5;
+      ctx.strokeStyle = "#2b2540";
+      ctx.beginPath(); ctx.arc(sx, sy, rad + 7, 0, Math.PI * 2); ctx.stroke();
+      ctx.lineWidth = 4;
+      ctx.strokeStyle = "#d9480f";
+      ctx.beginPath(); ctx.arc(sx, sy, rad + 3, 0, Math.PI * 2); ctx.stroke();
+      ctx.lineWidth = 1;
+      ctx.font = "bold 13px system-ui";
+      const label = "HELD";
+      const w = ctx.measureText(label).width + 12;
+      const ty = Math.max(4, sy - rad - 34);
+      ctx.fillStyle = "#d9480f";
+      ctx.beginPath(); ctx.roundRect(sx - w / 2, ty, w, 20, 10); ctx.fill();
+      ctx.fillStyle = "#fff";
+      ctx.textAlign = "center";
+      ctx.fillText(label, sx, ty + 15);
+      ctx.textAlign = "start";
+    }
     ctx.fillStyle = "#3a3548";
     ctx.beginPath(); ctx.arc(sx, sy, rad, 0, Math.PI * 2); ctx.fill();
     ctx.fillStyle = light === "#000000" ? "#55506a" : light;
     ctx.beginPath(); ctx.arc(sx, sy, rad * 0.62, 0, Math.PI * 2); ctx.fill();
-    if (s && s.held) {
-      ctx.strokeStyle = "#fff";
-      ctx.lineWidth = 3;
-      ctx.beginPath(); ctx.arc(sx, sy, rad + 4, 0, Math.PI * 2); ctx.stroke();
-      ctx.lineWidth = 1;
-    }
-    // scale bar
+    // scale bar, bottom left
+    const bar = scaleBar();
     ctx.fillStyle = "#6d6450";
-    ctx.fillRect(16, r.height - 40, yolo.scale * 0.5, 4);
+    ctx.fillRect(12, r.height - 14, bar.px, 4);
     ctx.font = "12px system-ui";
-    ctx.fillText("50 cm", 16, r.height - 46);
+    ctx.fillText(bar.label, 12, r.height - 20);
     flushMove();
     requestAnimationFrame(draw);
   }
 
-  // ---- the child's hand -----------------------------------------------------------------
+  // ---- the child's hand: pointer (mouse, finger, pen) or keyboard ------------------------
   let pending = { x: 0, y: 0 };
   let last = null;
 
@@ -315,22 +582,42 @@
     }
   }
 
-  canvas.addEventListener("pointerdown", (ev) => {
-    if (!yolo.config || !yolo.config.simulated) return;
-    const r = canvas.getBoundingClientRect();
-    const p = robotPos();
-    const [sx, sy] = toScreen(p.x, p.y);
-    const grab = Math.max(robotRadiusPx() * 1.3, 22);
-    if (Math.hypot(ev.clientX - r.left - sx, ev.clientY - r.top - sy) > grab) return;
-    ev.preventDefault();
-    canvas.setPointerCapture(ev.pointerId);
+  function hold(by) {
+    if (cannotTouch()) return false;
+    hideMat();
     yolo.holding = true;
+    yolo.holdBy = by;
     yolo.touchDownAt = performance.now();
     yolo.whiteAt = null;
-    last = { x: ev.clientX, y: ev.clientY };
     pending = { x: 0, y: 0 };
     canvas.classList.add("holding");
     send({ type: "hold" });
+    updateHint();
+    return true;
+  }
+
+  function release() {
+    if (!yolo.holding) return;
+    flushMove();
+    yolo.holding = false;
+    yolo.holdBy = null;
+    last = null;
+    canvas.classList.remove("holding");
+    send({ type: "release" });
+    updateHint();
+  }
+
+  canvas.addEventListener("pointerdown", (ev) => {
+    if (!yolo.config || !yolo.config.simulated || yolo.holding) return;
+    const r = canvas.getBoundingClientRect();
+    const p = robotPos();
+    const [sx, sy] = toScreen(p.x, p.y);
+    const grab = Math.max(robotRadiusPx() * 1.3, touchScreen() ? 30 : 22);
+    if (Math.hypot(ev.clientX - r.left - sx, ev.clientY - r.top - sy) > grab) return;
+    ev.preventDefault();
+    if (!hold("pointer")) return;
+    canvas.setPointerCapture(ev.pointerId);
+    last = { x: ev.clientX, y: ev.clientY };
   });
 
   canvas.addEventListener("pointermove", (ev) => {
@@ -340,28 +627,45 @@
     last = { x: ev.clientX, y: ev.clientY };
   });
 
-  function release() {
-    if (!yolo.holding) return;
-    flushMove();
-    yolo.holding = false;
-    last = null;
-    canvas.classList.remove("holding");
-    send({ type: "release" });
-  }
-  canvas.addEventListener("pointerup", release);
-  canvas.addEventListener("pointercancel", release);
-  canvas.addEventListener("lostpointercapture", release);
+  const pointerRelease = () => { if (yolo.holdBy === "pointer") release(); };
+  canvas.addEventListener("pointerup", pointerRelease);
+  canvas.addEventListener("pointercancel", pointerRelease);
+  canvas.addEventListener("lostpointercapture", pointerRelease);
+
+  // Keyboard: Space held on the focused mat is the hand on the robot; arrows drag it.
+  const ARROWS = { ArrowLeft: [-1, 0], ArrowRight: [1, 0], ArrowUp: [0, -1], ArrowDown: [0, 1] };
+  canvas.addEventListener("keydown", (ev) => {
+    if (!yolo.config || !yolo.config.simulated) return;
+    if (ev.key === " " || ev.code === "Space") {
+      ev.preventDefault();
+      if (!ev.repeat && !yolo.holding) hold("key");
+    } else if (ARROWS[ev.key] && yolo.holding) {
+      ev.preventDefault();
+      const step = KEY_STEP_M * (ev.shiftKey ? 5 : 1) * yolo.scale;
+      pending.x += ARROWS[ev.key][0] * step;
+      pending.y += ARROWS[ev.key][1] * step;
+    }
+  });
+  canvas.addEventListener("keyup", (ev) => {
+    if ((ev.key === " " || ev.code === "Space") && yolo.holdBy === "key") {
+      ev.preventDefault();
+      release();
+    }
+  });
+  canvas.addEventListener("blur", () => { if (yolo.holdBy === "key") release(); });
 
   // ---- controls -------------------------------------------------------------------------
   $("stop").addEventListener("click", () => {
+    if (yolo.holding) release();
     if (!send({ type: "stop" })) {
       fetch(`api/stop${location.search}`, { method: "POST" }).catch(() => showMessage("STOP could not reach the robot"));
     }
   });
-  $("start").addEventListener("click", () => send({ type: "start" }));
+  $("start").addEventListener("click", () => { hideMat(); send({ type: "start" }); });
   $("study-form").addEventListener("submit", (ev) => {
     ev.preventDefault();  // codes only: the server refuses anything that may be a name
-    send({ type: "study", participant: $("participant").value.trim(), condition: $("condition").value.trim() });
+    pendingStudy = { participant: $("participant").value.trim(), condition: $("condition").value.trim() };
+    send({ type: "study", ...pendingStudy });
   });
   $("end").addEventListener("click", () => send({ type: "stop" }));
   $("character-select").addEventListener("change", (ev) => {
@@ -387,6 +691,15 @@
     if (id) send({ type: "play", behavior: id });
   });
   $("download").href = `api/log${location.search}`;
+  const researcher = $("researcher");
+  researcher.checked = localStorage.getItem("yolo.researcher") === "1";
+  const applyResearcher = () => {
+    document.body.classList.toggle("researcher", researcher.checked);
+    $("behavior-why").hidden = !researcher.checked;
+    localStorage.setItem("yolo.researcher", researcher.checked ? "1" : "0");
+  };
+  researcher.addEventListener("change", applyResearcher);
+  applyResearcher();
 
   window.addEventListener("resize", resize);
   resize();
