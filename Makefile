@@ -40,7 +40,7 @@ bench: $(BIN)/yolo-robot
 
 # Retake the README's screenshots of the web panel (the browser tests take them).
 screenshots: $(BIN)/yolo-robot
-	YOLO_UPDATE_SCREENSHOTS=1 $(BIN)/pytest -q tests/web/test_web_browser.py
+	YOLO_UPDATE_SCREENSHOTS=1 $(BIN)/pytest -q -m browser tests/web
 
 clean:
 	rm -rf $(VENV) .pytest_cache .mypy_cache .ruff_cache site

@@ -208,6 +208,15 @@ def test_the_panel_works_at_this_size_with_this_hand(person: Hand, sim: SimProce
     hint, bar = rect(page, "#hint"), page.evaluate("yolo.scaleBarRect()")
     assert hint["top"] >= bar["bottom"] or hint["bottom"] <= bar["top"], (hint, bar)
 
+    # fill the events list (Wizard-of-Oz plays): 50 events and more stay inside their card
+    for _ in range(26):
+        assert sim.command(type="play", behavior="hello")["type"] == "ok"
+    page.wait_for_function("document.querySelectorAll('#events li').length >= 50")
+    assert inside(rect(page, "#events"), rect(page, "#log-card"))
+    if setup.width >= 1280:  # the researcher's controls and the events need no scrolling
+        for sel in ("#play", "#behavior-select", "#download", "#study summary", "#log-card"):
+            assert inside(rect(page, sel), viewport(page)), f"{sel} is below the fold"
+
     # touch, drag and let go: held, white, the robot moves, a child-coloured trail
     person.press_robot()
     page.wait_for_function("document.documentElement.dataset.light === '#ffffff'")
@@ -217,15 +226,8 @@ def test_the_panel_works_at_this_size_with_this_hand(person: Hand, sim: SimProce
     person.drag_right(0.1)
     page.wait_for_function("yolo.state.robot.x > 0.07")
     assert page.evaluate("yolo.trail.some(p => p[3] === 1)"), "no point of the trail by hand"
+    assert page.text_content("#behavior-name") == "Being held: it glows while you hold it"
 
-    # fill the events list: 50 events and more stay inside their card
-    for _ in range(26):
-        assert sim.command(type="play", behavior="hello")["type"] == "ok"
-    page.wait_for_function("document.querySelectorAll('#events li').length >= 50")
-    assert inside(rect(page, "#events"), rect(page, "#log-card"))
-    if setup.width >= 1280:  # the researcher's controls and the events need no scrolling
-        for sel in ("#play", "#behavior-select", "#download", "#study summary", "#log-card"):
-            assert inside(rect(page, sel), viewport(page)), f"{sel} is below the fold"
     IMG.mkdir(parents=True, exist_ok=True)
     page.screenshot(path=str(IMG / f"web-{setup.name}.png"))
     person.let_go()
@@ -283,7 +285,7 @@ def test_stop_has_a_focus_ring_that_shows_on_the_dark_header(page: Any) -> None:
 
 def test_plain_words_with_the_log_names_kept_for_researchers(page: Any, sim: SimProcess) -> None:
     status_is(page, "Waiting for a touch")
-    assert page.text_content("#phase") == "not begun: the first touch starts it"
+    assert page.text_content("#phase") == "not begun yet"
     page.select_option("#behavior-select", "social.0")
     page.click("#play")
     page.wait_for_function("yolo.state.behavior && yolo.state.behavior.role === 'manual'")

@@ -29,7 +29,7 @@
     rect: "a rectangle", circle: "a circle", forward_and_back: "a forward-and-back",
   };
   const PHASE = {
-    none: "not begun: the first touch starts it", rising_action: "beginning (rising action)",
+    none: "not begun yet", rising_action: "beginning (rising action)",
     climax: "climax", falling_action: "ending (falling action)",
   };
   const ENDED = {
@@ -354,7 +354,9 @@
     let text = "Press and hold the robot to touch it; drag while holding to move it; let go to release. Keyboard: focus the mat, hold Space, arrow keys drag.";
     let strong = false;
     if (s && s.status !== "running") {
-      text = "The story is over: press Start (on the mat, or in Controls) to play again.";
+      const what = s.status === "ended" && s.end_reason === "story_end" ? "The story is finished"
+        : s.status === "ended" ? "The robot was stopped" : "No story is running";
+      text = `${what}: press Start (on the mat, or in Controls) to play again.`;
       strong = true;
     } else if (s && s.paused) {
       text = "Paused: touches wait until you press Resume.";
