@@ -124,8 +124,8 @@ def test_moves_while_held_reach_the_engine_as_counts(
 
 def test_the_trail_says_which_points_the_hand_made_and_when() -> None:
     """Two colours on the mat: the child's drags (held) and the robot's own driving."""
-    from yolo_robot.body.kinematics import WheelCommand
     from yolo_robot.body.sim import SimWorld
+    from yolo_robot.kinematics import WheelCommand
 
     world = SimWorld()
     world.hold()

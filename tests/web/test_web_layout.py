@@ -139,8 +139,10 @@ def assert_fits_the_width(page: Any) -> None:
     assert scroll <= width, f"the page scrolls sideways: {scroll} px on a {width} px screen"
     wide = page.evaluate(
         """() => [...document.querySelectorAll('body *')]
-            .filter(e => e.getClientRects().length && e.getBoundingClientRect().right > innerWidth + 0.5)
-            .map(e => (e.id || e.className || e.tagName) + ':' + Math.round(e.getBoundingClientRect().right))"""
+            .filter(e => e.getClientRects().length
+                         && e.getBoundingClientRect().right > innerWidth + 0.5)
+            .map(e => (e.id || e.className || e.tagName) + ':'
+                      + Math.round(e.getBoundingClientRect().right))"""
     )
     assert wide == [], f"drawn past the right edge: {wide}"
 
@@ -329,7 +331,9 @@ def test_the_trail_has_two_colours_fades_and_can_be_cleared(page: Any) -> None:
     assert r > 180 and g < 130 and b < 90, f"not the child's orange: {pixel}"
     page.select_option("#behavior-select", "social.0")
     page.click("#play")  # the robot drives on its own: points of the other colour
-    page.wait_for_function("yolo.trail.some(p => p[3] === 0 && Math.hypot(p[0], p[1] - 0.3) > 0.02)")
+    page.wait_for_function(
+        "yolo.trail.some(p => p[3] === 0 && Math.hypot(p[0], p[1] - 0.3) > 0.02)"
+    )
     # newer points are drawn stronger than old ones (alpha by age in session seconds)
     assert page.evaluate("[yolo.trailAlpha(0), yolo.trailAlpha(30), yolo.trailAlpha(600)]") == [
         1,
@@ -361,7 +365,9 @@ def test_a_fixed_study_code_clears_the_error_and_says_what_was_applied(
         assert page.text_content("#study-ok") == (
             "Codes set (participant P33, condition mirror-first): a new session started with them."
         )
-        page.wait_for_function("document.getElementById('study-summary').textContent === 'P33 · mirror-first'")
+        page.wait_for_function(
+            "document.getElementById('study-summary').textContent === 'P33 · mirror-first'"
+        )
     finally:
         context.close()
         # the shared sim goes back to no codes for the other tests
