@@ -1,8 +1,14 @@
-"""Run a character on the body the environment selects: the robot, or the simulator.
+"""How a session is put together and started: one description, one builder.
 
-One function, :func:`interact`, used by the original API's ``Agent.interact`` and by new
-scripts alike, so a script written for the robot runs unchanged in the simulator and in
-tests. The environment chooses:
+:class:`SessionSpec` says everything a session is made of (character, body, clock,
+recogniser, seed, rate, log, study metadata, limits) and :func:`build_session` turns it
+into a :class:`~yolo_robot.session.Session`, choosing the seed, the log's place, the
+header fields, the sync flashes and the time limit the same way for every caller: the
+``simulate`` and ``run`` commands, the web panel, :func:`interact` and the classroom hub.
+
+:func:`interact` runs a character on the body the environment selects, used by the
+original API's ``Agent.interact`` and by new scripts alike, so a script written for the
+robot runs unchanged in the simulator and in tests. The environment chooses:
 
 ============================  ===================================================================
 ``YOLO_ROBOT_BODY``           ``pi`` or ``sim``; default ``pi`` when the robot's hardware is
@@ -27,8 +33,9 @@ import os
 import random
 import sys
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Literal
 
 from yolo_robot.body.base import Body
 from yolo_robot.characters.model import Character
@@ -36,18 +43,143 @@ from yolo_robot.clock import Clock, RealClock, VirtualClock
 from yolo_robot.errors import ConfigError, HardwareError
 from yolo_robot.hooks import Hooks
 from yolo_robot.scenario import Scenario
+from yolo_robot.session import DEFAULT_RATE, Session, SessionResult
 from yolo_robot.shapes.base import Point, Recognition, Recognizer
 from yolo_robot.vocab import Shape
 
 if TYPE_CHECKING:
-    from yolo_robot.body.sim import SimWorld
-    from yolo_robot.session import Session, SessionResult
+    from yolo_robot.body.sim import SimBody, SimWorld
+    from yolo_robot.log import Listener
+    from yolo_robot.planner import Decision
+    from yolo_robot.research.study import StudyInfo
 
-__all__ = ["EnvSettings", "Interaction", "Simulation", "env_settings", "interact", "simulate"]
+__all__ = [
+    "GRACE_SECONDS",
+    "EnvSettings",
+    "Interaction",
+    "SessionSpec",
+    "Simulation",
+    "build_session",
+    "env_settings",
+    "interact",
+    "sim_body",
+    "simulate",
+    "time_limit",
+]
 
 BODIES = ("pi", "sim")
 CLOCKS = ("real", "virtual")
 DEFAULT_SCENARIO = "football"
+#: How long a bounded session may go on after the story and the simulated child's last
+#: action (the goodbye, touches that interrupt it) before it is stopped as ``time_limit``.
+GRACE_SECONDS = 600.0
+
+TickListener = Callable[["Session", "Decision"], None]
+
+
+@dataclass(frozen=True)
+class SessionSpec:
+    """Everything one session is made of; :func:`build_session` makes the session.
+
+    Only ``character`` is needed: the rest defaults to a simulated, virtual-time session
+    with a random (logged) seed and no log file. ``body=None`` is the simulator, its child
+    played from ``scenario``; a given ``scenario`` also names the session in its header
+    and bounds its time. ``max_seconds="auto"`` bounds a session that has a scenario or
+    runs in virtual time (:func:`time_limit`); ``None`` never stops it on time.
+    """
+
+    character: Character
+    body: Body | None = None
+    scenario: Scenario | None = None
+    clock: Clock | None = None
+    recognizer: Recognizer | None = None
+    seed: int | None = None
+    rate: float = DEFAULT_RATE
+    #: The log file; else the study's place under ``log_dir``; else a dated name in
+    #: ``log_dir``; else no file (the records are kept in memory all the same).
+    log: str | Path | None = None
+    log_dir: str | Path | None = None
+    #: fsync the log after every event; None: in study mode only.
+    fsync: bool | None = None
+    #: Participant, condition, experimenter, study mode and sync flashes.
+    study: StudyInfo | None = None
+    #: More ``session_start`` fields (``app``, ``entry``, ``robot_config``...).
+    metadata: Mapping[str, Any] = field(default_factory=dict)
+    max_seconds: float | Literal["auto"] | None = "auto"
+    handle_signals: bool = False
+    session_id: str | None = None
+    hooks: Hooks | None = None
+    log_listeners: Sequence[Listener] = ()
+    tick_listeners: Sequence[TickListener] = ()
+
+
+def time_limit(character: Character, scenario: Scenario | None, clock: Clock) -> float | None:
+    """The session-time limit of ``max_seconds="auto"``: the story, the scenario's last
+    action and :data:`GRACE_SECONDS`; ``None`` on a real clock with no scripted child."""
+    if scenario is None and clock.name != "virtual":
+        return None
+    last = scenario.last_time if scenario is not None else 0.0
+    return last + character.creativity.total_seconds + GRACE_SECONDS
+
+
+def sim_body(scenario: Scenario | None, seed: int) -> SimBody:
+    """The simulator with ``scenario``'s child (none: nobody plays), drawn with ``seed``."""
+    from yolo_robot.body.sim import SimBody, SimWorld
+
+    actions = [] if scenario is None else scenario.child_actions(random.Random(seed))
+    return SimBody(SimWorld(actions))
+
+
+def build_session(spec: SessionSpec) -> Session:
+    """The session ``spec`` describes, ready to ``run()``; its log is not opened yet."""
+    from yolo_robot.log import SessionLog
+    from yolo_robot.session import new_session_id, session_log_name
+
+    character, study = spec.character, spec.study
+    seed = spec.seed if spec.seed is not None else random.SystemRandom().randrange(2**31)
+    session_id = spec.session_id or new_session_id()
+    body = spec.body if spec.body is not None else sim_body(spec.scenario, seed)
+    clock = spec.clock if spec.clock is not None else VirtualClock()
+    metadata: dict[str, Any] = dict(spec.metadata)
+    if spec.scenario is not None:
+        metadata["scenario"] = spec.scenario.name
+    sync = None
+    if study is not None:
+        metadata.update(study.header_for(character.source))
+        if study.sync_on:
+            from yolo_robot.behaviors.sync import SyncFlash
+
+            sync = SyncFlash()
+    log_dir = Path(spec.log_dir) if spec.log_dir is not None else None
+    log_path: str | Path | None = spec.log
+    if log_path is None and study is not None:
+        log_path = study.log_path(session_id, log_dir)
+    if log_path is None and log_dir is not None:
+        log_path = log_dir / session_log_name(character.name, seed)
+    fsync = spec.fsync if spec.fsync is not None else bool(study and study.study_mode)
+    log = SessionLog(log_path, fsync=fsync)
+    log.listeners.extend(spec.log_listeners)
+    max_seconds = spec.max_seconds
+    if max_seconds == "auto":
+        max_seconds = time_limit(character, spec.scenario, clock)
+    session = Session(
+        character=character,
+        body=body,
+        clock=clock,
+        recognizer=spec.recognizer,
+        seed=seed,
+        rate=spec.rate,
+        log=log,
+        max_seconds=max_seconds,
+        handle_signals=spec.handle_signals,
+        metadata=metadata,
+        session_id=session_id,
+        sync=sync,
+        hooks=spec.hooks,
+    )
+    session.tick_listeners.extend(spec.tick_listeners)
+    return session
+
 
 Say = Callable[[str], None]
 
@@ -183,61 +315,56 @@ def interact(
     ``scenario`` (a :class:`~yolo_robot.scenario.Scenario`, a name or a file) overrides
     ``YOLO_ROBOT_SCENARIO``; ``env`` replaces ``os.environ``.
     """
-    from yolo_robot.log import SessionLog, format_event
-    from yolo_robot.session import Session, default_log_name
+    from yolo_robot.log import format_event
+    from yolo_robot.session import default_log_name
     from yolo_robot.shapes import load_recognizer
 
     out: Say = say or (lambda line: print(line, flush=True))
     sel = env_settings(env, _stderr if say is None else out)
-    world: SimWorld | None = None
-    max_seconds: float | None = None
     metadata: dict[str, Any] = {"entry": "interact"}
+    played: Scenario | None = None
     if recognizer is None:
         recognizer = load_recognizer()
     if body is None and sel.body == "pi":
         body = _build_pi_body()
     elif body is None:
-        from yolo_robot.body.sim import SimBody, SimWorld
         from yolo_robot.scenario import find_scenario
 
-        if not isinstance(scenario, Scenario):
-            scenario = find_scenario(scenario or sel.scenario or DEFAULT_SCENARIO)
-        world = SimWorld(scenario.child_actions(random.Random(sel.seed)))
-        body = SimBody(world)
-        metadata["scenario"] = scenario.name
-        max_seconds = scenario.last_time + character.creativity.total_seconds + 600.0
+        played = (
+            scenario
+            if isinstance(scenario, Scenario)
+            else find_scenario(scenario or sel.scenario or DEFAULT_SCENARIO)
+        )
+        body = sim_body(played, sel.seed)
         if recognizer is None:
-            sim_world = world
-            drags = [(a.at, a.shape) for a in scenario.actions if a.shape is not None]
-            recognizer = ScriptedShapes(drags, lambda: sim_world.now)
+            world = body.world
+            drags = [(a.at, a.shape) for a in played.actions if a.shape is not None]
+            recognizer = ScriptedShapes(drags, lambda: world.now)
             metadata["recognizer"] = "scripted"
             out("yolo-robot: no shape model installed; the simulated child's shapes stand in")
     if clock is None:
         clock = RealClock() if sel.clock == "real" else VirtualClock()
-    if max_seconds is None and clock.name == "virtual":
-        # no scripted child to end it: never spin forever in virtual time
-        max_seconds = character.creativity.total_seconds + 600.0
     log_path = sel.log
     if log_path is None and sel.body == "pi":
         log_path = default_log_name(character.name, sel.seed)
-    log = SessionLog(log_path)
-    if not sel.quiet:
-        log.listeners.append(lambda r: out(format_event(r)))
-    session = Session(
-        character=character,
+    spec = SessionSpec(
+        character,
         body=body,
+        scenario=played,
         clock=clock,
         recognizer=recognizer,
         seed=sel.seed,
-        log=log,
-        max_seconds=max_seconds,
-        handle_signals=handle_signals,
+        log=log_path,
         metadata=metadata,
+        handle_signals=handle_signals,
         hooks=hooks,
+        log_listeners=() if sel.quiet else (lambda r: out(format_event(r)),),
     )
+    session = build_session(spec)
+    world = _world_of(session)
     out(
         f"yolo-robot: {character.name} on the {body.name} body, {clock.name} time, "
-        f"seed {sel.seed}" + (f", scenario {metadata['scenario']}" if world is not None else "")
+        f"seed {sel.seed}" + (f", scenario {played.name}" if played is not None else "")
     )
     result = session.run()
     out(
@@ -245,6 +372,12 @@ def interact(
         + (f"; log in {log_path}" if log_path else "")
     )
     return Interaction(result, session, world)
+
+
+def _world_of(session: Session) -> SimWorld | None:
+    from yolo_robot.body.sim import SimBody
+
+    return session.body.world if isinstance(session.body, SimBody) else None
 
 
 def _build_pi_body() -> Body:

@@ -189,7 +189,7 @@ def test_run_panel_steers_the_robot_or_the_simulator(
     factory: Any, tree: FakeDeviceTree, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     pytest.importorskip("starlette")
-    from yolo_robot.apps import web_cli
+    from yolo_robot.web import server
     from yolo_robot.web.controller import PanelController
 
     served: list[tuple[PanelController, str]] = []
@@ -199,7 +199,7 @@ def test_run_panel_steers_the_robot_or_the_simulator(
         controller.shutdown()
         return 0
 
-    monkeypatch.setattr(web_cli, "serve_panel", fake_serve)
+    monkeypatch.setattr(server, "serve_panel", fake_serve)
 
     def make_body() -> Any:
         return build_pi_body(

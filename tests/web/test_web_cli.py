@@ -12,8 +12,8 @@ import urllib.request
 import pytest
 
 from yolo_robot.apps.cli import build_parser
-from yolo_robot.apps.web_cli import panel_security, panel_url
 from yolo_robot.web.app import is_loopback
+from yolo_robot.web.server import panel_security, panel_url
 
 
 def test_sim_is_registered_with_its_options() -> None:

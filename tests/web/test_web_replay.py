@@ -11,7 +11,6 @@ from starlette.testclient import TestClient
 
 from tests.research.research_helpers import StubRecognizer
 from tests.web.web_support import WS_URL
-from yolo_robot.apps import web_cli
 from yolo_robot.apps.cli import main
 from yolo_robot.behaviors.sync import SyncFlash
 from yolo_robot.body.sim import SimBody, SimWorld
@@ -21,6 +20,7 @@ from yolo_robot.planner import Decision
 from yolo_robot.research.replay import ReplayFeed
 from yolo_robot.scenario import find_scenario
 from yolo_robot.session import Session
+from yolo_robot.web import server
 from yolo_robot.web.app import create_app
 from yolo_robot.web.controller import PanelError
 from yolo_robot.web.replay import ReplayController
@@ -172,7 +172,7 @@ def test_replay_panel_command(
         controller.shutdown()
         return 0
 
-    monkeypatch.setattr(web_cli, "serve_panel", fake_serve)
+    monkeypatch.setattr(server, "serve_panel", fake_serve)
     args = ["replay", str(path), "--panel", "--speed", "4", "--port", "0", "--no-browser"]
     assert main(args) == 0
     ((controller, kw),) = served

@@ -8,10 +8,10 @@ from typing import Any
 
 import pytest
 
-from yolo_robot.apps import web_cli
 from yolo_robot.apps.cli import main
 from yolo_robot.log import read_log
 from yolo_robot.research.study import StudyInfo
+from yolo_robot.web import server
 from yolo_robot.web.controller import PanelController
 
 
@@ -84,7 +84,7 @@ def test_panel_commands_take_the_study_options(
         controller.shutdown()
         return 0
 
-    monkeypatch.setattr(web_cli, "serve_panel", fake_serve)
+    monkeypatch.setattr(server, "serve_panel", fake_serve)
     base = [*command, "--no-browser", "--port", "0", "-c", "hello-world"]
     study = ["--participant", "P09", "--condition", "contrast-first", "--experimenter", "E1"]
     assert main([*base, *study, "--no-sync"]) == 0

@@ -31,7 +31,7 @@ class LiveServer:
     def __init__(self, controller: PanelController, **app_options: Any) -> None:
         import uvicorn
 
-        from yolo_robot.apps.web_cli import bind
+        from yolo_robot.web.server import bind
 
         self.controller = controller
         self.sock = bind("127.0.0.1", 0)

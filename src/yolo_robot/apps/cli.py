@@ -21,7 +21,6 @@ COMMAND_MODULES: tuple[str, ...] = (
     "yolo_robot.apps.robot_cli",
     "yolo_robot.apps.web_cli",
     "yolo_robot.apps.shapes_cli",
-    # last: it adds the study options to the session commands registered before it
     "yolo_robot.apps.research_cli",
 )
 

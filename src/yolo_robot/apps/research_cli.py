@@ -1,5 +1,7 @@
-"""Research commands: ``export``, ``report``, ``replay``, ``participants``, and the study
-options of ``simulate`` (``--participant --condition --experimenter --study-mode``).
+"""Research commands: ``export``, ``report``, ``replay``, ``participants``.
+
+The study options of the session commands (``--participant --condition --experimenter
+--study-mode``) are declared with the other shared options, in :mod:`yolo_robot.apps.options`.
 
 Everything heavy (pympi-ling, matplotlib) is imported inside the command functions, so
 registering these commands costs nothing at start-up.
@@ -10,17 +12,14 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
-if TYPE_CHECKING:
-    from yolo_robot.research.study import StudyInfo
+from yolo_robot.apps.options import PANEL
 
 _TARGETS = ("elan", "boris", "boris-project", "csv", "bids")
 
 
 def register(sub: Any) -> None:
-    _extend_simulate(sub)
-
     e = sub.add_parser(
         "export",
         help="export session logs for ELAN, BORIS, R/pandas (CSV) or BIDS",
@@ -68,6 +67,7 @@ def register(sub: Any) -> None:
         help="replay a recorded session in time: printed, or in the web panel (--panel)",
         description="Play a session log back at its own pace (or --speed times faster): "
         "its events printed as they happened, or shown read-only in the web panel.",
+        parents=[PANEL],
     )
     p.add_argument("log", metavar="LOG", help="a session log (.jsonl)")
     p.add_argument("--speed", type=float, default=1.0, help="times faster than real (default 1)")
@@ -77,9 +77,6 @@ def register(sub: Any) -> None:
         action="store_true",
         help="show it in the web panel (read-only: lights, behaviour, phase, shape, events)",
     )
-    from yolo_robot.apps.web_cli import add_panel_arguments
-
-    add_panel_arguments(p)
     p.set_defaults(func=cmd_replay)
 
     q = sub.add_parser("participants", help="list or delete participants' session logs")
@@ -100,86 +97,6 @@ def register(sub: Any) -> None:
     )
     qd.add_argument("--yes", action="store_true", help="delete without asking")
     qd.set_defaults(func=cmd_participants_delete)
-
-
-# -- simulate: study options ------------------------------------------------------------
-def _extend_simulate(sub: Any) -> None:
-    """Add the study options to every session command: ``simulate``, ``run`` (robot, its
-    simulator fallback and its panel) and ``sim`` (the web panel)."""
-    from yolo_robot.apps import simulate_cli
-
-    for name in ("simulate", "run", "sim"):
-        parser = sub.choices.get(name)
-        if parser is not None:
-            _add_study_arguments(parser)
-    if study_session_options not in simulate_cli.SESSION_HOOKS:
-        simulate_cli.SESSION_HOOKS.append(study_session_options)
-
-
-def _add_study_arguments(sim: Any) -> None:
-    g = sim.add_argument_group("study", "metadata for research sessions (codes, never names)")
-    g.add_argument("--participant", default=None, help="pseudonymous participant id, e.g. P07")
-    g.add_argument("--condition", default=None, help="study condition, e.g. contrast-first")
-    g.add_argument("--experimenter", default=None, help="experimenter code, e.g. E2")
-    g.add_argument(
-        "--study-mode",
-        action="store_true",
-        help="a study session: participant required, sync flashes on, log under "
-        "logs/<participant>/",
-    )
-    g.add_argument(
-        "--sync",
-        dest="sync",
-        action="store_true",
-        default=None,
-        help="flash the video-sync pattern at start and end",
-    )
-    g.add_argument(
-        "--no-sync", dest="sync", action="store_false", help="no sync flashes, even in study mode"
-    )
-    g.add_argument(
-        "--fsync",
-        dest="fsync",
-        action="store_true",
-        default=None,
-        help="fsync the log after every event (survives power loss; default in study mode)",
-    )
-    g.add_argument(
-        "--no-fsync", dest="fsync", action="store_false", help="flush only, even in study mode"
-    )
-
-
-def study_info(args: argparse.Namespace) -> StudyInfo:
-    """The parsed study options (validated: a code that may be a name is refused)."""
-    from yolo_robot.research.study import StudyInfo
-
-    return StudyInfo(
-        participant_id=getattr(args, "participant", None),
-        condition=getattr(args, "condition", None),
-        experimenter=getattr(args, "experimenter", None),
-        study_mode=bool(getattr(args, "study_mode", False)),
-        sync=getattr(args, "sync", None),
-    )
-
-
-def study_session_options(args: argparse.Namespace) -> dict[str, Any]:
-    """Turn the study options into Session settings (see simulate_cli.SESSION_HOOKS)."""
-    from yolo_robot.behaviors.sync import SyncFlash
-    from yolo_robot.session import new_session_id
-
-    info = study_info(args)
-    session_id = new_session_id()
-    character = str(getattr(args, "character", "") or "")
-    options: dict[str, Any] = {"session_id": session_id, "metadata": info.header_for(character)}
-    if info.sync_on:
-        options["sync"] = SyncFlash()
-    fsync = getattr(args, "fsync", None)
-    args.log_fsync = info.study_mode if fsync is None else bool(fsync)
-    log_dir = getattr(args, "log_dir", None)
-    study_log = info.log_path(session_id, Path(log_dir) if log_dir else None)
-    if args.log is None and study_log is not None:
-        args.log = str(study_log)
-    return options
 
 
 # -- commands ---------------------------------------------------------------------------
@@ -213,15 +130,15 @@ def cmd_replay(args: argparse.Namespace) -> int:
     from yolo_robot.research.replay import replay
 
     if args.panel:
-        from yolo_robot.apps import web_cli
         from yolo_robot.errors import YoloError
+        from yolo_robot.web import server
         from yolo_robot.web.replay import ReplayController
 
         if not args.speed > 0:
             raise YoloError("--speed must be > 0")
         controller = ReplayController(read_log(Path(args.log)), speed=args.speed)
         controller.start()
-        return web_cli.serve_panel(
+        return server.serve_panel(
             controller,
             host=args.host,
             port=args.port,

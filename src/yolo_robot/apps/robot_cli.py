@@ -8,7 +8,16 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from yolo_robot.apps.simulate_cli import SESSION_HOOKS, STUDY_OPTIONS, StdoutLines
+from yolo_robot.apps.options import (
+    CHARACTER,
+    ONE_SESSION,
+    PANEL,
+    SESSION,
+    STUDY,
+    SessionOptions,
+    session_options,
+)
+from yolo_robot.apps.simulate_cli import StdoutLines
 from yolo_robot.body.config import RobotConfig, load_config
 from yolo_robot.errors import ConfigError
 
@@ -21,8 +30,8 @@ def register(sub: Any) -> None:
         help="run a character on the robot (the simulator when there is no robot)",
         description="Run a character on the real robot in real time until the story ends. "
         "With no robot hardware found, say so and run the simulator instead.",
+        parents=[CHARACTER, SESSION, ONE_SESSION, STUDY, PANEL],
     )
-    r.add_argument("--character", "-c", default="exuberant", help="a shipped name or a .toml file")
     r.add_argument(
         "--config",
         default=None,
@@ -35,20 +44,12 @@ def register(sub: Any) -> None:
         default="auto",
         help="auto (default): the robot if one is found, else the simulator",
     )
-    r.add_argument("--seed", type=int, default=None, help="random seed (default: random, logged)")
-    r.add_argument("--log", default=None, help="write the JSON Lines session log to this file")
-    r.add_argument("--log-dir", default=None, help="write the session log into this directory")
-    r.add_argument("--rate", type=float, default=50.0, help="control rate in Hz (default 50)")
     r.add_argument("--scenario", default="football", help="the simulated child, without a robot")
-    r.add_argument("--quiet", "-q", action="store_true", help="print only the summary")
     r.add_argument(
         "--panel",
         action="store_true",
         help="serve the web control panel for the robot (live sensors, triggers, STOP)",
     )
-    from yolo_robot.apps.web_cli import add_panel_arguments
-
-    add_panel_arguments(r)
     r.set_defaults(func=cmd_run)
 
     t = sub.add_parser(
@@ -105,47 +106,43 @@ def _logging() -> None:
 
 
 def cmd_run(args: argparse.Namespace, **inject: Any) -> int:
-    """``inject`` (tests): ``detection``, ``body``, ``clock``, ``max_seconds``."""
+    """``inject`` (tests): ``detection``, ``body``, ``make_body``, ``clock``, ``max_seconds``."""
     from yolo_robot.body.pi import detect
 
     _logging()
+    options = session_options(args)
     if args.body == "sim":
-        return _panel(args, None) if args.panel else _simulate(args)
+        return _panel(args, options, None) if args.panel else _simulate(args, options)
     detection = inject.get("detection") or detect()
     if args.body == "auto" and not detection.ok:
         print(f"yolo-robot: {detection.summary()}; running the simulator instead", flush=True)
-        return _panel(args, None) if args.panel else _simulate(args)
+        return _panel(args, options, None) if args.panel else _simulate(args, options)
     if args.panel:
-        return _panel(args, load_config(args.config), **inject)
-    return _run_robot(args, **inject)
+        return _panel(args, options, load_config(args.config), **inject)
+    return _run_robot(args, options, **inject)
 
 
-def _panel(args: argparse.Namespace, config: RobotConfig | None, **inject: Any) -> int:
+def _panel(
+    args: argparse.Namespace,
+    options: SessionOptions,
+    config: RobotConfig | None,
+    **inject: Any,
+) -> int:
     """The web panel, steering the robot (``config``) or, without one, the simulator."""
-    from yolo_robot.apps.research_cli import study_info
-    from yolo_robot.apps.web_cli import serve_panel
     from yolo_robot.body.pi import build_pi_body
     from yolo_robot.characters import find_character
     from yolo_robot.shapes import load_recognizer
+    from yolo_robot.web import server
     from yolo_robot.web.controller import PanelController
 
-    character = find_character(args.character)
+    spec = options.spec(find_character(options.character), recognizer=load_recognizer(None))
     make_body = None
     if config is not None:
         robot_config = config
         make_body = inject.get("make_body") or (lambda: build_pi_body(robot_config))
-    controller = PanelController(
-        character,
-        make_body=make_body,
-        recognizer=load_recognizer(None),
-        rate=args.rate,
-        seed=args.seed,
-        log_dir=args.log_dir,
-        study=study_info(args),
-        fsync=getattr(args, "fsync", None),
-    )
+    controller = PanelController(spec=spec, make_body=make_body)
     controller.start()
-    return serve_panel(
+    return server.serve_panel(
         controller,
         host=args.host,
         port=args.port,
@@ -154,73 +151,43 @@ def _panel(args: argparse.Namespace, config: RobotConfig | None, **inject: Any) 
     )
 
 
-def _simulate(args: argparse.Namespace) -> int:
-    from yolo_robot.apps.simulate_cli import cmd_simulate
+def _simulate(args: argparse.Namespace, options: SessionOptions) -> int:
+    from yolo_robot.apps.simulate_cli import simulate_session
 
     # The study options travel too: a study run on the simulator must log like one on the
     # robot (header, sync flashes, logs/<participant>/), not silently lose them.
-    sim = argparse.Namespace(
-        character=args.character,
-        scenario=args.scenario,
-        seed=args.seed,
-        log=args.log,
-        log_dir=getattr(args, "log_dir", None),
-        realtime=False,
-        rate=args.rate,
-        quiet=args.quiet,
-        shapes_model=None,
-        **{k: getattr(args, k, None) for k in STUDY_OPTIONS},
-    )
-    return cmd_simulate(sim)
+    return simulate_session(options, scenario=args.scenario)
 
 
-def _run_robot(args: argparse.Namespace, **inject: Any) -> int:
-    import random
-
+def _run_robot(args: argparse.Namespace, options: SessionOptions, **inject: Any) -> int:
     from yolo_robot.body.pi import build_pi_body
     from yolo_robot.characters import find_character
     from yolo_robot.clock import RealClock
-    from yolo_robot.log import SessionLog, format_event
-    from yolo_robot.session import Session, session_log_name
+    from yolo_robot.launch import build_session
+    from yolo_robot.log import format_event
     from yolo_robot.shapes import load_recognizer
 
     # Everything that can be wrong in files is checked before any pin is claimed.
     config = load_config(args.config)
-    character = find_character(args.character)
+    character = find_character(options.character)
     recognizer = load_recognizer(None)
-    body = inject.get("body") or build_pi_body(config)
-    seed = args.seed if args.seed is not None else random.SystemRandom().randrange(2**31)
-    extra: dict[str, Any] = {}
-    metadata: dict[str, Any] = {"robot_config": config.source}
-    for hook in SESSION_HOOKS:  # study options (participant, condition, sync flashes)
-        options = hook(args)
-        metadata.update(options.pop("metadata", {}))
-        extra.update(options)
-    log_path = args.log
-    if log_path is None and args.log_dir:
-        log_path = str(Path(args.log_dir) / session_log_name(character.name, seed))
-    session_log = SessionLog(log_path, fsync=bool(getattr(args, "log_fsync", False)))
-    if not args.quiet:
-        out = StdoutLines()  # a closed pipe silences the printing, never the robot
-        session_log.listeners.append(lambda r: out(format_event(r)))
-    session = Session(
-        character=character,
-        body=body,
+    out = StdoutLines()  # a closed pipe silences the printing, never the robot
+    spec = options.spec(
+        character,
+        body=inject.get("body") or build_pi_body(config),
         clock=inject.get("clock") or RealClock(),
         recognizer=recognizer,
-        seed=seed,
-        rate=args.rate,
-        log=session_log,
+        metadata={"robot_config": config.source},
         max_seconds=inject.get("max_seconds"),
         handle_signals=True,
-        metadata=metadata,
-        **extra,
+        log_listeners=() if options.quiet else (lambda r: out(format_event(r)),),
     )
-    print(f"yolo-robot: {character.name} on the robot, seed {seed}", flush=True)
+    session = build_session(spec)
+    print(f"yolo-robot: {character.name} on the robot, seed {session.seed}", flush=True)
     result = session.run()
     print(f"session ended: {result.reason} after {result.seconds:.1f} s, {result.ticks} ticks")
-    if log_path:
-        print(f"log written to {log_path}")
+    if session.log.path is not None:
+        print(f"log written to {session.log.path}")
     # A stop asked for (systemctl stop, Ctrl-C) is not a failure: systemd must not restart.
     return 0 if result.reason in ("story_end", "sigterm", "sigint", "interrupted") else 1
 

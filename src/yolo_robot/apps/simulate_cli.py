@@ -4,24 +4,17 @@ from __future__ import annotations
 
 import argparse
 import sys
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-#: Extensions of ``simulate`` registered by other command modules (e.g. the study options
-#: of research_cli): each is called with the parsed arguments before the log is opened (it
-#: may set ``args.log``) and returns keyword arguments for ``Session``; a "metadata" dict
-#: is merged into the session header instead of replacing it.
-SESSION_HOOKS: list[Callable[[argparse.Namespace], dict[str, Any]]] = []
-#: The study options (research_cli adds them to the parsers); commands that hand over to
-#: ``cmd_simulate`` with their own Namespace copy these so the hooks still see them.
-STUDY_OPTIONS: tuple[str, ...] = (
-    "participant",
-    "condition",
-    "experimenter",
-    "study_mode",
-    "sync",
-    "fsync",
+from yolo_robot.apps.options import (
+    CHARACTER,
+    ONE_SESSION,
+    SESSION,
+    SHAPES,
+    STUDY,
+    SessionOptions,
+    session_options,
 )
 
 
@@ -31,12 +24,7 @@ def register(sub: Any) -> None:
         help="run one story session on the simulated body",
         description="Run a character through a scripted story on the simulated "
         "body, printing what happens.",
-    )
-    p.add_argument(
-        "--character",
-        "-c",
-        default="exuberant",
-        help="a shipped character name or a .toml file (default: exuberant)",
+        parents=[CHARACTER, SESSION, ONE_SESSION, SHAPES, STUDY],
     )
     p.add_argument(
         "--scenario",
@@ -44,21 +32,11 @@ def register(sub: Any) -> None:
         default="football",
         help="a shipped scenario name or a .toml file (default: football)",
     )
-    p.add_argument("--seed", type=int, default=None, help="random seed (default: random, logged)")
-    p.add_argument("--log", default=None, help="write the JSON Lines session log here")
-    p.add_argument(
-        "--log-dir",
-        default=None,
-        help="write the log into this folder (in study mode: DIR/<participant>/)",
-    )
     p.add_argument(
         "--realtime",
         action="store_true",
         help="run on the real clock at the control rate instead of virtual time",
     )
-    p.add_argument("--rate", type=float, default=50.0, help="control rate in Hz (default 50)")
-    p.add_argument("--quiet", "-q", action="store_true", help="print only the summary")
-    p.add_argument("--shapes-model", default=None, help="a shape model made by 'shapes train'")
     p.set_defaults(func=cmd_simulate)
 
     c = sub.add_parser(
@@ -162,51 +140,47 @@ def cmd_check(args: argparse.Namespace) -> int:
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
-    import random
+    return simulate_session(
+        session_options(args),
+        scenario=args.scenario,
+        realtime=args.realtime,
+        shapes_model=args.shapes_model,
+    )
 
-    from yolo_robot.body.sim import SimBody, SimWorld
+
+def simulate_session(
+    options: SessionOptions,
+    *,
+    scenario: str,
+    realtime: bool = False,
+    shapes_model: str | None = None,
+) -> int:
+    """One story on the simulated body, printed as it happens (also ``run`` without a
+    robot: a study session there logs like one on the robot)."""
     from yolo_robot.characters import find_character
     from yolo_robot.clock import RealClock, VirtualClock
-    from yolo_robot.log import EventPrinter, SessionLog
+    from yolo_robot.launch import build_session
+    from yolo_robot.log import EventPrinter
     from yolo_robot.scenario import find_scenario
-    from yolo_robot.session import Session, session_log_name
     from yolo_robot.shapes import load_recognizer
 
-    character = find_character(args.character)
-    scenario = find_scenario(args.scenario)
-    recognizer = load_recognizer(args.shapes_model)
-    seed = args.seed if args.seed is not None else random.SystemRandom().randrange(2**31)
-    world = SimWorld(scenario.child_actions(random.Random(seed)))
-    extra: dict[str, Any] = {}
-    metadata: dict[str, Any] = {"scenario": scenario.name}
-    for hook in SESSION_HOOKS:
-        options = hook(args)
-        metadata.update(options.pop("metadata", {}))
-        extra.update(options)
-    log_dir = getattr(args, "log_dir", None)
-    if args.log is None and log_dir:
-        args.log = str(Path(log_dir) / session_log_name(character.name, seed))
-    log = SessionLog(args.log, fsync=bool(getattr(args, "log_fsync", False)))
+    character = find_character(options.character)
+    played = find_scenario(scenario)
     out = StdoutLines()
-    if not args.quiet:
-        log.listeners.append(EventPrinter(out))
-    story = character.creativity.total_seconds
-    session = Session(
-        character=character,
-        body=SimBody(world),
-        clock=RealClock() if args.realtime else VirtualClock(),
-        recognizer=recognizer,
-        seed=seed,
-        rate=args.rate,
-        log=log,
-        max_seconds=scenario.last_time + story + 600.0,
-        handle_signals=True,
-        metadata=metadata,
-        **extra,
+    session = build_session(
+        options.spec(
+            character,
+            scenario=played,
+            clock=RealClock() if realtime else VirtualClock(),
+            recognizer=load_recognizer(shapes_model),
+            handle_signals=True,
+            log_listeners=() if options.quiet else (EventPrinter(out),),
+        )
     )
+    log = session.log
     print(
-        f"yolo-robot: {character.name} with scenario '{scenario.name}', seed {seed}, "
-        f"{'real' if args.realtime else 'virtual'} time",
+        f"yolo-robot: {character.name} with scenario '{played.name}', seed {session.seed}, "
+        f"{'real' if realtime else 'virtual'} time",
         flush=True,
     )
     result = session.run()
@@ -218,10 +192,10 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     )
     if log.path is not None:
         print(f"log written to {log.path}")
-    if args.realtime:
+    if realtime:
         t = result.timing
         print(
-            f"control loop: {t.ticks} ticks at {args.rate:g} Hz, lateness p50 "
+            f"control loop: {t.ticks} ticks at {options.rate:g} Hz, lateness p50 "
             f"{t.p50_late_ms:.2f} ms, p99 {t.p99_late_ms:.2f} ms, max {t.max_late_ms:.2f} ms, "
             f"skipped {t.skipped}, CPU {100 * t.cpu_share:.1f} % of one core"
         )

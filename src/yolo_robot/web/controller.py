@@ -17,10 +17,9 @@ import json
 import math
 import re
 import threading
-import time
 from collections import deque
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -32,9 +31,10 @@ from yolo_robot.characters.loader import load_character_text
 from yolo_robot.clock import AdjustableClock, Clock, RealClock
 from yolo_robot.errors import CharacterError, PanelError
 from yolo_robot.events import EventType
-from yolo_robot.log import SessionLog, format_event
+from yolo_robot.launch import SessionSpec, build_session
+from yolo_robot.log import format_event
 from yolo_robot.planner import Decision
-from yolo_robot.session import DEFAULT_RATE, Session, new_session_id
+from yolo_robot.session import DEFAULT_RATE, Session
 from yolo_robot.shapes.base import Recognizer
 from yolo_robot.vocab import Phase, Shape
 
@@ -125,20 +125,31 @@ class PanelController:
         log_dir: str | Path | None = None,
         study: StudyInfo | None = None,
         fsync: bool | None = None,
+        spec: SessionSpec | None = None,
     ) -> None:
-        self.character = find_character(character) if isinstance(character, str) else character
+        """``spec``, when given, is what every session is made of (its character, seed,
+        rate, recogniser, log folder, study metadata), instead of the other arguments;
+        the body comes from ``make_body`` (None: the simulator) and the clock from here."""
+        if spec is None:
+            spec = SessionSpec(
+                find_character(character) if isinstance(character, str) else character,
+                recognizer=recognizer,
+                rate=rate,
+                seed=seed,
+                log_dir=log_dir,
+                study=study,
+                fsync=fsync,
+            )
+        #: Every session started here is this, with its own body, clock and listeners.
+        self.spec = replace(spec, metadata={"app": "web-panel", **spec.metadata}, max_seconds=None)
+        self.character = spec.character
         #: The study metadata of every session started here (header, sync, log name).
-        self.study = study
-        #: fsync the log per event; None: in study mode only (a power cut keeps every event)
-        self.fsync = fsync
+        self.study = spec.study
         self._make_body = make_body or (lambda: SimBody(SimWorld()))
         self.simulated = make_body is None
-        self.recognizer = recognizer
-        self.rate = rate
-        self.seed = seed
+        self.recognizer = spec.recognizer
         #: Speed and pause only make sense where no real wheels turn.
         self.adjustable_time = self.simulated if adjustable_time is None else adjustable_time
-        self.log_dir = Path(log_dir) if log_dir is not None else None
         self._lock = threading.RLock()
         self._start_lock = threading.Lock()
         #: Guards ``_stop_epoch`` and the hand-over of ``_live`` to a new session, and
@@ -167,6 +178,11 @@ class PanelController:
         #: elsewhere and return at once (the app wakes its senders with them).
         self.wakers: list[Callable[[], None]] = []
         self._publish_idle()
+
+    @property
+    def rate(self) -> float:
+        """The control rate of the sessions (Hz)."""
+        return self.spec.rate
 
     # -- sessions -------------------------------------------------------------------------
     def start(self) -> None:
@@ -210,32 +226,17 @@ class PanelController:
             clock = AdjustableClock(self._speed, paused=self._paused)
         else:
             clock = RealClock()
-        session_id = new_session_id()
-        metadata: dict[str, Any] = {"app": "web-panel"}
-        sync: Behavior | None = None
-        study = self.study
-        if study is not None:
-            metadata.update(study.header_for(self.character.source))
-            if study.sync_on:
-                from yolo_robot.behaviors.sync import SyncFlash
-
-                sync = SyncFlash()
-        fsync = self.fsync if self.fsync is not None else bool(study and study.study_mode)
-        log = SessionLog(self._log_path(session_id), fsync=fsync)
-        log.listeners.append(self._on_event)
-        session = Session(
-            character=self.character,
-            body=body,
-            clock=clock,
-            recognizer=self.recognizer,
-            seed=self.seed,
-            rate=self.rate,
-            log=log,
-            metadata=metadata,
-            session_id=session_id,
-            sync=sync,
+        session = build_session(
+            replace(
+                self.spec,
+                character=self.character,
+                study=self.study,
+                body=body,
+                clock=clock,
+                log_listeners=(self._on_event,),
+                tick_listeners=(self._on_tick,),
+            )
         )
-        session.tick_listeners.append(self._on_tick)
         self._events.clear()
         self._last_shape = None
         self._held = False
@@ -254,16 +255,6 @@ class PanelController:
         self._end_reason = ""
         self._publish(session, live)
         thread.start()
-
-    def _log_path(self, session_id: str) -> Path | None:
-        study_log = None if self.study is None else self.study.log_path(session_id, self.log_dir)
-        if study_log is not None:
-            return study_log
-        if self.log_dir is None:
-            return None
-        stamp = time.strftime("%Y%m%d-%H%M%S")
-        safe = "".join(c if c.isalnum() else "-" for c in self.character.name.lower())
-        return self.log_dir / f"{stamp}-{safe}-web-{self._generation}.jsonl"
 
     def _run(self, session: Session) -> None:
         reason = "error"

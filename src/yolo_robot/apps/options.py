@@ -1,0 +1,172 @@
+"""The options that several commands share, declared once as argparse parent parsers.
+
+A command takes the groups it needs (``parents=[CHARACTER, SESSION, STUDY]``), and reads
+them back as typed values: :func:`session_options` gives a :class:`SessionOptions`
+(character, seed, rate, log, study metadata, fsync) that becomes a
+:class:`~yolo_robot.launch.SessionSpec` with :meth:`SessionOptions.spec`. No command
+edits another's parser or sees another's arguments: ``simulate``, ``run`` and ``sim`` say
+which groups they take, and that is all.
+
+Nothing heavy is imported here: building the parser is what ``yolo-robot --help`` does.
+"""
+
+from __future__ import annotations
+
+import argparse
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from yolo_robot.characters import Character
+    from yolo_robot.launch import SessionSpec
+    from yolo_robot.research.study import StudyInfo
+
+__all__ = [
+    "CHARACTER",
+    "DEFAULT_CHARACTER",
+    "DEFAULT_PORT",
+    "ONE_SESSION",
+    "PANEL",
+    "SESSION",
+    "SHAPES",
+    "STUDY",
+    "SessionOptions",
+    "session_options",
+    "study_info",
+]
+
+DEFAULT_CHARACTER = "exuberant"
+DEFAULT_PORT = 8765
+
+
+def _parent() -> argparse.ArgumentParser:
+    return argparse.ArgumentParser(add_help=False)
+
+
+#: ``--character``: a shipped character or a file.
+CHARACTER = _parent()
+CHARACTER.add_argument(
+    "--character",
+    "-c",
+    default=DEFAULT_CHARACTER,
+    help=f"a shipped character name or a .toml file (default: {DEFAULT_CHARACTER})",
+)
+
+#: What every session command takes: seed, control rate, the log folder.
+SESSION = _parent()
+SESSION.add_argument("--seed", type=int, default=None, help="random seed (default: random, logged)")
+SESSION.add_argument("--rate", type=float, default=50.0, help="control rate in Hz (default 50)")
+SESSION.add_argument(
+    "--log-dir",
+    default=None,
+    help="write each session's log into this folder (in study mode: DIR/<participant>/)",
+)
+
+#: What a command that runs one session in the terminal adds: its log file, and quiet.
+ONE_SESSION = _parent()
+ONE_SESSION.add_argument(
+    "--log", default=None, help="write the JSON Lines session log to this file"
+)
+ONE_SESSION.add_argument("--quiet", "-q", action="store_true", help="print only the summary")
+
+#: ``--shapes-model``: a trained shape recogniser instead of the installed one.
+SHAPES = _parent()
+SHAPES.add_argument("--shapes-model", default=None, help="a shape model made by 'shapes train'")
+
+#: The study metadata of research sessions (codes, never names).
+STUDY = _parent()
+_study = STUDY.add_argument_group("study", "metadata for research sessions (codes, never names)")
+_study.add_argument("--participant", default=None, help="pseudonymous participant id, e.g. P07")
+_study.add_argument("--condition", default=None, help="study condition, e.g. contrast-first")
+_study.add_argument("--experimenter", default=None, help="experimenter code, e.g. E2")
+_study.add_argument(
+    "--study-mode",
+    action="store_true",
+    help="a study session: participant required, sync flashes on, log under logs/<participant>/",
+)
+
+
+def _on_off(group: Any, name: str, on: str, off: str) -> None:
+    """``--name`` / ``--no-name``; neither given leaves None (the study mode decides)."""
+    group.add_argument(f"--{name}", dest=name, action="store_true", default=None, help=on)
+    group.add_argument(f"--no-{name}", dest=name, action="store_false", help=off)
+
+
+_on_off(
+    _study,
+    "sync",
+    "flash the video-sync pattern at start and end",
+    "no sync flashes, even in study mode",
+)
+_on_off(
+    _study,
+    "fsync",
+    "fsync the log after every event (survives power loss; default in study mode)",
+    "flush only, even in study mode",
+)
+
+#: Where a web panel is served (``sim``, ``run --panel``, ``replay --panel``).
+PANEL = _parent()
+PANEL.add_argument("--host", default="127.0.0.1", help="address to serve on (default 127.0.0.1)")
+PANEL.add_argument(
+    "--port", type=int, default=DEFAULT_PORT, help=f"port (default {DEFAULT_PORT}; 0 = any)"
+)
+PANEL.add_argument("--no-browser", action="store_true", help="do not open a web browser")
+
+
+def study_info(args: argparse.Namespace) -> StudyInfo:
+    """The parsed study options, checked (a participant code that may be a name is
+    refused). Options a command does not take count as not given."""
+    from yolo_robot.research.study import StudyInfo
+
+    return StudyInfo(
+        participant_id=getattr(args, "participant", None),
+        condition=getattr(args, "condition", None),
+        experimenter=getattr(args, "experimenter", None),
+        study_mode=bool(getattr(args, "study_mode", False)),
+        sync=getattr(args, "sync", None),
+    )
+
+
+@dataclass(frozen=True)
+class SessionOptions:
+    """The shared session options of one command line, parsed and checked."""
+
+    character: str = DEFAULT_CHARACTER
+    seed: int | None = None
+    rate: float = 50.0
+    log: str | None = None
+    log_dir: str | None = None
+    quiet: bool = False
+    study: StudyInfo | None = None
+    fsync: bool | None = None
+
+    def spec(self, character: Character, **more: Any) -> SessionSpec:
+        """These options as a session of ``character``; ``more`` sets the other fields
+        (body, clock, scenario, metadata, listeners...)."""
+        from yolo_robot.launch import SessionSpec
+
+        return SessionSpec(
+            character,
+            seed=self.seed,
+            rate=self.rate,
+            log=self.log,
+            log_dir=self.log_dir,
+            study=self.study,
+            fsync=self.fsync,
+            **more,
+        )
+
+
+def session_options(args: argparse.Namespace) -> SessionOptions:
+    """The :data:`CHARACTER`, :data:`SESSION` and :data:`STUDY` options of ``args``."""
+    return SessionOptions(
+        character=str(getattr(args, "character", None) or DEFAULT_CHARACTER),
+        seed=getattr(args, "seed", None),
+        rate=float(getattr(args, "rate", 50.0)),
+        log=getattr(args, "log", None),
+        log_dir=getattr(args, "log_dir", None),
+        quiet=bool(getattr(args, "quiet", False)),
+        study=study_info(args),
+        fsync=getattr(args, "fsync", None),
+    )
