@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import random
 import tomllib
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -18,6 +19,21 @@ from yolo_robot.session import Session, SessionResult
 from yolo_robot.shapes.base import Recognizer
 
 REPO = Path(__file__).resolve().parent.parent
+
+
+@pytest.fixture
+def behavior_registries() -> Iterator[None]:
+    """Puts the light-kind and movement registries back as they were after the test, so a
+    kind a test (or an example it runs) registers never leaks into the next one."""
+    from yolo_robot.behaviors import LIGHT_KINDS, MOVEMENTS
+
+    saved = [(registry, dict(registry)) for registry in (LIGHT_KINDS, MOVEMENTS)]
+    try:
+        yield
+    finally:
+        for registry, before in saved:
+            registry.clear()
+            registry.update(before)
 
 
 def shared_dir() -> Path:

@@ -14,59 +14,75 @@ profiles of a :class:`Character` — the same thing a TOML character file says
 the body the environment selects (the robot or the simulator); :class:`Hooks` run your
 code on session events. Scripts written for the original YOLO software use
 :mod:`yolo_robot.compat` instead.
+
+Importing the package costs almost nothing: each name is imported from its module the
+first time it is used (PEP 562), so ``yolo-robot --help`` and a module that only wants
+``yolo_robot.errors`` never load the engine. The version is written here only (the build
+reads it from this file).
 """
 
 from __future__ import annotations
 
+import importlib
+from typing import TYPE_CHECKING, Any
+
 __version__ = "0.5.0"
 
-# The imports follow __version__: the session module reads it while the package loads.
-from yolo_robot.behaviors import (
-    LIGHT_KINDS,
-    MOVEMENTS,
-    NOTHING,
-    Behavior,
-    Blink,
-    Composed,
-    Motion,
-    Move,
-    Output,
-    StartContext,
-    register_light_kind,
-    register_movement,
-)
-from yolo_robot.characters import (
-    Character,
-    CreativityProfile,
-    GeneralProfile,
-    PhaseProfile,
-    SocialProfile,
-    find_character,
-    list_characters,
-    load_character,
-    load_character_text,
-    load_characters_text,
-)
-from yolo_robot.characters.serialize import (
-    character_data,
-    character_to_toml,
-    every,
-    same_character,
-)
-from yolo_robot.color import Brightness, Color, LightState
-from yolo_robot.errors import (
-    BehaviorError,
-    CharacterError,
-    ConfigError,
-    HardwareError,
-    ScenarioError,
-    YoloError,
-)
-from yolo_robot.hooks import HOOK_EVENTS, HookEvent, Hooks
-from yolo_robot.launch import Interaction, Simulation, interact, simulate
-from yolo_robot.scenario import Scenario, find_scenario, load_scenario
-from yolo_robot.session import Session
-from yolo_robot.vocab import Direction, Phase, Role, Shape, Technique
+if TYPE_CHECKING:
+    from yolo_robot.behaviors import (
+        LIGHT_KINDS,
+        MOVEMENTS,
+        NOTHING,
+        Behavior,
+        Blink,
+        Composed,
+        Motion,
+        Move,
+        Output,
+        StartContext,
+        register_light_kind,
+        register_movement,
+    )
+    from yolo_robot.characters import (
+        Character,
+        CreativityProfile,
+        GeneralProfile,
+        PhaseProfile,
+        SocialProfile,
+        find_character,
+        list_characters,
+        load_character,
+        load_character_text,
+        load_characters_text,
+    )
+    from yolo_robot.characters.serialize import (
+        character_data,
+        character_to_toml,
+        every,
+        same_character,
+    )
+    from yolo_robot.color import Brightness, Color, LightState
+    from yolo_robot.errors import (
+        BehaviorError,
+        CharacterError,
+        ConfigError,
+        HardwareError,
+        ScenarioError,
+        YoloError,
+    )
+    from yolo_robot.events import Event, EventType
+    from yolo_robot.hooks import HOOK_EVENTS, HookEvent, Hooks
+    from yolo_robot.launch import (
+        Interaction,
+        SessionSpec,
+        Simulation,
+        build_session,
+        interact,
+        simulate,
+    )
+    from yolo_robot.scenario import Scenario, find_scenario, load_scenario
+    from yolo_robot.session import Session
+    from yolo_robot.vocab import Direction, Phase, Role, Shape, Technique
 
 __all__ = [
     "HOOK_EVENTS",
@@ -84,6 +100,8 @@ __all__ = [
     "ConfigError",
     "CreativityProfile",
     "Direction",
+    "Event",
+    "EventType",
     "GeneralProfile",
     "HardwareError",
     "HookEvent",
@@ -99,6 +117,7 @@ __all__ = [
     "Scenario",
     "ScenarioError",
     "Session",
+    "SessionSpec",
     "Shape",
     "Simulation",
     "SocialProfile",
@@ -106,6 +125,7 @@ __all__ = [
     "Technique",
     "YoloError",
     "__version__",
+    "build_session",
     "character_data",
     "character_to_toml",
     "every",
@@ -122,3 +142,97 @@ __all__ = [
     "same_character",
     "simulate",
 ]
+
+#: Where each public name lives; imported from there on first use.
+_MODULES: dict[str, tuple[str, ...]] = {
+    "yolo_robot.behaviors": (
+        "LIGHT_KINDS",
+        "MOVEMENTS",
+        "NOTHING",
+        "Behavior",
+        "Blink",
+        "Composed",
+        "Motion",
+        "Move",
+        "Output",
+        "StartContext",
+        "register_light_kind",
+        "register_movement",
+    ),
+    "yolo_robot.characters": (
+        "Character",
+        "CreativityProfile",
+        "GeneralProfile",
+        "PhaseProfile",
+        "SocialProfile",
+        "find_character",
+        "list_characters",
+        "load_character",
+        "load_character_text",
+        "load_characters_text",
+    ),
+    "yolo_robot.characters.serialize": (
+        "character_data",
+        "character_to_toml",
+        "every",
+        "same_character",
+    ),
+    "yolo_robot.color": (
+        "Brightness",
+        "Color",
+        "LightState",
+    ),
+    "yolo_robot.errors": (
+        "BehaviorError",
+        "CharacterError",
+        "ConfigError",
+        "HardwareError",
+        "ScenarioError",
+        "YoloError",
+    ),
+    "yolo_robot.hooks": (
+        "HOOK_EVENTS",
+        "HookEvent",
+        "Hooks",
+    ),
+    "yolo_robot.launch": (
+        "Interaction",
+        "Simulation",
+        "interact",
+        "simulate",
+        "SessionSpec",
+        "build_session",
+    ),
+    "yolo_robot.scenario": (
+        "Scenario",
+        "find_scenario",
+        "load_scenario",
+    ),
+    "yolo_robot.session": ("Session",),
+    "yolo_robot.vocab": (
+        "Direction",
+        "Phase",
+        "Role",
+        "Shape",
+        "Technique",
+    ),
+    "yolo_robot.events": (
+        "Event",
+        "EventType",
+    ),
+}
+_LAZY = {name: module for module, names in _MODULES.items() for name in names}
+
+
+def __getattr__(name: str) -> Any:
+    try:
+        module = _LAZY[name]
+    except KeyError:
+        raise AttributeError(f"module 'yolo_robot' has no attribute {name!r}") from None
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value  # the next lookup is a plain attribute
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

@@ -15,7 +15,7 @@ from typing import Any
 
 import pytest
 
-from yolo_robot import LIGHT_KINDS, MOVEMENTS, load_character, load_character_text, same_character
+from yolo_robot import load_character, load_character_text, same_character
 from yolo_robot.apps.cli import main as cli
 
 REPO = Path(__file__).resolve().parents[2]
@@ -106,18 +106,14 @@ def test_the_shell_lines_of_the_tutorial_name_real_commands() -> None:
 
 
 def test_guide_examples_run(
-    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], behavior_registries: None
 ) -> None:
     monkeypatch.setenv("YOLO_ROBOT_BODY", "sim")
     monkeypatch.setenv("YOLO_ROBOT_CLOCK", "virtual")
     monkeypatch.setenv("YOLO_ROBOT_SEED", "1")
     monkeypatch.setenv("YOLO_ROBOT_QUIET", "1")
-    try:
-        for page in ("hooks.md", "extending.md", "original-scripts.md"):
-            for code in blocks(page, "python"):
-                exec(compile(code, page, "exec"), {"__name__": "docs"})
-    finally:
-        MOVEMENTS.pop("triangle", None)
-        LIGHT_KINDS.pop("strobe", None)
+    for page in ("hooks.md", "extending.md", "original-scripts.md"):
+        for code in blocks(page, "python"):
+            exec(compile(code, page, "exec"), {"__name__": "docs"})
     out = capsys.readouterr().out
     assert "rising_action" in out and "session ended (story_end)" in out

@@ -111,44 +111,40 @@ move = { shape = "circle", speed = 50, repetitions = 2, seconds = 2.0 }
     assert ran.result.reason == "story_end"
 
 
-def test_a_new_movement_and_light_kind_reach_files_planner_and_simulator() -> None:
+def test_a_new_movement_and_light_kind_reach_files_planner_and_simulator(
+    behavior_registries: None,
+) -> None:
     namespace = runpy.run_path(str(MODERN / "new_movement.py"), run_name="imported")
-    try:
-        assert "triangle" in MOVEMENTS and "strobe" in LIGHT_KINDS
-        spinner: Character = namespace["spinner"]
-        ran = simulate(spinner, "football", seed=1)
-        starts = [r for r in ran.session.log.records if r["type"] == "behavior_start"]
-        hello = next(r for r in starts if r["role"] == "hello")
-        assert hello["parts"][0]["blink"] == "strobe"
-        answers = [r for r in starts if r["role"] == "creativity"]
-        assert answers and all(r["parts"][1]["move"] == "triangle" for r in answers)
-        # the simulator drove it: the robot went round and came back near its start
-        t0 = answers[0]["t"]
-        ends = [r for r in ran.session.log.records if r["type"] == "behavior_end"]
-        t1 = next(r["t"] for r in ends if r["id"] == answers[0]["id"])
-        trail = [(x, y) for t, x, y in ran.world.trail if t0 <= t <= t1]
-        span = max(abs(x - trail[0][0]) + abs(y - trail[0][1]) for x, y in trail)
-        gap = abs(trail[-1][0] - trail[0][0]) + abs(trail[-1][1] - trail[0][1])
-        assert span > 0.1 and gap < 0.05 * span
-        # and a file naming it now loads
-        ch = load_character_text(
-            '[general.idle]\nmove = { shape = "triangle", speed = 40 }\n'.replace(
-                "[general.idle]", 'name = "T"\n[general.idle]'
-            )
+    assert "triangle" in MOVEMENTS and "strobe" in LIGHT_KINDS
+    spinner: Character = namespace["spinner"]
+    ran = simulate(spinner, "football", seed=1)
+    starts = [r for r in ran.session.log.records if r["type"] == "behavior_start"]
+    hello = next(r for r in starts if r["role"] == "hello")
+    assert hello["parts"][0]["blink"] == "strobe"
+    answers = [r for r in starts if r["role"] == "creativity"]
+    assert answers and all(r["parts"][1]["move"] == "triangle" for r in answers)
+    # the simulator drove it: the robot went round and came back near its start
+    t0 = answers[0]["t"]
+    ends = [r for r in ran.session.log.records if r["type"] == "behavior_end"]
+    t1 = next(r["t"] for r in ends if r["id"] == answers[0]["id"])
+    trail = [(x, y) for t, x, y in ran.world.trail if t0 <= t <= t1]
+    span = max(abs(x - trail[0][0]) + abs(y - trail[0][1]) for x, y in trail)
+    gap = abs(trail[-1][0] - trail[0][0]) + abs(trail[-1][1] - trail[0][1])
+    assert span > 0.1 and gap < 0.05 * span
+    # and a file naming it now loads
+    ch = load_character_text(
+        '[general.idle]\nmove = { shape = "triangle", speed = 40 }\n'.replace(
+            "[general.idle]", 'name = "T"\n[general.idle]'
         )
-        assert ch.general.idle.parts[0].shape == "triangle"  # type: ignore[attr-defined]
-    finally:
-        MOVEMENTS.pop("triangle", None)
-        LIGHT_KINDS.pop("strobe", None)
+    )
+    assert ch.general.idle.parts[0].shape == "triangle"  # type: ignore[attr-defined]
 
 
 @pytest.mark.parametrize("script", sorted(p.name for p in MODERN.glob("*.py")))
-def test_modern_examples_run(script: str, capsys: pytest.CaptureFixture[str]) -> None:
-    try:
-        runpy.run_path(str(MODERN / script), run_name="__main__")
-    finally:
-        MOVEMENTS.pop("triangle", None)
-        LIGHT_KINDS.pop("strobe", None)
+def test_modern_examples_run(
+    script: str, capsys: pytest.CaptureFixture[str], behavior_registries: None
+) -> None:
+    runpy.run_path(str(MODERN / script), run_name="__main__")
     out = capsys.readouterr().out
     assert "story_end" in out or "touches" in out
 

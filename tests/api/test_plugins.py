@@ -10,11 +10,13 @@ from collections.abc import Iterator, Sequence
 
 import pytest
 
-from yolo_robot import MOVEMENTS, StartContext, load_character_text, plugins, register_movement
+from yolo_robot import StartContext, load_character_text, plugins, register_movement
 
 
 @pytest.fixture
-def fake_plugin(monkeypatch: pytest.MonkeyPatch) -> Iterator[types.ModuleType]:
+def fake_plugin(
+    monkeypatch: pytest.MonkeyPatch, behavior_registries: None
+) -> Iterator[types.ModuleType]:
     module = types.ModuleType("yolo_test_plugin")
 
     def hexagon(ctx: StartContext) -> Sequence[tuple[float, float]]:
@@ -38,7 +40,6 @@ def fake_plugin(monkeypatch: pytest.MonkeyPatch) -> Iterator[types.ModuleType]:
     )
     monkeypatch.setattr(plugins, "_STATE", plugins._PluginState())
     yield module
-    MOVEMENTS.pop("hexagon", None)
 
 
 def test_a_plugin_kind_is_valid_in_files(

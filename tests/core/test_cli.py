@@ -137,6 +137,29 @@ def test_every_subcommand_says_what_it_does_and_what_its_arguments_are(
     assert helpless == [], f"{command}: arguments without help: {helpless}"
 
 
+def test_the_cli_parser_imports_no_engine_module() -> None:
+    """``yolo-robot --help`` builds the parser only: the package root is lazy and every
+    command module imports what it runs inside the command."""
+    code = (
+        "import sys, yolo_robot.apps.cli as c; c.build_parser(); "
+        "engine = ('yolo_robot.planner', 'yolo_robot.session', 'yolo_robot.behaviors', "
+        "'yolo_robot.characters', 'yolo_robot.body', 'yolo_robot.launch', 'yolo_robot.log'); "
+        "print(sorted(m for m in sys.modules if m.startswith(engine)))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
+
+
+def test_the_package_root_names_resolve_lazily_and_match_all() -> None:
+    import yolo_robot
+
+    assert set(yolo_robot.__all__) - {"__version__"} == set(yolo_robot._LAZY)
+    for name in yolo_robot.__all__:
+        assert getattr(yolo_robot, name) is not None, name
+    with pytest.raises(AttributeError, match="no attribute 'nope'"):
+        yolo_robot.nope  # noqa: B018
+
+
 def test_the_engine_and_the_cli_start_without_numpy_or_hardware_libraries() -> None:
     code = (
         "import sys, yolo_robot, yolo_robot.session, yolo_robot.apps.cli as c; c.build_parser(); "

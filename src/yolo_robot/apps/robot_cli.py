@@ -6,7 +6,7 @@ import argparse
 import logging
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from yolo_robot.apps.options import (
     CHARACTER,
@@ -18,8 +18,18 @@ from yolo_robot.apps.options import (
     session_options,
 )
 from yolo_robot.apps.simulate_cli import StdoutLines
-from yolo_robot.body.config import RobotConfig, load_config
 from yolo_robot.errors import ConfigError
+
+if TYPE_CHECKING:
+    from yolo_robot.body.config import RobotConfig
+
+
+def load_config(path: str | None) -> RobotConfig:
+    """The robot's configuration (imported only by the commands that need it: the
+    reader is not cheap, and ``yolo-robot --help`` must stay fast on a Pi Zero 2)."""
+    from yolo_robot.body.config import load_config as load
+
+    return load(path)
 
 log = logging.getLogger("yolo_robot.robot")
 
@@ -234,6 +244,8 @@ def _config_or_defaults(path: str | None) -> RobotConfig:
         return load_config(path)
     except ConfigError as exc:
         log.warning("%s; stopping the default pins instead", exc)
+        from yolo_robot.body.config import RobotConfig
+
         return RobotConfig()
 
 

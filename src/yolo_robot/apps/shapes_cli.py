@@ -19,11 +19,13 @@ import sys
 import time
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from yolo_robot.body.base import OpticalSensor
 from yolo_robot.errors import HardwareError, TraceError
 from yolo_robot.vocab import Shape
+
+if TYPE_CHECKING:
+    from yolo_robot.body.base import OpticalSensor
 
 __all__ = ["record_trace", "register"]
 
