@@ -249,13 +249,16 @@ def test_the_panel_works_at_this_size_with_this_hand(person: Hand, sim: SimProce
     page.wait_for_function("yolo.state.paused === false")
     page.wait_for_selector("#mat-message", state="hidden")
 
-    # STOP works from here, whole and on screen even after scrolling to the bottom
+    # STOP stops the moving robot, whole and on screen even after scrolling to the bottom
+    assert sim.command(type="play", behavior="social.0")["type"] == "ok"
+    page.wait_for_function("yolo.state.wheels.some(w => w !== 0)")
     page.evaluate("window.scrollTo(0, document.body.scrollHeight)")
     assert_stop_whole_and_on_top(page)
     person.use("#stop")
     status_is(page, "Stopped")
     assert page.get_attribute("#status", "title") == "ended: panel_stop"
     assert page.evaluate("yolo.state.wheels") == [0, 0, 0]
+    assert sim.wait_status("ended")["end_reason"] == "panel_stop"
     page.evaluate("window.scrollTo(0, 0)")
 
     # a touch after the end: the message and a Start button on the mat, where the finger is
@@ -372,3 +375,41 @@ def test_a_fixed_study_code_clears_the_error_and_says_what_was_applied(
         context.close()
         # the shared sim goes back to no codes for the other tests
         assert fresh.command(type="study", participant="", condition="")["type"] == "ok"
+
+
+def test_the_real_robots_panel_on_a_phone(browser: Any) -> None:
+    """``run --panel`` on a phone: no hand on the page (a press on the drawn robot says to
+    touch the real one), no speed controls, and STOP whole and working."""
+    from tests.web.web_support import LiveServer
+    from yolo_robot.body.fake import FakeBody
+    from yolo_robot.web.controller import PanelController
+
+    body = FakeBody()
+    controller = PanelController("exuberant", make_body=lambda: body, seed=2)
+    controller.start()
+    server = LiveServer(controller)
+    context = browser.new_context(
+        viewport={"width": 390, "height": 844}, has_touch=True, is_mobile=True, bypass_csp=True
+    )
+    try:
+        page = context.new_page()
+        page.goto(server.url)
+        page.wait_for_function("window.yolo && yolo.config && yolo.state && yolo.frames > 2")
+        assert_fits_the_width(page)
+        assert_stop_whole_and_on_top(page)
+        assert page.is_hidden("#time-controls") and page.is_hidden("#hint")
+        assert page.is_hidden("#clear-trail") and page.is_hidden("#legend")
+        pos = page.evaluate("yolo.robotClientPos()")
+        page.touchscreen.tap(pos["x"], pos["y"])
+        page.wait_for_selector("#mat-message:not([hidden])")
+        assert "touch the robot itself" in (page.text_content("#mat-message-text") or "")
+        assert page.is_hidden("#mat-action")
+        body.touch.touched = True  # the child touches the real robot: the page shows it
+        status_is(page, "Held")
+        body.touch.touched = False
+        page.locator("#stop").tap()
+        status_is(page, "Stopped")
+        assert controller.wait_ended() and body.wheels.command.is_stopped
+    finally:
+        context.close()
+        server.close()

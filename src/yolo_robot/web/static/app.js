@@ -309,6 +309,8 @@
   // ---- messages on the mat, where the finger is ----------------------------------------
   let matReason = null;
   function showMat(text, action, reason) {
+    clearTimeout(showMat.timer);
+    if (reason === "error") showMat.timer = setTimeout(() => { if (matReason === "error") hideMat(); }, 8000);
     $("mat-message-text").textContent = text;
     const btn = $("mat-action");
     btn.hidden = !action;
@@ -585,7 +587,15 @@
   }
 
   function hold(by) {
-    if (cannotTouch()) return false;
+    if (cannotTouch()) {
+      // From the keyboard, the button that helps gets the focus: Enter does it.
+      if (by === "key" && !$("mat-action").hidden) $("mat-action").focus();
+      return false;
+    }
+    if (!yolo.ws || yolo.ws.readyState !== WebSocket.OPEN) {
+      showMat("Not connected to the robot: wait until the header says connected.", null, "error");
+      return false;
+    }
     hideMat();
     yolo.holding = true;
     yolo.holdBy = by;
@@ -610,13 +620,17 @@
   }
 
   canvas.addEventListener("pointerdown", (ev) => {
-    if (!yolo.config || !yolo.config.simulated || yolo.holding) return;
+    if (!yolo.config || yolo.holding) return;
     const r = canvas.getBoundingClientRect();
     const p = robotPos();
     const [sx, sy] = toScreen(p.x, p.y);
     const grab = Math.max(robotRadiusPx() * 1.3, touchScreen() ? 30 : 22);
     if (Math.hypot(ev.clientX - r.left - sx, ev.clientY - r.top - sy) > grab) return;
     ev.preventDefault();
+    if (!yolo.config.simulated) {
+      if (!yolo.config.replay) showMat("This page shows the real robot: touch the robot itself.", null, "error");
+      return;
+    }
     if (!hold("pointer")) return;
     canvas.setPointerCapture(ev.pointerId);
     last = { x: ev.clientX, y: ev.clientY };
