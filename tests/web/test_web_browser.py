@@ -101,11 +101,15 @@ def test_zigzag_while_held_gets_a_creativity_response(page: Any) -> None:
     page.click("button.speed[data-speed='10']")
     page.wait_for_selector("button.speed[data-speed='10'][aria-pressed='true']")
     # the first touch is greeted (hello); then the answer to the zig-zag comes
-    assert role_is(page, ("creativity",), timeout=15000) == "creativity"
-    # plain words for a parent, the log's name kept in the tooltip
-    doing = page.text_content("#behavior-name") or ""
+    # plain words for a parent, the log's name kept in the tooltip (read in the same frame
+    # as the role: at 10x the answer may be over by the next call)
+    doing, title = page.wait_for_function(
+        "() => { const e = document.getElementById('behavior-name');"
+        " return e.dataset.role === 'creativity' ? [e.textContent, e.title] : null; }",
+        timeout=15000,
+    ).json_value()
     assert doing.startswith("Answering your ") and " with " in doing, doing
-    assert "creativity" in (page.get_attribute("#behavior-name", "title") or "")
+    assert "creativity" in title, title
     assert page.evaluate("yolo.trail.length") > 20
     events = page.locator("#events li").all_text_contents()
     assert any("release after" in e for e in events)
