@@ -13,6 +13,7 @@ nav:
   - Event hooks: hooks.md
   - Build and run the robot: robot.md
   - Running a study: study.md
+  - A classroom of robots (hub): classroom.md
   - Session log schema: log-schema.md
   - API reference: api.md
 plugins:

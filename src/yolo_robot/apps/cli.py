@@ -21,6 +21,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "yolo_robot.apps.robot_cli",
     "yolo_robot.apps.web_cli",
     "yolo_robot.apps.shapes_cli",
+    "yolo_robot.apps.hub_cli",
     "yolo_robot.apps.research_cli",
 )
 

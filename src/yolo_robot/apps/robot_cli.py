@@ -60,6 +60,9 @@ def register(sub: Any) -> None:
         action="store_true",
         help="serve the web control panel for the robot (live sensors, triggers, STOP)",
     )
+    from yolo_robot.apps.hub_cli import add_run_arguments
+
+    add_run_arguments(r)
     r.set_defaults(func=cmd_run)
 
     t = sub.add_parser(
@@ -121,15 +124,39 @@ def cmd_run(args: argparse.Namespace, **inject: Any) -> int:
 
     _logging()
     options = session_options(args)
+    joined = _hub_login(args)
     if args.body == "sim":
-        return _panel(args, options, None) if args.panel else _simulate(args, options)
+        return _sim_or_panel(args, options, joined)
     detection = inject.get("detection") or detect()
     if args.body == "auto" and not detection.ok:
         print(f"yolo-robot: {detection.summary()}; running the simulator instead", flush=True)
-        return _panel(args, options, None) if args.panel else _simulate(args, options)
+        return _sim_or_panel(args, options, joined)
+    if joined is not None:
+        from yolo_robot.apps.hub_cli import run_joined
+
+        return run_joined(args, options, joined, load_config(args.config), **inject)
     if args.panel:
         return _panel(args, options, load_config(args.config), **inject)
     return _run_robot(args, options, **inject)
+
+
+def _hub_login(args: argparse.Namespace) -> Any:
+    """The hub login to join with (--hub / --hub-credentials, else the config's [hub])."""
+    config = load_config(args.config)
+    asked = getattr(args, "hub", None) or getattr(args, "hub_credentials", None)
+    if not asked and config.hub.url is None and config.hub.credentials is None:
+        return None
+    from yolo_robot.apps.hub_cli import hub_login_for
+
+    return hub_login_for(args, config)
+
+
+def _sim_or_panel(args: argparse.Namespace, options: SessionOptions, joined: Any) -> int:
+    if joined is not None:
+        from yolo_robot.apps.hub_cli import run_joined
+
+        return run_joined(args, options, joined, None)
+    return _panel(args, options, None) if args.panel else _simulate(args, options)
 
 
 def _panel(

@@ -35,6 +35,7 @@ T = TypeVar("T")
 
 __all__ = [
     "DEFAULT_CONFIG_PATH",
+    "HubConfig",
     "LightsConfig",
     "OpticalConfig",
     "RobotConfig",
@@ -125,6 +126,15 @@ class OpticalConfig:
 
 
 @dataclass(frozen=True, slots=True)
+class HubConfig:
+    """Join a classroom hub (docs/classroom.md): its broker URL and this robot's login."""
+
+    url: str | None = None
+    #: The file ``yolo-robot hub add-robot NAME`` wrote (relative: to the config file).
+    credentials: str | None = None
+
+
+@dataclass(frozen=True, slots=True)
 class RobotConfig:
     """Everything the Pi body needs; ``source`` says where it came from, for messages."""
 
@@ -132,6 +142,7 @@ class RobotConfig:
     wheels: WheelsConfig = field(default_factory=WheelsConfig)
     lights: LightsConfig = field(default_factory=LightsConfig)
     optical: OpticalConfig = field(default_factory=OpticalConfig)
+    hub: HubConfig = field(default_factory=HubConfig)
     source: str = "defaults"
 
 
@@ -204,8 +215,10 @@ def _table(data: Mapping[str, Any], name: str, problems: Problems) -> Mapping[st
 def parse_config(data: Mapping[str, Any], source: str = "<config>") -> RobotConfig:
     """Check a parsed TOML document; raise :class:`ConfigError` listing every problem."""
     problems = Problems()
-    for extra in sorted(set(data) - {"touch", "wheels", "lights", "optical"}):
-        problems.add(join("", extra), "unknown section (known: lights, optical, touch, wheels)")
+    for extra in sorted(set(data) - {"touch", "wheels", "lights", "optical", "hub"}):
+        problems.add(
+            join("", extra), "unknown section (known: hub, lights, optical, touch, wheels)"
+        )
 
     r = _Reader(_table(data, "touch", problems), "touch", problems)
     d = TouchConfig()
@@ -256,6 +269,16 @@ def parse_config(data: Mapping[str, Any], source: str = "<config>") -> RobotConf
     )
     r.finish()
 
+    r = _Reader(_table(data, "hub", problems), "hub", problems)
+    url: str | None = r.get("url", None, text(4096, strip=True))
+    credentials: str | None = r.get("credentials", None, text(4096, strip=True))
+    r.finish()
+    if url is not None and not url.startswith(("mqtt://", "mqtts://")):
+        problems.add("hub.url", f"expected mqtt://HOST:PORT or mqtts://HOST:PORT, got {url!r}")
+    if credentials is not None and not Path(credentials).is_absolute() and source != "<config>":
+        credentials = str(Path(source).parent / credentials)
+    hub = HubConfig(url=url, credentials=credentials)
+
     # One physical pin can do one job: report each pin claimed twice, by every key using it.
     users: dict[int, list[str]] = {}
     users.setdefault(touch.pin, []).append("touch.pin")
@@ -269,7 +292,9 @@ def parse_config(data: Mapping[str, Any], source: str = "<config>") -> RobotConf
             problems.add(keys[0], f"GPIO {pin} is also used by {', '.join(keys[1:])}")
 
     problems.raise_for(ConfigError, source)
-    return RobotConfig(touch=touch, wheels=wheels, lights=lights, optical=optical, source=source)
+    return RobotConfig(
+        touch=touch, wheels=wheels, lights=lights, optical=optical, hub=hub, source=source
+    )
 
 
 def example_toml() -> str:
@@ -310,4 +335,9 @@ grab = false        # keep its motion from also moving a desktop pointer
 swap_xy = false     # the sensor is mounted turned by 90 degrees
 invert_x = false    # its x counts backwards
 invert_y = false    # its y counts the other way round
+
+# Join a classroom hub (docs/classroom.md); without this table the robot plays alone.
+# [hub]
+# url = "mqtt://192.168.1.10:1883"   # the hub's broker (default: the one in the login file)
+# credentials = "hub.toml"           # from `yolo-robot hub add-robot NAME`; relative: to here
 """

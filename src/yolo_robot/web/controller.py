@@ -177,6 +177,10 @@ class PanelController:
         #: touch, a new behaviour, the session's status. They must only schedule work
         #: elsewhere and return at once (the app wakes its senders with them).
         self.wakers: list[Callable[[], None]] = []
+        #: Called (from the session thread) with every log record as it is written, after
+        #: the page's own copy: the hub's robot client journals and sends them from here.
+        #: They must return at once and never raise.
+        self.event_listeners: list[Callable[[dict[str, Any]], None]] = []
         self._publish_idle()
 
     @property
@@ -514,6 +518,9 @@ class PanelController:
         with self._lock:
             self._event_seq += 1
             self._events.append((self._event_seq, {**record, "text": format_event(record)}))
+        for listener in list(self.event_listeners):
+            with contextlib.suppress(Exception):  # the network side must never hurt the loop
+                listener(record)
 
     def _on_tick(self, session: Session, decision: Decision) -> None:
         live = self._live

@@ -1,0 +1,387 @@
+"""The classroom: ``hub`` (panel + collector + broker), ``hub add-robot``, ``fleet simulate``.
+
+Also :func:`run_joined`, what ``yolo-robot run --hub URL --hub-credentials FILE`` does:
+the robot plays its character as ``run`` would, and an MQTT client beside the session
+reports to the hub and takes its commands. paho is imported only here, inside functions.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import os
+import signal
+import subprocess
+import sys
+import threading
+from dataclasses import replace
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from yolo_robot.body.config import RobotConfig
+    from yolo_robot.hub.broker import HubLogin
+
+DEFAULT_HUB_PORT = 8766
+DEFAULT_DATA = "yolo-hub"
+
+
+def register(sub: Any) -> None:
+    h = sub.add_parser(
+        "hub",
+        help="the classroom panel: many robots on one page, their logs collected",
+        description="Serve the classroom panel at http://localhost:8766/ and collect every "
+        "robot's log. Without --broker it starts its own Mosquitto with a generated config "
+        "in DIR/broker/ and stops it on exit.",
+    )
+    _data_argument(h)
+    h.add_argument("--host", default="127.0.0.1", help="address of the page (default 127.0.0.1)")
+    h.add_argument("--port", type=int, default=DEFAULT_HUB_PORT, help="port of the page")
+    h.add_argument("--broker", default=None, help="use this broker (mqtt://HOST:PORT)")
+    h.add_argument("--mqtt-port", type=int, default=1883, help="port of the hub's own broker")
+    h.add_argument(
+        "--mqtt-bind",
+        default="127.0.0.1",
+        help="address the hub's broker listens on (default loopback: give the laptop's "
+        "address or 0.0.0.0 for real robots)",
+    )
+    h.add_argument("--tls-port", type=int, default=None, help="also a TLS listener on this port")
+    h.add_argument("--tls-cert", default=None, help="PEM certificate of the TLS listener")
+    h.add_argument("--tls-key", default=None, help="PEM key of the TLS listener")
+    h.add_argument("--no-browser", action="store_true", help="do not open a web browser")
+    h.set_defaults(func=cmd_hub)
+    hs = h.add_subparsers(dest="hub_action", metavar="ACTION")
+    a = hs.add_parser(
+        "add-robot",
+        help="a robot's login: password + ACL for the broker, a file to copy onto the robot",
+    )
+    a.add_argument("name", help="the robot's name (lower-case letters, digits, - and _)")
+    _data_argument(a)
+    a.add_argument("--url", default=None, help="the broker URL the robot uses (default: the hub's)")
+    a.add_argument("--reset", action="store_true", help="issue a new password for this robot")
+    a.set_defaults(func=cmd_add_robot)
+
+    f = sub.add_parser("fleet", help="many simulated robots joined to a hub (demos, load tests)")
+    fs = f.add_subparsers(dest="fleet_action", metavar="ACTION", required=True)
+    s = fs.add_parser(
+        "simulate",
+        help="N simulated robots, each its own process with its own login",
+        description="Start N simulated robots (sim01, sim02, ...) that join the hub; print "
+        "their process ids; stop them all on Ctrl-C.",
+    )
+    s.add_argument("--robots", type=int, required=True, help="how many robots")
+    _data_argument(s)
+    s.add_argument("--broker", default=None, help="broker URL (default: the hub's in DIR)")
+    s.add_argument("--scenario", default="football", help="the simulated child's scenario")
+    s.add_argument("--character", "-c", default="exuberant", help="character of every robot")
+    s.add_argument("--prefix", default="sim", help="robot names: PREFIX01, PREFIX02, ...")
+    s.add_argument(
+        "--detach", action="store_true", help="leave the robots running and exit at once"
+    )
+    s.set_defaults(func=cmd_fleet_simulate)
+
+
+def _data_argument(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--data",
+        default=DEFAULT_DATA,
+        help=f"the hub's folder: broker config, logins, collected logs (default ./{DEFAULT_DATA})",
+    )
+
+
+def add_run_arguments(p: argparse.ArgumentParser) -> None:
+    """``run``'s options to join a hub (robot_cli adds them to its parser)."""
+    p.add_argument("--hub", default=None, help="join the hub's broker at mqtt://HOST:PORT")
+    p.add_argument(
+        "--hub-credentials", default=None, help="the robot's login file (from hub add-robot)"
+    )
+    p.add_argument(
+        "--hub-group", action="append", default=[], help="also take commands to this group"
+    )
+
+
+# -- hub ------------------------------------------------------------------------------------
+def _hub_url(data: Path) -> str:
+    from yolo_robot.hub.broker import DEFAULT_MQTT_PORT, load_login
+
+    path = data / "hub-login.toml"
+    return load_login(path).url if path.exists() else f"mqtt://127.0.0.1:{DEFAULT_MQTT_PORT}"
+
+
+def cmd_add_robot(args: argparse.Namespace) -> int:
+    from yolo_robot.hub.broker import add_robot
+
+    data = Path(args.data)
+    path = add_robot(data, args.name, args.url or _hub_url(data), reset=args.reset)
+    print(f"login of robot {args.name} written to {path}")
+    print(
+        "copy it onto the robot (keep it private) and join with:\n"
+        f"  yolo-robot run --hub-credentials {path.name}\n"
+        "or in the robot config (docs/robot.md):\n"
+        f'  [hub]\n  credentials = "/etc/yolo-robot/{path.name}"'
+    )
+    return 0
+
+
+def cmd_hub(args: argparse.Namespace) -> int:
+    import uvicorn
+
+    from yolo_robot.apps.web_cli import bind, panel_security, panel_url
+    from yolo_robot.hub.app import create_hub_app
+    from yolo_robot.hub.broker import Broker, BrokerSettings, hub_login, parse_url
+    from yolo_robot.hub.collector import Collector
+    from yolo_robot.hub.mqtt import paho
+
+    paho()  # a missing paho is said before anything starts
+    data = Path(args.data)
+    data.mkdir(parents=True, exist_ok=True)
+    broker: Broker | None = None
+    if args.broker:
+        parse_url(args.broker)
+        url = args.broker
+    else:
+        broker = Broker(
+            data,
+            BrokerSettings(
+                port=args.mqtt_port,
+                bind=args.mqtt_bind,
+                tls_port=args.tls_port,
+                tls_cert=args.tls_cert,
+                tls_key=args.tls_key,
+            ),
+        )
+        url = broker.url
+    login = hub_login(data, url)
+    sock = bind(args.host, args.port)
+    collector: Collector | None = None
+    try:
+        if broker is not None:
+            broker.start()
+            print(f"yolo-robot: Mosquitto (pid {broker.pid}) on {url}, config {broker.conf}")
+        collector = Collector(data, login)
+        collector.start()
+        token, allowed = panel_security(args.host)
+        app = create_hub_app(collector, token=token, allowed_hosts=allowed)
+        page = panel_url(args.host, sock.getsockname()[1], token)
+        print(f"yolo-robot: the classroom panel is at {page}", flush=True)
+        print(
+            f"yolo-robot: add a robot with `yolo-robot hub add-robot NAME --data {data}`; "
+            f"it joins with `yolo-robot run --hub {url} --hub-credentials NAME.toml`",
+            flush=True,
+        )
+        config = uvicorn.Config(app, log_level="warning", lifespan="on")
+        server = uvicorn.Server(config)
+        if not args.no_browser:
+            from yolo_robot.apps.web_cli import _has_browser
+
+            if _has_browser():
+                import webbrowser
+
+                threading.Timer(0.5, lambda: webbrowser.open(page)).start()
+        signal.signal(signal.SIGTERM, lambda s, f: setattr(server, "should_exit", True))
+        with contextlib.suppress(KeyboardInterrupt):
+            server.run(sockets=[sock])
+    finally:
+        if collector is not None:
+            collector.close()
+        if broker is not None:
+            broker.stop()
+        sock.close()
+    print("yolo-robot: hub stopped", flush=True)
+    return 0
+
+
+# -- fleet ----------------------------------------------------------------------------------
+def robot_command(
+    login_file: Path, log_dir: Path, *, scenario: str = "football", character: str = "exuberant"
+) -> list[str]:
+    """The command line of one simulated robot process joined to a hub."""
+    return [
+        sys.executable,
+        "-m",
+        "yolo_robot.apps.cli",
+        "run",
+        "--body",
+        "sim",
+        "--hub-credentials",
+        str(login_file),
+        "--scenario",
+        scenario,
+        "--character",
+        character,
+        "--log-dir",
+        str(log_dir),
+        "--quiet",
+    ]
+
+
+def spawn_fleet(
+    data: Path,
+    count: int,
+    *,
+    url: str,
+    prefix: str = "sim",
+    scenario: str = "football",
+    character: str = "exuberant",
+) -> list[tuple[str, subprocess.Popen[bytes]]]:
+    """Logins (made if missing) and one process per simulated robot."""
+    from yolo_robot.hub.broker import add_robot, load_login
+    from yolo_robot.hub.topics import HubError, check_name
+
+    if not 1 <= count <= 500:
+        raise HubError(f"--robots {count}: give 1 to 500 robots")
+    check_name(f"{prefix}01")
+    out = []
+    for i in range(1, count + 1):
+        name = f"{prefix}{i:02d}"
+        login_file = data / "robots" / f"{name}.toml"
+        if not login_file.exists() or load_login(login_file).url != url:
+            login_file = add_robot(data, name, url, reset=True)
+        cmd = robot_command(
+            login_file, data / "fleet" / name, scenario=scenario, character=character
+        )
+        env = dict(os.environ)
+        out.append(
+            (
+                name,
+                subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, env=env),
+            )
+        )
+    return out
+
+
+def stop_fleet(fleet: list[tuple[str, subprocess.Popen[bytes]]], timeout: float = 10.0) -> None:
+    for _, p in fleet:
+        if p.poll() is None:
+            p.send_signal(signal.SIGCONT)
+            p.terminate()
+    for _, p in fleet:
+        try:
+            p.wait(timeout)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            p.wait()
+
+
+def cmd_fleet_simulate(args: argparse.Namespace) -> int:
+    from yolo_robot.hub.broker import parse_url
+
+    data = Path(args.data)
+    url = args.broker or _hub_url(data)
+    parse_url(url)
+    fleet = spawn_fleet(
+        data,
+        args.robots,
+        url=url,
+        prefix=args.prefix,
+        scenario=args.scenario,
+        character=args.character,
+    )
+    for name, p in fleet:
+        print(f"{name} pid {p.pid}", flush=True)
+    if args.detach:
+        return 0
+    print(f"yolo-robot: {len(fleet)} simulated robots on {url}; Ctrl-C stops them", flush=True)
+    done = threading.Event()
+    signal.signal(signal.SIGTERM, lambda s, f: done.set())
+    try:
+        while not done.wait(0.5):
+            if all(p.poll() is not None for _, p in fleet):
+                break
+    except KeyboardInterrupt:
+        pass
+    finally:
+        stop_fleet(fleet)
+    return 0
+
+
+# -- a robot joining ------------------------------------------------------------------------
+def hub_login_for(args: argparse.Namespace, config: RobotConfig | None) -> HubLogin | None:
+    """The login ``run`` joins with: the command line first, then the robot config."""
+    from yolo_robot.hub.broker import load_login, parse_url
+    from yolo_robot.hub.topics import HubError
+
+    url = getattr(args, "hub", None)
+    creds = getattr(args, "hub_credentials", None)
+    hub_config = config.hub if config is not None else None
+    if hub_config is not None:
+        url = url or hub_config.url
+        creds = creds or hub_config.credentials
+    if url is None and creds is None:
+        return None
+    if creds is None:
+        raise HubError(
+            "joining a hub needs the robot's login: --hub-credentials FILE "
+            "(made by `yolo-robot hub add-robot NAME` on the hub)"
+        )
+    login = load_login(creds)
+    if url is not None:
+        parse_url(url)
+        login = replace(login, url=url)
+    return login
+
+
+def run_joined(
+    args: argparse.Namespace, login: HubLogin, config: RobotConfig | None, **inject: Any
+) -> int:
+    """Play on the robot (``config``; None: the simulator), joined to the hub until stopped.
+
+    Each session's log is written locally (``--log-dir``, default ./logs) as by ``run``:
+    that file is the journal the hub's copy is checked against.
+    """
+    import random
+
+    from yolo_robot.apps.research_cli import study_info
+    from yolo_robot.body.sim import SimBody, SimWorld
+    from yolo_robot.characters import find_character
+    from yolo_robot.hub.robot import RobotAgent
+    from yolo_robot.scenario import find_scenario
+    from yolo_robot.shapes import load_recognizer
+    from yolo_robot.web.controller import PanelController
+
+    character = find_character(args.character)
+    make_body: Any
+    if config is None:
+        scenario = find_scenario(args.scenario)
+
+        def make_body() -> SimBody:
+            return SimBody(SimWorld(scenario.child_actions(random.Random())))
+    else:
+        from yolo_robot.body.pi import build_pi_body
+
+        robot_config = config
+        make_body = inject.get("make_body") or (lambda: build_pi_body(robot_config))
+    controller = PanelController(
+        character,
+        make_body=make_body,
+        recognizer=load_recognizer(None),
+        rate=args.rate,
+        seed=args.seed,
+        adjustable_time=False,
+        log_dir=args.log_dir or (str(Path(args.log).parent) if args.log else "logs"),
+        study=study_info(args),
+        fsync=getattr(args, "fsync", None),
+    )
+    agent = RobotAgent(
+        controller,
+        login,
+        groups=tuple(getattr(args, "hub_group", []) or []),
+        info={"simulated": config is None},
+    )
+    done = threading.Event()
+    previous = {
+        s: signal.signal(s, lambda n, f: done.set()) for s in (signal.SIGTERM, signal.SIGINT)
+    }
+    agent.start()
+    print(f"yolo-robot: {login.robot} joins the hub at {login.url}", flush=True)
+    try:
+        controller.start()
+        while not done.wait(0.5):
+            pass
+    finally:
+        controller.shutdown()  # the robot is safe first, then the hub is told
+        agent.close()
+        for s, h in previous.items():
+            signal.signal(s, h)
+    print(f"yolo-robot: {login.robot} left the hub, robot stopped", flush=True)
+    return 0

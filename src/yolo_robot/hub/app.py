@@ -1,0 +1,154 @@
+"""The classroom panel's ASGI app: the page and a small HTTP API over the collector.
+
+The page never sees the broker or its credentials: it talks HTTP to the hub, and the hub's
+server side speaks MQTT. The same loopback/token rules as the single-robot panel apply
+(:class:`yolo_robot.web.app.Guard`).
+"""
+
+from __future__ import annotations
+
+import asyncio
+from collections.abc import Iterable
+from importlib import resources
+from typing import Any
+
+from starlette.applications import Starlette
+from starlette.requests import Request
+from starlette.responses import FileResponse, HTMLResponse, JSONResponse, Response
+from starlette.routing import Mount, Route
+from starlette.staticfiles import StaticFiles
+from starlette.types import ASGIApp
+
+from yolo_robot.hub.collector import Collector, CommandRecord
+from yolo_robot.hub.topics import HubError, check_name
+from yolo_robot.web.app import LOOPBACK_HOSTS, TOKEN_COOKIE, Guard
+
+__all__ = ["create_hub_app"]
+
+
+def _command_json(record: CommandRecord) -> dict[str, Any]:
+    return {
+        "cmd_id": record.cmd_id,
+        "cmd": record.cmd,
+        "targets": list(record.targets),
+        "results": {
+            name: {**r, "latency_ms": round(r["latency_s"] * 1000, 3)}
+            for name, r in record.results.items()
+        },
+        "missing": [t for t in record.targets if t not in record.results],
+    }
+
+
+def _security_headers() -> dict[str, str]:
+    return {
+        "Content-Security-Policy": "default-src 'self'; connect-src 'self'; img-src 'self' data:;"
+        " style-src 'self'; script-src 'self'; frame-ancestors 'none'",
+        "X-Content-Type-Options": "nosniff",
+        "Referrer-Policy": "no-referrer",
+    }
+
+
+def create_hub_app(
+    collector: Collector,
+    *,
+    token: str | None = None,
+    allowed_hosts: Iterable[str] | None = LOOPBACK_HOSTS,
+) -> ASGIApp:
+    page = (resources.files("yolo_robot.hub") / "static" / "hub.html").read_text("utf-8")
+
+    def bad(message: str, status: int = 400) -> Response:
+        return JSONResponse({"type": "error", "error": message}, status_code=status)
+
+    async def finish(request: Request, record: CommandRecord) -> Response:
+        """Answer at once, or (``?wait=SECONDS``) when every robot answered or time ran out."""
+        wait = request.query_params.get("wait")
+        if wait:
+            try:
+                seconds = min(10.0, max(0.0, float(wait)))
+            except ValueError:
+                return bad("wait must be a number of seconds")
+            await asyncio.to_thread(collector.wait_results, record, seconds)
+        return JSONResponse(_command_json(record))
+
+    async def index(request: Request) -> Response:
+        response = HTMLResponse(page, headers=_security_headers())
+        if token is not None:
+            response.set_cookie(TOKEN_COOKIE, token, httponly=True, samesite="strict")
+        return response
+
+    async def robots(request: Request) -> Response:
+        return JSONResponse(collector.robots_list())
+
+    async def stop_all(request: Request) -> Response:
+        return await finish(request, collector.stop_all())
+
+    async def robot_command(request: Request) -> Response:
+        name = request.path_params["name"]
+        action = request.path_params["action"]
+        try:
+            check_name(name)
+        except HubError as exc:
+            return bad(str(exc))
+        args: dict[str, Any] = {}
+        if action == "character":
+            try:
+                body = await request.json()
+            except ValueError:
+                return bad('send JSON: {"character": NAME}')
+            character = body.get("character") if isinstance(body, dict) else None
+            if not isinstance(character, str) or not character:
+                return bad('send JSON: {"character": NAME}')
+            args["character"] = character
+        if action not in ("stop", "start", "character", "lock", "unlock"):
+            return bad(f"unknown action {action!r}", 404)
+        return await finish(request, collector.send(action, robot=name, **args))
+
+    async def group_stop(request: Request) -> Response:
+        try:
+            return await finish(request, collector.send("stop", group=request.path_params["group"]))
+        except HubError as exc:
+            return bad(str(exc))
+
+    async def command(request: Request) -> Response:
+        record = collector.commands.get(request.path_params["cmd_id"])
+        if record is None:
+            return bad("no such command", 404)
+        return JSONResponse(_command_json(record))
+
+    async def logs(request: Request) -> Response:
+        name = request.path_params["name"]
+        try:
+            check_name(name)
+        except HubError as exc:
+            return bad(str(exc))
+        return JSONResponse(collector.store.sessions(name))
+
+    async def log_file(request: Request) -> Response:
+        name, session = request.path_params["name"], request.path_params["session"]
+        try:
+            path = collector.log_path(name, session)
+        except HubError as exc:
+            return bad(str(exc))
+        if not path.is_file():
+            return bad("no such log", 404)
+        return FileResponse(
+            path,
+            media_type="application/x-ndjson",
+            filename=f"{name}-{session}.jsonl",
+        )
+
+    static = StaticFiles(packages=[("yolo_robot.hub", "static")])
+    app = Starlette(
+        routes=[
+            Route("/", index),
+            Route("/api/robots", robots),
+            Route("/api/stop-all", stop_all, methods=["POST"]),
+            Route("/api/robots/{name}/logs", logs),
+            Route("/api/robots/{name}/logs/{session}.jsonl", log_file),
+            Route("/api/robots/{name}/{action}", robot_command, methods=["POST"]),
+            Route("/api/groups/{group}/stop", group_stop, methods=["POST"]),
+            Route("/api/commands/{cmd_id}", command),
+            Mount("/static", static, name="static"),
+        ],
+    )
+    return Guard(app, token, allowed_hosts)

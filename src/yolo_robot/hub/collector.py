@@ -1,0 +1,493 @@
+"""The hub's MQTT side: every robot's presence and state, commands, and the log collector.
+
+The collector keeps a persistent MQTT session (``clean_start`` false, a week's session
+expiry, a fixed client id), so the broker queues the robots' log lines while the hub is
+down. It writes each session's log as ``DIR/logs/<robot>/<session>.jsonl`` in ``seq``
+order, keyed by (robot, session, seq): a line it already has is counted and dropped, a
+line that arrives early waits for the ones before it. What it has written contiguously is
+what it acknowledges on ``<robot>/log/ack`` (retained); the robots re-send everything
+above that, so neither a hub crash, nor a broker restart, nor a cut link loses a line.
+
+Presence comes from the age of a robot's ``state`` (published 4 times a second), not
+only from its last will, because the broker notices a robot that lost power only after
+its keepalive (seconds later).
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import threading
+import time
+import uuid
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import IO, TYPE_CHECKING, Any
+
+from yolo_robot.hub import mqtt as hubmqtt
+from yolo_robot.hub.broker import HubLogin
+from yolo_robot.hub.topics import ALL_CMD, PREFIX, check_name, group_cmd, panel_connection
+
+if TYPE_CHECKING:
+    import paho.mqtt.client as mqtt
+
+__all__ = ["LOST_AFTER", "Collector", "CommandRecord", "LogStore"]
+
+log = logging.getLogger("yolo_robot.hub")
+
+#: A robot whose last state is older than this is shown ``lost``.
+LOST_AFTER = 2.0
+#: Seconds a command may wait in a queue before the broker drops it (MQTT 5 expiry).
+CMD_EXPIRY = 5
+#: Out-of-order lines a session may hold waiting for a gap to be filled.
+MAX_PENDING = 100_000
+#: Sessions whose ack goes into a robot's retained ``log/ack``.
+ACK_SESSIONS = 50
+
+
+def _line(record: dict[str, Any]) -> str:
+    # Exactly as SessionLog writes it, so the collected file equals the robot's journal.
+    return json.dumps(record, ensure_ascii=False, separators=(",", ":")) + "\n"
+
+
+def _web_url(value: Any) -> str | None:
+    """A robot's live-view link, only if it is a plain web address (never ``javascript:``)."""
+    if isinstance(value, str) and value.startswith(("http://", "https://")) and len(value) < 300:
+        return value
+    return None
+
+
+class _SessionFile:
+    """One collected session log: the next seq it needs, lines waiting for a gap."""
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+        self.next_seq = 0
+        self.pending: dict[int, str] = {}
+        self.file: IO[str] | None = None
+        self.last_used = 0.0
+        if path.exists():
+            self._recover()
+
+    def _recover(self) -> None:
+        """Count the complete lines; cut a torn last line (a crash mid-write)."""
+        data = self.path.read_bytes()
+        end = data.rfind(b"\n") + 1
+        if end < len(data):
+            with self.path.open("r+b") as f:
+                f.truncate(end)
+        self.next_seq = data[:end].count(b"\n")
+
+    def write(self, lines: list[str]) -> None:
+        if self.file is None:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            self.file = self.path.open("a", encoding="utf-8")
+        self.file.write("".join(lines))
+        self.file.flush()
+
+    def close(self) -> None:
+        if self.file is not None:
+            self.file.close()
+            self.file = None
+
+
+@dataclass
+class _Counts:
+    lines: int = 0
+    duplicates: int = 0
+    early: int = 0
+
+
+class LogStore:
+    """Idempotent, ordered writing of (robot, session, seq) lines into ``root``."""
+
+    MAX_OPEN = 64
+
+    def __init__(self, root: Path) -> None:
+        self.root = Path(root)
+        self._files: dict[tuple[str, str], _SessionFile] = {}
+        self.counts: dict[str, _Counts] = {}
+        self._lock = threading.Lock()
+
+    def path_of(self, robot: str, session_id: str) -> Path:
+        return self.root / robot / f"{session_id}.jsonl"
+
+    def add(self, robot: str, session_id: str, record: dict[str, Any]) -> bool:
+        """Store one line; False if it was a duplicate. Session ids are checked names."""
+        seq = record.get("seq")
+        if not isinstance(seq, int) or seq < 0:
+            return False
+        counts = self.counts.setdefault(robot, _Counts())
+        with self._lock:
+            sf = self._session(robot, session_id)
+            if seq < sf.next_seq or seq in sf.pending:
+                counts.duplicates += 1
+                return False
+            if seq > sf.next_seq:
+                if len(sf.pending) < MAX_PENDING:
+                    sf.pending[seq] = _line(record)
+                    counts.early += 1
+                return True
+            lines = [_line(record)]
+            sf.next_seq += 1
+            while sf.next_seq in sf.pending:
+                lines.append(sf.pending.pop(sf.next_seq))
+                sf.next_seq += 1
+            sf.write(lines)
+            counts.lines += len(lines)
+            return True
+
+    def acked(self, robot: str, session_id: str) -> int:
+        """The highest seq written contiguously (-1: none)."""
+        with self._lock:
+            return self._session(robot, session_id).next_seq - 1
+
+    def _session(self, robot: str, session_id: str) -> _SessionFile:
+        key = (robot, session_id)
+        sf = self._files.get(key)
+        if sf is None:
+            sf = _SessionFile(self.path_of(robot, session_id))
+            self._files[key] = sf
+            open_files = [f for f in self._files.values() if f.file is not None]
+            if len(open_files) > self.MAX_OPEN:
+                min(open_files, key=lambda f: f.last_used).close()
+        sf.last_used = time.monotonic()
+        return sf
+
+    def close(self) -> None:
+        with self._lock:
+            for sf in self._files.values():
+                sf.close()
+
+    def sessions(self, robot: str) -> list[dict[str, Any]]:
+        """The collected logs of one robot, newest first, with what their header says."""
+        folder = self.root / robot
+        out = []
+        for path in sorted(folder.glob("*.jsonl"), key=lambda p: p.stat().st_mtime, reverse=True):
+            header: dict[str, Any] = {}
+            try:
+                with path.open(encoding="utf-8") as f:
+                    header = json.loads(f.readline() or "{}")
+            except (OSError, json.JSONDecodeError):
+                pass
+            out.append(
+                {
+                    "session_id": path.stem,
+                    "file": path.name,
+                    "bytes": path.stat().st_size,
+                    "character": header.get("character"),
+                    "started_at": header.get("started_at"),
+                }
+            )
+        return out
+
+
+@dataclass
+class RobotView:
+    """What the hub knows of one robot."""
+
+    name: str
+    connection: str | None = None
+    info: dict[str, Any] = field(default_factory=dict)
+    state: dict[str, Any] = field(default_factory=dict)
+    state_at: float | None = None
+    seen_at: float | None = None
+    #: When the robot's status last changed (monotonic), for the benchmark's figures.
+    changed_at: float = 0.0
+    last_status: str = "offline"
+
+
+@dataclass
+class CommandRecord:
+    """A command sent to robots, and when each answered (seconds after sending)."""
+
+    cmd_id: str
+    cmd: str
+    sent_at: float
+    targets: tuple[str, ...]
+    results: dict[str, dict[str, Any]] = field(default_factory=dict)
+
+    def latencies(self) -> list[float]:
+        return [r["latency_s"] for r in self.results.values()]
+
+
+class Collector:
+    """The hub's MQTT client; thread-safe readers for the HTTP API."""
+
+    def __init__(
+        self,
+        data: Path,
+        login: HubLogin,
+        *,
+        panel_id: str = "hub",
+        lost_after: float = LOST_AFTER,
+        monotonic: Callable[[], float] = time.monotonic,
+    ) -> None:
+        self.data = Path(data)
+        self.login = login
+        self.panel_id = check_name(panel_id, "panel name") if panel_id != "hub" else panel_id
+        self.lost_after = lost_after
+        self.monotonic = monotonic
+        self.store = LogStore(self.data / "logs")
+        self.robots: dict[str, RobotView] = {}
+        self.commands: dict[str, CommandRecord] = {}
+        self._lock = threading.RLock()
+        self._dirty_acks: set[str] = set()
+        self._acks: dict[str, dict[str, int]] = {}
+        self._connected = threading.Event()
+        self._closing = threading.Event()
+        self._result_waiters: list[Callable[[], None]] = []
+        self._client: mqtt.Client = hubmqtt.new_client(
+            f"yolo-hub-{self.panel_id}",
+            login,
+            will=(panel_connection(self.panel_id), hubmqtt.dumps({"status": "lost"})),
+        )
+        self._client.on_connect = self._on_connect
+        self._client.on_disconnect = self._on_disconnect
+        self._client.on_message = self._on_message
+        self._ticker = threading.Thread(target=self._tick, name="yolo-hub-acks", daemon=True)
+
+    # -- life -------------------------------------------------------------------------------
+    def start(self) -> None:
+        # A persistent session: the broker queues log lines (QoS 1) while the hub is down.
+        hubmqtt.connect(
+            self._client, self.login, keepalive=5, clean_start=False, expiry_seconds=7 * 86400
+        )
+        self._ticker.start()
+
+    def wait_connected(self, timeout: float = 10.0) -> bool:
+        return self._connected.wait(timeout)
+
+    def close(self) -> None:
+        """Say ``offline`` (robots release this panel's lock) and leave; keep the session."""
+        self._closing.set()
+        if self._ticker.is_alive():
+            self._ticker.join(2.0)
+        try:
+            if self._connected.is_set():
+                self._publish_acks()
+                msg = self._client.publish(
+                    panel_connection(self.panel_id), hubmqtt.dumps({"status": "offline"}), 1, True
+                )
+                msg.wait_for_publish(2.0)
+            self._client.disconnect()
+        except Exception:
+            log.debug("hub: error while leaving the broker", exc_info=True)
+        self._client.loop_stop()
+        self.store.close()
+
+    # -- paho's thread --------------------------------------------------------------------------
+    def _on_connect(self, client: Any, userdata: Any, flags: Any, rc: Any, props: Any) -> None:
+        if rc.is_failure:
+            log.warning("the broker refused the hub: %s", rc)
+            return
+        client.subscribe(
+            [
+                (f"{PREFIX}/+/connection", 1),
+                (f"{PREFIX}/+/info", 1),
+                (f"{PREFIX}/+/state", 0),
+                (f"{PREFIX}/+/log", 1),
+                (f"{PREFIX}/+/cmd/result", 1),
+            ]
+        )
+        client.publish(
+            panel_connection(self.panel_id), hubmqtt.dumps({"status": "online"}), 1, True
+        )
+        with self._lock:
+            self._dirty_acks.update(self._acks)
+        self._connected.set()
+
+    def _on_disconnect(self, client: Any, userdata: Any, flags: Any, rc: Any, props: Any) -> None:
+        self._connected.clear()
+
+    def _on_message(self, client: Any, userdata: Any, msg: Any) -> None:
+        parts = msg.topic.split("/")
+        if len(parts) < 4 or parts[2] in ("all", "group", "panels"):
+            return
+        robot, leaf = parts[2], "/".join(parts[3:])
+        try:
+            check_name(robot)
+        except ValueError:
+            return
+        data = hubmqtt.loads(msg.payload)
+        if not isinstance(data, dict):
+            return
+        now = self.monotonic()
+        with self._lock:
+            view = self.robots.get(robot)
+            if view is None:
+                view = self.robots[robot] = RobotView(robot, changed_at=now)
+            if leaf == "connection":
+                view.connection = str(data.get("status"))
+            elif leaf == "info":
+                view.info = data
+            elif leaf == "state":
+                view.state = data
+                # A retained state may be old: it proves nothing about the robot now.
+                view.state_at = now - self.lost_after - 1 if msg.retain else now
+                if not msg.retain:
+                    view.seen_at = now
+            elif leaf == "log":
+                self._on_log(robot, data)
+                view.seen_at = now
+            elif leaf == "cmd/result":
+                self._on_result(robot, data, now)
+            self._status(view, now)
+
+    def _on_log(self, robot: str, data: dict[str, Any]) -> None:
+        sid, record = data.get("session_id"), data.get("record")
+        if not isinstance(sid, str) or not isinstance(record, dict):
+            return
+        try:
+            check_name(sid, "session id")
+        except ValueError:
+            return
+        self.store.add(robot, sid, record)
+        acks = self._acks.setdefault(robot, {})
+        acks[sid] = self.store.acked(robot, sid)
+        if len(acks) > ACK_SESSIONS:
+            del acks[next(iter(acks))]
+        self._dirty_acks.add(robot)
+
+    def _on_result(self, robot: str, data: dict[str, Any], now: float) -> None:
+        record = self.commands.get(str(data.get("cmd_id")))
+        if record is None or robot in record.results:
+            return
+        record.results[robot] = {
+            "ok": bool(data.get("ok")),
+            "error": data.get("error"),
+            "latency_s": now - record.sent_at,
+        }
+        for waiter in list(self._result_waiters):
+            waiter()
+
+    def _tick(self) -> None:
+        while not self._closing.wait(0.05):
+            if self._connected.is_set():
+                self._publish_acks()
+            now = self.monotonic()
+            with self._lock:
+                for view in self.robots.values():
+                    self._status(view, now)
+
+    def _publish_acks(self) -> None:
+        with self._lock:
+            dirty, self._dirty_acks = self._dirty_acks, set()
+            payloads = {r: dict(self._acks.get(r, {})) for r in dirty}
+        for robot, acks in payloads.items():
+            self._client.publish(
+                f"{PREFIX}/{robot}/log/ack", hubmqtt.dumps({"acks": acks}), 1, True
+            )
+
+    # -- presence -------------------------------------------------------------------------------
+    def _status(self, view: RobotView, now: float) -> str:
+        if view.connection == "online":
+            fresh = view.state_at is not None and now - view.state_at < self.lost_after
+            status = "online" if fresh else "lost"
+        elif view.connection == "lost":
+            status = "lost"
+        else:
+            status = "offline"
+        if status != view.last_status:
+            view.last_status = status
+            view.changed_at = now
+        return status
+
+    def robots_list(self) -> list[dict[str, Any]]:
+        """``GET /api/robots``: every robot the hub has heard of, by name."""
+        now = self.monotonic()
+        out = []
+        with self._lock:
+            for name in sorted(self.robots):
+                v = self.robots[name]
+                counts = self.store.counts.get(name)
+                out.append(
+                    {
+                        "name": name,
+                        "status": self._status(v, now),
+                        "last_seen_s": None if v.seen_at is None else round(now - v.seen_at, 3),
+                        "character": v.state.get("character") or v.info.get("character"),
+                        "phase": v.state.get("phase"),
+                        "touched": bool(v.state.get("touched")),
+                        "session_id": v.state.get("session_id"),
+                        "session_status": v.state.get("status"),
+                        "behavior": v.state.get("behavior"),
+                        "light": v.state.get("light"),
+                        "lock": v.state.get("lock"),
+                        "color": v.info.get("color"),
+                        "characters": v.info.get("characters") or [],
+                        "groups": v.info.get("groups") or [],
+                        "simulated": v.info.get("simulated"),
+                        "version": v.info.get("version"),
+                        "panel_url": _web_url(v.info.get("panel_url")),
+                        "log": {
+                            "lines": counts.lines if counts else 0,
+                            "duplicates": counts.duplicates if counts else 0,
+                        },
+                    }
+                )
+        return out
+
+    # -- commands -------------------------------------------------------------------------------
+    def send(
+        self,
+        cmd: str,
+        *,
+        robot: str | None = None,
+        group: str | None = None,
+        expiry: int = CMD_EXPIRY,
+        **args: Any,
+    ) -> CommandRecord:
+        """Send ``cmd`` to one robot, a group, or (neither) every robot."""
+        if robot is not None:
+            topic = f"{PREFIX}/{check_name(robot)}/cmd"
+            targets: tuple[str, ...] = (robot,)
+        elif group is not None:
+            topic = group_cmd(check_name(group, "group name"))
+            with self._lock:
+                targets = tuple(
+                    n for n, v in self.robots.items() if group in (v.info.get("groups") or [])
+                )
+        else:
+            topic = ALL_CMD
+            with self._lock:
+                targets = tuple(
+                    n
+                    for n, v in self.robots.items()
+                    if self._status(v, self.monotonic()) != "offline"
+                )
+        cmd_id = uuid.uuid4().hex[:12]
+        record = CommandRecord(cmd_id, cmd, self.monotonic(), targets)
+        with self._lock:
+            self.commands[cmd_id] = record
+            if len(self.commands) > 1000:
+                del self.commands[next(iter(self.commands))]
+        body = {"cmd_id": cmd_id, "cmd": cmd, "panel": self.panel_id, **args}
+        record.sent_at = self.monotonic()
+        self._client.publish(topic, hubmqtt.dumps(body), 1, False, hubmqtt.expiry(expiry))
+        return record
+
+    def stop_all(self) -> CommandRecord:
+        return self.send("stop", expiry=10)
+
+    def wait_results(self, record: CommandRecord, timeout: float = 5.0) -> bool:
+        """Wait until every target answered (tests, the API's ``wait``)."""
+        done = threading.Event()
+
+        def check() -> None:
+            if all(t in record.results for t in record.targets):
+                done.set()
+
+        self._result_waiters.append(check)
+        try:
+            check()
+            return done.wait(timeout)
+        finally:
+            self._result_waiters.remove(check)
+
+    # -- logs -----------------------------------------------------------------------------------
+    def log_path(self, robot: str, session_id: str) -> Path:
+        check_name(robot)
+        check_name(session_id, "session id")
+        return self.store.path_of(robot, session_id)

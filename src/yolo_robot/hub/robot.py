@@ -1,0 +1,371 @@
+"""A robot's side of the hub: presence, state, its log (journalled, re-sent) and commands.
+
+The agent watches a :class:`~yolo_robot.web.controller.PanelController` (which runs the
+robot's sessions) from the outside. The session thread only appends each log record to
+the journal and a queue (never a network call), so a robot whose hub, broker or Wi-Fi
+goes away goes on playing exactly as before. Its own thread sends what is queued; paho's
+thread receives commands.
+
+No log line is lost: every record stays in the journal until the collector's
+``log/ack`` (its highest contiguous ``seq`` of that session) covers it, and everything
+above the ack is sent again after any reconnect of the robot or of the hub, and when the
+ack stalls. The collector writes idempotently by (robot, session, seq), so sending a line
+twice costs bandwidth, never a duplicate.
+"""
+
+from __future__ import annotations
+
+import logging
+import queue
+import threading
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+from yolo_robot import __version__
+from yolo_robot.hub import mqtt as hubmqtt
+from yolo_robot.hub.broker import HubLogin
+from yolo_robot.hub.topics import ALL_CMD, PREFIX, check_name, group_cmd, robot_topic
+
+if TYPE_CHECKING:
+    import paho.mqtt.client as mqtt
+
+    from yolo_robot.web.controller import PanelController
+
+__all__ = ["Journal", "RobotAgent", "name_color"]
+
+log = logging.getLogger("yolo_robot.hub")
+
+#: Commands a robot takes; ``stop`` from any panel, the others from the panel holding it.
+COMMANDS = ("stop", "start", "character", "lock", "unlock", "ping")
+#: How many sessions' journals are kept once fully acknowledged (older ones are on disk).
+KEEP_ACKED = 3
+
+
+@dataclass
+class Journal:
+    """One session's records as the robot wrote them, and what the collector confirmed."""
+
+    session_id: str
+    records: list[dict[str, Any]] = field(default_factory=list)
+    acked: int = -1
+    #: The highest seq handed to paho (a re-send starts again from ``acked + 1``).
+    sent: int = -1
+    #: Monotonic time the ack last moved or the journal was last (re-)sent.
+    progress_at: float = 0.0
+    resend_after: float = 3.0
+
+    @property
+    def complete(self) -> bool:
+        return self.acked >= len(self.records) - 1
+
+
+class RobotAgent:
+    """Joins a robot (its controller) to the hub over MQTT; ``close()`` leaves cleanly."""
+
+    def __init__(
+        self,
+        controller: PanelController,
+        login: HubLogin,
+        *,
+        groups: tuple[str, ...] = (),
+        state_hz: float = 4.0,
+        info: dict[str, Any] | None = None,
+        monotonic: Callable[[], float] = time.monotonic,
+    ) -> None:
+        self.controller = controller
+        self.login = login
+        self.name = check_name(login.robot)
+        self.groups = tuple(check_name(g, "group name") for g in groups)
+        self.state_period = 1.0 / state_hz
+        self.info_extra = dict(info or {})
+        self.monotonic = monotonic
+        self.journals: dict[str, Journal] = {}
+        self._current: Journal | None = None
+        self._jlock = threading.Lock()
+        self._outbox: queue.SimpleQueue[tuple[str, int]] = queue.SimpleQueue()
+        self._wake = threading.Event()
+        self._closing = threading.Event()
+        self._connected = False
+        self._resend_all = False
+        #: Panels' presence as last seen (``online`` | ``lost`` | ``offline``).
+        self.panels: dict[str, str] = {}
+        #: The panel whose commands this robot takes (None: any panel may take it).
+        self.lock_holder: str | None = None
+        self.commands_done = 0
+        self._client: mqtt.Client = hubmqtt.new_client(
+            f"yolo-robot-{self.name}",
+            login,
+            will=(self.topic("connection"), hubmqtt.dumps({"status": "lost"})),
+        )
+        self._client.on_connect = self._on_connect
+        self._client.on_disconnect = self._on_disconnect
+        self._client.on_message = self._on_message
+        controller.event_listeners.append(self._on_record)
+        controller.wakers.append(self._wake.set)
+        self._thread = threading.Thread(target=self._run, name="yolo-hub-robot", daemon=True)
+
+    def topic(self, leaf: str) -> str:
+        return robot_topic(self.name, leaf)
+
+    # -- life -------------------------------------------------------------------------------
+    def start(self) -> None:
+        hubmqtt.connect(self._client, self.login, keepalive=5, clean_start=True)
+        self._thread.start()
+
+    def close(self, timeout: float = 2.0) -> None:
+        """Say ``offline`` (retained) and disconnect; the robot itself is not touched."""
+        self._closing.set()
+        self._wake.set()
+        if self._thread.is_alive():
+            self._thread.join(timeout)
+        with _Guarded():
+            if self._connected:
+                info = self._client.publish(
+                    self.topic("connection"), hubmqtt.dumps({"status": "offline"}), 1, True
+                )
+                info.wait_for_publish(timeout)
+        with _Guarded():
+            self._client.disconnect()
+        with _Guarded():
+            self._client.loop_stop()
+        with _Guarded():
+            self.controller.event_listeners.remove(self._on_record)
+        with _Guarded():
+            self.controller.wakers.remove(self._wake.set)
+
+    @property
+    def connected(self) -> bool:
+        return self._connected
+
+    # -- the session thread: never a network call ------------------------------------------------
+    def _on_record(self, record: dict[str, Any]) -> None:
+        with self._jlock:
+            if record.get("type") == "session_start" and isinstance(record.get("session_id"), str):
+                self._current = Journal(str(record["session_id"]), progress_at=self.monotonic())
+                self.journals[self._current.session_id] = self._current
+                self._forget_old()
+            journal = self._current
+            if journal is None:
+                return
+            journal.records.append(record)
+        self._outbox.put((journal.session_id, len(journal.records) - 1))
+
+    def _forget_old(self) -> None:
+        done = [j for j in self.journals.values() if j.complete and j is not self._current]
+        for j in done[:-KEEP_ACKED] if len(done) > KEEP_ACKED else []:
+            del self.journals[j.session_id]
+
+    # -- paho's thread --------------------------------------------------------------------------
+    def _on_connect(self, client: Any, userdata: Any, flags: Any, rc: Any, props: Any) -> None:
+        if rc.is_failure:
+            log.warning("the hub broker refused robot %s: %s", self.name, rc)
+            return
+        subs = [
+            (self.topic("cmd"), 1),
+            (self.topic("log/ack"), 1),
+            (ALL_CMD, 1),
+            (f"{PREFIX}/panels/+/connection", 1),
+            *((group_cmd(g), 1) for g in self.groups),
+        ]
+        client.subscribe(subs)
+        client.publish(self.topic("connection"), hubmqtt.dumps({"status": "online"}), 1, True)
+        client.publish(self.topic("info"), hubmqtt.dumps(self._info()), 1, True)
+        self._connected = True
+        self._resend_all = True
+        self._wake.set()
+
+    def _on_disconnect(self, client: Any, userdata: Any, flags: Any, rc: Any, props: Any) -> None:
+        self._connected = False
+
+    def _on_message(self, client: Any, userdata: Any, msg: Any) -> None:
+        data = hubmqtt.loads(msg.payload)
+        topic: str = msg.topic
+        if not isinstance(data, dict):
+            return
+        if topic == self.topic("log/ack"):
+            self._on_ack(data)
+        elif topic.startswith(f"{PREFIX}/panels/") and topic.endswith("/connection"):
+            panel = topic.split("/")[3]
+            status = str(data.get("status", ""))
+            before = self.panels.get(panel)
+            self.panels[panel] = status
+            if status != "online" and self.lock_holder == panel:
+                self.lock_holder = None  # its panel died or left: anyone may take the robot
+            if status == "online" and before != "online":
+                self._resend_all = True  # a (re)started hub: send it what it lacks
+                self._wake.set()
+        else:
+            self._on_command(data)
+
+    def _on_ack(self, data: dict[str, Any]) -> None:
+        acks = data.get("acks")
+        if not isinstance(acks, dict):
+            return
+        now = self.monotonic()
+        with self._jlock:
+            for sid, seq in acks.items():
+                j = self.journals.get(sid)
+                if j is not None and isinstance(seq, int) and seq > j.acked:
+                    j.acked = seq
+                    j.progress_at = now
+                    j.resend_after = 3.0
+
+    def _on_command(self, data: dict[str, Any]) -> None:
+        cmd = data.get("cmd")
+        cmd_id = data.get("cmd_id")
+        panel = str(data.get("panel") or "")
+        if not isinstance(cmd_id, str) or not isinstance(cmd, str):
+            return
+        if cmd == "stop":
+            # From any panel, at once (the session stops its wheels at its next tick).
+            self.controller.stop("hub_stop")
+            self._result(cmd_id, True)
+            return
+        if cmd not in COMMANDS:
+            self._result(cmd_id, False, f"unknown command {cmd!r}")
+            return
+        if self.lock_holder is not None and panel != self.lock_holder:
+            self._result(cmd_id, False, f"locked by panel {self.lock_holder}")
+            return
+        if cmd == "lock":
+            self.lock_holder = panel or None
+            self._result(cmd_id, True)
+            return
+        if cmd == "unlock":
+            self.lock_holder = None
+            self._result(cmd_id, True)
+            return
+        if cmd == "ping":
+            self._result(cmd_id, True)
+            return
+        # start / character join the old session's thread: not in paho's thread.
+        threading.Thread(
+            target=self._slow_command, args=(cmd_id, cmd, data), name="yolo-hub-cmd", daemon=True
+        ).start()
+
+    def _slow_command(self, cmd_id: str, cmd: str, data: dict[str, Any]) -> None:
+        try:
+            if cmd == "start":
+                self.controller.start()
+            else:
+                self.controller.choose_character(str(data.get("character", "")))
+        except Exception as exc:  # noqa: BLE001 - the panel is told; the robot goes on
+            self._result(cmd_id, False, str(exc))
+            return
+        self._client.publish(self.topic("info"), hubmqtt.dumps(self._info()), 1, True)
+        self._result(cmd_id, True)
+
+    def _result(self, cmd_id: str, ok: bool, error: str = "") -> None:
+        self.commands_done += 1
+        body: dict[str, Any] = {"cmd_id": cmd_id, "ok": ok}
+        if error:
+            body["error"] = error
+        self._client.publish(self.topic("cmd/result"), hubmqtt.dumps(body), 1, False)
+
+    # -- the agent's thread: sending -------------------------------------------------------------
+    def _info(self) -> dict[str, Any]:
+        c = self.controller
+        return {
+            "name": self.name,
+            "version": __version__,
+            "character": c.character.name,
+            "characters": c.character_names(),
+            "color": name_color(self.name),
+            "simulated": c.simulated or bool(self.info_extra.get("simulated")),
+            "groups": list(self.groups),
+            "capabilities": list(COMMANDS),
+            **self.info_extra,
+        }
+
+    def _state(self) -> dict[str, Any]:
+        snap = self.controller.snapshot()
+        journal = self._current
+        behavior = snap.get("behavior")
+        return {
+            "status": snap.get("status"),
+            "character": snap.get("character"),
+            "phase": snap.get("phase"),
+            "touched": bool(snap.get("sensors", {}).get("touched")),
+            "light": snap.get("light"),
+            "behavior": behavior.get("name") if isinstance(behavior, dict) else None,
+            "t": snap.get("t"),
+            "session_id": journal.session_id if journal else None,
+            "seq": len(journal.records) - 1 if journal else -1,
+            "lock": self.lock_holder,
+        }
+
+    def _run(self) -> None:
+        next_state = 0.0
+        while not self._closing.is_set():
+            self._wake.wait(min(self.state_period, 0.25))
+            self._wake.clear()
+            if not self._connected:
+                continue  # records wait in the outbox and journal; the robot plays on
+            with _Guarded():
+                self._send_outbox()
+                self._resend()
+                now = self.monotonic()
+                if now >= next_state or self._wake.is_set():
+                    self._client.publish(self.topic("state"), hubmqtt.dumps(self._state()), 0, True)
+                    next_state = now + self.state_period
+
+    def _publish_record(self, journal: Journal, seq: int) -> None:
+        payload = {"session_id": journal.session_id, "record": journal.records[seq]}
+        self._client.publish(self.topic("log"), hubmqtt.dumps(payload), 1, False)
+        journal.sent = max(journal.sent, seq)
+
+    def _send_outbox(self) -> None:
+        while True:
+            try:
+                sid, seq = self._outbox.get_nowait()
+            except queue.Empty:
+                return
+            j = self.journals.get(sid)
+            if j is not None and seq > j.sent:
+                self._publish_record(j, seq)
+
+    def _resend(self) -> None:
+        """Everything above the ack again: after a reconnect, a hub restart, a stalled ack."""
+        hub_online = any(s == "online" for s in self.panels.values())
+        every = self._resend_all and hub_online
+        if every:
+            self._resend_all = False
+        now = self.monotonic()
+        with self._jlock:
+            journals = list(self.journals.values())
+        for j in journals:
+            if j.complete:
+                continue
+            stalled = hub_online and now - j.progress_at >= j.resend_after
+            if not (every or stalled):
+                continue
+            if stalled:
+                j.resend_after = min(30.0, j.resend_after * 2)
+            j.progress_at = now
+            for seq in range(j.acked + 1, len(j.records)):
+                self._publish_record(j, seq)
+
+
+def name_color(name: str) -> str:
+    """A stable tile colour per robot name (a sticker of that colour tells them apart)."""
+    import colorsys
+    import hashlib
+
+    hue = int.from_bytes(hashlib.sha256(name.encode()).digest()[:2], "big") / 65536
+    r, g, b = colorsys.hsv_to_rgb(hue, 0.55, 0.95)
+    return "#" + "".join(f"{round(v * 255):02x}" for v in (r, g, b))
+
+
+class _Guarded:
+    """Swallow and log any error: the network side must never take the robot down."""
+
+    def __enter__(self) -> None:
+        return None
+
+    def __exit__(self, kind: Any, exc: Any, tb: Any) -> bool:
+        if exc is not None and kind is not None and issubclass(kind, Exception):
+            log.debug("hub client: %s", exc, exc_info=True)
+            return True
+        return False

@@ -1,0 +1,216 @@
+"""The commands: ``hub``, ``hub add-robot``, ``run --hub``, as a teacher would use them."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import stat
+import subprocess
+import sys
+import urllib.request
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from tests.hub.conftest import free_port, need_mosquitto
+from tests.hub.test_hub_mqtt import wait_for
+from yolo_robot.apps.cli import main
+from yolo_robot.body.config import parse_config
+from yolo_robot.hub import broker as hub_broker
+from yolo_robot.hub.broker import Broker, HubLogin, load_login, password_hash
+from yolo_robot.hub.topics import HubError
+
+
+def test_add_robot_writes_a_private_login_and_refuses_bad_or_taken_names(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    data = tmp_path / "hub"
+    assert main(["hub", "add-robot", "r1", "--data", str(data), "--url", "mqtt://127.0.0.1:1"]) == 0
+    login = load_login(data / "robots" / "r1.toml")
+    assert (login.robot, login.url) == ("r1", "mqtt://127.0.0.1:1")
+    assert stat.S_IMODE((data / "robots" / "r1.toml").stat().st_mode) == 0o600
+    user, hashed = (data / "broker" / "passwd").read_text().strip().split(":", 1)
+    salt = __import__("base64").b64decode(hashed.split("$")[3])
+    assert user == "r1" and hashed == password_hash(login.password, salt=salt)
+    acl = (data / "broker" / "acl").read_text()
+    assert "user r1\ntopic write yolo/v1/r1/connection" in acl
+    assert "topic write yolo/v1/r2" not in acl
+    assert main(["hub", "add-robot", "r1", "--data", str(data)]) == 1
+    assert "already has a login" in capsys.readouterr().err
+    for bad in ("R1", "all", "a/b", "#", ""):
+        assert main(["hub", "add-robot", bad, "--data", str(data)]) == 1
+    assert main(["hub", "add-robot", "r1", "--data", str(data), "--reset"]) == 0
+    assert load_login(data / "robots" / "r1.toml").password != login.password
+
+
+def test_password_hash_is_what_mosquitto_passwd_writes() -> None:
+    import base64
+
+    # Written by `mosquitto_passwd -b FILE r01 secret` (Mosquitto 2.0.11).
+    known = (
+        "$7$101$daa0JqQWGEpeQnwE$AmThef6QuXYQS1jDh3h3etDRS2i3SBsuwSObR7gDigf/4auetAqw4kuQwBJ/"
+        "p/Dcs3TaVda1ori3gg9gl1QW8w=="
+    )
+    assert password_hash("secret", salt=base64.b64decode("daa0JqQWGEpeQnwE")) == known
+
+
+def test_a_missing_mosquitto_says_how_to_install_it(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr(hub_broker.shutil, "which", lambda *a, **k: None)
+    with pytest.raises(HubError, match="apt-get install mosquitto"):
+        Broker(tmp_path).start()
+
+
+def test_robot_config_hub_section(tmp_path: Path) -> None:
+    config = parse_config(
+        {"hub": {"url": "mqtt://127.0.0.1:1883", "credentials": "hub.toml"}},
+        source=str(tmp_path / "robot.toml"),
+    )
+    assert config.hub.url == "mqtt://127.0.0.1:1883"
+    assert config.hub.credentials == str(tmp_path / "hub.toml")
+    with pytest.raises(Exception, match=r"hub.url: expected mqtt://"):
+        parse_config({"hub": {"url": "http://x"}})
+    with pytest.raises(Exception, match=r"hub.colour: unknown key"):
+        parse_config({"hub": {"colour": "red"}})
+
+
+def test_run_needs_the_login_file_to_join(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["run", "--body", "sim", "--hub", "mqtt://127.0.0.1:1"]) == 1
+    assert "--hub-credentials" in capsys.readouterr().err
+
+
+def _get(url: str) -> Any:
+    with urllib.request.urlopen(url, timeout=5) as r:
+        ctype = r.headers.get("content-type", "")
+        return json.loads(r.read()) if ctype.startswith("application/json") else r.read()
+
+
+def _post(url: str, body: Any = None) -> Any:
+    data = None if body is None else json.dumps(body).encode()
+    req = urllib.request.Request(url, data=data, method="POST")
+    req.add_header("Content-Type", "application/json")
+    with urllib.request.urlopen(req, timeout=10) as r:
+        return json.loads(r.read())
+
+
+def _spawn(*args: str) -> subprocess.Popen[bytes]:
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
+    return subprocess.Popen(
+        [sys.executable, "-m", "yolo_robot.apps.cli", *args],
+        env=env,
+        stdin=subprocess.DEVNULL,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+    )
+
+
+def test_hub_and_robots_as_processes(tmp_path: Path) -> None:
+    need_mosquitto()
+    data = tmp_path / "hub"
+    port, mqtt_port = free_port(), free_port()
+    base = f"http://127.0.0.1:{port}"
+    procs: list[subprocess.Popen[bytes]] = []
+    try:
+        hub = _spawn(
+            "hub",
+            "--data",
+            str(data),
+            "--port",
+            str(port),
+            "--mqtt-port",
+            str(mqtt_port),
+            "--no-browser",
+        )
+        procs.append(hub)
+        assert wait_for(lambda: (data / "hub-login.toml").exists() and _up(base), 20), (
+            hub.stderr.read().decode() if hub.poll() is not None and hub.stderr else "no hub"
+        )
+        assert b"STOP ALL" in _get(base + "/")
+        robots = {}
+        for name in ("r1", "r2"):
+            assert main(["hub", "add-robot", name, "--data", str(data)]) == 0
+            robots[name] = _spawn(
+                "run",
+                "--body",
+                "sim",
+                "--hub-credentials",
+                str(data / "robots" / f"{name}.toml"),
+                "--log-dir",
+                str(tmp_path / name),
+                "--quiet",
+            )
+            procs.append(robots[name])
+
+        def statuses() -> dict[str, str]:
+            return {r["name"]: r["status"] for r in _get(base + "/api/robots")}
+
+        assert wait_for(lambda: statuses() == {"r1": "online", "r2": "online"}, 30)
+        stop = _post(base + "/api/stop-all?wait=5")
+        assert sorted(stop["results"]) == ["r1", "r2"] and not stop["missing"]
+        assert all(r["ok"] for r in stop["results"].values())
+        start = _post(base + "/api/robots/r1/start?wait=5")
+        assert start["results"]["r1"]["ok"]
+        change = _post(base + "/api/robots/r2/character?wait=5", {"character": "mickey"})
+        assert change["results"]["r2"]["ok"]
+        assert wait_for(
+            lambda: (
+                {r["name"]: r["character"] for r in _get(base + "/api/robots")}["r2"] == "Mickey"
+            ),
+            10,
+        )
+        # A robot that dies is seen at once (its last will), without waiting for keepalive.
+        robots["r2"].kill()
+        robots["r2"].wait()
+        assert wait_for(lambda: statuses()["r2"] == "lost", 5)
+        # A robot that leaves cleanly says so; its logs are complete on the hub.
+        robots["r1"].send_signal(signal.SIGTERM)
+        assert robots["r1"].wait(10) == 0
+        assert wait_for(lambda: statuses()["r1"] == "offline", 5)
+        sessions = _get(base + "/api/robots/r1/logs")
+        assert len(sessions) == 2  # the first session (stopped) and the one started after
+        local = sorted((tmp_path / "r1").glob("*.jsonl"))
+        assert len(local) == 2
+        by_id = {}
+        for path in local:
+            first = json.loads(path.read_text().splitlines()[0])
+            by_id[first["session_id"]] = path.read_bytes()
+        for s in sessions:
+            body = _get(f"{base}/api/robots/r1/logs/{s['session_id']}.jsonl")
+            assert body == by_id[s["session_id"]]
+        # The hub stops its Mosquitto on the way out.
+        pid = int((data / "broker" / "mosquitto.pid").read_text())
+        hub.send_signal(signal.SIGTERM)
+        assert hub.wait(15) == 0
+        assert wait_for(lambda: not Path(f"/proc/{pid}").exists(), 5)
+    finally:
+        for p in procs:
+            if p.poll() is None:
+                p.kill()
+                p.wait()
+            if p.stderr:
+                p.stderr.close()
+
+
+def _up(base: str) -> bool:
+    try:
+        _get(base + "/api/robots")
+        return True
+    except OSError:
+        return False
+
+
+def test_login_defaults() -> None:
+    assert HubLogin("mqtt://h:1", "r", "p").source == "<login>"
+
+
+def test_the_engine_and_the_cli_do_not_load_paho() -> None:
+    code = (
+        "import sys, yolo_robot, yolo_robot.session, yolo_robot.apps.cli as c; c.build_parser(); "
+        "import yolo_robot.hub.robot, yolo_robot.hub.collector; "
+        "print(sorted(m for m in sys.modules if m.startswith('paho')))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"

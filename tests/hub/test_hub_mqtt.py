@@ -1,0 +1,206 @@
+"""The hub and robots over a real Mosquitto: logins, ACL, logs, presence, commands, locks."""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from tests.hub.conftest import HubEnv
+from yolo_robot.hub import mqtt as hubmqtt
+from yolo_robot.hub.broker import HubLogin
+from yolo_robot.hub.robot import RobotAgent
+
+
+def wait_for(what: Callable[[], bool], timeout: float = 10.0, step: float = 0.02) -> bool:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if what():
+            return True
+        time.sleep(step)
+    return what()
+
+
+class Probe:
+    """A bare paho client: what does the broker let this login do?"""
+
+    def __init__(self, login: HubLogin, client_id: str) -> None:
+        self.messages: list[tuple[str, Any, Any]] = []
+        self.connack: Any = None
+        self.connected = threading.Event()
+        self.client = hubmqtt.new_client(client_id, login)
+        self.client.reconnect_delay_set(1, 1)
+        self.client.on_connect = self._on_connect
+        self.client.on_message = lambda c, u, m: self.messages.append(
+            (m.topic, hubmqtt.loads(m.payload), m.properties)
+        )
+        hubmqtt.connect(self.client, login)
+
+    def _on_connect(self, client: Any, userdata: Any, flags: Any, rc: Any, props: Any) -> None:
+        self.connack = rc
+        if not rc.is_failure:
+            self.connected.set()
+
+    def close(self) -> None:
+        self.client.disconnect()
+        self.client.loop_stop()
+
+
+def test_generated_config_has_the_settings_that_keep_every_line(hub: HubEnv) -> None:
+    conf = hub.broker.conf.read_text()
+    for line in (
+        "allow_anonymous false",
+        "set_tcp_nodelay true",
+        "persistence true",
+        "autosave_on_changes false",
+        "max_queued_messages 200000",
+        f"listener {hub.broker.settings.port} 127.0.0.1",
+    ):
+        assert line in conf.splitlines()
+    # Mosquitto accepted every line: it runs and logged no error about its config.
+    assert hub.broker.process is not None and hub.broker.process.poll() is None
+    log = (hub.data / "broker" / "mosquitto.log").read_text()
+    assert "Error" not in log and "running" in log
+
+
+def test_wrong_password_is_refused_and_a_robot_cannot_pose_as_another(hub: HubEnv) -> None:
+    r1 = hub.add_robot("r1")
+    hub.add_robot("r2")  # added while the broker runs: it re-reads its files (SIGHUP)
+    bad = Probe(HubLogin(hub.url, "r1", "not-the-password"), "bad")
+    try:
+        assert wait_for(lambda: bad.connack is not None, 5)
+        assert bad.connack.is_failure and not bad.connected.is_set()
+    finally:
+        bad.close()
+    watcher = Probe(hub.login, "watcher")
+    robot = Probe(r1, "r1-probe")
+    try:
+        assert watcher.connected.wait(5) and robot.connected.wait(5)
+        watcher.client.subscribe("yolo/v1/#", qos=1)
+        time.sleep(0.3)
+        robot.client.publish("yolo/v1/r2/state", b'{"status":"forged"}', qos=1)
+        robot.client.publish("yolo/v1/r1/cmd", b'{"cmd":"forged"}', qos=1)
+        robot.client.publish("yolo/v1/all/cmd", b'{"cmd":"stop","cmd_id":"x"}', qos=1)
+        robot.client.publish("yolo/v1/r1/state", b'{"status":"mine"}', qos=1)
+        assert wait_for(lambda: any(t == "yolo/v1/r1/state" for t, _, _ in watcher.messages))
+        time.sleep(0.3)
+        assert [t for t, _, _ in watcher.messages] == ["yolo/v1/r1/state"]
+    finally:
+        watcher.close()
+        robot.close()
+
+
+def test_logs_are_collected_exactly_as_the_robots_journal_them(hub: HubEnv) -> None:
+    collector = hub.collector()
+    robots = [hub.robot(f"r{i}", seed=i) for i in (1, 2)]
+    assert wait_for(lambda: [r["status"] for r in collector.robots_list()] == ["online"] * 2)
+    assert wait_for(lambda: all(len(r.controller.log_records()) > 20 for r in robots), 20)
+    for r in robots:
+        r.controller.stop()
+        assert r.controller.wait_ended()
+    for r in robots:
+        sid = r._current.session_id if r._current else ""
+        local = next((hub.data / "robots" / r.name).glob("*.jsonl"))
+        collected = hub.data / "logs" / r.name / f"{sid}.jsonl"
+        want = local.read_bytes()
+        assert wait_for(lambda c=collected, w=want: c.exists() and c.read_bytes() == w)
+        assert wait_for(lambda j=r._current: j is not None and j.complete)
+    counts = {r["name"]: r["log"] for r in collector.robots_list()}
+    assert all(c["duplicates"] == 0 for c in counts.values())
+
+
+def test_no_line_lost_across_a_hub_crash_and_a_broker_restart(hub: HubEnv) -> None:
+    collector = hub.collector()
+    robot = hub.robot("r1", speed=10.0)
+    assert wait_for(lambda: len(robot.controller.log_records()) > 5)
+    # The hub dies without a word (its session and last will stay with the broker).
+    collector._client._sock_close()
+    collector._client.loop_stop()
+    collector.store.close()
+    n = len(robot.controller.log_records())
+    assert wait_for(lambda: len(robot.controller.log_records()) > n + 10, 20)
+    hub.broker.stop()  # the broker restarts while the hub is away (its store is saved)
+    n = len(robot.controller.log_records())
+    assert wait_for(lambda: len(robot.controller.log_records()) > n + 5, 20)  # plays on
+    hub.broker.start()
+    again = hub.collector()
+    assert wait_for(lambda: len(robot.controller.log_records()) > n + 15, 20)
+    robot.controller.stop()
+    assert robot.controller.wait_ended()
+    journal = robot._current
+    assert journal is not None
+    local = next((hub.data / "robots" / "r1").glob("*.jsonl")).read_bytes()
+    collected = hub.data / "logs" / "r1" / f"{journal.session_id}.jsonl"
+    assert wait_for(lambda: collected.exists() and collected.read_bytes() == local, 20)
+    assert wait_for(lambda: journal.complete)
+    assert again.robots_list()[0]["status"] == "online"
+
+
+def test_stop_all_reaches_every_robot_and_locks_hold_other_commands(hub: HubEnv) -> None:
+    a = hub.collector("hub")
+    b = hub.collector("panel-b")
+    robots = [hub.robot(f"r{i}", seed=i) for i in (1, 2, 3)]
+    assert wait_for(
+        lambda: all(r["status"] == "online" for r in a.robots_list()) and len(a.robots_list()) == 3
+    )
+    lock = a.send("lock", robot="r1")
+    assert a.wait_results(lock) and lock.results["r1"]["ok"]
+    refused = b.send("start", robot="r1")
+    assert b.wait_results(refused)
+    assert refused.results["r1"] == {
+        "ok": False,
+        "error": "locked by panel hub",
+        "latency_s": refused.results["r1"]["latency_s"],
+    }
+    stop = b.stop_all()  # any panel may stop every robot, locked or not
+    assert b.wait_results(stop)
+    assert sorted(stop.results) == ["r1", "r2", "r3"] and all(
+        r["ok"] for r in stop.results.values()
+    )
+    assert wait_for(lambda: all(not r.controller.running for r in robots))
+    # The lock holder leaves: the robot is free for the other panel.
+    a.close()
+    assert wait_for(lambda: robots[0].lock_holder is None)
+    start = b.send("start", robot="r1")
+    assert b.wait_results(start) and start.results["r1"]["ok"]
+    assert wait_for(lambda: robots[0].controller.running)
+    change = b.send("character", robot="r2", character="aloof")
+    assert b.wait_results(change) and change.results["r2"]["ok"]
+    assert wait_for(lambda: robots[1].controller.character.name.lower() == "aloof")
+
+
+def test_commands_carry_an_mqtt5_message_expiry(hub: HubEnv) -> None:
+    collector = hub.collector()
+    watcher = Probe(hub.login, "w")
+    try:
+        assert watcher.connected.wait(5)
+        watcher.client.subscribe("yolo/v1/+/cmd", qos=1)
+        time.sleep(0.3)
+        collector.send("start", robot="r9", expiry=3)
+        assert wait_for(lambda: bool(watcher.messages))
+        topic, body, props = watcher.messages[0]
+        assert topic == "yolo/v1/r9/cmd" and body["cmd"] == "start"
+        assert 0 < props.MessageExpiryInterval <= 3
+    finally:
+        watcher.close()
+
+
+def test_a_robot_plays_on_without_any_broker(tmp_path: Path) -> None:
+    from tests.hub.conftest import free_port
+    from yolo_robot.web.controller import PanelController
+
+    controller = PanelController("exuberant", adjustable_time=True, seed=3)
+    agent = RobotAgent(controller, HubLogin(f"mqtt://127.0.0.1:{free_port()}", "r1", "x"))
+    agent.start()
+    controller.start()
+    try:
+        t0 = controller.snapshot()["ticks"]
+        assert wait_for(lambda: controller.snapshot()["ticks"] > t0 + 50, 10)
+        assert controller.running and not agent.connected
+        assert agent._current is not None and len(agent._current.records) >= 1
+    finally:
+        agent.close()
+        controller.shutdown()
+    assert not controller.running

@@ -1,0 +1,91 @@
+"""The collector's bookkeeping without a broker: idempotent logs, presence by state age."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("paho.mqtt.client", reason="the hub tests need paho-mqtt >= 2")
+
+from yolo_robot.hub.broker import HubLogin
+from yolo_robot.hub.collector import Collector, LogStore
+
+
+def rec(seq: int) -> dict[str, object]:
+    return {"seq": seq, "t": seq / 10, "wall": "x", "type": "phase", "phase": "ü"}
+
+
+def test_log_store_writes_in_order_once_whatever_the_arrival_order(tmp_path: Path) -> None:
+    store = LogStore(tmp_path)
+    for seq in (0, 1, 3, 1, 4, 2, 0, 5, 3):
+        store.add("r1", "s1", rec(seq))
+    path = tmp_path / "r1" / "s1.jsonl"
+    lines = path.read_text(encoding="utf-8").splitlines()
+    assert [json.loads(x)["seq"] for x in lines] == [0, 1, 2, 3, 4, 5]
+    assert lines[0] == '{"seq":0,"t":0.0,"wall":"x","type":"phase","phase":"ü"}'
+    assert store.acked("r1", "s1") == 5
+    assert store.counts["r1"].duplicates == 3
+    store.close()
+
+
+def test_log_store_picks_up_after_a_crash_and_cuts_a_torn_line(tmp_path: Path) -> None:
+    path = tmp_path / "r1" / "s1.jsonl"
+    path.parent.mkdir(parents=True)
+    path.write_text('{"seq":0}\n{"seq":1}\n{"seq":2,"t":', encoding="utf-8")
+    store = LogStore(tmp_path)
+    assert store.acked("r1", "s1") == 1
+    assert not store.add("r1", "s1", rec(1))
+    store.add("r1", "s1", rec(2))
+    store.close()
+    assert [json.loads(x)["seq"] for x in path.read_text().splitlines()] == [0, 1, 2]
+
+
+@dataclass
+class Msg:
+    topic: str
+    payload: bytes
+    retain: bool = False
+
+
+class Clock:
+    def __init__(self) -> None:
+        self.now = 100.0
+
+    def __call__(self) -> float:
+        return self.now
+
+
+def test_presence_follows_the_age_of_the_state_not_only_the_will(tmp_path: Path) -> None:
+    clock = Clock()
+    c = Collector(tmp_path, HubLogin("mqtt://127.0.0.1:1", "hub", "x"), monotonic=clock)
+
+    def status() -> str:
+        return str(c.robots_list()[0]["status"])
+
+    c._on_message(None, None, Msg("yolo/v1/r1/connection", b'{"status":"online"}'))
+    assert status() == "lost"  # online, but no state yet
+    c._on_message(None, None, Msg("yolo/v1/r1/state", b'{"phase":"phase1"}'))
+    assert status() == "online"
+    clock.now += 1.99
+    assert status() == "online"
+    clock.now += 0.02  # frozen robot (SIGSTOP, power cut): no state for 2 s
+    assert status() == "lost"
+    assert c.robots_list()[0]["last_seen_s"] == pytest.approx(2.01)
+    c._on_message(None, None, Msg("yolo/v1/r1/state", b'{"phase":"phase1"}'))
+    assert status() == "online"
+    c._on_message(None, None, Msg("yolo/v1/r1/connection", b'{"status":"lost"}'))  # its will
+    assert status() == "lost"
+    c._on_message(None, None, Msg("yolo/v1/r1/connection", b'{"status":"offline"}'))
+    assert status() == "offline"
+    # A retained state (the hub just started) proves nothing: lost until a fresh one comes.
+    c._on_message(None, None, Msg("yolo/v1/r1/connection", b'{"status":"online"}'))
+    c._on_message(None, None, Msg("yolo/v1/r1/state", b"{}", retain=True))
+    assert status() == "lost"
+    # Names that are not robots, and junk, are ignored.
+    c._on_message(None, None, Msg("yolo/v1/all/cmd", b'{"cmd":"stop"}'))
+    c._on_message(None, None, Msg("yolo/v1/R#/state", b"{}"))
+    c._on_message(None, None, Msg("yolo/v1/r2/state", b"not json"))
+    assert [r["name"] for r in c.robots_list()] == ["r1"]
