@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import threading
 import time
 from collections.abc import Callable
@@ -204,3 +205,29 @@ def test_a_robot_plays_on_without_any_broker(tmp_path: Path) -> None:
         agent.close()
         controller.shutdown()
     assert not controller.running
+
+
+def test_a_restarted_robot_offers_what_the_hub_lacks_of_its_earlier_sessions(
+    hub: HubEnv,
+) -> None:
+    from yolo_robot.web.controller import PanelController
+
+    collector = hub.collector()
+    login = hub.add_robot("r1")
+    folder = hub.data / "robots" / "r1"
+    folder.mkdir(parents=True)
+    lines = [
+        '{"seq":0,"t":0.0,"wall":"w","type":"session_start","session_id":"a1b2c3d4e5f6"}',
+        *(f'{{"seq":{i},"t":{i}.5,"wall":"w","type":"touch_start"}}' for i in range(1, 6)),
+    ]
+    # The hub had the first three lines when the robot lost power.
+    for line in lines[:3]:
+        collector.store.add("r1", "a1b2c3d4e5f6", json.loads(line))
+    (folder / "old.jsonl").write_text("\n".join(lines) + "\n", encoding="utf-8")
+    controller = PanelController("exuberant", adjustable_time=True, seed=3)
+    agent = RobotAgent(controller, login, journal_dir=folder)
+    hub.cleanups += [controller.shutdown, agent.close]
+    agent.start()
+    collected = hub.data / "logs" / "r1" / "a1b2c3d4e5f6.jsonl"
+    assert wait_for(lambda: collected.read_text() == "\n".join(lines) + "\n")
+    assert wait_for(lambda: agent.journals["a1b2c3d4e5f6"].complete)

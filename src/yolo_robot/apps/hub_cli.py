@@ -351,6 +351,7 @@ def run_joined(
 
         robot_config = config
         make_body = inject.get("make_body") or (lambda: build_pi_body(robot_config))
+    log_dir = Path(args.log_dir or (Path(args.log).parent if args.log else "logs"))
     controller = PanelController(
         character,
         make_body=make_body,
@@ -358,7 +359,7 @@ def run_joined(
         rate=args.rate,
         seed=args.seed,
         adjustable_time=False,
-        log_dir=args.log_dir or (str(Path(args.log).parent) if args.log else "logs"),
+        log_dir=log_dir,
         study=study_info(args),
         fsync=getattr(args, "fsync", None),
     )
@@ -367,6 +368,7 @@ def run_joined(
         login,
         groups=tuple(getattr(args, "hub_group", []) or []),
         info={"simulated": config is None},
+        journal_dir=log_dir if log_dir.is_dir() else None,
     )
     done = threading.Event()
     previous = {

@@ -21,6 +21,7 @@ import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from yolo_robot import __version__
@@ -72,6 +73,7 @@ class RobotAgent:
         groups: tuple[str, ...] = (),
         state_hz: float = 4.0,
         info: dict[str, Any] | None = None,
+        journal_dir: str | Path | None = None,
         monotonic: Callable[[], float] = time.monotonic,
     ) -> None:
         self.controller = controller
@@ -105,6 +107,29 @@ class RobotAgent:
         controller.event_listeners.append(self._on_record)
         controller.wakers.append(self._wake.set)
         self._thread = threading.Thread(target=self._run, name="yolo-hub-robot", daemon=True)
+        if journal_dir is not None:
+            self._load_journals(Path(journal_dir))
+
+    def _load_journals(self, folder: Path, newest: int = 10) -> None:
+        """Earlier sessions' logs on disk (a crash, a power cut): offer what the hub lacks.
+
+        The hub's ack says how far it got; with no ack for a session (the hub never heard
+        of it, or long ago) the whole file is offered and the hub drops what it has.
+        """
+        from yolo_robot.log import read_log
+
+        files = sorted(folder.rglob("*.jsonl"), key=lambda p: p.stat().st_mtime)[-newest:]
+        for path in files:
+            try:
+                records = list(read_log(path))
+            except (OSError, ValueError):
+                continue
+            first = records[0] if records else {}
+            sid = first.get("session_id")
+            if first.get("type") == "session_start" and isinstance(sid, str):
+                j = Journal(sid, records, progress_at=self.monotonic())
+                j.sent = len(records) - 1
+                self.journals[sid] = j
 
     def topic(self, leaf: str) -> str:
         return robot_topic(self.name, leaf)
@@ -114,8 +139,28 @@ class RobotAgent:
         hubmqtt.connect(self._client, self.login, keepalive=5, clean_start=True)
         self._thread.start()
 
-    def close(self, timeout: float = 2.0) -> None:
-        """Say ``offline`` (retained) and disconnect; the robot itself is not touched."""
+    def flush(self, timeout: float = 3.0) -> bool:
+        """Wait (bounded) until the hub acknowledged every line; False if it did not."""
+        deadline = self.monotonic() + timeout
+        while self.monotonic() < deadline:
+            with self._jlock:
+                done = all(j.complete for j in self.journals.values())
+            if done:
+                return True
+            if not self._connected:
+                return False
+            self._wake.set()
+            time.sleep(0.02)
+        return False
+
+    def close(self, timeout: float = 2.0, *, flush: float = 3.0) -> None:
+        """Say ``offline`` (retained) and disconnect; the robot itself is not touched.
+
+        First wait up to ``flush`` seconds for the hub to acknowledge the last lines (the
+        session's end): what it does not get now stays in the local log on disk.
+        """
+        if flush > 0 and self._connected:
+            self.flush(flush)
         self._closing.set()
         self._wake.set()
         if self._thread.is_alive():
