@@ -108,8 +108,10 @@ def test_logs_are_collected_exactly_as_the_robots_journal_them(hub: HubEnv) -> N
         want = local.read_bytes()
         assert wait_for(lambda c=collected, w=want: c.exists() and c.read_bytes() == w)
         assert wait_for(lambda j=r._current: j is not None and j.complete)
-    counts = {r["name"]: r["log"] for r in collector.robots_list()}
-    assert all(c["duplicates"] == 0 for c in counts.values())
+    # What the API counts is what was written (a line received twice is dropped, counted
+    # apart under "duplicates").
+    counts = {r["name"]: r["log"]["lines"] for r in collector.robots_list()}
+    assert counts == {r.name: len(r.controller.log_records()) for r in robots}
 
 
 def test_no_line_lost_across_a_hub_crash_and_a_broker_restart(hub: HubEnv) -> None:

@@ -16,7 +16,6 @@ twice costs bandwidth, never a duplicate.
 from __future__ import annotations
 
 import logging
-import queue
 import threading
 import time
 from collections.abc import Callable
@@ -51,11 +50,17 @@ class Journal:
     session_id: str
     records: list[dict[str, Any]] = field(default_factory=list)
     acked: int = -1
-    #: The highest seq handed to paho (a re-send starts again from ``acked + 1``).
+    #: The highest seq handed to paho on the current connection; a re-send moves it back
+    #: to ``acked`` and the sender goes on from there.
     sent: int = -1
-    #: Monotonic time the ack last moved or the journal was last (re-)sent.
+    #: Monotonic time the ack last moved, or lines became outstanding, or were re-sent.
     progress_at: float = 0.0
     resend_after: float = 3.0
+
+    def rewind(self, now: float) -> None:
+        """Send again everything above the ack (from the next round of the sender)."""
+        self.sent = min(self.sent, self.acked)
+        self.progress_at = now
 
     @property
     def complete(self) -> bool:
@@ -86,11 +91,11 @@ class RobotAgent:
         self.journals: dict[str, Journal] = {}
         self._current: Journal | None = None
         self._jlock = threading.Lock()
-        self._outbox: queue.SimpleQueue[tuple[str, int]] = queue.SimpleQueue()
         self._wake = threading.Event()
         self._closing = threading.Event()
         self._connected = False
-        self._resend_all = False
+        #: When to send again everything above the acks (a panel came back online).
+        self._rewind_at: float | None = None
         #: Panels' presence as last seen (``online`` | ``lost`` | ``offline``).
         self.panels: dict[str, str] = {}
         #: The panel whose commands this robot takes (None: any panel may take it).
@@ -127,6 +132,7 @@ class RobotAgent:
             first = records[0] if records else {}
             sid = first.get("session_id")
             if first.get("type") == "session_start" and isinstance(sid, str):
+                # Offered after the next connect, once the retained ack said what the hub has.
                 j = Journal(sid, records, progress_at=self.monotonic())
                 j.sent = len(records) - 1
                 self.journals[sid] = j
@@ -195,7 +201,7 @@ class RobotAgent:
             if journal is None:
                 return
             journal.records.append(record)
-        self._outbox.put((journal.session_id, len(journal.records) - 1))
+        self._wake.set()
 
     def _forget_old(self) -> None:
         done = [j for j in self.journals.values() if j.complete and j is not self._current]
@@ -217,8 +223,10 @@ class RobotAgent:
         client.subscribe(subs)
         client.publish(self.topic("connection"), hubmqtt.dumps({"status": "online"}), 1, True)
         client.publish(self.topic("info"), hubmqtt.dumps(self._info()), 1, True)
+        # A new connection: what was sent on the old one and is not acknowledged may be
+        # lost. Send it again once the retained ack (subscribed above) has come in.
+        self._rewind_at = self.monotonic() + 0.3
         self._connected = True
-        self._resend_all = True
         self._wake.set()
 
     def _on_disconnect(self, client: Any, userdata: Any, flags: Any, rc: Any, props: Any) -> None:
@@ -238,9 +246,10 @@ class RobotAgent:
             self.panels[panel] = status
             if status != "online" and self.lock_holder == panel:
                 self.lock_holder = None  # its panel died or left: anyone may take the robot
-            if status == "online" and before != "online":
-                self._resend_all = True  # a (re)started hub: send it what it lacks
-                self._wake.set()
+            if status == "online" and before != "online" and before is not None:
+                # A hub back from a crash: the broker first hands it what it queued; a
+                # second later, send again whatever is still not acknowledged.
+                self._rewind_at = self.monotonic() + 1.0
         else:
             self._on_command(data)
 
@@ -347,50 +356,40 @@ class RobotAgent:
             self._wake.wait(min(self.state_period, 0.25))
             self._wake.clear()
             if not self._connected:
-                continue  # records wait in the outbox and journal; the robot plays on
+                continue  # records wait in the journal; the robot plays on
             with _Guarded():
-                self._send_outbox()
-                self._resend()
+                self._send()
                 now = self.monotonic()
                 if now >= next_state or self._wake.is_set():
                     self._client.publish(self.topic("state"), hubmqtt.dumps(self._state()), 0, True)
                     next_state = now + self.state_period
 
-    def _publish_record(self, journal: Journal, seq: int) -> None:
-        payload = {"session_id": journal.session_id, "record": journal.records[seq]}
-        self._client.publish(self.topic("log"), hubmqtt.dumps(payload), 1, False)
-        journal.sent = max(journal.sent, seq)
-
-    def _send_outbox(self) -> None:
-        while True:
-            try:
-                sid, seq = self._outbox.get_nowait()
-            except queue.Empty:
-                return
-            j = self.journals.get(sid)
-            if j is not None and seq > j.sent:
-                self._publish_record(j, seq)
-
-    def _resend(self) -> None:
-        """Everything above the ack again: after a reconnect, a hub restart, a stalled ack."""
-        hub_online = any(s == "online" for s in self.panels.values())
-        every = self._resend_all and hub_online
-        if every:
-            self._resend_all = False
+    def _send(self) -> None:
+        """Send each journal from its ``sent`` mark; rewind it when the ack stalls."""
         now = self.monotonic()
+        hub_online = any(v == "online" for v in self.panels.values())
+        if self._rewind_at is not None and now < self._rewind_at:
+            return  # hold: the acks of what the hub already has are on their way
+        rewind_all = self._rewind_at is not None
+        self._rewind_at = None
         with self._jlock:
             journals = list(self.journals.values())
         for j in journals:
-            if j.complete:
-                continue
-            stalled = hub_online and now - j.progress_at >= j.resend_after
-            if not (every or stalled):
-                continue
-            if stalled:
+            if rewind_all:
+                j.rewind(now)
+            outstanding = j.acked < j.sent
+            if outstanding and hub_online and now - j.progress_at >= j.resend_after:
                 j.resend_after = min(30.0, j.resend_after * 2)
-            j.progress_at = now
-            for seq in range(j.acked + 1, len(j.records)):
-                self._publish_record(j, seq)
+                j.rewind(now)
+            last = len(j.records) - 1
+            if j.sent >= last:
+                continue
+            if not outstanding:
+                j.progress_at = now  # the clock of the stall check starts now
+            for seq in range(j.sent + 1, last + 1):
+                payload = {"session_id": j.session_id, "record": j.records[seq]}
+                self._client.publish(self.topic("log"), hubmqtt.dumps(payload), 1, False)
+            j.sent = last
 
 
 def name_color(name: str) -> str:

@@ -1,0 +1,60 @@
+"""The classroom page in Debian's chromium: tiles, STOP ALL, a robot's collected logs."""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Iterator
+from typing import Any
+
+import pytest
+
+from tests.hub.conftest import HubEnv, free_port
+from tests.hub.test_hub_mqtt import wait_for
+from yolo_robot.web.browser import CHROMIUM, CHROMIUM_ARGS
+
+pytestmark = pytest.mark.browser
+
+
+@pytest.fixture
+def page(hub: HubEnv) -> Iterator[tuple[Any, HubEnv]]:
+    if not CHROMIUM.exists():
+        pytest.skip("Debian's chromium is not installed (apt-get install -y chromium)")
+    sync_api = pytest.importorskip("playwright.sync_api", reason="needs playwright")
+    import uvicorn
+
+    from yolo_robot.hub.app import create_hub_app
+
+    collector = hub.collector()
+    port = free_port()
+    server = uvicorn.Server(
+        uvicorn.Config(create_hub_app(collector), host="127.0.0.1", port=port, log_level="warning")
+    )
+    thread = threading.Thread(target=server.run, daemon=True)
+    thread.start()
+    assert wait_for(lambda: server.started, 10)
+    try:
+        with sync_api.sync_playwright() as pw:
+            browser = pw.chromium.launch(executable_path=str(CHROMIUM), args=CHROMIUM_ARGS)
+            p = browser.new_page()
+            p.goto(f"http://127.0.0.1:{port}/")
+            yield p, hub
+            browser.close()
+    finally:
+        server.should_exit = True
+        thread.join(10)
+
+
+def test_tiles_stop_all_and_logs(page: tuple[Any, HubEnv]) -> None:
+    p, hub = page
+    robots = [hub.robot(f"r{i}", seed=i) for i in (1, 2)]
+    p.wait_for_selector("article[data-robot=r2] .badge.online", timeout=15000)
+    assert p.locator("article.tile").count() == 2
+    assert "2 robot(s): 2 online" in p.locator("#summary").text_content()
+    p.click("#stop-all")
+    p.locator("#message", has_text="stop all: 2 of 2 robot(s) confirmed").wait_for(timeout=10000)
+    assert wait_for(lambda: all(not r.controller.running for r in robots))
+    p.locator("article[data-robot=r1] details summary").click()
+    link = p.locator("article[data-robot=r1] details a").first
+    link.wait_for(timeout=10000)
+    sid = robots[0]._current.session_id if robots[0]._current else "?"
+    assert link.get_attribute("href") == f"/api/robots/r1/logs/{sid}.jsonl"
