@@ -59,7 +59,9 @@ class HubEnv:
         assert c.wait_connected(10), "the collector did not connect"
         return c
 
-    def robot(self, name: str, *, speed: float = 10.0, seed: int = 1) -> RobotAgent:
+    def robot(
+        self, name: str, *, speed: float = 10.0, seed: int = 1, groups: tuple[str, ...] = ()
+    ) -> RobotAgent:
         """A simulated robot (the football scenario, fast time) joined to the hub."""
         login = self.add_robot(name)
         scenario = find_scenario("football")
@@ -71,7 +73,7 @@ class HubEnv:
             seed=seed,
         )
         controller.set_speed(speed)
-        agent = RobotAgent(controller, login)
+        agent = RobotAgent(controller, login, groups=groups)
         self.cleanups.append(controller.shutdown)
         self.cleanups.append(agent.close)
         agent.start()

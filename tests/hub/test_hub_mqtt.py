@@ -101,10 +101,12 @@ def test_logs_are_collected_exactly_as_the_robots_journal_them(hub: HubEnv) -> N
     for r in robots:
         r.controller.stop()
         assert r.controller.wait_ended()
+    collected_files = []
     for r in robots:
         sid = r._current.session_id if r._current else ""
         local = next((hub.data / "robots" / r.name).glob("*.jsonl"))
         collected = hub.data / "logs" / r.name / f"{sid}.jsonl"
+        collected_files.append(collected)
         want = local.read_bytes()
         assert wait_for(lambda c=collected, w=want: c.exists() and c.read_bytes() == w)
         assert wait_for(lambda j=r._current: j is not None and j.complete)
@@ -112,6 +114,12 @@ def test_logs_are_collected_exactly_as_the_robots_journal_them(hub: HubEnv) -> N
     # apart under "duplicates").
     counts = {r["name"]: r["log"]["lines"] for r in collector.robots_list()}
     assert counts == {r.name: len(r.controller.log_records()) for r in robots}
+    # The research tools read collected logs as any other.
+    from yolo_robot.apps.cli import main
+
+    out = hub.data / "export"
+    assert main(["export", "--to", "csv", "--out", str(out), *map(str, collected_files)]) == 0
+    assert len(list(out.glob("*.csv"))) == 2
 
 
 def test_no_line_lost_across_a_hub_crash_and_a_broker_restart(hub: HubEnv) -> None:
@@ -233,3 +241,22 @@ def test_a_restarted_robot_offers_what_the_hub_lacks_of_its_earlier_sessions(
     collected = hub.data / "logs" / "r1" / "a1b2c3d4e5f6.jsonl"
     assert wait_for(lambda: collected.read_text() == "\n".join(lines) + "\n")
     assert wait_for(lambda: agent.journals["a1b2c3d4e5f6"].complete)
+
+
+def test_a_group_stop_reaches_the_group_only(hub: HubEnv) -> None:
+    collector = hub.collector()
+    robots = [
+        hub.robot("r1", groups=("blue",)),
+        hub.robot("r2", groups=("blue", "red")),
+        hub.robot("r3", groups=("red",)),
+    ]
+    assert wait_for(
+        lambda: (
+            [r["groups"] for r in collector.robots_list()] == [["blue"], ["blue", "red"], ["red"]]
+        )
+    )
+    stop = collector.send("stop", group="blue")
+    assert stop.targets == ("r1", "r2")
+    assert collector.wait_results(stop) and sorted(stop.results) == ["r1", "r2"]
+    assert wait_for(lambda: not robots[0].controller.running and not robots[1].controller.running)
+    assert robots[2].controller.running and "r3" not in stop.results
