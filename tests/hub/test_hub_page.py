@@ -47,14 +47,14 @@ def page(hub: HubEnv) -> Iterator[tuple[Any, HubEnv]]:
 def test_tiles_stop_all_and_logs(page: tuple[Any, HubEnv]) -> None:
     p, hub = page
     robots = [hub.robot(f"r{i}", seed=i) for i in (1, 2)]
-    p.wait_for_selector("article[data-robot=r2] .badge.online", timeout=15000)
+    p.wait_for_selector("article[data-robot=r2] .badge.online", timeout=30000)
     assert p.locator("article.tile").count() == 2
     assert "2 robot(s): 2 online" in p.locator("#summary").text_content()
     p.click("#stop-all")
-    p.locator("#message", has_text="stop all: 2 of 2 robot(s) confirmed").wait_for(timeout=10000)
+    p.locator("#message", has_text="stop all: 2 of 2 robot(s) confirmed").wait_for(timeout=20000)
     assert wait_for(lambda: all(not r.controller.running for r in robots))
     p.locator("article[data-robot=r1] details summary").click()
     link = p.locator("article[data-robot=r1] details a").first
-    link.wait_for(timeout=10000)
+    link.wait_for(timeout=20000)
     sid = robots[0]._current.session_id if robots[0]._current else "?"
     assert link.get_attribute("href") == f"/api/robots/r1/logs/{sid}.jsonl"

@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
+    from yolo_robot.apps.options import SessionOptions
     from yolo_robot.body.config import RobotConfig
     from yolo_robot.hub.broker import HubLogin
 
@@ -126,11 +127,11 @@ def cmd_add_robot(args: argparse.Namespace) -> int:
 def cmd_hub(args: argparse.Namespace) -> int:
     import uvicorn
 
-    from yolo_robot.apps.web_cli import bind, panel_security, panel_url
     from yolo_robot.hub.app import create_hub_app
     from yolo_robot.hub.broker import Broker, BrokerSettings, hub_login, parse_url
     from yolo_robot.hub.collector import Collector
     from yolo_robot.hub.mqtt import paho
+    from yolo_robot.web.server import _has_browser, bind, panel_security, panel_url
 
     paho()  # a missing paho is said before anything starts
     data = Path(args.data)
@@ -171,13 +172,10 @@ def cmd_hub(args: argparse.Namespace) -> int:
         )
         config = uvicorn.Config(app, log_level="warning", lifespan="on")
         server = uvicorn.Server(config)
-        if not args.no_browser:
-            from yolo_robot.apps.web_cli import _has_browser
+        if not args.no_browser and _has_browser():
+            import webbrowser
 
-            if _has_browser():
-                import webbrowser
-
-                threading.Timer(0.5, lambda: webbrowser.open(page)).start()
+            threading.Timer(0.5, lambda: webbrowser.open(page)).start()
         signal.signal(signal.SIGTERM, lambda s, f: setattr(server, "should_exit", True))
         with contextlib.suppress(KeyboardInterrupt):
             server.run(sockets=[sock])
@@ -322,7 +320,11 @@ def hub_login_for(args: argparse.Namespace, config: RobotConfig | None) -> HubLo
 
 
 def run_joined(
-    args: argparse.Namespace, login: HubLogin, config: RobotConfig | None, **inject: Any
+    args: argparse.Namespace,
+    options: SessionOptions,
+    login: HubLogin,
+    config: RobotConfig | None,
+    **inject: Any,
 ) -> int:
     """Play on the robot (``config``; None: the simulator), joined to the hub until stopped.
 
@@ -331,7 +333,6 @@ def run_joined(
     """
     import random
 
-    from yolo_robot.apps.research_cli import study_info
     from yolo_robot.body.sim import SimBody, SimWorld
     from yolo_robot.characters import find_character
     from yolo_robot.hub.robot import RobotAgent
@@ -339,7 +340,7 @@ def run_joined(
     from yolo_robot.shapes import load_recognizer
     from yolo_robot.web.controller import PanelController
 
-    character = find_character(args.character)
+    character = find_character(options.character)
     make_body: Any
     if config is None:
         scenario = find_scenario(args.scenario)
@@ -351,18 +352,14 @@ def run_joined(
 
         robot_config = config
         make_body = inject.get("make_body") or (lambda: build_pi_body(robot_config))
-    log_dir = Path(args.log_dir or (Path(args.log).parent if args.log else "logs"))
-    controller = PanelController(
-        character,
-        make_body=make_body,
-        recognizer=load_recognizer(None),
-        rate=args.rate,
-        seed=args.seed,
-        adjustable_time=False,
+    log_dir = Path(options.log_dir or (Path(options.log).parent if options.log else "logs"))
+    spec = replace(
+        options.spec(character, recognizer=load_recognizer(None)),
+        log=None,  # one file per session, in the folder (the robot's journal)
         log_dir=log_dir,
-        study=study_info(args),
-        fsync=getattr(args, "fsync", None),
+        metadata={"hub_robot": login.robot},
     )
+    controller = PanelController(spec=spec, make_body=make_body, adjustable_time=False)
     agent = RobotAgent(
         controller,
         login,
