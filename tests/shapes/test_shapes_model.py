@@ -9,7 +9,7 @@ import pytest
 
 from yolo_robot.errors import YoloError
 from yolo_robot.shapes import ModelError, OriginalRecognizer, Recognizer, load_recognizer, synth
-from yolo_robot.shapes.features import FEATURE_NAMES, path_features
+from yolo_robot.shapes.features import FEATURE_GROUPS, FEATURE_NAMES, named_features, path_features
 from yolo_robot.shapes.forest import Forest
 from yolo_robot.vocab import Shape
 
@@ -22,6 +22,20 @@ def test_default_model_recognises_every_synthetic_shape() -> None:
     for shape in Shape.drawable():
         got = [rec.classify(synth.generate(shape, rng)).shape for _ in range(12)]  # type: ignore[arg-type]
         assert got.count(shape) >= 8, (shape, got)
+
+
+def test_the_feature_vector_is_the_named_groups_in_order() -> None:
+    x, _ = synth.dataset(3, np.random.default_rng(4))
+    for path in x:
+        named = named_features(path)
+        vector = path_features(path)
+        assert named is not None and vector is not None
+        assert tuple(named) == FEATURE_NAMES and len(FEATURE_NAMES) == 56
+        assert vector.tolist() == list(named.values())  # the same floats, bit for bit
+    assert len(FEATURE_GROUPS) == 8
+    # the names the shipped model was trained with are the ones the groups give
+    assert "turn_hist_135_180" in FEATURE_NAMES and "dir_hist_75_90" in FEATURE_NAMES
+    assert FEATURE_NAMES[-1] == "cali_a2_over_rect_circle"
 
 
 def test_original_recogniser_works_untrained() -> None:
