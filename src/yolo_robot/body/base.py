@@ -2,30 +2,48 @@
 
 Every implementation (the Raspberry Pi drivers, the simulated floor, the fake for tests)
 provides these. Devices are built from what is passed in (pins, a device path, a simulated
-world), and nothing touches hardware until ``open()``; the session calls ``advance`` once a
-tick so simulated devices can move their world forward, and ``safe_stop`` on every exit.
+world), and nothing touches hardware until ``open()``; every device has ``open()`` and
+``close()`` (no-ops where there is nothing to claim), a wrapper forwards them to the
+device it wraps, and a :class:`Body` opens its four together (all or none) and is a
+context manager. The session calls ``advance`` once a tick so simulated devices can move
+their world forward, and ``safe_stop`` on every exit.
 """
 
 from __future__ import annotations
 
 import contextlib
+import logging
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
+from types import TracebackType
 
 from yolo_robot.color import OFF, LightState
+from yolo_robot.errors import HardwareError
 from yolo_robot.kinematics import STOP, WheelCommand
 
-__all__ = ["Body", "Lights", "OpticalSensor", "TouchSensor", "Wheels"]
+__all__ = ["Body", "Device", "Lights", "OpticalSensor", "TouchSensor", "Wheels"]
+
+log = logging.getLogger(__name__)
 
 
-class TouchSensor(ABC):
+class Device(ABC):  # noqa: B024 - a device need implement neither: both are optional
+    """What every part of a body can do: claim its hardware, and release it."""
+
+    def open(self) -> None:  # noqa: B027 - optional: most devices claim nothing
+        """Claim pins, files or threads; raise :class:`HardwareError` naming what failed."""
+
+    def close(self) -> None:  # noqa: B027 - optional: most devices claim nothing
+        """Release what ``open`` claimed; safe to call twice, or without ``open``."""
+
+
+class TouchSensor(Device):
     """The capacitive touch sensor: is the child holding the robot?"""
 
     @abstractmethod
     def is_touched(self) -> bool: ...
 
 
-class OpticalSensor(ABC):
+class OpticalSensor(Device):
     """The optical (mouse) sensor under the robot: relative motion in sensor counts."""
 
     @abstractmethod
@@ -38,7 +56,7 @@ class OpticalSensor(ABC):
         return True
 
 
-class Wheels(ABC):
+class Wheels(Device):
     """The three omni wheels, driven by duty cycles and direction pins."""
 
     @abstractmethod
@@ -48,7 +66,7 @@ class Wheels(ABC):
         self.drive(STOP)
 
 
-class Lights(ABC):
+class Lights(Device):
     """The LED jewel: all pixels one colour, at one brightness."""
 
     @abstractmethod
@@ -60,18 +78,46 @@ class Lights(ABC):
 
 @dataclass
 class Body:
-    """The robot: the four devices, opened and closed together."""
+    """The robot: the four devices, opened and closed together.
+
+    ``with body:`` opens it and, however the block ends, stops it and closes it.
+    """
 
     touch: TouchSensor
     optical: OpticalSensor
     wheels: Wheels
     lights: Lights
     name: str = "body"
-    _opened: bool = field(default=False, init=False, repr=False)
+    _opened: list[Device] = field(default_factory=list, init=False, repr=False)
+
+    @property
+    def devices(self) -> tuple[Device, ...]:
+        """The parts in the order they are opened (the optical sensor last: it never
+        fails, the robot runs without shapes until one is plugged in)."""
+        return (self.touch, self.wheels, self.lights, self.optical)
 
     def open(self) -> None:
-        """Acquire the hardware (pins, devices); a no-op for simulated bodies."""
-        self._opened = True
+        """Claim every device; on any failure release what was claimed and say what failed
+        (every device's problem at once)."""
+        if self._opened:
+            return
+        opened: list[Device] = []
+        problems: list[str] = []
+        try:
+            for device in self.devices:
+                try:
+                    device.open()
+                except HardwareError as exc:
+                    problems.append(str(exc))
+                else:
+                    opened.append(device)
+        except BaseException:
+            _close_all(opened)
+            raise
+        if problems:
+            _close_all(opened)
+            raise HardwareError("cannot start the robot's hardware:\n  " + "\n  ".join(problems))
+        self._opened = opened
 
     def advance(self, now: float) -> None:
         """Move simulated devices to session time ``now``; real hardware ignores it."""
@@ -86,6 +132,28 @@ class Body:
                 action()
 
     def close(self) -> None:
-        """Stop, then release the hardware."""
+        """Stop, then release the hardware (each device even if another fails)."""
         self.safe_stop()
-        self._opened = False
+        opened, self._opened = self._opened, []
+        _close_all(opened)
+
+    def __enter__(self) -> Body:
+        self.open()
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        self.close()
+
+
+def _close_all(devices: list[Device]) -> None:
+    """Close in reverse order of opening; a failure is logged, the others still close."""
+    for device in reversed(devices):
+        try:
+            device.close()
+        except Exception:
+            log.exception("error while releasing the robot's hardware")

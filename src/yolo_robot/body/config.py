@@ -189,9 +189,7 @@ _bool = boolean
 
 
 def _pin(v: Any) -> int:
-    return integer(
-        _GPIO_RANGE.start, _GPIO_RANGE.stop - 1, what="a BCM GPIO number"
-    )(v)
+    return integer(_GPIO_RANGE.start, _GPIO_RANGE.stop - 1, what="a BCM GPIO number")(v)
 
 
 def _choice(choices: tuple[str, ...], upper: bool = False) -> Callable[[Any], str]:

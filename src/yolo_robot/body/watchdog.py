@@ -83,6 +83,11 @@ class WatchdogWheels(Wheels):
         finally:
             self._lock.release()
 
+    def open(self) -> None:
+        """Open the wheels it guards, then start watching them."""
+        self.inner.open()
+        self.start()
+
     def start(self) -> None:
         """Start the watchdog thread (a daemon: it never keeps the process alive)."""
         if self._thread is not None:
@@ -101,8 +106,9 @@ class WatchdogWheels(Wheels):
                 log.exception("watchdog could not stop the wheels")
 
     def close(self) -> None:
-        """Stop the thread (the wheels are stopped by the body's own close)."""
+        """Stop the thread, then close the wheels it guards (the body stopped them)."""
         self._quit.set()
         thread, self._thread = self._thread, None
         if thread is not None:
             thread.join(timeout=1.0)
+        self.inner.close()
