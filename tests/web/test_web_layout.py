@@ -399,6 +399,7 @@ def test_the_real_robots_panel_on_a_phone(browser: Any) -> None:
         assert_stop_whole_and_on_top(page)
         assert page.is_hidden("#time-controls") and page.is_hidden("#hint")
         assert page.is_hidden("#clear-trail") and page.is_hidden("#legend")
+        assert page.is_visible("#optical")  # the real sensor's counts, for the maker
         pos = page.evaluate("yolo.robotClientPos()")
         page.touchscreen.tap(pos["x"], pos["y"])
         page.wait_for_selector("#mat-message:not([hidden])")

@@ -161,6 +161,7 @@
     $("study").hidden = Boolean(cfg.replay);
     $("time-controls").hidden = !cfg.adjustable_time;
     $("recognizer-note").hidden = cfg.recognizer;
+    document.body.classList.toggle("real-robot", !cfg.simulated && !cfg.replay);
     $("mat-tools").hidden = false;
     $("clear-trail").hidden = !cfg.simulated;
     $("legend").hidden = !cfg.simulated;
