@@ -158,6 +158,14 @@ def assert_stop_whole_and_on_top(page: Any) -> None:
     assert hit, "something covers STOP"
 
 
+def assert_message_clear_of_the_robot(page: Any) -> None:
+    """The finger is still on the robot: the message (and its button) must not be there."""
+    pos = page.evaluate("yolo.robotClientPos()")
+    m = rect(page, "#mat-message")
+    grab = max(pos["radius"] * 1.3, 30)
+    assert pos["y"] + grab <= m["top"] or pos["y"] - grab >= m["bottom"], (pos, m)
+
+
 def status_is(page: Any, text: str, timeout: float = 5000) -> None:
     page.wait_for_function(
         "t => document.getElementById('status').textContent === t", arg=text, timeout=timeout
@@ -242,6 +250,7 @@ def test_the_panel_works_at_this_size_with_this_hand(person: Hand, sim: SimProce
     person.press_robot()
     page.wait_for_selector("#mat-message:not([hidden])")
     assert "Paused" in (page.text_content("#mat-message-text") or "")
+    assert_message_clear_of_the_robot(page)
     assert page.text_content("#mat-action") == "Resume"
     assert page.text_content("#touched") == "no"
     person.let_go()
@@ -267,6 +276,7 @@ def test_the_panel_works_at_this_size_with_this_hand(person: Hand, sim: SimProce
     assert "Press Start" in (page.text_content("#mat-message-text") or "")
     assert page.text_content("#mat-action") == "Start a new story"
     assert inside(rect(page, "#mat-message"), rect(page, "#mat-box"))
+    assert_message_clear_of_the_robot(page)
     assert inside(rect(page, "#mat-action"), viewport(page))
     assert "press Start" in (page.text_content("#hint") or "")
     person.let_go()

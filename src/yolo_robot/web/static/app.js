@@ -319,6 +319,21 @@
     btn.textContent = action === "start" ? "Start a new story" : action === "resume" ? "Resume" : "";
     $("mat-message").hidden = false;
     matReason = reason;
+    placeMat();
+  }
+  // Never over the robot: the finger that pressed it is still there, and the click that ends
+  // its tap would land on the message's button (a Start or Resume nobody meant).
+  function placeMat() {
+    const m = $("mat-message");
+    if (m.hidden) return;
+    const box = $("mat-box").getBoundingClientRect();
+    const p = yolo.robotClientPos();
+    const ry = p.y - box.top;
+    const h = m.offsetHeight;
+    const gap = Math.max(p.radius * 1.3, 30) + 8;
+    let top = ry - gap - h; // above the finger, where it is seen
+    if (top < 56) top = ry + gap + h <= box.height - 4 ? ry + gap : Math.max(4, top);
+    m.style.top = `${Math.round(top)}px`;
   }
   function hideMat() {
     $("mat-message").hidden = true;
@@ -718,7 +733,7 @@
   researcher.addEventListener("change", applyResearcher);
   applyResearcher();
 
-  window.addEventListener("resize", resize);
+  window.addEventListener("resize", () => { resize(); placeMat(); });
   resize();
   connect();
   requestAnimationFrame(draw);
