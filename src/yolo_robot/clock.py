@@ -11,8 +11,9 @@ from __future__ import annotations
 import threading
 import time
 from abc import ABC, abstractmethod
+from collections.abc import Callable
 
-__all__ = ["AdjustableClock", "Clock", "RealClock", "VirtualClock"]
+__all__ = ["AdjustableClock", "Clock", "ManualTime", "RealClock", "VirtualClock"]
 
 
 class Clock(ABC):
@@ -72,6 +73,38 @@ class RealClock(Clock):
         return max(0.0, self.now() - t) / self.speed
 
 
+class ManualTime:
+    """Wall time that moves only when told to: tests step the panel's clocks with it.
+
+    An :class:`AdjustableClock` built on it waits without a timeout, is woken by
+    :meth:`advance` and is never late, so a test says "one and a half seconds pass" and the
+    loop runs every tick due by then (none skipped), however slow or loaded the machine is.
+    """
+
+    def __init__(self) -> None:
+        self._now = 0.0
+        self._lock = threading.Lock()
+        self._waiters: list[threading.Condition] = []
+
+    def __call__(self) -> float:
+        return self._now
+
+    def attach(self, cond: threading.Condition) -> None:
+        with self._lock:
+            self._waiters.append(cond)
+
+    def advance(self, seconds: float) -> None:
+        """Let ``seconds`` of wall time pass, and wake every clock waiting on it."""
+        if not seconds >= 0:
+            raise ValueError("time only moves forward")
+        with self._lock:
+            self._now += seconds
+            waiters = list(self._waiters)
+        for cond in waiters:
+            with cond:
+                cond.notify_all()
+
+
 class AdjustableClock(Clock):
     """A real clock whose speed can change and which can pause, from any thread.
 
@@ -79,32 +112,39 @@ class AdjustableClock(Clock):
     pause without restarting the story. Session time stays continuous across every change
     (it never jumps), and a paused clock holds the loop in ``wait_until`` without spinning.
     ``interrupt`` lets a waiting loop go at once, so a STOP is seen even while paused.
+    ``wall`` replaces the wall clock (tests: a :class:`ManualTime` they step).
     """
 
     name = "real"
 
-    def __init__(self, speed: float = 1.0, *, paused: bool = False) -> None:
+    def __init__(
+        self, speed: float = 1.0, *, paused: bool = False, wall: ManualTime | None = None
+    ) -> None:
         _check_speed(speed)
         self._cond = threading.Condition()
+        self._manual = wall
+        self._wall: Callable[[], float] = time.monotonic if wall is None else wall
+        if wall is not None:
+            wall.attach(self._cond)
         self._speed = float(speed)
         self._paused = paused
         self._base_t = 0.0
-        self._base_wall = time.monotonic()
+        self._base_wall = self._wall()
         self._interrupted = False
 
     def _now(self) -> float:
         if self._paused:
             return self._base_t
-        return self._base_t + (time.monotonic() - self._base_wall) * self._speed
+        return self._base_t + (self._wall() - self._base_wall) * self._speed
 
     def _rebase(self) -> None:
         self._base_t = self._now()
-        self._base_wall = time.monotonic()
+        self._base_wall = self._wall()
 
     def start(self) -> None:
         with self._cond:
             self._base_t = 0.0
-            self._base_wall = time.monotonic()
+            self._base_wall = self._wall()
             self._cond.notify_all()
 
     def now(self) -> float:
@@ -152,9 +192,10 @@ class AdjustableClock(Clock):
                     return 0.0
                 now = self._now()
                 if now >= t:
-                    return (now - t) / self._speed
-                if self._paused:
-                    self._cond.wait()
+                    # stepped time is never late: the loop runs every tick that is due
+                    return 0.0 if self._manual is not None else (now - t) / self._speed
+                if self._paused or self._manual is not None:
+                    self._cond.wait()  # woken by resume, interrupt or ManualTime.advance
                 else:
                     self._cond.wait((t - now) / self._speed)
 

@@ -159,5 +159,14 @@ class LightState:
     def is_off(self) -> bool:
         return self.brightness <= 0.0 or self.color == BLACK
 
+    def as_json(self) -> dict[str, str | float]:
+        """Colour, brightness and the emitted light as the web panel and replays show them."""
+        emitted = "#" + "".join(f"{min(255, max(0, round(c * 255))):02x}" for c in self.emitted())
+        return {
+            "color": self.color.hex(),
+            "brightness": round(self.brightness, 1),
+            "emitted": emitted,
+        }
+
 
 OFF = LightState(BLACK, 0.0)

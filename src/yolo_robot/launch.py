@@ -32,6 +32,7 @@ import importlib
 import os
 import random
 import sys
+import threading
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -58,6 +59,7 @@ __all__ = [
     "EnvSettings",
     "Interaction",
     "SessionSpec",
+    "SessionThread",
     "Simulation",
     "build_session",
     "env_settings",
@@ -372,6 +374,59 @@ def interact(
         + (f"; log in {log_path}" if log_path else "")
     )
     return Interaction(result, session, world)
+
+
+class SessionThread:
+    """One session run in a daemon thread: start it, stop it from any thread, wait for it.
+
+    ``on_end(reason)`` is called in that thread once the session has ended (its body is
+    safe by then), with the session's end reason, or ``"error: …"`` if ``run`` raised.
+    ``stop`` never waits: it asks the loop to end at its next tick and lets a clock that
+    is holding the loop (a paused panel) go at once.
+    """
+
+    def __init__(
+        self,
+        session: Session,
+        *,
+        on_end: Callable[[str], None] | None = None,
+        name: str = "yolo-session",
+    ) -> None:
+        self.session = session
+        self.on_end = on_end
+        #: Why the session ended (None while it runs).
+        self.reason: str | None = None
+        self._thread = threading.Thread(target=self._run, name=name, daemon=True)
+
+    def _run(self) -> None:
+        reason = "error"
+        try:
+            reason = self.session.run().reason
+        except Exception as exc:  # noqa: BLE001 - reported to on_end; the body is already safe
+            reason = f"error: {type(exc).__name__}: {exc}"
+        self.reason = reason
+        if self.on_end is not None:
+            self.on_end(reason)
+
+    def start(self) -> None:
+        self._thread.start()
+
+    def stop(self, reason: str = "stop") -> None:
+        """End the session at its next tick (thread-safe, never waits)."""
+        self.session.request_stop(reason)
+        interrupt = getattr(self.session.clock, "interrupt", None)
+        if callable(interrupt):
+            interrupt()
+
+    def join(self, timeout: float | None = None) -> bool:
+        """Wait for the thread (at most ``timeout`` s); True if it has ended."""
+        if self._thread.ident is not None:
+            self._thread.join(timeout)
+        return not self._thread.is_alive()
+
+    @property
+    def alive(self) -> bool:
+        return self._thread.is_alive()
 
 
 def _world_of(session: Session) -> SimWorld | None:

@@ -94,3 +94,21 @@ def test_metadata_and_listeners_reach_the_session() -> None:
     assert session.log.records[0]["app"] == "test"
     assert seen[0] == "session_start" and seen[-1] == "session_end"
     assert ticks[:3] == pytest.approx([0.0, 0.02, 0.04])
+
+
+def test_a_session_thread_runs_stops_and_says_why_it_ended() -> None:
+    from yolo_robot.clock import AdjustableClock, ManualTime
+    from yolo_robot.launch import SessionThread
+
+    wall = ManualTime()
+    clock = AdjustableClock(paused=True, wall=wall)
+    session = build_session(SessionSpec(find_character("mickey"), clock=clock, body=FakeBody()))
+    ended: list[str] = []
+    thread = SessionThread(session, on_end=ended.append)
+    thread.start()
+    assert thread.alive and thread.reason is None
+    thread.stop("panel_stop")  # lets the paused clock go at once
+    assert thread.join(10.0)
+    assert thread.reason == ended[0] == "panel_stop"
+    assert session.log.records[-1]["type"] == "session_end"
+    assert session.body.wheels.command.is_stopped  # type: ignore[attr-defined]

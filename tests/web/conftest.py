@@ -13,6 +13,7 @@ pytest.importorskip("uvicorn")
 from starlette.testclient import TestClient
 
 from tests.web.web_support import BASE, SimProcess
+from yolo_robot.clock import ManualTime
 from yolo_robot.web.app import create_app
 from yolo_robot.web.browser import CHROMIUM, CHROMIUM_ARGS
 from yolo_robot.web.controller import PanelController
@@ -24,6 +25,27 @@ def controller() -> Iterator[PanelController]:
     c.start()
     yield c
     c.shutdown()
+
+
+@pytest.fixture
+def wall() -> ManualTime:
+    """The wall time of a stepped panel: nothing happens in its session until a test
+    advances it (``wall.advance(1.5)``: the loop runs the ticks due by then)."""
+    return ManualTime()
+
+
+@pytest.fixture
+def stepped(wall: ManualTime) -> Iterator[PanelController]:
+    c = PanelController("exuberant", seed=7, wall=wall)
+    c.start()
+    yield c
+    c.shutdown()
+
+
+@pytest.fixture
+def stepped_client(stepped: PanelController) -> Iterator[TestClient]:
+    with TestClient(create_app(stepped), base_url=BASE) as tc:
+        yield tc
 
 
 @pytest.fixture

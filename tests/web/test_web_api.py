@@ -13,6 +13,7 @@ from starlette.testclient import TestClient
 from starlette.websockets import WebSocketDisconnect
 
 from tests.web.web_support import BASE, WS_URL, LiveServer
+from yolo_robot.clock import ManualTime
 from yolo_robot.shapes.base import Point, Recognition
 from yolo_robot.vocab import Shape
 from yolo_robot.web.app import create_app
@@ -51,12 +52,26 @@ class WS:
                 return msg
         raise AssertionError(f"no reply to {request}")
 
-    def until(self, cond: Callable[[dict[str, Any]], bool], seconds: float = 5.0) -> dict[str, Any]:
+    def until(
+        self,
+        cond: Callable[[dict[str, Any]], bool],
+        seconds: float = 5.0,
+        *,
+        wall: ManualTime | None = None,
+        step: float = 0.02,
+    ) -> dict[str, Any]:
+        """The first state frame that meets ``cond``. With ``wall`` (a stepped panel), each
+        frame lets ``step`` seconds of wall time pass, and ``seconds`` is that time, not
+        the machine's: the session moves only as the test says."""
         deadline = time.monotonic() + seconds
-        while time.monotonic() < deadline:
+        waited = 0.0
+        while (waited <= seconds) if wall is not None else (time.monotonic() < deadline):
             msg = self.next()
             if msg["type"] == "state" and cond(msg):
                 return msg
+            if wall is not None:
+                wall.advance(step)
+                waited += step
         raise AssertionError(f"condition not met in {seconds} s; last state {self.state}")
 
 
@@ -163,17 +178,23 @@ def test_a_page_that_goes_away_while_holding_lets_go(
         assert any(e["type"] == "touch_end" for e in ws.events)
 
 
-def test_a_long_touch_gets_hello_then_a_response(client: TestClient) -> None:
-    with connect(client) as ws:
+def test_a_long_touch_gets_hello_then_a_response(
+    stepped_client: TestClient, wall: ManualTime
+) -> None:
+    with connect(stepped_client) as ws:
         ws.send(type="speed", value=10)
         ws.send(type="hold")
-        ws.until(lambda s: s["held"])
-        time.sleep(0.15)  # 1.5 s of session time: longer than the minimum touch
+        held = ws.until(lambda s: s["held"], wall=wall)
+        wall.advance(0.15)  # 1.5 s of session time: longer than the minimum touch
+        s = ws.until(lambda s: s["t"] >= held["t"] + 1.5, wall=wall, step=0.0)
         ws.send(type="release")
-        ws.until(lambda s: s["behavior"] is not None and s["behavior"]["role"] == "hello")
-        s = ws.until(lambda s: s["behavior"] is not None and s["behavior"]["role"] == "social", 5.0)
+        hello = ws.until(lambda s: (s["behavior"] or {}).get("role") == "hello", wall=wall)
+        s = ws.until(lambda s: (s["behavior"] or {}).get("role") == "social", 60.0, wall=wall)
         assert s["phase"] == "rising_action"
         assert s["time_left"] < 9 * 60
+        touch = [e for e in ws.events if e["type"] in ("touch_start", "touch_end")]
+        assert touch[-1]["type"] == "touch_end" and touch[-1]["duration"] >= 1.5
+        assert hello["behavior"]["info"]["trigger"] == "first_touch"
 
 
 BAD_MESSAGES: list[tuple[str, str]] = [
@@ -286,19 +307,23 @@ def test_wizard_of_oz_play_starts_the_behaviour_now(client: TestClient) -> None:
         ws.until(lambda s: any(w != 0 for w in s["wheels"]))
 
 
-def test_pause_freezes_session_time_and_speed_changes_it(client: TestClient) -> None:
-    with connect(client) as ws:
+def test_pause_freezes_session_time_and_speed_changes_it(
+    stepped_client: TestClient, stepped: PanelController, wall: ManualTime
+) -> None:
+    with connect(stepped_client) as ws:
+        ws.until(lambda s: s["t"] >= 0.5, wall=wall)
         ws.send(type="pause", paused=True)
         assert ws.reply("pause")["type"] == "ok"
         frozen = ws.until(lambda s: s["paused"])["t"]
-        time.sleep(0.2)
-        assert ws.until(lambda s: True)["t"] == pytest.approx(frozen, abs=0.05)
+        wall.advance(30.0)  # half a minute paused: the story does not move
+        assert ws.until(lambda s: True)["t"] == frozen
         ws.send(type="speed", value=10)
         ws.send(type="pause", paused=False)
         s = ws.until(lambda s: not s["paused"] and s["speed"] == 10)
-        t0, w0 = s["t"], time.monotonic()
-        s = ws.until(lambda s: s["t"] > t0 + 2.0)
-        assert s["t"] - t0 == pytest.approx(10 * (time.monotonic() - w0), rel=0.3)
+        t0 = s["t"]
+        wall.advance(0.2)  # 2 s of session time at 10x
+        s = ws.until(lambda s: s["t"] >= t0 + 2.0 - 0.02 - 1e-9, wall=wall, step=0.0)
+        assert s["t"] - t0 == pytest.approx(2.0, abs=0.02 + 1e-9)  # to the tick
 
 
 def test_stop_ends_the_session_and_stops_the_wheels(
@@ -426,10 +451,15 @@ def test_token_is_required_on_http_and_websocket(controller: PanelController) ->
 
 
 def test_a_client_that_never_reads_does_not_stall_the_loop() -> None:
-    """A real server and a socket that never reads: the loop keeps its rate."""
+    """A real server and a socket that never reads: the loop runs every tick that is due.
+
+    The panel's wall time is stepped: 1.5 s pass, so exactly the ticks due by then must
+    run while the client's socket is full (the loop never waits for the page).
+    """
     from websockets.sync.client import connect as ws_connect
 
-    controller = PanelController("exuberant", seed=5)
+    wall = ManualTime()
+    controller = PanelController("exuberant", seed=5, wall=wall)
     server = LiveServer(controller)
     controller.start()
     try:
@@ -440,13 +470,28 @@ def test_a_client_that_never_reads_does_not_stall_the_loop() -> None:
             stuck.send('{"type": "hold"}')
             live = controller._live
             assert live is not None
-            t0, n0 = time.monotonic(), live.session.ticks
-            time.sleep(1.5)
-            rate = (live.session.ticks - n0) / (time.monotonic() - t0)
+            for _ in range(100):  # the hold reaches the loop at its next tick
+                wall.advance(0.02)
+                if _wait_for(lambda: controller.snapshot()["held"], 0.2):
+                    break
+            t0 = live.session.now
+            wall.advance(1.5)
+            due = t0 + 1.5
+            assert _wait_for(lambda: live.session.now >= due - 1e-9, 30.0)
+            assert live.session.now == pytest.approx(due, abs=1e-9)  # every tick ran
             assert controller.snapshot()["held"]
-        assert rate >= 0.9 * controller.rate
     finally:
         server.close()
+
+
+def _wait_for(cond: Callable[[], bool], seconds: float) -> bool:
+    """Wait (bounded) for the session thread to get somewhere; it is not a timing check."""
+    deadline = time.monotonic() + seconds
+    while not cond():
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(0.005)
+    return True
 
 
 def test_the_same_app_drives_any_body_and_stop_stops_its_wheels() -> None:

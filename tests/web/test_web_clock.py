@@ -1,65 +1,79 @@
-"""AdjustableClock: the panel's speed and pause must never make session time jump."""
+"""AdjustableClock: the panel's speed and pause must never make session time jump.
+
+The wall time is a ManualTime the tests step, so every figure is exact and no test
+depends on how fast or loaded the machine is.
+"""
 
 from __future__ import annotations
 
 import threading
-import time
 
 import pytest
 
-from yolo_robot.clock import AdjustableClock
+from yolo_robot.clock import AdjustableClock, ManualTime
+
+
+def stepped(speed: float = 1.0, *, paused: bool = False) -> tuple[AdjustableClock, ManualTime]:
+    wall = ManualTime()
+    clock = AdjustableClock(speed, paused=paused, wall=wall)
+    clock.start()
+    return clock, wall
 
 
 def test_speed_change_keeps_time_continuous() -> None:
-    clock = AdjustableClock(1.0)
-    clock.start()
-    time.sleep(0.05)
+    clock, wall = stepped(1.0)
+    wall.advance(0.05)
     before = clock.now()
     clock.set_speed(10.0)
-    after = clock.now()
-    assert after == pytest.approx(before, abs=0.01)
-    time.sleep(0.05)
-    assert clock.now() - after == pytest.approx(0.5, abs=0.15)
+    assert clock.now() == before == pytest.approx(0.05)
+    wall.advance(0.05)
+    assert clock.now() - before == pytest.approx(0.5)
 
 
 def test_pause_freezes_time_and_resume_continues() -> None:
-    clock = AdjustableClock(2.0)
-    clock.start()
-    time.sleep(0.02)
+    clock, wall = stepped(2.0)
+    wall.advance(0.02)
     clock.pause()
     frozen = clock.now()
-    time.sleep(0.05)
-    assert clock.now() == frozen
+    wall.advance(5.0)
+    assert clock.now() == frozen == pytest.approx(0.04)
     assert clock.paused
     clock.resume()
-    time.sleep(0.02)
-    assert clock.now() > frozen
+    wall.advance(0.02)
+    assert clock.now() == pytest.approx(frozen + 0.04)
 
 
-def test_wait_until_blocks_while_paused_and_interrupt_releases_it() -> None:
-    clock = AdjustableClock(paused=True)
-    clock.start()
+def _waiter(clock: AdjustableClock, t: float) -> tuple[threading.Thread, threading.Event]:
     done = threading.Event()
 
     def wait() -> None:
-        clock.wait_until(0.01)
+        clock.wait_until(t)
         done.set()
 
-    t = threading.Thread(target=wait)
-    t.start()
-    assert not done.wait(0.1), "a paused clock must hold the loop"
+    thread = threading.Thread(target=wait)
+    thread.start()
+    return thread, done
+
+
+def test_wait_until_blocks_while_paused_and_interrupt_releases_it() -> None:
+    clock, wall = stepped(paused=True)
+    thread, done = _waiter(clock, 0.01)
+    wall.advance(10.0)
+    assert not done.wait(0.05), "a paused clock must hold the loop"
     clock.interrupt()
-    assert done.wait(1.0), "interrupt must let the waiting loop go"
-    t.join()
+    assert done.wait(5.0), "interrupt must let the waiting loop go"
+    thread.join()
 
 
-def test_wait_until_honours_speed() -> None:
-    clock = AdjustableClock(10.0)
-    clock.start()
-    t0 = time.monotonic()
-    late = clock.wait_until(1.0)
-    assert time.monotonic() - t0 == pytest.approx(0.1, abs=0.05)
-    assert 0 <= late < 0.05
+def test_wait_until_returns_when_the_wall_time_is_due_at_the_speed() -> None:
+    clock, wall = stepped(10.0)
+    thread, done = _waiter(clock, 1.0)
+    wall.advance(0.099)  # 0.99 s of session time: not yet
+    assert not done.wait(0.05)
+    wall.advance(0.001)
+    assert done.wait(5.0)
+    thread.join()
+    assert clock.wait_until(1.0) == 0.0  # on time: not late
 
 
 @pytest.mark.parametrize("bad", [0, -1, float("inf"), float("nan")])
@@ -68,3 +82,8 @@ def test_rejects_absurd_speeds(bad: float) -> None:
         AdjustableClock(bad)
     with pytest.raises(ValueError):
         AdjustableClock().set_speed(bad)
+
+
+def test_manual_time_only_moves_forward() -> None:
+    with pytest.raises(ValueError):
+        ManualTime().advance(-1.0)

@@ -146,9 +146,7 @@ def test_the_server_streams_the_replay(recorded: tuple[Path, list[tuple[float, A
                     seen_types.update(e["type"] for e in msg["events"])
                     # Roles from the streamed events, not the sampled state: at 200x a
                     # busy machine may sample past a whole behaviour between two frames.
-                    roles.update(
-                        e["role"] for e in msg["events"] if e["type"] == "behavior_start"
-                    )
+                    roles.update(e["role"] for e in msg["events"] if e["type"] == "behavior_start")
                     if msg["status"] == "ended":
                         break
                 assert msg["status"] == "ended" and msg["end_reason"] == "replay_end"

@@ -211,11 +211,7 @@ class ReplayFeed:
         return {
             "t": round(t, 4),
             "held": touch is not None and touch["type"] == EventType.TOUCH_START,
-            "light": {
-                "color": light.color.hex(),
-                "brightness": round(light.brightness, 1),
-                "emitted": _hex(light.emitted()),
-            },
+            "light": light.as_json(),
             "phase": str(phase.get("phase")) if phase else "none",
             "story_time": round(story_time, 3),
             "behavior": behavior,
@@ -224,7 +220,3 @@ class ReplayFeed:
             else {"shape": shape.get("shape"), "confidence": shape.get("confidence")},
             "ended": ended or t >= self.end_time,
         }
-
-
-def _hex(rgb: tuple[float, float, float]) -> str:
-    return "#" + "".join(f"{min(255, max(0, round(c * 255))):02x}" for c in rgb)

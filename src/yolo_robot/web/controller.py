@@ -28,15 +28,16 @@ from yolo_robot.body.base import Body
 from yolo_robot.body.sim import COUNTS_PER_METRE, ROBOT_DIAMETER, SimBody, SimWorld
 from yolo_robot.characters import Character, find_character, list_characters
 from yolo_robot.characters.loader import load_character_text
-from yolo_robot.clock import AdjustableClock, Clock, RealClock
+from yolo_robot.clock import AdjustableClock, Clock, ManualTime, RealClock
 from yolo_robot.errors import CharacterError, PanelError
 from yolo_robot.events import EventType
-from yolo_robot.launch import SessionSpec, build_session
+from yolo_robot.launch import SessionSpec, SessionThread, build_session
 from yolo_robot.log import format_event
 from yolo_robot.planner import Decision
 from yolo_robot.session import DEFAULT_RATE, Session
 from yolo_robot.shapes.base import Recognizer
 from yolo_robot.vocab import Phase, Shape
+from yolo_robot.web.snapshot import Snapshot, live_snapshot, seconds_or_none
 
 if TYPE_CHECKING:
     from yolo_robot.research.study import StudyInfo
@@ -89,10 +90,6 @@ def behavior_catalogue(character: Character) -> dict[str, Behavior]:
     return out
 
 
-def _hex(rgb: tuple[float, float, float]) -> str:
-    return "#" + "".join(f"{min(255, max(0, round(c * 255))):02x}" for c in rgb)
-
-
 def _safe_label(name: str) -> str:
     """A file name from the page reduced to something harmless to display."""
     cleaned = re.sub(r"[^A-Za-z0-9._ -]", "", name)[:80].strip()
@@ -106,7 +103,7 @@ class _Live:
     session: Session
     clock: Clock
     world: SimWorld | None
-    thread: threading.Thread
+    thread: SessionThread
     generation: int
 
 
@@ -126,10 +123,14 @@ class PanelController:
         study: StudyInfo | None = None,
         fsync: bool | None = None,
         spec: SessionSpec | None = None,
+        wall: ManualTime | None = None,
     ) -> None:
         """``spec``, when given, is what every session is made of (its character, seed,
         rate, recogniser, log folder, study metadata), instead of the other arguments;
-        the body comes from ``make_body`` (None: the simulator) and the clock from here."""
+        the body comes from ``make_body`` (None: the simulator) and the clock from here.
+        ``wall`` (tests) is the wall time of the adjustable clock: a :class:`ManualTime`
+        the test steps, so a panel test runs in exact session time, without sleeping."""
+        self.wall = wall
         if spec is None:
             spec = SessionSpec(
                 find_character(character) if isinstance(character, str) else character,
@@ -227,7 +228,7 @@ class PanelController:
         world = body.world if isinstance(body, SimBody) else None
         clock: Clock
         if self.adjustable_time:
-            clock = AdjustableClock(self._speed, paused=self._paused)
+            clock = AdjustableClock(self._speed, paused=self._paused, wall=self.wall)
         else:
             clock = RealClock()
         session = build_session(
@@ -244,9 +245,7 @@ class PanelController:
         self._events.clear()
         self._last_shape = None
         self._held = False
-        thread = threading.Thread(
-            target=self._run, args=(session,), name="yolo-session", daemon=True
-        )
+        thread = SessionThread(session, on_end=lambda reason: self._ended(session, reason))
         live = _Live(session, clock, world, thread, self._generation)
         with self._stop_lock:
             # Checked and handed over in one step with stop()'s bump-and-read: either the
@@ -260,12 +259,8 @@ class PanelController:
         self._publish(session, live)
         thread.start()
 
-    def _run(self, session: Session) -> None:
-        reason = "error"
-        try:
-            reason = session.run().reason
-        except Exception as exc:  # noqa: BLE001 - shown in the page; the body is already safe
-            reason = f"error: {type(exc).__name__}: {exc}"
+    def _ended(self, session: Session, reason: str) -> None:
+        """In the session thread, after the session ended: the page shows why."""
         with self._lock:
             live = self._live
             if live is not None and live.session is session:
@@ -289,10 +284,8 @@ class PanelController:
 
     @staticmethod
     def _end(live: _Live, reason: str, *, wait: bool) -> None:
-        live.session.request_stop(reason)
-        if isinstance(live.clock, AdjustableClock):
-            live.clock.interrupt()
-        if wait and live.thread.is_alive():
+        live.thread.stop(reason)
+        if wait:
             live.thread.join(timeout=5.0)
 
     def shutdown(self) -> None:
@@ -305,15 +298,14 @@ class PanelController:
     @property
     def running(self) -> bool:
         live = self._live
-        return live is not None and live.thread.is_alive()
+        return live is not None and live.thread.alive
 
     def wait_ended(self, timeout: float = 5.0) -> bool:
         """Wait for the session thread to finish (tests, shutdown)."""
         live = self._live
         if live is None:
             return True
-        live.thread.join(timeout)
-        return not live.thread.is_alive()
+        return live.thread.join(timeout)
 
     # -- characters -----------------------------------------------------------------------
     def character_names(self) -> list[str]:
@@ -371,7 +363,7 @@ class PanelController:
     # -- the child's hand (simulated body) ---------------------------------------------------
     def _world(self) -> tuple[Session, SimWorld]:
         live = self._live
-        if live is None or not live.thread.is_alive():
+        if live is None or not live.thread.alive:
             raise PanelError("no session is running: press Start")
         if live.world is None:
             raise PanelError("this is a real robot: touch the robot itself, not the page")
@@ -430,7 +422,7 @@ class PanelController:
         if behavior is None:
             raise PanelError(f"the character has no behaviour {behavior_id!r}")
         live = self._live
-        if live is None or not live.thread.is_alive():
+        if live is None or not live.thread.alive:
             raise PanelError("no session is running: press Start")
         session = live.session
         session.call_soon(lambda: session.planner.play(session.now, behavior))
@@ -444,7 +436,7 @@ class PanelController:
             "character_source": self.character.source,
             "characters": list_characters(),
             "behaviours": [
-                {"id": k, "name": b.name, "seconds": _seconds(b.total_duration)}
+                {"id": k, "name": b.name, "seconds": seconds_or_none(b.total_duration)}
                 for k, b in self._catalogue.items()
             ],
             "simulated": self.simulated,
@@ -546,24 +538,12 @@ class PanelController:
         }
 
     def _publish_idle(self) -> None:
+        idle = Snapshot(
+            robot=(0.0, 0.0) if self.simulated else None,
+            time_left=self.character.creativity.total_seconds,
+        )
         self._snap_seq += 1
-        self._snapshot = {
-            "seq": self._snap_seq,
-            **self._status_fields(),
-            "t": 0.0,
-            "ticks": 0,
-            "held": False,
-            "light": {"color": "#000000", "brightness": 0.0, "emitted": "#000000"},
-            "robot": {"x": 0.0, "y": 0.0} if self.simulated else None,
-            "trail_len": 0,
-            "wheels": [0.0, 0.0, 0.0],
-            "sensors": {"touched": False, "motion": [0, 0]},
-            "phase": Phase.NONE.value,
-            "story_time": 0.0,
-            "time_left": self.character.creativity.total_seconds,
-            "behavior": None,
-            "shape": None,
-        }
+        self._snapshot = {"seq": self._snap_seq, **self._status_fields(), **idle.to_json()}
 
     def _wake(self) -> None:
         for waker in list(self.wakers):
@@ -572,60 +552,11 @@ class PanelController:
 
     def _publish(self, session: Session, live: _Live, *, stopped: bool = False) -> None:
         """Build and publish the snapshot; ``stopped``: the body has been safely stopped."""
-        planner = session.planner
-        now = session.now
-        light = planner.light
-        run = planner.current
-        story = planner.story_time(now)
-        total = self.character.creativity.total_seconds
-        world = live.world
-        shape: dict[str, Any] | None = None
-        if planner.shape is not Shape.NONE:
-            shape = {"shape": planner.shape.value, "confidence": None}
-            if self._last_shape is not None and self._last_shape["shape"] == planner.shape.value:
-                shape = dict(self._last_shape)
+        view = live_snapshot(session, live.world, self._last_shape, stopped=stopped)
         self._snap_seq += 1
-        self._snapshot = {
-            "seq": self._snap_seq,
-            **self._status_fields(),
-            "t": round(now, 4),
-            "ticks": session.ticks,
-            "held": planner.held,
-            "light": {
-                "color": light.color.hex(),
-                "brightness": round(light.brightness, 1),
-                "emitted": _hex(light.emitted()),
-            },
-            "robot": None if world is None else {"x": round(world.x, 4), "y": round(world.y, 4)},
-            "trail_len": 0 if world is None else len(world.trail),
-            "wheels": [0.0, 0.0, 0.0]
-            if stopped
-            else [round(d, 3) for d in session.wheels.signed()],
-            "sensors": {
-                "touched": session.sensors.touched,
-                "motion": list(session.sensors.motion),
-            },
-            "phase": planner.phase.value,
-            "story_time": round(story, 3),
-            "time_left": round(max(0.0, total - story), 3),
-            "behavior": None
-            if run is None
-            else {
-                "id": run.id,
-                "name": run.behavior.name,
-                "role": run.role.value,
-                "elapsed": round(run.elapsed(now), 3),
-                "seconds": _seconds(run.behavior.total_duration),
-                "info": dict(run.info),
-            },
-            "shape": shape,
-        }
+        self._snapshot = {"seq": self._snap_seq, **self._status_fields(), **view.to_json()}
+        planner, run = session.planner, session.planner.current
         key = (planner.held, run.id if run is not None else 0, self._status)
         if key != self._wake_key:
             self._wake_key = key
             self._wake()
-
-
-def _seconds(value: float) -> float | None:
-    """A duration for JSON: ``None`` for forever."""
-    return round(value, 3) if math.isfinite(value) else None

@@ -35,6 +35,7 @@ def _text(v: Any) -> str:
         raise Invalid(f"is larger than {MAX_UPLOAD_BYTES // 1024} KiB")
     return _upload_text(v)
 
+
 _raw_code = text(40)
 
 

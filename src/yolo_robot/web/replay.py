@@ -17,6 +17,7 @@ from yolo_robot.characters import Character, find_character, list_characters
 from yolo_robot.log import format_event
 from yolo_robot.research.replay import ReplayFeed
 from yolo_robot.web.controller import PanelController, PanelError
+from yolo_robot.web.snapshot import Snapshot
 
 __all__ = ["ReplayController"]
 
@@ -91,20 +92,23 @@ class ReplayController(PanelController):
                 self._events.append((self._event_seq, {**r, "text": format_event(r)}))
                 self._shown += 1
             view = self.feed.state_at(t)
-            total = self.character.creativity.total_seconds
             behavior = view["behavior"]
+            shown = Snapshot(
+                held=view["held"],
+                touched=view["held"],
+                phase=view["phase"],
+                story_time=view["story_time"],
+                time_left=self.character.creativity.total_seconds - view["story_time"],
+                behavior=behavior,
+                shape=view["shape"],
+            ).to_json()
             self._snap_seq += 1
             self._snapshot = {
                 "seq": self._snap_seq,
                 **self._status_fields(),
                 "character": str(self.feed.header.get("character") or self.character.name),
                 "speed": self.replay_speed,
-                "ticks": 0,
-                "robot": None,
-                "trail_len": 0,
-                "wheels": [0.0, 0.0, 0.0],
-                "sensors": {"touched": view["held"], "motion": [0, 0]},
-                "time_left": round(max(0.0, total - view["story_time"]), 3),
+                **shown,
                 "replay": True,
                 **{k: v for k, v in view.items() if k != "ended"},
             }

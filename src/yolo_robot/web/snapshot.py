@@ -1,0 +1,120 @@
+"""The page's view of a session at one moment, built by one pure function.
+
+A :class:`Snapshot` holds every field of the panel's state frame except the controller's
+own status (running / ended, speed, generation…); :meth:`Snapshot.to_json` is the only
+place those fields are spelled, and :func:`live_snapshot` the only place that reads a
+running session for them. The idle panel, the live session and a replayed log all make a
+``Snapshot``, so the page sees the same fields whatever it watches.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+from yolo_robot.color import OFF, LightState
+from yolo_robot.vocab import Phase, Shape
+
+if TYPE_CHECKING:
+    from yolo_robot.body.sim import SimWorld
+    from yolo_robot.session import Session
+
+__all__ = ["Snapshot", "live_snapshot", "seconds_or_none"]
+
+
+def seconds_or_none(value: float) -> float | None:
+    """A duration for JSON: ``None`` for forever."""
+    return round(value, 3) if math.isfinite(value) else None
+
+
+@dataclass(frozen=True)
+class Snapshot:
+    """What the page shows: session time, touch, lights, robot, wheels, story, behaviour."""
+
+    t: float = 0.0
+    ticks: int = 0
+    held: bool = False
+    light: LightState = OFF
+    #: Where the simulated robot is (metres); None for a real robot or a replay.
+    robot: tuple[float, float] | None = None
+    trail_len: int = 0
+    wheels: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    touched: bool = False
+    motion: tuple[int, int] = (0, 0)
+    phase: str = Phase.NONE.value
+    story_time: float = 0.0
+    time_left: float = 0.0
+    behavior: dict[str, Any] | None = None
+    shape: dict[str, Any] | None = None
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    def to_json(self) -> dict[str, Any]:
+        """The fields of the page's state frame (rounded as the page shows them)."""
+        return {
+            "t": round(self.t, 4),
+            "ticks": self.ticks,
+            "held": self.held,
+            "light": self.light.as_json(),
+            "robot": None
+            if self.robot is None
+            else {"x": round(self.robot[0], 4), "y": round(self.robot[1], 4)},
+            "trail_len": self.trail_len,
+            "wheels": [round(d, 3) for d in self.wheels],
+            "sensors": {"touched": self.touched, "motion": list(self.motion)},
+            "phase": self.phase,
+            "story_time": round(self.story_time, 3),
+            "time_left": round(max(0.0, self.time_left), 3),
+            "behavior": self.behavior,
+            "shape": self.shape,
+            **self.extra,
+        }
+
+
+def live_snapshot(
+    session: Session,
+    world: SimWorld | None,
+    last_shape: dict[str, Any] | None,
+    *,
+    stopped: bool = False,
+) -> Snapshot:
+    """What a running session shows now; ``stopped``: its body has been safely stopped.
+
+    ``last_shape`` is the latest ``shape`` event (it carries the confidence the planner
+    does not keep).
+    """
+    planner = session.planner
+    now = session.now
+    run = planner.current
+    story = planner.story_time(now)
+    shape: dict[str, Any] | None = None
+    if planner.shape is not Shape.NONE:
+        shape = {"shape": planner.shape.value, "confidence": None}
+        if last_shape is not None and last_shape["shape"] == planner.shape.value:
+            shape = dict(last_shape)
+    wheels = session.wheels.signed()
+    return Snapshot(
+        t=now,
+        ticks=session.ticks,
+        held=planner.held,
+        light=planner.light,
+        robot=None if world is None else (world.x, world.y),
+        trail_len=0 if world is None else len(world.trail),
+        wheels=(0.0, 0.0, 0.0) if stopped else (wheels[0], wheels[1], wheels[2]),
+        touched=session.sensors.touched,
+        motion=session.sensors.motion,
+        phase=planner.phase.value,
+        story_time=story,
+        time_left=session.character.creativity.total_seconds - story,
+        behavior=None
+        if run is None
+        else {
+            "id": run.id,
+            "name": run.behavior.name,
+            "role": run.role.value,
+            "elapsed": round(run.elapsed(now), 3),
+            "seconds": seconds_or_none(run.behavior.total_duration),
+            "info": dict(run.info),
+        },
+        shape=shape,
+    )
