@@ -234,18 +234,26 @@ class Bench:
             via = f"mqtt://127.0.0.1:{self.proxy.port}" if name == names[-1] else None
             self.start_robot(name, via)
         online_at = None
-        while time.monotonic() - t0 < 60:
+        at_10s: int | None = None
+        while time.monotonic() - t0 < 90:
             s = self.statuses()
+            if at_10s is None and time.monotonic() - t0 >= 10:
+                at_10s = sum(v == "online" for v in s.values())
             if len(s) == len(names) and all(v == "online" for v in s.values()):
                 online_at = time.monotonic() - t0
                 break
             time.sleep(0.05)
+        if at_10s is None:
+            at_10s = len(names) if online_at is not None else 0
         print(f"robots: {len(names)} processes, each its own login")
         print(
             "1. all online in /api/robots after "
-            + (f"{online_at:.2f} s" if online_at is not None else "MORE THAN 60 s")
-            + " (from the first process start)"
+            + (f"{online_at:.2f} s" if online_at is not None else "MORE THAN 90 s")
+            + f" (from the first process start); online at 10 s: {at_10s} of {len(names)}; "
+            f"load average before: {os.getloadavg()[0]:.1f}"
         )
+        if online_at is None:
+            self._all_online(names, 120)  # measure the rest with every robot there
 
         assert self.broker.pid is not None and self.hub is not None
         b0, h0 = cpu_seconds(self.broker.pid), cpu_seconds(self.hub.pid)
