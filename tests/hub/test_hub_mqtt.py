@@ -9,6 +9,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+import pytest
+
 from tests.hub.conftest import HubEnv
 from yolo_robot.hub import mqtt as hubmqtt
 from yolo_robot.hub.broker import HubLogin
@@ -260,3 +262,60 @@ def test_a_group_stop_reaches_the_group_only(hub: HubEnv) -> None:
     assert collector.wait_results(stop) and sorted(stop.results) == ["r1", "r2"]
     assert wait_for(lambda: not robots[0].controller.running and not robots[1].controller.running)
     assert robots[2].controller.running and "r3" not in stop.results
+
+
+def test_every_client_socket_has_tcp_nodelay(hub: HubEnv) -> None:
+    import socket
+
+    probe = Probe(hub.login, "nodelay")
+    try:
+        assert probe.connected.wait(5)
+        sock = probe.client.socket()
+        assert isinstance(sock, socket.socket)
+        assert sock.getsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY) != 0
+    finally:
+        probe.close()
+
+
+def test_the_tls_listener_takes_a_robot_that_trusts_its_certificate(tmp_path: Path) -> None:
+    import shutil
+    import subprocess
+
+    from tests.hub.conftest import free_port, need_mosquitto
+    from yolo_robot.hub.broker import Broker, BrokerSettings, add_robot, load_login
+
+    need_mosquitto()
+    if shutil.which("openssl") is None:
+        pytest.skip("openssl is not installed (needed to make a test certificate)")
+    cert, key = tmp_path / "hub.crt", tmp_path / "hub.key"
+    subprocess.run(
+        ["openssl", "req", "-x509", "-newkey", "rsa:2048", "-nodes", "-days", "1",
+         "-subj", "/CN=127.0.0.1", "-addext", "subjectAltName=IP:127.0.0.1",
+         "-keyout", str(key), "-out", str(cert)],
+        check=True, capture_output=True,
+    )  # fmt: skip
+    data = tmp_path / "hub"
+    tls_port = free_port()
+    broker = Broker(
+        data,
+        BrokerSettings(port=free_port(), tls_port=tls_port, tls_cert=str(cert), tls_key=str(key)),
+    )
+    path = add_robot(data, "r1", f"mqtts://127.0.0.1:{tls_port}")
+    with path.open("a") as f:
+        f.write(f'ca = "{cert}"\n')
+    broker.start()
+    try:
+        login = load_login(path)
+        assert login.ca == str(cert)
+        good = Probe(login, "tls")
+        try:
+            assert good.connected.wait(10)
+        finally:
+            good.close()
+        untrusting = Probe(HubLogin(login.url, "r1", login.password), "tls-untrusting")
+        try:
+            assert not untrusting.connected.wait(2)  # the system CAs do not know it
+        finally:
+            untrusting.close()
+    finally:
+        broker.stop()

@@ -96,6 +96,8 @@ class HubLogin:
     robot: str
     password: str
     source: str = "<login>"
+    #: For ``mqtts://``: the CA certificate (PEM) to trust; None: the system's CAs.
+    ca: str | None = None
 
 
 def load_login(path: str | Path) -> HubLogin:
@@ -121,7 +123,12 @@ def load_login(path: str | Path) -> HubLogin:
     user = table["robot"]
     if user != HUB_USER:
         check_name(user)
-    return HubLogin(table["url"], user, table["password"], str(p))
+    ca = table.get("ca")
+    if ca is not None and not isinstance(ca, str):
+        raise HubError(f"{p}: hub.ca: must be the path of a PEM file")
+    if ca is not None and not Path(ca).is_absolute():
+        ca = str(p.parent / ca)
+    return HubLogin(table["url"], user, table["password"], str(p), ca)
 
 
 def _write_private(path: Path, text: str) -> None:

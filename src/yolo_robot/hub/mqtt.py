@@ -68,7 +68,6 @@ def new_client(
     login: HubLogin,
     *,
     will: tuple[str, bytes] | None = None,
-    ca_certs: str | None = None,
 ) -> mqtt.Client:
     """A paho client (callback API 2, MQTT 5) with the login, TCP_NODELAY and a last will.
 
@@ -88,7 +87,7 @@ def new_client(
     if will is not None:
         client.will_set(will[0], will[1], qos=1, retain=True)
     if parse_url(login.url).tls:
-        client.tls_set(ca_certs=ca_certs)
+        client.tls_set(ca_certs=login.ca)
     return client
 
 
