@@ -130,8 +130,11 @@ def test_hub_and_robots_as_processes(tmp_path: Path) -> None:
         )
         assert b"STOP ALL" in _get(base + "/")
         robots = {}
+        panel_port = free_port()
         for name in ("r1", "r2"):
             assert main(["hub", "add-robot", name, "--data", str(data)]) == 0
+            # r1 also serves its own live view, which its tile links to
+            panel = ["--panel", "--port", str(panel_port), "--no-browser"] if name == "r1" else []
             robots[name] = _spawn(
                 "run",
                 "--body",
@@ -141,6 +144,7 @@ def test_hub_and_robots_as_processes(tmp_path: Path) -> None:
                 "--log-dir",
                 str(tmp_path / name),
                 "--quiet",
+                *panel,
             )
             procs.append(robots[name])
 
@@ -148,6 +152,9 @@ def test_hub_and_robots_as_processes(tmp_path: Path) -> None:
             return {r["name"]: r["status"] for r in _get(base + "/api/robots")}
 
         assert wait_for(lambda: statuses() == {"r1": "online", "r2": "online"}, 30)
+        live = f"http://localhost:{panel_port}/"
+        assert wait_for(lambda: _get(base + "/api/robots")[0]["panel_url"] == live, 10)
+        assert b"<html" in _get(live).lower()
         stop = _post(base + "/api/stop-all?wait=5")
         assert sorted(stop["results"]) == ["r1", "r2"] and not stop["missing"]
         assert all(r["ok"] for r in stop["results"].values())

@@ -89,3 +89,8 @@ def test_presence_follows_the_age_of_the_state_not_only_the_will(tmp_path: Path)
     c._on_message(None, None, Msg("yolo/v1/R#/state", b"{}"))
     c._on_message(None, None, Msg("yolo/v1/r2/state", b"not json"))
     assert [r["name"] for r in c.robots_list()] == ["r1"]
+    # A robot's live-view link is shown only if it is a web address.
+    c._on_message(None, None, Msg("yolo/v1/r1/info", b'{"panel_url": "javascript:alert(1)"}'))
+    assert c.robots_list()[0]["panel_url"] is None
+    c._on_message(None, None, Msg("yolo/v1/r1/info", b'{"panel_url": "http://r1.local:8765/"}'))
+    assert c.robots_list()[0]["panel_url"] == "http://r1.local:8765/"

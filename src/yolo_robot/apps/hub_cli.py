@@ -375,8 +375,21 @@ def run_joined(
     print(f"yolo-robot: {login.robot} joins the hub at {login.url}", flush=True)
     try:
         controller.start()
-        while not done.wait(0.5):
-            pass
+        if getattr(args, "panel", False):
+            from yolo_robot.web.server import serve_panel
+
+            # The robot's own live view; the hub's tile links to it (until Ctrl-C).
+            serve_panel(
+                controller,
+                host=args.host,
+                port=args.port,
+                open_browser=not args.no_browser,
+                title="YOLO robot" if config is not None else "YOLO",
+                on_url=lambda url: agent.set_info(panel_url=url),
+            )
+        else:
+            while not done.wait(0.5):
+                pass
     finally:
         controller.shutdown()  # the robot is safe first, then the hub is told
         agent.close()

@@ -186,6 +186,13 @@ class RobotAgent:
         with _Guarded():
             self.controller.wakers.remove(self._wake.set)
 
+    def set_info(self, **fields: Any) -> None:
+        """Add to the retained ``info`` (e.g. ``panel_url``) and publish it again."""
+        self.info_extra.update(fields)
+        if self._connected:
+            with _Guarded():
+                self._client.publish(self.topic("info"), hubmqtt.dumps(self._info()), 1, True)
+
     @property
     def connected(self) -> bool:
         return self._connected

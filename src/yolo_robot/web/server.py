@@ -13,6 +13,7 @@ import socket
 import sys
 import threading
 import webbrowser
+from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 from yolo_robot.errors import YoloError
@@ -79,8 +80,12 @@ def serve_panel(
     port: int = DEFAULT_PORT,
     open_browser: bool = True,
     title: str = "YOLO",
+    on_url: Callable[[str], None] | None = None,
 ) -> int:
-    """Serve the panel for ``controller`` until Ctrl-C; the robot is stopped on exit."""
+    """Serve the panel for ``controller`` until Ctrl-C; the robot is stopped on exit.
+
+    ``on_url`` is told the panel's address (with its token) once the socket is bound: a
+    robot joined to a classroom hub tells the hub, whose tile then links to it."""
     import uvicorn
 
     from yolo_robot.web.app import create_app
@@ -90,6 +95,8 @@ def serve_panel(
     sock = bind(host, port)
     url = panel_url(host, sock.getsockname()[1], token)
     print(f"yolo-robot: the panel is at {url}", flush=True)
+    if on_url is not None:
+        on_url(url)
     if token is not None:
         print(
             "yolo-robot: reachable from the network; share the URL (with its token) only "
