@@ -221,3 +221,42 @@ def test_the_engine_and_the_cli_do_not_load_paho() -> None:
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_fleet_simulate_starts_robots_with_their_own_logins(
+    hub: Any, capsys: pytest.CaptureFixture[str]
+) -> None:
+    collector = hub.collector()
+    code = main(
+        ["fleet", "simulate", "--robots", "2", "--data", str(hub.data), "--broker", hub.url,
+         "--detach"]
+    )  # fmt: skip
+    out = capsys.readouterr().out
+    pids = [int(line.split(" pid ")[1]) for line in out.splitlines() if " pid " in line]
+    try:
+        assert code == 0 and len(pids) == 2
+        assert sorted((hub.data / "robots").glob("sim*.toml")) == [
+            hub.data / "robots" / "sim01.toml",
+            hub.data / "robots" / "sim02.toml",
+        ]
+        assert wait_for(
+            lambda: (
+                {r["name"]: r["status"] for r in collector.robots_list()}
+                == {"sim01": "online", "sim02": "online"}
+            ),
+            30,
+        )
+    finally:
+        for pid in pids:
+            os.kill(pid, signal.SIGTERM)
+        for pid in pids:
+            assert wait_for(lambda p=pid: not _alive(p), 15)
+    assert wait_for(lambda: all(r["status"] == "offline" for r in collector.robots_list()))
+
+
+def _alive(pid: int) -> bool:
+    try:
+        waited, _ = os.waitpid(pid, os.WNOHANG)
+    except ChildProcessError:
+        return False
+    return waited == 0
