@@ -171,7 +171,11 @@ def test_real_time_runs_at_the_fixed_rate_without_busy_waiting() -> None:
         find_character("exuberant"), FakeBody(), clock=RealClock(), seed=1, rate=50, max_seconds=0.5
     )
     r = s.run()
-    assert r.ticks == 26
+    # Every tick slot at 50 Hz up to the last one (t >= 0.5 s) ran, or was skipped
+    # because the machine was late: a loaded machine skips some (26 on an idle one), and
+    # the loop never runs them late in a burst.
+    last = round(s.now * 50)
+    assert s.now >= 0.5 and r.ticks + r.timing.skipped == last + 1
     assert r.timing.wall_seconds >= 0.5
     assert r.timing.cpu_seconds < r.timing.wall_seconds  # it slept between ticks
 

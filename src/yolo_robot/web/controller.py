@@ -8,6 +8,10 @@ for the page, and a slow or gone browser can only miss snapshots, never stall th
 
 The same controller wraps any ``Body``: the simulator (where the page is the child's hand)
 or a real robot (where the page watches, triggers behaviours and can always STOP it).
+Each session is its :class:`~yolo_robot.launch.SessionSpec` built by ``build_session`` and
+run by a :class:`~yolo_robot.launch.SessionThread`; what the page sees is a
+:class:`~yolo_robot.web.snapshot.Snapshot`. Tests give it a
+:class:`~yolo_robot.clock.ManualTime` (``wall=``) and step session time instead of sleeping.
 """
 
 from __future__ import annotations
