@@ -35,7 +35,15 @@ from yolo_robot.log import SCHEMA_VERSION, SessionLog
 from yolo_robot.planner import Decision, Planner, Sensors
 from yolo_robot.shapes.base import Recognizer
 
-__all__ = ["DEFAULT_RATE", "Session", "SessionResult", "TimingStats", "new_session_id"]
+__all__ = [
+    "ASKED_TO_STOP",
+    "DEFAULT_RATE",
+    "STOP_SIGNALS",
+    "Session",
+    "SessionResult",
+    "TimingStats",
+    "new_session_id",
+]
 
 DEFAULT_RATE = 50.0
 
@@ -77,6 +85,16 @@ def _percentile(values: list[float], q: float) -> float:
 def new_session_id() -> str:
     """A random session id: unique across robots and days, and says nothing about anyone."""
     return uuid.uuid4().hex[:12]
+
+
+#: Signals that end a session cleanly (motors off, ``session_end`` with the signal's name).
+STOP_SIGNALS: tuple[signal.Signals, ...] = tuple(
+    getattr(signal, name)
+    for name in ("SIGTERM", "SIGINT", "SIGHUP", "SIGQUIT")
+    if hasattr(signal, name)  # Windows has no SIGHUP or SIGQUIT
+)
+#: Session end reasons that are a stop somebody asked for, not a failure (exit code 0).
+ASKED_TO_STOP = frozenset({"sigterm", "sigint", "sighup", "sigquit", "interrupted"})
 
 
 class _Stop(Exception):
@@ -125,8 +143,10 @@ class Session:
 
     # -- control from other threads -------------------------------------------------------
     def request_stop(self, reason: str = "stop") -> None:
-        """Ask the loop to end at its next tick (thread-safe)."""
-        self._stop_reason = reason
+        """Ask the loop to end at its next tick (thread-safe); the first reason is kept
+        (a SIGHUP followed by the server's own shutdown ends the session as ``sighup``)."""
+        if self._stop_reason is None:
+            self._stop_reason = reason
 
     def call_soon(self, fn: Callable[[], None]) -> None:
         """Run ``fn`` in the loop's thread at the start of the next tick (thread-safe)."""
@@ -272,7 +292,9 @@ class Session:
 
     @contextmanager
     def _signals(self) -> Iterator[None]:
-        """Turn SIGTERM and SIGINT into a clean stop (Python's SIGTERM default skips cleanup)."""
+        """Turn the stop signals into a clean stop (Python's default for SIGTERM, SIGHUP and
+        SIGQUIT ends the process without cleanup, leaving a PWM line at whatever level it had:
+        an SSH drop sends SIGHUP to a robot run by hand)."""
         if not self.handle_signals or threading.current_thread() is not threading.main_thread():
             yield
             return
@@ -284,7 +306,7 @@ class Session:
             self._stop_reason = name
             raise _Stop(name)
 
-        previous = {s: signal.signal(s, handler) for s in (signal.SIGTERM, signal.SIGINT)}
+        previous = {s: signal.signal(s, handler) for s in STOP_SIGNALS}
         try:
             yield
         finally:

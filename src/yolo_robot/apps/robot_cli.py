@@ -202,6 +202,7 @@ def _run_robot(args: argparse.Namespace, options: SessionOptions, **inject: Any)
     from yolo_robot.clock import RealClock
     from yolo_robot.launch import build_session
     from yolo_robot.log import format_event
+    from yolo_robot.session import ASKED_TO_STOP
     from yolo_robot.shapes import load_recognizer
 
     # Everything that can be wrong in files is checked before any pin is claimed.
@@ -226,7 +227,7 @@ def _run_robot(args: argparse.Namespace, options: SessionOptions, **inject: Any)
     if session.log.path is not None:
         print(f"log written to {session.log.path}")
     # A stop asked for (systemctl stop, Ctrl-C) is not a failure: systemd must not restart.
-    return 0 if result.reason in ("story_end", "sigterm", "sigint", "interrupted") else 1
+    return 0 if result.reason == "story_end" or result.reason in ASKED_TO_STOP else 1
 
 
 def cmd_selftest(args: argparse.Namespace, **inject: Any) -> int:

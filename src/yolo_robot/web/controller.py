@@ -159,7 +159,9 @@ class PanelController:
         self._start_lock = threading.Lock()
         #: Guards ``_stop_epoch`` and the hand-over of ``_live`` to a new session, and
         #: nothing slow: ``stop()`` takes only this lock, so it never waits for a restart.
-        self._stop_lock = threading.Lock()
+        #: Re-entrant: a signal handler in the main thread may call ``stop()`` while the
+        #: main thread is inside it (the HTTP STOP runs in the event loop's thread).
+        self._stop_lock = threading.RLock()
         #: Bumped by every ``stop()``: a start that began before the latest stop is void.
         self._stop_epoch = 0
         self._live: _Live | None = None

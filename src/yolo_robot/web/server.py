@@ -9,12 +9,14 @@ from __future__ import annotations
 
 import os
 import secrets
+import signal
 import socket
 import sys
 import threading
 import webbrowser
 from collections.abc import Callable
-from typing import TYPE_CHECKING
+from types import FrameType
+from typing import TYPE_CHECKING, Any
 
 from yolo_robot.errors import YoloError
 
@@ -111,9 +113,10 @@ def serve_panel(
         ws_max_size=1024 * 1024,
         lifespan="on",
     )
-    server = uvicorn.Server(config)
+    server = _stopping_server(config, controller)
     if open_browser and _has_browser():
         threading.Timer(0.5, lambda: webbrowser.open(url)).start()
+    previous = _catch_stop_signals(server)
     try:
         server.run(sockets=[sock])
     except KeyboardInterrupt:
@@ -121,5 +124,36 @@ def serve_panel(
     finally:
         controller.shutdown()
         sock.close()
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
     print("yolo-robot: panel stopped, robot stopped", flush=True)
     return 0
+
+
+def _stopping_server(config: Any, controller: PanelController) -> Any:
+    """uvicorn's server, but a stop signal stops the robot first, with the signal's name.
+
+    uvicorn handles SIGINT and SIGTERM itself (graceful shutdown, then it raises the signal
+    again for the handler that was there before it: ours, which only records it). SIGHUP
+    and SIGQUIT would otherwise end the process at once, with the wheels' PWM frozen.
+    """
+    import uvicorn
+
+    class StoppingServer(uvicorn.Server):
+        stop_signal: str | None = None
+
+        def handle_exit(self, sig: int, frame: FrameType | None) -> None:
+            if self.stop_signal is None:
+                self.stop_signal = signal.Signals(sig).name.lower()
+                controller.stop(self.stop_signal)  # never waits: safe in a handler
+            super().handle_exit(sig, frame)
+
+    return StoppingServer(config)
+
+
+def _catch_stop_signals(server: Any) -> dict[int, Any]:
+    from yolo_robot.session import STOP_SIGNALS
+
+    if threading.current_thread() is not threading.main_thread():
+        return {}
+    return {s: signal.signal(s, server.handle_exit) for s in STOP_SIGNALS}
