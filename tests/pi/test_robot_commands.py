@@ -24,19 +24,29 @@ EXPECTED_UNIT = """\
 [Unit]
 Description=YOLO robot: {what}
 After=local-fs.target systemd-udevd.service
-StartLimitIntervalSec=120
-StartLimitBurst=5
+# Keep trying however often it fails (a slow boot: /dev/pio0 or the sensor come late).
+StartLimitIntervalSec=0
 
 [Service]
-Type=simple
+# READY=1 once the body is open; WATCHDOG=1 from the control loop's own ticks. A loop that
+# hangs for WatchdogSec is killed (SIGABRT) and restarted; ExecStopPost stops the motors.
+Type=notify
+NotifyAccess=main
+WatchdogSec=1
 User=root
+# lgpio makes its notify FIFO (.lgd-nfy*) in its working directory: one the user owns.
+RuntimeDirectory=yolo-robot
+WorkingDirectory=/run/yolo-robot
+Environment=LG_WD=/run/yolo-robot
 ExecStart=/opt/yolo/.venv/bin/python3 -m yolo_robot.apps.cli run --body pi --log-dir \
 /var/log/yolo-robot{run_args}
 ExecStopPost=/opt/yolo/.venv/bin/python3 -m yolo_robot.apps.cli stop-motors{stop_args}
 Restart=on-failure
-RestartSec=3
+RestartSec=2
+TimeoutStartSec=90
 KillSignal=SIGTERM
-TimeoutStopSec=5
+# Also the limit for ExecStopPost: stop-motors must get to start on a Pi Zero 2.
+TimeoutStopSec=15
 Environment=PYTHONUNBUFFERED=1
 LogsDirectory=yolo-robot
 
@@ -216,3 +226,44 @@ def test_run_panel_steers_the_robot_or_the_simulator(
     assert not robot.simulated and robot_title == "YOLO robot"
     assert sim.simulated and sim_title == "YOLO"
     assert motor_pins_zero(factory)
+
+
+def test_systemd_accepts_the_unit(tmp_path: Path) -> None:
+    """systemd's own parser reads every line of the unit without a complaint."""
+    import shutil
+    import subprocess
+    import sys
+
+    analyze = shutil.which("systemd-analyze")
+    if analyze is None:
+        pytest.skip("systemd-analyze is not installed (apt-get install -y systemd)")
+    unit = tmp_path / service.UNIT_NAME
+    spec = service.ServiceSpec(
+        command=(sys.executable, "-m", "yolo_robot.apps.cli"), character="mickey", user="pi"
+    )
+    unit.write_text(service.unit_text(spec), encoding="utf-8")
+    out = subprocess.run(
+        [analyze, "verify", str(unit)], capture_output=True, text=True, check=False, timeout=60
+    )
+    complaints = [line for line in (out.stdout + out.stderr).splitlines() if str(unit.name) in line]
+    assert out.returncode == 0 and not complaints, out.stdout + out.stderr
+
+
+def test_service_install_print_shows_the_safety_lines(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["service", "install", "--print", "--user", "pi"]) == 0
+    unit = capsys.readouterr().out
+    for line in (
+        "Type=notify",
+        "NotifyAccess=main",
+        "WatchdogSec=1",
+        "StartLimitIntervalSec=0",
+        "RuntimeDirectory=yolo-robot",
+        "WorkingDirectory=/run/yolo-robot",
+        "Environment=LG_WD=/run/yolo-robot",
+        "TimeoutStopSec=15",
+        "User=pi",
+    ):
+        assert line in unit.splitlines(), line
+    assert any(
+        line.startswith("ExecStopPost=") and "stop-motors" in line for line in unit.splitlines()
+    )

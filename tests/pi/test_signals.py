@@ -65,7 +65,9 @@ def test_stop_signals_cover_hup_and_quit() -> None:
 
 @pytest.mark.skipif(sys.platform == "win32", reason="POSIX signals")
 @pytest.mark.parametrize("sig", [signal.SIGHUP, signal.SIGQUIT, signal.SIGTERM])
-def test_run_on_the_robot_ends_cleanly_on_a_stop_signal(sig: signal.Signals, tmp_path: Path) -> None:
+def test_run_on_the_robot_ends_cleanly_on_a_stop_signal(
+    sig: signal.Signals, tmp_path: Path
+) -> None:
     pytest.importorskip("gpiozero")
     log = tmp_path / "run.jsonl"
     proc = subprocess.Popen(

@@ -197,6 +197,8 @@ def _simulate(args: argparse.Namespace, options: SessionOptions) -> int:
 
 
 def _run_robot(args: argparse.Namespace, options: SessionOptions, **inject: Any) -> int:
+    """``inject`` (tests): ``body``, ``clock``, ``max_seconds``, ``notifier``."""
+    from yolo_robot.apps.sdnotify import SdNotifier
     from yolo_robot.body.pi import build_pi_body
     from yolo_robot.characters import find_character
     from yolo_robot.clock import RealClock
@@ -210,6 +212,7 @@ def _run_robot(args: argparse.Namespace, options: SessionOptions, **inject: Any)
     character = find_character(options.character)
     recognizer = load_recognizer(None)
     out = StdoutLines()  # a closed pipe silences the printing, never the robot
+    notifier = inject.get("notifier") or SdNotifier()
     spec = options.spec(
         character,
         body=inject.get("body") or build_pi_body(config),
@@ -219,10 +222,17 @@ def _run_robot(args: argparse.Namespace, options: SessionOptions, **inject: Any)
         max_seconds=inject.get("max_seconds"),
         handle_signals=True,
         log_listeners=() if options.quiet else (lambda r: out(format_event(r)),),
+        # Under systemd: READY=1 at the first tick (the body is open), then WATCHDOG=1
+        # from the loop's own ticks, so a hung loop is killed and ExecStopPost stops it.
+        tick_listeners=(notifier.on_tick,) if notifier.enabled else (),
     )
     session = build_session(spec)
     print(f"yolo-robot: {character.name} on the robot, seed {session.seed}", flush=True)
-    result = session.run()
+    try:
+        result = session.run()
+    finally:
+        notifier.stopping()
+        notifier.close()
     print(f"session ended: {result.reason} after {result.seconds:.1f} s, {result.ticks} ticks")
     if session.log.path is not None:
         print(f"log written to {session.log.path}")

@@ -3,8 +3,10 @@
 The unit runs the character with ``Restart=on-failure`` and, after the main process ends
 for any reason (a clean end, ``systemctl stop``, a crash, even SIGKILL), runs
 ``yolo-robot stop-motors`` (``ExecStopPost``), which claims the motor pins again, drives
-them to 0 and blanks the lights: a process that dies mid-PWM can leave a pin high, and
-this is the only code that is sure to run after it.
+them to 0, leaves them pulled down and blanks the lights: lgpio's PWM is a thread of the
+process, so a process that dies mid-PWM leaves a pin at whatever level it had, and this is
+the only code that is sure to run after it. ``Type=notify`` with ``WatchdogSec=`` catches a
+loop that hangs without dying (see :mod:`yolo_robot.apps.sdnotify`).
 """
 
 from __future__ import annotations
@@ -43,6 +45,14 @@ class ServiceSpec:
     config: str | None = None
     user: str = "root"
     log_dir: str = "/var/log/yolo-robot"
+    #: systemd kills a control loop that has not pinged for this long (it pings every
+    #: tick, at most every third of it); the in-process watchdog stops wheels in 0.2 s.
+    watchdog_sec: float = 1.0
+    restart_sec: float = 2.0
+    #: Until READY=1: imports, config, opening the body (slow on a Pi Zero 2 at boot).
+    start_timeout_sec: float = 90.0
+    #: For the main process to end after SIGTERM, and for ``stop-motors`` afterwards.
+    stop_timeout_sec: float = 15.0
 
 
 def _quote(arg: str) -> str:
@@ -74,18 +84,28 @@ def unit_text(spec: ServiceSpec) -> str:
 [Unit]
 Description=YOLO robot: {what}
 After=local-fs.target systemd-udevd.service
-StartLimitIntervalSec=120
-StartLimitBurst=5
+# Keep trying however often it fails (a slow boot: /dev/pio0 or the sensor come late).
+StartLimitIntervalSec=0
 
 [Service]
-Type=simple
+# READY=1 once the body is open; WATCHDOG=1 from the control loop's own ticks. A loop that
+# hangs for WatchdogSec is killed (SIGABRT) and restarted; ExecStopPost stops the motors.
+Type=notify
+NotifyAccess=main
+WatchdogSec={spec.watchdog_sec:g}
 User={spec.user}
+# lgpio makes its notify FIFO (.lgd-nfy*) in its working directory: one the user owns.
+RuntimeDirectory=yolo-robot
+WorkingDirectory=/run/yolo-robot
+Environment=LG_WD=/run/yolo-robot
 ExecStart={_line(run)}
 ExecStopPost={_line(stop)}
 Restart=on-failure
-RestartSec=3
+RestartSec={spec.restart_sec:g}
+TimeoutStartSec={spec.start_timeout_sec:g}
 KillSignal=SIGTERM
-TimeoutStopSec=5
+# Also the limit for ExecStopPost: stop-motors must get to start on a Pi Zero 2.
+TimeoutStopSec={spec.stop_timeout_sec:g}
 Environment=PYTHONUNBUFFERED=1
 LogsDirectory=yolo-robot
 
