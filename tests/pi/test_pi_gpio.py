@@ -8,11 +8,13 @@ from typing import Any
 import pytest
 from gpiozero import DigitalOutputDevice
 
+from tests.pi.conftest import Clock
+from tests.pi.wheel_checks import ReversalWatcher
 from yolo_robot.behaviors.base import StartContext
 from yolo_robot.behaviors.motion import Move
 from yolo_robot.body.config import RobotConfig, TouchConfig, WheelsConfig, parse_config
 from yolo_robot.body.pi import GpioTouch, GpioWheels, PiBody
-from yolo_robot.body.pi.fakes import mock_wheel_pins, motor_pins_zero
+from yolo_robot.body.pi.fakes import mock_wheel_pins, motor_duties_zero, motor_pins_zero
 from yolo_robot.errors import HardwareError
 from yolo_robot.kinematics import STOP, WheelCommand, wheel_command
 
@@ -52,22 +54,25 @@ def vector_at(path: list[tuple[float, float]], direction: str, t: float, d: floa
 @pytest.mark.parametrize("shape", sorted(PATHS))
 @pytest.mark.parametrize("direction", ["forward", "reverse", "alternating"])
 def test_each_movement_reaches_the_pins_exactly(
-    body: PiBody, factory: Any, shape: str, direction: str
+    body: PiBody, factory: Any, clock: Clock, shape: str, direction: str
 ) -> None:
     """A real Move, sampled at 50 Hz and converted as the session does, drives the pins;
     they must show the spec's path (written out above) in the right direction."""
     speed, d = 70.0, 1.5
     move = Move(shape, speed, direction, repetitions=2, seconds=d)
     ctx = StartContext()
-    t = 0.0
-    while t < 2 * d:
+    watch = ReversalWatcher(factory)
+    for n in range(int(2 * d * 50)):
+        t = clock.now = n / 50
         m = move.sample(t, ctx).motion
         body.wheels.drive(wheel_command(m.x, m.y, m.speed))  # what Session.step does
         x, y = vector_at(PATHS[shape], direction, t, d)
-        assert same(mock_wheel_pins(factory), expected(wheel_command(x, y, speed))), (shape, t)
-        t += 0.02
+        # The pins show the spec's path, except a wheel waiting (off) to reverse.
+        watch.tick(t, wheel_command(x, y, speed))
     assert move.sample(2 * d, ctx).motion.is_still
     body.wheels.stop()
+    assert motor_duties_zero(factory)
+    body.close()
     assert motor_pins_zero(factory)
 
 
@@ -126,8 +131,10 @@ def test_touch_active_high_without_pull(factory: Any) -> None:
 def test_safe_stop_zeroes_every_motor_pin(body: PiBody, factory: Any) -> None:
     body.wheels.drive(wheel_command(1, 1, 80))
     body.safe_stop()
-    assert motor_pins_zero(factory)
+    assert motor_duties_zero(factory)  # off at once; the direction pins go low at close
     assert body.lights.values == (0, 0, 0, 0)  # type: ignore[attr-defined]
+    body.close()
+    assert motor_pins_zero(factory)
 
 
 def test_a_pin_that_cannot_be_claimed_is_a_hardware_error(factory: Any) -> None:
@@ -147,6 +154,8 @@ def test_config_pins_are_used(factory: Any) -> None:
     wheels.drive(cmd)
     assert same(mock_wheel_pins(factory, cfg.wheels), expected(cmd))
     wheels.drive(STOP)
+    assert motor_duties_zero(factory, cfg.wheels)
+    wheels.close()
     assert motor_pins_zero(factory, cfg.wheels)
     wheels.close()
     assert RobotConfig().wheels != cfg.wheels
@@ -164,3 +173,44 @@ def test_an_unchanged_command_writes_no_pin(factory: Any) -> None:
     wheels.drive(wheel_command(0, 1, 60))
     assert pin.state != 0.123
     wheels.close()
+
+
+def test_a_reversing_wheel_is_off_for_a_pwm_period_before_its_direction_flips(
+    factory: Any, clock: Clock
+) -> None:
+    """Forward at 80 %, then backward at once: duty 0 first, the flip a period later."""
+    wheels = GpioWheels(WheelsConfig(), pin_factory=factory, clock=clock)
+    wheels.open()
+    watch = ReversalWatcher(factory)
+    fwd = WheelCommand((0.8, 0.8, 0.8), (True, True, True))
+    back = WheelCommand((0.8, 0.8, 0.8), (False, False, False))
+    log: list[list[tuple[float, bool]]] = []
+    for n, cmd in enumerate([fwd] * 5 + [back] * 6 + [fwd] * 6):
+        clock.now = n / 50
+        wheels.drive(cmd)
+        watch.tick(clock.now, cmd)
+        log.append(mock_wheel_pins(factory))
+    on_f, on_b, off_f, off_b = (0.8, True), (0.8, False), (0.0, True), (0.0, False)
+    # t = 0.10: off, still forward; 0.12, 0.14 still off (0.04 s < 0.05 s); 0.16 backward.
+    assert [p[0] for p in log] == [on_f] * 5 + [off_f] * 3 + [on_b] * 3 + [off_b] * 3 + [on_f] * 3
+    assert watch.flips == 6 and watch.held_ticks == 18
+    wheels.close()
+    assert motor_pins_zero(factory)
+
+
+def test_a_stop_never_flips_a_direction_pin_while_the_last_cycle_may_run(
+    factory: Any, clock: Clock
+) -> None:
+    wheels = GpioWheels(WheelsConfig(), pin_factory=factory, clock=clock)
+    wheels.open()
+    wheels.drive(WheelCommand((0.6, 0.6, 0.6), (True, True, True)))
+    wheels.stop()
+    assert mock_wheel_pins(factory) == [(0.0, True)] * 3  # off; direction untouched
+    clock.now = 0.02
+    wheels.drive(WheelCommand((0.6, 0.6, 0.6), (False, False, False)))
+    assert mock_wheel_pins(factory) == [(0.0, True)] * 3  # 20 ms after the stop: still waits
+    clock.now = 0.06
+    wheels.drive(WheelCommand((0.6, 0.6, 0.6), (False, False, False)))
+    assert mock_wheel_pins(factory) == [(0.6, False)] * 3
+    wheels.close()
+    assert motor_pins_zero(factory)

@@ -11,6 +11,7 @@ from typing import Any
 
 import pytest
 
+from tests.pi.wheel_checks import ReversalWatcher
 from yolo_robot.behaviors.motion import MOVEMENTS, Move
 from yolo_robot.body.pi import PiBody, build_pi_body
 from yolo_robot.body.pi.fakes import FakeDeviceTree, FakePixels, mock_wheel_pins, motor_pins_zero
@@ -67,7 +68,14 @@ def spec_vector(shape: str, direction: str, elapsed: float, d: float) -> Any:
     return steps[i]
 
 
-def make_body(factory: Any, tree: FakeDeviceTree, pixels: list[FakePixels]) -> PiBody:
+def make_body(
+    factory: Any,
+    tree: FakeDeviceTree,
+    pixels: list[FakePixels],
+    clock: VirtualClock | None = None,
+) -> PiBody:
+    """The Pi body; its drivers keep time by ``clock`` (the session's own, in virtual time)."""
+
     def strip(cfg: object) -> FakePixels:
         pixels.append(FakePixels(7, 4))
         return pixels[-1]
@@ -77,6 +85,7 @@ def make_body(factory: Any, tree: FakeDeviceTree, pixels: list[FakePixels]) -> P
         pixels_factory=strip,
         list_devices=tree.list_devices,
         open_device=tree.open_device,
+        **({"clock": clock.now} if clock is not None else {}),
     )
 
 
@@ -89,6 +98,7 @@ def run(
     seconds: float = 5.0,
     extra: Callable[[Session], None] | None = None,
     signals: bool = False,
+    clock: VirtualClock | None = None,
 ) -> tuple[Session, list[tuple[float, Any, list[tuple[float, bool]]]]]:
     """Run a session; before each tick the touch pin is set from ``touch(t)``."""
     ticks: list[tuple[float, Any, list[tuple[float, bool]]]] = []
@@ -104,7 +114,7 @@ def run(
     session = Session(
         character=load_character_text(text),
         body=body,
-        clock=VirtualClock(),
+        clock=clock or VirtualClock(),
         seed=1,
         rate=RATE,
         max_seconds=seconds,
@@ -137,15 +147,18 @@ def test_every_movement_reaches_the_pins_over_time(
     factory: Any, tree: FakeDeviceTree, shape: str, direction: str
 ) -> None:
     assert set(MOVEMENTS) >= set(SPEC_PATHS)
-    body = make_body(factory, tree, [])
+    clock = VirtualClock()
+    body = make_body(factory, tree, [], clock)
     text = MOVER.format(shape=shape, direction=direction)
-    session, ticks = run(text, body, factory, brief_touch)
+    watch = ReversalWatcher(factory)
+    session, ticks = run(
+        text, body, factory, brief_touch, clock=clock, extra=lambda s: watch.tick(s.now, s.wheels)
+    )
     hello = [e for e in events(session, "behavior_start") if e["role"] == "hello"]
     assert len(hello) == 1
     t0 = hello[0]["t"]
     checked = 0
-    for t, cmd, pins in ticks:
-        assert same(pins, cmd), t  # the pins show exactly what the loop commanded
+    for t, cmd, _ in ticks:  # the pins show what the loop commanded (watch.tick checks)
         elapsed = t - t0
         if 0 <= elapsed < 3.0 - 1e-9:
             v = spec_vector(shape, direction, elapsed, 1.5)

@@ -58,7 +58,9 @@ class World:
             step(self)
 
 
-def make(factory: Any, tree: FakeDeviceTree) -> tuple[PiBody, list[FakePixels]]:
+def make(
+    factory: Any, tree: FakeDeviceTree, clock: Callable[[], float]
+) -> tuple[PiBody, list[FakePixels]]:
     pixels: list[FakePixels] = []
 
     def strip(cfg: object) -> FakePixels:
@@ -70,7 +72,7 @@ def make(factory: Any, tree: FakeDeviceTree) -> tuple[PiBody, list[FakePixels]]:
         pixels_factory=strip,
         list_devices=tree.list_devices,
         open_device=tree.open_device,
-        watchdog=False,
+        clock=clock,
     )
     return body, pixels
 
@@ -90,8 +92,8 @@ def person(touch_from: float, touch_to: float, push_from: float) -> Callable[[Wo
 
 
 def test_everything_passes(factory: Any, tree: FakeDeviceTree) -> None:
-    body, pixels = make(factory, tree)
     world = World(factory, tree)
+    body, pixels = make(factory, tree, world)
     # Lights take 3.2 s and the wheels 4.8 s of (fake) time; then the person touches, pushes.
     world.script.append(person(9.0, 10.0, 11.0))
     console = Console(["y", "", "y", "y", "y"])
@@ -117,7 +119,13 @@ def test_everything_passes(factory: Any, tree: FakeDeviceTree) -> None:
         (0, 0, 0, 0),
     ]
     # Each wheel alone, forwards then backwards, at half duty.
+    # The wheel watchdog (0.2 s) ran all along and never had to stop a wheel: the check
+    # drove each spinning wheel every tick; each wheel spun its full 0.6 s each way.
+    assert body.watchdog is not None and body.watchdog.trips == 0
+    spinning = sum(1 for p in world.pins if any(d > 0 for d, _ in p))
+    assert 6 * 30 <= spinning <= 6 * 31  # 0.6 s in 0.02 s sleeps (float sums: maybe one more)
     driven = [p for p in world.pins if any(d > 0 for d, _ in p)]
+    driven = [p for k, p in enumerate(driven) if k == 0 or p != driven[k - 1]]
     assert driven == [
         [(0.5, True), (0.0, False), (0.0, False)],
         [(0.5, False), (0.0, False), (0.0, False)],
@@ -133,8 +141,8 @@ def test_everything_passes(factory: Any, tree: FakeDeviceTree) -> None:
 
 
 def test_failures_are_reported(factory: Any) -> None:
-    body, _ = make(factory, FakeDeviceTree())  # no optical sensor plugged in
     world = World(factory, FakeDeviceTree())
+    body, _ = make(factory, FakeDeviceTree(), world)  # no optical sensor plugged in
     console = Console(["n", "", "y", "n", "y"])
     results = run_selftest(
         body, console, SelftestOptions(touch_timeout=2.0), clock=world, sleep=world.sleep
@@ -150,8 +158,8 @@ def test_failures_are_reported(factory: Any) -> None:
 def test_yes_asks_nothing_and_hardware_failure_is_one_row(
     factory: Any, tree: FakeDeviceTree
 ) -> None:
-    body, _ = make(factory, tree)
     world = World(factory, tree)
+    body, _ = make(factory, tree, world)
     world.script.append(person(9.0, 10.0, 11.0))
     console = Console([])
     results = run_selftest(
@@ -176,8 +184,8 @@ def test_command_exit_code(
     answers: list[str],
     code: int,
 ) -> None:
-    body, _ = make(factory, tree)
     world = World(factory, tree)
+    body, _ = make(factory, tree, world)
     world.script.append(person(9.0, 10.0, 11.0))
     args = argparse.Namespace(stop=False, yes=False, timeout=15.0, config=None)
     assert (

@@ -8,7 +8,7 @@ from typing import Any
 
 from yolo_robot.body.fake import FakeWheels
 from yolo_robot.body.pi import PiBody
-from yolo_robot.body.pi.fakes import motor_pins_zero
+from yolo_robot.body.pi.fakes import motor_duties_zero, motor_pins_zero
 from yolo_robot.body.watchdog import WatchdogWheels
 from yolo_robot.kinematics import STOP, wheel_command
 
@@ -63,9 +63,9 @@ def test_the_thread_stops_a_stalled_real_body(body: PiBody, factory: Any) -> Non
         dog.drive(GO)
         assert not motor_pins_zero(factory)
         deadline = time.monotonic() + 2.0
-        while not motor_pins_zero(factory) and time.monotonic() < deadline:
+        while not motor_duties_zero(factory) and time.monotonic() < deadline:
             time.sleep(0.01)
-        assert motor_pins_zero(factory) and dog.trips == 1
+        assert motor_duties_zero(factory) and dog.trips == 1
     finally:
         dog.close()
 

@@ -92,6 +92,8 @@ class SelftestOptions:
     #: Counts the sensor must report (|dx| + |dy| summed) for the push to pass.
     push_counts: int = 200
     poll_seconds: float = 0.05
+    #: How often a spinning wheel is driven again (the session's tick at 50 Hz).
+    tick_seconds: float = 0.02
 
 
 class _Run:
@@ -135,10 +137,8 @@ class _Run:
                 self.console.live(f"{name}: {word}")
                 duties = tuple(self.o.wheel_duty if j == i else 0.0 for j in range(3))
                 fwd = tuple(forward if j == i else False for j in range(3))
-                self.body.wheels.drive(
-                    WheelCommand((duties[0], duties[1], duties[2]), (fwd[0], fwd[1], fwd[2]))
-                )
-                self.sleep(self.o.wheel_seconds)
+                command = WheelCommand((duties[0], duties[1], duties[2]), (fwd[0], fwd[1], fwd[2]))
+                self._spin(command, self.o.wheel_seconds)
                 self.body.wheels.stop()
                 self.sleep(0.2)
         except Exception as exc:  # noqa: BLE001 - a failing device is a failed check
@@ -146,6 +146,18 @@ class _Run:
             return CheckResult(name, False, f"error: {exc}")
         ok, detail = self.confirm(f"Did {name} turn forwards, then backwards?")
         return CheckResult(name, ok, detail)
+
+    def _spin(self, command: WheelCommand, seconds: float) -> None:
+        """Drive ``command`` every tick for ``seconds``, as the session does: that feeds the
+        wheel watchdog (which stops wheels not driven for 0.2 s) and lets a reversal finish
+        its wait at 0 before the direction flips."""
+        end = self.clock() + seconds
+        while True:
+            self.body.wheels.drive(command)
+            left = end - self.clock()
+            if left <= 0:
+                return
+            self.sleep(min(self.o.tick_seconds, left))
 
     def touch(self) -> CheckResult:
         self.console.say("Touch: hold the robot, then let go.")

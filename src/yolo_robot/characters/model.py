@@ -44,9 +44,7 @@ class SocialProfile:
         object.__setattr__(
             self,
             "behaviours",
-            tuple(
-                as_behavior(b, f"social.behaviours[{i}]") for i, b in enumerate(self.behaviours)
-            ),
+            tuple(as_behavior(b, f"social.behaviours[{i}]") for i, b in enumerate(self.behaviours)),
         )
 
 

@@ -25,6 +25,7 @@ __all__ = [
     "FakePixels",
     "mock_wheel_pins",
     "motion",
+    "motor_duties_zero",
     "motor_pins_zero",
 ]
 
@@ -163,6 +164,12 @@ def mock_wheel_pins(factory: Any, config: WheelsConfig | None = None) -> list[tu
         (float(factory.pin(p).state), bool(factory.pin(d).state))
         for p, d in zip(c.pwm_pins, c.direction_pins, strict=True)
     ]
+
+
+def motor_duties_zero(factory: Any, config: WheelsConfig | None = None) -> bool:
+    """Are the three speed (PWM) pins at 0, the wheels off whatever their direction pins?"""
+    c = config or WheelsConfig()
+    return all(factory.pin(p).state == 0 for p in c.pwm_pins)
 
 
 def motor_pins_zero(factory: Any, config: WheelsConfig | None = None) -> bool:

@@ -8,8 +8,9 @@ module imports anywhere and the drivers run in CI against mock pins.
 from __future__ import annotations
 
 import logging
+import time
 import warnings
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from typing import Any, Protocol
 
@@ -21,6 +22,8 @@ from yolo_robot.kinematics import WheelCommand
 __all__ = ["GpioTouch", "GpioWheels"]
 
 log = logging.getLogger(__name__)
+
+_NEVER = float("-inf")
 
 
 class _Input(Protocol):
@@ -106,17 +109,34 @@ class GpioTouch(TouchSensor):
 class GpioWheels(Wheels):
     """The three wheel motors: a PWM speed pin and a direction pin each.
 
-    ``drive`` writes exactly the command's duties (0–1) and direction levels (high =
-    forward, unless the wheel is configured ``reverse``). Before ``open`` and after
-    ``close`` it does nothing, so a stop on any exit path is always safe to call.
+    ``drive`` writes the command's duties (0–1) and direction levels (high = forward,
+    unless the wheel is configured ``reverse``). Before ``open`` and after ``close`` it does
+    nothing, so a stop on any exit path is always safe to call.
+
+    A wheel that changes direction is never reversed while it turns: lgpio applies a new
+    duty only at the start of the next PWM cycle (lgPthTx.c), so flipping the direction pin
+    with the new duty would run the wheel backwards at its old speed for up to a cycle
+    (50 ms at 20 Hz). Instead its duty goes to 0 first, and the direction pin flips (with
+    the new duty) at the first drive at least one full PWM period later.
     """
 
-    def __init__(self, config: WheelsConfig, *, pin_factory: Any = None) -> None:
+    def __init__(
+        self,
+        config: WheelsConfig,
+        *,
+        pin_factory: Any = None,
+        clock: Callable[[], float] = time.monotonic,
+    ) -> None:
         self.config = config
         self.pin_factory = pin_factory
+        self.clock = clock
         self._pwm: list[_Output] = []
         self._dir: list[_Output] = []
         self.command: WheelCommand | None = None
+        #: What each wheel's pins show now: duty, direction pin level, since when duty is 0.
+        self._duty = [0.0, 0.0, 0.0]
+        self._high = [False, False, False]
+        self._zero_since = [_NEVER] * 3
 
     def open(self) -> None:
         from gpiozero import GPIOZeroError
@@ -128,6 +148,9 @@ class GpioWheels(Wheels):
         except (GPIOZeroError, OSError, RuntimeError) as exc:
             self.close()
             raise _hardware_error(f"wheels on GPIO {c.pwm_pins}/{c.direction_pins}", exc) from exc
+        self._duty = [0.0, 0.0, 0.0]
+        self._high = [False, False, False]
+        self._zero_since = [_NEVER] * 3  # freshly claimed at 0: no PWM cycle is running
 
     def _open_pins(self) -> None:
         from gpiozero import DigitalOutputDevice, PWMOutputDevice
@@ -149,31 +172,66 @@ class GpioWheels(Wheels):
 
     def drive(self, command: WheelCommand) -> None:
         # The session drives every tick (that feeds the watchdog); the pins are written
-        # only when the command changes.
+        # only when the command changes, or while a reversal waits for its PWM cycle.
         if not self.is_open or command == self.command:
             return
+        now = self.clock()
+        period = 1.0 / self.config.frequency
+        done = True
         for i in range(3):
             duty = min(max(command.duties[i], 0.0), 1.0)
-            forward = command.forward[i] != self.config.reverse[i]
-            self._dir[i].value = 1.0 if forward else 0.0
-            self._pwm[i].value = duty
-        self.command = command
+            high = command.forward[i] != self.config.reverse[i]
+            if high != self._high[i] and duty > 0:
+                if self._duty[i] > 0:  # turning the other way now: stop it first
+                    self._set_duty(i, 0.0, now)
+                    done = False
+                    continue
+                if now - self._zero_since[i] < period:  # its last PWM cycle may still run
+                    done = False
+                    continue
+                self._dir[i].value = 1.0 if high else 0.0
+                self._high[i] = high
+            self._set_duty(i, duty, now)
+        # Not done: the same command is applied again at the next drive, until it is.
+        self.command = command if done else None
+
+    def _set_duty(self, i: int, duty: float, now: float) -> None:
+        if duty == 0 and self._duty[i] > 0:
+            self._zero_since[i] = now
+        self._pwm[i].value = duty
+        self._duty[i] = duty
 
     def stop(self) -> None:
-        """Every speed pin to 0, then every direction pin low; tries all six pins."""
-        for dev in (*self._pwm, *self._dir):
+        """Every speed pin to 0 (tries all three); the wheels are off.
+
+        The direction pins stay as they are: flipping one now, while the last PWM cycle of
+        the old duty may still run, would be the very reversal ``drive`` avoids. They go
+        low in ``close``, once the PWM itself has been stopped.
+        """
+        now = self.clock()
+        for i, dev in enumerate(self._pwm):
             try:
                 dev.value = 0.0
             except Exception:
-                log.exception("could not set a wheel pin to 0")
+                log.exception("could not set a wheel's speed pin to 0")
+            if self._duty[i] > 0:
+                self._zero_since[i] = now
+            self._duty[i] = 0.0
         self.command = None
 
     def close(self) -> None:
         self.stop()
-        for dev in (*self._pwm, *self._dir):
+        for dev in self._pwm:  # closing a PWM device ends its PWM (frequency None)
             try:
                 dev.close()
             except Exception:
-                log.exception("could not release a wheel pin")
+                log.exception("could not release a wheel's speed pin")
+        for dev in self._dir:
+            try:
+                dev.value = 0.0
+                dev.close()
+            except Exception:
+                log.exception("could not release a wheel's direction pin")
         self._pwm.clear()
         self._dir.clear()
+        self._high = [False, False, False]
