@@ -26,17 +26,18 @@ ROBOT = textwrap.dedent(
     import argparse, os, sys
     os.environ.setdefault("BLINKA_OS_AGNOSTIC", "1")
     from gpiozero.pins.mock import MockFactory, MockPWMPin
-    from yolo_robot.apps.robot_cli import _run_robot
-    from yolo_robot.body.pi import build_pi_body
+    from yolo_robot.apps.robot_cli import cmd_run
+    from yolo_robot.body.pi import Detection, build_pi_body
     from yolo_robot.body.pi.fakes import FakePixels, mock_wheel_pins
 
     factory = MockFactory(pin_class=MockPWMPin)
     body = build_pi_body(pin_factory=factory, pixels_factory=lambda c: FakePixels(7, 4),
                          list_devices=lambda: [])
     args = argparse.Namespace(config=None, character="exuberant", seed=3, log=sys.argv[1],
-                              log_dir=None, rate=50.0, quiet=True)
+                              log_dir=None, rate=50.0, quiet=True, body="pi", panel=False,
+                              scenario="football")
     factory.pin(16).drive_low()  # a child holds the robot: the puppeteer runs
-    code = _run_robot(args, body=body)
+    code = cmd_run(args, body=body, detection=Detection(True, "Raspberry Pi 4"))
     print("pins", mock_wheel_pins(factory), flush=True)
     sys.exit(code)
     """
