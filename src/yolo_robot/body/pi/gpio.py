@@ -19,7 +19,7 @@ from yolo_robot.body.config import TouchConfig, WheelsConfig
 from yolo_robot.errors import HardwareError
 from yolo_robot.kinematics import WheelCommand
 
-__all__ = ["GpioTouch", "GpioWheels"]
+__all__ = ["GpioTouch", "GpioWheels", "park_pins"]
 
 log = logging.getLogger(__name__)
 
@@ -232,6 +232,43 @@ class GpioWheels(Wheels):
                 dev.close()
             except Exception:
                 log.exception("could not release a wheel's direction pin")
+        if self._pwm or self._dir:
+            park_pins(self._factory(), (*self.config.pwm_pins, *self.config.direction_pins))
         self._pwm.clear()
         self._dir.clear()
         self._high = [False, False, False]
+
+    def _factory(self) -> Any:
+        if self.pin_factory is not None:
+            return self.pin_factory
+        from gpiozero import Device
+
+        return Device.pin_factory
+
+
+def park_pins(factory: Any, pins: tuple[int, ...]) -> None:
+    """Leave each released motor line an input with its pull-down on, for good.
+
+    gpiozero's ``close`` makes a pin a *floating* input (lgpio: ``SET_PULL_NONE``, the bias
+    disabled), and a floating driver input may read high. So each line is switched to an
+    input with pull-down, and taken out of the factory's pin table: gpiozero's own close of
+    the factory at exit (``PiFactory.close`` closes every pin in that table) then leaves
+    it so, and lgpio's ``gpiochip_close`` releases the line as it is (the kernel keeps a
+    released line's bias unless ``dtparam=strict_gpiod``, which restores the default:
+    pull-down on GPIO 9-27, where the motor pins are). Each pin is tried on its own.
+    """
+    if factory is None:
+        return
+    table = getattr(factory, "pins", None)
+    for number in pins:
+        try:
+            pin = factory.pin(number)
+            pin.function = "input"
+            pin.pull = "down"
+        except Exception:
+            log.exception("could not leave GPIO %s pulled down", number)
+            continue
+        if isinstance(table, dict):
+            for key, value in list(table.items()):
+                if value is pin:
+                    del table[key]
