@@ -40,7 +40,7 @@ WorkingDirectory=/run/yolo-robot
 Environment=LG_WD=/run/yolo-robot
 ExecStart=/opt/yolo/.venv/bin/python3 -m yolo_robot.apps.cli run --body pi --log-dir \
 /var/log/yolo-robot{run_args}
-ExecStopPost=/opt/yolo/.venv/bin/python3 -m yolo_robot.apps.cli stop-motors{stop_args}
+ExecStopPost=/opt/yolo/.venv/bin/python3 -m yolo_robot.apps.stop_motors{stop_args}
 Restart=on-failure
 RestartSec=2
 TimeoutStartSec=90
@@ -133,11 +133,54 @@ def test_stop_motors_zeroes_pins_and_blanks_lights(factory: Any) -> None:
     assert made[0].pixels[0] == (0, 0, 0, 0) and made[0].deinited
 
 
-def test_stop_motors_survives_a_bad_config(factory: Any, tmp_path: Path) -> None:
+@pytest.mark.parametrize(
+    "content",
+    [
+        b"[wheels]\npwm_pins = 3\n",  # a ConfigError
+        b"[wheels]\nfrequency = 1e999999\n",  # an absurd number
+        b"\xff\xfe[wheels]\n",  # not UTF-8
+        b"a = " + b"[" * 100_000 + b"]" * 100_000 + b"\n",  # nested too deep for the reader
+    ],
+)
+def test_stop_motors_stops_the_default_pins_whatever_is_wrong_with_the_config(
+    factory: Any, tmp_path: Path, capfd: pytest.CaptureFixture[str], content: bytes
+) -> None:
     bad = tmp_path / "robot.toml"
-    bad.write_text("[wheels]\npwm_pins = 3\n")
+    bad.write_bytes(content)
+    pins = {n: factory.pin(n) for n in (19, 17, 20, 26, 27, 21)}
+    for pin in pins.values():  # left driven high by a dead process
+        pin.function = "output"
+        pin.state = 1
     args = argparse.Namespace(config=str(bad))
-    assert cmd_stop_motors(args, pin_factory=factory, pixels_factory=lambda c: FakePixels(7)) == 0
+    code = cmd_stop_motors(args, pin_factory=factory, pixels_factory=lambda c: FakePixels(7))
+    assert code == 1  # stopped, but maybe not the pins the robot uses: say so
+    assert all((p.function, p.pull, p.state) == ("input", "down", 0) for p in pins.values())
+    out, err = capfd.readouterr()
+    assert "motors stopped (the default pins)" in out
+    assert "the robot config could not be read" in err and "default pins were stopped" in err
+
+
+def test_stop_motors_imports_only_what_stopping_needs() -> None:
+    """The ExecStopPost entry point and ``yolo-robot stop-motors`` load neither the engine
+    nor the other commands' parsers (it must start quickly on a Pi Zero 2)."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "from yolo_robot.apps import cli\n"
+        "try:\n"
+        "    cli.main(['stop-motors', '--help'])\n"
+        "except SystemExit:\n"
+        "    pass\n"
+        "import yolo_robot.apps.stop_motors, yolo_robot.body.pi.gpio, yolo_robot.body.pi.lights\n"
+        "heavy = ('yolo_robot.session', 'yolo_robot.planner', 'yolo_robot.apps.options',\n"
+        "         'yolo_robot.apps.simulate_cli', 'yolo_robot.web', 'yolo_robot.body.pi.robot',\n"
+        "         'yolo_robot.body.pi.optical', 'yolo_robot.characters', 'numpy')\n"
+        "print([m for m in heavy if m in sys.modules])\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip().splitlines()[-1] == "[]", out.stdout + out.stderr
 
 
 def run_args(**kw: Any) -> argparse.Namespace:
@@ -265,5 +308,6 @@ def test_service_install_print_shows_the_safety_lines(capsys: pytest.CaptureFixt
     ):
         assert line in unit.splitlines(), line
     assert any(
-        line.startswith("ExecStopPost=") and "stop-motors" in line for line in unit.splitlines()
+        line.startswith("ExecStopPost=") and "yolo_robot.apps.stop_motors" in line
+        for line in unit.splitlines()
     )

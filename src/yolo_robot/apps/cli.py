@@ -56,6 +56,13 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    args_in = sys.argv[1:] if argv is None else list(argv)
+    if args_in[:1] == ["stop-motors"]:
+        # Straight to it: the stop after a crash must not wait for every command's parser
+        # (each imports its options) on a slow Pi (apps/stop_motors.py).
+        from yolo_robot.apps.stop_motors import main as stop_main
+
+        return stop_main(args_in[1:])
     parser = build_parser()
     args = parser.parse_args(argv)
     func: Callable[[argparse.Namespace], int] | None = getattr(args, "func", None)

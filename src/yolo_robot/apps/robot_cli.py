@@ -18,7 +18,6 @@ from yolo_robot.apps.options import (
     session_options,
 )
 from yolo_robot.apps.simulate_cli import StdoutLines
-from yolo_robot.errors import ConfigError
 
 if TYPE_CHECKING:
     from yolo_robot.body.config import RobotConfig
@@ -276,44 +275,16 @@ def cmd_selftest(args: argparse.Namespace, **inject: Any) -> int:
     return 0 if results and all(r.passed for r in results) else 1
 
 
-def _config_or_defaults(path: str | None) -> RobotConfig:
-    """For stopping, a broken config must not stop us: fall back to the original wiring."""
-    try:
-        return load_config(path)
-    except ConfigError as exc:
-        log.warning("%s; stopping the default pins instead", exc)
-        from yolo_robot.body.config import RobotConfig
-
-        return RobotConfig()
-
-
 def cmd_stop_motors(args: argparse.Namespace, **inject: Any) -> int:
     """Claim the motor pins, drive them to 0, blank the lights; each part on its own."""
-    from yolo_robot.body.pi import GpioWheels, NeoPixelLights
+    from yolo_robot.apps.stop_motors import stop_motors
 
     _logging()
-    config = _config_or_defaults(args.config)
-    factory = inject.get("pin_factory")
-    wheels = GpioWheels(config.wheels, pin_factory=factory)
-    code = 0
-    try:
-        wheels.open()
-        wheels.stop()
-        print("motors stopped")
-    except Exception as exc:  # noqa: BLE001 - report, then still try the lights
-        print(f"yolo-robot: could not stop the motors: {exc}", file=sys.stderr)
-        code = 1
-    finally:
-        wheels.close()
-    lights = NeoPixelLights(config.lights, pixels_factory=inject.get("pixels_factory"))
-    try:
-        lights.open()  # opening blanks them
-        print("lights off")
-    except Exception as exc:  # noqa: BLE001 - the motors matter more; say it and go on
-        print(f"yolo-robot: could not blank the lights: {exc}", file=sys.stderr)
-    finally:
-        lights.close()
-    return code
+    return stop_motors(
+        args.config,
+        pin_factory=inject.get("pin_factory"),
+        pixels_factory=inject.get("pixels_factory"),
+    )
 
 
 def cmd_service(args: argparse.Namespace) -> int:

@@ -77,7 +77,11 @@ def unit_text(spec: ServiceSpec) -> str:
     run = [*spec.command, "run", "--body", "pi", "--log-dir", spec.log_dir, *config]
     if spec.character:
         run += ["--character", spec.character]
-    stop = [*spec.command, "stop-motors", *config]
+    # The stop's own small entry point when the command is the module (fewer imports).
+    if tuple(spec.command[1:]) == ("-m", "yolo_robot.apps.cli"):
+        stop = [spec.command[0], "-m", "yolo_robot.apps.stop_motors", *config]
+    else:
+        stop = [*spec.command, "stop-motors", *config]
     what = spec.character or "the default character"
     return f"""\
 # Written by `yolo-robot service install`; remove with `yolo-robot service uninstall`.

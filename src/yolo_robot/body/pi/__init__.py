@@ -3,16 +3,34 @@
 
 Importing this package imports none of those libraries: each driver imports its library
 when it is opened, so the core installs and tests anywhere (``pip install 'yolo-robot[pi]'``
-brings them on the robot).
+brings them on the robot). The names below are imported from their modules when first used
+(PEP 562), so ``stop-motors`` loads only the two drivers it needs.
 """
 
 from __future__ import annotations
 
+import importlib
+from typing import TYPE_CHECKING, Any
+
+# Eager and cheap (a few file reads): the function must win over its module's name.
 from yolo_robot.body.pi.detect import Detection, detect
-from yolo_robot.body.pi.gpio import GpioTouch, GpioWheels
-from yolo_robot.body.pi.lights import NeoPixelLights, make_neopixel, pixel_values
-from yolo_robot.body.pi.optical import EvdevOptical
-from yolo_robot.body.pi.robot import PiBody, build_pi_body
+
+if TYPE_CHECKING:
+    from yolo_robot.body.pi.gpio import GpioTouch, GpioWheels
+    from yolo_robot.body.pi.lights import NeoPixelLights, make_neopixel, pixel_values
+    from yolo_robot.body.pi.optical import EvdevOptical
+    from yolo_robot.body.pi.robot import PiBody, build_pi_body
+
+_WHERE = {
+    "GpioTouch": "gpio",
+    "GpioWheels": "gpio",
+    "NeoPixelLights": "lights",
+    "make_neopixel": "lights",
+    "pixel_values": "lights",
+    "EvdevOptical": "optical",
+    "PiBody": "robot",
+    "build_pi_body": "robot",
+}
 
 __all__ = [
     "Detection",
@@ -26,3 +44,16 @@ __all__ = [
     "make_neopixel",
     "pixel_values",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    module = _WHERE.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted([*globals(), *_WHERE])
