@@ -35,7 +35,7 @@ def test_a_failing_part_releases_the_others(factory: Any, tree: FakeDeviceTree) 
         raise RuntimeError("ws2811_init failed with code -5 (mmap() failed)")
 
     b = build_pi_body(
-        RobotConfig(),
+        RobotConfig(lights=LightsConfig(required=True)),
         pin_factory=factory,
         pixels_factory=broken,
         list_devices=tree.list_devices,
@@ -46,6 +46,31 @@ def test_a_failing_part_releases_the_others(factory: Any, tree: FakeDeviceTree) 
     assert "lights on GPIO 12" in str(info.value)
     DigitalOutputDevice(16, pin_factory=factory).close()  # touch pin was released
     DigitalOutputDevice(19, pin_factory=factory).close()  # wheel pins too
+
+
+def test_lights_that_fail_do_not_stop_the_robot_unless_required(
+    factory: Any, tree: FakeDeviceTree, caplog: pytest.LogCaptureFixture
+) -> None:
+    def broken(cfg: LightsConfig) -> FakePixels:
+        raise RuntimeError("ws2811_init failed with code -5 (mmap() failed)")
+
+    b = build_pi_body(
+        RobotConfig(),
+        pin_factory=factory,
+        pixels_factory=broken,
+        list_devices=tree.list_devices,
+        open_device=tree.open_device,
+    )
+    with caplog.at_level("WARNING"):
+        b.open()  # no error: the robot runs dark
+    warned = [r for r in caplog.records if r.levelname == "WARNING"]
+    assert any("lights on GPIO 12" in r.getMessage() and "without lights" in r.getMessage()
+               for r in warned)  # fmt: skip
+    b.lights.show(LightState(Color(1, 0, 0), 255))  # nothing to light, no error
+    b.wheels.drive(wheel_command(0, 1, 90))
+    assert factory.pin(19).state > 0 or factory.pin(17).state > 0  # the wheels do run
+    b.close()
+    assert motor_pins_zero(factory)
 
 
 def test_nothing_is_claimed_before_open(factory: Any) -> None:

@@ -119,3 +119,15 @@ def test_the_optical_sensor_mounting_turns_counts_into_the_robot_frame(tmp_path:
     f.write_text('[optical]\ninvert_x = "yes"\n')
     with pytest.raises(ConfigError, match=r"optical\.invert_x"):
         load_config(f)
+
+
+def test_dma_channel_5_is_refused() -> None:
+    """rpi_ws281x warns that DMA channel 5 can corrupt the SD card (on a Pi 3)."""
+    with pytest.raises(ConfigError, match=r"lights\.dma: channel 5 can corrupt the SD card"):
+        parse_config({"lights": {"dma": 5}})
+    assert parse_config({"lights": {"dma": 10}}).lights.dma == 10
+
+
+def test_lights_are_not_required_unless_the_config_says_so() -> None:
+    assert not parse_config({}).lights.required
+    assert parse_config({"lights": {"required": True}}).lights.required

@@ -93,6 +93,8 @@ class LightsConfig:
     max_brightness: float = 1.0
     #: Drive the common part of R, G and B on the white LED (RGBW orders only).
     use_white: bool = True
+    #: Refuse to run when the lights cannot start; false: a warning, and run without them.
+    required: bool = False
 
     @property
     def has_white(self) -> bool:
@@ -252,8 +254,14 @@ def parse_config(data: Mapping[str, Any], source: str = "<config>") -> RobotConf
         dma=r.get("dma", li.dma, integer(0, 14)),
         max_brightness=r.get("max_brightness", li.max_brightness, number(0, 1)),
         use_white=r.get("use_white", li.use_white, _bool),
+        required=r.get("required", li.required, _bool),
     )
     r.finish()
+    if lights.dma == 5:
+        # rpi_ws281x: "DMA channel 5 ... has been known to cause SD card corruption" (Pi 3).
+        problems.add(
+            "lights.dma", "channel 5 can corrupt the SD card (rpi_ws281x): use 10 (the default)"
+        )
 
     r = _Reader(_table(data, "optical", problems), "optical", problems)
     o = OpticalConfig()
@@ -322,9 +330,10 @@ pin = 12            # NeoPixel data pin (Pi 1-4: 10, 12, 18 or 21; Pi 5: any)
 count = 7           # pixels on the jewel
 order = "GRBW"      # SK6812 RGBW jewel; use "GRB" for an RGB-only strip
 frequency = 800000  # data rate in Hz (the only one the driver supports)
-dma = 10            # DMA channel (Pi 1-4)
+dma = 10            # DMA channel (Pi 1-4; never 5: it can corrupt the SD card)
 max_brightness = 1.0  # cap on all light, 0-1
 use_white = true    # put the common part of R, G, B on the white LED
+required = false    # true: do not run without working lights (false: a warning)
 
 [optical]
 device = ""         # a name or /dev/input/eventN path; "" = first mouse-like device

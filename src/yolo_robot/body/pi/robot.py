@@ -2,19 +2,58 @@
 
 from __future__ import annotations
 
+import logging
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from yolo_robot.body.base import Body
+from yolo_robot.body.base import Body, Lights
 from yolo_robot.body.config import LightsConfig, RobotConfig
 from yolo_robot.body.pi.gpio import GpioTouch, GpioWheels
 from yolo_robot.body.pi.lights import NeoPixelLights, PixelStrip
 from yolo_robot.body.pi.optical import EvdevOptical, InputDevice
 from yolo_robot.body.watchdog import WatchdogWheels
+from yolo_robot.color import LightState
+from yolo_robot.errors import HardwareError
 
-__all__ = ["PiBody", "build_pi_body"]
+__all__ = ["OptionalLights", "PiBody", "build_pi_body"]
+
+log = logging.getLogger(__name__)
+
+
+class OptionalLights(Lights):
+    """Lights the robot can run without: if they cannot start, a warning, and it runs dark.
+
+    A child's robot that moves but stays dark is better than none; ``lights.required``
+    in the config says otherwise (then the plain driver is used and its error stops the
+    start). Everything else is the inner driver's.
+    """
+
+    def __init__(self, inner: Lights) -> None:
+        self.inner = inner
+        self.working = False
+
+    def open(self) -> None:
+        try:
+            self.inner.open()
+        except HardwareError as exc:
+            log.warning("%s; running without lights (lights.required = false)", exc)
+            self.working = False
+        else:
+            self.working = True
+
+    def show(self, state: LightState) -> None:
+        if self.working:
+            self.inner.show(state)
+
+    def close(self) -> None:
+        if self.working:
+            self.working = False
+            self.inner.close()
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self.inner, name)
 
 
 @dataclass
@@ -44,12 +83,13 @@ def build_pi_body(
     devices), which is how the tests drive it with mock pins and fake devices.
     """
     config = config or RobotConfig()
-    gpio_wheels = GpioWheels(config.wheels, pin_factory=pin_factory, clock=clock)
+    gpio_wheels = GpioWheels(config.wheels, pin_factory=pin_factory)
     guard = (
         WatchdogWheels(gpio_wheels, config.wheels.watchdog_ms / 1000.0, clock=clock)
         if watchdog
         else None
     )
+    lights = NeoPixelLights(config.lights, pixels_factory=pixels_factory)
     return PiBody(
         touch=GpioTouch(config.touch, pin_factory=pin_factory),
         optical=EvdevOptical(
@@ -60,7 +100,7 @@ def build_pi_body(
             background=True,
         ),
         wheels=guard if guard is not None else gpio_wheels,
-        lights=NeoPixelLights(config.lights, pixels_factory=pixels_factory),
+        lights=lights if config.lights.required else OptionalLights(lights),
         config=config,
         gpio_wheels=gpio_wheels,
         watchdog=guard,
