@@ -133,3 +133,70 @@ def test_a_missing_sensor_is_looked_for_outside_the_control_loop(
     s._searching.join(5)
     replug.push(*motion(3, -1))
     assert s.read_motion() == (3, -1) and s.available
+
+
+def test_every_queued_event_is_read_each_tick_at_most_64_per_read(
+    tree: FakeDeviceTree, clock: Any
+) -> None:
+    """A 1 kHz mouse: 60 reports (180 events) per 20 ms tick; python-evdev gives at most 64
+    events per read, so one read a tick would lose two thirds of the motion."""
+    s = sensor(tree, clock)
+    mouse = tree.devices["/dev/input/event3"]
+    assert mouse.per_read == 64
+    total = [0, 0]
+    for tick in range(10):
+        for i in range(60):
+            mouse.push(*motion(1 + (i % 3), -1))
+        reads_before = mouse.reads
+        dx, dy = s.read_motion()
+        total[0] += dx
+        total[1] += dy
+        assert not mouse.queue  # nothing left behind for a later tick
+        assert mouse.reads - reads_before == 4  # 64 + 64 + 52 events, then BlockingIOError
+        assert (dx, dy) == (120, -60), tick
+    assert total == [1200, -600]
+
+
+def test_syn_dropped_discards_up_to_the_next_report(tree: FakeDeviceTree, clock: Any) -> None:
+    s = sensor(tree, clock)
+    mouse = tree.devices["/dev/input/event3"]
+    mouse.push(*motion(5, 5))  # a whole report: counted
+    mouse.push(ev(2, 0, 7))  # REL_X of a report cut short by the overflow
+    mouse.push(ev(0, 3, 0))  # SYN_DROPPED
+    mouse.push(ev(2, 0, 100), ev(2, 1, 100), ev(0, 0, 0))  # up to the next SYN_REPORT: dropped
+    mouse.push(*motion(2, -3))  # then reports count again
+    assert s.read_motion() == (7, 2)
+    assert s.dropped == 1
+
+
+def test_a_report_split_across_ticks_is_counted_once_whole(
+    tree: FakeDeviceTree, clock: Any
+) -> None:
+    s = sensor(tree, clock)
+    mouse = tree.devices["/dev/input/event3"]
+    mouse.push(ev(2, 0, 4))  # REL_X now, its REL_Y and SYN_REPORT at the next tick
+    assert s.read_motion() == (0, 0)
+    mouse.push(ev(2, 1, 6), ev(0, 0, 0))
+    assert s.read_motion() == (4, 6)
+
+
+def test_grab_is_the_default(tree: FakeDeviceTree, clock: Any) -> None:
+    assert OpticalConfig().grab
+    s = sensor(tree, clock)
+    assert s.available and tree.devices["/dev/input/event3"].grabbed
+
+
+def test_devices_that_all_refuse_permission_name_the_input_group(
+    clock: Any, caplog: pytest.LogCaptureFixture
+) -> None:
+    paths = ["/dev/input/event0", "/dev/input/event1"]
+
+    def denied(path: str) -> Any:
+        raise PermissionError(13, "Permission denied", path)
+
+    s = EvdevOptical(OpticalConfig(), list_devices=lambda: paths, open_device=denied, clock=clock)
+    with caplog.at_level(logging.WARNING):
+        s.open()
+    assert not s.available
+    text = " ".join(r.getMessage() for r in caplog.records)
+    assert "permission: add the user to the input group" in text

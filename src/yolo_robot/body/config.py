@@ -109,8 +109,9 @@ class OpticalConfig:
     device: str = ""
     #: How often to look for the sensor again while it is missing.
     rescan_seconds: float = 1.0
-    #: Take the device for ourselves so it does not also move a desktop pointer.
-    grab: bool = False
+    #: Take the device for ourselves so it does not also move a desktop pointer (on the
+    #: desktop image the robot's sensor would otherwise move the mouse pointer).
+    grab: bool = True
     #: How the sensor sits under the robot: its counts are turned into the frame the wheels
     #: drive in (the kinematics' x and y) by swapping, then inverting, axes. The defaults
     #: take the counts as they come, as the original did; set them to the way your sensor
@@ -338,7 +339,7 @@ required = false    # true: do not run without working lights (false: a warning)
 [optical]
 device = ""         # a name or /dev/input/eventN path; "" = first mouse-like device
 rescan_seconds = 1.0  # how often to look for it again while unplugged
-grab = false        # keep its motion from also moving a desktop pointer
+grab = true         # keep its motion from also moving a desktop pointer
 swap_xy = false     # the sensor is mounted turned by 90 degrees
 invert_x = false    # its x counts backwards
 invert_y = false    # its y counts the other way round

@@ -80,6 +80,8 @@ class FakeInputDevice:
     closed: bool = False
     grabbed: bool = False
     reads: int = 0
+    #: Events one ``read`` returns at most (python-evdev's ``device_read_many``: 64).
+    per_read: int = 64
 
     def capabilities(self) -> Mapping[int, Sequence[Any]]:
         return self.caps
@@ -93,7 +95,7 @@ class FakeInputDevice:
             raise OSError(errno.ENODEV, "No such device")
         if not self.queue:
             raise BlockingIOError(errno.EAGAIN, "Resource temporarily unavailable")
-        events, self.queue = self.queue, []
+        events, self.queue = self.queue[: self.per_read], self.queue[self.per_read :]
         yield from events
 
     def grab(self) -> None:

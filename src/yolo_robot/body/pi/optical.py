@@ -24,12 +24,25 @@ from typing import Any, Protocol
 from yolo_robot.body.base import OpticalSensor
 from yolo_robot.body.config import OpticalConfig
 
-__all__ = ["BTN_MOUSE", "EV_KEY", "EV_REL", "REL_X", "REL_Y", "EvdevOptical", "InputDevice"]
+__all__ = [
+    "BTN_MOUSE",
+    "EV_KEY",
+    "EV_REL",
+    "REL_X",
+    "REL_Y",
+    "SYN_DROPPED",
+    "SYN_REPORT",
+    "EvdevOptical",
+    "InputDevice",
+]
 
 log = logging.getLogger(__name__)
 
 # Linux input event codes (linux/input-event-codes.h): kernel ABI, the same as evdev.ecodes.
 EV_SYN, EV_KEY, EV_REL = 0, 1, 2
+SYN_REPORT, SYN_DROPPED = 0, 3
+#: Reads per tick at most (64 events each): a flooding device cannot hold the loop.
+_MAX_READS = 32
 REL_X, REL_Y = 0, 1
 BTN_MOUSE = 0x110
 
@@ -98,6 +111,13 @@ class EvdevOptical(OpticalSensor):
         self._warned_missing = False
         self._found: InputDevice | None = None
         self._searching: threading.Thread | None = None
+        #: Counts of the report being read (committed at its SYN_REPORT).
+        self._pending = [0, 0]
+        self._dropping = False
+        #: How often the kernel said it dropped events (SYN_DROPPED).
+        self.dropped = 0
+        self._denied: set[str] = set()
+        self._warned_denied = False
 
     @property
     def available(self) -> bool:
@@ -113,20 +133,42 @@ class EvdevOptical(OpticalSensor):
         self._scan(in_line=True)
 
     def read_motion(self) -> tuple[int, int]:
+        """Every motion queued since the last tick, in the robot's frame.
+
+        python-evdev reads at most 64 events per ``read`` (``device_read_many``) and a
+        1 kHz mouse sends about 60 per 20 ms tick, so reads repeat until the queue is
+        empty (``BlockingIOError``). Counts are taken per report (at ``SYN_REPORT``); after
+        ``SYN_DROPPED`` (the kernel's buffer overflowed) the events up to and including the
+        next ``SYN_REPORT`` are discarded, as the kernel's evdev documentation says.
+        """
         if self._dev is None:
             self._scan()
             if self._dev is None:
                 return (0, 0)
         dx = dy = 0
         try:
-            for ev in self._dev.read():
-                if ev.type == EV_REL:
-                    if ev.code == REL_X:
-                        dx += ev.value
-                    elif ev.code == REL_Y:
-                        dy += ev.value
+            for _ in range(_MAX_READS):
+                for ev in self._dev.read():
+                    if ev.type == EV_REL and not self._dropping:
+                        if ev.code == REL_X:
+                            self._pending[0] += ev.value
+                        elif ev.code == REL_Y:
+                            self._pending[1] += ev.value
+                    elif ev.type == EV_SYN:
+                        if ev.code == SYN_REPORT:
+                            if not self._dropping:
+                                dx += self._pending[0]
+                                dy += self._pending[1]
+                            self._pending = [0, 0]
+                            self._dropping = False
+                        elif ev.code == SYN_DROPPED:
+                            self._pending = [0, 0]
+                            self._dropping = True
+                            self.dropped += 1
+                            if self.dropped == 1:
+                                log.warning("optical sensor: events dropped by the kernel (late)")
         except BlockingIOError:
-            pass  # nothing queued: the usual case between two ticks
+            pass  # the queue is empty: the usual end of a tick's reading
         except OSError as exc:
             log.warning(
                 "optical sensor %s lost (%s); running without shapes until it is back",
@@ -138,6 +180,8 @@ class EvdevOptical(OpticalSensor):
         return self.config.to_robot(dx, dy)
 
     def _drop(self) -> None:
+        self._pending = [0, 0]
+        self._dropping = False
         dev, self._dev = self._dev, None
         if dev is not None:
             with contextlib.suppress(OSError):
@@ -199,10 +243,22 @@ class EvdevOptical(OpticalSensor):
             log.warning("cannot list input devices: %s", exc)
             return None
         candidates: list[InputDevice] = []
+        denied = 0
         for path in paths:
             dev = self._try_open(path)
             if dev is not None:
                 candidates.append(dev)
+            elif path in self._denied:
+                denied += 1
+        if paths and denied == len(paths) and not self._warned_denied:
+            log.warning(
+                "optical sensor: none of %d input devices (%s ...) can be opened: "
+                "permission: add the user to the input group (sudo adduser $USER input, "
+                "then log in again)",
+                len(paths),
+                paths[0],
+            )
+            self._warned_denied = True
         chosen = self._choose(candidates)
         for dev in candidates:
             if dev is not chosen:
@@ -211,10 +267,16 @@ class EvdevOptical(OpticalSensor):
 
     def _try_open(self, path: str) -> InputDevice | None:
         try:
-            return self.open_device(path)
+            dev = self.open_device(path)
+        except PermissionError as exc:
+            self._denied.add(path)
+            log.debug("cannot open %s: %s", path, exc)
+            return None
         except OSError as exc:
             log.debug("cannot open %s: %s", path, exc)
             return None
+        self._denied.discard(path)
+        return dev
 
     def _choose(self, devices: Sequence[InputDevice]) -> InputDevice | None:
         want = self.config.device
