@@ -35,15 +35,27 @@ def test_a_fallback_that_worked_is_one_warning_in_the_log(
     ]
 
 
-def test_fallbacks_go_to_the_debug_log_when_opening_fails(
+def test_fallbacks_are_a_warning_and_in_the_error_when_opening_fails(
     caplog: pytest.LogCaptureFixture,
 ) -> None:
+    """When no pin library loads, gpiozero's reasons (e.g. lgpio's FIFO) are the real cause."""
     caplog.set_level(logging.DEBUG, logger="yolo_robot.body.pi.gpio")
     with pytest.raises(RuntimeError, match="no pin library"), warnings.catch_warnings():
         warnings.simplefilter("error")  # a fallback warning reaching the terminal would fail
-        with _quiet_fallbacks():
+        with _quiet_fallbacks() as fallbacks:
             warnings.warn("Falling back from rpigpio", PinFactoryFallback, stacklevel=1)
             raise RuntimeError("no pin library")
+    assert fallbacks == ["Falling back from rpigpio"]
     assert [(r.levelname, r.getMessage()) for r in caplog.records] == [
-        ("DEBUG", "gpiozero: Falling back from rpigpio")
+        ("WARNING", "gpiozero: Falling back from rpigpio")
     ]
+
+
+def test_the_hardware_error_names_what_gpiozero_tried() -> None:
+    from gpiozero import BadPinFactory
+
+    from yolo_robot.body.pi.gpio import _hardware_error
+
+    fifo = "Falling back from lgpio: can not open gpiochip (.lgd-nfy0: Permission denied)"
+    err = _hardware_error("wheels on GPIO (19, 17, 20)", BadPinFactory("Unable to load"), [fifo])
+    assert "install yolo-robot[pi]" in str(err) and fifo in str(err)

@@ -101,8 +101,20 @@ def _root(tmp_path: Path, model: bytes | None, gpio: bool = True) -> Path:
     return tmp_path
 
 
+def _all_there(name: str) -> bool:
+    return True
+
+
+def _good_gpiozero(dist: str) -> str:
+    return "2.0.1.post3"
+
+
 def test_detect_a_pi(tmp_path: Path) -> None:
-    d = detect(_root(tmp_path, b"Raspberry Pi 4 Model B Rev 1.4\x00"))
+    d = detect(
+        _root(tmp_path, b"Raspberry Pi 4 Model B Rev 1.4\x00"),
+        has_module=_all_there,
+        version=_good_gpiozero,
+    )
     assert d.ok and d.is_pi and d.model == "Raspberry Pi 4 Model B Rev 1.4"
     assert "ready" in d.summary()
 
@@ -116,3 +128,60 @@ def test_detect_not_a_pi(tmp_path: Path) -> None:
 def test_detect_a_pi_without_gpio(tmp_path: Path) -> None:
     d = detect(_root(tmp_path, b"Raspberry Pi 5 Model B Rev 1.0\x00", gpio=False))
     assert d.is_pi and not d.ok and "gpiochip" in d.summary()
+
+
+PI5 = b"Raspberry Pi 5 Model B Rev 1.0\x00"
+
+
+def _pi5(tmp_path: Path, *chips: str, pio: bool = True) -> Path:
+    root = _root(tmp_path, PI5, gpio=False)
+    for chip in chips:
+        (root / "dev" / chip).touch()
+    if pio:
+        (root / "dev/pio0").touch()
+    return root
+
+
+@pytest.mark.parametrize("chips", [("gpiochip0",), ("gpiochip4",), ("gpiochip0", "gpiochip4")])
+def test_detect_a_pi5_with_either_chip_numbering(tmp_path: Path, chips: tuple[str, ...]) -> None:
+    d = detect(_pi5(tmp_path, *chips), has_module=_all_there, version=_good_gpiozero)
+    assert d.ok, d.summary()
+
+
+def test_detect_says_what_is_wrong_with_the_gpio_chips(tmp_path: Path) -> None:
+    d = detect(_pi5(tmp_path / "a"), has_module=_all_there, version=_good_gpiozero)
+    assert "neither /dev/gpiochip0 nor /dev/gpiochip4 exists" in d.summary()
+    d = detect(
+        _pi5(tmp_path / "b", "gpiochip0"),
+        has_module=_all_there,
+        version=_good_gpiozero,
+        usable=lambda p: False,
+    )
+    assert "/dev/gpiochip0: permission: add the user to the gpio group" in d.summary()
+
+
+def test_detect_names_the_led_driver_each_model_needs(tmp_path: Path) -> None:
+    def without(*gone: str) -> Any:
+        return lambda name: name not in gone
+
+    pi4 = detect(
+        _root(tmp_path / "a", b"Raspberry Pi 4 Model B Rev 1.4\x00"),
+        has_module=without("_rpi_ws281x", "RPi"),
+        version=_good_gpiozero,
+    )
+    assert "rpi_ws281x (pip install rpi_ws281x)" in pi4.summary()
+    assert "RPi.GPIO" in pi4.summary()
+    pi5 = detect(
+        _pi5(tmp_path / "b", "gpiochip0", pio=False),
+        has_module=without("adafruit_raspberry_pi5_neopixel_write"),
+        version=_good_gpiozero,
+    )
+    assert "Adafruit-Blinka-Raspberry-Pi5-Neopixel (pip install 'yolo-robot[pi5]')" in pi5.summary()
+    assert "/dev/pio0" in pi5.summary()
+    assert "rpi_ws281x" not in pi5.summary()  # not the Pi 1-4 driver on a Pi 5
+
+
+@pytest.mark.parametrize("old", ["2.0", "2.0.1", "2.0.1.post1", "2.0.1.post2"])
+def test_detect_wants_the_gpiozero_that_finds_both_pi5_chips(tmp_path: Path, old: str) -> None:
+    d = detect(_pi5(tmp_path, "gpiochip0"), has_module=_all_there, version=lambda dist: old)
+    assert not d.ok and "gpiozero >= 2.0.1.post3" in d.summary()

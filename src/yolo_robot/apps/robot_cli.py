@@ -30,6 +30,7 @@ def load_config(path: str | None) -> RobotConfig:
 
     return load(path)
 
+
 log = logging.getLogger("yolo_robot.robot")
 
 

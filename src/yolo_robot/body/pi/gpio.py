@@ -10,7 +10,7 @@ from __future__ import annotations
 import logging
 import time
 import warnings
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from typing import Any, Protocol
 
@@ -39,36 +39,38 @@ class _Output(Protocol):
     def close(self) -> None: ...
 
 
-def _hardware_error(what: str, exc: Exception) -> HardwareError:
+def _hardware_error(what: str, exc: Exception, fallbacks: Sequence[str] = ()) -> HardwareError:
     hint = ""
     if type(exc).__name__ in ("BadPinFactory", "PinFactoryFallback"):
-        hint = " (no GPIO library found: install yolo-robot[pi], which brings lgpio)"
-    return HardwareError(f"{what}: {type(exc).__name__}: {exc}{hint}")
+        hint = " (no GPIO library could start: install yolo-robot[pi], which brings lgpio)"
+    tried = f"; gpiozero said: {'; '.join(fallbacks)}" if fallbacks else ""
+    return HardwareError(f"{what}: {type(exc).__name__}: {exc}{hint}{tried}")
 
 
 @contextmanager
-def _quiet_fallbacks() -> Iterator[None]:
+def _quiet_fallbacks() -> Iterator[list[str]]:
     """gpiozero warns once per pin library it cannot load; say it in one log line instead.
 
-    When no library loads, the HardwareError already says what to install, so the
-    fallbacks go to the debug log; when an older library was used, one warning names
-    the ones that were missing (docs/robot.md installs lgpio, the current Pi default).
+    The line is a WARNING either way: when an older library was used, it names the ones
+    that were missing (docs/robot.md installs lgpio, the current Pi default); when none
+    loaded, it is the real cause (lgpio's notify FIFO in an unwritable directory, no
+    /dev/gpiochip*, a permission) that the error alone would hide. The messages are also
+    yielded, so the error can carry them.
     """
     from gpiozero import PinFactoryFallback
 
     caught: list[warnings.WarningMessage] = []
-    opened = False
+    fallbacks: list[str] = []
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", PinFactoryFallback)
-            yield
-        opened = True
+            yield fallbacks
     finally:  # the filters are restored here, so other warnings show as usual
-        fallbacks = [str(w.message) for w in caught if issubclass(w.category, PinFactoryFallback)]
+        fallbacks.extend(
+            str(w.message) for w in caught if issubclass(w.category, PinFactoryFallback)
+        )
         if fallbacks:
-            log.log(
-                logging.WARNING if opened else logging.DEBUG, "gpiozero: %s", "; ".join(fallbacks)
-            )
+            log.warning("gpiozero: %s", "; ".join(fallbacks))
         for w in caught:
             if not issubclass(w.category, PinFactoryFallback):
                 warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
@@ -89,13 +91,14 @@ class GpioTouch(TouchSensor):
         pull_up = {"up": True, "down": False, "none": None}[c.pull]
         # gpiozero infers the active level from a pull; without one it must be told.
         active_state = None if pull_up is not None else not c.active_low
+        fallbacks: list[str] = []
         try:
-            with _quiet_fallbacks():
+            with _quiet_fallbacks() as fallbacks:
                 self._dev = DigitalInputDevice(
                     c.pin, pull_up=pull_up, active_state=active_state, pin_factory=self.pin_factory
                 )
         except (GPIOZeroError, OSError, RuntimeError) as exc:
-            raise _hardware_error(f"touch sensor on GPIO {c.pin}", exc) from exc
+            raise _hardware_error(f"touch sensor on GPIO {c.pin}", exc, fallbacks) from exc
 
     def is_touched(self) -> bool:
         return self._dev is not None and bool(self._dev.is_active)
@@ -142,12 +145,15 @@ class GpioWheels(Wheels):
         from gpiozero import GPIOZeroError
 
         c = self.config
+        fallbacks: list[str] = []
         try:
-            with _quiet_fallbacks():
+            with _quiet_fallbacks() as fallbacks:
                 self._open_pins()
         except (GPIOZeroError, OSError, RuntimeError) as exc:
             self.close()
-            raise _hardware_error(f"wheels on GPIO {c.pwm_pins}/{c.direction_pins}", exc) from exc
+            raise _hardware_error(
+                f"wheels on GPIO {c.pwm_pins}/{c.direction_pins}", exc, fallbacks
+            ) from exc
         self._duty = [0.0, 0.0, 0.0]
         self._high = [False, False, False]
         self._zero_since = [_NEVER] * 3  # freshly claimed at 0: no PWM cycle is running
