@@ -10,6 +10,7 @@ import pytest
 
 from yolo_robot.apps.robot_cli import cmd_selftest
 from yolo_robot.apps.selftest import SelftestOptions, format_table, run_selftest
+from yolo_robot.body.config import LightsConfig, RobotConfig
 from yolo_robot.body.pi import PiBody, build_pi_body
 from yolo_robot.body.pi.fakes import (
     FakeDeviceTree,
@@ -171,7 +172,10 @@ def test_yes_asks_nothing_and_hardware_failure_is_one_row(
     def broken(cfg: object) -> FakePixels:
         raise RuntimeError("ws2811_init failed with code -5 (mmap() failed)")
 
-    bad = build_pi_body(pin_factory=factory, pixels_factory=broken)
+    # The selftest command makes the lights required (cmd_selftest); so does this body.
+    bad = build_pi_body(
+        RobotConfig(lights=LightsConfig(required=True)), pin_factory=factory, pixels_factory=broken
+    )
     rows = run_selftest(bad, Console([]), clock=world, sleep=world.sleep)
     assert len(rows) == 1 and rows[0].name == "hardware" and not rows[0].passed
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import logging
 import sys
 from pathlib import Path
@@ -261,7 +262,10 @@ def cmd_selftest(args: argparse.Namespace, **inject: Any) -> int:
         if not detection.ok:
             print(f"yolo-robot: {detection.summary()}; nothing to test", file=sys.stderr)
             return 2
-        body = build_pi_body(load_config(args.config))
+        config = load_config(args.config)
+        # The self-test checks the lights: there, lights that cannot start are a failure.
+        lights = dataclasses.replace(config.lights, required=True)
+        body = build_pi_body(dataclasses.replace(config, lights=lights))
     options = SelftestOptions(
         assume_yes=args.yes, touch_timeout=args.timeout, push_timeout=args.timeout
     )

@@ -83,7 +83,7 @@ def build_pi_body(
     devices), which is how the tests drive it with mock pins and fake devices.
     """
     config = config or RobotConfig()
-    gpio_wheels = GpioWheels(config.wheels, pin_factory=pin_factory)
+    gpio_wheels = GpioWheels(config.wheels, pin_factory=pin_factory, clock=clock)
     guard = (
         WatchdogWheels(gpio_wheels, config.wheels.watchdog_ms / 1000.0, clock=clock)
         if watchdog
