@@ -377,18 +377,20 @@ class SpikesRecognizer:
 
 def test_recognised_shape_and_creativity_response_reach_the_page() -> None:
     recognizer = SpikesRecognizer()
-    controller = PanelController("exuberant", recognizer=recognizer, seed=3)
+    wall = ManualTime()
+    controller = PanelController("exuberant", recognizer=recognizer, seed=3, wall=wall)
     controller.start()
     try:
         with TestClient(create_app(controller), base_url=BASE) as client, connect(client) as ws:
             ws.send(type="speed", value=10)
             ws.send(type="hold")
-            ws.until(lambda s: s["held"])
+            ws.until(lambda s: s["held"], wall=wall)
             for i in range(30):
                 ws.send(type="move", dx=30.0, dy=60.0 if i % 6 < 3 else -60.0)
-                time.sleep(0.01)
+                assert ws.reply("move")["type"] == "ok"
+                wall.advance(0.01)  # 0.1 s of session time between hand movements
             ws.send(type="release")
-            s = ws.until(lambda s: s["shape"] is not None)
+            s = ws.until(lambda s: s["shape"] is not None, wall=wall)
             assert s["shape"]["shape"] == "spikes"
             assert s["shape"]["confidence"] == 0.875
             assert recognizer.calls >= 1
@@ -397,6 +399,7 @@ def test_recognised_shape_and_creativity_response_reach_the_page() -> None:
                     s["behavior"] is not None and s["behavior"]["role"] in ("social", "creativity")
                 ),
                 8.0,
+                wall=wall,
             )
             assert any(e["type"] == "shape" for e in ws.events)
     finally:
