@@ -199,6 +199,33 @@ def test_hub_and_robots_as_processes(tmp_path: Path) -> None:
                 p.wait()
             if p.stderr:
                 p.stderr.close()
+        # A hub killed here leaves its Mosquitto: the next start ends it (and so do we).
+        Broker(data)._stop_orphan()
+
+
+def test_a_hub_that_was_killed_leaves_no_broker_behind_the_next_start(tmp_path: Path) -> None:
+    need_mosquitto()
+    from yolo_robot.hub.broker import BrokerSettings
+
+    data = tmp_path / "hub"
+    first = Broker(data, BrokerSettings(port=free_port()))
+    first.start()
+    orphan = first.pid
+    first.process = None  # its hub died: nobody will stop it
+    second = Broker(data, BrokerSettings(port=first.settings.port))
+    try:
+        second.start()  # same port: it would be taken if the orphan still ran
+        assert second.pid != orphan
+        assert wait_for(lambda: not Path(f"/proc/{orphan}").exists() or _zombie(orphan), 5)
+    finally:
+        second.stop()
+
+
+def _zombie(pid: int) -> bool:
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] == "Z"
+    except OSError:
+        return True
 
 
 def _up(base: str) -> bool:

@@ -250,6 +250,13 @@ def _reload_running_broker(data: Path) -> None:
             os.kill(pid, signal.SIGHUP)
 
 
+def _is_zombie(pid: int) -> bool:
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] == "Z"
+    except (OSError, IndexError):
+        return True
+
+
 def _is_mosquitto(pid: int) -> bool:
     try:
         return "mosquitto" in Path(f"/proc/{pid}/comm").read_text()
@@ -355,9 +362,12 @@ class Broker:
     def start(self, timeout: float = 10.0) -> None:
         exe = find_mosquitto()
         (self.data / "broker").mkdir(parents=True, exist_ok=True)
+        if not (self.data / "broker" / "passwd").exists():
+            _write_private(self.data / "broker" / "passwd", "")  # no login yet: nobody
         users = tuple(_passwd_entries(self.data / "broker" / "passwd"))
         _write_private(self.data / "broker" / "acl", acl_text(users))
         self.conf.write_text(mosquitto_conf(self.data, self.settings), encoding="utf-8")
+        self._stop_orphan()
         host = self.url.split("://", 1)[1].rsplit(":", 1)[0].strip("[]")
         if _port_open(host, self.settings.port):
             raise HubError(
@@ -390,6 +400,26 @@ class Broker:
             time.sleep(0.05)
         self.stop()
         raise HubError(f"mosquitto did not open port {self.settings.port} within {timeout:g} s")
+
+    def _stop_orphan(self, timeout: float = 5.0) -> None:
+        """End a Mosquitto left running with *this* config by a hub that was killed.
+
+        Only a process whose command line names this very config file is touched.
+        """
+        try:
+            pid = int((self.data / "broker" / "mosquitto.pid").read_text().strip())
+            cmdline = Path(f"/proc/{pid}/cmdline").read_bytes().split(b"\0")
+        except (OSError, ValueError):
+            return
+        if str(self.conf).encode() not in cmdline or not _is_mosquitto(pid):
+            return
+        with contextlib.suppress(OSError):
+            os.kill(pid, signal.SIGTERM)
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline and Path(f"/proc/{pid}").exists():
+            if _is_zombie(pid):
+                return
+            time.sleep(0.05)
 
     def _log_tail(self) -> str:
         log = self.data / "broker" / "mosquitto.log"
