@@ -15,6 +15,7 @@ nav:
   - Running a study: study.md
   - A classroom of robots (hub): classroom.md
   - Session log schema: log-schema.md
+  - Input files, limits and errors: files.md
   - API reference: api.md
 plugins:
   - search

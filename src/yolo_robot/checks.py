@@ -225,6 +225,9 @@ def _bound(lo: float, hi: float, low_open: bool) -> str:
     return f"from {lo:g} to {hi:g}"
 
 
+_FLOAT_MAX = sys.float_info.max
+
+
 def number(
     lo: float = -math.inf, hi: float = math.inf, *, low_open: bool = False, what: str = "a number"
 ) -> Callable[[Any], float]:
@@ -234,7 +237,7 @@ def number(
         if not _is_number(v):
             raise Invalid(f"must be {what}, got {show(v)}")
         # Compare before converting: float() of a 400-digit integer overflows.
-        if isinstance(v, float) and not math.isfinite(v):
+        if (isinstance(v, float) and not math.isfinite(v)) or not -_FLOAT_MAX <= v <= _FLOAT_MAX:
             raise Invalid(f"must be a finite number, got {show(v)}")
         inside = (lo < v if low_open else lo <= v) and v <= hi
         if not inside:
@@ -428,10 +431,17 @@ def _no_constant(name: str) -> NoReturn:
     raise Invalid(f"{name} is not a finite number (JSON has no {name})")
 
 
+def _finite_float(literal: str) -> float:
+    value = float(literal)
+    if not math.isfinite(value):  # 1e400 would silently become inf
+        raise Invalid(f"{show(literal)} is too large for a number (the largest is about 1.8e308)")
+    return value
+
+
 def parse_json(source_text: str | bytes, max_depth: int = MAX_DEPTH) -> Any:
     """JSON text → data; :class:`Invalid` for syntax, NaN/Infinity, huge numbers, depth."""
     try:
-        data = json.loads(source_text, parse_constant=_no_constant)
+        data = json.loads(source_text, parse_constant=_no_constant, parse_float=_finite_float)
     except Invalid:
         raise
     except json.JSONDecodeError as exc:
@@ -458,3 +468,51 @@ def load_toml_file(
         return parse_toml(read_text(path, max_bytes))
     except Invalid as exc:
         raise error(name, [str(exc)]) from None
+
+
+# -- command-line values ----------------------------------------------------------------------
+def cli_number(
+    lo: float = -math.inf, hi: float = math.inf, *, low_open: bool = False, what: str = "a number"
+) -> Callable[[str], float]:
+    """An argparse ``type``: a finite number in range, else a usage error saying the range."""
+    check = number(lo, hi, low_open=low_open, what=what)
+
+    def convert(raw: str) -> float:
+        import argparse
+
+        try:
+            value = float(raw)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"must be {what}, got {show(raw)}") from None
+        try:
+            return check(value)
+        except Invalid as exc:
+            raise argparse.ArgumentTypeError(str(exc).replace(repr(value), raw)) from None
+
+    return convert
+
+
+def cli_integer(lo: int, hi: int, *, what: str = "a whole number") -> Callable[[str], int]:
+    """An argparse ``type``: a whole number in range, else a usage error saying the range."""
+    check = integer(lo, hi, what=what)
+
+    def convert(raw: str) -> int:
+        import argparse
+
+        try:
+            value = int(raw) if len(raw) < 40 else None
+        except ValueError:
+            value = None
+        if value is None:
+            raise argparse.ArgumentTypeError(f"must be {what} from {lo} to {hi}, got {show(raw)}")
+        try:
+            return check(value)
+        except Invalid as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
+
+    return convert
+
+
+#: The control rate the session commands accept (Hz): the loop has no use for more.
+MAX_RATE_HZ = 1000.0
+cli_rate = cli_number(0, MAX_RATE_HZ, low_open=True, what="a rate in Hz")

@@ -25,6 +25,7 @@ from yolo_robot.checks import (
     Invalid,
     Problems,
     decode,
+    escape,
     integer,
     list_of,
     number,
@@ -287,7 +288,8 @@ def format_event(r: dict[str, Any]) -> str:
     else:
         skip = {"t", "type", "seq", "wall"}
         text = kind + " " + " ".join(f"{k}={v}" for k, v in r.items() if k not in skip)
-    return f"{stamp}  {text}"
+    # Names and descriptions come from files: escaped, they cannot forge a line.
+    return f"{stamp}  {escape(text)}"
 
 
 class EventPrinter:

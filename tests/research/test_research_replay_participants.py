@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import shutil
 from pathlib import Path
 
@@ -16,7 +17,7 @@ from yolo_robot.research.participants import (
     participant_files,
 )
 from yolo_robot.research.replay import replay, replay_timed
-from yolo_robot.research.study import StudyInfo
+from yolo_robot.research.study import StudyError, StudyInfo
 
 
 class FakeTime:
@@ -80,7 +81,7 @@ def test_delete_a_participant(tmp_path: Path, capsys: pytest.CaptureFixture[str]
     assert main(["participants", "list", "--logs", str(logs)]) == 0
     assert "P02" in capsys.readouterr().out
     shutil.rmtree(logs)
-    assert delete_participant(tmp_path, "P02") == []
+    assert delete_participant(tmp_path, "P02").deleted == []
 
 
 def test_delete_searches_more_folders_and_names_what_it_cannot_reach(
@@ -125,3 +126,84 @@ def test_delete_searches_more_folders_and_names_what_it_cannot_reach(
     assert any(str(videos / "notes.csv") in w and "mentions P01" in w for w in warnings)
     assert not any("figures.json" in w for w in warnings)  # part of the report named above
     assert "only " in warnings[-1] and "session ids" in warnings[-1]
+
+
+def _relabel(log: Path, participant: str) -> Path:
+    """A log as an older version wrote it, with a code that is not a BIDS label."""
+    lines = log.read_text(encoding="utf-8").splitlines()
+    head = json.loads(lines[0])
+    head["participant_id"] = participant
+    log.write_text("\n".join([json.dumps(head), *lines[1:]]) + "\n", encoding="utf-8")
+    return log
+
+
+def test_codes_that_are_not_bids_labels_are_refused_and_never_share_a_label(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    for code in ("P-07", "P_07", "P.07"):
+        with pytest.raises(StudyError, match="not a BIDS label: use letters and digits only"):
+            StudyInfo(code)
+    assert main(["simulate", "-q", "--participant", "P-07", "--seed", "1"]) == 1
+    assert "not a BIDS label" in capsys.readouterr().err
+    logs = tmp_path / "logs"
+    (logs / "P07").mkdir(parents=True)
+    mine = run_session(logs / "P07", "taps", study=StudyInfo("P07", study_mode=True))
+    other = _relabel(run_session(logs, "taps", study=StudyInfo("P08"), name="old.jsonl"), "P-07")
+    assert main(["export", str(mine), "--to", "bids"]) == 0
+    assert main(["export", str(other), "--to", "bids"]) == 1  # refused, not made sub-P07
+    assert "'P-07' is not a BIDS label" in capsys.readouterr().err
+    bids_files = sorted(p.name for p in (logs / "P07").glob("sub-*"))
+    assert len(bids_files) == 2 and all(n.startswith("sub-P07_") for n in bids_files)
+    # deleting P-07 matches that code exactly: P07's log and BIDS files stay
+    assert main(["participants", "delete", "P-07", "--logs", str(logs), "--yes"]) == 0
+    assert not other.exists()
+    assert mine.exists() and sorted(p.name for p in (logs / "P07").glob("sub-*")) == bids_files
+
+
+def test_delete_with_relative_folders_counts_each_file_once_and_is_idempotent(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    logs = Path("logs")
+    (logs / "P01").mkdir(parents=True)
+    a = run_session(tmp_path / "logs" / "P01", "taps", study=StudyInfo("P01", study_mode=True))
+    for to in ("csv", "elan", "bids"):
+        if to == "elan":
+            pytest.importorskip("pympi")
+        assert main(["export", str(a.relative_to(tmp_path)), "--to", to]) == 0
+    files = participant_files(logs, "P01", [Path("logs")])
+    assert len(files) == len(set(files)) == len({f.resolve() for f in files})
+    on_disk = sorted(p.resolve() for p in (tmp_path / "logs" / "P01").iterdir())
+    assert sorted(files) == on_disk  # every file, each once (the manifest too)
+    capsys.readouterr()
+    monkeypatch.setattr("builtins.input", lambda prompt: print(prompt) or "y")
+    assert main(["participants", "delete", "P01", "--logs", "logs", "--also", "logs"]) == 0
+    out, err = capsys.readouterr()
+    assert f"delete these {len(on_disk)} file(s)?" in out
+    assert f"deleted {len(on_disk)} file(s) of participant P01" in err
+    assert "could not delete" not in err and not (tmp_path / "logs" / "P01").exists()
+    # a second run: nothing left, nothing fails
+    assert main(["participants", "delete", "P01", "--logs", "logs", "--yes"]) == 0
+    assert delete_participant(logs, "P01").deleted == []
+
+
+def test_delete_reports_what_it_could_not_delete(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    logs = tmp_path / "logs"
+    (logs / "P01").mkdir(parents=True)
+    a = run_session(logs / "P01", "taps", study=StudyInfo("P01", study_mode=True))
+    real_unlink = Path.unlink
+
+    def unlink(self: Path, missing_ok: bool = False) -> None:
+        if self.suffix == ".jsonl":
+            raise PermissionError(13, "Permission denied")
+        real_unlink(self, missing_ok)
+
+    monkeypatch.setattr(Path, "unlink", unlink)
+    result = delete_participant(logs, "P01")
+    assert result.failed == [(a, "Permission denied")] and not result.complete
+    assert main(["participants", "delete", "P01", "--logs", str(logs), "--yes"]) == 1
+    err = capsys.readouterr().err
+    assert f"could not delete {a}: Permission denied" in err
+    assert "1 file(s) of participant P01 could not be deleted" in err

@@ -16,6 +16,8 @@ import argparse
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
+from yolo_robot.checks import cli_integer, cli_rate
+
 if TYPE_CHECKING:
     from yolo_robot.characters import Character
     from yolo_robot.launch import SessionSpec
@@ -55,7 +57,7 @@ CHARACTER.add_argument(
 #: What every session command takes: seed, control rate, the log folder.
 SESSION = _parent()
 SESSION.add_argument("--seed", type=int, default=None, help="random seed (default: random, logged)")
-SESSION.add_argument("--rate", type=float, default=50.0, help="control rate in Hz (default 50)")
+SESSION.add_argument("--rate", type=cli_rate, default=50.0, help="control rate in Hz (default 50)")
 SESSION.add_argument(
     "--log-dir",
     default=None,
@@ -109,7 +111,10 @@ _on_off(
 PANEL = _parent()
 PANEL.add_argument("--host", default="127.0.0.1", help="address to serve on (default 127.0.0.1)")
 PANEL.add_argument(
-    "--port", type=int, default=DEFAULT_PORT, help=f"port (default {DEFAULT_PORT}; 0 = any)"
+    "--port",
+    type=cli_integer(0, 65535),
+    default=DEFAULT_PORT,
+    help=f"port (default {DEFAULT_PORT}; 0 = any)",
 )
 PANEL.add_argument("--no-browser", action="store_true", help="do not open a web browser")
 

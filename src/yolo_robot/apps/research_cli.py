@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from yolo_robot.apps.options import PANEL
+from yolo_robot.checks import cli_number
 
 _TARGETS = ("elan", "boris", "boris-project", "csv", "bids")
 
@@ -38,11 +39,14 @@ def register(sub: Any) -> None:
         help="the session's video, linked from the ELAN file and named in BORIS",
     )
     e.add_argument(
-        "--offset", type=float, default=0.0, help="video time (s) at session time 0 (default 0)"
+        "--offset",
+        type=cli_number(-1e7, 1e7),
+        default=0.0,
+        help="video time (s) at session time 0 (default 0)",
     )
     e.add_argument(
         "--sync-marks",
-        type=float,
+        type=cli_number(-1e7, 1e7),
         nargs=2,
         default=None,
         metavar=("START", "END"),
@@ -70,7 +74,12 @@ def register(sub: Any) -> None:
         parents=[PANEL],
     )
     p.add_argument("log", metavar="LOG", help="a session log (.jsonl)")
-    p.add_argument("--speed", type=float, default=1.0, help="times faster than real (default 1)")
+    p.add_argument(
+        "--speed",
+        type=cli_number(0, 1000, low_open=True),
+        default=1.0,
+        help="times faster than real (default 1)",
+    )
     p.add_argument("--fast", action="store_true", help="no waiting: print everything at once")
     p.add_argument(
         "--panel",
@@ -194,11 +203,17 @@ def cmd_participants_delete(args: argparse.Namespace) -> int:
         if answer.strip().lower() not in ("y", "yes"):
             print("nothing deleted")
             return 1
-    deleted = delete_participant(logs, pid, also)
+    result = delete_participant(logs, pid, also)
+    deleted = result.deleted
     print(f"deleted {len(deleted)} file(s) of participant {pid}", file=sys.stderr)
 
     def warn(text: str) -> None:
         print(f"yolo-robot: warning: {text}", file=sys.stderr)
+
+    for path, why in result.failed:
+        warn(f"could not delete {path}: {why}")
+    for path in result.remaining:
+        warn(f"{path} is still a log of {pid} (found again after deleting): delete it by hand")
 
     gone = {p.resolve() for p in deleted}
     reported = {p.parent for kind, p in known if kind in SHARED_KINDS}  # report folders
@@ -218,4 +233,11 @@ def cmd_participants_delete(args: argparse.Namespace) -> int:
         f"(--out, beside videos; other computers) are yours to delete. Search them for "
         f"{pid} and the session ids {', '.join(ids) or '(none)'} (or pass --also DIR)"
     )
+    if not result.complete:
+        print(
+            f"yolo-robot: error: {len(result.failed) + len(result.remaining)} file(s) of "
+            f"participant {pid} could not be deleted (listed above)",
+            file=sys.stderr,
+        )
+        return 1
     return 0

@@ -19,6 +19,7 @@ from yolo_robot.apps.options import (
     session_options,
 )
 from yolo_robot.apps.simulate_cli import StdoutLines
+from yolo_robot.checks import cli_number
 
 if TYPE_CHECKING:
     from yolo_robot.body.config import RobotConfig
@@ -81,7 +82,7 @@ def register(sub: Any) -> None:
     )
     t.add_argument(
         "--timeout",
-        type=float,
+        type=cli_number(0, 3600, low_open=True),
         default=15.0,
         help="seconds to wait for the touch and for the push (default 15)",
     )

@@ -21,6 +21,17 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from yolo_robot.checks import (
+    Invalid,
+    cli_integer,
+    cli_number,
+    cli_rate,
+    escape,
+    list_of,
+    number,
+    parse_json,
+    read_text,
+)
 from yolo_robot.errors import HardwareError, TraceError
 from yolo_robot.vocab import Shape
 
@@ -39,7 +50,7 @@ def register(sub: Any) -> None:
     t.add_argument("--data", nargs="*", default=[], type=Path, metavar="FILE")
     t.add_argument(
         "--synthetic",
-        type=int,
+        type=cli_integer(0, 100_000),
         default=0,
         metavar="N",
         help="also train on N synthetic traces per shape (all seven shapes)",
@@ -53,7 +64,7 @@ def register(sub: Any) -> None:
     )
     t.add_argument(
         "--threshold",
-        type=float,
+        type=cli_number(0, 1),
         default=None,
         help="confidence below which the model answers 'none'",
     )
@@ -80,8 +91,10 @@ def register(sub: Any) -> None:
     r.add_argument("--label", required=True, help=f"one of {Shape.choices()}")
     r.add_argument("--out", type=Path, default=Path("recordings.jsonl"))
     r.add_argument("--device", default=None, help="evdev device (default: the first mouse)")
-    r.add_argument("--seconds", type=float, default=5.0, help="how long to record")
-    r.add_argument("--rate", type=float, default=50.0, help="samples per second")
+    r.add_argument(
+        "--seconds", type=cli_number(0, 3600, low_open=True), default=5.0, help="how long to record"
+    )
+    r.add_argument("--rate", type=cli_rate, default=50.0, help="samples per second")
     r.set_defaults(func=cmd_record)
 
 
@@ -127,7 +140,11 @@ def cmd_train(args: argparse.Namespace) -> int:
     if args.threshold is not None:
         kw["threshold"] = args.threshold
     info = {"data": [str(f) for f in args.data], "synthetic_per_shape": args.synthetic}
-    model = train_forest(x, y, seed=args.seed, info=info, rocket=args.rocket, **kw)
+    try:
+        model = train_forest(x, y, seed=args.seed, info=info, rocket=args.rocket, **kw)
+    except ValueError as exc:  # e.g. no trace moves enough to have features
+        sources = ", ".join(str(f) for f in args.data) or "the synthetic traces"
+        raise TraceError(sources, [f"cannot train: {exc}"]) from None
     model.save(args.out)
     print(
         f"trained on {len(x)} traces ({', '.join(c.value for c in model.classes)}); "
@@ -162,15 +179,30 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     return 0
 
 
-def _points_file(path: Path) -> list[Any] | None:
-    """A bare JSON list of [x, y] points, or None when the file is something else."""
+#: Fewest points a bare list needs to be classified (a shape needs some movement).
+MIN_POINTS = 2
+
+
+def _points_file(path: Path) -> list[tuple[float, float]] | None:
+    """A bare JSON list of [x, y] points, or None when the file is something else (a trace
+    file); a list that is not points is a ``TraceError`` saying what is wrong with it."""
+    from yolo_robot.shapes.datasets import MAX_COORDINATE, MAX_TRACE_FILE_BYTES
+
     try:
-        obj = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError, RecursionError):
+        obj = parse_json(read_text(path, MAX_TRACE_FILE_BYTES))
+    except Invalid:
+        return None  # not one JSON value: read_traces says what it is
+    if not isinstance(obj, list):
         return None
-    if isinstance(obj, list) and all(isinstance(p, list | tuple) and len(p) == 2 for p in obj):
-        return obj
-    return None
+    try:
+        points = list_of(
+            list_of(number(-MAX_COORDINATE, MAX_COORDINATE, what="a coordinate"), length=2),
+            min_length=MIN_POINTS,
+            what="a list of [x, y] points",
+        )(obj)
+    except Invalid as exc:
+        raise TraceError(str(path), [str(exc)]) from None
+    return [(p[0], p[1]) for p in points]
 
 
 def cmd_classify(args: argparse.Namespace) -> int:
@@ -184,7 +216,8 @@ def cmd_classify(args: argparse.Namespace) -> int:
         return 0
     for tr in read_traces(args.file):
         r = rec.classify(tr.points)
-        print(f"{tr.source}: {r.shape.value} {r.confidence:.2f} (labelled {tr.label.value})")
+        label = tr.label.value
+        print(f"{escape(tr.source)}: {r.shape.value} {r.confidence:.2f} (labelled {label})")
     return 0
 
 

@@ -16,6 +16,7 @@ from yolo_robot.apps.options import (
     SessionOptions,
     session_options,
 )
+from yolo_robot.checks import escape
 
 
 def register(sub: Any) -> None:
@@ -104,7 +105,7 @@ def cmd_characters(args: argparse.Namespace) -> int:
 
     for name in list_characters():
         ch = find_character(name)
-        print(f"{name:12s}  {ch.description}")
+        print(f"{name:12s}  {escape(ch.description)}")
     return 0
 
 
@@ -113,7 +114,7 @@ def cmd_scenarios(args: argparse.Namespace) -> int:
 
     for name in list_scenarios():
         sc = find_scenario(name)
-        print(f"{name:12s}  {sc.description}")
+        print(f"{name:12s}  {escape(sc.description)}")
     return 0
 
 
@@ -133,7 +134,7 @@ def cmd_check(args: argparse.Namespace) -> int:
         return 1
     total = ch.creativity.total_seconds / 60
     print(
-        f"{args.file}: valid — {ch.name}, story of {total:g} min, "
+        f"{escape(args.file)}: valid — {escape(ch.name)}, story of {total:g} min, "
         f"{len(ch.social.behaviours)} social behaviour(s)"
     )
     return 0
@@ -179,7 +180,8 @@ def simulate_session(
     )
     log = session.log
     print(
-        f"yolo-robot: {character.name} with scenario '{played.name}', seed {session.seed}, "
+        f"yolo-robot: {escape(character.name)} with scenario '{escape(played.name)}', "
+        f"seed {session.seed}, "
         f"{'real' if realtime else 'virtual'} time",
         flush=True,
     )

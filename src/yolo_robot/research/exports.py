@@ -16,6 +16,7 @@ from typing import Any
 
 from yolo_robot.errors import ExportError
 from yolo_robot.research.model import Interval, SessionData, VideoSync, load_session
+from yolo_robot.research.study import StudyError, bids_label, is_bids_label
 
 __all__ = [
     "BORIS_COLUMNS",
@@ -124,16 +125,23 @@ _BIDS_DESCRIPTION: dict[str, Any] = {
 }
 
 
-def _bids_label(text: str) -> str:
-    return re.sub(r"[^A-Za-z0-9]", "", text) or "na"
-
-
 def bids_stem(session: SessionData) -> str:
-    """``sub-<participant>_ses-<session>_task-yolostory_events`` (labels alphanumeric)."""
-    return (
-        f"sub-{_bids_label(session.participant)}_ses-{_bids_label(session.session_id)}"
-        "_task-yolostory_events"
-    )
+    """``sub-<participant>_ses-<session>_task-yolostory_events``.
+
+    The codes must already be BIDS labels (``research.study.bids_label``): a code such as
+    ``P-07`` is refused with an error rather than turned into another child's label.
+    """
+    try:
+        # "na" cannot be a participant's code: codes have a digit (research.study).
+        sub = bids_label("participant id", session.participant or "na")
+    except StudyError as exc:
+        where = session.path if session.path is not None else "session"
+        raise ExportError(f"{where}: {exc}; BIDS export refused") from None
+    # Session ids are 12 hex digits; a schema-1 log's file stem is made alphanumeric.
+    ses = session.session_id
+    if not is_bids_label(ses):
+        ses = re.sub(r"[^A-Za-z0-9]", "", ses) or "na"
+    return f"sub-{sub}_ses-{ses}_task-yolostory_events"
 
 
 def write_bids(session: SessionData, folder: Path, sync: VideoSync | None = None) -> list[Path]:

@@ -18,11 +18,14 @@ import json
 import re
 import xml.etree.ElementTree as ET
 from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from yolo_robot.events import EventType
+from yolo_robot.research.study import is_bids_label
 
 __all__ = [
+    "Deletion",
     "delete_participant",
     "find_sessions_by_participant",
     "leftovers",
@@ -103,18 +106,31 @@ def _eaf_session(path: Path) -> str | None:
     return None
 
 
+def _bids_prefix(participant: str) -> str | None:
+    """``sub-<code>_`` when the code is a BIDS label (only those are exported as BIDS); the
+    code itself, never a cleaned-up version of it, so ``P-07`` never matches ``P07``."""
+    return f"sub-{participant}_" if is_bids_label(participant) else None
+
+
 def participant_files(folder: Path, participant: str, also: Sequence[Path] = ()) -> list[Path]:
     """Every file to delete for ``participant``: logs and the exports of those logs, beside
-    them and (same names, BIDS names, ELAN files of the sessions) in the ``also`` folders."""
-    logs = _logs_of([folder, *also], participant)
+    them and (same names, BIDS names, ELAN files of the sessions) in the ``also`` folders.
+
+    Each file once, as an absolute path (a relative ``--logs`` and the absolute paths the
+    export records hold name the same files).
+    """
+    logs = [p.resolve() for p in _logs_of([folder, *also], participant)]
     files: set[Path] = set(logs)
-    bids = "sub-" + "".join(c for c in participant if c.isalnum()) + "_"
+    bids = _bids_prefix(participant)
     stems = {log.stem for log in logs}
     for log in logs:
-        files.update(p for p in log.parent.glob(f"{log.stem}.*") if p.is_file())
-        files.update(p for p in log.parent.glob(f"{bids}*") if p.is_file())
+        files.update(p.resolve() for p in log.parent.glob(f"{log.stem}.*") if p.is_file())
+        if bids is not None:
+            files.update(p.resolve() for p in log.parent.glob(f"{bids}*") if p.is_file())
     files.update(
-        p for kind, p in recorded_exports(logs) if kind not in SHARED_KINDS and p.is_file()
+        p.resolve()
+        for kind, p in recorded_exports(logs)
+        if kind not in SHARED_KINDS and p.is_file()
     )
     ids = set(session_ids(logs))
     for extra in also:
@@ -123,9 +139,9 @@ def participant_files(folder: Path, participant: str, also: Sequence[Path] = ())
         for p in extra.rglob("*"):
             if not p.is_file():
                 continue
-            named = p.name.split(".")[0] in stems or p.name.startswith(bids)
+            named = p.name.split(".")[0] in stems or (bids is not None and p.name.startswith(bids))
             if named or (p.suffix == ".eaf" and _eaf_session(p) in ids):
-                files.add(p)
+                files.add(p.resolve())
     return sorted(files)
 
 
@@ -187,12 +203,46 @@ def record_export(log: Path, kind: str, path: Path) -> None:
         pass
 
 
-def delete_participant(folder: Path, participant: str, also: Sequence[Path] = ()) -> list[Path]:
-    """Delete the participant's files (see ``participant_files``); returns what went."""
+@dataclass(frozen=True)
+class Deletion:
+    """What ``delete_participant`` did: files deleted, files it could not delete (why), and
+    logs of the participant still found afterwards (all three listed to the user)."""
+
+    deleted: list[Path] = field(default_factory=list)
+    failed: list[tuple[Path, str]] = field(default_factory=list)
+    remaining: list[Path] = field(default_factory=list)
+
+    @property
+    def complete(self) -> bool:
+        return not self.failed and not self.remaining
+
+
+def delete_participant(folder: Path, participant: str, also: Sequence[Path] = ()) -> Deletion:
+    """Delete the participant's files (see ``participant_files``).
+
+    Idempotent (a file gone already is not an error, a second run deletes nothing and
+    succeeds), and checked: any file that could not be deleted, and any log of the
+    participant found again afterwards, is in the result rather than silently left.
+    """
     files = participant_files(folder, participant, also)
+    deleted: list[Path] = []
+    failed: list[tuple[Path, str]] = []
     for f in files:
-        f.unlink()
+        try:
+            f.unlink()
+        except FileNotFoundError:
+            continue  # gone already (another run, another process): what we wanted
+        except OSError as exc:
+            failed.append((f, exc.strerror or str(exc)))
+            continue
+        deleted.append(f)
     own = folder / participant
-    if own.is_dir() and not any(own.iterdir()):
+    if participant and own.is_dir() and not any(own.iterdir()):
         own.rmdir()
-    return files
+    failed_paths = {f for f, _ in failed}
+    remaining = [
+        p.resolve()
+        for p in _logs_of([folder, *also], participant)
+        if p.resolve() not in failed_paths
+    ]
+    return Deletion(deleted, failed, remaining)

@@ -14,12 +14,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from yolo_robot.checks import show
 from yolo_robot.errors import StudyError
 
 __all__ = [
     "DEFAULT_LOG_DIR",
     "StudyError",
     "StudyInfo",
+    "bids_label",
     "check_code",
     "study_log_path",
 ]
@@ -32,15 +34,41 @@ def check_code(kind: str, value: str, *, need_digit: bool = False) -> str:
     """Return ``value`` if it is a safe pseudonymous code, else raise ``StudyError``."""
     if not _CODE.match(value):
         raise StudyError(
-            f"{kind} {value!r}: use a short code of letters, digits, '-', '_' or '.' "
+            f"{kind} {show(value)}: use a short code of letters, digits, '-', '_' or '.' "
             "(1–40 characters, no spaces)"
         )
     if need_digit and not any(c.isdigit() for c in value):
         raise StudyError(
-            f"{kind} {value!r} has no digit and may be a name; use a pseudonymous code "
+            f"{kind} {show(value)} has no digit and may be a name; use a pseudonymous code "
             "such as P07 (names must never reach the log)"
         )
     return value
+
+
+_BIDS_LABEL = re.compile(r"^[A-Za-z0-9]{1,40}$")
+
+
+def bids_label(kind: str, value: str) -> str:
+    """``value`` as a BIDS label (``sub-<label>``): it must already be one — letters and
+    digits only — else ``StudyError``.
+
+    The one rule for BIDS labels (StudyInfo, the BIDS export and participant deletion use
+    it). Refusing, rather than dropping the other characters, keeps one code one label:
+    dropping them made ``P-07``, ``P_07`` and ``P07`` all ``sub-P07``, so deleting one child
+    deleted another's files.
+    """
+    if not isinstance(value, str) or not _BIDS_LABEL.match(value):
+        shown = show(value)
+        suggestion = re.sub(r"[^A-Za-z0-9]", "", value) if isinstance(value, str) else ""
+        hint = f" (e.g. {suggestion!r}, if no other participant has it)" if suggestion else ""
+        raise StudyError(
+            f"{kind} {shown} is not a BIDS label: use letters and digits only{hint}"
+        )
+    return value
+
+
+def is_bids_label(value: str) -> bool:
+    return isinstance(value, str) and bool(_BIDS_LABEL.match(value))
 
 
 @dataclass(frozen=True)
@@ -56,6 +84,7 @@ class StudyInfo:
     def __post_init__(self) -> None:
         if self.participant_id is not None:
             check_code("participant id", self.participant_id, need_digit=True)
+            bids_label("participant id", self.participant_id)
         if self.condition is not None:
             check_code("condition", self.condition)
         if self.experimenter is not None:

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import ast
 import json
-import math
 import os
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
@@ -24,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+from yolo_robot.checks import Invalid, number, parse_json, read_text, show
 from yolo_robot.errors import TraceError
 from yolo_robot.shapes.geometry import Array
 from yolo_robot.vocab import Shape
@@ -66,6 +66,13 @@ def labels_of(traces: Iterable[Trace]) -> list[Shape]:
     return [t.label for t in traces]
 
 
+#: Largest trace file read, and the largest coordinate (sensor counts) and time accepted.
+MAX_TRACE_FILE_BYTES = 256 * 1024 * 1024
+MAX_COORDINATE = 1e9
+_COORD = number(-MAX_COORDINATE, MAX_COORDINATE, what="a coordinate")
+_STAMP = number(0, 1e7, what="a time in seconds")
+
+
 def _points(raw: object) -> Array | str:
     """Validate a list of (x, y) numbers; a string return is the problem found."""
     if not isinstance(raw, list | tuple):
@@ -77,10 +84,11 @@ def _points(raw: object) -> Array | str:
             or len(p) != 2
             or not all(isinstance(c, int | float) and not isinstance(c, bool) for c in p)
         ):
-            return f"point {i} is {p!r}, not an [x, y] pair of numbers"
-        x, y = float(p[0]), float(p[1])
-        if not (math.isfinite(x) and math.isfinite(y)):
-            return f"point {i} is not finite"
+            return f"point {i} is {show(p)}, not an [x, y] pair of numbers"
+        try:
+            x, y = _COORD(p[0]), _COORD(p[1])
+        except Invalid as exc:
+            return f"point {i}: {exc}"
         out.append((x, y))
     if not out:
         return "a trace needs at least one point"
@@ -91,7 +99,7 @@ def _label(raw: object) -> Shape | str:
     try:
         shape = Shape.parse(raw)
     except ValueError:
-        return f"label {raw!r} is not one of {', '.join(s.value for s in Shape.drawable())}"
+        return f"label {show(raw)} is not one of {', '.join(s.value for s in Shape.drawable())}"
     if shape is Shape.NONE:
         return "label 'none' is not a shape to learn"
     return shape
@@ -107,12 +115,9 @@ def _raise_if(path: str, problems: list[str]) -> None:
 
 def _read_lines(path: str | os.PathLike[str]) -> list[str]:
     try:
-        with open(path, encoding="utf-8") as fh:
-            return fh.read().splitlines()
-    except UnicodeDecodeError as exc:
-        raise TraceError(str(path), [f"not UTF-8 text ({exc.reason})"]) from exc
-    except OSError as exc:
-        raise TraceError(str(path), [f"cannot read: {exc.strerror or exc}"]) from exc
+        return read_text(path, MAX_TRACE_FILE_BYTES).splitlines()
+    except Invalid as exc:
+        raise TraceError(str(path), [str(exc)]) from None
 
 
 def read_original(path: str | os.PathLike[str]) -> list[Trace]:
@@ -154,10 +159,9 @@ def read_jsonl(path: str | os.PathLike[str]) -> list[Trace]:
         if not text:
             continue
         try:
-            obj = json.loads(text)
-        except (json.JSONDecodeError, RecursionError) as exc:
-            msg = exc.msg if isinstance(exc, json.JSONDecodeError) else "nested too deeply"
-            problems.append(f"line {no}: not JSON ({msg})")
+            obj = parse_json(text)
+        except Invalid as exc:
+            problems.append(f"line {no}: {exc}")
             continue
         if not isinstance(obj, dict):
             problems.append(f"line {no}: expected an object with label and points")
@@ -170,15 +174,16 @@ def read_jsonl(path: str | os.PathLike[str]) -> list[Trace]:
         if isinstance(pts, str):
             here.append(pts)
         source = obj.get("source", "")
-        if not isinstance(source, str):
-            here.append("source must be a string")
+        if not isinstance(source, str) or len(source) > 1000:
+            here.append("source must be a string of at most 1000 characters")
         stamps_raw = obj.get("timestamps")
         stamps: tuple[float, ...] | None = None
         if stamps_raw is not None:
             if not isinstance(stamps_raw, list) or not all(
-                isinstance(t, int | float) and not isinstance(t, bool) for t in stamps_raw
+                isinstance(t, int | float) and not isinstance(t, bool) and 0 <= t <= 1e7
+                for t in stamps_raw
             ):
-                here.append("timestamps must be a list of numbers")
+                here.append("timestamps must be a list of times in seconds (0 to 1e7)")
             elif not isinstance(pts, str) and len(stamps_raw) != len(pts):
                 here.append(f"{len(stamps_raw)} timestamps for {len(pts)} points")
             else:
@@ -196,14 +201,21 @@ def read_traces(path: str | os.PathLike[str]) -> list[Trace]:
     """Read either format: ``.jsonl``/``.json`` as JSON Lines, anything else sniffed.
 
     A file whose first non-blank character is ``{`` is JSON Lines, else the original format.
+    A file without any trace is refused: "accuracy 0.0 %" of nothing helps nobody.
     """
     name = str(path)
+    traces: list[Trace] = []
     if name.endswith((".jsonl", ".json")):
-        return read_jsonl(path)
-    for line in _read_lines(path):
-        if line.strip():
-            return read_jsonl(path) if line.lstrip().startswith("{") else read_original(path)
-    return []
+        traces = read_jsonl(path)
+    else:
+        for line in _read_lines(path):
+            if line.strip():
+                is_jsonl = line.lstrip().startswith("{")
+                traces = read_jsonl(path) if is_jsonl else read_original(path)
+                break
+    if not traces:
+        raise TraceError(name, ["no traces in the file (it is empty)"])
+    return traces
 
 
 def write_jsonl(

@@ -15,16 +15,20 @@ silently wrong), the confidence threshold and a short JSON description of how it
 from __future__ import annotations
 
 import copy
+import io
 import json
 import logging
 import math
 import os
+import zipfile
+import zlib
 from collections.abc import Sequence
 from importlib import resources
 from typing import Any
 
 import numpy as np
 
+from yolo_robot.checks import Invalid, parse_json, read_bytes, show
 from yolo_robot.errors import ModelError
 from yolo_robot.shapes.base import UNKNOWN, Point, Recognition
 from yolo_robot.shapes.features import FEATURE_NAMES, features_of_resampled, prepare
@@ -171,10 +175,18 @@ class ForestRecognizer:
             np.savez_compressed(fh, allow_pickle=False, **arrays)
 
 
+#: Largest model file read (the default model is about 1 MiB).
+MAX_MODEL_BYTES = 64 * 1024 * 1024
+
+
 def _load(source: Any, name: str) -> ForestRecognizer:
     try:
-        with np.load(source, allow_pickle=False) as data:
-            meta = json.loads(bytes(np.asarray(data["meta"], dtype=np.uint8)).decode("utf-8"))
+        raw = read_bytes(source, MAX_MODEL_BYTES)
+    except Invalid as exc:
+        raise ModelError(f"{name}: {exc}") from None
+    try:
+        with np.load(io.BytesIO(raw), allow_pickle=False) as data:
+            meta = parse_json(bytes(np.asarray(data["meta"], dtype=np.uint8)))
             if not isinstance(meta, dict) or meta.get("format") not in _FORMATS:
                 raise ModelError(f"{name}: not a yolo-robot shape model ({_FORMAT})")
             if list(meta.get("features", [])) != list(FEATURE_NAMES):
@@ -191,29 +203,45 @@ def _load(source: Any, name: str) -> ForestRecognizer:
                 rocket = RocketHead.from_arrays(data)
     except ModelError:
         raise
-    except FileNotFoundError as exc:
-        raise ModelError(f"{name}: no such model file") from exc
-    except (OSError, ValueError, KeyError, TypeError, EOFError, UnicodeDecodeError) as exc:
-        raise ModelError(f"{name}: not a readable shape model ({exc})") from exc
+    except (
+        OSError,
+        ValueError,
+        KeyError,
+        TypeError,
+        EOFError,
+        IndexError,
+        AttributeError,
+        ArithmeticError,
+        RecursionError,
+        zipfile.BadZipFile,
+        zlib.error,
+    ) as exc:  # a damaged, truncated or foreign file, whatever numpy/zipfile make of it
+        why = show(str(exc) or type(exc).__name__, 120)[1:-1]
+        raise ModelError(f"{name}: not a readable shape model ({why})") from None
     if forest.value.shape[1] != len(classes) or int(forest.feature.max()) >= len(FEATURE_NAMES):
         raise ModelError(f"{name}: model arrays do not match its classes and features")
     if rocket is not None and rocket.coef.shape[0] != len(classes):
         raise ModelError(f"{name}: rocket head does not match its classes")
     weight = meta.get("rocket_weight", 0.5)
-    if not isinstance(weight, int | float) or not 0.0 <= float(weight) <= 1.0:
+    if isinstance(weight, bool) or not isinstance(weight, int | float) or not 0.0 <= weight <= 1.0:
         raise ModelError(f"{name}: rocket weight must be a number in [0, 1]")
     margin = meta.get("rocket_margin")
     if margin is not None and (
         isinstance(margin, bool)
         or not isinstance(margin, int | float)
-        or not 0.0 <= float(margin) <= 1.0
+        or not 0.0 <= margin <= 1.0
     ):
         raise ModelError(f"{name}: rocket margin must be null or a number in [0, 1]")
     info = meta.get("info", {})
+    threshold = meta.get("threshold", DEFAULT_THRESHOLD)
+    if isinstance(threshold, bool) or not isinstance(threshold, int | float) or not (
+        0.0 <= threshold <= 1.0
+    ):
+        raise ModelError(f"{name}: threshold must be a number in [0, 1]")
     return ForestRecognizer(
         forest,
         classes,
-        threshold=float(meta.get("threshold", DEFAULT_THRESHOLD)),
+        threshold=float(threshold),
         info=info if isinstance(info, dict) else {},
         rocket=rocket,
         rocket_weight=float(weight),
