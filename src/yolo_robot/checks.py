@@ -20,11 +20,9 @@ source and the place — never a Python traceback. The pieces:
 
 from __future__ import annotations
 
-import json
 import math
 import os
 import sys
-import tomllib
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any, NoReturn, TypeVar
@@ -237,11 +235,13 @@ def number(
         if not _is_number(v):
             raise Invalid(f"must be {what}, got {show(v)}")
         # Compare before converting: float() of a 400-digit integer overflows.
-        if (isinstance(v, float) and not math.isfinite(v)) or not -_FLOAT_MAX <= v <= _FLOAT_MAX:
+        if isinstance(v, float) and not math.isfinite(v):
             raise Invalid(f"must be a finite number, got {show(v)}")
         inside = (lo < v if low_open else lo <= v) and v <= hi
         if not inside:
             raise Invalid(f"must be {what} {_bound(lo, hi, low_open)}, got {show(v)}")
+        if not -_FLOAT_MAX <= v <= _FLOAT_MAX:  # an unbounded range and a 400-digit integer
+            raise Invalid(f"must be a finite number, got {show(v)}")
         return float(v)
 
     return parse
@@ -415,6 +415,8 @@ def check_depth(data: Any, max_depth: int = MAX_DEPTH) -> None:
 
 def parse_toml(source_text: str, max_depth: int = MAX_DEPTH) -> dict[str, Any]:
     """TOML text → a table; :class:`Invalid` for anything tomllib or the limits refuse."""
+    import tomllib  # here, not at the top: ``yolo-robot --help`` imports this module
+
     try:
         data = tomllib.loads(source_text)
     except tomllib.TOMLDecodeError as exc:
@@ -440,6 +442,8 @@ def _finite_float(literal: str) -> float:
 
 def parse_json(source_text: str | bytes, max_depth: int = MAX_DEPTH) -> Any:
     """JSON text → data; :class:`Invalid` for syntax, NaN/Infinity, huge numbers, depth."""
+    import json
+
     try:
         data = json.loads(source_text, parse_constant=_no_constant, parse_float=_finite_float)
     except Invalid:

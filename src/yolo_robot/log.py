@@ -176,12 +176,13 @@ MAX_SESSION_SECONDS = 1e7
 #: report or an export never meets an event it cannot use).
 _TIME = number(0, MAX_SESSION_SECONDS, what="a session time in seconds")
 _NAME = text(10_000)
+_SEQ = integer(0, 2**53)
 _REQUIRED: dict[str, dict[str, Callable[[Any], Any]]] = {
     "touch_end": {"duration": number(0, MAX_SESSION_SECONDS, what="a duration in seconds")},
     "shape": {"shape": _NAME, "confidence": number(0, 1, what="a confidence")},
     "phase": {"phase": _NAME},
-    "behavior_start": {"role": _NAME, "name": _NAME},
-    "behavior_end": {"role": _NAME, "name": _NAME},
+    "behavior_start": {"role": _NAME, "name": _NAME, "id": integer(0, 2**53)},
+    "behavior_end": {"role": _NAME, "name": _NAME, "id": integer(0, 2**53)},
     "sync": {"which": _NAME, "flashes": list_of(list_of(_TIME, length=2))},
 }
 
@@ -202,8 +203,9 @@ def _event_problems(record: Any) -> list[str]:
         pr.add("t", "missing (the session time of the event)")
     else:
         pr.value(record["t"], "t", _TIME, 0.0)
-    if "seq" in record:
-        pr.value(record["seq"], "seq", integer(0, 2**53), 0)
+    for key in ("seq", "cause"):  # optional, but a number when there
+        if key in record:
+            pr.value(record[key], key, _SEQ, 0)
     for key, parse in _REQUIRED.get(kind, {}).items() if isinstance(kind, str) else ():
         if key not in record:
             pr.add(key, f"missing (a {kind} event has it)")

@@ -134,8 +134,7 @@ def test_trace_reader_is_total(tmp: Path, data: bytes, ext: str) -> None:
     check(read_traces, tmp / f"fuzz-traces{ext}", data)
 
 
-@pytest.fixture(scope="module")
-def model_bytes() -> bytes:
+def _model_bytes() -> bytes:
     from yolo_robot.shapes.model import DEFAULT_MODEL
 
     return (resources.files("yolo_robot.shapes") / "models" / DEFAULT_MODEL).read_bytes()
@@ -143,9 +142,10 @@ def model_bytes() -> bytes:
 
 @settings(FUZZ, max_examples=25)
 @given(data=st.data())
-def test_model_reader_is_total(tmp: Path, model_bytes: bytes, data: st.DataObject) -> None:
+def test_model_reader_is_total(tmp: Path, data: st.DataObject) -> None:
     from yolo_robot.shapes.model import load_recognizer
 
+    model_bytes = _model_bytes()
     n = len(model_bytes)
     cut = data.draw(st.integers(0, n))
     blob = bytearray(model_bytes[:cut])
@@ -156,10 +156,10 @@ def test_model_reader_is_total(tmp: Path, model_bytes: bytes, data: st.DataObjec
 
 
 @pytest.fixture(scope="module")
-def session_log(tmp: Path) -> bytes:
+def session_log(tmp: Path) -> Path:
     from tests.research.research_helpers import run_session
 
-    return run_session(tmp, "taps").read_bytes()
+    return run_session(tmp, "taps")
 
 
 _EVENT_VALUES = st.one_of(
@@ -174,14 +174,15 @@ _EVENT_VALUES = st.one_of(
 
 @settings(FUZZ, max_examples=40)
 @given(data=st.data())
-def test_session_log_reader_is_total(tmp: Path, session_log: bytes, data: st.DataObject) -> None:
+def test_session_log_reader_is_total(tmp: Path, session_log: Path, data: st.DataObject) -> None:
     from yolo_robot.log import read_log
     from yolo_robot.research.model import load_session
 
-    lines = session_log.splitlines()
+    original = session_log.read_bytes()
+    lines = original.splitlines()
     how = data.draw(st.integers(0, 2))
     if how == 0:  # bytes of the file mutated
-        blob = data.draw(mutated(session_log[:3000]))
+        blob = data.draw(mutated(original[:3000]))
     elif how == 1:  # one event's field replaced by something of another type
         i = data.draw(st.integers(0, len(lines) - 1))
         record = json.loads(lines[i])

@@ -11,10 +11,12 @@ import math
 from collections.abc import Callable
 
 from yolo_robot.behaviors.base import STILL, Output, SimpleBehavior, StartContext
-from yolo_robot.color import BLACK, Color, LightState, parse_brightness
+from yolo_robot.behaviors.schema import BehaviorKind, Param, register_behavior_kind
+from yolo_robot.checks import integer, name_key, number, one_of
+from yolo_robot.color import BLACK, Brightness, Color, LightState, parse_brightness
 from yolo_robot.errors import BehaviorError
 
-__all__ = ["LIGHT_KINDS", "Blink", "LightCurve", "ease_in_sine", "register_light_kind"]
+__all__ = ["BLINK", "LIGHT_KINDS", "Blink", "LightCurve", "ease_in_sine", "register_light_kind"]
 
 #: (fraction of the repetition 0–1, start state, target state, end state) -> state
 LightCurve = Callable[[float, LightState, LightState, LightState], LightState]
@@ -67,8 +69,7 @@ LIGHT_KINDS: dict[str, LightCurve] = {
 }
 
 
-def normalise_kind(kind: str) -> str:
-    return kind.strip().lower().replace("-", "_").replace(" ", "_")
+normalise_kind = name_key
 
 
 def register_light_kind(name: str, curve: LightCurve) -> None:
@@ -97,17 +98,22 @@ class Blink(SimpleBehavior):
         *,
         name: str | None = None,
     ) -> None:
-        key = normalise_kind(kind)
-        if key not in LIGHT_KINDS:
-            raise BehaviorError(f"{kind!r} is not one of {', '.join(LIGHT_KINDS)}")
-        try:
-            self.color = Color.parse(color)
-            self.end_color = Color.parse(end_color)
-            self.brightness = parse_brightness(brightness)
-        except ValueError as exc:
-            raise BehaviorError(str(exc)) from None
-        self.kind = key
-        self._curve = LIGHT_KINDS[key]
+        v = BLINK.check(
+            {
+                "kind": kind,
+                "color": color,
+                "brightness": brightness,
+                "repetitions": repetitions,
+                "seconds": seconds,
+                "end_color": end_color,
+            }
+        )
+        self.kind: str = v["kind"]
+        self.color: Color = v["color"]
+        self.brightness: float = v["brightness"]
+        self.end_color: Color = v["end_color"]
+        self._curve = LIGHT_KINDS[self.kind]
+        repetitions, seconds = v["repetitions"], v["seconds"]
         super().__init__(repetitions, seconds, name)
 
     def default_name(self) -> str:
@@ -131,12 +137,82 @@ class Blink(SimpleBehavior):
         return Output(self.end_state, STILL)
 
     def describe(self) -> dict[str, object]:
-        return {
-            "name": self.name,
-            "blink": self.kind,
-            "color": self.color.hex(),
-            "brightness": self.brightness,
-            "repetitions": self.repetitions,
-            "seconds": self.seconds,
-            "end_color": self.end_color.hex(),
-        }
+        return BLINK.describe(self)
+
+
+def color_for_file(c: Color) -> str | list[float]:
+    """A colour as a character file writes it: its name, else [r, g, b]."""
+    text = str(c)
+    return text if not text.startswith("#") else list(c.rgb)
+
+
+def brightness_for_file(level: float) -> str | float:
+    """A brightness as a character file writes it: its level's name, else the number."""
+    for b in Brightness:
+        if float(b) == level:
+            return b.name.lower()
+    return level
+
+
+BLINK = register_behavior_kind(
+    BehaviorKind(
+        "blink",
+        Blink,
+        (
+            Param(
+                "kind",
+                one_of(LIGHT_KINDS),
+                doc="the animation toward the colour",
+                type="text",
+                range=", ".join(LIGHT_KINDS) + " (or a registered kind)",
+                log_key="blink",
+            ),
+            Param(
+                "color",
+                Color.parse,
+                doc="the colour shown",
+                type="colour",
+                range='a name, "#rrggbb" or [r, g, b] each 0–1',
+                to_file=color_for_file,
+                to_log=Color.hex,
+            ),
+            Param(
+                "brightness",
+                parse_brightness,
+                "high",
+                doc="how bright",
+                type="level or number",
+                range="none, low, medium, high, or 0–255",
+                to_file=brightness_for_file,
+            ),
+            Param(
+                "repetitions",
+                integer(0, 1_000_000),
+                1,
+                doc="how many times (0 = repeat until interrupted)",
+                type="whole number",
+                range="0–1000000",
+            ),
+            Param(
+                "seconds",
+                number(0, 86400, low_open=True),
+                1.0,
+                doc="the length of one repetition",
+                type="number",
+                range="> 0 and ≤ 86400",
+            ),
+            Param(
+                "end_color",
+                Color.parse,
+                "black",
+                doc="the colour left when it ends or is interrupted",
+                type="colour",
+                range='a name, "#rrggbb" or [r, g, b] each 0–1',
+                to_file=color_for_file,
+                to_log=Color.hex,
+            ),
+        ),
+        doc="A light animation.",
+        order=0,
+    )
+)

@@ -12,11 +12,13 @@ import math
 from collections.abc import Callable, Sequence
 
 from yolo_robot.behaviors.base import STILL, Motion, Output, SimpleBehavior, StartContext
+from yolo_robot.behaviors.schema import BehaviorKind, Param, register_behavior_kind
+from yolo_robot.checks import integer, name_key, number, one_of
 from yolo_robot.errors import BehaviorError
 from yolo_robot.kinematics import clip_speed
 from yolo_robot.vocab import Direction
 
-__all__ = ["MOVEMENTS", "Move", "MovementPath", "register_movement"]
+__all__ = ["MOVE", "MOVEMENTS", "Move", "MovementPath", "register_movement"]
 
 Vector = tuple[float, float]
 #: StartContext -> the direction vectors of one forward repetition
@@ -47,8 +49,7 @@ MOVEMENTS: dict[str, MovementPath] = {
 }
 
 
-def normalise_movement(name: str) -> str:
-    return name.strip().lower().replace("-", "_").replace(" ", "_")
+normalise_movement = name_key
 
 
 def register_movement(name: str, path: MovementPath) -> None:
@@ -72,20 +73,21 @@ class Move(SimpleBehavior):
         *,
         name: str | None = None,
     ) -> None:
-        key = normalise_movement(str(shape))
-        if key not in MOVEMENTS:
-            raise BehaviorError(f"{shape!r} is not one of {', '.join(MOVEMENTS)}")
-        if isinstance(speed, bool) or not isinstance(speed, int | float) or math.isnan(speed):
-            raise BehaviorError(f"speed must be a number, got {speed!r}")
-        if speed < 0:
-            raise BehaviorError(f"speed must be ≥ 0 (percent), got {speed!r}")
-        try:
-            self.direction = Direction.parse(direction)
-        except ValueError as exc:
-            raise BehaviorError(str(exc)) from None
+        v = MOVE.check(
+            {
+                "shape": shape,
+                "speed": speed,
+                "direction": direction,
+                "repetitions": repetitions,
+                "seconds": seconds,
+            }
+        )
+        key: str = v["shape"]
+        self.direction: Direction = v["direction"]
         self.shape = key
-        self.requested_speed = float(speed)
-        self.speed = clip_speed(float(speed))
+        self.requested_speed: float = v["speed"]
+        self.speed = clip_speed(self.requested_speed)
+        repetitions, seconds = v["repetitions"], v["seconds"]
         self._path = MOVEMENTS[key]
         self._memo: tuple[StartContext, bool, Sequence[Vector]] | None = None
         super().__init__(repetitions, seconds, name)
@@ -123,11 +125,64 @@ class Move(SimpleBehavior):
         return Output(None, Motion(x, y, self.speed))
 
     def describe(self) -> dict[str, object]:
-        return {
-            "name": self.name,
-            "move": self.shape,
-            "speed": self.speed,
-            "direction": self.direction.value,
-            "repetitions": self.repetitions,
-            "seconds": self.seconds,
-        }
+        return MOVE.describe(self)
+
+
+def _value(d: Direction) -> str:
+    return d.value
+
+
+MOVE = register_behavior_kind(
+    BehaviorKind(
+        "move",
+        Move,
+        (
+            Param(
+                "shape",
+                one_of(MOVEMENTS),
+                doc="the movement's path",
+                type="text",
+                range=", ".join([*MOVEMENTS, "echo"]) + " (or a registered movement)",
+                log_key="move",
+            ),
+            Param(
+                "speed",
+                number(0, 1000),
+                50.0,
+                doc="percent of full speed (driven at most 90)",
+                type="number",
+                range="0–1000",
+                attr="requested_speed",
+                log_attr="speed",
+            ),
+            Param(
+                "direction",
+                Direction.parse,
+                "forward",
+                doc="forward, reverse (backwards along the path), or alternating",
+                type="text",
+                range=", ".join(d.value for d in Direction),
+                to_file=_value,
+                to_log=_value,
+            ),
+            Param(
+                "repetitions",
+                integer(0, 1_000_000),
+                1,
+                doc="how many times (0 = repeat until interrupted)",
+                type="whole number",
+                range="0–1000000",
+            ),
+            Param(
+                "seconds",
+                number(0, 86400, low_open=True),
+                1.0,
+                doc="the length of one repetition",
+                type="number",
+                range="> 0 and ≤ 86400",
+            ),
+        ),
+        doc="A movement.",
+        order=1,
+    )
+)

@@ -7,14 +7,20 @@ ever runs.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Iterator, Mapping
 from importlib import resources
 from pathlib import Path
 from typing import Any, TypeVar
 
-from yolo_robot.behaviors import LIGHT_KINDS, MOVEMENTS, NOTHING, Behavior, Blink, Composed, Move
+from yolo_robot.behaviors import NOTHING, Behavior, Composed
+from yolo_robot.behaviors.schema import BEHAVIOR_KINDS
 from yolo_robot.characters.model import (
+    ATTENTION_DELAY,
+    CHARACTER_NAME,
+    DESCRIPTION,
+    MINIMUM_TOUCH_SECONDS,
+    PHASE_MINUTES,
+    PROFILE_NAME,
     Character,
     CreativityProfile,
     GeneralProfile,
@@ -25,19 +31,14 @@ from yolo_robot.checks import (
     Invalid,
     Problems,
     escape,
-    integer,
     join,
     name_key,
-    number,
-    one_of,
     parse_toml,
     read_text,
     show,
-    text,
 )
-from yolo_robot.color import Color, parse_brightness
 from yolo_robot.errors import CharacterError
-from yolo_robot.vocab import Direction, Phase, Shape, Technique
+from yolo_robot.vocab import Phase, Shape, Technique
 
 __all__ = [
     "character_from_mapping",
@@ -74,25 +75,10 @@ def _get(
     return pr.get(table, key, path, parse, default)
 
 
-def _number(
-    low: float, high: float = math.inf, *, strict_low: bool = False
-) -> Callable[[Any], float]:
-    return number(low, high, low_open=strict_low)
+_text = PROFILE_NAME
 
 
-_whole = integer(0, 1_000_000, what="a whole number (0 = repeat forever)")
-_text = text(10_000)
-
-
-def _one_of(choices: Mapping[str, Any] | tuple[str, ...]) -> Callable[[Any], str]:
-    return one_of(choices)
-
-
-_BLINK_KEYS = ("kind", "color", "brightness", "repetitions", "seconds", "end_color", "name")
-_MOVE_KEYS = ("shape", "speed", "direction", "repetitions", "seconds", "name")
-
-
-def _tables(value: Any, path: str, pr: _Problems) -> Iterator[tuple[str, Mapping[str, Any]]]:
+def _tables(value: Any, path: str, pr: Problems) -> Iterator[tuple[str, Mapping[str, Any]]]:
     if isinstance(value, Mapping):
         yield path, value
     elif isinstance(value, list):
@@ -106,55 +92,20 @@ def _tables(value: Any, path: str, pr: _Problems) -> Iterator[tuple[str, Mapping
         pr.add(path, f"expected a table or an array of tables, got {show(value)}")
 
 
-def _require(table: Mapping[str, Any], keys: tuple[str, ...], path: str, pr: _Problems) -> bool:
-    missing = [k for k in keys if k not in table]
-    for k in missing:
-        pr.add(_join(path, k), "missing (required)")
-    return not missing
-
-
-def _blink(table: Mapping[str, Any], path: str, pr: _Problems) -> Behavior | None:
-    before = len(pr.items)
-    _check_keys(table, _BLINK_KEYS, path, pr)
-    _require(table, ("kind", "color"), path, pr)
-    kind = _get(table, "kind", path, pr, _one_of(LIGHT_KINDS), "instant")
-    color = _get(table, "color", path, pr, Color.parse, Color(1, 1, 1))
-    brightness = _get(table, "brightness", path, pr, parse_brightness, 255.0)
-    reps = _get(table, "repetitions", path, pr, _whole, 1)
-    seconds = _get(table, "seconds", path, pr, _number(0, 86400, strict_low=True), 1.0)
-    end = _get(table, "end_color", path, pr, Color.parse, Color(0, 0, 0))
-    name = _get(table, "name", path, pr, _text, "") or None
-    if len(pr.items) > before:
-        return None
-    return Blink(kind, color, brightness, reps, seconds, end, name=name)
-
-
-def _move(table: Mapping[str, Any], path: str, pr: _Problems) -> Behavior | None:
-    before = len(pr.items)
-    _check_keys(table, _MOVE_KEYS, path, pr)
-    _require(table, ("shape",), path, pr)
-    shape = _get(table, "shape", path, pr, _one_of(MOVEMENTS), "straight")
-    speed = _get(table, "speed", path, pr, _number(0, 1000), 50.0)
-    direction = _get(table, "direction", path, pr, Direction.parse, Direction.FORWARD)
-    reps = _get(table, "repetitions", path, pr, _whole, 1)
-    seconds = _get(table, "seconds", path, pr, _number(0, 86400, strict_low=True), 1.0)
-    name = _get(table, "name", path, pr, _text, "") or None
-    if len(pr.items) > before:
-        return None
-    return Move(shape, speed, direction, reps, seconds, name=name)
-
-
-def _behavior(value: Any, path: str, pr: _Problems, default_name: str) -> Behavior:
-    """A behaviour table: ``blink`` and/or ``move`` (each a table or array), or empty."""
+def _behavior(value: Any, path: str, pr: Problems, default_name: str) -> Behavior:
+    """A behaviour table: parts of the declared kinds (``blink``, ``move``, a plugin's…),
+    each a table or an array of tables, run together; or empty."""
+    kinds = BEHAVIOR_KINDS
     if not isinstance(value, Mapping):
-        pr.add(path, f"expected a behaviour table (with blink and/or move), got {show(value)}")
+        shown = " and/or ".join(kinds)
+        pr.add(path, f"expected a behaviour table (with {shown}), got {show(value)}")
         return NOTHING
-    _check_keys(value, ("blink", "move", "name"), path, pr)
+    _check_keys(value, (*kinds, "name"), path, pr)
     parts: list[Behavior] = []
-    for key, build in (("blink", _blink), ("move", _move)):
+    for key, kind in kinds.items():
         if key in value:
             for p, table in _tables(value[key], _join(path, key), pr):
-                b = build(table, p, pr)
+                b = kind.from_table(table, p, pr)
                 if b is not None:
                     parts.append(b)
     name = _get(value, "name", path, pr, _text, "") or default_name
@@ -167,7 +118,9 @@ def _general(t: Mapping[str, Any], pr: _Problems) -> GeneralProfile:
     _check_keys(t, (*slots, "minimum_touch_seconds", "name"), path, pr)
     behaviours = {s: _behavior(t[s], _join(path, s), pr, s) if s in t else NOTHING for s in slots}
     return GeneralProfile(
-        minimum_touch_seconds=_get(t, "minimum_touch_seconds", path, pr, _number(0, 3600), 1.0),
+        minimum_touch_seconds=_get(
+            t, "minimum_touch_seconds", path, pr, MINIMUM_TOUCH_SECONDS, 1.0
+        ),
         name=_get(t, "name", path, pr, _text, "general"),
         **behaviours,
     )
@@ -191,9 +144,7 @@ def _social(t: Mapping[str, Any], pr: _Problems) -> SocialProfile:
                 listed.append(_behavior(item, f"social.behaviours[{i}]", pr, f"social[{i}]"))
     return SocialProfile(
         attention=attention,
-        attention_delay=_get(
-            t, "attention_delay", path, pr, _number(0, 86400, strict_low=True), 30.0
-        ),
+        attention_delay=_get(t, "attention_delay", path, pr, ATTENTION_DELAY, 30.0),
         behaviours=tuple(b for b in listed if not b.is_empty),
         name=_get(t, "name", path, pr, _text, "social"),
     )
@@ -205,7 +156,7 @@ def _phase(t: Any, phase: Phase, pr: _Problems) -> PhaseProfile:
         pr.add(path, f"expected a table, got {show(t)}")
         return PhaseProfile()
     _check_keys(t, ("minutes", "technique", "responses"), path, pr)
-    minutes = _get(t, "minutes", path, pr, _number(0, 24 * 60), 5.0)
+    minutes = _get(t, "minutes", path, pr, PHASE_MINUTES, 5.0)
     technique = _get(t, "technique", path, pr, Technique.parse, Technique.MIRROR)
     responses: dict[Shape, Behavior] = {}
     raw = t.get("responses", {})
@@ -254,11 +205,9 @@ def character_from_mapping(data: Mapping[str, Any], source: str = "<character>")
     pr = _Problems()
     sections = ("general", "social", "creativity")
     _check_keys(data, ("name", "description", *sections), "", pr)
-    name = _get(data, "name", "", pr, _text, "")
+    name = _get(data, "name", "", pr, CHARACTER_NAME, "")
     if "name" not in data:
         pr.add("name", "missing (required)")
-    elif not name.strip():
-        pr.add("name", "must not be empty")
     tables: dict[str, Mapping[str, Any]] = {}
     for s in sections:
         value = data.get(s, {})
@@ -269,7 +218,7 @@ def character_from_mapping(data: Mapping[str, Any], source: str = "<character>")
     general = _general(tables["general"], pr)
     social = _social(tables["social"], pr)
     creativity = _creativity(tables["creativity"], pr)
-    description = _get(data, "description", "", pr, _text, "")
+    description = _get(data, "description", "", pr, DESCRIPTION, "")
     pr.raise_for(CharacterError, source)
     character = Character(
         name=name,

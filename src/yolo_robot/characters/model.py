@@ -6,12 +6,33 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
+from typing import Any
 
 from yolo_robot.behaviors import NOTHING, Behavior, Composed
-from yolo_robot.errors import BehaviorError
+from yolo_robot.checks import Invalid, number, text
+from yolo_robot.errors import BehaviorError, CharacterError
 from yolo_robot.vocab import Phase, Shape, Technique
 
 __all__ = ["Character", "CreativityProfile", "GeneralProfile", "PhaseProfile", "SocialProfile"]
+
+
+#: The profiles' own values, declared once: the loader reads files with these parsers and
+#: the classes check them when made, so ``PhaseProfile(minutes=-3)`` in Python is refused
+#: with the message a file gets (``minutes: must be a number from 0 to 1440, got -3``).
+MINIMUM_TOUCH_SECONDS = number(0, 3600)
+ATTENTION_DELAY = number(0, 86400, low_open=True)
+PHASE_MINUTES = number(0, 24 * 60)
+PROFILE_NAME = text(200)
+CHARACTER_NAME = text(200, non_empty=True)
+DESCRIPTION = text(10_000)
+
+
+def _checked(obj: object, name: str, parse: Any) -> None:
+    """Replace ``obj.name`` by its parsed value, or raise as a file would be refused."""
+    try:
+        object.__setattr__(obj, name, parse(getattr(obj, name)))
+    except (Invalid, ValueError) as exc:
+        raise CharacterError(type(obj).__name__, [f"{name}: {exc}"]) from None
 
 
 @dataclass(frozen=True)
@@ -28,6 +49,8 @@ class GeneralProfile:
     def __post_init__(self) -> None:
         for slot in ("hello", "goodbye", "puppeteer", "idle"):
             object.__setattr__(self, slot, as_behavior(getattr(self, slot), f"general.{slot}"))
+        _checked(self, "minimum_touch_seconds", MINIMUM_TOUCH_SECONDS)
+        _checked(self, "name", PROFILE_NAME)
 
 
 @dataclass(frozen=True)
@@ -40,6 +63,8 @@ class SocialProfile:
     name: str = "social"
 
     def __post_init__(self) -> None:
+        _checked(self, "attention_delay", ATTENTION_DELAY)
+        _checked(self, "name", PROFILE_NAME)
         object.__setattr__(self, "attention", as_behavior(self.attention, "social.attention"))
         object.__setattr__(
             self,
@@ -72,6 +97,8 @@ class PhaseProfile:
     responses: Mapping[Shape, Behavior] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
+        _checked(self, "minutes", PHASE_MINUTES)
+        _checked(self, "technique", Technique.parse)
         object.__setattr__(self, "responses", _freeze(self.responses, "responses"))
 
 
@@ -83,6 +110,15 @@ class CreativityProfile:
     climax: PhaseProfile = field(default_factory=PhaseProfile)
     falling_action: PhaseProfile = field(default_factory=PhaseProfile)
     name: str = "creativity"
+
+    def __post_init__(self) -> None:
+        _checked(self, "name", PROFILE_NAME)
+        for p in Phase.story():
+            if not isinstance(getattr(self, p.value), PhaseProfile):
+                raise CharacterError(
+                    "CreativityProfile",
+                    [f"{p.value}: expected a PhaseProfile, got {getattr(self, p.value)!r}"],
+                )
 
     def phase(self, phase: Phase) -> PhaseProfile:
         if phase is Phase.RISING_ACTION:
@@ -129,6 +165,20 @@ class Character:
     creativity: CreativityProfile = field(default_factory=CreativityProfile)
     description: str = ""
     source: str = ""
+
+    def __post_init__(self) -> None:
+        _checked(self, "name", CHARACTER_NAME)
+        _checked(self, "description", DESCRIPTION)
+        for part, kind in (
+            ("general", GeneralProfile),
+            ("social", SocialProfile),
+            ("creativity", CreativityProfile),
+        ):
+            if not isinstance(getattr(self, part), kind):
+                got = getattr(self, part)
+                raise CharacterError(
+                    "Character", [f"{part}: expected a {kind.__name__}, got {got!r}"]
+                )
 
     def problems(self) -> list[str]:
         """What makes this character unplayable, each with its key path (empty if none).

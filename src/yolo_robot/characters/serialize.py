@@ -13,18 +13,18 @@ as a file that loads back to the same character.
 
 from __future__ import annotations
 
-import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from typing import Any
 
-from yolo_robot.behaviors import Behavior, Blink, Move
+from yolo_robot.behaviors import Behavior
+from yolo_robot.behaviors.schema import BEHAVIOR_KINDS, kind_of
 from yolo_robot.characters.model import Character, PhaseProfile, as_behavior
-from yolo_robot.color import Brightness, Color
 from yolo_robot.vocab import Phase, Shape
 
 __all__ = [
     "behavior_data",
     "character_data",
+    "character_data_for_file",
     "character_to_toml",
     "every",
     "same_character",
@@ -37,26 +37,14 @@ def every(behavior: Behavior | Sequence[Behavior]) -> dict[Shape, Behavior]:
 
 
 def _part(b: Behavior) -> dict[str, Any]:
-    if isinstance(b, Blink):
-        return {
-            "blink": b.kind,
-            "color": b.color.rgb,
-            "brightness": b.brightness,
-            "repetitions": b.repetitions,
-            "seconds": b.seconds,
-            "end_color": b.end_color.rgb,
-        }
-    if isinstance(b, Move):
-        return {
-            "move": b.shape,
-            "speed": b.requested_speed,
-            "direction": b.direction.value,
-            "repetitions": b.repetitions,
-            "seconds": b.seconds,
-        }
+    kind = kind_of(b)
+    if kind is not None:
+        data = kind.to_file(b)
+        data.pop("name", None)
+        return {"part": kind.table, **data}
     described = dict(b.describe())
     described.pop("name", None)
-    return {"other": type(b).__qualname__, **described}
+    return {"part": "other", "other": type(b).__qualname__, **described}
 
 
 def behavior_data(b: Behavior) -> list[dict[str, Any]]:
@@ -67,7 +55,8 @@ def behavior_data(b: Behavior) -> list[dict[str, Any]]:
     behaviours with equal data behave the same.
     """
     parts = [_part(p) for p in b.parts]
-    return [p for p in parts if "move" not in p] + [p for p in parts if "move" in p]
+    order = list(BEHAVIOR_KINDS)
+    return sorted(parts, key=lambda p: order.index(p["part"]) if p["part"] in order else -1)
 
 
 def _phase_data(p: PhaseProfile) -> dict[str, Any]:
@@ -108,100 +97,63 @@ def same_character(a: Character, b: Character) -> bool:
 
 
 # -- writing TOML ----------------------------------------------------------------------------
-def _value(v: Any) -> str:
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, int):
-        return str(v)
-    if isinstance(v, float):
-        if not math.isfinite(v):
-            raise ValueError(f"{v!r} cannot be written to a character file")
-        return repr(v)
-    if isinstance(v, str):
-        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
-    if isinstance(v, list | tuple):
-        return "[" + ", ".join(_value(x) for x in v) + "]"
-    if isinstance(v, Mapping):
-        return "{ " + ", ".join(f"{k} = {_value(x)}" for k, x in v.items()) + " }"
-    raise ValueError(f"{v!r} cannot be written to a character file")
-
-
-def _brightness(level: float) -> str | float:
-    for b in Brightness:
-        if float(b) == level:
-            return b.name.lower()
-    return level
-
-
-def _color(c: tuple[float, float, float]) -> str | list[float]:
-    text = str(Color(*c))
-    return text if not text.startswith("#") else list(c)
-
-
-def _behavior_lines(b: Behavior, table: str) -> list[str]:
-    blinks: list[dict[str, Any]] = []
-    moves: list[dict[str, Any]] = []
+def _behavior_table(b: Behavior, default_name: str) -> dict[str, Any]:
+    """A behaviour as its table in a character file: the parts by kind, the name if set."""
+    by_kind: dict[str, list[dict[str, Any]]] = {}
     for p in b.parts:
-        if isinstance(p, Blink):
-            blinks.append(
-                {
-                    "kind": p.kind,
-                    "color": _color(p.color.rgb),
-                    "brightness": _brightness(p.brightness),
-                    "repetitions": p.repetitions,
-                    "seconds": p.seconds,
-                    "end_color": _color(p.end_color.rgb),
-                }
-            )
-        elif isinstance(p, Move):
-            moves.append(
-                {
-                    "shape": p.shape,
-                    "speed": p.requested_speed,
-                    "direction": p.direction.value,
-                    "repetitions": p.repetitions,
-                    "seconds": p.seconds,
-                }
-            )
-        else:
+        kind = kind_of(p)
+        if kind is None:
             raise ValueError(f"{type(p).__name__} cannot be written to a character file")
-    lines = [f"[{table}]"]
-    for key, items in (("blink", blinks), ("move", moves)):
-        if len(items) == 1:
-            lines.append(f"{key} = {_value(items[0])}")
-        elif items:
-            lines.append(f"{key} = [")
-            lines.extend(f"  {_value(i)}," for i in items)
-            lines.append("]")
-    return [*lines, ""]
+        by_kind.setdefault(kind.table, []).append(kind.to_file(p))
+    table: dict[str, Any] = {k: v[0] if len(v) == 1 else v for k, v in by_kind.items()}
+    derived = "+".join(p.name for p in b.parts) or "nothing"
+    composition = len(b.parts) > 1 or b.parts[0] is not b
+    if composition and b.name not in (default_name, derived):
+        table["name"] = b.name
+    return table
 
 
-def character_to_toml(ch: Character) -> str:
-    """The character as a character file's text; loading it gives the same character."""
-    out = [f"name = {_value(ch.name)}"]
+def character_data_for_file(ch: Character) -> dict[str, Any]:
+    """The character as the data of a character file (what :func:`character_to_toml` writes)."""
+    doc: dict[str, Any] = {"name": ch.name}
     if ch.description:
-        out.append(f"description = {_value(ch.description)}")
+        doc["description"] = ch.description
     g = ch.general
-    out += ["", "[general]", f"minimum_touch_seconds = {_value(g.minimum_touch_seconds)}", ""]
+    general: dict[str, Any] = {"minimum_touch_seconds": g.minimum_touch_seconds}
     for slot in ("hello", "goodbye", "puppeteer", "idle"):
         b: Behavior = getattr(g, slot)
         if not b.is_empty:
-            out += _behavior_lines(b, f"general.{slot}")
+            general[slot] = _behavior_table(b, slot)
+    doc["general"] = general
     s = ch.social
-    out += ["[social]", f"attention_delay = {_value(s.attention_delay)}", ""]
+    social: dict[str, Any] = {"attention_delay": s.attention_delay}
     if not s.attention.is_empty:
-        out += _behavior_lines(s.attention, "social.attention")
-    for b in s.behaviours:
-        lines = _behavior_lines(b, "")
-        out += ["[[social.behaviours]]", *lines[1:]]
+        social["attention"] = _behavior_table(s.attention, "attention")
+    listed = [
+        _behavior_table(b, f"social[{i}]") for i, b in enumerate(s.behaviours) if not b.is_empty
+    ]
+    if listed:
+        social["behaviours"] = listed
+    doc["social"] = social
+    creativity: dict[str, Any] = {}
     for p in Phase.story():
         ph = ch.creativity.phase(p)
-        out += [
-            f"[creativity.{p.value}]",
-            f"minutes = {_value(ph.minutes)}",
-            f"technique = {_value(ph.technique.value)}",
-            "",
-        ]
-        for shape, b in ph.responses.items():
-            out += _behavior_lines(b, f"creativity.{p.value}.responses.{shape.value}")
-    return "\n".join(out).rstrip() + "\n"
+        phase: dict[str, Any] = {"minutes": ph.minutes, "technique": ph.technique.value}
+        responses = {
+            shape.value: _behavior_table(b, f"creativity.{p.value}.{shape.value}")
+            for shape, b in ph.responses.items()
+        }
+        if responses:
+            phase["responses"] = responses
+        creativity[p.value] = phase
+    doc["creativity"] = creativity
+    return doc
+
+
+def character_to_toml(ch: Character) -> str:
+    """The character as a character file's text (written by ``tomli-w``, so any name or
+    description — newlines, quotes, non-ASCII — is escaped as TOML needs); loading it gives
+    the same character."""
+    import tomli_w
+
+    return tomli_w.dumps(character_data_for_file(ch))

@@ -78,9 +78,11 @@ def _num(value: Any) -> float | None:
 
 
 def behavior_from_parts(parts: Any) -> Behavior:
-    """The light side of a logged behaviour, rebuilt from its ``parts`` (blinks and sync
-    flashes; movements and anything unknown leave the lights alone)."""
-    from yolo_robot.behaviors import Blink, Composed
+    """A logged behaviour rebuilt from its ``parts``: each part of a declared kind (blink,
+    move, a plugin's: ``behaviors.schema``) read back through its declaration, and the
+    sync flashes. Anything this version cannot rebuild is left out (its light not shown)."""
+    from yolo_robot.behaviors import Composed
+    from yolo_robot.behaviors.schema import BEHAVIOR_KINDS
     from yolo_robot.behaviors.sync import SyncFlash
 
     built: list[Behavior] = []
@@ -88,20 +90,12 @@ def behavior_from_parts(parts: Any) -> Behavior:
         if not isinstance(p, dict):
             continue
         try:
-            if "blink" in p:
-                built.append(
-                    Blink(
-                        str(p["blink"]),
-                        str(p.get("color", "#000000")),
-                        float(p.get("brightness", 255.0)),
-                        int(p.get("repetitions", 1)),
-                        float(p.get("seconds", 1.0)),
-                        str(p.get("end_color", "#000000")),
-                    )
-                )
+            kind = next((k for k in BEHAVIOR_KINDS.values() if k.log_key in p), None)
+            if kind is not None:
+                built.append(kind.from_log(p))
             elif "sync" in p:
                 built.append(SyncFlash([(float(a), float(b)) for a, b in p["sync"]]))
-        except (KeyError, TypeError, ValueError, YoloError):
+        except (KeyError, TypeError, ValueError, ArithmeticError, YoloError):
             continue  # a part this version cannot rebuild: its light is not shown
     return Composed(built)
 

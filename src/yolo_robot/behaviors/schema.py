@@ -1,0 +1,222 @@
+"""Each behaviour kind's fields, declared once: name, type, default, range and doc.
+
+A :class:`BehaviorKind` is the one description of a simple behaviour's parameters. From it
+come the checks a behaviour makes when it is built (from Python or a file: the same
+message), reading it from a character file (``characters.loader``), what ``describe()``
+puts in the log, reading it back from a log (``research.replay``), writing it to a
+character file (``characters.serialize``) and the tables in docs/files.md. ``Blink`` and
+``Move`` declare theirs beside their classes; a plugin declares a new kind the same way and
+registers it with :func:`register_behavior_kind`, and is then valid everywhere.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+from yolo_robot.checks import Problems, show, text
+from yolo_robot.errors import BehaviorError
+
+if TYPE_CHECKING:
+    from yolo_robot.behaviors.base import Behavior
+
+__all__ = [
+    "BEHAVIOR_KINDS",
+    "REQUIRED",
+    "BehaviorKind",
+    "Param",
+    "kind_of",
+    "register_behavior_kind",
+]
+
+
+class _Required:
+    def __repr__(self) -> str:
+        return "REQUIRED"
+
+
+#: The default of a parameter a file must give.
+REQUIRED: Any = _Required()
+
+
+def _same(value: Any) -> Any:
+    return value
+
+
+@dataclass(frozen=True)
+class Param:
+    """One parameter of a behaviour kind.
+
+    ``parse`` takes any value (a file's, a log's, a Python caller's) and returns the typed
+    value or raises ``Invalid``/``ValueError`` with the message users see. ``attr`` is the
+    attribute holding it on the object (default: ``name``); ``to_file`` and ``to_log`` turn
+    the typed value into what a character file and the log hold; ``log_attr`` and
+    ``log_key`` say where the log's value comes from and goes, when they differ.
+    """
+
+    name: str
+    parse: Callable[[Any], Any]
+    default: Any = REQUIRED
+    doc: str = ""
+    type: str = ""
+    range: str = ""
+    attr: str = ""
+    to_file: Callable[[Any], Any] = _same
+    to_log: Callable[[Any], Any] = _same
+    log_key: str = ""
+    log_attr: str = ""
+
+    @property
+    def required(self) -> bool:
+        return self.default is REQUIRED
+
+    def get(self, obj: Any) -> Any:
+        return getattr(obj, self.attr or self.name)
+
+
+_NAME = text(200)
+
+
+@dataclass(frozen=True)
+class BehaviorKind:
+    """A simple behaviour kind: its table in files, its class and its parameters."""
+
+    table: str
+    #: The class (a ``Behavior`` taking the parameters and ``name=`` as keywords).
+    cls: type[Any]
+    params: tuple[Param, ...]
+    doc: str = ""
+    #: Where its parts go in a composition read from a file (blinks 0, moves 1, plugins
+    #: after), whatever order the modules were imported in.
+    order: int = 100
+    _by_name: Mapping[str, Param] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "_by_name", {p.name: p for p in self.params})
+
+    @property
+    def log_key(self) -> str:
+        """The key that marks a part of this kind in a log (``blink``, ``move``)."""
+        first = self.params[0]
+        return first.log_key or first.name
+
+    @property
+    def keys(self) -> tuple[str, ...]:
+        """The keys of the kind's table in a character file."""
+        return (*(p.name for p in self.params), "name")
+
+    # -- building -----------------------------------------------------------------------
+    def check(self, values: Mapping[str, Any]) -> dict[str, Any]:
+        """The constructor's values checked and typed (defaults filled in), or
+        ``BehaviorError`` listing each wrong one as ``param: what is wrong``."""
+        pr = Problems()
+        out: dict[str, Any] = {}
+        for p in self.params:
+            if p.name not in values or values[p.name] is REQUIRED:
+                if p.required:
+                    pr.add(p.name, "missing (required)")
+                    continue
+                out[p.name] = p.parse(p.default)
+            else:
+                out[p.name] = pr.value(values[p.name], p.name, p.parse, None)
+        if pr:
+            raise BehaviorError("; ".join(pr.items))
+        return out
+
+    def from_table(self, table: Mapping[str, Any], path: str, pr: Problems) -> Behavior | None:
+        """A behaviour from a character file's table; problems go to ``pr`` at ``path``."""
+        before = len(pr)
+        pr.check_keys(table, self.keys, path)
+        pr.require(table, [p.name for p in self.params if p.required], path)
+        values = {p.name: pr.get(table, p.name, path, p.parse, None) for p in self.params}
+        name = pr.get(table, "name", path, _NAME, "") or None
+        if len(pr) > before:
+            return None
+        values = {k: v for k, v in values.items() if k in table}
+        try:
+            built: Behavior = self.cls(**values, name=name)
+        except (BehaviorError, ValueError) as exc:  # a rule across parameters
+            pr.add(path, str(exc))
+            return None
+        return built
+
+    def from_log(self, part: Mapping[str, Any]) -> Behavior:
+        """A behaviour from its ``describe()`` record in a log; ``BehaviorError`` if the
+        record is not one this version can rebuild."""
+        values: dict[str, Any] = {}
+        for p in self.params:
+            key = p.log_key or p.name
+            if key in part:
+                values[p.name] = part[key]
+        name = part.get("name")
+        built: Behavior = self.cls(**values, name=name if isinstance(name, str) else None)
+        return built
+
+    # -- writing ------------------------------------------------------------------------
+    def describe(self, obj: Any) -> dict[str, object]:
+        """What the log holds for ``obj`` (its ``describe()``)."""
+        out: dict[str, object] = {"name": obj.name}
+        for p in self.params:
+            value = getattr(obj, p.log_attr) if p.log_attr else p.get(obj)
+            out[p.log_key or p.name] = p.to_log(value)
+        return out
+
+    def to_file(self, obj: Any) -> dict[str, Any]:
+        """``obj`` as its table in a character file (its name only if not the default)."""
+        out = {p.name: p.to_file(p.get(obj)) for p in self.params}
+        default_name = getattr(obj, "default_name", None)
+        if callable(default_name) and obj.name != default_name():
+            out["name"] = obj.name
+        return out
+
+    def markdown(self) -> str:
+        """The kind's parameters as the Markdown table in docs/files.md."""
+        rows = [
+            f"`[{self.table}]` | type | default | range | meaning",
+            "---|---|---|---|---",
+        ]
+        for p in self.params:
+            default = "required" if p.required else f"`{_shown_default(p)}`"
+            rows.append(f"`{p.name}` | {p.type} | {default} | {p.range} | {p.doc}")
+        rows.append("`name` | text | derived | up to 200 characters | shown in logs and the panel")
+        return "\n".join(f"| {r} |" for r in rows)
+
+
+def _shown_default(p: Param) -> str:
+    value = p.to_file(p.parse(p.default))
+    if isinstance(value, str):
+        return f'"{value}"'
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return show(value)
+
+
+#: table name in files ("blink", "move", a plugin's) → its kind. Loader, log reader,
+#: writer and docs iterate over this, so a registered kind is valid everywhere.
+BEHAVIOR_KINDS: dict[str, BehaviorKind] = {}
+
+
+def register_behavior_kind(kind: BehaviorKind) -> BehaviorKind:
+    """Make a behaviour kind valid in character files, logs, the writer and the docs."""
+    if kind.table in BEHAVIOR_KINDS and BEHAVIOR_KINDS[kind.table] is not kind:
+        raise BehaviorError(f"behaviour kind {kind.table!r} exists already")
+    if kind.table in ("name", "parts"):
+        raise BehaviorError(f"{kind.table!r} cannot be a behaviour kind's table")
+    BEHAVIOR_KINDS[kind.table] = kind
+    ordered = sorted(BEHAVIOR_KINDS.values(), key=lambda k: k.order)  # stable for ties
+    BEHAVIOR_KINDS.clear()
+    BEHAVIOR_KINDS.update((k.table, k) for k in ordered)
+    return kind
+
+
+def kind_of(behavior: Behavior) -> BehaviorKind | None:
+    """The declared kind of a simple behaviour (None for composed and undeclared ones)."""
+    for kind in BEHAVIOR_KINDS.values():
+        if type(behavior) is kind.cls:
+            return kind
+    for kind in BEHAVIOR_KINDS.values():  # a subclass (the original API's classes)
+        if isinstance(behavior, kind.cls):
+            return kind
+    return None
+
