@@ -20,6 +20,7 @@ __all__ = [
     "HardwareError",
     "InputFileError",
     "LogError",
+    "LogWriteError",
     "ModelError",
     "PanelError",
     "ProtocolError",
@@ -67,6 +68,11 @@ class ConfigError(InputFileError):
 
 class LogError(InputFileError):
     """A session log cannot be read: not a log, or a damaged line (named by its number)."""
+
+
+class LogWriteError(YoloError, OSError):
+    """The session log cannot be written (disk full, folder gone): the session stops safely
+    and this one error says which file and what failed."""
 
 
 class BehaviorError(YoloError, ValueError):

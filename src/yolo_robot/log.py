@@ -34,7 +34,7 @@ from yolo_robot.checks import (
     show,
     text,
 )
-from yolo_robot.errors import LogError
+from yolo_robot.errors import LogError, LogWriteError
 from yolo_robot.events import Event, EventType
 
 __all__ = ["SCHEMA_VERSION", "SessionLog", "format_event", "read_log", "unique_path", "wall_now"]
@@ -114,15 +114,20 @@ class SessionLog:
 
     def open(self) -> None:
         if self.path is not None and self._file is None:
-            self.path.parent.mkdir(parents=True, exist_ok=True)
-            # "x": refuse to open over an existing file even if one appeared just now.
-            while True:
-                self.path = unique_path(self.path)
-                try:
-                    self._file = self.path.open("x", encoding="utf-8")
-                    break
-                except FileExistsError:
-                    continue
+            try:
+                self.path.parent.mkdir(parents=True, exist_ok=True)
+                # "x": refuse to open over an existing file even if one appeared just now.
+                while True:
+                    self.path = unique_path(self.path)
+                    try:
+                        self._file = self.path.open("x", encoding="utf-8")
+                        break
+                    except FileExistsError:
+                        continue
+            except OSError as exc:
+                raise LogWriteError(
+                    f"cannot create the session log {self.path}: {exc.strerror or exc}"
+                ) from None
             if self.fsync:
                 _fsync_dir(self.path.parent)  # the new file's name must survive too
 
@@ -144,10 +149,18 @@ class SessionLog:
         if self.keep:
             self.records.append(record)
         if self._file is not None:
-            self._file.write(json.dumps(record, ensure_ascii=False, separators=(",", ":")) + "\n")
-            self._file.flush()
-            if self.fsync:
-                os.fsync(self._file.fileno())
+            try:
+                line = json.dumps(record, ensure_ascii=False, separators=(",", ":"))
+                self._file.write(line + "\n")
+                self._file.flush()
+                if self.fsync:
+                    os.fsync(self._file.fileno())
+            except OSError as exc:
+                self._give_up()  # later events (the safe stop's) go to listeners only
+                raise LogWriteError(
+                    f"cannot write the session log {self.path}: {exc.strerror or exc} "
+                    f"(event {record['seq']} and later are not in the file)"
+                ) from None
         for listener in list(self.listeners):
             try:
                 listener(record)
@@ -162,10 +175,22 @@ class SessionLog:
                     )
         return record
 
+    def _give_up(self) -> None:
+        file, self._file = self._file, None
+        if file is not None:
+            with contextlib.suppress(OSError):
+                file.close()
+
     def close(self) -> None:
         if self._file is not None:
-            self._file.close()
-            self._file = None
+            try:
+                self._file.close()
+            except OSError as exc:  # the last buffered bytes could not be written
+                raise LogWriteError(
+                    f"cannot finish the session log {self.path}: {exc.strerror or exc}"
+                ) from None
+            finally:
+                self._file = None
 
 
 #: Largest session log read (a 2-hour session at 50 Hz with every event is about 20 MiB).

@@ -7,6 +7,7 @@ import random
 import re
 from datetime import datetime
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -173,3 +174,42 @@ def test_no_free_text_when_no_participant_given(tmp_path: Path) -> None:
             if isinstance(v, str) and k not in allowed_free:
                 assert re.fullmatch(r"[a-z0-9_.\[\]+()#,-]+", v.lower()), (k, v)
         assert r["type"] in words | {"behavior_start", "behavior_end", "story_end", "session_end"}
+
+
+def test_a_full_disk_ends_the_session_with_one_clear_message(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from yolo_robot.apps.cli import main
+
+    class FullDisk:
+        """A log file on a disk that fills up after a few events."""
+
+        def __init__(self, real: Any) -> None:
+            self.real, self.lines = real, 0
+
+        def write(self, text: str) -> int:
+            self.lines += 1
+            if self.lines > 5:
+                raise OSError(28, "No space left on device")
+            return int(self.real.write(text))
+
+        def __getattr__(self, name: str) -> Any:
+            return getattr(self.real, name)
+
+    real_open = SessionLog.open
+
+    def open_on_full_disk(self: SessionLog) -> None:
+        real_open(self)
+        self._file = FullDisk(self._file)  # type: ignore[assignment]
+
+    monkeypatch.setattr(SessionLog, "open", open_on_full_disk)
+    log = tmp_path / "s.jsonl"
+    assert main(["simulate", "-q", "--seed", "1", "--log", str(log)]) == 1
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    errors = [line for line in err.splitlines() if "error" in line]
+    assert errors == [
+        f"yolo-robot: error: cannot write the session log {log}: No space left on device "
+        "(event 5 and later are not in the file)"
+    ]
+    assert len(list(read_log(log))) == 5  # what was written before stays readable

@@ -87,3 +87,23 @@ def test_sim_serves_the_page_and_stops_cleanly_on_ctrl_c() -> None:
         if proc.poll() is None:
             proc.kill()
             proc.wait()
+
+
+def test_two_ctrl_c_stop_the_panel_without_a_traceback() -> None:
+    import signal
+    import time
+
+    from tests.web.web_support import SimProcess
+
+    server = SimProcess()
+    try:
+        assert server.command(type="ping")["type"] == "ok"  # it serves
+        server.proc.send_signal(signal.SIGINT)
+        time.sleep(0.1)  # the first one has started the shutdown
+        server.proc.send_signal(signal.SIGINT)  # impatient: uvicorn's forced exit
+        out, _ = server.proc.communicate(timeout=30)
+    finally:
+        if server.proc.poll() is None:
+            server.proc.kill()
+    assert "Traceback" not in out and "CancelledError" not in out
+    assert "panel stopped, robot stopped" in out

@@ -79,7 +79,8 @@ def timeline_png(s: SessionData) -> str:
     ax.set_yticks(range(len(rows)), rows)
     ax.set_xlabel("session time (s)")
     ax.set_xlim(0, max(s.end_time, 1.0))
-    used = sorted({iv.role for iv in beh}, key=list(ROLE_COLOURS).index)
+    # Roles this version does not know (a newer log, a hand-edited one) get no legend entry.
+    used = [r for r in ROLE_COLOURS if r in {iv.role for iv in beh}]
     ax.legend(
         handles=[Patch(color=ROLE_COLOURS[r], label=r) for r in used if r in ROLE_COLOURS],
         loc="upper center",

@@ -111,7 +111,10 @@ def serve_panel(
         log_level="warning",
         ws="websockets-sansio",
         ws_max_size=1024 * 1024,
-        lifespan="on",
+        # Off: the finally below shuts the controller down. With it on, a second Ctrl-C
+        # (uvicorn's forced exit) cancels the lifespan task and uvicorn logs that
+        # CancelledError as a traceback.
+        lifespan="off",
     )
     server = _stopping_server(config, controller)
     if open_browser and _has_browser():
