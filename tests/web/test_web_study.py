@@ -127,6 +127,8 @@ def test_the_page_sets_validated_codes_for_the_next_sessions(
             assert bad["type"] == "error" and "may be a name" in bad["message"]
             assert c.study == study  # nothing changed
             assert ask(participant="P 07", condition="")["type"] == "error"
+            dashed = ask(participant="P-07", condition="")  # would share sub-P07 with P07
+            assert dashed["type"] == "error" and "not a BIDS label" in dashed["message"]
             assert ask(participant="P12", condition="mirror-first")["type"] == "ok"
             assert c.study == StudyInfo("P12", "mirror-first", "E4", sync=False)
             assert client.get("/api/config").json()["study"]["participant_id"] == "P12"

@@ -28,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from yolo_robot.checks import Invalid, parse_json, read_bytes, show
+from yolo_robot.checks import Invalid, number, parse_json, read_bytes, show
 from yolo_robot.errors import ModelError
 from yolo_robot.shapes.base import UNKNOWN, Point, Recognition
 from yolo_robot.shapes.features import FEATURE_NAMES, features_of_resampled, prepare
@@ -175,6 +175,7 @@ class ForestRecognizer:
             np.savez_compressed(fh, allow_pickle=False, **arrays)
 
 
+_UNIT = number(0, 1, what="a number in [0, 1]")
 #: Largest model file read (the default model is about 1 MiB).
 MAX_MODEL_BYTES = 64 * 1024 * 1024
 
@@ -218,26 +219,30 @@ def _load(source: Any, name: str) -> ForestRecognizer:
     ) as exc:  # a damaged, truncated or foreign file, whatever numpy/zipfile make of it
         why = show(str(exc) or type(exc).__name__, 120)[1:-1]
         raise ModelError(f"{name}: not a readable shape model ({why})") from None
-    if forest.value.shape[1] != len(classes) or int(forest.feature.max()) >= len(FEATURE_NAMES):
+    shapes_ok = (
+        forest.value.ndim == 2
+        and forest.feature.size > 0
+        and forest.value.shape[1] == len(classes)
+        and int(forest.feature.max()) < len(FEATURE_NAMES)
+    )
+    if not shapes_ok:
         raise ModelError(f"{name}: model arrays do not match its classes and features")
     if rocket is not None and rocket.coef.shape[0] != len(classes):
         raise ModelError(f"{name}: rocket head does not match its classes")
-    weight = meta.get("rocket_weight", 0.5)
-    if isinstance(weight, bool) or not isinstance(weight, int | float) or not 0.0 <= weight <= 1.0:
-        raise ModelError(f"{name}: rocket weight must be a number in [0, 1]")
-    margin = meta.get("rocket_margin")
-    if margin is not None and (
-        isinstance(margin, bool)
-        or not isinstance(margin, int | float)
-        or not 0.0 <= margin <= 1.0
-    ):
-        raise ModelError(f"{name}: rocket margin must be null or a number in [0, 1]")
     info = meta.get("info", {})
-    threshold = meta.get("threshold", DEFAULT_THRESHOLD)
-    if isinstance(threshold, bool) or not isinstance(threshold, int | float) or not (
-        0.0 <= threshold <= 1.0
+    unit: dict[str, float | None] = {}
+    for key, label, default in (
+        ("rocket_weight", "rocket weight", 0.5),
+        ("rocket_margin", "rocket margin", None),
+        ("threshold", "threshold", DEFAULT_THRESHOLD),
     ):
-        raise ModelError(f"{name}: threshold must be a number in [0, 1]")
+        value = meta.get(key, default)
+        try:
+            unit[key] = None if value is None and key == "rocket_margin" else _UNIT(value)
+        except Invalid as exc:
+            raise ModelError(f"{name}: {label} {exc}") from None
+    weight, margin, threshold = unit["rocket_weight"], unit["rocket_margin"], unit["threshold"]
+    assert weight is not None and threshold is not None  # _UNIT refused None for these
     return ForestRecognizer(
         forest,
         classes,
