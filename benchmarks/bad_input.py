@@ -311,9 +311,11 @@ def log_cases(tmp: Path, rng: random.Random, n: int) -> Iterator[Case]:
         ("a TOML file", b'name = "x"\n[general]\n'),
         ("cut short (last line)", text.encode()[: len(text.encode()) - 7]),
     ]
+    seen: set[str] = set()
     for i, line in enumerate(lines):
         r = json.loads(line)
-        if r.get("type") in ("touch_end", "shape", "behavior_start", "sync"):
+        if r.get("type") in {"touch_end", "shape", "behavior_start", "sync"} - seen:
+            seen.add(r["type"])
             for key in [k for k in r if k not in ("t", "type", "seq", "wall")][:3]:
                 r2 = dict(r)
                 del r2[key]
