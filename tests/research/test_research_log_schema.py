@@ -213,3 +213,19 @@ def test_a_full_disk_ends_the_session_with_one_clear_message(
         "(event 5 and later are not in the file)"
     ]
     assert len(list(read_log(log))) == 5  # what was written before stays readable
+
+
+def test_sync_marks_on_a_log_cut_short_is_a_clear_error(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from yolo_robot.apps.cli import main
+
+    log = run_session(tmp_path, "taps", study=StudyInfo("P07", sync=True))
+    data = log.read_bytes()
+    cut = tmp_path / "cut.jsonl"
+    cut.write_bytes(data[: len(data) * 2 // 3])  # the end sync pattern never came
+    args = ["export", str(cut), "--to", "csv", "--sync-marks", "1", "30"]
+    assert main(args) == 1
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    assert f"{cut}: --sync-marks needs a start and an end sync pattern in the log (found 1" in err

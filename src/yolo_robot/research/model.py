@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from yolo_robot.errors import ExportError
 from yolo_robot.events import EventType
 from yolo_robot.log import read_log
 
@@ -68,8 +69,14 @@ class VideoSync:
     def from_marks(cls, session: SessionData, video_start: float, video_end: float) -> VideoSync:
         """Offset and drift from the video times of the first flash of each sync pattern."""
         starts = [iv.onset for iv in session.tier("sync") if iv.detail.get("flash") == 1]
-        if len(starts) < 2:
-            raise ValueError("the log needs a start and an end sync pattern for two marks")
+        where = session.path if session.path is not None else "session"
+        if len(starts) < 2 or starts[-1] <= starts[0]:
+            raise ExportError(
+                f"{where}: --sync-marks needs a start and an end sync pattern in the log "
+                f"(found {len(starts)}; a log cut short has no end pattern): use --offset"
+            )
+        if video_end <= video_start:
+            raise ExportError(f"{where}: --sync-marks: the end mark must come after the start")
         t0, t1 = starts[0], starts[-1]
         scale = (video_end - video_start) / (t1 - t0)
         return cls(video_start - scale * t0, scale)
