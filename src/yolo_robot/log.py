@@ -262,8 +262,9 @@ def read_log(path: str | Path) -> Iterator[dict[str, Any]]:
         try:
             record = parse_json(decode(raw))
         except Invalid as exc:
-            if i == last and not raw.endswith(b"}"):
-                break  # truncated while being written
+            # Cut short while being written: the start of one of our lines ({"seq":…).
+            if i == last and raw.lstrip().startswith(b"{") and not raw.rstrip().endswith(b"}"):
+                break
             pr.add(f"line {i + 1}", str(exc))
             continue
         found = _event_problems(record)
