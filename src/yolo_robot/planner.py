@@ -28,12 +28,38 @@ from yolo_robot.events import Event, EventType
 from yolo_robot.shapes.base import Point, Recognition, Recognizer
 from yolo_robot.vocab import Phase, Role, Shape, Technique
 
-__all__ = ["ActiveBehavior", "Decision", "Planner", "Sensors"]
+__all__ = [
+    "RECOGNITION_MODES",
+    "ActiveBehavior",
+    "Decision",
+    "GestureLimits",
+    "Planner",
+    "Sensors",
+]
 
 #: Seconds of motion in one recognition window while the robot is held (spec §5).
 WINDOW_SECONDS = 3.0
 #: Fewer distinct positions than this is too little motion to classify.
 MIN_WINDOW_POINTS = 8
+#: ``gesture``: the answer after a release is the shape of that touch's whole path (its
+#: last ``GestureLimits.seconds``); ``windows``: the original's 3 s windows + the rest.
+RECOGNITION_MODES = ("gesture", "windows")
+
+
+@dataclass(frozen=True, slots=True)
+class GestureLimits:
+    """When a gesture is answered "none" rather than guessed (calibrated in docs/shapes.md).
+
+    A touch whose path has fewer than ``min_points`` positions, spans less than
+    ``min_extent`` sensor counts, or whose best class has less than ``min_confidence``, is
+    no shape: the robot answers as it does when the child made none.
+    """
+
+    min_points: int = 12
+    min_extent: float = 150.0
+    min_confidence: float = 0.5
+    #: Only the last this many seconds of a very long touch make the gesture.
+    seconds: float = 12.0
 
 
 @dataclass(frozen=True, slots=True)
@@ -83,6 +109,8 @@ class Planner:
         *,
         window_seconds: float = WINDOW_SECONDS,
         sync: Behavior | None = None,
+        recognition: str | None = None,
+        gesture_limits: GestureLimits | None = None,
     ) -> None:
         unplayable = character.problems()
         if unplayable:
@@ -91,6 +119,11 @@ class Planner:
         self.recognizer = recognizer
         self.rng = rng or random.Random(0)
         self.window_seconds = window_seconds
+        mode = character.general.recognition if recognition is None else recognition
+        if mode not in RECOGNITION_MODES:
+            raise ValueError(f"recognition: {mode!r} is not one of {', '.join(RECOGNITION_MODES)}")
+        self.recognition = mode
+        self.gesture_limits = gesture_limits or GestureLimits()
         self.current: ActiveBehavior | None = None
         self.light: LightState = OFF
         self.shape: Shape = Shape.NONE
@@ -105,6 +138,10 @@ class Planner:
         self._window: list[Point] = []
         self._window_start = 0.0
         self._touch_path: list[Point] = []
+        #: Session time of each point of ``_touch_path`` (to keep a long touch's last part).
+        self._touch_times: list[float] = []
+        #: The ``shape`` event the current ``shape`` came from (the creativity's cause).
+        self._shape_ev: Event | None = None
         self.last_path: tuple[Point, ...] = ()
         self._pending_response = False
         self._attention_since = 0.0
@@ -247,6 +284,7 @@ class Planner:
             self._pos = (0, 0)
             self._window = [(0.0, 0.0)]
             self._touch_path = [(0.0, 0.0)]
+            self._touch_times = [now]
             self._window_start = now
             # A response still pending (a tap during the hello) is kept: responses don't
             # stack, but no long touch goes unanswered.
@@ -259,16 +297,19 @@ class Planner:
                 trigger="touch_start",
             )
         elif self.held:
-            self._record(sensors.motion)
+            self._record(now, sensors.motion)
             window_due = now - self._window_start >= self.window_seconds - 1e-9
             if sensors.touched and window_due and not self.ending:
-                self._classify(now, "held")
+                if self.recognition == "windows":
+                    self._classify(now, "held")
+                else:
+                    self._provisional(now)
                 self._window = self._window[-1:]
                 self._window_start = now
             if not sensors.touched:
                 self._release(now)
 
-    def _record(self, motion: tuple[int, int]) -> None:
+    def _record(self, now: float, motion: tuple[int, int]) -> None:
         dx, dy = motion
         if dx == 0 and dy == 0:
             return
@@ -276,30 +317,111 @@ class Planner:
         p = (float(self._pos[0]), float(self._pos[1]))
         self._window.append(p)
         self._touch_path.append(p)
+        self._touch_times.append(now)
 
-    def _classify(self, now: float, window: str) -> None:
-        if self.recognizer is None or len(self._window) < MIN_WINDOW_POINTS:
-            return
+    def _recognise(self, now: float, points: Sequence[Point]) -> Recognition | None:
+        """The recogniser's answer, or ``None`` (logged as an ``error``) if it failed."""
+        assert self.recognizer is not None
         try:
-            result = self.recognizer.classify(self._window)
+            result = self.recognizer.classify(points)
             shape = result.shape if isinstance(result, Recognition) else None
             if not isinstance(shape, Shape):
                 raise TypeError(f"the recogniser answered {result!r}, not a Recognition")
-            confidence = float(result.confidence)
+            return Recognition(shape, float(result.confidence))
         except Exception as exc:  # noqa: BLE001 - a recogniser fault must not stop the robot
             self._emit(now, EventType.ERROR, where="recognizer", message=repr(exc))
+            return None
+
+    def _classify(self, now: float, window: str) -> None:
+        """The original's windows: each window's shape, when recognised, is the answer."""
+        if self.recognizer is None or len(self._window) < MIN_WINDOW_POINTS:
             return
-        if shape is not Shape.NONE:
-            self.shape = shape
-            self._emit(
+        result = self._recognise(now, self._window)
+        if result is not None and result.shape is not Shape.NONE:
+            self.shape = result.shape
+            self._shape_ev = self._emit(
                 now,
                 EventType.SHAPE,
-                shape=shape.value,
-                confidence=round(confidence, 4),
+                shape=result.shape.value,
+                confidence=round(result.confidence, 4),
                 window=window,
                 points=len(self._window),
                 window_start=round(self._window_start, 6),
+                window_end=round(now, 6),
             )
+
+    def _gesture(self) -> tuple[list[Point], float]:
+        """The touch's path (its last ``GestureLimits.seconds``) and when that part began."""
+        since = self._touch_times[-1] - self.gesture_limits.seconds - 1e-9
+        first = 0
+        while first < len(self._touch_times) - 1 and self._touch_times[first] < since:
+            first += 1
+        return self._touch_path[first:], max(self._touch_start, self._touch_times[first])
+
+    def _judge(self, now: float, points: Sequence[Point]) -> tuple[Recognition, str] | None:
+        """The gesture's recognition after the limits, and why it is ``none`` if it is."""
+        limits = self.gesture_limits
+        if len(points) < limits.min_points:
+            return Recognition(Shape.NONE, 0.0), "too_short"
+        xs = [p[0] for p in points]
+        ys = [p[1] for p in points]
+        if max(max(xs) - min(xs), max(ys) - min(ys)) < limits.min_extent:
+            return Recognition(Shape.NONE, 0.0), "too_small"
+        result = self._recognise(now, points)
+        if result is None:
+            return None
+        if result.shape is Shape.NONE or result.confidence < limits.min_confidence:
+            return Recognition(Shape.NONE, result.confidence), "unsure"
+        return result, ""
+
+    def _provisional(self, now: float) -> None:
+        """While held: the shape of the path so far, logged (and shown) as provisional."""
+        if self.recognizer is None or self.ending:
+            return
+        points, start = self._gesture()
+        judged = self._judge(now, points)
+        if judged is None or judged[0].shape is Shape.NONE:
+            return
+        result, _ = judged
+        self._emit(
+            now,
+            EventType.SHAPE,
+            shape=result.shape.value,
+            confidence=round(result.confidence, 4),
+            window="held",
+            points=len(points),
+            window_start=round(start, 6),
+            window_end=round(now, 6),
+            provisional=True,
+        )
+
+    def _answer_gesture(self, now: float) -> None:
+        """At release: the answer is the whole gesture's shape, or none."""
+        if self.recognizer is None:
+            return
+        points, start = self._gesture()
+        judged = self._judge(now, points)
+        if judged is None:
+            self.shape = Shape.NONE
+            self._shape_ev = None
+            return
+        result, why = judged
+        self.shape = result.shape
+        self._shape_ev = None
+        if len(points) < 2:
+            return  # no motion at all (a tap): nothing to say
+        fields: dict[str, Any] = {
+            "shape": result.shape.value,
+            "confidence": round(result.confidence, 4),
+            "window": "gesture",
+            "points": len(points),
+            "window_start": round(start, 6),
+            "window_end": round(now, 6),
+        }
+        if why:
+            fields["reason"] = why
+        self._shape_ev = Event(now, EventType.SHAPE, fields, cause=self._touch_end_ev)
+        self._events.append(self._shape_ev)
 
     def _release(self, now: float) -> None:
         self.held = False
@@ -320,7 +442,10 @@ class Planner:
                 trigger="release",
             )
             return
-        self._classify(now, "release")
+        if self.recognition == "windows":
+            self._classify(now, "release")
+        else:
+            self._answer_gesture(now)
         if self.story_start is None:
             self.story_start = now
             self._set_phase(now, Phase.RISING_ACTION)
@@ -430,7 +555,7 @@ class Planner:
                 now,
                 behavior,
                 Role.CREATIVITY,
-                cause=self._response_cause,
+                cause=self._shape_ev or self._response_cause,
                 trigger="touch_end",
                 technique=technique.value,
                 shape=self.shape.value,

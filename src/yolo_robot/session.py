@@ -121,6 +121,9 @@ class Session:
     #: so that a video can be aligned with the log; None: no sync flashes.
     sync: Behavior | None = None
     hooks: Hooks | None = None
+    #: ``gesture`` or ``windows`` (see :class:`~yolo_robot.planner.Planner`); None: the
+    #: character's ``general.recognition``.
+    recognition: str | None = None
 
     def __post_init__(self) -> None:
         if not self.rate > 0:
@@ -128,7 +131,11 @@ class Session:
         if self.seed is None:
             self.seed = random.SystemRandom().randrange(2**31)
         self.planner = Planner(
-            self.character, self.recognizer, random.Random(self.seed), sync=self.sync
+            self.character,
+            self.recognizer,
+            random.Random(self.seed),
+            sync=self.sync,
+            recognition=self.recognition,
         )
         self.now = 0.0
         self.ticks = 0
@@ -173,6 +180,7 @@ class Session:
                 "seed": self.seed,
                 "clock": self.clock.name,
                 "rate": self.rate,
+                "recognition": self.planner.recognition,
                 "body": self.body.name,
                 "versions": {"yolo_robot": __version__, "python": platform.python_version()},
                 **self.metadata,

@@ -60,8 +60,9 @@ blink = { kind = "instant", color = "yellow", repetitions = 1, seconds = 1.0 }
 move = { shape = "straight", speed = 50, repetitions = 1, seconds = 2.0 }"""
 
 
-def make_tester(social: bool = True) -> Character:
-    return character(TESTER % {"social": SOCIAL if social else ""})
+def make_tester(social: bool = True, recognition: str = "gesture") -> Character:
+    text = TESTER % {"social": SOCIAL if social else ""}
+    return character(text.replace("[general]\n", f'[general]\nrecognition = "{recognition}"\n'))
 
 
 def record_ticks(p_session: Session, store: list[tuple[float, WheelCommand, LightState]]) -> None:
@@ -160,7 +161,7 @@ def test_no_recognised_shape_or_no_entry_means_no_creativity() -> None:
 
 def test_shapes_are_recognised_in_3_second_windows_and_at_release() -> None:
     rec = FixedRecognizer(Shape.LOOPS)
-    p = play(make_tester(), touches((1.0, 8.5), shape="loops"), recognizer=rec)
+    p = play(make_tester(recognition="windows"), touches((1.0, 8.5), shape="loops"), recognizer=rec)
     shapes = p.of("shape")
     assert [(e["t"], e["window"]) for e in shapes] == [
         (4.0, "held"),

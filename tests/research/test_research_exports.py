@@ -78,7 +78,8 @@ def test_csv_is_tidy_and_matches_the_log(log: Path, tmp_path: Path) -> None:
     techniques = [r.get("technique", "") for r in records if r["type"] == "behavior_start"]
     assert sorted(b[3] for b in behaviours if b[3]) == sorted(t for t in techniques if t)
     shapes = [r["value"] for r in rows if r["tier"] == "shape"]
-    assert shapes == [r["shape"] for r in records if r["type"] == "shape"]
+    answers = [r for r in records if r["type"] == "shape" and not r.get("provisional")]
+    assert shapes == [r["shape"] for r in answers if r["shape"] != "none"]
     phases = [r["value"] for r in rows if r["tier"] == "phase"]
     assert phases == [r["phase"] for r in records if r["type"] == "phase"]
 

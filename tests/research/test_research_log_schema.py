@@ -53,7 +53,7 @@ def test_behaviours_pair_and_name_their_cause(tmp_path: Path) -> None:
         expected = {
             "touch_start": {"touch_start"},
             "first_touch": {"touch_end"},
-            "touch_end": {"touch_end"},
+            "touch_end": {"touch_end", "shape"},  # a creativity answers the gesture's shape
             "attention_timer": {"touch_end", "behavior_start"},
             "nothing_due": {"behavior_end"},
             "story_end": {"story_end"},
@@ -61,10 +61,16 @@ def test_behaviours_pair_and_name_their_cause(tmp_path: Path) -> None:
             "sync_end": {"sync"},
         }[s["trigger"]]
         assert cause["type"] in expected, (s, cause)
-    # a response's cause is the touch that earned it
+    # a response's cause is the touch that earned it (a creativity's: the gesture's shape,
+    # whose cause is that touch)
     for s in starts.values():
         if s["role"] in ("social", "creativity"):
-            assert by_seq[s["cause"]]["duration"] > 1.0
+            cause = by_seq[s["cause"]]
+            if s["role"] == "creativity":
+                assert cause["type"] == "shape" and cause["window"] == "gesture"
+                assert cause["shape"] == s["shape"]
+                cause = by_seq[cause["cause"]]
+            assert cause["type"] == "touch_end" and cause["duration"] > 1.0
 
 
 def test_sync_flashes_before_first_touch_and_after_goodbye(tmp_path: Path) -> None:

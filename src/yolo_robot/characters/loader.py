@@ -115,13 +115,14 @@ def _behavior(value: Any, path: str, pr: Problems, default_name: str) -> Behavio
 def _general(t: Mapping[str, Any], pr: _Problems) -> GeneralProfile:
     path = "general"
     slots = ("hello", "goodbye", "puppeteer", "idle")
-    _check_keys(t, (*slots, "minimum_touch_seconds", "name"), path, pr)
+    _check_keys(t, (*slots, "minimum_touch_seconds", "recognition", "name"), path, pr)
     behaviours = {s: _behavior(t[s], _join(path, s), pr, s) if s in t else NOTHING for s in slots}
     return GeneralProfile(
         minimum_touch_seconds=_get(
             t, "minimum_touch_seconds", path, pr, MINIMUM_TOUCH_SECONDS, 1.0
         ),
         name=_get(t, "name", path, pr, _text, "general"),
+        recognition=_get(t, "recognition", path, pr, _one_of(("gesture", "windows")), "gesture"),
         **behaviours,
     )
 

@@ -45,8 +45,15 @@ class GeneralProfile:
     idle: Behavior = NOTHING
     minimum_touch_seconds: float = 1.0
     name: str = "general"
+    #: What the answer after a release recognises: ``gesture`` (the touch's whole path) or
+    #: ``windows`` (the original's 3 s windows and the rest, to replicate the published study).
+    recognition: str = "gesture"
 
     def __post_init__(self) -> None:
+        if self.recognition not in ("gesture", "windows"):
+            raise BehaviorError(
+                f"general.recognition: {self.recognition!r} is not one of gesture, windows"
+            )
         for slot in ("hello", "goodbye", "puppeteer", "idle"):
             object.__setattr__(self, slot, as_behavior(getattr(self, slot), f"general.{slot}"))
         _checked(self, "minimum_touch_seconds", MINIMUM_TOUCH_SECONDS)

@@ -81,6 +81,7 @@ def character_data(ch: Character) -> dict[str, Any]:
             "puppeteer": behavior_data(g.puppeteer),
             "idle": behavior_data(g.idle),
             "minimum_touch_seconds": g.minimum_touch_seconds,
+            "recognition": g.recognition,
         },
         "social": {
             "attention": behavior_data(s.attention),
@@ -120,6 +121,8 @@ def character_data_for_file(ch: Character) -> dict[str, Any]:
         doc["description"] = ch.description
     g = ch.general
     general: dict[str, Any] = {"minimum_touch_seconds": g.minimum_touch_seconds}
+    if g.recognition != "gesture":
+        general["recognition"] = g.recognition
     for slot in ("hello", "goodbye", "puppeteer", "idle"):
         b: Behavior = getattr(g, slot)
         if not b.is_empty:

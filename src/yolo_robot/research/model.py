@@ -161,6 +161,8 @@ def session_from_records(
             touch_start = None
             last_touch_end = r
         elif kind == EventType.SHAPE:
+            if r.get("provisional") or r.get("shape") == "none":
+                continue  # not an answer: the final gesture's interval covers the touch
             since = _num(r.get("window_start"), -1.0)
             if since < 0:
                 since = t - _WINDOW_SECONDS
@@ -193,6 +195,9 @@ def session_from_records(
             cause = by_seq.get(r.get("cause")) if "cause" in r else None
             if cause is None and "cause" not in r and r.get("trigger") == "touch_end":
                 cause = last_touch_end  # schema 1: the latest release is the cause
+            if cause is not None and cause.get("type") == EventType.SHAPE:
+                # a creativity answers a shape; the latency runs from the release before it
+                cause = by_seq.get(cause.get("cause")) or last_touch_end
             if cause is not None and cause.get("type") == EventType.TOUCH_END:
                 latency = round(t - _num(cause.get("t")), 6)
             open_runs[r.get("id")] = (r, str(r.get("phase") or phase), latency)
