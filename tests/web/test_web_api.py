@@ -393,6 +393,9 @@ def test_recognised_shape_and_creativity_response_reach_the_page() -> None:
             s = ws.until(lambda s: s["shape"] is not None, wall=wall)
             assert s["shape"]["shape"] == "spikes"
             assert s["shape"]["confidence"] == 0.875
+            # the answer is the whole gesture's, final (not a provisional held shape)
+            s = ws.until(lambda s: s["shape"] is not None and s["shape"]["window"] == "gesture")
+            assert s["shape"]["provisional"] is False
             assert recognizer.calls >= 1
             ws.until(
                 lambda s: (

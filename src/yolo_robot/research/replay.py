@@ -211,6 +211,11 @@ class ReplayFeed:
             "behavior": behavior,
             "shape": None
             if shape is None
-            else {"shape": shape.get("shape"), "confidence": shape.get("confidence")},
+            else {
+                "shape": shape.get("shape"),
+                "confidence": shape.get("confidence"),
+                "window": shape.get("window"),
+                "provisional": bool(shape.get("provisional")),
+            },
             "ended": ended or t >= self.end_time,
         }

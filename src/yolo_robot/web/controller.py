@@ -512,6 +512,9 @@ class PanelController:
                 "shape": record.get("shape"),
                 "confidence": record.get("confidence"),
                 "t": record.get("t"),
+                "window": record.get("window"),
+                # a held shape in gesture mode: the path so far, shown but not answered
+                "provisional": bool(record.get("provisional")),
             }
         with self._lock:
             self._event_seq += 1

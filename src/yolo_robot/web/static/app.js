@@ -220,12 +220,19 @@
       : s.wheels.map((w) => `${Math.round(w * 100)}%`).join(" ");
     $("optical").textContent = `${s.sensors.motion[0]}, ${s.sensors.motion[1]} counts`;
     if (s.shape) {
-      $("shape").textContent = shapeName(s.shape.shape);
-      $("shape").title = s.shape.shape;
+      // while held (gesture recognition) the shape so far is provisional: the answer
+      // comes at the release
+      const provisional = Boolean(s.shape.provisional);
+      $("shape").textContent = shapeName(s.shape.shape) + (provisional ? " (so far)" : "");
+      $("shape").title = s.shape.shape + (provisional ? " (provisional: the answer comes when you let go)" : "");
+      $("shape").dataset.provisional = String(provisional);
+      $("shape").dataset.shape = s.shape.shape;
       $("confidence").textContent = s.shape.confidence === null ? "—" : `${Math.round(s.shape.confidence * 100)} %`;
     } else {
       $("shape").textContent = "none yet";
       $("shape").title = "";
+      $("shape").dataset.provisional = "false";
+      $("shape").dataset.shape = "";
       $("confidence").textContent = "—";
     }
     for (const btn of document.querySelectorAll("button.speed")) {
