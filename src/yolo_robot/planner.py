@@ -56,7 +56,7 @@ class GestureLimits:
     """
 
     min_points: int = 12
-    min_extent: float = 150.0
+    min_extent: float = 100.0
     min_confidence: float = 0.5
     #: Only the last this many seconds of a very long touch make the gesture.
     seconds: float = 12.0
