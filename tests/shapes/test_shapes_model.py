@@ -87,3 +87,28 @@ def test_forest_export_matches_scikit_learn() -> None:
     want = m.predict_proba(feats.astype(np.float32))
     got = forest.predict_proba_many(feats)
     np.testing.assert_allclose(got, want, atol=2e-3)
+
+
+def test_the_dev_recipe_says_where_it_looked_for_the_dev_traces(tmp_path: Path) -> None:
+    from yolo_robot.shapes.build_default_model import build, main
+
+    with pytest.raises(FileNotFoundError) as info:
+        build(recipe="dev+synthetic", shared=tmp_path)
+    assert str(tmp_path / "data" / "yolo-traces" / "dev.txt") in str(info.value)
+    assert "--recipe synthetic" in str(info.value)
+    assert (
+        main(
+            [
+                "--recipe",
+                "dev+synthetic",
+                "--shared",
+                str(tmp_path),
+                "--out",
+                str(tmp_path / "m.npz"),
+            ]
+        )
+        == 2
+    )
+    assert not (tmp_path / "m.npz").exists()
+    with pytest.raises(ValueError, match="recipe 'dev' is not one of synthetic, dev\\+synthetic"):
+        build(recipe="dev")

@@ -1,24 +1,57 @@
-"""Rebuild the default shape model shipped in the package, from synthetic traces only.
+"""Rebuild the default shape model shipped in the package.
 
-    python -m yolo_robot.shapes.build_default_model [--out PATH] [--per-class N] [--seed S]
+    python -m yolo_robot.shapes.build_default_model [--recipe dev+synthetic|synthetic]
+                                                    [--shared DIR] [--out PATH] [--seed S]
 
-Needs the ``train`` extra (scikit-learn). Same seed and versions → the same model; no real
-traces are involved, so the model can be distributed with the package.
+The default recipe, ``dev+synthetic``, trains on the 213 real development traces
+(``../shared/data/yolo-traces/dev.txt`` beside the repository, or ``--shared`` /
+``$YOLO_SHARED_DIR``) plus synthetic traces of all seven shapes; the dev traces are from
+the YOLO-Software repository by P. Alves-Oliveira, S. Gomes, A. Chandak, P. Arriaga,
+G. Hoffman, A. Paiva, CC BY 4.0 (the model's metadata says so too). ``synthetic`` is the
+earlier recipe (synthetic traces only). Needs the ``train`` extra (scikit-learn). Same
+data, seed and library versions → the same model file.
 """
 
 from __future__ import annotations
 
 import argparse
+import hashlib
+import os
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
-__all__ = ["DEFAULT_PER_CLASS", "DEFAULT_SEED", "build", "main"]
+from yolo_robot.shapes.geometry import Array
+from yolo_robot.vocab import Shape
+
+__all__ = [
+    "ATTRIBUTION",
+    "DEFAULT_PER_CLASS",
+    "DEFAULT_RECIPE",
+    "DEFAULT_SEED",
+    "DEV_SYNTHETIC_PER_CLASS",
+    "RECIPES",
+    "Features",
+    "build",
+    "dev_path",
+    "fit_dev_synthetic",
+    "main",
+]
 
 DEFAULT_PER_CLASS = 1000
 DEFAULT_SEED = 2026
+#: Synthetic traces per shape added to the dev traces (recipe ``dev+synthetic``).
+DEV_SYNTHETIC_PER_CLASS = 300
+RECIPES = ("synthetic", "dev+synthetic")
+#: The shipped model's recipe (dev+synthetic measured worse on held-out real traces).
+DEFAULT_RECIPE = "synthetic"
+ATTRIBUTION = (
+    "dev traces from the YOLO-Software repository by P. Alves-Oliveira, S. Gomes, "
+    "A. Chandak, P. Arriaga, G. Hoffman, A. Paiva, CC BY 4.0"
+)
 
 #: Since format 2 the default model also has a rocket head (MiniRocket-style features +
 #: ridge), averaged 50/50 with the forest: it transfers from synthetic to real traces better
@@ -27,19 +60,140 @@ DEFAULT_SEED = 2026
 DEFAULT_MODEL_PARAMS = {"n_estimators": 80, "max_depth": 12, "min_samples_leaf": 2}
 
 
-def build(per_class: int = DEFAULT_PER_CLASS, seed: int = DEFAULT_SEED) -> object:
-    """Train the default recogniser on ``per_class`` synthetic traces of each shape."""
-    from yolo_robot.shapes import synth
+def dev_path(shared: str | os.PathLike[str] | None = None) -> Path:
+    """Where the dev traces are: ``shared``, else ``$YOLO_SHARED_DIR``, else ``../shared``."""
+    if shared is None:
+        env = os.environ.get("YOLO_SHARED_DIR")
+        base = Path(env) if env else Path(__file__).resolve().parents[3].parent / "shared"
+    else:
+        base = Path(shared)
+    return base / "data" / "yolo-traces" / "dev.txt"
+
+
+class Features:
+    """Path features and rocket signals of traces, computed once per trace (for CV)."""
+
+    def __init__(self) -> None:
+        self._rows: dict[int, tuple[Array | None, Array | None]] = {}
+
+    def of(self, traces: Sequence[Array]) -> tuple[tuple[Array, Array], tuple[Array, Array]]:
+        from yolo_robot.shapes.features import FEATURE_NAMES, N_RESAMPLE, path_features, prepare
+        from yolo_robot.shapes.rocket import CHANNELS, channels
+
+        frows, srows = [], []
+        fkeep = np.zeros(len(traces), dtype=bool)
+        skeep = np.zeros(len(traces), dtype=bool)
+        for i, t in enumerate(traces):
+            key = id(t)
+            if key not in self._rows:
+                q = prepare(t)
+                self._rows[key] = (path_features(t), channels(q) if q is not None else None)
+            f, s = self._rows[key]
+            if f is not None:
+                frows.append(f)
+                fkeep[i] = True
+            if s is not None:
+                srows.append(s)
+                skeep[i] = True
+        x = np.asarray(frows, dtype=np.float64).reshape(-1, len(FEATURE_NAMES))
+        sig = np.asarray(srows, dtype=np.float64).reshape(-1, len(CHANNELS), N_RESAMPLE)
+        return (x, fkeep), (sig, skeep)
+
+
+def fit_dev_synthetic(
+    dev: Sequence[Array],
+    dev_labels: Sequence[Shape],
+    synthetic: Sequence[Array],
+    synthetic_labels: Sequence[Shape],
+    *,
+    seed: int = DEFAULT_SEED,
+    info: dict[str, Any] | None = None,
+    cache: Features | None = None,
+) -> object:
+    """The ``dev+synthetic`` recipe on given traces (the build and the benchmark's CV)."""
     from yolo_robot.shapes.training import train_forest
 
-    traces, labels = synth.dataset(per_class, np.random.default_rng(seed))
+    traces = [*dev, *synthetic]
+    labels = [*dev_labels, *synthetic_labels]
+    feats, sigs = (cache or Features()).of(traces)
     return train_forest(
         traces,
         labels,
         seed=seed,
         params=DEFAULT_MODEL_PARAMS,
         rocket=True,
-        info={"data": f"synthetic: {per_class} per shape, seed {seed}"},
+        info=info,
+        features=feats,
+        signals=sigs,
+    )
+
+
+def synthetic_set(per_class: int, seed: int) -> tuple[list[Array], list[Shape]]:
+    from yolo_robot.shapes import synth
+
+    traces, labels = synth.dataset(per_class, np.random.default_rng(seed))
+    return list(traces), list(labels)
+
+
+def recipe_trainer(
+    per_class: int = DEV_SYNTHETIC_PER_CLASS, seed: int = DEFAULT_SEED
+) -> Callable[[Sequence[Array], Sequence[Shape]], object]:
+    """A trainer for cross-validation: the shipped recipe on the training folds' traces."""
+    sx, sy = synthetic_set(per_class, seed)
+    cache = Features()
+
+    def train(x: Sequence[Array], y: Sequence[Shape]) -> object:
+        return fit_dev_synthetic(x, y, sx, sy, seed=seed, cache=cache)
+
+    return train
+
+
+def build(
+    per_class: int | None = None,
+    seed: int = DEFAULT_SEED,
+    *,
+    recipe: str = DEFAULT_RECIPE,
+    shared: str | os.PathLike[str] | None = None,
+) -> object:
+    """Train the default recogniser with ``recipe`` (see the module docstring)."""
+    if recipe not in RECIPES:
+        raise ValueError(f"recipe {recipe!r} is not one of {', '.join(RECIPES)}")
+    if recipe == "synthetic":
+        from yolo_robot.shapes.training import train_forest
+
+        n = DEFAULT_PER_CLASS if per_class is None else per_class
+        traces, labels = synthetic_set(n, seed)
+        return train_forest(
+            traces,
+            labels,
+            seed=seed,
+            params=DEFAULT_MODEL_PARAMS,
+            rocket=True,
+            info={"data": f"synthetic: {n} per shape, seed {seed}"},
+        )
+    from yolo_robot.shapes.datasets import read_original
+
+    path = dev_path(shared)
+    if not path.is_file():
+        raise FileNotFoundError(
+            f"the {recipe} recipe needs the dev traces at {path} (the shared folder beside "
+            "the repository; point --shared or YOLO_SHARED_DIR at another), or build "
+            "with --recipe synthetic"
+        )
+    dev = read_original(path)
+    n = DEV_SYNTHETIC_PER_CLASS if per_class is None else per_class
+    sx, sy = synthetic_set(n, seed)
+    digest = hashlib.sha256(path.read_bytes()).hexdigest()
+    info = {
+        "data": (
+            f"{len(dev)} dev traces (dev.txt, sha256 {digest[:16]}) + synthetic: "
+            f"{n} per shape, seed {seed}"
+        ),
+        "recipe": recipe,
+        "attribution": ATTRIBUTION,
+    }
+    return fit_dev_synthetic(
+        [t.points for t in dev], [t.label for t in dev], sx, sy, seed=seed, info=info
     )
 
 
@@ -47,19 +201,31 @@ def main(argv: Sequence[str] | None = None) -> int:
     here = Path(__file__).resolve().parent / "models" / "default.npz"
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0] if __doc__ else None)
     ap.add_argument("--out", type=Path, default=here, help=f"model file (default: {here})")
-    ap.add_argument("--per-class", type=int, default=DEFAULT_PER_CLASS)
+    ap.add_argument("--recipe", choices=RECIPES, default=DEFAULT_RECIPE)
+    ap.add_argument("--shared", type=Path, default=None, help="the shared folder (../shared)")
+    ap.add_argument(
+        "--per-class",
+        type=int,
+        default=None,
+        help=f"synthetic traces per shape (default {DEV_SYNTHETIC_PER_CLASS} with dev "
+        f"traces, {DEFAULT_PER_CLASS} without)",
+    )
     ap.add_argument("--seed", type=int, default=DEFAULT_SEED)
     args = ap.parse_args(argv)
     from yolo_robot.shapes.model import ForestRecognizer
 
-    model = build(args.per_class, args.seed)
+    try:
+        model = build(args.per_class, args.seed, recipe=args.recipe, shared=args.shared)
+    except FileNotFoundError as exc:
+        print(f"build_default_model: {exc}", file=sys.stderr)
+        return 2
     assert isinstance(model, ForestRecognizer)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     model.save(args.out)
     head = model.rocket.rocket.n_features if model.rocket is not None else 0
     print(
         f"wrote {args.out} ({args.out.stat().st_size // 1024} KB, "
-        f"{model.forest.n_nodes} nodes, {head} rocket features)"
+        f"{model.forest.n_nodes} nodes, {head} rocket features; {model.info.get('data')})"
     )
     return 0
 

@@ -92,16 +92,20 @@ def train_forest(
     rocket: bool = False,
     rocket_weight: float = 0.5,
     rocket_margin: float | None = DEFAULT_ROCKET_MARGIN,
+    features: tuple[Array, Array] | None = None,
+    signals: tuple[Array, Array] | None = None,
 ) -> ForestRecognizer:
     """Fit an extra-trees ensemble on the traces' features and export it to numpy.
 
     With ``rocket``, also fit a :class:`~yolo_robot.shapes.rocket.RocketHead` on the same
     traces; the recogniser averages both (``rocket_weight`` for the rocket head), except
     when the head alone is sure by ``rocket_margin`` (``None``: always average).
+    ``features`` / ``signals``: the traces' :func:`feature_matrix` / :func:`signal_tensor`
+    when already computed (cross-validation reuses them; the result is the same).
     """
     from sklearn.ensemble import ExtraTreesClassifier
 
-    x, keep = feature_matrix(traces)
+    x, keep = features if features is not None else feature_matrix(traces)
     y_all = np.asarray([s.value for s in labels])
     y = y_all[keep]
     if x.shape[0] == 0:
@@ -121,7 +125,7 @@ def train_forest(
     }
     head = None
     if rocket:
-        sig, skeep = signal_tensor(traces)
+        sig, skeep = signals if signals is not None else signal_tensor(traces)
         y_sig = np.array([classes.index(v) for v in y_all[skeep]])
         head = train_rocket_head(sig, y_sig, len(classes), seed=seed)
         meta["rocket"] = {
