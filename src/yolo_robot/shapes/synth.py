@@ -71,7 +71,9 @@ def _spikes(rng: _Gen) -> Array:
     """V, N, W and longer zig-zags: straight strokes joined by sharp reversals."""
     n = int(rng.choice([2, 3, 4, 5], p=[0.3, 0.4, 0.25, 0.05]))
     sign = rng.choice([-1, 1])
-    lo, hi = (115, 172) if rng.random() < 0.75 else (95, 125)  # some are squarer
+    # most reverse sharply; some are squarer; some are wide like the robot's own zig-zag
+    # (90° turns) or wider (issue 11: a hand's clear zig-zags were answered rect)
+    lo, hi = [(115, 172), (95, 125), (60, 100)][int(rng.choice(3, p=[0.6, 0.2, 0.2]))]
     turns = [sign * (-1) ** i * float(rng.uniform(lo, hi)) for i in range(n - 1)]
     lengths = [float(rng.uniform(0.35, 1.0)) for _ in range(n)]
     return _turns_path(turns, lengths, rng, 0.04)
@@ -149,7 +151,8 @@ def _straight(rng: _Gen) -> Array:
 
 
 def _rect(rng: _Gen) -> Array:
-    kind = rng.choice(5, p=[0.35, 0.25, 0.25, 0.1, 0.05])
+    # staircases are rarer than U's and L's: a staircase is a 90° zig-zag turned 45°
+    kind = rng.choice(5, p=[0.42, 0.12, 0.31, 0.1, 0.05])
 
     def turn() -> float:
         return float(rng.normal(90, 10))
