@@ -50,6 +50,15 @@ def dev_file() -> Path:
     return base / "data" / "yolo-traces" / "dev.txt"
 
 
+def recipe_trainers() -> dict[str, Trainer]:
+    """(e): the ``dev+synthetic`` recipe of ``build_default_model``, exactly, trained on the
+    training folds' real traces plus its synthetic traces, tested on the held-out fold."""
+    from yolo_robot.shapes.build_default_model import DEV_SYNTHETIC_PER_CLASS, recipe_trainer
+
+    name = f"(e) recipe dev+synthetic ({DEV_SYNTHETIC_PER_CLASS}/shape), train folds"
+    return {name: recipe_trainer()}  # type: ignore[dict-item]
+
+
 def trainers(seed: int) -> dict[str, Trainer]:
     default = load_recognizer()
     default5 = default.restricted(FIVE)
@@ -83,6 +92,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--repeats", type=int, default=10)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--data", type=Path, default=None)
+    ap.add_argument(
+        "--recipes",
+        action="store_true",
+        help="only (e), the dev+synthetic recipe (slow: about 6 minutes a repeat)",
+    )
     args = ap.parse_args(argv)
     path = args.data or dev_file()
     if not path.exists():
@@ -102,7 +116,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         loads.append((time.perf_counter() - t0) * 1e3)
 
     t0 = time.perf_counter()
-    res = cross_validate(trainers(args.seed), x, y, k=10, repeats=args.repeats, seed=args.seed)
+    methods = recipe_trainers() if args.recipes else trainers(args.seed)
+    res = cross_validate(methods, x, y, k=10, repeats=args.repeats, seed=args.seed)
     took = time.perf_counter() - t0
     print(f"{len(traces)} real traces from {path}")
     print(
