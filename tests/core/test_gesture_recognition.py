@@ -25,7 +25,7 @@ def drag(at: float, points: str, seconds: float, release: float) -> str:
 
 
 ZIGZAG = "[[0, 0], [300, 400], [600, 0], [900, 400], [1200, 0]]"
-TINY = "[[0, 0], [40, 60], [80, 0], [120, 60]]"
+TINY = "[[0, 0], [30, 45], [60, 0], [90, 45]]"
 
 
 class Recording:

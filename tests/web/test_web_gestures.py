@@ -135,6 +135,10 @@ def test_a_mouse_drawing_at_desktop_size_is_answered_as_drawn(page: Any, shape: 
 def test_a_finger_drawing_at_phone_size_is_answered_as_drawn(
     browser: Any, sim: SimProcess, shape: str
 ) -> None:
+    # a fresh, running session at 1x, as the page fixture makes (a test before may have
+    # paused it or sped it up)
+    for msg in ({"type": "pause", "paused": False}, {"type": "speed", "value": 1}):
+        assert sim.command(**msg)["type"] == "ok"
     context = browser.new_context(
         viewport={"width": 390, "height": 844}, has_touch=True, is_mobile=True, bypass_csp=True
     )
