@@ -139,6 +139,9 @@ def test_a_finger_drawing_at_phone_size_is_answered_as_drawn(
     # paused it or sped it up)
     for msg in ({"type": "pause", "paused": False}, {"type": "speed", "value": 1}):
         assert sim.command(**msg)["type"] == "ok"
+    # another character first, so that choosing Neutral starts a new session (the robot
+    # back in the middle, not still answering the test before)
+    assert sim.command(type="character", name="exuberant")["type"] == "ok"
     context = browser.new_context(
         viewport={"width": 390, "height": 844}, has_touch=True, is_mobile=True, bypass_csp=True
     )
