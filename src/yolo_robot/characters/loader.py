@@ -33,6 +33,7 @@ from yolo_robot.checks import (
     escape,
     join,
     name_key,
+    one_of,
     parse_toml,
     read_text,
     show,
@@ -122,7 +123,7 @@ def _general(t: Mapping[str, Any], pr: _Problems) -> GeneralProfile:
             t, "minimum_touch_seconds", path, pr, MINIMUM_TOUCH_SECONDS, 1.0
         ),
         name=_get(t, "name", path, pr, _text, "general"),
-        recognition=_get(t, "recognition", path, pr, _one_of(("gesture", "windows")), "gesture"),
+        recognition=_get(t, "recognition", path, pr, one_of(("gesture", "windows")), "gesture"),
         **behaviours,
     )
 
