@@ -256,6 +256,7 @@ def read_log(path: str | Path) -> Iterator[dict[str, Any]]:
     last = max((i for i, line in enumerate(lines) if line.strip()), default=-1)
     records: list[dict[str, Any]] = []
     pr = Problems()
+    cut_short = 0  # the line number of a skipped cut-short last line, if any
     for i, raw in enumerate(lines):
         if not raw.strip():
             continue
@@ -264,6 +265,7 @@ def read_log(path: str | Path) -> Iterator[dict[str, Any]]:
         except Invalid as exc:
             # Cut short while being written: the start of one of our lines ({"seq":…).
             if i == last and raw.lstrip().startswith(b"{") and not raw.rstrip().endswith(b"}"):
+                cut_short = i + 1
                 break
             pr.add(f"line {i + 1}", str(exc))
             continue
@@ -275,6 +277,11 @@ def read_log(path: str | Path) -> Iterator[dict[str, Any]]:
         records.append(record)
     if pr and not records:
         pr.items.insert(0, "no session events (is this a session log?)")
+    elif not pr and not records and cut_short:
+        pr.add(
+            f"line {cut_short}",
+            "no session events: its only line is not a whole JSON event (cut short?)",
+        )
     elif not pr and not records:
         pr.add("", "no session events in the file (it is empty)")
     pr.raise_for(LogError, name, limit=20)

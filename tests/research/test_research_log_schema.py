@@ -235,3 +235,14 @@ def test_sync_marks_on_a_log_cut_short_is_a_clear_error(
     err = capsys.readouterr().err
     assert "Traceback" not in err
     assert f"{cut}: --sync-marks needs a start and an end sync pattern in the log (found 1" in err
+
+
+def test_a_file_whose_only_line_is_cut_short_is_not_called_empty(tmp_path: Path) -> None:
+    part = tmp_path / "bad.jsonl"
+    part.write_text("{bad\n")
+    with pytest.raises(LogError, match="line 1: no session events: its only line") as info:
+        read_log(part)
+    assert "empty" not in str(info.value)
+    (tmp_path / "empty.jsonl").write_text("\n")
+    with pytest.raises(LogError, match="it is empty"):
+        read_log(tmp_path / "empty.jsonl")
