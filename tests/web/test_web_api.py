@@ -188,13 +188,18 @@ def test_a_long_touch_gets_hello_then_a_response(
         wall.advance(0.15)  # 1.5 s of session time: longer than the minimum touch
         s = ws.until(lambda s: s["t"] >= held["t"] + 1.5, wall=wall, step=0.0)
         ws.send(type="release")
-        hello = ws.until(lambda s: (s["behavior"] or {}).get("role") == "hello", wall=wall)
-        s = ws.until(lambda s: (s["behavior"] or {}).get("role") == "social", 60.0, wall=wall)
+
+        def started(role: str) -> list[dict[str, Any]]:
+            # from the event stream, which the page gets whole (frames may skip a short one)
+            return [e for e in ws.events if e["type"] == "behavior_start" and e["role"] == role]
+
+        ws.until(lambda s: bool(started("hello")), wall=wall)
+        s = ws.until(lambda s: bool(started("social")), 60.0, wall=wall)
         assert s["phase"] == "rising_action"
         assert s["time_left"] < 9 * 60
         touch = [e for e in ws.events if e["type"] in ("touch_start", "touch_end")]
         assert touch[-1]["type"] == "touch_end" and touch[-1]["duration"] >= 1.5
-        assert hello["behavior"]["info"]["trigger"] == "first_touch"
+        assert started("hello")[0]["trigger"] == "first_touch"
 
 
 BAD_MESSAGES: list[tuple[str, str]] = [
