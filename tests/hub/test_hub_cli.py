@@ -279,6 +279,11 @@ def test_fleet_simulate_starts_robots_with_their_own_logins(
         for pid in pids:
             assert wait_for(lambda p=pid: not _alive(p), 15)
     assert wait_for(lambda: all(r["status"] == "offline" for r in collector.robots_list()))
+    # Stopped by SIGTERM: each said its session ended before leaving; none shows running.
+    assert {r["name"]: r["session_status"] for r in collector.robots_list()} == {
+        "sim01": "ended",
+        "sim02": "ended",
+    }
 
 
 def _alive(pid: int) -> bool:
@@ -287,3 +292,79 @@ def _alive(pid: int) -> bool:
     except ChildProcessError:
         return False
     return waited == 0
+
+
+def test_a_broker_on_every_interface_gives_robots_the_machines_address(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Not 127.0.0.1: on a robot that is the robot itself. (192.0.2.x: never contacted.)"""
+    from yolo_robot.apps.hub_cli import join_hint
+    from yolo_robot.hub.broker import BrokerSettings, hub_login
+
+    monkeypatch.setattr(hub_broker, "lan_address", lambda: "192.0.2.7")
+    data = tmp_path / "hub"
+    everywhere = Broker(data, BrokerSettings(port=18830, bind="0.0.0.0"))
+    assert everywhere.url == "mqtt://127.0.0.1:18830"  # the hub itself: loopback
+    assert everywhere.robots_url() == "mqtt://192.0.2.7:18830"
+    assert Broker(data, BrokerSettings(port=1, bind="::")).robots_url() == "mqtt://192.0.2.7:1"
+    assert Broker(data, BrokerSettings(port=1)).robots_url() == "mqtt://127.0.0.1:1"
+    assert Broker(data, BrokerSettings(port=1, bind="10.1.2.3")).robots_url() == "mqtt://10.1.2.3:1"
+    hub_login(data, everywhere.url, everywhere.robots_url())
+    assert load_login(data / "hub-login.toml").url == "mqtt://127.0.0.1:18830"
+    assert main(["hub", "add-robot", "r02", "--data", str(data)]) == 0
+    assert load_login(data / "robots" / "r02.toml").url == "mqtt://192.0.2.7:18830"
+    out = capsys.readouterr().out
+    # The hub's line names the same address and the file add-robot really writes.
+    hint = join_hint(data, everywhere.robots_url())
+    assert "mqtt://192.0.2.7:18830" in hint and str(data / "robots" / "NAME.toml") in hint
+    # One place to put the login on the robot, said alike by the file and both outputs.
+    comment = (data / "robots" / "r02.toml").read_text().splitlines()[0]
+    for text in (comment, out, hint):
+        assert "/etc/yolo-robot/hub.toml" in text
+        assert "/etc/yolo-robot/r02.toml" not in text and "NAME.toml`" not in text
+    # No network address found: add-robot refuses and asks for --url.
+    monkeypatch.setattr(hub_broker, "lan_address", lambda: None)
+    assert everywhere.robots_url() == ""
+    hub_login(data, everywhere.url, everywhere.robots_url())
+    assert main(["hub", "add-robot", "r03", "--data", str(data)]) == 1
+    assert "--url" in capsys.readouterr().err
+    assert not (data / "robots" / "r03.toml").exists()
+    assert "--url" in join_hint(data, "")
+    url = "mqtt://192.0.2.8:1883"
+    assert main(["hub", "add-robot", "r03", "--data", str(data), "--url", url]) == 0
+    assert load_login(data / "robots" / "r03.toml").url == url
+
+
+def test_lan_address_is_never_loopback(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Only the kernel's route lookup and the host name; both stubbed here (no network)."""
+
+    class Udp:
+        def __init__(self, host: str) -> None:
+            self.host = host
+
+        def __enter__(self) -> Udp:
+            return self
+
+        def __exit__(self, *exc: object) -> None:
+            return None
+
+        def connect(self, addr: object) -> None:
+            if not self.host:
+                raise OSError("Network is unreachable")
+
+        def getsockname(self) -> tuple[str, int]:
+            return (self.host, 5000)
+
+    def names(*a: object, **k: object) -> list[tuple[object, ...]]:
+        return [(2, 2, 17, "", ("127.0.1.1", 0)), (2, 2, 17, "", ("192.0.2.9", 0))]
+
+    monkeypatch.setattr(hub_broker.socket, "getaddrinfo", names)
+    monkeypatch.setattr(hub_broker.socket, "socket", lambda *a: Udp("192.0.2.5"))
+    assert hub_broker.lan_address() == "192.0.2.5"
+    monkeypatch.setattr(hub_broker.socket, "socket", lambda *a: Udp("127.0.0.1"))
+    assert hub_broker.lan_address() == "192.0.2.9"  # a loopback route: the host name's
+    monkeypatch.setattr(hub_broker.socket, "socket", lambda *a: Udp(""))
+    assert hub_broker.lan_address() == "192.0.2.9"
+    only_loopback = [(2, 2, 17, "", ("127.0.1.1", 0))]
+    monkeypatch.setattr(hub_broker.socket, "getaddrinfo", lambda *a, **k: only_loopback)
+    assert hub_broker.lan_address() is None

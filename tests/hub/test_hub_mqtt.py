@@ -319,3 +319,32 @@ def test_the_tls_listener_takes_a_robot_that_trusts_its_certificate(tmp_path: Pa
             untrusting.close()
     finally:
         broker.stop()
+
+
+def test_after_stop_all_a_held_robot_is_no_longer_touched(hub: HubEnv) -> None:
+    collector = hub.collector()
+    robot = hub.robot("r1")
+    assert wait_for(lambda: robot.controller.running)
+    robot.controller.hold()
+
+    def view() -> dict[str, Any]:
+        return collector.robots_list()[0] if collector.robots_list() else {}
+
+    assert wait_for(lambda: view().get("touched") is True and view()["status"] == "online")
+    stop = collector.stop_all()
+    assert collector.wait_results(stop) and stop.results["r1"]["ok"]
+    assert wait_for(lambda: view().get("session_status") == "ended")
+    assert view()["touched"] is False
+    assert robot._state()["touched"] is False  # the robot says so itself
+    assert view()["doing"] is None
+
+
+def test_a_robot_that_left_is_not_shown_running(hub: HubEnv) -> None:
+    collector = hub.collector()
+    robot = hub.robot("r1")
+    assert wait_for(lambda: collector.robots_list() and collector.robots_list()[0][
+        "session_status"] == "running")  # fmt: skip
+    robot.close()  # leaves while its session still runs (a SIGTERM'd fleet robot)
+    assert wait_for(lambda: collector.robots_list()[0]["status"] == "offline")
+    assert collector.robots_list()[0]["session_status"] == "unknown"
+    assert collector.robots_list()[0]["touched"] is False

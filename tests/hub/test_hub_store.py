@@ -94,3 +94,28 @@ def test_presence_follows_the_age_of_the_state_not_only_the_will(tmp_path: Path)
     assert c.robots_list()[0]["panel_url"] is None
     c._on_message(None, None, Msg("yolo/v1/r1/info", b'{"panel_url": "http://r1.local:8765/"}'))
     assert c.robots_list()[0]["panel_url"] == "http://r1.local:8765/"
+
+
+def test_an_ended_or_gone_session_is_neither_held_nor_running(tmp_path: Path) -> None:
+    clock = Clock()
+    c = Collector(tmp_path, HubLogin("mqtt://127.0.0.1:1", "hub", "x"), monotonic=clock)
+
+    def view() -> dict[str, object]:
+        return c.robots_list()[0]
+
+    c._on_message(None, None, Msg("yolo/v1/r1/connection", b'{"status":"online"}'))
+    c._on_message(None, None, Msg("yolo/v1/r1/state", b'{"status":"running","touched":true}'))
+    assert (view()["touched"], view()["session_status"]) == (True, "running")
+    # An older robot that still says touched after its session ended: not held.
+    c._on_message(None, None, Msg("yolo/v1/r1/state", b'{"status":"ended","touched":true}'))
+    assert (view()["touched"], view()["session_status"]) == (False, "ended")
+    # Its last word was running, then it went: lost, and nobody knows if it still runs.
+    c._on_message(None, None, Msg("yolo/v1/r1/state", b'{"status":"running","touched":true}'))
+    clock.now += 2.5
+    assert (view()["status"], view()["session_status"], view()["touched"]) == (
+        "lost",
+        "unknown",
+        False,
+    )
+    c._on_message(None, None, Msg("yolo/v1/r1/connection", b'{"status":"offline"}'))
+    assert (view()["status"], view()["session_status"]) == ("offline", "unknown")

@@ -110,18 +110,36 @@ def _hub_url(data: Path) -> str:
 
 
 def cmd_add_robot(args: argparse.Namespace) -> int:
-    from yolo_robot.hub.broker import add_robot
+    from yolo_robot.hub.broker import ROBOT_LOGIN_PATH, add_robot, robots_url
 
     data = Path(args.data)
-    path = add_robot(data, args.name, args.url or _hub_url(data), reset=args.reset)
+    path = add_robot(data, args.name, args.url or robots_url(data), reset=args.reset)
     print(f"login of robot {args.name} written to {path}")
     print(
-        "copy it onto the robot (keep it private) and join with:\n"
-        f"  yolo-robot run --hub-credentials {path.name}\n"
+        f"copy it onto the robot as {ROBOT_LOGIN_PATH} (keep it private) and join with:\n"
+        f"  yolo-robot run --hub-credentials {ROBOT_LOGIN_PATH}\n"
         "or in the robot config (docs/robot.md):\n"
-        f'  [hub]\n  credentials = "/etc/yolo-robot/{path.name}"'
+        f'  [hub]\n  credentials = "{ROBOT_LOGIN_PATH}"'
     )
     return 0
+
+
+def join_hint(data: Path, for_robots: str) -> str:
+    """The hub's line on how a robot joins: the real login path and the robots' URL."""
+    from yolo_robot.hub.broker import ROBOT_LOGIN_PATH
+
+    login = data / "robots" / "NAME.toml"
+    if not for_robots:
+        return (
+            f"yolo-robot: the broker listens on every interface but this machine's network "
+            f"address was not found: add a robot with `yolo-robot hub add-robot NAME --data "
+            f"{data} --url mqtt://ADDRESS:PORT` (the address robots reach this laptop at)"
+        )
+    return (
+        f"yolo-robot: add a robot with `yolo-robot hub add-robot NAME --data {data}` (it "
+        f"writes {login}: copy it onto the robot as {ROBOT_LOGIN_PATH}); the robot joins "
+        f"{for_robots} with `yolo-robot run --hub-credentials {ROBOT_LOGIN_PATH}`"
+    )
 
 
 def cmd_hub(args: argparse.Namespace) -> int:
@@ -139,7 +157,7 @@ def cmd_hub(args: argparse.Namespace) -> int:
     broker: Broker | None = None
     if args.broker:
         parse_url(args.broker)
-        url = args.broker
+        url = for_robots = args.broker
     else:
         broker = Broker(
             data,
@@ -152,7 +170,8 @@ def cmd_hub(args: argparse.Namespace) -> int:
             ),
         )
         url = broker.url
-    login = hub_login(data, url)
+        for_robots = broker.robots_url()
+    login = hub_login(data, url, for_robots)
     sock = bind(args.host, args.port)
     collector: Collector | None = None
     try:
@@ -165,11 +184,7 @@ def cmd_hub(args: argparse.Namespace) -> int:
         app = create_hub_app(collector, token=token, allowed_hosts=allowed)
         page = panel_url(args.host, sock.getsockname()[1], token)
         print(f"yolo-robot: the classroom panel is at {page}", flush=True)
-        print(
-            f"yolo-robot: add a robot with `yolo-robot hub add-robot NAME --data {data}`; "
-            f"it joins with `yolo-robot run --hub {url} --hub-credentials NAME.toml`",
-            flush=True,
-        )
+        print(join_hint(data, for_robots), flush=True)
         config = uvicorn.Config(app, log_level="warning", lifespan="on")
         server = uvicorn.Server(config)
         if not args.no_browser and _has_browser():

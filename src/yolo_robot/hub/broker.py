@@ -21,6 +21,7 @@ import socket
 import subprocess
 import time
 import tomllib
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from urllib.parse import urlsplit
@@ -30,6 +31,7 @@ from yolo_robot.hub.topics import PREFIX, HubError, check_name
 __all__ = [
     "DEFAULT_MQTT_PORT",
     "HUB_USER",
+    "ROBOT_LOGIN_PATH",
     "Broker",
     "BrokerSettings",
     "HubLogin",
@@ -38,10 +40,12 @@ __all__ = [
     "add_robot",
     "find_mosquitto",
     "hub_login",
+    "lan_address",
     "load_login",
     "mosquitto_conf",
     "parse_url",
     "password_hash",
+    "robots_url",
 ]
 
 DEFAULT_MQTT_PORT = 1883
@@ -141,11 +145,72 @@ def _write_private(path: Path, text: str) -> None:
     os.replace(tmp, path)
 
 
-def _login_toml(login: HubLogin, note: str) -> str:
+def _login_toml(login: HubLogin, note: str, extra: str = "") -> str:
     return (
         f"# {note}\n[hub]\n"
-        f'url = "{login.url}"\nrobot = "{login.robot}"\npassword = "{login.password}"\n'
+        f'url = "{login.url}"\nrobot = "{login.robot}"\npassword = "{login.password}"\n' + extra
     )
+
+
+#: Where a robot keeps its login; ``hub add-robot`` and the docs say the same path.
+ROBOT_LOGIN_PATH = "/etc/yolo-robot/hub.toml"
+ALL_INTERFACES = ("0.0.0.0", "::", "")
+
+
+def _is_loopback(host: str) -> bool:
+    import ipaddress
+
+    if host == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        return False
+
+
+def lan_address() -> str | None:
+    """This machine's primary non-loopback address, found without sending any packet.
+
+    ``connect()`` on a UDP socket only asks the kernel for a route (nothing goes out);
+    the socket's own address is then the one robots on the network reach. Failing that
+    (no default route), any non-loopback address the host name resolves to.
+    """
+    with contextlib.suppress(OSError), socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.connect(("10.254.254.254", 9))  # UDP: no traffic, only a route lookup
+        host = str(s.getsockname()[0])
+        if host and not _is_loopback(host) and host != "0.0.0.0":
+            return host
+    with contextlib.suppress(OSError):
+        for *_, addr in socket.getaddrinfo(socket.gethostname(), None, socket.AF_INET):
+            host = str(addr[0])
+            if not _is_loopback(host):
+                return host
+    return None
+
+
+def robots_url(data: Path) -> str:
+    """The broker URL a new robot login gets by default: what the running hub wrote.
+
+    A hub whose broker listens on every interface writes the laptop's network address
+    (a robot told ``127.0.0.1`` would connect to itself); when it found none, it wrote
+    an empty ``robots_url`` and this asks for ``--url``.
+    """
+    path = data / "hub-login.toml"
+    if not path.exists():
+        return f"mqtt://127.0.0.1:{DEFAULT_MQTT_PORT}"
+    login = load_login(path)
+    try:
+        table = tomllib.loads(path.read_text(encoding="utf-8"))["hub"]
+    except (OSError, tomllib.TOMLDecodeError, KeyError):
+        table = {}
+    url = table.get("robots_url", login.url)
+    if not isinstance(url, str) or not url:
+        raise HubError(
+            f"{path}: the hub's broker listens on every interface but this machine's "
+            "network address was not found: give the address robots reach it at, "
+            "e.g. --url mqtt://192.168.1.10:1883"
+        )
+    return url
 
 
 def _passwd_entries(passwd: Path) -> dict[str, str]:
@@ -197,8 +262,12 @@ def acl_text(robots: list[str] | tuple[str, ...] = ()) -> str:
     return "\n".join([*lines, ""])
 
 
-def hub_login(data: Path, url: str) -> HubLogin:
-    """The hub's own login (made on first use), pointing at ``url``."""
+def hub_login(data: Path, url: str, robots: str | None = None) -> HubLogin:
+    """The hub's own login (made on first use), pointing at ``url``.
+
+    ``robots``: the URL robots are given by ``add-robot`` (default ``url``; ``""``: none
+    known, so ``add-robot`` asks for ``--url``).
+    """
     path = data / "hub-login.toml"
     if path.exists() and HUB_USER in _passwd_entries(data / "broker" / "passwd"):
         old = load_login(path)
@@ -206,7 +275,9 @@ def hub_login(data: Path, url: str) -> HubLogin:
     else:
         login = HubLogin(url, HUB_USER, secrets.token_urlsafe(18), str(path))
         _set_password(data, HUB_USER, login.password)
-    _write_private(path, _login_toml(login, "the hub's own broker login: keep it private"))
+    robots = url if robots is None else robots
+    extra = f'# what `hub add-robot` gives robots by default\nrobots_url = "{robots}"\n'
+    _write_private(path, _login_toml(login, "the hub's own broker login: keep it private", extra))
     return login
 
 
@@ -231,7 +302,7 @@ def add_robot(data: Path, name: str, url: str, *, reset: bool = False) -> Path:
         _login_toml(
             login,
             f"yolo-robot hub login of robot {name}: copy it onto the robot "
-            "(e.g. /etc/yolo-robot/hub.toml) and keep it private",
+            f"(e.g. {ROBOT_LOGIN_PATH}) and keep it private",
         ),
     )
     _reload_running_broker(data)
@@ -356,8 +427,20 @@ class Broker:
 
     @property
     def url(self) -> str:
-        host = "127.0.0.1" if self.settings.bind in ("0.0.0.0", "::", "") else self.settings.bind
+        """Where the hub itself connects (loopback when the broker listens everywhere)."""
+        host = "127.0.0.1" if self.settings.bind in ALL_INTERFACES else self.settings.bind
         return str(MqttUrl(host, self.settings.port))
+
+    def robots_url(self, find_address: Callable[[], str | None] | None = None) -> str:
+        """Where robots on the network connect; ``""`` when no address was found.
+
+        Bound to every interface: this machine's network address. Bound to loopback:
+        loopback (only robots simulated on this machine can join anyway).
+        """
+        if self.settings.bind not in ALL_INTERFACES:
+            return self.url
+        host = (find_address or lan_address)()
+        return str(MqttUrl(host, self.settings.port)) if host else ""
 
     def start(self, timeout: float = 10.0) -> None:
         exe = find_mosquitto()

@@ -402,17 +402,27 @@ class Collector:
             for name in sorted(self.robots):
                 v = self.robots[name]
                 counts = self.store.counts.get(name)
+                status = self._status(v, now)
+                session_status = v.state.get("status")
+                if status != "online" and session_status == "running":
+                    # Its last word said running, but it is gone: nobody knows any more.
+                    session_status = "unknown"
+                live = status == "online" and session_status == "running"
                 out.append(
                     {
                         "name": name,
-                        "status": self._status(v, now),
+                        "status": status,
                         "last_seen_s": None if v.seen_at is None else round(now - v.seen_at, 3),
                         "character": v.state.get("character") or v.info.get("character"),
                         "phase": v.state.get("phase"),
-                        "touched": bool(v.state.get("touched")),
+                        # Only a running session of a robot that is there can be held.
+                        "touched": live and bool(v.state.get("touched")),
                         "session_id": v.state.get("session_id"),
-                        "session_status": v.state.get("status"),
+                        "session_status": session_status,
+                        "end_reason": v.state.get("end_reason"),
+                        "paused": bool(v.state.get("paused")),
                         "behavior": v.state.get("behavior"),
+                        "doing": v.state.get("doing") if live else None,
                         "light": v.state.get("light"),
                         "lock": v.state.get("lock"),
                         "color": v.info.get("color"),

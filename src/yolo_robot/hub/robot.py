@@ -173,6 +173,9 @@ class RobotAgent:
             self._thread.join(timeout)
         with _Guarded():
             if self._connected:
+                # The last word on the session (ended, if the robot was stopped first),
+                # so the hub never shows an offline robot as still running.
+                self._client.publish(self.topic("state"), hubmqtt.dumps(self._state()), 1, True)
                 info = self._client.publish(
                     self.topic("connection"), hubmqtt.dumps({"status": "offline"}), 1, True
                 )
@@ -344,13 +347,23 @@ class RobotAgent:
         snap = self.controller.snapshot()
         journal = self._current
         behavior = snap.get("behavior")
+        running = snap.get("status") == "running"
         return {
             "status": snap.get("status"),
+            "end_reason": snap.get("end_reason"),
+            "paused": bool(snap.get("paused")),
             "character": snap.get("character"),
             "phase": snap.get("phase"),
-            "touched": bool(snap.get("sensors", {}).get("touched")),
+            # The sensors keep their last reading after the end: an ended session is not held.
+            "touched": running and bool(snap.get("sensors", {}).get("touched")),
             "light": snap.get("light"),
             "behavior": behavior.get("name") if isinstance(behavior, dict) else None,
+            # What the page needs for the panel's plain words (role, info: doingWords).
+            "doing": (
+                {k: behavior.get(k) for k in ("name", "role", "info")}
+                if running and isinstance(behavior, dict)
+                else None
+            ),
             "t": snap.get("t"),
             "session_id": journal.session_id if journal else None,
             "seq": len(journal.records) - 1 if journal else -1,
