@@ -33,6 +33,8 @@ class EventType(StrEnum):
     STORY_END = "story_end"
     SESSION_END = "session_end"
     ERROR = "error"
+    #: Raw movement: a touch's sensor counts or a behaviour's wheel commands.
+    PATH = "path"
 
 
 @dataclass(frozen=True, slots=True)

@@ -144,7 +144,9 @@ def build_session(spec: SessionSpec) -> Session:
     clock = spec.clock if spec.clock is not None else VirtualClock()
     metadata: dict[str, Any] = dict(spec.metadata)
     if spec.scenario is not None:
-        metadata["scenario"] = spec.scenario.name
+        from yolo_robot.provenance import scenario_setup
+
+        metadata.update(scenario_setup(spec.scenario))
     sync = None
     if study is not None:
         metadata.update(study.header_for(character.source))

@@ -8,6 +8,7 @@ child do something impossible (drag a robot nobody holds) is refused before anyt
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 import random
@@ -23,10 +24,10 @@ from yolo_robot.checks import (
     Problems,
     escape,
     list_of,
-    load_toml_file,
     number,
     one_of,
     parse_toml,
+    read_text,
     show,
     text,
 )
@@ -40,6 +41,7 @@ __all__ = [
     "list_scenarios",
     "load_scenario",
     "parse_scenario",
+    "scenario_from_text",
 ]
 
 #: Sample rate of a generated stroke (positions per second).
@@ -70,6 +72,9 @@ class Scenario:
     description: str = ""
     source: str = ""
     extra: Mapping[str, Any] = field(default_factory=dict)
+    #: The TOML text it was read from ("" when built in code): the session header keeps
+    #: it, so a simulated session can be re-run from its log alone.
+    text: str = ""
 
     @property
     def last_time(self) -> float:
@@ -265,10 +270,23 @@ def _check_order(actions: Sequence[ScenarioAction]) -> list[str]:
     return problems
 
 
+def scenario_from_text(content: str, source: str = "<scenario>") -> Scenario:
+    """A scenario from TOML text (a file's, or the one a session header kept)."""
+    try:
+        data = parse_toml(content)
+    except Invalid as exc:
+        raise ScenarioError(source, [str(exc)]) from None
+    return dataclasses.replace(parse_scenario(data, source), text=content)
+
+
 def load_scenario(path: str | Path) -> Scenario:
     """A scenario file, checked; every problem names the file and the place."""
     p = Path(path)
-    return parse_scenario(load_toml_file(p, ScenarioError, p.name), p.name)
+    try:
+        content = read_text(p)
+    except Invalid as exc:
+        raise ScenarioError(p.name, [str(exc)]) from None
+    return scenario_from_text(content, p.name)
 
 
 def _shipped() -> dict[str, Any]:
@@ -288,11 +306,7 @@ def find_scenario(name_or_path: str | Path) -> Scenario:
     key = str(name_or_path)
     if key in shipped:
         f = shipped[key]
-        try:
-            data = parse_toml(f.read_text(encoding="utf-8"))
-        except Invalid as exc:
-            raise ScenarioError(f.name, [str(exc)]) from None
-        return parse_scenario(data, f.name)
+        return scenario_from_text(f.read_text(encoding="utf-8"), f.name)
     p = Path(name_or_path)
     if p.suffix == ".toml" or p.exists():
         return load_scenario(p)

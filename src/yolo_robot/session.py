@@ -33,12 +33,14 @@ from yolo_robot.hooks import Hooks
 from yolo_robot.kinematics import WheelCommand, wheel_command
 from yolo_robot.log import SCHEMA_VERSION, SessionLog
 from yolo_robot.planner import Decision, Planner, Sensors
+from yolo_robot.provenance import character_setup, recognizer_setup
 from yolo_robot.shapes.base import Recognizer
 
 __all__ = [
     "ASKED_TO_STOP",
     "DEFAULT_RATE",
     "STOP_SIGNALS",
+    "PathRecorder",
     "Session",
     "SessionResult",
     "TimingStats",
@@ -80,6 +82,129 @@ def _percentile(values: list[float], q: float) -> float:
     s = sorted(values)
     k = min(len(s) - 1, max(0, round(q * (len(s) - 1))))
     return s[k]
+
+
+def _flashes(sync: Behavior | None) -> list[list[float]] | None:
+    """The sync pattern's (on, off) times, so a re-run flashes the same pattern."""
+    flashes = getattr(sync, "flashes", None) if sync is not None else None
+    return None if flashes is None else [[float(a), float(b)] for a, b in flashes]
+
+
+def _ms(t: float) -> int:
+    return round(t * 1000)
+
+
+class PathRecorder:
+    """The raw movement of a session, kept compactly so recognition can be redone.
+
+    A touch's optical-sensor motion (the counts the planner summed, tick by tick) becomes
+    one ``path`` event (``source: "touch"``) written just after its ``touch_end``; the wheel
+    commands of one behaviour become one ``path`` event (``source: "drive"``) when it ends.
+    Times are whole milliseconds, delta-encoded (``dt``: from ``t0``, then from the
+    previous sample); counts are the sensor's own per-tick integers (``dx``, ``dy``);
+    wheels are signed duties in per mille, one triple per change.
+    """
+
+    def __init__(self) -> None:
+        self._touch: tuple[Event, list[int], list[int], list[int], int] | None = None
+        self._drive: tuple[int | None, Event | None, list[int], list[list[int]], int] = (
+            None,
+            None,
+            [],
+            [],
+            0,
+        )
+
+    def tick(
+        self,
+        t: float,
+        held_before: bool,
+        motion: tuple[int, int],
+        decision: Decision,
+        run_id: int | None,
+        wheels: WheelCommand,
+    ) -> list[Event]:
+        """The path events this tick completes (call after the decision is logged)."""
+        out: list[Event] = []
+        if held_before and self._touch is not None and (motion[0] or motion[1]):
+            ev, dt, dx, dy, last = self._touch
+            ms = _ms(t)
+            dt.append(ms - last)
+            dx.append(int(motion[0]))
+            dy.append(int(motion[1]))
+            self._touch = (ev, dt, dx, dy, ms)
+        for event in decision.events:
+            if event.type == EventType.TOUCH_START:
+                self._touch = (event, [], [], [], _ms(event.t))
+            elif event.type == EventType.TOUCH_END:
+                path = self.touch_path(t, event, complete=True)
+                if path is not None:
+                    out.append(path)
+        rid, start, dts, duties, last = self._drive
+        if run_id != rid:
+            flushed = self.drive_path(t)
+            if flushed is not None:
+                out.append(flushed)
+            begin = next(
+                (
+                    e
+                    for e in decision.events
+                    if e.type == EventType.BEHAVIOR_START and e.fields.get("id") == run_id
+                ),
+                None,
+            )
+            self._drive = (run_id, begin, [], [], _ms(t))
+            rid, start, dts, duties, last = self._drive
+        signed = [round(d * 1000) for d in wheels.signed()]
+        changed = not duties or duties[-1] != signed
+        if run_id is not None and changed and (duties or any(signed)):
+            ms = _ms(t)
+            dts.append(ms - last)
+            duties.append(signed)
+            self._drive = (rid, start, dts, duties, ms)
+        return out
+
+    def touch_path(self, t: float, cause: Event | None, *, complete: bool) -> Event | None:
+        """The open touch's path event (None when no touch is open)."""
+        if self._touch is None:
+            return None
+        start, dt, dx, dy, _ = self._touch
+        self._touch = None
+        fields: dict[str, Any] = {
+            "source": "touch",
+            "t0": round(start.t, 6),
+            "dt": dt,
+            "dx": dx,
+            "dy": dy,
+        }
+        if not complete:
+            fields["complete"] = False
+        return Event(t, EventType.PATH, fields, cause=cause or start)
+
+    def drive_path(self, t: float) -> Event | None:
+        """The wheel commands of the behaviour that ran until now (None if it never moved)."""
+        rid, start, dts, duties, _ = self._drive
+        self._drive = (None, None, [], [], _ms(t))
+        if rid is None or not any(any(d) for d in duties):
+            return None
+        t0 = (start.t if start is not None else t) + 0.0
+        return Event(
+            t,
+            EventType.PATH,
+            {
+                "source": "drive",
+                "behavior_id": rid,
+                "t0": round(t0, 6),
+                "dt": dts,
+                "wheels": duties,
+            },
+            cause=start,
+        )
+
+    def finish(self, t: float) -> list[Event]:
+        """What is still open when the session ends (a touch still held is incomplete)."""
+        out = [e for e in (self.drive_path(t), self.touch_path(t, None, complete=False)) if e]
+        return out
 
 
 def new_session_id() -> str:
@@ -147,6 +272,7 @@ class Session:
         self.wheels: WheelCommand = wheel_command(0, 0, 0)
         #: What the body reported in the latest tick (a live sensor view reads it).
         self.sensors = Sensors()
+        self.paths = PathRecorder()
 
     # -- control from other threads -------------------------------------------------------
     def request_stop(self, reason: str = "stop") -> None:
@@ -177,11 +303,15 @@ class Session:
                 "software": f"yolo-robot {__version__}",
                 "character": self.character.name,
                 "character_source": self.character.source,
+                **character_setup(self.character),
                 "seed": self.seed,
                 "clock": self.clock.name,
                 "rate": self.rate,
                 "recognition": self.planner.recognition,
+                "max_seconds": self.max_seconds,
                 "body": self.body.name,
+                "shapes_model": recognizer_setup(self.recognizer),
+                "sync_flashes": _flashes(self.sync),
                 "versions": {"yolo_robot": __version__, "python": platform.python_version()},
                 **self.metadata,
             },
@@ -256,6 +386,7 @@ class Session:
         self.body.advance(t)
         sensors = Sensors(self.body.touch.is_touched(), self.body.optical.read_motion())
         self.sensors = sensors
+        held_before = self.planner.held and not self.planner.ended
         decision = self.planner.tick(t, sensors)
         if decision.motion != self._motion:
             m = self._motion = decision.motion
@@ -266,6 +397,11 @@ class Session:
             self._light = decision.light
         self.ticks += 1
         for event in decision.events:
+            self._write(event)
+        run = self.planner.current
+        for event in self.paths.tick(
+            t, held_before, sensors.motion, decision, run.id if run else None, self.wheels
+        ):
             self._write(event)
         for listener in self.tick_listeners:
             listener(self, decision)
@@ -280,6 +416,8 @@ class Session:
         self.body.safe_stop()
         try:
             for event in self.planner.stop(self.now, reason):
+                self._write(event)
+            for event in self.paths.finish(self.now):
                 self._write(event)
             self._write(
                 Event(

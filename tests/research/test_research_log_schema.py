@@ -160,7 +160,7 @@ def test_log_cut_at_any_byte_is_read(tmp_path: Path) -> None:
 
 def test_every_field_and_type_is_documented(shipped_logs: list[Path]) -> None:
     doc = (Path(__file__).parents[2] / "docs" / "log-schema.md").read_text()
-    documented = set(re.findall(r"`([a-z_]+)`", doc))
+    documented = set(re.findall(r"`([a-z_0-9]+)`", doc))
     for log in shipped_logs:
         for r in read_log(log):
             assert r["type"] in documented, r["type"]
@@ -173,8 +173,18 @@ def test_no_free_text_when_no_participant_given(tmp_path: Path) -> None:
     path = run_session(tmp_path, study=StudyInfo(), name="anon.jsonl")
     head = next(read_log(path))
     assert all(head[k] is None for k in ("participant_id", "condition", "experimenter"))
-    allowed_free = {"wall", "started_at", "session_id", "software", "versions", "message"}
-    words = {"session_start", "sync", "touch_start", "touch_end", "shape", "phase"}
+    # the character as played is the creator's text, kept so the session can be audited
+    # and re-run; it is the same for every child who plays it
+    allowed_free = {
+        "wall",
+        "started_at",
+        "session_id",
+        "software",
+        "versions",
+        "message",
+        "character_toml",
+    }
+    words = {"session_start", "sync", "touch_start", "touch_end", "shape", "phase", "path"}
     for r in read_log(path):
         for k, v in r.items():
             if isinstance(v, str) and k not in allowed_free:

@@ -65,6 +65,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return stop_main(args_in[1:])
     parser = build_parser()
     args = parser.parse_args(argv)
+    # What was typed, for the session header (``command``): a reviewer sees the exact call.
+    args.argv = list(sys.argv[1:] if argv is None else argv)
     func: Callable[[argparse.Namespace], int] | None = getattr(args, "func", None)
     if func is None:
         parser.print_help()

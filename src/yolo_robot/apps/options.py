@@ -13,7 +13,8 @@ Nothing heavy is imported here: building the parser is what ``yolo-robot --help`
 from __future__ import annotations
 
 import argparse
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 from yolo_robot.checks import cli_integer, cli_rate
@@ -145,12 +146,15 @@ class SessionOptions:
     quiet: bool = False
     study: StudyInfo | None = None
     fsync: bool | None = None
+    #: ``command`` and ``options`` for the session header: the call as typed, every option.
+    header: Mapping[str, Any] = field(default_factory=dict)
 
     def spec(self, character: Character, **more: Any) -> SessionSpec:
         """These options as a session of ``character``; ``more`` sets the other fields
         (body, clock, scenario, metadata, listeners...)."""
         from yolo_robot.launch import SessionSpec
 
+        metadata = {**self.header, **more.pop("metadata", {})}
         return SessionSpec(
             character,
             seed=self.seed,
@@ -159,12 +163,16 @@ class SessionOptions:
             log_dir=self.log_dir,
             study=self.study,
             fsync=self.fsync,
+            metadata=metadata,
             **more,
         )
 
 
 def session_options(args: argparse.Namespace) -> SessionOptions:
     """The :data:`CHARACTER`, :data:`SESSION` and :data:`STUDY` options of ``args``."""
+    from yolo_robot.provenance import command_setup
+
+    study = study_info(args)
     return SessionOptions(
         character=str(getattr(args, "character", None) or DEFAULT_CHARACTER),
         seed=getattr(args, "seed", None),
@@ -172,6 +180,9 @@ def session_options(args: argparse.Namespace) -> SessionOptions:
         log=getattr(args, "log", None),
         log_dir=getattr(args, "log_dir", None),
         quiet=bool(getattr(args, "quiet", False)),
-        study=study_info(args),
+        study=study,
         fsync=getattr(args, "fsync", None),
+        header=command_setup(
+            getattr(args, "argv", None), vars(args), study_mode=bool(study and study.study_mode)
+        ),
     )

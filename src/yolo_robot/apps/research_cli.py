@@ -82,6 +82,17 @@ def register(sub: Any) -> None:
     )
     p.add_argument("--fast", action="store_true", help="no waiting: print everything at once")
     p.add_argument(
+        "--rerun",
+        action="store_true",
+        help="re-run a simulated session from the log's header (character, scenario, seed, "
+        "model) and check it gives the same events (exit 1 if not)",
+    )
+    p.add_argument(
+        "--shapes-model",
+        default=None,
+        help="with --rerun: the shape model file the session used (found by its hash)",
+    )
+    p.add_argument(
         "--panel",
         action="store_true",
         help="show it in the web panel (read-only: lights, behaviour, phase, shape, events)",
@@ -138,6 +149,8 @@ def cmd_replay(args: argparse.Namespace) -> int:
     from yolo_robot.log import format_event, read_log
     from yolo_robot.research.replay import replay
 
+    if args.rerun:
+        return _rerun(args)
     if args.panel:
         from yolo_robot.errors import YoloError
         from yolo_robot.web import server
@@ -162,6 +175,28 @@ def cmd_replay(args: argparse.Namespace) -> int:
         fast=args.fast,
     )
     return 0
+
+
+def _rerun(args: argparse.Namespace) -> int:
+    from yolo_robot.research.rerun import rerun_log
+
+    path = Path(args.log)
+    model = Path(args.shapes_model) if args.shapes_model else None
+    result = rerun_log(path, shapes_model=model)
+    header = result.records[0] if result.records else {}
+    print(
+        f"re-ran {header.get('character')} (sha256 {str(header.get('character_sha256'))[:12]}…) "
+        f"with scenario {header.get('scenario')}, seed {header.get('seed')}: "
+        f"{len(result.records)} events"
+    )
+    for note in result.notes:
+        print(f"note: {note}")
+    if result.same:
+        print(f"same {result.compared} events as {path} (wall-clock times aside)")
+        return 0
+    for d in result.differences:
+        print(f"differs: {d}")
+    return 1
 
 
 def cmd_participants_list(args: argparse.Namespace) -> int:

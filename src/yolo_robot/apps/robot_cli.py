@@ -170,11 +170,16 @@ def _panel(
     """The web panel, steering the robot (``config``) or, without one, the simulator."""
     from yolo_robot.body.pi import build_pi_body
     from yolo_robot.characters import find_character
+    from yolo_robot.provenance import robot_config_setup
     from yolo_robot.shapes import load_recognizer
     from yolo_robot.web import server
     from yolo_robot.web.controller import PanelController
 
-    spec = options.spec(find_character(options.character), recognizer=load_recognizer(None))
+    spec = options.spec(
+        find_character(options.character),
+        recognizer=load_recognizer(None),
+        metadata=robot_config_setup(config) if config is not None else {},
+    )
     make_body = None
     if config is not None:
         robot_config = config
@@ -206,6 +211,7 @@ def _run_robot(args: argparse.Namespace, options: SessionOptions, **inject: Any)
     from yolo_robot.clock import RealClock
     from yolo_robot.launch import build_session
     from yolo_robot.log import format_event
+    from yolo_robot.provenance import robot_config_setup
     from yolo_robot.session import ASKED_TO_STOP
     from yolo_robot.shapes import load_recognizer
 
@@ -220,7 +226,7 @@ def _run_robot(args: argparse.Namespace, options: SessionOptions, **inject: Any)
         body=inject.get("body") or build_pi_body(config),
         clock=inject.get("clock") or RealClock(),
         recognizer=recognizer,
-        metadata={"robot_config": config.source},
+        metadata=robot_config_setup(config),
         max_seconds=inject.get("max_seconds"),
         handle_signals=True,
         log_listeners=() if options.quiet else (lambda r: out(format_event(r)),),

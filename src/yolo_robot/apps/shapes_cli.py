@@ -2,7 +2,8 @@
 
     yolo-robot shapes train --data FILE... [--synthetic N] --out MODEL
     yolo-robot shapes evaluate --data FILE [--model MODEL | --original] [--json]
-    yolo-robot shapes classify FILE [--model MODEL]
+    yolo-robot shapes evaluate --from-log LOG... [--model MODEL]
+    yolo-robot shapes classify FILE... [--model MODEL] [--from-log]
     yolo-robot shapes record --label NAME [--out FILE] [--device PATH] [--seconds S]
 
 Trace files are the original's format or the project's JSON Lines (see
@@ -72,7 +73,16 @@ def register(sub: Any) -> None:
     t.set_defaults(func=cmd_train)
 
     e = ssub.add_parser("evaluate", help="accuracy, per-class precision/recall, confusion, time")
-    e.add_argument("--data", required=True, type=Path, metavar="FILE")
+    e.add_argument("--data", type=Path, default=None, metavar="FILE")
+    e.add_argument(
+        "--from-log",
+        nargs="+",
+        type=Path,
+        default=None,
+        metavar="LOG",
+        help="evaluate on the recognition windows of session logs instead, labelled with "
+        "what the session recognised (agreement with the logged answers)",
+    )
     e.add_argument("--model", type=Path, default=None, help="model file (default: shipped)")
     e.add_argument(
         "--original",
@@ -83,8 +93,14 @@ def register(sub: Any) -> None:
     e.set_defaults(func=cmd_evaluate)
 
     c = ssub.add_parser("classify", help="classify the traces of a file")
-    c.add_argument("file", type=Path, help="trace file, or a JSON list of [x, y] points")
+    c.add_argument("file", type=Path, nargs="+", help="trace file, or a JSON list of [x, y] points")
     c.add_argument("--model", type=Path, default=None)
+    c.add_argument(
+        "--from-log",
+        action="store_true",
+        help="FILE is a session log: classify each logged recognition window (and each "
+        "whole touch) again from the raw movement the log keeps",
+    )
     c.set_defaults(func=cmd_classify)
 
     r = ssub.add_parser("record", help="record a labelled trace from the optical sensor / a mouse")
@@ -158,7 +174,16 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     from yolo_robot.shapes.datasets import read_traces
     from yolo_robot.shapes.evaluation import evaluate
 
-    traces = read_traces(args.data)
+    if args.from_log:
+        traces = log_traces(args.from_log)
+        if not traces:
+            raise TraceError(
+                str(args.from_log[0]), ["no shape windows with paths (a log made before paths?)"]
+            )
+    elif args.data is not None:
+        traces = read_traces(args.data)
+    else:
+        raise TraceError("evaluate", ["give --data FILE or --from-log LOG..."])
     rec = OriginalRecognizer(k=3) if args.original else _recognizer(args.model)
     rep = evaluate(rec, [t.points for t in traces], [t.label for t in traces])
     if args.json:
@@ -205,19 +230,63 @@ def _points_file(path: Path) -> list[tuple[float, float]] | None:
     return [(p[0], p[1]) for p in points]
 
 
+def log_traces(logs: list[Path]) -> list[Any]:
+    """The recognition windows of session logs as traces labelled with the logged shape."""
+    import numpy as np
+
+    from yolo_robot.log import read_log
+    from yolo_robot.research.paths import shape_windows
+    from yolo_robot.shapes.datasets import Trace
+
+    out = []
+    for log in logs:
+        for w in shape_windows(list(read_log(log))):
+            source = f"{log.name} t={w.t:.2f} {w.window}".rstrip()
+            out.append(Trace(Shape.parse(w.shape), np.asarray(w.points, dtype=float), source))
+    return out
+
+
+def _classify_log(rec: Any, log: Path) -> None:
+    from yolo_robot.log import read_log
+    from yolo_robot.research.paths import shape_windows, touch_paths
+
+    records = list(read_log(log))
+    windows = shape_windows(records)
+    agree = 0
+    for w in windows:
+        r = rec.classify(w.points)
+        agree += r.shape.value == w.shape
+        conf = "?" if w.confidence is None else f"{w.confidence:.2f}"
+        print(
+            f"{log.name} t={w.t:.2f} {w.window or 'window'} ({len(w.points)} points): logged "
+            f"{w.shape} {conf}, now {r.shape.value} {r.confidence:.2f}"
+        )
+    for p in touch_paths(records):
+        r = rec.classify(list(p.points))
+        print(
+            f"{log.name} touch {p.start:.2f}-{p.end:.2f} s (whole path, {len(p.points)} "
+            f"points): {r.shape.value} {r.confidence:.2f}"
+        )
+    print(f"{log.name}: {agree} of {len(windows)} windows recognised as logged")
+
+
 def cmd_classify(args: argparse.Namespace) -> int:
     from yolo_robot.shapes.datasets import read_traces
 
     rec = _recognizer(args.model)
-    pts = _points_file(args.file)
-    if pts is not None:
-        r = rec.classify(pts)
-        print(f"{r.shape.value} {r.confidence:.2f}")
-        return 0
-    for tr in read_traces(args.file):
-        r = rec.classify(tr.points)
-        label = tr.label.value
-        print(f"{escape(tr.source)}: {r.shape.value} {r.confidence:.2f} (labelled {label})")
+    for file in args.file:
+        if args.from_log:
+            _classify_log(rec, file)
+            continue
+        pts = _points_file(file)
+        if pts is not None:
+            r = rec.classify(pts)
+            print(f"{r.shape.value} {r.confidence:.2f}")
+            continue
+        for tr in read_traces(file):
+            r = rec.classify(tr.points)
+            label = tr.label.value
+            print(f"{escape(tr.source)}: {r.shape.value} {r.confidence:.2f} (labelled {label})")
     return 0
 
 

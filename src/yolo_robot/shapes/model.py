@@ -15,6 +15,7 @@ silently wrong), the confidence threshold and a short JSON description of how it
 from __future__ import annotations
 
 import copy
+import hashlib
 import io
 import json
 import logging
@@ -91,6 +92,26 @@ class ForestRecognizer:
         self.threshold = float(threshold)
         self.info: dict[str, Any] = dict(info or {})
         self._mask: Array | None = None
+        #: Where the model was read from and the SHA-256 of that file (set by
+        #: ``load_recognizer``): the session header names the exact model played.
+        self.model_name: str | None = None
+        self.model_sha256: str | None = None
+
+    def describe(self) -> dict[str, Any]:
+        """The model as a session header records it (enough to find it again)."""
+        return {
+            "kind": "forest" if self.rocket is None else "forest+rocket",
+            "name": self.model_name,
+            "sha256": self.model_sha256,
+            "format": _FORMAT if self.rocket is None else _FORMAT2,
+            "threshold": self.threshold,
+            "rocket_weight": self.rocket_weight if self.rocket is not None else None,
+            "rocket_margin": self.rocket_margin,
+            "allowed": None
+            if self._mask is None
+            else [c.value for c, m in zip(self.classes, self._mask.tolist(), strict=True) if m],
+            "info": self.info,
+        }
 
     def restricted(self, allowed: Sequence[Shape]) -> ForestRecognizer:
         """A copy that only ever answers one of ``allowed``."""
@@ -263,5 +284,16 @@ def load_recognizer(path: str | os.PathLike[str] | None = None) -> ForestRecogni
     if path is None:
         ref = resources.files("yolo_robot.shapes").joinpath("models", DEFAULT_MODEL)
         with resources.as_file(ref) as real:
-            return _load(str(real), f"default model {DEFAULT_MODEL}")
-    return _load(os.fspath(path), os.fspath(path))
+            model = _load(str(real), f"default model {DEFAULT_MODEL}")
+            model.model_sha256 = _sha256(str(real))
+        model.model_name = f"default:{DEFAULT_MODEL}"
+        return model
+    model = _load(os.fspath(path), os.fspath(path))
+    model.model_name = os.fspath(path)
+    model.model_sha256 = _sha256(os.fspath(path))
+    return model
+
+
+def _sha256(path: str) -> str:
+    with open(path, "rb") as fh:
+        return hashlib.sha256(fh.read()).hexdigest()

@@ -237,6 +237,13 @@ class PanelController:
             clock = AdjustableClock(self._speed, paused=self._paused, wall=self.wall)
         else:
             clock = RealClock()
+        # the panel's own settings when this session started (speed and pause change time)
+        panel = {
+            "speed": self._speed,
+            "paused": self._paused,
+            "adjustable_time": self.adjustable_time,
+            "simulated": self.simulated,
+        }
         session = build_session(
             replace(
                 self.spec,
@@ -244,6 +251,7 @@ class PanelController:
                 study=self.study,
                 body=body,
                 clock=clock,
+                metadata={**self.spec.metadata, "panel": panel},
                 log_listeners=(self._on_event,),
                 tick_listeners=(self._on_tick,),
             )

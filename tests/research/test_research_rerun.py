@@ -1,0 +1,112 @@
+"""The session header holds the exact set-up; ``replay --rerun`` repeats a simulated
+session from it alone and finds the same events."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from yolo_robot.apps.cli import main
+from yolo_robot.log import read_log
+from yolo_robot.provenance import text_sha256
+from yolo_robot.research.rerun import RerunError, rerun_log
+
+
+def _simulate(tmp_path: Path, name: str, *extra: str) -> Path:
+    log = tmp_path / name
+    argv = ["simulate", "-q", "--seed", "5", "--scenario", "taps", "--log", str(log), *extra]
+    assert main(argv) == 0
+    return log
+
+
+def _header(log: Path) -> dict:
+    return next(iter(read_log(log)))
+
+
+def test_header_keeps_character_scenario_model_and_command(tmp_path: Path) -> None:
+    log = _simulate(tmp_path, "a.jsonl", "--participant", "P01", "--condition", "mirror")
+    h = _header(log)
+    assert h["character_sha256"] == text_sha256(h["character_toml"])
+    assert h["character_toml"].startswith('name = "Exuberant"')
+    assert h["scenario"] == "taps" and h["scenario_source"] == "taps.toml"
+    assert h["scenario_sha256"] == text_sha256(h["scenario_toml"])
+    model = h["shapes_model"]
+    assert model["name"] == "default:default.npz" or model["name"].startswith("default:")
+    assert len(model["sha256"]) == 64 and model["format"].startswith("yolo-shapes-forest/")
+    assert h["versions"]["yolo_robot"] and h["software"].startswith("yolo-robot ")
+    assert h["command"][:2] == ["yolo-robot", "simulate"] and "--seed" in h["command"]
+    assert h["options"]["seed"] == 5 and h["options"]["scenario"] == "taps"
+    assert h["max_seconds"] > 0 and h["rate"] == 50.0
+
+
+def test_same_file_name_different_contents_gives_different_headers(tmp_path: Path) -> None:
+    from yolo_robot.characters import find_character
+    from yolo_robot.characters.builder import character_to_toml
+
+    text = character_to_toml(find_character("exuberant"))
+    one, two = tmp_path / "one", tmp_path / "two"
+    one.mkdir(), two.mkdir()
+    (one / "kid.toml").write_text(text, encoding="utf-8")
+    rising = "[creativity.rising_action]\nminutes = "
+    changed = text.replace(rising, rising + "1 #")
+    (two / "kid.toml").write_text(changed, encoding="utf-8")
+    h1 = _header(_simulate(tmp_path, "1.jsonl", "-c", str(one / "kid.toml")))
+    h2 = _header(_simulate(tmp_path, "2.jsonl", "-c", str(two / "kid.toml")))
+    assert h1["character_source"] == h2["character_source"] == "kid.toml"
+    assert h1["character_sha256"] != h2["character_sha256"]
+    assert "minutes = 1.0" in h2["character_toml"].split("[creativity.rising_action]")[1][:30]
+
+
+def test_rerun_reproduces_a_simulated_session_from_its_log(tmp_path: Path) -> None:
+    log = _simulate(tmp_path, "s.jsonl", "--participant", "P02", "--study-mode")
+    logged = list(read_log(log))
+    result = rerun_log(log)
+    assert result.same, result.differences
+    assert result.compared == len(logged) > 50
+    kinds = {r["type"] for r in result.records}
+    assert {"sync", "shape", "path", "behavior_start", "session_end"} <= kinds
+
+
+def test_rerun_cli_says_same_and_exit_zero(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    log = _simulate(tmp_path, "s.jsonl")
+    capsys.readouterr()
+    assert main(["replay", str(log), "--rerun"]) == 0
+    out = capsys.readouterr().out
+    assert "same" in out and "scenario taps, seed 5" in out
+
+
+def test_rerun_finds_a_changed_event(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    log = _simulate(tmp_path, "s.jsonl")
+    records = list(read_log(log))
+    i = next(n for n, r in enumerate(records) if r["type"] == "touch_end")
+    records[i]["duration"] += 0.5
+    bad = tmp_path / "edited.jsonl"
+    bad.write_text("".join(json.dumps(r) + "\n" for r in records), encoding="utf-8")
+    capsys.readouterr()
+    assert main(["replay", str(bad), "--rerun"]) == 1
+    out = capsys.readouterr().out
+    assert f"event {i} (touch_end" in out and "duration" in out
+
+
+def test_rerun_refuses_an_edited_character(tmp_path: Path) -> None:
+    log = _simulate(tmp_path, "s.jsonl")
+    records = list(read_log(log))
+    records[0]["character_toml"] = records[0]["character_toml"].replace("30.0", "31.0")
+    bad = tmp_path / "edited.jsonl"
+    bad.write_text("".join(json.dumps(r) + "\n" for r in records), encoding="utf-8")
+    with pytest.raises(RerunError, match="character_sha256"):
+        rerun_log(bad)
+
+
+def test_rerun_refuses_a_log_without_scenario(tmp_path: Path) -> None:
+    log = _simulate(tmp_path, "s.jsonl")
+    records = list(read_log(log))
+    del records[0]["scenario_toml"]
+    bad = tmp_path / "old.jsonl"
+    bad.write_text("".join(json.dumps(r) + "\n" for r in records), encoding="utf-8")
+    with pytest.raises(RerunError, match="scenario_toml"):
+        rerun_log(bad)
