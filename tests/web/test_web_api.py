@@ -292,9 +292,19 @@ def test_choosing_a_character_starts_a_new_session(
     with connect(client) as ws:
         first = ws.until(lambda s: True)["generation"]
         ws.send(type="character", name="mickey")
-        assert ws.reply("character")["type"] == "ok"
-        s = ws.until(lambda s: s["generation"] > first)
-        assert s["character"] == "Mickey" and s["reset"]
+        # the new session's first frame can come before or after the reply: keep both
+        reply: dict[str, Any] | None = None
+        s: dict[str, Any] | None = None
+        for _ in range(400):
+            msg = ws.next()
+            if msg["type"] in ("ok", "error") and msg.get("request") == "character":
+                reply = msg
+            elif msg["type"] == "state" and msg["generation"] > first and s is None:
+                s = msg
+            if reply is not None and s is not None:
+                break
+        assert reply is not None and reply["type"] == "ok"
+        assert s is not None and s["character"] == "Mickey" and s["reset"]
         # the new session's events reach the page too (the log's seq restarts at 0)
         ws.events.clear()
         ws.send(type="hold")
