@@ -115,7 +115,7 @@ def shape_windows(records: Sequence[dict[str, Any]]) -> list[ShapeWindow]:
     for r in records:
         if r.get("type") != "shape":
             continue
-        t = float(r.get("end", r.get("t", 0.0)))
+        t = float(r.get("window_end", r.get("end", r.get("t", 0.0))))
         since = r.get("start", r.get("window_start"))
         touch = next((p for p in touches if p.start - 1e-6 <= t <= p.end + 1e-6), None)
         if touch is None:

@@ -47,6 +47,7 @@ _SESSION_FIELDS = frozenset(
         "shapes_model",
         "sync_flashes",
         "versions",
+        "recognition",
     }
 )
 
@@ -174,7 +175,11 @@ def session_from_header(
     seed = int(header["seed"])
     flashes = header.get("sync_flashes")
     metadata = {k: v for k, v in header.items() if k not in _SESSION_FIELDS}
+    extra: dict[str, Any] = {}
+    if "recognition" in header and "recognition" in getattr(Session, "__dataclass_fields__", {}):
+        extra["recognition"] = header["recognition"]  # how shapes were recognised
     return Session(
+        **extra,
         character=character,
         body=SimBody(SimWorld(scenario.child_actions(random.Random(seed)))),
         clock=VirtualClock(),
