@@ -58,3 +58,33 @@ def test_tiles_stop_all_and_logs(page: tuple[Any, HubEnv]) -> None:
     link.wait_for(timeout=20000)
     sid = robots[0]._current.session_id if robots[0]._current else "?"
     assert link.get_attribute("href") == f"/api/robots/r1/logs/{sid}.jsonl"
+
+
+def test_tiles_speak_the_panels_plain_words_and_the_page_has_no_404(
+    page: tuple[Any, HubEnv],
+) -> None:
+    p, hub = page
+    missing: list[str] = []
+    errors: list[str] = []
+    p.on("response", lambda r: missing.append(r.url) if r.status >= 400 else None)
+    p.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+    p.reload()
+    robot = hub.robot("r1", seed=1)
+    tile = "article[data-robot=r1]"
+    p.wait_for_selector(f"{tile} .badge.online", timeout=30000)
+    assert wait_for(lambda: robot.controller.running)
+    robot.controller.hold()
+    held = p.locator(f"{tile} dd", has_text="Being held: it glows while you hold it")
+    held.wait_for(timeout=20000)
+    assert "puppeteer" in (held.get_attribute("title") or "")
+    phase = p.locator(f"{tile} dl dd").nth(1)
+    assert wait_for(lambda: phase.get_attribute("title") == "rising_action", 20)
+    assert phase.text_content() == "beginning (rising action)"
+    p.click("#stop-all")
+    ended = p.locator(f"{tile} dd", has_text="stopped from the classroom panel")
+    ended.wait_for(timeout=20000)
+    assert ended.get_attribute("title") == "ended: hub_stop"
+    assert p.locator(f"{tile} .touched").count() == 0  # an ended session is not held
+    texts = p.locator(f"{tile} dl dd").all_text_contents()
+    assert not any(t in ("ended", "puppeteer", "rising_action") for t in texts), texts
+    assert missing == [] and errors == [], (missing, errors)

@@ -138,6 +138,13 @@ def create_hub_app(
         )
 
     static = StaticFiles(packages=[("yolo_robot.hub", "static")])
+    # The robot panel's plain words (phases, behaviours, states): one source for both pages.
+    words = resources.files("yolo_robot.web") / "static" / "words.js"
+    words_js = words.read_text("utf-8")
+
+    async def words_file(request: Request) -> Response:
+        return Response(words_js, media_type="text/javascript")
+
     app = Starlette(
         routes=[
             Route("/", index),
@@ -148,6 +155,7 @@ def create_hub_app(
             Route("/api/robots/{name}/{action}", robot_command, methods=["POST"]),
             Route("/api/groups/{group}/stop", group_stop, methods=["POST"]),
             Route("/api/commands/{cmd_id}", command),
+            Route("/static/words.js", words_file),
             Mount("/static", static, name="static"),
         ],
     )

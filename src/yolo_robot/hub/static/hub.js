@@ -46,8 +46,19 @@ function el(tag, attrs = {}, ...children) {
   return e;
 }
 
-function field(dl, name, value) {
-  dl.append(el("dt", { text: name }), el("dd", { text: value ?? "—" }));
+function field(dl, name, value, title) {
+  const dd = el("dd", { text: value ?? "—" });
+  if (title) dd.title = title;
+  dl.append(el("dt", { text: name }), dd);
+}
+
+// The robot panel's plain words (words.js); the log's names stay in the tooltips.
+const words = window.yoloWords;
+
+function sessionWords(robot) {
+  if (robot.session_status === "unknown") return "not known: the robot is gone";
+  return words.statusWords({ status: robot.session_status, end_reason: robot.end_reason,
+    paused: robot.paused, held: robot.touched }).toLowerCase();
 }
 
 async function loadLogs(name, list) {
@@ -77,8 +88,10 @@ function tile(robot) {
   t.append(title);
   const dl = el("dl", {});
   field(dl, "character", robot.character);
-  field(dl, "phase", robot.phase);
-  field(dl, "doing", robot.behavior || robot.session_status);
+  field(dl, "phase", robot.phase == null ? null : words.phaseWords(robot.phase), robot.phase);
+  if (robot.doing) field(dl, "doing", words.doingWords(robot.doing), words.technical(robot.doing));
+  else field(dl, "doing", sessionWords(robot),
+    [robot.session_status, robot.end_reason].filter(Boolean).join(": "));
   field(dl, "seen", robot.last_seen_s == null ? "never" : `${robot.last_seen_s.toFixed(1)} s ago`);
   field(dl, "log", `${robot.log.lines} lines collected`);
   if (robot.lock) field(dl, "locked by", robot.lock);
