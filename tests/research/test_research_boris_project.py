@@ -50,6 +50,10 @@ def test_project_round_trips_and_matches_the_log(
         "participant": "P07",
         "condition": "contrast-first",
         "session": head["session_id"],
+        "experimenter": "",
+        "character": head["character"],
+        "character_sha256": head["character_sha256"],
+        "seed": str(head["seed"]),
     }
     assert all(len(e) == 5 for e in obs["events"])
     spans = observation_intervals(obs)
@@ -64,7 +68,8 @@ def test_project_round_trips_and_matches_the_log(
         assert a == pytest.approx(t0, abs=0.0015) and b == pytest.approx(t1, abs=0.0015)
 
     # behaviours: one state per behaviour_start (sync flashes aside), coded by role,
-    # the behaviour's name in the comment, technique first for creativity
+    # the behaviour's name first in the comment (then, for creativity, the shape it
+    # answered), technique first in the modifiers for creativity
     logged = sorted(
         (r["t"], r["role"], r["name"], r.get("technique"))
         for r in raw
@@ -72,7 +77,7 @@ def test_project_round_trips_and_matches_the_log(
     )
     rows = {(e[0], e[2]): e for e in obs["events"]}
     coded = sorted(
-        (a, c, rows[(a, c)][4], m.split("|")[0] if c == "creativity" else None)
+        (a, c, rows[(a, c)][4].split(";")[0], m.split("|")[0] if c == "creativity" else None)
         for s, c, m, a, b in spans
         if s == "robot" and c != "sync"
     )
@@ -81,6 +86,10 @@ def test_project_round_trips_and_matches_the_log(
         assert (code, name) == (role, lname) and a == pytest.approx(t, abs=0.0015)
         if role == "creativity":
             assert tech == ltech
+    answers = [e[4].split("; answers ")[1] for e in obs["events"] if "; answers " in e[4]]
+    creative = [r for r in raw if r["type"] == "behavior_start" and r["role"] == "creativity"]
+    assert len(answers) == 2 * len(creative)  # its start and stop rows
+    assert {a.split(" ")[0] for a in answers} == {r["shape"] for r in creative}
     # sync: the 3 + 3 flashes as states of the robot, modifier start / end
     sync = [m for s, c, m, *_ in spans if c == "sync"]
     assert sync == ["start"] * 3 + ["end"] * 3

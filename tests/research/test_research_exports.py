@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import csv
-import json
 from pathlib import Path
 from typing import Any
 
@@ -14,18 +13,18 @@ from yolo_robot.apps.cli import main
 from yolo_robot.log import read_log
 from yolo_robot.research.elan import check_eaf
 from yolo_robot.research.exports import (
-    BORIS_COLUMNS,
     CSV_COLUMNS,
     ExportError,
-    check_boris,
     export_logs,
 )
 from yolo_robot.research.model import VideoSync, load_session
+from yolo_robot.research.study import StudyInfo
 
 
 @pytest.fixture(scope="module")
 def log(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    return run_session(tmp_path_factory.mktemp("exp"), "football", seed=4)
+    study = StudyInfo(participant_id="P07", condition="mirror", experimenter="E2", study_mode=True)
+    return run_session(tmp_path_factory.mktemp("exp"), "football", seed=4, study=study)
 
 
 def _raw(log: Path) -> list[dict[str, Any]]:
@@ -84,50 +83,6 @@ def test_csv_is_tidy_and_matches_the_log(log: Path, tmp_path: Path) -> None:
     assert phases == [r["phase"] for r in records if r["type"] == "phase"]
 
 
-def test_bids_events(log: Path, tmp_path: Path) -> None:
-    tsv, sidecar = export_logs([log], "bids", out=tmp_path)
-    assert tsv.name.startswith("sub-P07_ses-") and tsv.name.endswith("_task-yolostory_events.tsv")
-    with tsv.open(newline="") as f:
-        rows = list(csv.DictReader(f, delimiter="\t"))
-    assert list(rows[0])[:3] == ["onset", "duration", "trial_type"]
-    onsets = [float(r["onset"]) for r in rows]
-    assert onsets == sorted(onsets)
-    assert all(v != "" for r in rows for v in r.values())  # BIDS: n/a, never empty
-    desc = json.loads(sidecar.read_text())
-    assert set(rows[0]) - {"onset", "duration"} <= set(desc)
-    assert sum(r["trial_type"] == "touch" for r in rows) == len(_raw_touches(_raw(log)))
-
-
-def test_boris_passes_the_import_check_and_pairs_states(log: Path, tmp_path: Path) -> None:
-    (out,) = export_logs([log], "boris", out=tmp_path)
-    assert check_boris(out) == []
-    with out.open(newline="") as f:
-        rows = list(csv.reader(f, delimiter="\t"))
-    assert tuple(rows[0]) == BORIS_COLUMNS
-    body = rows[1:]
-    touch = [(float(r[0]), r[5]) for r in body if r[1] == "child" and r[2] == "touch"]
-    expected = []
-    for a, b in _raw_touches(_raw(log)):
-        expected += [(a, "START"), (b, "STOP")]
-    assert touch == expected
-    robot = [r for r in body if r[1] == "robot" and r[2] != "sync"]
-    assert sum(r[5] == "START" for r in robot) == len(_raw_behaviours(_raw(log)))
-    assert sum(r[5] == "POINT" for r in body) == 6  # 3 flashes at start, 3 at the end
-
-
-def test_boris_check_catches_problems(tmp_path: Path) -> None:
-    bad = tmp_path / "bad.tsv"
-    bad.write_text(
-        "\t".join(BORIS_COLUMNS)
-        + "\n1.0\tchild\ttouch\t\t\tSTART\n0.5\tchild\ttouch\t\t\tSTART\nx\tc\tt\t\t\tSTOP\n"
-    )
-    problems = check_boris(bad)
-    assert any("before" in p for p in problems)
-    assert any("started again" in p for p in problems)
-    assert any("not a number" in p for p in problems)
-    assert any("never stopped" in p for p in problems)
-
-
 def test_elan_read_back_by_pympi(log: Path, tmp_path: Path) -> None:
     from pympi.Elan import Eaf
 
@@ -141,8 +96,11 @@ def test_elan_read_back_by_pympi(log: Path, tmp_path: Path) -> None:
         "robot behaviour",
         "robot role",
         "robot technique",
+        "robot answered shape",
         "child touch",
         "shape",
+        "shape confidence",
+        "shape window",
         "phase",
         "sync",
     }
@@ -181,6 +139,8 @@ def test_elan_check_catches_problems(log: Path, tmp_path: Path) -> None:
     assert any("LINGUISTIC_TYPE_REF" in p for p in check_eaf(broken))
     broken.write_text(text.replace('TIME_SLOT_ID="ts2"', 'TIME_SLOT_ID="ts3"', 1))
     assert any("duplicate" in p for p in check_eaf(broken))
+    broken.write_text(text.replace('"lastUsedAnnotation">', '"lastUsedAnnotation">1', 1))
+    assert any("lastUsedAnnotation" in p for p in check_eaf(broken))
 
 
 def test_sync_marks_give_offset_and_drift(log: Path) -> None:
@@ -202,6 +162,7 @@ def test_exports_do_not_replace_files(log: Path, tmp_path: Path) -> None:
 
 
 def test_export_command(log: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    # --to boris is the project file (BORIS imports no .tsv table: see test_research_audit)
     assert main(["export", str(log), "--to", "boris", "--out", str(tmp_path)]) == 0
-    assert capsys.readouterr().out.strip().endswith(".boris.tsv")
+    assert capsys.readouterr().out.strip().endswith(".boris")
     assert main(["export", str(log), "--to", "boris", "--out", str(tmp_path)]) == 1

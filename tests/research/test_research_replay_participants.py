@@ -67,7 +67,8 @@ def test_delete_a_participant(tmp_path: Path, capsys: pytest.CaptureFixture[str]
     b = run_session(logs / "P02", "taps", study=StudyInfo("P02", study_mode=True))
     stray = run_session(logs, "taps", study=StudyInfo("P01"), name="elsewhere.jsonl")
     assert main(["export", str(a), "--to", "csv"]) == 0
-    assert main(["export", str(a), "--to", "bids"]) == 0
+    bids = tmp_path / "bids"
+    assert main(["export", str(a), str(b), "--to", "bids", "--out", str(bids)]) == 0
     found = find_sessions_by_participant(logs)
     assert sorted(found["P01"]) == sorted([a, stray]) and found["P02"] == [b]
     doomed = participant_files(logs, "P01")
@@ -75,6 +76,9 @@ def test_delete_a_participant(tmp_path: Path, capsys: pytest.CaptureFixture[str]
     assert main(["participants", "delete", "P01", "--logs", str(logs), "--yes"]) == 0
     assert not a.exists() and not stray.exists() and not (logs / "P01").exists()
     assert b.exists()
+    # the dataset keeps P02; P01's folder is gone, the shared participants.tsv is named
+    assert not (bids / "sub-P01").exists() and list((bids / "sub-P02").rglob("*_events.tsv"))
+    assert "participants.tsv" in capsys.readouterr().err
     assert "P01" not in find_sessions_by_participant(logs)
     assert not list(logs.rglob("*P01*"))
     capsys.readouterr()
@@ -149,15 +153,18 @@ def test_codes_that_are_not_bids_labels_are_refused_and_never_share_a_label(
     (logs / "P07").mkdir(parents=True)
     mine = run_session(logs / "P07", "taps", study=StudyInfo("P07", study_mode=True))
     other = _relabel(run_session(logs, "taps", study=StudyInfo("P08"), name="old.jsonl"), "P-07")
-    assert main(["export", str(mine), "--to", "bids"]) == 0
-    assert main(["export", str(other), "--to", "bids"]) == 1  # refused, not made sub-P07
+    bids = tmp_path / "bids"
+    assert main(["export", str(mine), "--to", "bids", "--out", str(bids)]) == 0
+    # refused, not made sub-P07
+    assert main(["export", str(other), "--to", "bids", "--out", str(bids)]) == 1
     assert "'P-07' is not a BIDS label" in capsys.readouterr().err
-    bids_files = sorted(p.name for p in (logs / "P07").glob("sub-*"))
-    assert len(bids_files) == 2 and all(n.startswith("sub-P07_") for n in bids_files)
+    bids_files = sorted(p.name for p in bids.rglob("sub-*") if p.is_file())
+    assert len(bids_files) == 3 and all(n.startswith("sub-P07_") for n in bids_files)
     # deleting P-07 matches that code exactly: P07's log and BIDS files stay
     assert main(["participants", "delete", "P-07", "--logs", str(logs), "--yes"]) == 0
     assert not other.exists()
-    assert mine.exists() and sorted(p.name for p in (logs / "P07").glob("sub-*")) == bids_files
+    assert mine.exists()
+    assert sorted(p.name for p in bids.rglob("sub-*") if p.is_file()) == bids_files
 
 
 def test_delete_with_relative_folders_counts_each_file_once_and_is_idempotent(
@@ -173,7 +180,9 @@ def test_delete_with_relative_folders_counts_each_file_once_and_is_idempotent(
         assert main(["export", str(a.relative_to(tmp_path)), "--to", to]) == 0
     files = participant_files(logs, "P01", [Path("logs")])
     assert len(files) == len(set(files)) == len({f.resolve() for f in files})
-    on_disk = sorted(p.resolve() for p in (tmp_path / "logs" / "P01").iterdir())
+    # the BIDS dataset (./bids) holds P01's own folder and the shared participants.tsv
+    own_bids = [p.resolve() for p in (tmp_path / "bids" / "sub-P01").rglob("*") if p.is_file()]
+    on_disk = sorted([*(p.resolve() for p in (tmp_path / "logs" / "P01").iterdir()), *own_bids])
     assert sorted(files) == on_disk  # every file, each once (the manifest too)
     capsys.readouterr()
     monkeypatch.setattr("builtins.input", lambda prompt: print(prompt) or "y")

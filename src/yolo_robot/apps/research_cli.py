@@ -27,11 +27,24 @@ def register(sub: Any) -> None:
         description="Convert session logs into annotation files a coder or analyst opens.",
     )
     e.add_argument("logs", nargs="+", metavar="LOG", help="session log(s) (.jsonl)")
-    e.add_argument("--to", required=True, choices=_TARGETS, help="the format to write")
+    e.add_argument(
+        "--to",
+        required=True,
+        choices=_TARGETS,
+        help="the format to write (boris and boris-project: a BORIS project file; bids: a "
+        "BIDS dataset folder)",
+    )
     e.add_argument(
         "--out",
         default=None,
-        help="folder for the files (default: beside the log, or beside the video with --video)",
+        help="folder for the files (default: beside the log, or beside the video with "
+        "--video; bids: the dataset folder, default bids/ beside the first log; csv "
+        "--combined: a .csv file or a folder for sessions.csv)",
+    )
+    e.add_argument(
+        "--combined",
+        action="store_true",
+        help="csv: one long table of every log given, instead of one file per log",
     )
     e.add_argument(
         "--video",
@@ -131,6 +144,7 @@ def cmd_export(args: argparse.Namespace) -> int:
         offset=args.offset,
         sync_marks=tuple(args.sync_marks) if args.sync_marks else None,
         force=args.force,
+        combined=args.combined,
     )
     for path in written:
         print(path)

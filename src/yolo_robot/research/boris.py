@@ -17,6 +17,8 @@ pattern. A modifier set with no value is written ``None``, as BORIS does.
 from __future__ import annotations
 
 import json
+import shutil
+import subprocess
 from collections.abc import Sequence
 from datetime import datetime
 from pathlib import Path
@@ -28,11 +30,14 @@ from yolo_robot.vocab import Phase, Role, Shape, Technique
 
 __all__ = [
     "BORIS_PROJECT_VERSION",
+    "BORIS_SOURCE",
     "ETHOGRAM",
     "SUBJECTS",
+    "boris_open_checks",
     "boris_project",
     "check_boris_project",
     "observation_intervals",
+    "probe_media",
     "write_boris_project",
 ]
 
@@ -70,17 +75,85 @@ SUBJECTS: dict[str, str] = {
 }
 
 
+#: (independent variable label, SessionData.setup key, description)
+_VARIABLES: tuple[tuple[str, str, str], ...] = (
+    ("participant", "participant", "pseudonymous participant id"),
+    ("condition", "condition", "study condition"),
+    ("session", "session", "yolo-robot session id"),
+    ("experimenter", "experimenter", "experimenter code"),
+    ("character", "character", "the character played"),
+    ("character_sha256", "character_sha256", "SHA-256 of the character as played"),
+    ("seed", "seed", "the session's random seed"),
+)
+
+
+def probe_media(video: Path) -> dict[str, Any] | None:
+    """Length (s), fps, hasVideo, hasAudio of ``video`` measured by ffprobe, as BORIS keeps
+    them; None when ffprobe is not installed or cannot read the file (BORIS then measures
+    the video itself when the project is opened)."""
+    exe = shutil.which("ffprobe")
+    if exe is None or not video.exists():
+        return None
+    try:
+        run = subprocess.run(
+            [
+                exe,
+                "-v",
+                "error",
+                "-show_entries",
+                "format=duration:stream=codec_type,avg_frame_rate",
+                "-of",
+                "json",
+                str(video),
+            ],
+            capture_output=True,
+            text=True,
+            timeout=30,
+            check=True,
+        )
+        data = json.loads(run.stdout)
+        streams = data.get("streams") or []
+        videos = [st for st in streams if st.get("codec_type") == "video"]
+        num, _, den = (
+            str(videos[0].get("avg_frame_rate", "0/1")).partition("/")
+            if videos
+            else (
+                "0",
+                "",
+                "1",
+            )
+        )
+        fps = float(num) / float(den or 1) if float(den or 1) else 0.0
+        return {
+            "length": float(data["format"]["duration"]),
+            "fps": round(fps, 3),
+            "hasVideo": bool(videos),
+            "hasAudio": any(st.get("codec_type") == "audio" for st in streams),
+        }
+    except (OSError, subprocess.SubprocessError, ValueError, KeyError, TypeError):
+        return None
+
+
 def _key(iv: Interval) -> tuple[str, str, str, str]:
     """(subject, code, modifier, comment) of one interval."""
     if iv.tier == "behaviour":
         code = iv.role if iv.role in _ROBOT_ROLES else Role.MANUAL.value
         phase = iv.phase if iv.phase in _PHASES else _NONE
         mods = f"{iv.technique or _NONE}|{phase}" if code == Role.CREATIVITY.value else phase
-        return ("robot", code, mods, iv.value)
+        comment = iv.value
+        d = iv.detail
+        if d.get("shape"):
+            comment += f"; answers {d['shape']}"
+            if d.get("shape_confidence") is not None:
+                comment += f" (confidence {d['shape_confidence']}, {d.get('shape_window') or '?'})"
+            if d.get("answered_with") and d.get("answered_with") != d.get("shape"):
+                comment += f" with {d['answered_with']}"
+        return ("robot", code, mods, comment)
     if iv.tier == "touch":
         return ("child", "touch", "", "")
     if iv.tier == "shape":
-        return ("child", "shape", iv.value, f"confidence {iv.detail.get('confidence')}")
+        d = iv.detail
+        return ("child", "shape", iv.value, f"confidence {d.get('confidence')}, {d.get('window')}")
     if iv.tier == "phase":
         return ("story", "phase", iv.value if iv.value in _PHASES else _NONE, "")
     return ("robot", "sync", str(iv.detail.get("which") or _NONE), iv.value)
@@ -166,11 +239,7 @@ def boris_project(
             "time offset": 0.0,
             "events": _events(s, vs, media),
             "observation time interval": [0, 0],
-            "independent_variables": {
-                "participant": s.participant,
-                "condition": s.condition,
-                "session": s.session_id,
-            },
+            "independent_variables": {label: s.setup[key] for label, key, _ in _VARIABLES},
             "visualize_spectrogram": False,
             "visualize_waveform": False,
             "media_creation_date_as_offset": False,
@@ -181,13 +250,15 @@ def boris_project(
         if media and video is not None:
             path = str(video.resolve())
             obs["file"] = {"1": [path], **{str(i): [] for i in range(2, 9)}}
-            obs["media_info"] = {
-                "length": {},
-                "fps": {},
-                "hasVideo": {path: True},
-                "hasAudio": {},
-                "offset": {"1": 0.0},
-            }
+            info = probe_media(video)
+            if info is not None:  # else left out: BORIS measures the video when it opens
+                obs["media_info"] = {
+                    "length": {path: info["length"]},
+                    "fps": {path: info["fps"]},
+                    "hasVideo": {path: info["hasVideo"]},
+                    "hasAudio": {path: info["hasAudio"]},
+                    "offset": {"1": 0.0},
+                }
         else:
             obs["file"] = []
             obs["scan_sampling_time"] = 0
@@ -200,13 +271,7 @@ def boris_project(
             "default value": "",
             "possible values": "",
         }
-        for i, (label, description) in enumerate(
-            (
-                ("participant", "pseudonymous participant id"),
-                ("condition", "study condition"),
-                ("session", "yolo-robot session id"),
-            )
-        )
+        for i, (label, _, description) in enumerate(_VARIABLES)
     }
     return {
         "project_name": name,
@@ -307,4 +372,79 @@ def check_boris_project(path: Path) -> list[str]:
         missing = labels - set(obs.get("independent_variables", {}))
         if missing:
             p.append(f"{oid}: independent variables {sorted(missing)} have no value")
-    return p
+    return p + boris_open_checks(doc)
+
+
+#: The BORIS source the checks below were ported from (olivierfriard/BORIS).
+BORIS_SOURCE = "boris/project_functions.py @ 73bdf077 (2026-06-30)"
+
+
+def boris_open_checks(doc: dict[str, Any]) -> list[str]:
+    """What BORIS itself reports when it opens ``doc``, ported from its source
+    (``open_project_json`` then ``check_project_integrity`` and ``check_state_events_obs``,
+    ``BORIS_SOURCE``): coded behaviours and subjects defined, state events paired per
+    subject, behaviour and modifier (BORIS toggles them, in any order), categories known,
+    modifier values without stray spaces, timestamps within ±2³¹, observation ids without
+    stray spaces, independent variables defined, the number of modifiers matching the
+    sets, and every media file's length, fps, hasAudio and hasVideo in ``media_info``
+    (which BORIS measures itself, on open, when an observation has no ``media_info``)."""
+    out: list[str] = []
+    ethogram = doc["behaviors_conf"]
+    codes = {b["code"] for b in ethogram.values()}
+    states = {b["code"] for b in ethogram.values() if "State" in b["type"]}
+    categories = doc.get("behavioral_categories", [])
+    for obs_id, obs in doc["observations"].items():
+        events = obs.get("events", [])
+        coded = {e[2] for e in events} - codes
+        if coded:
+            out.append(f"The following behaviors are not defined in the ethogram: {coded}")
+        for subject in sorted({e[1] for e in events}):
+            for code in sorted({e[2] for e in events if e[1] == subject} & states):
+                open_: list[list[str]] = []
+                for e in (e for e in events if e[2] == code and e[1] == subject):
+                    key = [e[2], e[3]]
+                    if key in open_:
+                        open_.remove(key)
+                    else:
+                        open_.append(key)
+                out += [f"{obs_id}: {k[0]} ({k[1]}) is not PAIRED for {subject}" for k in open_]
+        for e in events:
+            if not -2147483647 <= float(e[0]) <= 2147483647:
+                out.append(f"{obs_id}: the timestamp {e[0]} is out of range")
+        if obs_id != obs_id.strip():
+            out.append(f"observation id {obs_id!r} has leading/trailing spaces")
+        defined = {v["label"] for v in doc.get("independent_variables", {}).values()}
+        for label in obs.get("independent_variables", {}):
+            if label not in defined:
+                out.append(f"the independent variable {label} is not defined")
+        names = {s["name"] for s in doc["subjects_conf"].values()}
+        for e in events:
+            if e[1] and e[1] not in names:
+                out.append(f"the coded subject {e[1]} is not defined")
+        files = obs.get("file") or {}
+        media_info = obs.get("media_info")
+        if obs.get("type") == "MEDIA" and media_info is None:
+            media_info = "measured by BORIS on open"  # open_project_json fills it
+        for player in files if isinstance(files, dict) else []:
+            for media in files[player]:
+                if isinstance(media_info, str):
+                    continue
+                for info in ("length", "fps", "hasAudio", "hasVideo"):
+                    if media not in (media_info or {}).get(info, {}):
+                        out.append(f"{obs_id}: the media file {media} has no {info} info")
+        for n, e in enumerate(events):
+            b = next((b for b in ethogram.values() if b["code"] == e[2]), None)
+            if b is None or (not e[3] and not b["modifiers"]):
+                continue
+            if len(e[3].split("|")) != len(b["modifiers"]):
+                out.append(f"{obs_id} event #{n}: modifiers {e[3]!r} do not match the sets")
+    for b in ethogram.values():
+        if b.get("category") and b["category"] not in categories:
+            out.append(f"the behavior {b['code']} belongs to an unknown category")
+        mods = b["modifiers"] if isinstance(b["modifiers"], dict) else {}
+        for m in mods.values():
+            for value in m["values"]:
+                code = value.split(" (")[0]
+                if code.strip() != code:
+                    out.append(f"modifier {code!r} has leading/trailing spaces")
+    return out

@@ -6,8 +6,8 @@ Times are whole milliseconds of video time (``VideoSync``); the video is linked,
 file opens next to it ready to code. The EAF XSD is not shipped by any installed package
 and there is no network, so ``check_eaf`` verifies what the schema and ELAN require of the
 parts written here, structurally (element order, required attributes, unique ids,
-references that resolve, start < end); it is not XSD validation (docs/study.md says what
-is and is not verified).
+references that resolve, start < end, time slots in time order, ``lastUsedAnnotation``);
+it is not XSD validation (docs/study.md says what is and is not verified).
 """
 
 from __future__ import annotations
@@ -30,6 +30,12 @@ EAF_TIERS: dict[str, str] = {
     "sync": "sync",
 }
 _ROLE_TIER, _TECHNIQUE_TIER = "robot role", "robot technique"
+#: Symbolic children: the shape a creativity response answered; a shape's confidence/window.
+_ANSWERED_TIER, _CONFIDENCE_TIER, _WINDOW_TIER = (
+    "robot answered shape",
+    "shape confidence",
+    "shape window",
+)
 _EAF_VERSION = "3.0"
 _SCHEMA = "http://www.mpi.nl/tools/elan/EAFv3.0.xsd"
 
@@ -65,12 +71,21 @@ def write_eaf(
         eaf.add_tier(tier_id, ling="yolo-interval")
     eaf.add_tier(_ROLE_TIER, ling="yolo-label", parent="robot behaviour")
     eaf.add_tier(_TECHNIQUE_TIER, ling="yolo-label", parent="robot behaviour")
+    eaf.add_tier(_ANSWERED_TIER, ling="yolo-label", parent="robot behaviour")
+    eaf.add_tier(_CONFIDENCE_TIER, ling="yolo-label", parent="shape")
+    eaf.add_tier(_WINDOW_TIER, ling="yolo-label", parent="shape")
     eaf.remove_tier("default")
     eaf.remove_linguistic_type("default-lt")
+    setup = session.setup
     for prop, value in (
         ("yolo:session_id", session.session_id),
         ("yolo:participant_id", session.participant),
         ("yolo:condition", session.condition),
+        ("yolo:experimenter", setup["experimenter"]),
+        ("yolo:character", setup["character"]),
+        ("yolo:character_sha256", setup["character_sha256"]),
+        ("yolo:seed", setup["seed"]),
+        ("yolo:software", setup["software"]),
         ("yolo:video_offset_s", f"{sync.offset:.6f}"),
         ("yolo:video_scale", f"{sync.scale:.9f}"),
     ):
@@ -87,13 +102,59 @@ def write_eaf(
                 end = start + 1
             eaf.add_annotation(tier_id, start, end, iv.value)
             last_end = end
+            mid = (start + end) // 2
             if tier == "behaviour":
-                mid = (start + end) // 2
                 eaf.add_ref_annotation(_ROLE_TIER, tier_id, mid, iv.role)
                 if iv.technique:
                     eaf.add_ref_annotation(_TECHNIQUE_TIER, tier_id, mid, iv.technique)
+                if iv.detail.get("shape"):
+                    eaf.add_ref_annotation(_ANSWERED_TIER, tier_id, mid, _answered(iv))
+            elif tier == "shape":
+                conf = iv.detail.get("confidence")
+                if conf is not None:
+                    eaf.add_ref_annotation(_CONFIDENCE_TIER, tier_id, mid, str(conf))
+                if iv.detail.get("window"):
+                    eaf.add_ref_annotation(_WINDOW_TIER, tier_id, mid, str(iv.detail["window"]))
+    _in_time_order(eaf)
     to_eaf(str(path), eaf)
     return path
+
+
+def _answered(iv: Interval) -> str:
+    """``spikes (confidence 0.91, held)``: the child's shape a response answered."""
+    d = iv.detail
+    extra = [f"confidence {d['shape_confidence']}"] if d.get("shape_confidence") is not None else []
+    if d.get("shape_window"):
+        extra.append(str(d["shape_window"]))
+    return str(d["shape"]) + (f" ({', '.join(extra)})" if extra else "")
+
+
+def _in_time_order(eaf: Any) -> None:
+    """Number time slots in time order and annotations from a1 in document order, and set
+    ``lastUsedAnnotation``, as ELAN's own files have them (pympi numbers slots in the
+    order annotations were added, tier after tier, and starts annotations at a2)."""
+    slots = sorted(eaf.timeslots.items(), key=lambda kv: (kv[1], int(kv[0][2:])))
+    ts = {old: f"ts{i}" for i, (old, _) in enumerate(slots, start=1)}
+    eaf.timeslots = {ts[old]: value for old, value in slots}
+    order = sorted(eaf.tiers.items(), key=lambda kv: kv[1][3])
+    aid: dict[str, str] = {}
+    for _, (aligned, refs, _attrs, _n) in order:
+        for a in list(aligned) + list(refs):
+            aid[a] = f"a{len(aid) + 1}"
+    for _, (aligned, refs, _attrs, _n) in order:
+        new_aligned = {aid[a]: (ts[r1], ts[r2], v, svg) for a, (r1, r2, v, svg) in aligned.items()}
+        new_refs = {
+            aid[a]: (aid[ref], v, aid.get(prev) if prev else prev, svg)
+            for a, (ref, v, prev, svg) in refs.items()
+        }
+        aligned.clear()
+        aligned.update(new_aligned)
+        refs.clear()
+        refs.update(new_refs)
+    eaf.annotations = {aid[a]: t for a, t in eaf.annotations.items()}
+    eaf.maxaid = len(aid)
+    eaf.properties = [p for p in eaf.properties if p[0] != "lastUsedAnnotation"]
+    eaf.properties.insert(0, ("lastUsedAnnotation", len(aid)))
 
 
 _ORDER = (
@@ -145,7 +206,13 @@ def check_eaf(path: Path) -> list[str]:
     for md in root.iter("MEDIA_DESCRIPTOR"):
         p += [f"MEDIA_DESCRIPTOR lacks {a}" for a in ("MEDIA_URL", "MIME_TYPE") if not md.get(a)]
     slots: dict[str, int | None] = {}
+    last_value = -1
     for ts in root.iter("TIME_SLOT"):
+        v = ts.get("TIME_VALUE")
+        if v is not None and v.isdigit():
+            if int(v) < last_value:
+                p.append(f"TIME_SLOT {ts.get('TIME_SLOT_ID')}: {v} ms comes after {last_value} ms")
+            last_value = int(v)
         sid = ts.get("TIME_SLOT_ID")
         new_id(sid, "TIME_SLOT")
         value = ts.get("TIME_VALUE")
@@ -209,4 +276,8 @@ def check_eaf(path: Path) -> list[str]:
     for aid, ref, parent in refs:
         if owner.get(ref) != parent:
             p.append(f"annotation {aid}: ANNOTATION_REF {ref!r} is not on the parent tier")
+    numbers = [int(a[1:]) for a in owner if a[:1] == "a" and a[1:].isdigit()]
+    last_used = [pr.text for pr in root.iter("PROPERTY") if pr.get("NAME") == "lastUsedAnnotation"]
+    if numbers and last_used != [str(max(numbers))]:
+        p.append(f"lastUsedAnnotation is {last_used}, not {max(numbers)} (the highest id)")
     return p

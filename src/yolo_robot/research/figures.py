@@ -14,7 +14,20 @@ from typing import Any
 
 from yolo_robot.research.model import RESPONSE_ROLES, SessionData
 
-__all__ = ["PHASES", "ConditionFigures", "SessionFigures", "by_condition", "response_key"]
+__all__ = [
+    "MEASURES",
+    "PHASES",
+    "ConditionFigures",
+    "ParticipantFigures",
+    "SessionFigures",
+    "Summary",
+    "by_condition",
+    "by_participant",
+    "condition_summaries",
+    "response_key",
+    "responses_table",
+    "t95",
+]
 
 PHASES: tuple[str, ...] = ("rising_action", "climax", "falling_action")
 
@@ -139,3 +152,125 @@ def by_condition(figures: Sequence[SessionFigures]) -> list[ConditionFigures]:
             for k, v in row.items():
                 dst[k] = dst.get(k, 0) + v
     return [out[k] for k in sorted(out)]
+
+
+# -- participants, then conditions ----------------------------------------------------
+#: The per-session measures aggregated per participant, then per condition.
+MEASURES: tuple[str, ...] = (
+    "touches",
+    "manipulation_seconds",
+    "responses_total",
+    "latency_mean",
+    "attention_calls",
+)
+#: Two-sided 95 % Student t quantiles by degrees of freedom (1-30); 1.96 beyond.
+_T95 = (
+    12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
+    2.201, 2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
+    2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042,
+)  # fmt: skip
+
+
+def t95(df: int) -> float:
+    """The t quantile for a two-sided 95 % interval with ``df`` degrees of freedom."""
+    return _T95[df - 1] if 1 <= df <= len(_T95) else 1.96
+
+
+def _measure(f: SessionFigures, name: str) -> float | None:
+    if name == "latency_mean":
+        return _mean(f.latencies)
+    if name == "responses_total":
+        return float(f.responses_total)
+    return float(getattr(f, name))
+
+
+@dataclass(frozen=True)
+class Summary:
+    """Mean, SD, n and a 95 % t interval of one measure over independent units."""
+
+    n: int
+    mean: float | None
+    sd: float | None
+    ci_low: float | None
+    ci_high: float | None
+
+    @classmethod
+    def of(cls, xs: Sequence[float]) -> Summary:
+        if not xs:
+            return cls(0, None, None, None, None)
+        m = statistics.fmean(xs)
+        if len(xs) < 2:
+            return cls(1, round(m, 3), None, None, None)
+        sd = statistics.stdev(xs)
+        half = t95(len(xs) - 1) * sd / len(xs) ** 0.5
+        return cls(len(xs), round(m, 3), round(sd, 3), round(m - half, 3), round(m + half, 3))
+
+    def as_dict(self) -> dict[str, Any]:
+        return {
+            "n": self.n,
+            "mean": self.mean,
+            "sd": self.sd,
+            "ci95": None if self.ci_low is None else [self.ci_low, self.ci_high],
+        }
+
+
+@dataclass
+class ParticipantFigures:
+    """One participant in one condition: each measure averaged over their sessions."""
+
+    participant: str
+    condition: str
+    sessions: int
+    means: dict[str, float | None]
+
+    def as_dict(self) -> dict[str, Any]:
+        return {
+            "participant": self.participant,
+            "condition": self.condition,
+            "sessions": self.sessions,
+            **self.means,
+        }
+
+
+def by_participant(figures: Sequence[SessionFigures]) -> list[ParticipantFigures]:
+    """Average each measure over a participant's sessions in each condition: the unit of
+    analysis (sessions of one child are not independent)."""
+    cells: dict[tuple[str, str], list[SessionFigures]] = {}
+    for f in figures:
+        cells.setdefault((f.condition, f.participant), []).append(f)
+    out = []
+    for (cond, pid), group in sorted(cells.items()):
+        means: dict[str, float | None] = {}
+        for name in MEASURES:
+            values = [v for v in (_measure(f, name) for f in group) if v is not None]
+            means[name] = _mean(values)
+        out.append(ParticipantFigures(pid, cond, len(group), means))
+    return out
+
+
+def condition_summaries(
+    participants: Sequence[ParticipantFigures],
+) -> dict[str, dict[str, Summary]]:
+    """condition → measure → summary over the participants' means (n = participants)."""
+    out: dict[str, dict[str, Summary]] = {}
+    for cond in sorted({p.condition for p in participants}):
+        group = [p for p in participants if p.condition == cond]
+        out[cond] = {
+            name: Summary.of([v for v in (p.means[name] for p in group) if v is not None])
+            for name in MEASURES
+        }
+    return out
+
+
+def responses_table(
+    figures: Sequence[SessionFigures],
+) -> list[tuple[str, str, dict[str, int], int]]:
+    """(condition, phase, response key → count, sessions) for every condition and phase."""
+    keys = ("social", "creativity/mirror", "creativity/contrast")
+    rows = []
+    for cond in sorted({f.condition for f in figures}):
+        group = [f for f in figures if f.condition == cond]
+        for phase in PHASES:
+            counts = {k: sum(f.responses.get(phase, {}).get(k, 0) for f in group) for k in keys}
+            rows.append((cond, phase, counts, len(group)))
+    return rows

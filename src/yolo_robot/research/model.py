@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -108,6 +108,23 @@ class SessionData:
     def condition(self) -> str:
         return str(self.header.get("condition") or "")
 
+    @property
+    def setup(self) -> dict[str, str]:
+        """What every export row or file carries about the session's set-up (text)."""
+        h = self.header
+        seed = h.get("seed")
+        return {
+            "participant": self.participant,
+            "session": self.session_id,
+            "condition": self.condition,
+            "experimenter": str(h.get("experimenter") or ""),
+            "character": str(h.get("character") or ""),
+            "character_sha256": str(h.get("character_sha256") or ""),
+            "seed": "" if seed is None else str(seed),
+            "scenario": str(h.get("scenario") or ""),
+            "software": str(h.get("software") or ""),
+        }
+
     def tier(self, name: str) -> list[Interval]:
         return [iv for iv in self.intervals if iv.tier == name]
 
@@ -141,7 +158,8 @@ def session_from_records(
     phase_start = 0.0
     touch_start: float | None = None
     last_touch_end: dict[str, Any] | None = None
-    open_runs: dict[Any, tuple[dict[str, Any], str, float | None]] = {}
+    open_runs: dict[Any, tuple[dict[str, Any], str, float | None, dict[str, Any] | None]] = {}
+    last_shape: dict[str, Any] | None = None
     for r in records:
         kind = r.get("type")
         t = _num(r.get("t"))
@@ -163,19 +181,25 @@ def session_from_records(
         elif kind == EventType.SHAPE:
             if r.get("provisional") or r.get("shape") == "none":
                 continue  # not an answer: the final gesture's interval covers the touch
-            since = _num(r.get("window_start"), -1.0)
+            last_shape = r
+            since = _num(r.get("start", r.get("window_start")), -1.0)
             if since < 0:
                 since = t - _WINDOW_SECONDS
                 if touch_start is not None:
                     since = max(since, touch_start)
+            until = _num(r.get("window_end", r.get("end")), t)
             out.append(
                 Interval(
                     "shape",
                     since,
-                    t - since,
+                    max(until - since, 0.0),
                     str(r.get("shape")),
-                    phase=phase,
-                    detail={"confidence": r.get("confidence"), "window": r.get("window")},
+                    phase="" if phase == "none" else phase,
+                    detail={
+                        "confidence": r.get("confidence"),
+                        "window": r.get("window"),
+                        "seq": r.get("seq"),
+                    },
                 )
             )
         elif kind == EventType.SYNC:
@@ -195,12 +219,24 @@ def session_from_records(
             cause = by_seq.get(r.get("cause")) if "cause" in r else None
             if cause is None and "cause" not in r and r.get("trigger") == "touch_end":
                 cause = last_touch_end  # schema 1: the latest release is the cause
+            answered: dict[str, Any] | None = None
             if cause is not None and cause.get("type") == EventType.SHAPE:
                 # a creativity answers a shape; the latency runs from the release before it
+                answered = cause
                 cause = by_seq.get(cause.get("cause")) or last_touch_end
+            elif r.get("role") == "creativity" and last_shape is not None:
+                answered = last_shape  # older logs: the planner answers the latest shape
             if cause is not None and cause.get("type") == EventType.TOUCH_END:
                 latency = round(t - _num(cause.get("t")), 6)
-            open_runs[r.get("id")] = (r, str(r.get("phase") or phase), latency)
+            if answered is not None and str(answered.get("shape")) != str(r.get("shape")):
+                answered = None  # not the shape this response names: do not guess
+            run_phase = str(r.get("phase") or phase)
+            open_runs[r.get("id")] = (
+                r,
+                "" if run_phase == "none" else run_phase,
+                latency,
+                answered,
+            )
         elif kind == EventType.BEHAVIOR_END:
             run = open_runs.pop(r.get("id"), None)
             if run is not None and run[0].get("role") != "sync":  # flashes are the sync tier
@@ -214,12 +250,15 @@ def session_from_records(
         out.append(Interval("touch", touch_start, end_time - touch_start, "touch"))
     if phase != "none":
         out.append(Interval("phase", phase_start, end_time - phase_start, phase))
+    out = _with_phases(out)
     out.sort(key=lambda iv: (TIERS.index(iv.tier) if iv.tier in TIERS else 99, iv.onset))
     return SessionData(path, header, list(records), out, end_time, end_reason)
 
 
-def _behavior(run: tuple[dict[str, Any], str, float | None], end: float, outcome: str) -> Interval:
-    r, phase, latency = run
+def _behavior(
+    run: tuple[dict[str, Any], str, float | None, dict[str, Any] | None], end: float, outcome: str
+) -> Interval:
+    r, phase, latency, answered = run
     onset = _num(r.get("t"))
     role = str(r.get("role") or "")
     return Interval(
@@ -239,8 +278,27 @@ def _behavior(run: tuple[dict[str, Any], str, float | None], end: float, outcome
             "shape": r.get("shape"),
             "answered_with": r.get("answered_with"),
             "seq": r.get("seq"),
+            # the shape event this response answered: its confidence, window and time
+            "shape_confidence": None if answered is None else answered.get("confidence"),
+            "shape_window": None if answered is None else answered.get("window"),
+            "shape_t": None if answered is None else answered.get("t"),
         },
     )
+
+
+def _with_phases(intervals: list[Interval]) -> list[Interval]:
+    """Every interval gets the story phase at its onset ("" before and after the story)."""
+    phases = sorted((iv.onset, iv.end, iv.value) for iv in intervals if iv.tier == "phase")
+    out = []
+    for iv in intervals:
+        if iv.tier == "phase":
+            out.append(replace(iv, phase=iv.value))
+        elif not iv.phase:
+            here = next((p for a, b, p in phases if a - 1e-9 <= iv.onset < b - 1e-9), "")
+            out.append(replace(iv, phase=here))
+        else:
+            out.append(iv)
+    return out
 
 
 def sessions(paths: Iterable[str | Path]) -> list[SessionData]:

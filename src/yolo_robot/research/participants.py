@@ -42,7 +42,7 @@ _MAX_SCAN_BYTES = 50 * 1024 * 1024
 #: would be read as a log, hence a name of its own.
 MANIFEST_SUFFIX = ".exports"
 #: Kinds of export that hold several sessions: never deleted, only reported.
-SHARED_KINDS = frozenset({"report"})
+SHARED_KINDS = frozenset({"report", "csv-combined", "bids-dataset"})
 
 
 def _header(log: Path) -> dict[str, object] | None:
@@ -236,6 +236,11 @@ def delete_participant(folder: Path, participant: str, also: Sequence[Path] = ()
             failed.append((f, exc.strerror or str(exc)))
             continue
         deleted.append(f)
+    for f in deleted:  # a BIDS dataset's sub-<p>/ses-<id>/beh folders, once emptied
+        d = f.parent
+        while d.name.startswith(("sub-", "ses-", "beh")) and d.is_dir() and not any(d.iterdir()):
+            d.rmdir()
+            d = d.parent
     own = folder / participant
     if participant and own.is_dir() and not any(own.iterdir()):
         own.rmdir()

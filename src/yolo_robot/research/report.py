@@ -16,14 +16,18 @@ from pathlib import Path
 from typing import Any
 
 from yolo_robot.research.figures import (
+    MEASURES,
     PHASES,
     ConditionFigures,
     SessionFigures,
     by_condition,
+    by_participant,
+    condition_summaries,
+    responses_table,
 )
 from yolo_robot.research.model import SessionData, load_session
 
-__all__ = ["ROLE_COLOURS", "write_report"]
+__all__ = ["ROLE_COLOURS", "TECHNIQUE_COLOURS", "behaviour_colour", "label_rows", "write_report"]
 
 ROLE_COLOURS: dict[str, str] = {
     "hello": "#4daf4a",
@@ -35,7 +39,33 @@ ROLE_COLOURS: dict[str, str] = {
     "creativity": "#377eb8",
     "manual": "#a65628",
 }
+#: Creativity responses by technique: mirror and contrast must never look alike.
+TECHNIQUE_COLOURS: dict[str, str] = {"mirror": "#377eb8", "contrast": "#e7298a"}
 _PHASE_COLOURS = {"rising_action": "#fff5d6", "climax": "#ffd9d9", "falling_action": "#e0ecff"}
+
+
+def behaviour_colour(role: str, technique: str = "") -> str:
+    """A creativity response is coloured by its technique, anything else by its role."""
+    if role == "creativity" and technique in TECHNIQUE_COLOURS:
+        return TECHNIQUE_COLOURS[technique]
+    return ROLE_COLOURS.get(role, "#666666")
+
+
+def label_rows(
+    spans: Sequence[tuple[float, str]], char_width: float, rows: int = 3
+) -> list[int | None]:
+    """For labels at ``x`` of ``len(text) * char_width`` data units: the row each goes
+    in so that none overlaps another, or None where every row is taken (not drawn)."""
+    ends = [float("-inf")] * rows
+    out: list[int | None] = []
+    for x, text in spans:
+        free = next((i for i in range(rows) if ends[i] <= x), None)
+        if free is not None:
+            ends[free] = x + (len(text) + 1) * char_width
+        out.append(free)
+    return out
+
+
 _RESPONSE_KEYS = ("social", "creativity/mirror", "creativity/contrast")
 
 
@@ -64,28 +94,42 @@ def timeline_png(s: SessionData) -> str:
     ax.broken_barh(
         [(iv.onset, max(iv.duration, 0.2)) for iv in beh],
         (y["behaviour"] - 0.35, 0.7),
-        facecolors=[ROLE_COLOURS.get(iv.role, "#666") for iv in beh],
+        facecolors=[behaviour_colour(iv.role, iv.technique) for iv in beh],
     )
     ax.broken_barh(
         [(iv.onset, iv.duration) for iv in s.tier("touch")],
         (y["touch"] - 0.35, 0.7),
         facecolors="#333333",
     )
-    for iv in s.tier("shape"):
+    shapes = s.tier("shape")
+    span = max(s.end_time, 1.0)
+    # about 4.2 px per character at 6 pt, on an axis about 1150 px wide
+    levels = label_rows([(iv.onset, iv.value) for iv in shapes], span * 4.2 / 1150)
+    for iv, level in zip(shapes, levels, strict=True):
         ax.broken_barh([(iv.onset, iv.duration)], (y["shape"] - 0.35, 0.7), facecolors="#66c2a5")
-        ax.text(iv.onset, y["shape"] + 0.45, iv.value, fontsize=6)
+        if level is not None:
+            ax.text(iv.onset, y["shape"] - 0.3 + 0.22 * level, iv.value, fontsize=6)
     for iv in s.tier("sync"):
         ax.vlines(iv.onset, y["sync"] - 0.35, y["sync"] + 0.35, colors="#000000")
     ax.set_yticks(range(len(rows)), rows)
     ax.set_xlabel("session time (s)")
     ax.set_xlim(0, max(s.end_time, 1.0))
-    # Roles this version does not know (a newer log, a hand-edited one) get no legend entry.
-    used = [r for r in ROLE_COLOURS if r in {iv.role for iv in beh}]
+    used = sorted({iv.role for iv in beh if iv.role in ROLE_COLOURS}, key=list(ROLE_COLOURS).index)
+    handles = []
+    for r in used:
+        if r == "creativity":
+            techniques = sorted({iv.technique for iv in beh if iv.role == r and iv.technique})
+            handles += [
+                Patch(color=TECHNIQUE_COLOURS.get(t, ROLE_COLOURS[r]), label=f"creativity/{t}")
+                for t in techniques
+            ]
+        else:
+            handles.append(Patch(color=ROLE_COLOURS[r], label=r))
     ax.legend(
-        handles=[Patch(color=ROLE_COLOURS[r], label=r) for r in used if r in ROLE_COLOURS],
+        handles=handles,
         loc="upper center",
         bbox_to_anchor=(0.5, -0.25),
-        ncol=8,
+        ncol=9,
         fontsize=7,
         frameon=False,
     )
@@ -101,9 +145,9 @@ def responses_png(responses: dict[str, dict[str, int]], title: str) -> str:
     ax = fig.add_subplot()
     bottom = [0.0] * len(PHASES)
     colours = {
-        "social": "#ff7f00",
-        "creativity/mirror": "#377eb8",
-        "creativity/contrast": "#1b3b6f",
+        "social": ROLE_COLOURS["social"],
+        "creativity/mirror": TECHNIQUE_COLOURS["mirror"],
+        "creativity/contrast": TECHNIQUE_COLOURS["contrast"],
     }
     for key in _RESPONSE_KEYS:
         vals = [float(responses.get(p, {}).get(key, 0)) for p in PHASES]
@@ -120,6 +164,78 @@ def responses_png(responses: dict[str, dict[str, int]], title: str) -> str:
     ax.legend(fontsize=7)
     fig.tight_layout()
     return _png(fig)
+
+
+def paths_png(s: SessionData, limit: int = 24) -> str | None:
+    """The child's movement of each touch, re-read from the log's ``path`` events, with
+    the shape(s) recognised in it (None for a log without paths)."""
+    from matplotlib.figure import Figure
+
+    from yolo_robot.research.paths import touch_paths
+
+    paths = touch_paths(s.records)[:limit]
+    if not paths:
+        return None
+    cols = min(8, len(paths))
+    rows = (len(paths) + cols - 1) // cols
+    fig = Figure(figsize=(1.5 * cols, 1.6 * rows))
+    shapes = s.tier("shape")
+    for i, p in enumerate(paths):
+        ax = fig.add_subplot(rows, cols, i + 1)
+        xs, ys = [q[0] for q in p.points], [q[1] for q in p.points]
+        ax.plot(xs, ys, color="#333333", linewidth=0.8)
+        ax.plot(xs[:1], ys[:1], "o", color="#4daf4a", markersize=2)
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_xticks([])
+        ax.set_yticks([])
+        names = [iv.value for iv in shapes if p.start - 1e-6 <= iv.end <= p.end + 1e-6]
+        ax.set_title(f"{p.start:.0f} s: {', '.join(names) or '—'}", fontsize=6)
+    fig.tight_layout()
+    return _png(fig)
+
+
+def _summary_cell(d: dict[str, Any]) -> str:
+    if d["mean"] is None:
+        return "—"
+    if d["sd"] is None:
+        return f"{d['mean']:g} (n {d['n']})"
+    lo, hi = d["ci95"]
+    return f"{d['mean']:g} ± {d['sd']:g} [{lo:g}, {hi:g}] (n {d['n']})"
+
+
+def _participants_table(rows: Sequence[dict[str, Any]]) -> str:
+    head = "".join(f"<th>{html.escape(m.replace('_', ' '))}</th>" for m in MEASURES)
+    body = ""
+    for r in rows:
+        cells = "".join(f"<td>{'—' if r[m] is None else r[m]}</td>" for m in MEASURES)
+        body += (
+            f"<tr><td>{html.escape(r['condition'] or '—')}</td>"
+            f"<td>{html.escape(r['participant'] or '—')}</td><td>{r['sessions']}</td>{cells}</tr>"
+        )
+    return (
+        f'<table class="grid"><tr><th>condition</th><th>participant</th><th>sessions</th>'
+        f"{head}</tr>{body}</table>"
+    )
+
+
+def _conditions_table(summaries: dict[str, dict[str, Any]]) -> str:
+    head = "".join(f"<th>{html.escape(m.replace('_', ' '))}</th>" for m in MEASURES)
+    body = ""
+    for cond, by_measure in summaries.items():
+        cells = "".join(f"<td>{_summary_cell(by_measure[m])}</td>" for m in MEASURES)
+        body += f"<tr><th>{html.escape(cond or '—')}</th>{cells}</tr>"
+    return f'<table class="grid"><tr><th>condition</th>{head}</tr>{body}</table>'
+
+
+def _phase_technique_table(rows: Sequence[tuple[str, str, dict[str, int], int]]) -> str:
+    head = "".join(f"<th>{k}</th>" for k in _RESPONSE_KEYS)
+    body = ""
+    for cond, phase, counts, n in rows:
+        cells = "".join(
+            f"<td>{counts[k]} ({counts[k] / n:.1f} per session)</td>" for k in _RESPONSE_KEYS
+        )
+        body += f"<tr><th>{html.escape(cond or '—')}</th><th>{phase}</th>{cells}</tr>"
+    return f'<table class="grid"><tr><th>condition</th><th>phase</th>{head}</tr>{body}</table>'
 
 
 def _table(rows: Sequence[tuple[str, Any]]) -> str:
@@ -154,6 +270,9 @@ def write_report(logs: Sequence[Path], out: Path) -> Path:
     sessions = [load_session(p) for p in logs]
     figures = [SessionFigures.of(s) for s in sessions]
     conditions: list[ConditionFigures] = by_condition(figures)
+    participants = by_participant(figures)
+    summaries = condition_summaries(participants)
+    summary_dicts = {c: {m: v.as_dict() for m, v in d.items()} for c, d in summaries.items()}
     out.mkdir(parents=True, exist_ok=True)
     parts = [
         "<!DOCTYPE html><html><head><meta charset='utf-8'><title>YOLO sessions</title>",
@@ -170,7 +289,9 @@ def write_report(logs: Sequence[Path], out: Path) -> Path:
                 [
                     ("participant", s.participant or "—"),
                     ("condition", s.condition or "—"),
+                    ("experimenter", h.get("experimenter") or "—"),
                     ("character", h.get("character", "—")),
+                    ("character sha256", h.get("character_sha256") or "—"),
                     ("started", h.get("started_at", "—")),
                     ("seed", h.get("seed", "—")),
                     ("ended", s.end_reason),
@@ -179,12 +300,28 @@ def write_report(logs: Sequence[Path], out: Path) -> Path:
             )
         )
         parts.append(f"<img alt='timeline' src='{timeline_png(s)}'>")
+        movement = paths_png(s)
+        if movement is not None:
+            parts.append("<h3>The child's movement, touch by touch (from the log)</h3>")
+            parts.append(f"<img alt='touch paths' src='{movement}'>")
         parts.append("<h3>Figures</h3>" + _table(_figures_rows(d)))
         parts.append("<h3>Responses by role and technique per phase</h3>")
         parts.append(_responses_table(f.responses))
         parts.append(f"<img alt='responses' src='{responses_png(f.responses, s.session_id)}'>")
         parts.append("</section>")
-    parts.append("<section><h2>By condition</h2>")
+    parts.append("<section><h2>Participants, then conditions</h2>")
+    parts.append(
+        "<p>Each participant's sessions in a condition are averaged first (sessions of one "
+        "child are not independent); each condition then gives the mean ± SD of those "
+        "participant means, a 95 % t interval and n (participants).</p>"
+    )
+    parts.append("<h3>Per participant and condition</h3>")
+    parts.append(_participants_table([p.as_dict() for p in participants]))
+    parts.append("<h3>Per condition (over participants)</h3>")
+    parts.append(_conditions_table(summary_dicts))
+    parts.append("<h3>Responses by phase and technique</h3>")
+    parts.append(_phase_technique_table(responses_table(figures)))
+    parts.append("</section><section><h2>By condition, sessions pooled</h2>")
     for c in conditions:
         d = c.as_dict()
         name = c.condition or "(no condition)"
@@ -202,6 +339,8 @@ def write_report(logs: Sequence[Path], out: Path) -> Path:
         json.dumps(
             {
                 "sessions": [f.as_dict() for f in figures],
+                "participants": [p.as_dict() for p in participants],
+                "condition_summaries": summary_dicts,
                 "conditions": [c.as_dict() for c in conditions],
             },
             indent=2,

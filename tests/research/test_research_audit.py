@@ -1,0 +1,270 @@
+"""One study (3 participants x 2 conditions) exported, and every export read back with the
+tool its users use: pandas for the CSV, the bids-validator package for the BIDS dataset,
+pympi-ling for ELAN, BORIS's own checks (ported from its source) for the project."""
+
+from __future__ import annotations
+
+import json
+import os
+import stat
+import xml.etree.ElementTree as ET
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from yolo_robot.apps.cli import main
+from yolo_robot.log import read_log
+from yolo_robot.research.boris import boris_open_checks, check_boris_project
+from yolo_robot.research.elan import check_eaf
+from yolo_robot.research.exports import CSV_COLUMNS, ExportError, export_logs
+from yolo_robot.research.figures import Summary, t95
+
+pd = pytest.importorskip("pandas")
+
+PARTICIPANTS = ("P01", "P02", "P03")
+CONDITIONS = {"lively": "exuberant", "calm": "aloof"}
+SCENARIOS = {"P01": "football", "P02": "taps", "P03": "football"}
+
+
+@pytest.fixture(scope="module")
+def study(tmp_path_factory: pytest.TempPathFactory) -> list[Path]:
+    """Six study sessions through the command line, as an experimenter runs them."""
+    folder = tmp_path_factory.mktemp("study")
+    seed = 30
+    for pid in PARTICIPANTS:
+        for condition, character in CONDITIONS.items():
+            seed += 1
+            argv = ["simulate", "-q", "-c", character, "--scenario", SCENARIOS[pid]]
+            argv += ["--seed", str(seed), "--participant", pid, "--condition", condition]
+            argv += ["--experimenter", "E1", "--study-mode", "--log-dir", str(folder)]
+            assert main(argv) == 0
+    logs = sorted(folder.rglob("*.jsonl"))
+    assert len(logs) == 6
+    return logs
+
+
+def _headers(logs: list[Path]) -> dict[str, dict[str, Any]]:
+    return {h["session_id"]: h for h in (next(iter(read_log(p))) for p in logs)}
+
+
+def test_combined_csv_read_back_with_pandas(study: list[Path], tmp_path: Path) -> None:
+    out = tmp_path / "study.csv"
+    assert main(["export", *map(str, study), "--to", "csv", "--combined", "--out", str(out)]) == 0
+    df = pd.read_csv(out, dtype={"participant": str, "session": str, "seed": str})
+    assert tuple(df.columns) == CSV_COLUMNS
+    heads = _headers(study)
+    assert set(df["session"]) == set(heads)
+    for sid, h in heads.items():  # the set-up on every row of each session
+        rows = df[df["session"] == sid]
+        assert set(rows["participant"]) == {h["participant_id"]}
+        assert set(rows["condition"]) == {h["condition"]}
+        assert set(rows["experimenter"]) == {"E1"}
+        assert set(rows["character"]) == {h["character"]}
+        assert set(rows["character_sha256"]) == {h["character_sha256"]}
+        assert set(rows["seed"]) == {str(h["seed"])}
+        records = list(read_log(next(p for p in study if sid in p.name)))
+        assert (rows["tier"] == "touch").sum() == sum(r["type"] == "touch_end" for r in records)
+    # no word for "nothing": empty cells, read by pandas as missing
+    text = out.read_text()
+    assert ",none," not in text and ",None," not in text
+    # the phase on every row inside the story, touches included (the first touch, which
+    # starts the story, comes before it: its phase is empty)
+    story_start = df[df["tier"] == "phase"].groupby("session")["onset"].min()
+    touches = df[df["tier"] == "touch"]
+    inside = touches[touches["onset"] >= touches["session"].map(story_start)]
+    assert len(inside) == len(touches) - 6
+    assert set(inside["phase"]) == {"rising_action", "climax", "falling_action"}
+    assert touches[touches["onset"] < touches["session"].map(story_start)]["phase"].isna().all()
+    # the child's shape each creativity response answered, with confidence and window
+    creative = df[df["role"] == "creativity"]
+    assert len(creative) > 0 and creative["shape"].notna().all()
+    assert creative["shape_confidence"].between(0, 1).all()
+    assert set(creative["shape_window"]) <= {"held", "release", "gesture"}
+    mirror = creative[creative["technique"] == "mirror"]
+    assert (mirror["shape"] == mirror["answered_with"]).all()
+
+
+def test_session_ids_of_digits_stay_text(tmp_path: Path) -> None:
+    import random
+
+    from tests.research.research_helpers import StubRecognizer
+    from yolo_robot.body.sim import SimBody, SimWorld
+    from yolo_robot.characters import find_character
+    from yolo_robot.log import SessionLog
+    from yolo_robot.scenario import find_scenario
+    from yolo_robot.session import Session
+
+    sc = find_scenario("taps")
+    log = SessionLog(tmp_path / "digits.jsonl")
+    Session(
+        character=find_character("hello-world"),
+        body=SimBody(SimWorld(sc.child_actions(random.Random(1)))),
+        recognizer=StubRecognizer(),
+        seed=1,
+        log=log,
+        max_seconds=200,
+        session_id="000123456789",
+        metadata={"participant_id": "P09"},
+    ).run()
+    (out,) = export_logs([tmp_path / "digits.jsonl"], "csv", out=tmp_path)
+    df = pd.read_csv(out, dtype={"participant": str, "session": str})
+    assert set(df["session"]) == {"000123456789"}
+
+
+def test_bids_dataset_passes_the_bids_validator(study: list[Path], tmp_path: Path) -> None:
+    from bids_validator import BIDSValidator
+
+    root = tmp_path / "bids"
+    assert main(["export", *map(str, study), "--to", "bids", "--out", str(root)]) == 0
+    files = sorted(p for p in root.rglob("*") if p.is_file())
+    validator = BIDSValidator()
+    assert [p for p in files if not validator.is_bids("/" + p.relative_to(root).as_posix())] == []
+    desc = json.loads((root / "dataset_description.json").read_text())
+    assert desc["BIDSVersion"] and desc["Name"] and desc["DatasetType"] == "raw"
+    parts = pd.read_csv(root / "participants.tsv", sep="\t")
+    assert list(parts["participant_id"]) == [f"sub-{p}" for p in PARTICIPANTS]
+    heads = _headers(study)
+    events = sorted(root.glob("sub-*/ses-*/beh/*_events.tsv"))
+    assert len(events) == 6
+    for tsv in events:
+        sub, ses = tsv.parts[-4][4:], tsv.parts[-3][4:]
+        h = heads[ses]
+        assert h["participant_id"] == sub
+        df = pd.read_csv(tsv, sep="\t", na_values="n/a", keep_default_na=False)
+        assert list(df.columns[:3]) == ["onset", "duration", "trial_type"]
+        assert df["onset"].is_monotonic_increasing
+        assert "" not in tsv.read_text().split("\t")  # BIDS: n/a, never an empty cell
+        side = json.loads(tsv.with_suffix(".json").read_text())
+        assert set(df.columns) - {"onset", "duration"} <= set(side)
+        setup = side["YoloSetup"]
+        assert setup["character_sha256"] == h["character_sha256"]
+        assert setup["seed"] == str(h["seed"]) and setup["experimenter"] == "E1"
+        assert setup["condition"] == h["condition"]
+        creative = df[df["role"] == "creativity"]
+        assert creative["shape"].notna().all() and creative["shape_confidence"].notna().all()
+    for pid in PARTICIPANTS:  # each participant's sessions table: condition per session
+        table = pd.read_csv(root / f"sub-{pid}" / f"sub-{pid}_sessions.tsv", sep="\t")
+        assert sorted(table["condition"]) == sorted(CONDITIONS)
+    # a code that is not a BIDS label is refused, and nothing is written
+    with pytest.raises(ExportError, match="BIDS label"):
+        from yolo_robot.research.exports import bids_label
+
+        bids_label("P-07")
+
+
+def test_elan_read_back_with_pympi(study: list[Path], tmp_path: Path) -> None:
+    from pympi.Elan import Eaf
+
+    written = export_logs(study, "elan", out=tmp_path)
+    heads = _headers(study)
+    for eaf_path, log in zip(written, study, strict=True):
+        assert check_eaf(eaf_path) == []
+        root = ET.parse(eaf_path).getroot()
+        values = [int(ts.get("TIME_VALUE") or 0) for ts in root.iter("TIME_SLOT")]
+        ids = [ts.get("TIME_SLOT_ID") for ts in root.iter("TIME_SLOT")]
+        assert values == sorted(values) and ids == [f"ts{i}" for i in range(1, len(ids) + 1)]
+        aids = [a.get("ANNOTATION_ID") for a in root.iter() if a.get("ANNOTATION_ID")]
+        eaf = Eaf(str(eaf_path))
+        props = dict(eaf.properties)
+        assert int(props["lastUsedAnnotation"]) == len(aids) == max(int(a[1:]) for a in aids)
+        h = next(iter(read_log(log)))
+        assert h["session_id"] in heads
+        assert props["yolo:character_sha256"] == h["character_sha256"]
+        assert props["yolo:experimenter"] == "E1" and props["yolo:seed"] == str(h["seed"])
+        assert props["yolo:condition"] == h["condition"]
+        refs = sorted(eaf.get_ref_annotation_data_for_tier("robot answered shape"))
+        answered = [value for _, _, value, _ in refs]
+        creative = [
+            r for r in read_log(log) if r["type"] == "behavior_start" and r["role"] == "creativity"
+        ]
+        assert [a.split(" ")[0] for a in answered] == [r["shape"] for r in creative]
+        assert all("confidence" in a for a in answered)
+
+
+def test_boris_project_passes_borises_own_checks(study: list[Path], tmp_path: Path) -> None:
+    heads = _headers(study)
+    for log in study:
+        (out,) = export_logs([log], "boris", out=tmp_path)
+        assert check_boris_project(out) == []
+        doc = json.loads(out.read_text())
+        assert boris_open_checks(doc) == []
+        (obs,) = doc["observations"].values()
+        h = heads[obs["independent_variables"]["session"]]
+        iv = obs["independent_variables"]
+        assert iv["character_sha256"] == h["character_sha256"] and iv["experimenter"] == "E1"
+        assert iv["seed"] == str(h["seed"]) and iv["condition"] == h["condition"]
+        labels = {v["label"] for v in doc["independent_variables"].values()}
+        assert set(iv) == labels
+
+
+def test_boris_media_info_left_for_boris_or_measured_by_ffprobe(
+    study: list[Path], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    video = tmp_path / "P01-s1.mp4"
+    video.write_bytes(b"\0")
+    monkeypatch.setenv("PATH", str(tmp_path / "nowhere"))
+    (out,) = export_logs(study[:1], "boris", out=tmp_path / "a", video=video)
+    (obs,) = json.loads(out.read_text())["observations"].values()
+    assert "media_info" not in obs  # BORIS's open_project_json measures it on open
+    assert check_boris_project(out) == []
+    # with ffprobe on the PATH, its answer fills media_info as BORIS keeps it
+    bin_dir = tmp_path / "bin"
+    bin_dir.mkdir()
+    fake = bin_dir / "ffprobe"
+    answer = {
+        "streams": [{"codec_type": "video", "avg_frame_rate": "30000/1001"}],
+        "format": {"duration": "571.950000"},
+    }
+    fake.write_text(f"#!/bin/sh\necho '{json.dumps(answer)}'\n")
+    fake.chmod(fake.stat().st_mode | stat.S_IEXEC)
+    monkeypatch.setenv("PATH", str(bin_dir) + os.pathsep + os.environ["PATH"])
+    (out,) = export_logs(study[:1], "boris", out=tmp_path / "b", video=video)
+    (obs,) = json.loads(out.read_text())["observations"].values()
+    path = str(video.resolve())
+    assert obs["media_info"]["length"] == {path: 571.95}
+    assert obs["media_info"]["fps"] == {path: 29.97}
+    assert obs["media_info"]["hasVideo"] == {path: True}
+    assert obs["media_info"]["hasAudio"] == {path: False}
+    assert boris_open_checks(json.loads(out.read_text())) == []
+
+
+def test_borises_checks_catch_what_boris_reports(study: list[Path], tmp_path: Path) -> None:
+    (out,) = export_logs(study[:1], "boris", out=tmp_path)
+    doc = json.loads(out.read_text())
+    (obs,) = doc["observations"].values()
+    first_touch = next(e for e in obs["events"] if e[2] == "touch")
+    obs["events"].remove(first_touch)
+    obs["events"].append([1.0, "ghost", "dance", "", ""])
+    obs["independent_variables"]["mood"] = "x"
+    problems = boris_open_checks(doc)
+    assert any("touch" in p and "not PAIRED" in p for p in problems)
+    assert any("dance" in p for p in problems)
+    assert any("ghost" in p for p in problems)
+    assert any("mood" in p for p in problems)
+
+
+def test_report_aggregates_participants_then_conditions(study: list[Path], tmp_path: Path) -> None:
+    assert main(["report", *map(str, study), "--out", str(tmp_path)]) == 0
+    figures = json.loads((tmp_path / "figures.json").read_text())
+    cells = figures["participants"]
+    assert sorted((c["condition"], c["participant"]) for c in cells) == sorted(
+        (c, p) for c in CONDITIONS for p in PARTICIPANTS
+    )
+    for condition in CONDITIONS:
+        touches = [c["touches"] for c in cells if c["condition"] == condition]
+        want = Summary.of(touches).as_dict()
+        got = figures["condition_summaries"][condition]["touches"]
+        assert got == want and got["n"] == 3
+    page = (tmp_path / "report.html").read_text()
+    assert "Responses by phase and technique" in page and "95 %" in page
+    assert page.count("The child's movement") == 6
+
+
+def test_t_quantiles_match_scipy() -> None:
+    stats = pytest.importorskip("scipy.stats")
+    for df in (1, 2, 3, 5, 10, 20, 30):
+        assert t95(df) == pytest.approx(float(stats.t.ppf(0.975, df)), abs=1e-3)
+    s = Summary.of([1.0, 2.0, 4.0])
+    assert s.mean == pytest.approx(2.333, abs=1e-3) and s.sd == pytest.approx(1.528, abs=1e-3)
+    assert s.ci_low == pytest.approx(2.3333 - 4.303 * 1.5275 / 3**0.5, abs=1e-2)
