@@ -168,3 +168,26 @@ def test_the_engine_and_the_cli_start_without_numpy_or_hardware_libraries() -> N
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_every_command_says_what_it_does_in_its_help() -> None:
+    """``yolo-robot COMMAND --help`` (and each sub-command's) has a description."""
+    from yolo_robot.apps.cli import build_parser
+
+    missing: list[str] = []
+
+    def walk(parser: argparse.ArgumentParser, path: str) -> None:
+        for action in parser._actions:
+            if isinstance(action, argparse._SubParsersAction):
+                for name, sub in action.choices.items():
+                    if not (sub.description or "").strip():
+                        missing.append(f"{path} {name}".strip())
+                    walk(sub, f"{path} {name}")
+
+    walk(build_parser(), "")
+    assert missing == []
+    parser = build_parser()
+    (top,) = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    assert top.choices["shapes"].description == (
+        "Train, evaluate, classify and record movement shapes."
+    )

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import pytest
 
@@ -13,7 +13,7 @@ from yolo_robot.apps.cli import main
 from yolo_robot.apps.robot_cli import cmd_run, cmd_stop_motors
 from yolo_robot.body.pi import Detection, build_pi_body
 from yolo_robot.body.pi.fakes import FakeDeviceTree, FakePixels, motor_pins_zero
-from yolo_robot.clock import VirtualClock
+from yolo_robot.clock import Clock, VirtualClock
 from yolo_robot.log import read_log
 
 PY = ("/opt/yolo/.venv/bin/python3", "-m", "yolo_robot.apps.cli")
@@ -200,14 +200,77 @@ def run_args(**kw: Any) -> argparse.Namespace:
     return argparse.Namespace(**base)
 
 
-def test_run_without_a_robot_says_so_and_simulates(capsys: pytest.CaptureFixture[str]) -> None:
+class SteppedRealClock(Clock):
+    """Stands in for the wall clock: named "real" (so the session treats it as one), but
+    each wait jumps to the time asked for, so the test takes no wall-clock time."""
+
+    name = "real"
+    made: ClassVar[list[SteppedRealClock]] = []
+
+    def __init__(self, speed: float = 1.0) -> None:
+        self.speed, self.t, self.waits = speed, 0.0, 0
+        SteppedRealClock.made.append(self)
+
+    def start(self) -> None:
+        self.t = 0.0
+
+    def now(self) -> float:
+        return self.t
+
+    def wait_until(self, t: float) -> float:
+        self.t, self.waits = max(self.t, t), self.waits + 1
+        return 0.0
+
+
+@pytest.fixture
+def stepped_real_clock(monkeypatch: pytest.MonkeyPatch) -> list[SteppedRealClock]:
+    from yolo_robot import clock
+
+    SteppedRealClock.made = []
+    monkeypatch.setattr(clock, "RealClock", SteppedRealClock)
+    return SteppedRealClock.made
+
+
+def test_run_without_a_robot_says_so_and_simulates_in_real_time(
+    capsys: pytest.CaptureFixture[str], stepped_real_clock: list[SteppedRealClock]
+) -> None:
+    """What ``run`` promises: the robot's behaviour in real time, so the simulator it falls
+    back to plays on the real clock too (every tick of the story waited for), not virtual."""
     code = cmd_run(run_args(character="hello-world"), detection=Detection(False, "Linux x86_64"))
     out = capsys.readouterr().out.splitlines()
     assert out[0] == (
         "yolo-robot: no robot hardware found (this is not a Raspberry Pi: Linux x86_64); "
         "running the simulator instead"
     )
+    assert out[1].endswith(", real time")
     assert code == 0 and any("story_end" in line for line in out)
+    (clock,) = stepped_real_clock
+    assert clock.speed == 1.0 and clock.waits > 50 * 60  # a story of minutes, at 50 Hz
+    assert any(line.startswith("control loop: ") for line in out)
+
+
+def test_run_on_the_simulator_virtual_time_is_asked_for(
+    capsys: pytest.CaptureFixture[str], stepped_real_clock: list[SteppedRealClock]
+) -> None:
+    args = run_args(character="hello-world", body="sim", virtual_time=True)
+    assert cmd_run(args) == 0
+    assert capsys.readouterr().out.splitlines()[0].endswith(", virtual time")
+    assert stepped_real_clock == []
+
+
+def test_stop_motors_help_says_what_it_does_both_ways_in(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """Straight in (``yolo-robot stop-motors``) and in ``yolo-robot``'s own parser."""
+    from yolo_robot.apps.cli import build_parser
+    from yolo_robot.apps.stop_motors import DESCRIPTION
+
+    with pytest.raises(SystemExit):
+        main(["stop-motors", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "Set every motor pin to 0 (then pulled down) and blank the lights" in text
+    (sub,) = [a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction)]
+    assert sub.choices["stop-motors"].description == DESCRIPTION
 
 
 def test_run_on_the_robot(factory: Any, tree: FakeDeviceTree, tmp_path: Path) -> None:

@@ -18,6 +18,7 @@ def test_run_on_the_simulator_keeps_the_study_options(
             "run",
             "--body",
             "sim",
+            "--virtual-time",
             "--character",
             "hello-world",
             "--seed",
@@ -52,7 +53,8 @@ def test_run_on_the_simulator_keeps_the_study_options(
 def test_run_on_the_simulator_without_study_mode_still_logs_into_log_dir(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    args = ["run", "--body", "sim", "-c", "hello-world", "--seed", "5", "-q", "--no-sync"]
+    args = ["run", "--body", "sim", "--virtual-time", "-c", "hello-world", "--seed", "5", "-q"]
+    args.append("--no-sync")
     assert main([*args, "--log-dir", str(tmp_path), "--condition", "c1"]) == 0
     (log,) = tmp_path.glob("*-hello-world-seed5.jsonl")
     records = list(read_log(log))

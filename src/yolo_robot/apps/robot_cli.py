@@ -19,6 +19,7 @@ from yolo_robot.apps.options import (
     session_options,
 )
 from yolo_robot.apps.simulate_cli import StdoutLines
+from yolo_robot.apps.stop_motors import DESCRIPTION as STOP_MOTORS_DESCRIPTION
 from yolo_robot.checks import cli_number
 
 if TYPE_CHECKING:
@@ -41,7 +42,8 @@ def register(sub: Any) -> None:
         "run",
         help="run a character on the robot (the simulator when there is no robot)",
         description="Run a character on the real robot in real time until the story ends. "
-        "With no robot hardware found, say so and run the simulator instead.",
+        "With no robot hardware found, say so and run the simulator instead, on the real "
+        "clock too (as the robot would; --virtual-time: as fast as it computes).",
         parents=[CHARACTER, SESSION, ONE_SESSION, STUDY, PANEL],
     )
     r.add_argument(
@@ -57,6 +59,11 @@ def register(sub: Any) -> None:
         help="auto (default): the robot if one is found, else the simulator",
     )
     r.add_argument("--scenario", default="football", help="the simulated child, without a robot")
+    r.add_argument(
+        "--virtual-time",
+        action="store_true",
+        help="on the simulator only: play the story as fast as it computes, not in real time",
+    )
     r.add_argument(
         "--panel",
         action="store_true",
@@ -92,6 +99,7 @@ def register(sub: Any) -> None:
     s = sub.add_parser(
         "stop-motors",
         help="set every motor pin to 0 and blank the lights (safe after a crash)",
+        description=STOP_MOTORS_DESCRIPTION,
     )
     s.add_argument("--config", default=None, help="robot config file")
     s.set_defaults(func=cmd_stop_motors)
@@ -200,7 +208,11 @@ def _simulate(args: argparse.Namespace, options: SessionOptions) -> int:
 
     # The study options travel too: a study run on the simulator must log like one on the
     # robot (header, sync flashes, logs/<participant>/), not silently lose them.
-    return simulate_session(options, scenario=args.scenario)
+    # On the real clock, as the robot would play it: a maker who types ``run`` without a
+    # robot sees the robot's behaviour in real time (``--virtual-time``: a quick check).
+    return simulate_session(
+        options, scenario=args.scenario, realtime=not getattr(args, "virtual_time", False)
+    )
 
 
 def _run_robot(args: argparse.Namespace, options: SessionOptions, **inject: Any) -> int:

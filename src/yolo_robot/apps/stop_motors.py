@@ -15,7 +15,14 @@ import sys
 from collections.abc import Callable, Sequence
 from typing import Any
 
-__all__ = ["main", "stop_motors"]
+__all__ = ["DESCRIPTION", "main", "stop_motors"]
+
+#: ``stop-motors --help``, both ways in (here and ``yolo-robot``'s parser, apps/robot_cli.py).
+DESCRIPTION = (
+    "Set every motor pin to 0 (then pulled down) and blank the lights; safe after a crash. "
+    "What systemd runs after the robot's process ends (ExecStopPost); exit 1 if the motors "
+    "could not be stopped or the config could not be read (the default pins were stopped)."
+)
 
 log = logging.getLogger("yolo_robot.robot")
 
@@ -83,8 +90,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="yolo-robot stop-motors",
-        description="Set every motor pin to 0 (then pulled down) and blank the lights; "
-        "safe after a crash.",
+        description=DESCRIPTION,
     )
     add_arguments(parser)
     args = parser.parse_args(argv)
