@@ -97,14 +97,27 @@
     const codes = [study.participant_id, study.condition].filter(Boolean);
     $("study-summary").textContent = codes.length ? codes.join(" · ") : "none";
     $("study").hidden = Boolean(cfg.replay);
+    // A replay can only be watched: none of the controls that steer a live session.
+    for (const el of document.querySelectorAll(".live-only")) el.hidden = Boolean(cfg.replay);
+    $("replay-note").hidden = !cfg.replay;
+    $("stop").title = cfg.replay ? "End the replay" : "Stop the wheels and end the session";
+    $("start").textContent = cfg.replay ? "Replay from the start" : "Start new session";
     $("time-controls").hidden = !cfg.adjustable_time;
-    $("recognizer-note").hidden = cfg.recognizer;
+    updateRecognizerNote();
     document.body.classList.toggle("real-robot", !cfg.simulated && !cfg.replay);
     $("mat-tools").hidden = false;
     $("clear-trail").hidden = !cfg.simulated;
     $("legend").hidden = !cfg.simulated;
     resize();
     updateHint();
+  }
+
+  /** "No recogniser" only where it is true: a live session without one, and no shape
+   * shown (a replay shows the shapes its log recorded, whatever is installed here). */
+  function updateRecognizerNote() {
+    const cfg = yolo.config;
+    const shown = Boolean(yolo.state && yolo.state.shape);
+    $("recognizer-note").hidden = !cfg || Boolean(cfg.recognizer) || Boolean(cfg.replay) || shown;
   }
 
   function fmtTime(s) {
@@ -157,6 +170,7 @@
       ? "stopped"
       : s.wheels.map((w) => `${Math.round(w * 100)}%`).join(" ");
     $("optical").textContent = `${s.sensors.motion[0]}, ${s.sensors.motion[1]} counts`;
+    updateRecognizerNote();
     if (s.shape) {
       // while held (gesture recognition) the shape so far is provisional: the answer
       // comes at the release
