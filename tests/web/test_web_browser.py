@@ -85,6 +85,40 @@ def test_holding_the_robot_turns_it_white_and_letting_go_ends_it(page: Any) -> N
     assert len(delays) == TOUCHES and all(d >= 0 for d in delays)
 
 
+MAT_BOX = (
+    "(() => { const r = document.getElementById('mat').getBoundingClientRect();"
+    " return {left: r.left, top: r.top, right: r.right, bottom: r.bottom}; })()"
+)
+TWO_FRAMES = "new Promise(done => requestAnimationFrame(() => requestAnimationFrame(done)))"
+
+
+def test_the_held_robot_stays_in_view_when_dragged_past_the_edge(page: Any) -> None:
+    """Dragged 300 px beyond the mat's right edge (the pointer off the mat), the robot and
+    its HELD tag are still drawn inside the mat while it is held, not only after release."""
+    box = page.evaluate(MAT_BOX)
+    x, y = robot(page)
+    start, scale = page.evaluate("yolo.state.robot.x"), page.evaluate("yolo.scale")
+    page.mouse.move(x, y)
+    page.mouse.down()
+    page.wait_for_function("yolo.state.held")
+    far = box["right"] - x + 300
+    for k in range(1, 31):
+        page.mouse.move(x + far * k / 30, y)
+    page.wait_for_function(
+        "([x0, d]) => yolo.state.held && yolo.state.robot.x - x0 > d",
+        arg=[start, 0.8 * far / scale],
+    )
+    page.evaluate(TWO_FRAMES)  # drawn since that state came
+    pos = page.evaluate("yolo.robotClientPos()")
+    radius = pos["radius"]
+    page.screenshot(path=str(IMG / "held-at-the-edge.png"))
+    assert page.evaluate("yolo.holding")
+    assert box["left"] + radius <= pos["x"] <= box["right"] - radius, (pos, box)
+    assert box["top"] <= pos["y"] - radius - 34 and pos["y"] + radius <= box["bottom"], (pos, box)
+    page.mouse.up()
+    page.wait_for_function("!yolo.state.held")
+
+
 def test_zigzag_while_held_gets_a_creativity_response(page: Any) -> None:
     """Neutral has no social behaviours, so the answer to a recognised zig-zag can only be
     a creativity response: the one thing the page must show here."""

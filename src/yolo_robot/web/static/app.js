@@ -462,6 +462,21 @@
     ctx.globalAlpha = 1;
     ctx.lineWidth = 1;
   }
+  // While a pointer drags the robot the view does not glide (the robot stays under the
+  // finger), but it scrolls as soon as the robot would leave it: the robot and its HELD tag
+  // stay in view however far the drag goes, off the mat and off the page.
+  function keepInView(r) {
+    const p = robotPos();
+    const margin = robotRadiusPx() + 40; // the HELD tag sits above the robot
+    const hx = Math.max(0, r.width / 2 - margin) / yolo.scale;
+    const hy = Math.max(0, r.height / 2 - margin) / yolo.scale;
+    const c = yolo.center;
+    yolo.center = {
+      x: Math.min(Math.max(c.x, p.x - hx), p.x + hx),
+      y: Math.min(Math.max(c.y, p.y - hy), p.y + hy),
+    };
+  }
+
   yolo.trailAlpha = (age) => fade(age, 0);
   function fade(now, t) {
     if (t === undefined) return 0.8;
@@ -473,7 +488,8 @@
     const r = canvas.getBoundingClientRect();
     if (Math.round(r.width * (window.devicePixelRatio || 1)) !== canvas.width ||
         Math.round(r.height * (window.devicePixelRatio || 1)) !== canvas.height) resize();
-    if (!(yolo.holding && yolo.holdBy === "pointer")) follow(r);
+    if (yolo.holding && yolo.holdBy === "pointer") keepInView(r);
+    else follow(r);
     ctx.clearRect(0, 0, r.width, r.height);
     ctx.fillStyle = "#e9e3d3";
     ctx.fillRect(0, 0, r.width, r.height);
