@@ -16,7 +16,7 @@ child's hands.
 from __future__ import annotations
 
 import random
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -60,6 +60,30 @@ class GestureLimits:
     min_confidence: float = 0.5
     #: Only the last this many seconds of a very long touch make the gesture.
     seconds: float = 12.0
+
+
+def judge_gesture(
+    points: Sequence[Point],
+    recognise: Callable[[Sequence[Point]], Recognition | None],
+    limits: GestureLimits,
+) -> tuple[Recognition, str] | None:
+    """A gesture's answer after the limits, and why it is ``none`` if it is.
+
+    One function for the planner and for re-classifying logged gestures, so a re-run of
+    the recogniser on a log answers as the robot did. ``None`` when ``recognise`` failed.
+    """
+    if len(points) < limits.min_points:
+        return Recognition(Shape.NONE, 0.0), "too_short"
+    xs = [p[0] for p in points]
+    ys = [p[1] for p in points]
+    if max(max(xs) - min(xs), max(ys) - min(ys)) < limits.min_extent:
+        return Recognition(Shape.NONE, 0.0), "too_small"
+    result = recognise(points)
+    if result is None:
+        return None
+    if result.shape is Shape.NONE or result.confidence < limits.min_confidence:
+        return Recognition(Shape.NONE, result.confidence), "unsure"
+    return result, ""
 
 
 @dataclass(frozen=True, slots=True)
@@ -360,19 +384,7 @@ class Planner:
 
     def _judge(self, now: float, points: Sequence[Point]) -> tuple[Recognition, str] | None:
         """The gesture's recognition after the limits, and why it is ``none`` if it is."""
-        limits = self.gesture_limits
-        if len(points) < limits.min_points:
-            return Recognition(Shape.NONE, 0.0), "too_short"
-        xs = [p[0] for p in points]
-        ys = [p[1] for p in points]
-        if max(max(xs) - min(xs), max(ys) - min(ys)) < limits.min_extent:
-            return Recognition(Shape.NONE, 0.0), "too_small"
-        result = self._recognise(now, points)
-        if result is None:
-            return None
-        if result.shape is Shape.NONE or result.confidence < limits.min_confidence:
-            return Recognition(Shape.NONE, result.confidence), "unsure"
-        return result, ""
+        return judge_gesture(points, lambda p: self._recognise(now, p), self.gesture_limits)
 
     def _provisional(self, now: float) -> None:
         """While held: the shape of the path so far, logged (and shown) as provisional."""

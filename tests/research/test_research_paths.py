@@ -98,3 +98,19 @@ def test_shapes_classify_and_evaluate_from_log(
     assert out.count("(whole path,") == sum(r["type"] == "touch_end" for r in records)
     assert main(["shapes", "evaluate", "--from-log", str(log)]) == 0
     assert f"{n} traces, accuracy 100.0 %" in capsys.readouterr().out
+
+
+def test_a_logged_unsure_gesture_is_reclassified_as_the_robot_answered_it(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The gesture limits apply on re-classification too: "none" (unsure) stays "none"."""
+    log = tmp_path / "s.jsonl"
+    args = ["simulate", "-q", "-c", "exuberant", "-s", "football", "--seed", "41"]
+    assert main([*args, "--log", str(log)]) == 0
+    records = list(read_log(log))
+    shapes = [r for r in records if r["type"] == "shape"]
+    assert any(r.get("reason") == "unsure" for r in shapes), "the seed no longer has one"
+    capsys.readouterr()
+    assert main(["shapes", "classify", str(log), "--from-log"]) == 0
+    out = capsys.readouterr().out
+    assert f"{len(shapes)} of {len(shapes)} windows recognised as logged" in out

@@ -248,6 +248,7 @@ def log_traces(logs: list[Path]) -> list[Any]:
 
 def _classify_log(rec: Any, log: Path) -> None:
     from yolo_robot.log import read_log
+    from yolo_robot.planner import GestureLimits, judge_gesture
     from yolo_robot.research.paths import shape_windows, touch_paths
 
     records = list(read_log(log))
@@ -255,6 +256,9 @@ def _classify_log(rec: Any, log: Path) -> None:
     agree = 0
     for w in windows:
         r = rec.classify(w.points)
+        if w.window == "gesture":  # the robot answered it after the gesture limits
+            judged = judge_gesture(w.points, rec.classify, GestureLimits())
+            r = r if judged is None else judged[0]
         agree += r.shape.value == w.shape
         conf = "?" if w.confidence is None else f"{w.confidence:.2f}"
         print(
