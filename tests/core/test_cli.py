@@ -191,3 +191,15 @@ def test_every_command_says_what_it_does_in_its_help() -> None:
     assert top.choices["shapes"].description == (
         "Train, evaluate, classify and record movement shapes."
     )
+
+
+@pytest.mark.parametrize("value", ["0", "-5", "1e9", "abc"])
+def test_a_value_the_command_cannot_use_exits_1_naming_the_option(
+    value: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    with pytest.raises(SystemExit) as exit_info:
+        main(["simulate", "--rate", value])
+    assert exit_info.value.code == 1
+    assert "yolo-robot simulate: error: argument --rate: must be a rate in Hz" in (
+        capsys.readouterr().err
+    )

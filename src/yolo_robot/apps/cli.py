@@ -13,8 +13,10 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import re
 import sys
 from collections.abc import Callable, Sequence
+from typing import NoReturn
 
 from yolo_robot import __version__
 from yolo_robot.errors import YoloError
@@ -41,6 +43,17 @@ class _Parser(argparse.ArgumentParser):
         if extras:
             self.error(f"unrecognized arguments: {' '.join(extras)}")
         return parsed, extras
+
+    def error(self, message: str) -> NoReturn:
+        """A value the command cannot use (``--rate 0``) exits 1, as a bad file does; a
+        mistake in how the command is written (a typo, a missing argument) exits 2."""
+        self.print_usage(sys.stderr)
+        code = 1 if _BAD_VALUE.match(message) else 2
+        self.exit(code, f"{self.prog}: error: {message}\n")
+
+
+#: argparse's words for an option whose value was refused (by a ``type`` or ``choices``).
+_BAD_VALUE = re.compile(r"argument [^:]+: (must be|invalid )")
 
 
 def build_parser() -> argparse.ArgumentParser:
