@@ -11,8 +11,13 @@ import math
 from collections.abc import Callable
 
 from yolo_robot.behaviors.base import STILL, Output, SimpleBehavior, StartContext
-from yolo_robot.behaviors.schema import BehaviorKind, Param, register_behavior_kind
-from yolo_robot.checks import integer, name_key, number, one_of
+from yolo_robot.behaviors.schema import (
+    REPEAT_PARAMS,
+    BehaviorKind,
+    Param,
+    register_behavior_kind,
+)
+from yolo_robot.checks import name_key, one_of
 from yolo_robot.color import BLACK, Brightness, Color, LightState, parse_brightness
 from yolo_robot.errors import BehaviorError
 
@@ -185,22 +190,7 @@ BLINK = register_behavior_kind(
                 range="none, low, medium, high, or 0–255",
                 to_file=brightness_for_file,
             ),
-            Param(
-                "repetitions",
-                integer(0, 1_000_000),
-                1,
-                doc="how many times (0 = repeat until interrupted)",
-                type="whole number",
-                range="0–1000000",
-            ),
-            Param(
-                "seconds",
-                number(0, 86400, low_open=True),
-                1.0,
-                doc="the length of one repetition",
-                type="number",
-                range="> 0 and ≤ 86400",
-            ),
+            *REPEAT_PARAMS,
             Param(
                 "end_color",
                 Color.parse,

@@ -12,8 +12,13 @@ import math
 from collections.abc import Callable, Sequence
 
 from yolo_robot.behaviors.base import STILL, Motion, Output, SimpleBehavior, StartContext
-from yolo_robot.behaviors.schema import BehaviorKind, Param, register_behavior_kind
-from yolo_robot.checks import integer, name_key, number, one_of
+from yolo_robot.behaviors.schema import (
+    REPEAT_PARAMS,
+    BehaviorKind,
+    Param,
+    register_behavior_kind,
+)
+from yolo_robot.checks import name_key, number, one_of
 from yolo_robot.errors import BehaviorError
 from yolo_robot.kinematics import clip_speed
 from yolo_robot.vocab import Direction
@@ -165,22 +170,7 @@ MOVE = register_behavior_kind(
                 to_file=_value,
                 to_log=_value,
             ),
-            Param(
-                "repetitions",
-                integer(0, 1_000_000),
-                1,
-                doc="how many times (0 = repeat until interrupted)",
-                type="whole number",
-                range="0–1000000",
-            ),
-            Param(
-                "seconds",
-                number(0, 86400, low_open=True),
-                1.0,
-                doc="the length of one repetition",
-                type="number",
-                range="> 0 and ≤ 86400",
-            ),
+            *REPEAT_PARAMS,
         ),
         doc="A movement.",
         order=1,

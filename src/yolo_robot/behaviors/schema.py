@@ -15,7 +15,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
-from yolo_robot.checks import Problems, show, text
+from yolo_robot.checks import Problems, integer, number, show, text
 from yolo_robot.errors import BehaviorError
 
 if TYPE_CHECKING:
@@ -181,6 +181,27 @@ class BehaviorKind:
             rows.append(f"`{p.name}` | {p.type} | {default} | {p.range} | {p.doc}")
         rows.append("`name` | text | derived | up to 200 characters | shown in logs and the panel")
         return "\n".join(f"| {r} |" for r in rows)
+
+
+#: The two fields every simple behaviour has (spec §3): declared once for every kind.
+REPEAT_PARAMS: tuple[Param, Param] = (
+    Param(
+        "repetitions",
+        integer(0, 1_000_000),
+        1,
+        doc="how many times (0 = repeat until interrupted)",
+        type="whole number",
+        range="0–1000000",
+    ),
+    Param(
+        "seconds",
+        number(0, 86400, low_open=True),
+        1.0,
+        doc="the length of one repetition",
+        type="number",
+        range="> 0 and ≤ 86400",
+    ),
+)
 
 
 def _shown_default(p: Param) -> str:
