@@ -14,14 +14,14 @@ from typing import Any
 
 from starlette.applications import Starlette
 from starlette.requests import Request
-from starlette.responses import FileResponse, HTMLResponse, JSONResponse, Response
+from starlette.responses import FileResponse, JSONResponse, Response
 from starlette.routing import Mount, Route
 from starlette.staticfiles import StaticFiles
 from starlette.types import ASGIApp
 
 from yolo_robot.hub.collector import Collector, CommandRecord
 from yolo_robot.hub.topics import HubError, check_name
-from yolo_robot.web.app import LOOPBACK_HOSTS, TOKEN_COOKIE, Guard
+from yolo_robot.web.app import LOOPBACK_HOSTS, Guard, page_response
 
 __all__ = ["create_hub_app"]
 
@@ -36,15 +36,6 @@ def _command_json(record: CommandRecord) -> dict[str, Any]:
             for name, r in record.results.items()
         },
         "missing": [t for t in record.targets if t not in record.results],
-    }
-
-
-def _security_headers() -> dict[str, str]:
-    return {
-        "Content-Security-Policy": "default-src 'self'; connect-src 'self'; img-src 'self' data:;"
-        " style-src 'self'; script-src 'self'; frame-ancestors 'none'",
-        "X-Content-Type-Options": "nosniff",
-        "Referrer-Policy": "no-referrer",
     }
 
 
@@ -71,10 +62,7 @@ def create_hub_app(
         return JSONResponse(_command_json(record))
 
     async def index(request: Request) -> Response:
-        response = HTMLResponse(page, headers=_security_headers())
-        if token is not None:
-            response.set_cookie(TOKEN_COOKIE, token, httponly=True, samesite="strict")
-        return response
+        return page_response(page, token)
 
     async def robots(request: Request) -> Response:
         return JSONResponse(collector.robots_list())

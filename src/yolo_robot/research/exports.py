@@ -41,11 +41,8 @@ SETUP_COLUMNS: tuple[str, ...] = (
     "character_sha256",
     "seed",
 )
-CSV_COLUMNS: tuple[str, ...] = (
-    *SETUP_COLUMNS,
-    "tier",
-    "onset",
-    "duration",
+#: What every exported row says of its event, in the CSV and in BIDS alike.
+_EVENT_COLUMNS: tuple[str, ...] = (
     "value",
     "role",
     "technique",
@@ -56,21 +53,9 @@ CSV_COLUMNS: tuple[str, ...] = (
     "shape_window",
     "answered_with",
 )
+CSV_COLUMNS: tuple[str, ...] = (*SETUP_COLUMNS, "tier", "onset", "duration", *_EVENT_COLUMNS)
 #: Columns of a BIDS events file (onset and duration first, as BIDS requires).
-BIDS_COLUMNS: tuple[str, ...] = (
-    "onset",
-    "duration",
-    "trial_type",
-    "value",
-    "role",
-    "technique",
-    "phase",
-    "latency",
-    "shape",
-    "shape_confidence",
-    "shape_window",
-    "answered_with",
-)
+BIDS_COLUMNS: tuple[str, ...] = ("onset", "duration", "trial_type", *_EVENT_COLUMNS)
 BIDS_VERSION = "1.9.0"
 BIDS_TASK = "yolostory"
 

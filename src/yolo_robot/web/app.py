@@ -144,10 +144,7 @@ def create_app(
     page = _index_html().replace("{{title}}", title)
 
     async def index(request: Request) -> Response:
-        response = HTMLResponse(page, headers=_security_headers())
-        if token is not None:
-            response.set_cookie(TOKEN_COOKIE, token, httponly=True, samesite="strict")
-        return response
+        return page_response(page, token)
 
     async def state(request: Request) -> Response:
         return JSONResponse(controller.snapshot())
@@ -256,6 +253,15 @@ def _security_headers() -> dict[str, str]:
         "X-Content-Type-Options": "nosniff",
         "Referrer-Policy": "no-referrer",
     }
+
+
+def page_response(page: str, token: str | None) -> HTMLResponse:
+    """A page with the panel's security headers, and the token as a cookie for the page's
+    later requests: one place for the single-robot panel and the classroom hub."""
+    response = HTMLResponse(page, headers=_security_headers())
+    if token is not None:
+        response.set_cookie(TOKEN_COOKIE, token, httponly=True, samesite="strict")
+    return response
 
 
 async def _stream(
