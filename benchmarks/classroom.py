@@ -3,14 +3,16 @@
     python benchmarks/classroom.py [--robots 30] [--stops 20] [--keep DIR]
 
 Everything runs on loopback, each robot its own process with its own login
-(``yolo-robot run --body sim --hub-credentials ...``), the hub its own process
+(``yolo-robot run --body sim --hub-credentials ...``, started as ``fleet simulate`` starts
+them: ``nice`` 10, one BLAS thread), the hub its own process
 (``yolo-robot hub --broker ...``) and Mosquitto started here with the hub's generated config.
 It prints:
 
 1. how long until all N robots are ``online`` in ``GET /api/robots``;
 2. Mosquitto's CPU (and the hub's, and the robots' together) over 10 s of normal play;
 3. STOP ALL: per-robot latency from the hub's publish to each robot's ``cmd/result``, over
-   ``--stops`` rounds (p50, p95, p99, max);
+   ``--stops`` rounds (p50, p95, p99, max), while every robot plays (30 sessions end at
+   once) and again when they are stopped;
 4. presence: a robot frozen with SIGSTOP → ``lost`` after how long, SIGCONT → ``online``;
    another killed with SIGKILL → ``lost`` after how long;
 5. disasters: the hub SIGKILLed for 10 s and started again, Mosquitto restarted (SIGTERM,
@@ -39,7 +41,7 @@ import urllib.request
 from pathlib import Path
 from typing import Any
 
-from yolo_robot.apps.hub_cli import robot_command
+from yolo_robot.apps.hub_cli import fleet_process, robot_command
 from yolo_robot.hub.broker import Broker, BrokerSettings, add_robot, hub_login
 
 
@@ -179,9 +181,7 @@ class Bench:
         cmd = robot_command(login, self.root / "robots" / name)
         if url is not None:
             cmd += ["--hub", url]
-        self.robots[name] = subprocess.Popen(
-            cmd, env=self.env(), stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL
-        )
+        self.robots[name] = fleet_process(cmd, self.env())
 
     def close(self) -> None:
         for p in self.robots.values():
@@ -269,21 +269,29 @@ class Bench:
             f"{100 * (r1 - r0) / wall:.0f} % ({100 * (r1 - r0) / wall / len(names):.1f} % each)"
         )
 
-        latencies: list[float] = []
+        # Each round: STOP ALL while every robot plays (the stop that matters: 30 sessions
+        # end at once and send their last lines), then again on the stopped robots, then
+        # every robot starts a new session.
+        playing: list[float] = []
+        idle: list[float] = []
         missing = 0
         for _ in range(a.stops):
-            res = self.post("/api/stop-all?wait=5")
-            missing += len(res["missing"])
-            latencies += [r["latency_ms"] for r in res["results"].values()]
-            time.sleep(0.1)
-        print(
-            f"3. STOP ALL x{a.stops}: {len(latencies)} results, {missing} missing; latency "
-            f"p50 {pct(latencies, 0.5):.2f} ms, p95 {pct(latencies, 0.95):.2f} ms, "
-            f"p99 {pct(latencies, 0.99):.2f} ms, max {max(latencies):.2f} ms"
-        )
-        for name in names:  # play again: the rest is measured with sessions running
-            self.post(f"/api/robots/{name}/start")
-        time.sleep(3)
+            for into in (playing, idle):
+                res = self.post("/api/stop-all?wait=5")
+                missing += len(res["missing"])
+                into += [r["latency_ms"] for r in res["results"].values()]
+                time.sleep(0.3)
+            for name in names:
+                self.post(f"/api/robots/{name}/start")
+            time.sleep(1.5)
+        for label, lat in (("while playing", playing), ("when stopped", idle)):
+            print(
+                f"3. STOP ALL {label} x{a.stops}: {len(lat)} results; latency "
+                f"p50 {pct(lat, 0.5):.2f} ms, p95 {pct(lat, 0.95):.2f} ms, "
+                f"p99 {pct(lat, 0.99):.2f} ms, max {max(lat):.2f} ms"
+            )
+        print(f"   {missing} results missing")
+        time.sleep(1.5)
 
         frozen, killed = names[0], names[1]
         p = self.robots[frozen]

@@ -129,8 +129,9 @@ def test_no_line_lost_across_a_hub_crash_and_a_broker_restart(hub: HubEnv) -> No
     robot = hub.robot("r1", speed=10.0)
     assert wait_for(lambda: len(robot.controller.log_records()) > 5)
     # The hub dies without a word (its session and last will stay with the broker).
-    collector._client._sock_close()
-    collector._client.loop_stop()
+    for client in (collector._client, collector._cmd_client):
+        client._sock_close()
+        client.loop_stop()
     collector.store.close()
     n = len(robot.controller.log_records())
     assert wait_for(lambda: len(robot.controller.log_records()) > n + 10, 20)
@@ -182,6 +183,34 @@ def test_stop_all_reaches_every_robot_and_locks_hold_other_commands(hub: HubEnv)
     change = b.send("character", robot="r2", character="aloof")
     assert b.wait_results(change) and change.results["r2"]["ok"]
     assert wait_for(lambda: robots[1].controller.character.name.lower() == "aloof")
+
+
+def test_stop_answers_do_not_wait_behind_the_log_connection(
+    hub: HubEnv, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Commands and their answers have a connection of their own: with the log
+    connection's thread held in a write (a slow SD card), a STOP ALL still gets its
+    answer, and the robot stops."""
+    collector = hub.collector()
+    robot = hub.robot("r1")
+    assert wait_for(lambda: [r["status"] for r in collector.robots_list()] == ["online"])
+    held, release = threading.Event(), threading.Event()
+    write = collector.store.add
+
+    def slow_write(*args: Any) -> bool:
+        held.set()
+        release.wait(20)
+        return write(*args)
+
+    monkeypatch.setattr(collector.store, "add", slow_write)
+    try:
+        assert held.wait(10), "the robot sent no log line"
+        stop = collector.stop_all()
+        assert collector.wait_results(stop, 5), "the answer waited behind the log lines"
+        assert stop.results["r1"]["ok"]
+        assert robot.controller.wait_ended(5)
+    finally:
+        release.set()
 
 
 def test_commands_carry_an_mqtt5_message_expiry(hub: HubEnv) -> None:

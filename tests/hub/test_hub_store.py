@@ -119,3 +119,35 @@ def test_an_ended_or_gone_session_is_neither_held_nor_running(tmp_path: Path) ->
     )
     c._on_message(None, None, Msg("yolo/v1/r1/connection", b'{"status":"offline"}'))
     assert (view()["status"], view()["session_status"]) == ("offline", "unknown")
+
+
+def test_a_robot_writes_its_stop_answer_before_it_stops_the_session(tmp_path: Path) -> None:
+    """The answer to STOP is on the socket before the session thread is woken (which
+    would otherwise take the interpreter to end the session while the answer waits)."""
+    from yolo_robot.hub.robot import RobotAgent
+
+    calls: list[str] = []
+
+    class Client:
+        def publish(self, topic: str, payload: bytes, qos: int, retain: bool) -> None:
+            calls.append(f"publish {topic} {json.loads(payload)}")
+
+        def loop_write(self) -> None:
+            calls.append("write")
+
+    class Controller:
+        def __init__(self) -> None:
+            self.event_listeners: list[object] = []
+            self.wakers: list[object] = []
+
+        def stop(self, reason: str) -> None:
+            calls.append(f"stop {reason}")
+
+    agent = RobotAgent(Controller(), HubLogin("mqtt://127.0.0.1:1", "r1", "x"))  # type: ignore[arg-type]
+    agent._client = Client()  # type: ignore[assignment]
+    agent._on_message(None, None, Msg("yolo/v1/all/cmd", b'{"cmd":"stop","cmd_id":"c1"}'))
+    assert calls == [
+        "publish yolo/v1/r1/cmd/result {'cmd_id': 'c1', 'ok': True}",
+        "write",
+        "stop hub_stop",
+    ]

@@ -8,6 +8,11 @@ line that arrives early waits for the ones before it. What it has written contig
 what it acknowledges on ``<robot>/log/ack`` (retained); the robots re-send everything
 above that, so neither a hub crash, nor a broker restart, nor a cut link loses a line.
 
+Commands travel on a second connection of their own (``<panel>-cmd``), with their own
+thread and lock: a STOP ALL and the robots' ``cmd/result`` never queue behind the burst
+of log lines that 30 sessions ending at once send to the log connection (measured with 30
+playing robots: results waited 25-40 ms behind those lines on a shared connection).
+
 Presence comes from the age of a robot's ``state`` (published 4 times a second), not
 only from its last will, because the broker notices a robot that lost power only after
 its keepalive (seconds later).
@@ -236,8 +241,11 @@ class Collector:
         self._dirty_acks: set[str] = set()
         self._acks: dict[str, dict[str, int]] = {}
         self._connected = threading.Event()
+        self._cmd_connected = threading.Event()
         self._closing = threading.Event()
         self._result_waiters: list[Callable[[], None]] = []
+        #: Guards ``commands`` and their results; never held while a log line is written.
+        self._cmd_lock = threading.Lock()
         self._client: mqtt.Client = hubmqtt.new_client(
             f"yolo-hub-{self.panel_id}",
             login,
@@ -246,6 +254,10 @@ class Collector:
         self._client.on_connect = self._on_connect
         self._client.on_disconnect = self._on_disconnect
         self._client.on_message = self._on_message
+        # No will: the panel's presence is the log connection's (robots release its lock).
+        self._cmd_client: mqtt.Client = hubmqtt.new_client(f"yolo-hub-{self.panel_id}-cmd", login)
+        self._cmd_client.on_connect = self._on_cmd_connect
+        self._cmd_client.on_message = self._on_cmd_message
         self._ticker = threading.Thread(target=self._tick, name="yolo-hub-acks", daemon=True)
 
     # -- life -------------------------------------------------------------------------------
@@ -254,10 +266,16 @@ class Collector:
         hubmqtt.connect(
             self._client, self.login, keepalive=5, clean_start=False, expiry_seconds=7 * 86400
         )
+        # Commands expire in seconds: nothing to keep for them across a restart.
+        hubmqtt.connect(self._cmd_client, self.login, keepalive=5, clean_start=True)
         self._ticker.start()
 
     def wait_connected(self, timeout: float = 10.0) -> bool:
-        return self._connected.wait(timeout)
+        """Both connections up (the command one subscribed to the answers)."""
+        deadline = time.monotonic() + timeout
+        return self._connected.wait(timeout) and self._cmd_connected.wait(
+            max(0.0, deadline - time.monotonic())
+        )
 
     def close(self) -> None:
         """Say ``offline`` (robots release this panel's lock) and leave; keep the session."""
@@ -272,9 +290,11 @@ class Collector:
                 )
                 msg.wait_for_publish(2.0)
             self._client.disconnect()
+            self._cmd_client.disconnect()
         except Exception:
             log.debug("hub: error while leaving the broker", exc_info=True)
         self._client.loop_stop()
+        self._cmd_client.loop_stop()
         self.store.close()
 
     # -- paho's thread --------------------------------------------------------------------------
@@ -288,7 +308,6 @@ class Collector:
                 (f"{PREFIX}/+/info", 1),
                 (f"{PREFIX}/+/state", 0),
                 (f"{PREFIX}/+/log", 1),
-                (f"{PREFIX}/+/cmd/result", 1),
             ]
         )
         client.publish(
@@ -314,6 +333,10 @@ class Collector:
         if not isinstance(data, dict):
             return
         now = self.monotonic()
+        if leaf == "log":
+            # The store has its own lock: a slow disk never holds up the robots' views
+            # (nor a STOP ALL, which reads them to know whom it waits for).
+            self._on_log(robot, data)
         with self._lock:
             view = self.robots.get(robot)
             if view is None:
@@ -329,10 +352,7 @@ class Collector:
                 if not msg.retain:
                     view.seen_at = now
             elif leaf == "log":
-                self._on_log(robot, data)
                 view.seen_at = now
-            elif leaf == "cmd/result":
-                self._on_result(robot, data, now)
             self._status(view, now)
 
     def _on_log(self, robot: str, data: dict[str, Any]) -> None:
@@ -344,22 +364,43 @@ class Collector:
         except ValueError:
             return
         self.store.add(robot, sid, record)
-        acks = self._acks.setdefault(robot, {})
-        acks[sid] = self.store.acked(robot, sid)
-        if len(acks) > ACK_SESSIONS:
-            del acks[next(iter(acks))]
-        self._dirty_acks.add(robot)
+        acked = self.store.acked(robot, sid)
+        with self._lock:
+            acks = self._acks.setdefault(robot, {})
+            acks[sid] = acked
+            if len(acks) > ACK_SESSIONS:
+                del acks[next(iter(acks))]
+            self._dirty_acks.add(robot)
+
+    # -- the command connection's thread ----------------------------------------------------
+    def _on_cmd_connect(self, client: Any, userdata: Any, flags: Any, rc: Any, props: Any) -> None:
+        if rc.is_failure:
+            log.warning("the broker refused the hub's command connection: %s", rc)
+            return
+        client.subscribe([(f"{PREFIX}/+/cmd/result", 1)])
+        self._cmd_connected.set()
+
+    def _on_cmd_message(self, client: Any, userdata: Any, msg: Any) -> None:
+        now = self.monotonic()
+        parts = msg.topic.split("/")
+        if len(parts) != 5 or parts[3:] != ["cmd", "result"]:
+            return
+        data = hubmqtt.loads(msg.payload)
+        if isinstance(data, dict):
+            self._on_result(parts[2], data, now)
 
     def _on_result(self, robot: str, data: dict[str, Any], now: float) -> None:
-        record = self.commands.get(str(data.get("cmd_id")))
-        if record is None or robot in record.results:
-            return
-        record.results[robot] = {
-            "ok": bool(data.get("ok")),
-            "error": data.get("error"),
-            "latency_s": now - record.sent_at,
-        }
-        for waiter in list(self._result_waiters):
+        with self._cmd_lock:
+            record = self.commands.get(str(data.get("cmd_id")))
+            if record is None or robot in record.results:
+                return
+            record.results[robot] = {
+                "ok": bool(data.get("ok")),
+                "error": data.get("error"),
+                "latency_s": now - record.sent_at,
+            }
+            waiters = list(self._result_waiters)
+        for waiter in waiters:
             waiter()
 
     def _tick(self) -> None:
@@ -469,13 +510,13 @@ class Collector:
                 )
         cmd_id = uuid.uuid4().hex[:12]
         record = CommandRecord(cmd_id, cmd, self.monotonic(), targets)
-        with self._lock:
+        with self._cmd_lock:
             self.commands[cmd_id] = record
             if len(self.commands) > 1000:
                 del self.commands[next(iter(self.commands))]
         body = {"cmd_id": cmd_id, "cmd": cmd, "panel": self.panel_id, **args}
         record.sent_at = self.monotonic()
-        self._client.publish(topic, hubmqtt.dumps(body), 1, False, hubmqtt.expiry(expiry))
+        self._cmd_client.publish(topic, hubmqtt.dumps(body), 1, False, hubmqtt.expiry(expiry))
         return record
 
     def stop_all(self) -> CommandRecord:

@@ -283,9 +283,12 @@ class RobotAgent:
         if not isinstance(cmd_id, str) or not isinstance(cmd, str):
             return
         if cmd == "stop":
-            # From any panel, at once (the session stops its wheels at its next tick).
+            # From any panel, at once. The answer is written to the socket first (a few
+            # dozen bytes, well under a millisecond), then the session is stopped: the
+            # other way round, the session thread woke, took the GIL to end the session
+            # and the answer waited for it (milliseconds each, over 30 robots at once).
+            self._result(cmd_id, True, now=True)
             self.controller.stop("hub_stop")
-            self._result(cmd_id, True)
             return
         if cmd not in COMMANDS:
             self._result(cmd_id, False, f"unknown command {cmd!r}")
@@ -321,12 +324,17 @@ class RobotAgent:
         self._client.publish(self.topic("info"), hubmqtt.dumps(self._info()), 1, True)
         self._result(cmd_id, True)
 
-    def _result(self, cmd_id: str, ok: bool, error: str = "") -> None:
+    def _result(self, cmd_id: str, ok: bool, error: str = "", *, now: bool = False) -> None:
+        """Answer a command; ``now`` (only from paho's own thread, in a callback) writes
+        it to the socket at once instead of at the network loop's next turn."""
         self.commands_done += 1
         body: dict[str, Any] = {"cmd_id": cmd_id, "ok": ok}
         if error:
             body["error"] = error
         self._client.publish(self.topic("cmd/result"), hubmqtt.dumps(body), 1, False)
+        if now:
+            # Safe here: this is the loop's own thread, the one that would write it next.
+            self._client.loop_write()
 
     # -- the agent's thread: sending -------------------------------------------------------------
     def _info(self) -> dict[str, Any]:
