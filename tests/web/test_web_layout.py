@@ -424,3 +424,17 @@ def test_the_real_robots_panel_on_a_phone(browser: Any) -> None:
     finally:
         context.close()
         server.close()
+
+
+def test_every_stop_signal_has_plain_words_in_the_panel() -> None:
+    """A session stopped by any signal the engine catches reads "Stopped ...", not "Ended"."""
+    import re
+    from importlib import resources
+
+    from yolo_robot.session import ASKED_TO_STOP, STOP_SIGNALS
+
+    words = (resources.files("yolo_robot.web") / "static" / "words.js").read_text("utf-8")
+    block = words[words.index("const ENDED = {") : words.index("};", words.index("const ENDED"))]
+    ended = dict(re.findall(r'(\w+): "([^"]*)"', block))
+    reasons = {s.name.lower() for s in STOP_SIGNALS} | ASKED_TO_STOP
+    assert {r: ended.get(r, "")[:7] for r in reasons} == dict.fromkeys(reasons, "Stopped")

@@ -18,6 +18,7 @@ window.yoloWords = (() => {
   const ENDED = {
     panel_stop: "Stopped", hub_stop: "Stopped from the classroom panel", story_end: "Story finished", restart: "Restarted", shutdown: "Server stopped",
     time_limit: "Time limit reached", interrupted: "Stopped", sigint: "Stopped", sigterm: "Stopped",
+    sighup: "Stopped (its terminal closed)", sigquit: "Stopped",
     replay_end: "Replay finished", replay_stopped: "Replay stopped",
   };
   const ROLE = {
