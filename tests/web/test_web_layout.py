@@ -238,6 +238,9 @@ def test_the_panel_works_at_this_size_with_this_hand(person: Hand, sim: SimProce
     assert page.evaluate("yolo.trail.some(p => p[3] === 1)"), "no point of the trail by hand"
     assert page.text_content("#behavior-name") == "Being held: it glows while you hold it"
 
+    # The puppeteer's "instant" blink is black for the last 10 % of each second (spec
+    # §3): take the picture in the white part, as a person looking at it would see it.
+    page.wait_for_function("document.documentElement.dataset.light === '#ffffff'")
     IMG.mkdir(parents=True, exist_ok=True)
     page.screenshot(path=str(IMG / f"web-{setup.name}.png"))
     person.let_go()
