@@ -151,3 +151,18 @@ def test_a_robot_writes_its_stop_answer_before_it_stops_the_session(tmp_path: Pa
         "write",
         "stop hub_stop",
     ]
+
+
+def test_the_collector_takes_batched_records_and_the_single_record_of_older_robots(
+    tmp_path: Path,
+) -> None:
+    c = Collector(tmp_path, HubLogin("mqtt://127.0.0.1:1", "hub", "x"))
+    batch = {"session_id": "s1", "records": [rec(0), rec(1), rec(2)]}
+    c._on_message(None, None, Msg("yolo/v1/r1/log", json.dumps(batch).encode()))
+    old = {"session_id": "s1", "record": rec(3)}  # yolo-robot 0.5.0: one record a message
+    c._on_message(None, None, Msg("yolo/v1/r1/log", json.dumps(old).encode()))
+    c._on_message(None, None, Msg("yolo/v1/r1/log", b'{"session_id":"s1","records":[1,"x"]}'))
+    c.store.close()
+    lines = (tmp_path / "logs" / "r1" / "s1.jsonl").read_text(encoding="utf-8").splitlines()
+    assert [json.loads(line)["seq"] for line in lines] == [0, 1, 2, 3]
+    assert c._acks == {"r1": {"s1": 3}}

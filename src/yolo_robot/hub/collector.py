@@ -356,14 +356,18 @@ class Collector:
             self._status(view, now)
 
     def _on_log(self, robot: str, data: dict[str, Any]) -> None:
-        sid, record = data.get("session_id"), data.get("record")
-        if not isinstance(sid, str) or not isinstance(record, dict):
+        """``{"session_id", "records": [...]}``, or one ``"record"`` (robots of 0.5.0)."""
+        sid = data.get("session_id")
+        records = data.get("records", [data.get("record")])
+        if not isinstance(sid, str) or not isinstance(records, list):
             return
         try:
             check_name(sid, "session id")
         except ValueError:
             return
-        self.store.add(robot, sid, record)
+        for record in records:
+            if isinstance(record, dict):
+                self.store.add(robot, sid, record)
         acked = self.store.acked(robot, sid)
         with self._lock:
             acks = self._acks.setdefault(robot, {})

@@ -41,6 +41,11 @@ log = logging.getLogger("yolo_robot.hub")
 COMMANDS = ("stop", "start", "character", "lock", "unlock", "ping")
 #: How many sessions' journals are kept once fully acknowledged (older ones are on disk).
 KEEP_ACKED = 3
+#: Records per ``log`` message, and about how many bytes of them: one message for the
+#: lines a tick or a session's end writes together, instead of one each (each message
+#: costs both ends a round of parsing and an acknowledgement).
+LOG_BATCH = 50
+LOG_BATCH_BYTES = 32_000
 
 
 @dataclass
@@ -414,10 +419,22 @@ class RobotAgent:
                 continue
             if not outstanding:
                 j.progress_at = now  # the clock of the stall check starts now
+            batch: list[bytes] = []
+            size = 0
             for seq in range(j.sent + 1, last + 1):
-                payload = {"session_id": j.session_id, "record": j.records[seq]}
-                self._client.publish(self.topic("log"), hubmqtt.dumps(payload), 1, False)
+                line = hubmqtt.dumps(j.records[seq])
+                batch.append(line)
+                size += len(line)
+                if len(batch) >= LOG_BATCH or size >= LOG_BATCH_BYTES or seq == last:
+                    self._client.publish(self.topic("log"), self._batch(j, batch), 1, False)
+                    batch, size = [], 0
             j.sent = last
+
+    @staticmethod
+    def _batch(journal: Journal, lines: list[bytes]) -> bytes:
+        """``{"session_id": ..., "records": [...]}`` from records already in JSON."""
+        head = hubmqtt.dumps({"session_id": journal.session_id})[:-1]
+        return head + b',"records":[' + b",".join(lines) + b"]}"
 
 
 def name_color(name: str) -> str:
