@@ -58,9 +58,7 @@ def _file_error(toml: str) -> str:
         ),
         (
             lambda: Move("circle", speed=10**400),
-            'name = "x"\n[general.hello]\nmove = { shape = "circle", speed = '
-            + "9" * 400
-            + " }\n",
+            'name = "x"\n[general.hello]\nmove = { shape = "circle", speed = ' + "9" * 400 + " }\n",
             "general.hello.move.speed",
             "speed: must be a number from 0 to 1000, got a 40",
         ),

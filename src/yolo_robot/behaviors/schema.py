@@ -240,4 +240,3 @@ def kind_of(behavior: Behavior) -> BehaviorKind | None:
         if isinstance(behavior, kind.cls):
             return kind
     return None
-

@@ -61,9 +61,7 @@ def bids_label(kind: str, value: str) -> str:
         shown = show(value)
         suggestion = re.sub(r"[^A-Za-z0-9]", "", value) if isinstance(value, str) else ""
         hint = f" (e.g. {suggestion!r}, if no other participant has it)" if suggestion else ""
-        raise StudyError(
-            f"{kind} {shown} is not a BIDS label: use letters and digits only{hint}"
-        )
+        raise StudyError(f"{kind} {shown} is not a BIDS label: use letters and digits only{hint}")
     return value
 
 
