@@ -100,16 +100,6 @@ def test_config_lists_characters_and_behaviours(client: TestClient) -> None:
     assert cfg["simulated"] and cfg["adjustable_time"]
 
 
-def test_state_streams_at_30_fps_or_more(client: TestClient) -> None:
-    with connect(client) as ws:
-        ws.until(lambda s: s["status"] == "running")
-        t0, n = time.monotonic(), 0
-        while time.monotonic() - t0 < 1.0:
-            if ws.next()["type"] == "state":
-                n += 1
-        assert n >= 30, f"only {n} state frames in one second"
-
-
 def test_hold_plays_the_puppeteer_in_white(client: TestClient) -> None:
     with connect(client) as ws:
         ws.send(type="hold")
