@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -121,19 +122,14 @@ def test_an_ended_or_gone_session_is_neither_held_nor_running(tmp_path: Path) ->
     assert (view()["status"], view()["session_status"]) == ("offline", "unknown")
 
 
-def test_a_robot_writes_its_stop_answer_before_it_stops_the_session(tmp_path: Path) -> None:
-    """The answer to STOP is on the socket before the session thread is woken (which
-    would otherwise take the interpreter to end the session while the answer waits)."""
+def _fake_agent(calls: list[str], *, fail_publish: bool = False) -> Any:
     from yolo_robot.hub.robot import RobotAgent
-
-    calls: list[str] = []
 
     class Client:
         def publish(self, topic: str, payload: bytes, qos: int, retain: bool) -> None:
+            if fail_publish:
+                raise OSError("the network is gone")
             calls.append(f"publish {topic} {json.loads(payload)}")
-
-        def loop_write(self) -> None:
-            calls.append("write")
 
     class Controller:
         def __init__(self) -> None:
@@ -145,11 +141,50 @@ def test_a_robot_writes_its_stop_answer_before_it_stops_the_session(tmp_path: Pa
 
     agent = RobotAgent(Controller(), HubLogin("mqtt://127.0.0.1:1", "r1", "x"))  # type: ignore[arg-type]
     agent._client = Client()  # type: ignore[assignment]
+    return agent
+
+
+def test_a_robot_queues_its_stop_answer_before_it_stops_the_session() -> None:
+    """The answer to STOP is queued before the session thread is woken (which would
+    otherwise take the interpreter to end the session while the answer waits)."""
+    calls: list[str] = []
+    agent = _fake_agent(calls)
     agent._on_message(None, None, Msg("yolo/v1/all/cmd", b'{"cmd":"stop","cmd_id":"c1"}'))
-    assert calls == [
-        "publish yolo/v1/r1/cmd/result {'cmd_id': 'c1', 'ok': True}",
-        "write",
-        "stop hub_stop",
+    assert calls == ["publish yolo/v1/r1/cmd/result {'cmd_id': 'c1', 'ok': True}", "stop hub_stop"]
+
+
+def test_a_robot_stops_even_when_its_answer_cannot_be_sent() -> None:
+    calls: list[str] = []
+    agent = _fake_agent(calls, fail_publish=True)
+    with pytest.raises(OSError):
+        agent._on_message(None, None, Msg("yolo/v1/all/cmd", b'{"cmd":"stop","cmd_id":"c1"}'))
+    assert calls == ["stop hub_stop"]
+
+
+def test_a_robot_batches_its_log_lines_only_for_hubs_that_take_batches() -> None:
+    """A hub of 0.5.0 reads one ``record`` per message; a newer one says ``log_batches``."""
+    calls: list[str] = []
+    agent = _fake_agent(calls)
+    agent._on_record({"seq": 0, "type": "session_start", "session_id": "s1", "t": 0})
+    agent._on_record({"seq": 1, "type": "touch", "t": 1})
+    agent._connected = True
+    old = b'{"status":"online"}'
+    agent._on_message(None, None, Msg("yolo/v1/panels/hub/connection", old))
+    agent._send()
+    assert [c.split(" ", 2)[2] for c in calls] == [
+        "{'session_id': 's1', 'record': {'seq': 0, 'type': 'session_start', "
+        "'session_id': 's1', 't': 0}}",
+        "{'session_id': 's1', 'record': {'seq': 1, 'type': 'touch', 't': 1}}",
+    ]
+    calls.clear()
+    new = b'{"status":"online","log_batches":true}'
+    agent._on_message(None, None, Msg("yolo/v1/panels/hub/connection", new))
+    agent._on_record({"seq": 2, "type": "touch", "t": 2})
+    agent._on_record({"seq": 3, "type": "touch", "t": 3})
+    agent._send()
+    assert [c.split(" ", 2)[2] for c in calls] == [
+        "{'session_id': 's1', 'records': [{'seq': 2, 'type': 'touch', 't': 2}, "
+        "{'seq': 3, 'type': 'touch', 't': 3}]}"
     ]
 
 
@@ -166,3 +201,21 @@ def test_the_collector_takes_batched_records_and_the_single_record_of_older_robo
     lines = (tmp_path / "logs" / "r1" / "s1.jsonl").read_text(encoding="utf-8").splitlines()
     assert [json.loads(line)["seq"] for line in lines] == [0, 1, 2, 3]
     assert c._acks == {"r1": {"s1": 3}}
+
+
+def test_commands_are_refused_while_the_hub_has_no_broker(tmp_path: Path) -> None:
+    """Nothing is queued to fire later: the person is told, and the API says 503."""
+    from starlette.testclient import TestClient
+
+    from yolo_robot.hub.app import create_hub_app
+    from yolo_robot.hub.topics import HubNotConnected
+
+    c = Collector(tmp_path, HubLogin("mqtt://127.0.0.1:1", "hub", "x"))  # never connected
+    with pytest.raises(HubNotConnected, match="not connected to the broker at mqtt://127"):
+        c.stop_all()
+    assert c.commands == {}
+    with TestClient(create_hub_app(c), base_url="http://127.0.0.1:8766") as client:
+        for path in ("/api/stop-all", "/api/robots/r1/start", "/api/groups/g1/stop"):
+            r = client.post(path)
+            assert r.status_code == 503, path
+            assert "not connected to the broker" in r.json()["error"]

@@ -20,22 +20,25 @@ from starlette.staticfiles import StaticFiles
 from starlette.types import ASGIApp
 
 from yolo_robot.hub.collector import Collector, CommandRecord
-from yolo_robot.hub.topics import HubError, check_name
+from yolo_robot.hub.topics import HubError, HubNotConnected, check_name
 from yolo_robot.web.app import LOOPBACK_HOSTS, Guard, page_response
 
 __all__ = ["create_hub_app"]
 
 
 def _command_json(record: CommandRecord) -> dict[str, Any]:
+    # One copy (a single C-level step, so atomic under the GIL) while the command
+    # connection's thread may be adding answers: iterating the live dict could fail.
+    results = dict(record.results)
     return {
         "cmd_id": record.cmd_id,
         "cmd": record.cmd,
         "targets": list(record.targets),
         "results": {
             name: {**r, "latency_ms": round(r["latency_s"] * 1000, 3)}
-            for name, r in record.results.items()
+            for name, r in results.items()
         },
-        "missing": [t for t in record.targets if t not in record.results],
+        "missing": [t for t in record.targets if t not in results],
     }
 
 
@@ -67,8 +70,14 @@ def create_hub_app(
     async def robots(request: Request) -> Response:
         return JSONResponse(collector.robots_list())
 
+    def not_connected(exc: HubNotConnected) -> Response:
+        return bad(str(exc), 503)
+
     async def stop_all(request: Request) -> Response:
-        return await finish(request, collector.stop_all())
+        try:
+            return await finish(request, collector.stop_all())
+        except HubNotConnected as exc:
+            return not_connected(exc)
 
     async def robot_command(request: Request) -> Response:
         name = request.path_params["name"]
@@ -89,11 +98,16 @@ def create_hub_app(
             args["character"] = character
         if action not in ("stop", "start", "character", "lock", "unlock"):
             return bad(f"unknown action {action!r}", 404)
-        return await finish(request, collector.send(action, robot=name, **args))
+        try:
+            return await finish(request, collector.send(action, robot=name, **args))
+        except HubNotConnected as exc:
+            return not_connected(exc)
 
     async def group_stop(request: Request) -> Response:
         try:
             return await finish(request, collector.send("stop", group=request.path_params["group"]))
+        except HubNotConnected as exc:
+            return not_connected(exc)
         except HubError as exc:
             return bad(str(exc))
 

@@ -32,7 +32,14 @@ from typing import IO, TYPE_CHECKING, Any
 
 from yolo_robot.hub import mqtt as hubmqtt
 from yolo_robot.hub.broker import HubLogin
-from yolo_robot.hub.topics import ALL_CMD, PREFIX, check_name, group_cmd, panel_connection
+from yolo_robot.hub.topics import (
+    ALL_CMD,
+    PREFIX,
+    HubNotConnected,
+    check_name,
+    group_cmd,
+    panel_connection,
+)
 
 if TYPE_CHECKING:
     import paho.mqtt.client as mqtt
@@ -255,8 +262,10 @@ class Collector:
         self._client.on_disconnect = self._on_disconnect
         self._client.on_message = self._on_message
         # No will: the panel's presence is the log connection's (robots release its lock).
-        self._cmd_client: mqtt.Client = hubmqtt.new_client(f"yolo-hub-{self.panel_id}-cmd", login)
+        # "." is not allowed in panel names: no panel's client id can be this one.
+        self._cmd_client: mqtt.Client = hubmqtt.new_client(f"yolo-hub.cmd.{self.panel_id}", login)
         self._cmd_client.on_connect = self._on_cmd_connect
+        self._cmd_client.on_disconnect = self._on_cmd_disconnect
         self._cmd_client.on_message = self._on_cmd_message
         self._ticker = threading.Thread(target=self._tick, name="yolo-hub-acks", daemon=True)
 
@@ -311,7 +320,11 @@ class Collector:
             ]
         )
         client.publish(
-            panel_connection(self.panel_id), hubmqtt.dumps({"status": "online"}), 1, True
+            panel_connection(self.panel_id),
+            # log_batches: robots may send several records per log message.
+            hubmqtt.dumps({"status": "online", "log_batches": True}),
+            1,
+            True,
         )
         with self._lock:
             self._dirty_acks.update(self._acks)
@@ -383,6 +396,11 @@ class Collector:
             return
         client.subscribe([(f"{PREFIX}/+/cmd/result", 1)])
         self._cmd_connected.set()
+
+    def _on_cmd_disconnect(
+        self, client: Any, userdata: Any, flags: Any, rc: Any, props: Any
+    ) -> None:
+        self._cmd_connected.clear()
 
     def _on_cmd_message(self, client: Any, userdata: Any, msg: Any) -> None:
         now = self.monotonic()
@@ -494,7 +512,17 @@ class Collector:
         expiry: int = CMD_EXPIRY,
         **args: Any,
     ) -> CommandRecord:
-        """Send ``cmd`` to one robot, a group, or (neither) every robot."""
+        """Send ``cmd`` to one robot, a group, or (neither) every robot.
+
+        Refused (:class:`HubNotConnected`) while the command connection is down: paho
+        would queue it and send it on reconnecting with a fresh expiry, so a START pressed
+        during an outage would fire whenever the link came back.
+        """
+        if not self._cmd_connected.is_set():
+            raise HubNotConnected(
+                f"the hub is not connected to the broker at {self.login.url}: "
+                "nothing was sent (is Mosquitto running?)"
+            )
         if robot is not None:
             topic = f"{PREFIX}/{check_name(robot)}/cmd"
             targets: tuple[str, ...] = (robot,)

@@ -103,6 +103,8 @@ class RobotAgent:
         self._rewind_at: float | None = None
         #: Panels' presence as last seen (``online`` | ``lost`` | ``offline``).
         self.panels: dict[str, str] = {}
+        #: Panels whose ``connection`` says they take batched ``log`` messages.
+        self.batching_panels: set[str] = set()
         #: The panel whose commands this robot takes (None: any panel may take it).
         self.lock_holder: str | None = None
         self.commands_done = 0
@@ -259,6 +261,10 @@ class RobotAgent:
             status = str(data.get("status", ""))
             before = self.panels.get(panel)
             self.panels[panel] = status
+            if data.get("log_batches") is True:
+                self.batching_panels.add(panel)
+            else:
+                self.batching_panels.discard(panel)
             if status != "online" and self.lock_holder == panel:
                 self.lock_holder = None  # its panel died or left: anyone may take the robot
             if status == "online" and before != "online" and before is not None:
@@ -288,12 +294,13 @@ class RobotAgent:
         if not isinstance(cmd_id, str) or not isinstance(cmd, str):
             return
         if cmd == "stop":
-            # From any panel, at once. The answer is written to the socket first (a few
-            # dozen bytes, well under a millisecond), then the session is stopped: the
-            # other way round, the session thread woke, took the GIL to end the session
-            # and the answer waited for it (milliseconds each, over 30 robots at once).
-            self._result(cmd_id, True, now=True)
-            self.controller.stop("hub_stop")
+            # From any panel, at once. The answer is queued before the session thread is
+            # woken to end the session (else it waits behind that thread's end of the
+            # session); the stop runs whatever happens to the answer.
+            try:
+                self._result(cmd_id, True)
+            finally:
+                self.controller.stop("hub_stop")
             return
         if cmd not in COMMANDS:
             self._result(cmd_id, False, f"unknown command {cmd!r}")
@@ -329,17 +336,12 @@ class RobotAgent:
         self._client.publish(self.topic("info"), hubmqtt.dumps(self._info()), 1, True)
         self._result(cmd_id, True)
 
-    def _result(self, cmd_id: str, ok: bool, error: str = "", *, now: bool = False) -> None:
-        """Answer a command; ``now`` (only from paho's own thread, in a callback) writes
-        it to the socket at once instead of at the network loop's next turn."""
+    def _result(self, cmd_id: str, ok: bool, error: str = "") -> None:
         self.commands_done += 1
         body: dict[str, Any] = {"cmd_id": cmd_id, "ok": ok}
         if error:
             body["error"] = error
         self._client.publish(self.topic("cmd/result"), hubmqtt.dumps(body), 1, False)
-        if now:
-            # Safe here: this is the loop's own thread, the one that would write it next.
-            self._client.loop_write()
 
     # -- the agent's thread: sending -------------------------------------------------------------
     def _info(self) -> dict[str, Any]:
@@ -400,7 +402,10 @@ class RobotAgent:
     def _send(self) -> None:
         """Send each journal from its ``sent`` mark; rewind it when the ack stalls."""
         now = self.monotonic()
-        hub_online = any(v == "online" for v in self.panels.values())
+        online = {p for p, v in self.panels.items() if v == "online"}
+        hub_online = bool(online)
+        # Batches only when every panel listening takes them (a hub of 0.5.0 does not).
+        batched = hub_online and online <= self.batching_panels
         if self._rewind_at is not None and now < self._rewind_at:
             return  # hold: the acks of what the hub already has are on their way
         rewind_all = self._rewind_at is not None
@@ -422,6 +427,10 @@ class RobotAgent:
             batch: list[bytes] = []
             size = 0
             for seq in range(j.sent + 1, last + 1):
+                if not batched:
+                    payload = {"session_id": j.session_id, "record": j.records[seq]}
+                    self._client.publish(self.topic("log"), hubmqtt.dumps(payload), 1, False)
+                    continue
                 line = hubmqtt.dumps(j.records[seq])
                 batch.append(line)
                 size += len(line)

@@ -16,6 +16,7 @@ __all__ = [
     "PREFIX",
     "RESERVED_NAMES",
     "HubError",
+    "HubNotConnected",
     "check_name",
     "group_cmd",
     "panel_connection",
@@ -32,6 +33,10 @@ _NAME = re.compile(r"^[a-z0-9][a-z0-9_-]{0,31}$")
 
 class HubError(YoloError, ValueError):
     """A hub or robot-login problem that the person can fix (the message says how)."""
+
+
+class HubNotConnected(HubError):
+    """The hub has no connection to its broker right now: a command was not sent."""
 
 
 def check_name(name: str, what: str = "robot name") -> str:
