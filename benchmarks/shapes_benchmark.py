@@ -16,6 +16,10 @@ every method on the same folds:
     scored on the same test folds, over its seven shapes and restricted to the five shapes
     the real data knows, with the cascade and without it (always the 50/50 blend).
 
+``--recipes`` runs (e) only: the ``dev+synthetic`` recipe of ``build_default_model``, its own
+code on each training split. The other recipes with dev traces tried for issue 11 (and
+their figures) are ``benchmarks/shapes_recipes.py``, on the same folds.
+
 Prints accuracy mean ± std over the repeats and the median and 90th-percentile time of one
 classification (the cascade makes the times bimodal: the head alone, or both members).
 Needs the ``train`` extra (scikit-learn) for (c).
