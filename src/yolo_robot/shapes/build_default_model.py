@@ -3,13 +3,15 @@
     python -m yolo_robot.shapes.build_default_model [--recipe dev+synthetic|synthetic]
                                                     [--shared DIR] [--out PATH] [--seed S]
 
-The default recipe, ``dev+synthetic``, trains on the 213 real development traces
+The default recipe, ``synthetic``, trains on synthetic traces of all seven shapes only.
+``dev+synthetic`` trains on the 213 real development traces
 (``../shared/data/yolo-traces/dev.txt`` beside the repository, or ``--shared`` /
 ``$YOLO_SHARED_DIR``) plus synthetic traces of all seven shapes; the dev traces are from
 the YOLO-Software repository by P. Alves-Oliveira, S. Gomes, A. Chandak, P. Arriaga,
-G. Hoffman, A. Paiva, CC BY 4.0 (the model's metadata says so too). ``synthetic`` is the
-earlier recipe (synthetic traces only). Needs the ``train`` extra (scikit-learn). Same
-data, seed and library versions → the same model file.
+G. Hoffman, A. Paiva, CC BY 4.0 (the model's metadata says so too). It is not the default:
+cross-validated on the dev traces it scores no better than the synthetic-only model
+(docs/shapes.md, row (e) and "Trying for 80 %"). Needs the ``train`` extra
+(scikit-learn). Same data, seed and library versions → the same model file.
 """
 
 from __future__ import annotations
