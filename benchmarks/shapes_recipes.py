@@ -3,6 +3,7 @@
     .venv/bin/python benchmarks/shapes_recipes.py [--repeats 3] [--seed 0] [RECIPE ...]
     .venv/bin/python benchmarks/shapes_recipes.py --list
     .venv/bin/python benchmarks/shapes_recipes.py --build RECIPE --out model.npz
+    .venv/bin/python benchmarks/shapes_recipes.py --gestures RECIPE [--gesture-seed 8]
 
 Issue 11 asks for a default model that scores at least 80 % on real traces it was not
 trained on. The honest measure here is cross-validation on the 213 dev traces
@@ -24,7 +25,10 @@ chosen by inner CV: each recipe's settings were fixed before it was run, and all
 were compared on the same outer folds (docs/shapes.md says how many).
 
 ``--build RECIPE --out FILE`` trains the recipe on all 213 dev traces (a model for
-``benchmarks/gestures.py --model FILE``; it cannot be scored on dev.txt, which it saw).
+``benchmarks/gestures.py --model FILE``; it cannot be scored on dev.txt, which it saw);
+``--gestures RECIPE`` trains it so and plays ``gestures.py``'s hand gestures through the
+session (gesture recognition), which also works for the ``default…+…`` recipes: blends of
+the shipped model and a dev-trained one, two models that are not one file.
 Needs the ``train`` extra (scikit-learn).
 """
 
@@ -42,12 +46,18 @@ from typing import Any
 import numpy as np
 
 from yolo_robot.shapes import synth
+from yolo_robot.shapes.base import UNKNOWN, Point, Recognition
 from yolo_robot.shapes.build_default_model import ATTRIBUTION, DEFAULT_SEED, Features
 from yolo_robot.shapes.datasets import read_original
 from yolo_robot.shapes.evaluation import stratified_folds
 from yolo_robot.shapes.forest import Forest
 from yolo_robot.shapes.geometry import Array
-from yolo_robot.shapes.model import DEFAULT_ROCKET_MARGIN, ForestRecognizer
+from yolo_robot.shapes.model import (
+    DEFAULT_ROCKET_MARGIN,
+    DEFAULT_THRESHOLD,
+    ForestRecognizer,
+    load_recognizer,
+)
 from yolo_robot.shapes.rocket import Rocket, RocketHead
 from yolo_robot.shapes.training import FOREST_PARAMS
 from yolo_robot.vocab import Shape
@@ -81,6 +91,9 @@ class Recipe:
     #: False: the member is trained on the dev traces only (never answers circle / fab)
     forest_synthetic: bool = True
     head_synthetic: bool = True
+    #: the answer blends the shipped (synthetic-only) default model's probabilities with
+    #: this weight into the dev-trained model's (None: the dev-trained model alone)
+    default_weight: float | None = None
 
 
 def cf(n: int, **kw: Any) -> dict[str, Any]:
@@ -144,7 +157,43 @@ RECIPES: dict[str, Recipe] = {
     "c'-rocket0.7": Recipe("c' with the head weighing 0.7", rocket_weight=0.7),
     "c'-always-blend": Recipe("c' without the cascade", rocket_margin=None),
     "c'-dil12358": Recipe("c' with dilations 1, 2, 3, 5, 8", dilations=(1, 2, 3, 5, 8)),
+    # idea 4: the shipped synthetic-only model blended with a dev-trained one (two models)
+    "default0.5+c'": Recipe("shipped default 0.5 + c' 0.5 (c' padded to 7)", default_weight=0.5),
+    "default0.4+cf100": Recipe("shipped default 0.4 + cf100 0.6", **cf(100, default_weight=0.4)),
+    "default0.5+cf100": Recipe("shipped default 0.5 + cf100 0.5", **cf(100, default_weight=0.5)),
+    "default0.6+cf100": Recipe("shipped default 0.6 + cf100 0.4", **cf(100, default_weight=0.6)),
 }
+
+
+class Blend:
+    """The shipped default model and a dev-trained one, probabilities averaged (threshold 0.3).
+
+    Not a model file: both members run (no shared cascade), so it is about twice as slow.
+    """
+
+    def __init__(self, dev: ForestRecognizer, weight: float) -> None:
+        self.default = load_recognizer()
+        self.dev = dev
+        self.weight = weight
+        self.classes = self.default.classes
+        self._cols = [dev.classes.index(c) if c in dev.classes else -1 for c in self.classes]
+
+    def proba(self, points: Sequence[Point] | Array) -> Array | None:
+        a = self.default.proba(points)
+        b = self.dev.proba(points)
+        if a is None or b is None:
+            return None
+        bb = np.array([b[i] if i >= 0 else 0.0 for i in self._cols])
+        return np.asarray(self.weight * a + (1.0 - self.weight) * bb, dtype=np.float64)
+
+    def classify(self, points: Sequence[Point]) -> Recognition:
+        p = self.proba(points)
+        if p is None:
+            return UNKNOWN
+        i = int(np.argmax(p))
+        if not p[i] >= DEFAULT_THRESHOLD:
+            return Recognition(Shape.NONE, float(p[i]))
+        return Recognition(self.classes[i], float(p[i]))
 
 
 def dev_file() -> Path:
@@ -180,6 +229,18 @@ class Trainer:
         *,
         seed: int = 0,
         info: dict[str, Any] | None = None,
+    ) -> ForestRecognizer | Blend:
+        rec = self.fit_one(x, y, r, seed=seed, info=info)
+        return rec if r.default_weight is None else Blend(rec, r.default_weight)
+
+    def fit_one(
+        self,
+        x: Sequence[Array],
+        y: Sequence[Shape],
+        r: Recipe,
+        *,
+        seed: int = 0,
+        info: dict[str, Any] | None = None,
     ) -> ForestRecognizer:
         from sklearn.ensemble import ExtraTreesClassifier
 
@@ -191,7 +252,7 @@ class Trainer:
         real[: len(x)] = True
         classes = sorted(set(labels.tolist()), key=ORDER.index)
         idx = np.array([classes.index(v) for v in labels])
-        fuse = fkeep & (real | r.forest_synthetic)
+        fuse = fkeep.astype(bool) & (real | r.forest_synthetic)
         p = {**FOREST_PARAMS, **r.params}
         model = ExtraTreesClassifier(random_state=seed, n_jobs=1, **p)
         model.fit(feats[fuse[fkeep]].astype(np.float32), idx[fuse], sample_weight=weight[fuse])
@@ -203,7 +264,7 @@ class Trainer:
                 forest.feature, forest.threshold, forest.left, forest.right, value,
                 forest.roots, forest.depth,
             )  # fmt: skip
-        suse = skeep & (real | r.head_synthetic)
+        suse = skeep.astype(bool) & (real | r.head_synthetic)
         head = self.head(sig[suse[skeep]], idx[suse], len(classes), weight[suse], r, seed)
         return ForestRecognizer(
             forest,
@@ -299,6 +360,22 @@ def cross_validate(
     return Result(acc, arg, seven / repeats, none / repeats, float(np.median(lat)))
 
 
+def play_gestures(name: str, rec: ForestRecognizer | Blend, per_shape: int, seed: int) -> int:
+    """``gestures.py --per-shape N --seed S``'s gestures, gesture recognition, this model."""
+    import random
+
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    import gestures
+
+    r = random.Random(seed)
+    drawn = [gestures.hand(s, r) for _ in range(per_shape) for s in Shape.drawable()]
+    got = [a for a, _ in gestures.run(drawn, rec, "gesture", seed)]
+    print(f"{len(drawn)} gestures ({per_shape} per shape), seed {seed}")
+    gestures.report(f"gesture  {name} (trained on all dev traces)", drawn, got)
+    gestures.confusion(drawn, got)
+    return 0
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0] if __doc__ else None)
     ap.add_argument("recipes", nargs="*", help="recipe names (default: all)")
@@ -308,12 +385,20 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--list", action="store_true", help="list the recipes and exit")
     ap.add_argument("--build", metavar="RECIPE", help="train RECIPE on all dev traces")
     ap.add_argument("--out", type=Path, default=Path("recipe.npz"))
+    ap.add_argument(
+        "--gestures",
+        metavar="RECIPE",
+        help="train RECIPE on all dev traces and play benchmarks/gestures.py's hand gestures",
+    )
+    ap.add_argument("--per-shape", type=int, default=30, help="gestures per shape (--gestures)")
+    ap.add_argument("--gesture-seed", type=int, default=8, help="gesture seed (--gestures)")
     args = ap.parse_args(argv)
     if args.list:
         for name, r in RECIPES.items():
             print(f"{name:24s} {r.doc}")
         return 0
-    names = [args.build] if args.build else (args.recipes or list(RECIPES))
+    one = args.build or args.gestures
+    names = [one] if one else (args.recipes or list(RECIPES))
     unknown = [n for n in names if n not in RECIPES]
     if unknown:
         print(f"unknown recipe(s): {', '.join(unknown)} (see --list)", file=sys.stderr)
@@ -326,11 +411,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     x = [t.points for t in traces]
     y = [t.label for t in traces]
     trainer = Trainer()
-    if args.build:
-        info = {"recipe": args.build, "data": f"{len(x)} dev traces", "attribution": ATTRIBUTION}
-        rec = trainer.fit(x, y, RECIPES[args.build], info=info)
+    if one:
+        info = {"recipe": one, "data": f"{len(x)} dev traces", "attribution": ATTRIBUTION}
+        rec = trainer.fit(x, y, RECIPES[one], info=info)
+        if args.gestures:
+            return play_gestures(one, rec, args.per_shape, args.gesture_seed)
+        if not isinstance(rec, ForestRecognizer):
+            print(f"{one} is two models, not one file (use --gestures)", file=sys.stderr)
+            return 2
         rec.save(args.out)
-        print(f"wrote {args.out} (recipe {args.build}, trained on all {len(x)} dev traces)")
+        print(f"wrote {args.out} (recipe {one}, trained on all {len(x)} dev traces)")
         return 0
     print(f"{len(x)} real traces from {path}")
     print(f"{args.repeats} x stratified 10-fold CV, seed {args.seed}, same folds for all")
@@ -342,12 +432,13 @@ def main(argv: Sequence[str] | None = None) -> int:
           f"{'c/fb':>5s} {'none':>5s} {'median':>8s} {'time':>6s}")  # fmt: skip
     for name in names:
         t0 = time.perf_counter()
-        r = cross_validate(trainer, RECIPES[name], x, y, repeats=args.repeats, seed=args.seed)
-        reps = " ".join(f"{100 * a:.1f}" for a in r.accuracy)
+        res = cross_validate(trainer, RECIPES[name], x, y, repeats=args.repeats, seed=args.seed)
+        reps = " ".join(f"{100 * a:.1f}" for a in res.accuracy)
+        acc = f"{100 * np.mean(res.accuracy):5.1f} % ± {100 * np.std(res.accuracy):3.1f}"
         print(
-            f"{name:24s} {100 * np.mean(r.accuracy):5.1f} % ± {100 * np.std(r.accuracy):3.1f}  "
-            f"{reps:20s} {100 * np.mean(r.argmax):5.1f} % {r.seven:5.1f} {r.none:5.1f} "
-            f"{r.median_us:5.0f} µs {time.perf_counter() - t0:4.0f} s",
+            f"{name:24s} {acc}  {reps:20s} {100 * np.mean(res.argmax):5.1f} % "
+            f"{res.seven:5.1f} {res.none:5.1f} {res.median_us:5.0f} µs "
+            f"{time.perf_counter() - t0:4.0f} s",
             flush=True,
         )
     return 0
