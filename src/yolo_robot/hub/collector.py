@@ -8,7 +8,7 @@ line that arrives early waits for the ones before it. What it has written contig
 what it acknowledges on ``<robot>/log/ack`` (retained); the robots re-send everything
 above that, so neither a hub crash, nor a broker restart, nor a cut link loses a line.
 
-Commands travel on a second connection of their own (``<panel>-cmd``), with their own
+Commands travel on a second connection of their own (``yolo-hub.cmd.<panel>``), with their own
 thread and lock: a STOP ALL and the robots' ``cmd/result`` never queue behind the burst
 of log lines that 30 sessions ending at once send to the log connection (measured with 30
 playing robots: results waited 25-40 ms behind those lines on a shared connection).
