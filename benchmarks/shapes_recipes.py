@@ -35,7 +35,6 @@ Needs the ``train`` extra (scikit-learn).
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 import time
 from collections.abc import Sequence
@@ -47,7 +46,7 @@ import numpy as np
 
 from yolo_robot.shapes import synth
 from yolo_robot.shapes.base import UNKNOWN, Point, Recognition
-from yolo_robot.shapes.build_default_model import ATTRIBUTION, DEFAULT_SEED, Features
+from yolo_robot.shapes.build_default_model import ATTRIBUTION, DEFAULT_SEED, Features, dev_path
 from yolo_robot.shapes.datasets import read_original
 from yolo_robot.shapes.evaluation import stratified_folds
 from yolo_robot.shapes.forest import Forest
@@ -194,12 +193,6 @@ class Blend:
         if not p[i] >= DEFAULT_THRESHOLD:
             return Recognition(Shape.NONE, float(p[i]))
         return Recognition(self.classes[i], float(p[i]))
-
-
-def dev_file() -> Path:
-    shared = os.environ.get("YOLO_SHARED_DIR")
-    base = Path(shared) if shared else Path(__file__).resolve().parents[1] / ".." / "shared"
-    return base / "data" / "yolo-traces" / "dev.txt"
 
 
 class Trainer:
@@ -403,7 +396,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if unknown:
         print(f"unknown recipe(s): {', '.join(unknown)} (see --list)", file=sys.stderr)
         return 2
-    path = args.data or dev_file()
+    path = args.data or dev_path()
     if not path.exists():
         print(f"no real traces at {path} (set YOLO_SHARED_DIR); nothing to measure")
         return 2
