@@ -8,7 +8,7 @@ server side speaks MQTT. The same loopback/token rules as the single-robot panel
 from __future__ import annotations
 
 import asyncio
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from importlib import resources
 from typing import Any
 
@@ -53,8 +53,15 @@ def create_hub_app(
     def bad(message: str, status: int = 400) -> Response:
         return JSONResponse({"type": "error", "error": message}, status_code=status)
 
-    async def finish(request: Request, record: CommandRecord) -> Response:
-        """Answer at once, or (``?wait=SECONDS``) when every robot answered or time ran out."""
+    async def finish(request: Request, send: Callable[[], CommandRecord]) -> Response:
+        """Send the command; answer at once, or (``?wait=SECONDS``) when every robot
+        answered or time ran out. No broker: 503, nothing sent; a bad name: 400."""
+        try:
+            record = send()
+        except HubNotConnected as exc:
+            return bad(str(exc), 503)
+        except HubError as exc:
+            return bad(str(exc))
         wait = request.query_params.get("wait")
         if wait:
             try:
@@ -70,14 +77,8 @@ def create_hub_app(
     async def robots(request: Request) -> Response:
         return JSONResponse(collector.robots_list())
 
-    def not_connected(exc: HubNotConnected) -> Response:
-        return bad(str(exc), 503)
-
     async def stop_all(request: Request) -> Response:
-        try:
-            return await finish(request, collector.stop_all())
-        except HubNotConnected as exc:
-            return not_connected(exc)
+        return await finish(request, collector.stop_all)
 
     async def robot_command(request: Request) -> Response:
         name = request.path_params["name"]
@@ -98,18 +99,11 @@ def create_hub_app(
             args["character"] = character
         if action not in ("stop", "start", "character", "lock", "unlock"):
             return bad(f"unknown action {action!r}", 404)
-        try:
-            return await finish(request, collector.send(action, robot=name, **args))
-        except HubNotConnected as exc:
-            return not_connected(exc)
+        return await finish(request, lambda: collector.send(action, robot=name, **args))
 
     async def group_stop(request: Request) -> Response:
-        try:
-            return await finish(request, collector.send("stop", group=request.path_params["group"]))
-        except HubNotConnected as exc:
-            return not_connected(exc)
-        except HubError as exc:
-            return bad(str(exc))
+        group = request.path_params["group"]
+        return await finish(request, lambda: collector.send("stop", group=group))
 
     async def command(request: Request) -> Response:
         record = collector.commands.get(request.path_params["cmd_id"])
