@@ -64,6 +64,7 @@ __all__ = [
     "build_session",
     "env_settings",
     "interact",
+    "lower_thread_priority",
     "sim_body",
     "simulate",
     "time_limit",
@@ -393,14 +394,19 @@ class SessionThread:
         *,
         on_end: Callable[[str], None] | None = None,
         name: str = "yolo-session",
+        nice: int | None = None,
     ) -> None:
         self.session = session
         self.on_end = on_end
+        #: Run the session at this (Linux, per-thread) nice value; see lower_thread_priority.
+        self.nice = nice
         #: Why the session ended (None while it runs).
         self.reason: str | None = None
         self._thread = threading.Thread(target=self._run, name=name, daemon=True)
 
     def _run(self) -> None:
+        if self.nice is not None:
+            lower_thread_priority(self.nice)
         reason = "error"
         try:
             reason = self.session.run().reason
@@ -429,6 +435,25 @@ class SessionThread:
     @property
     def alive(self) -> bool:
         return self._thread.is_alive()
+
+
+def lower_thread_priority(nice: int) -> bool:
+    """Give the calling thread this nice value if that lowers its priority; False if not.
+
+    Linux keeps a nice value per thread, so one thread of a process (a simulated robot's
+    play) can yield to the others (its network thread) without a privilege: only raising
+    a priority needs one. Elsewhere, or when the thread is already lower, nothing changes.
+    """
+    if not sys.platform.startswith("linux"):
+        return False
+    tid = threading.get_native_id()
+    try:
+        if os.getpriority(os.PRIO_PROCESS, tid) >= nice:
+            return False
+        os.setpriority(os.PRIO_PROCESS, tid, nice)
+    except OSError:
+        return False
+    return True
 
 
 def _world_of(session: Session) -> SimWorld | None:

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import os
+import sys
+import threading
 from pathlib import Path
 
 import pytest
@@ -112,3 +115,42 @@ def test_a_session_thread_runs_stops_and_says_why_it_ended() -> None:
     assert thread.reason == ended[0] == "panel_stop"
     assert session.log.records[-1]["type"] == "session_end"
     assert session.body.wheels.command.is_stopped  # type: ignore[attr-defined]
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="per-thread nice is Linux's")
+def test_a_session_thread_can_play_below_the_other_threads_of_its_process() -> None:
+    """A simulated robot's play yields to its network thread: that thread only, not the
+    process, and a thread never raises its priority back (that would need a privilege)."""
+    from yolo_robot.clock import AdjustableClock, ManualTime
+    from yolo_robot.launch import SessionThread, lower_thread_priority
+
+    before = os.getpriority(os.PRIO_PROCESS, 0)
+    session = build_session(
+        SessionSpec(
+            find_character("mickey"),
+            clock=AdjustableClock(paused=True, wall=ManualTime()),
+            body=FakeBody(),
+        )
+    )
+    seen: list[int] = []
+
+    def ended(reason: str) -> None:  # in the session's own thread
+        seen.append(os.getpriority(os.PRIO_PROCESS, threading.get_native_id()))
+
+    thread = SessionThread(session, on_end=ended, nice=19)
+    thread.start()
+    thread.stop("panel_stop")
+    assert thread.join(10.0)
+    assert seen == [19]
+    assert os.getpriority(os.PRIO_PROCESS, threading.get_native_id()) == before
+    lowered: list[bool] = []
+
+    def twice() -> None:
+        lowered.append(lower_thread_priority(19))
+        lowered.append(lower_thread_priority(before))  # higher again: refused, nothing done
+        lowered.append(os.getpriority(os.PRIO_PROCESS, threading.get_native_id()) == 19)
+
+    t = threading.Thread(target=twice)
+    t.start()
+    t.join()
+    assert lowered == [before < 19, False, True]

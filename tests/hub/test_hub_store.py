@@ -122,7 +122,7 @@ def test_an_ended_or_gone_session_is_neither_held_nor_running(tmp_path: Path) ->
     assert (view()["status"], view()["session_status"]) == ("offline", "unknown")
 
 
-def _fake_agent(calls: list[str], *, fail_publish: bool = False) -> Any:
+def _fake_agent(calls: list[str], *, fail_publish: bool = False, clock: Clock | None = None) -> Any:
     from yolo_robot.hub.robot import RobotAgent
 
     class Client:
@@ -139,7 +139,14 @@ def _fake_agent(calls: list[str], *, fail_publish: bool = False) -> Any:
         def stop(self, reason: str) -> None:
             calls.append(f"stop {reason}")
 
-    agent = RobotAgent(Controller(), HubLogin("mqtt://127.0.0.1:1", "r1", "x"))  # type: ignore[arg-type]
+        def snapshot(self) -> dict[str, object]:
+            return {"status": "ended", "end_reason": "hub_stop"}
+
+    agent = RobotAgent(
+        Controller(),  # type: ignore[arg-type]
+        HubLogin("mqtt://127.0.0.1:1", "r1", "x"),
+        monotonic=clock or Clock(),
+    )
     agent._client = Client()  # type: ignore[assignment]
     return agent
 
@@ -159,6 +166,42 @@ def test_a_robot_stops_even_when_its_answer_cannot_be_sent() -> None:
     with pytest.raises(OSError):
         agent._on_message(None, None, Msg("yolo/v1/all/cmd", b'{"cmd":"stop","cmd_id":"c1"}'))
     assert calls == ["stop hub_stop"]
+
+
+def test_a_robot_holds_its_last_lines_and_state_for_a_moment_after_a_stop() -> None:
+    """A STOP ALL ends every session at once: each robot's answer goes out first, and the
+    session's last lines and state STOP_QUIET later, not among the other robots' answers."""
+    from yolo_robot.hub.robot import STOP_QUIET
+
+    calls: list[str] = []
+    clock = Clock()
+    agent = _fake_agent(calls, clock=clock)
+    agent._connected = True
+    agent._on_message(None, None, Msg("yolo/v1/panels/hub/connection", b'{"status":"online"}'))
+    agent._on_record({"seq": 0, "type": "session_start", "session_id": "s1", "t": 0})
+    assert agent._step() == 0.0  # playing: sent at once
+    assert [c.split(" ")[1] for c in calls] == ["yolo/v1/r1/log", "yolo/v1/r1/state"]
+    calls.clear()
+    agent._on_message(None, None, Msg("yolo/v1/all/cmd", b'{"cmd":"stop","cmd_id":"c1"}'))
+    agent._on_record({"seq": 1, "type": "session_end", "t": 3})
+    assert agent._step() == pytest.approx(STOP_QUIET)
+    assert calls == ["publish yolo/v1/r1/cmd/result {'cmd_id': 'c1', 'ok': True}", "stop hub_stop"]
+    clock.now += STOP_QUIET / 2
+    assert agent._step() == pytest.approx(STOP_QUIET / 2)
+    assert len(calls) == 2
+    clock.now += STOP_QUIET / 2
+    assert agent._step() == 0.0
+    assert [c.split(" ")[1] for c in calls[2:]] == ["yolo/v1/r1/log", "yolo/v1/r1/state"]
+    assert "'session_end'" in calls[2]
+    # Other commands answer without holding anything back.
+    agent._on_message(None, None, Msg("yolo/v1/r1/cmd", b'{"cmd":"ping","cmd_id":"c2"}'))
+    assert agent._step() == 0.0
+    # STOP pressed again and again: the state (the robot's heartbeat) still goes out.
+    agent._on_message(None, None, Msg("yolo/v1/all/cmd", b'{"cmd":"stop","cmd_id":"c3"}'))
+    assert agent._step() == 0.0
+    clock.now += 1.0
+    agent._on_message(None, None, Msg("yolo/v1/all/cmd", b'{"cmd":"stop","cmd_id":"c4"}'))
+    assert agent._step() == pytest.approx(STOP_QUIET)
 
 
 def test_a_robot_batches_its_log_lines_only_for_hubs_that_take_batches() -> None:

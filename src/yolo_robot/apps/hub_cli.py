@@ -233,6 +233,13 @@ def robot_command(
 #: they run below the broker and the hub (``nice`` 10), so that 30 of them, busy ending
 #: their sessions at a STOP ALL, do not hold up the messages the hub is waiting for.
 FLEET_NICE = 10
+#: And within a simulated robot joined to a hub, the play (the session thread) runs at the
+#: lowest priority, below paho's thread that answers the hub: on a shared laptop, 30
+#: robots' simulated play must not hold up a STOP ALL's answers. The sender stays at the
+#: process's priority: its state is the robot's heartbeat (a late one reads ``lost``). A
+#: real robot has its own processor and keeps its session thread, which drives the
+#: motors, at normal priority.
+SIM_PLAY_NICE = 19
 
 
 def fleet_process(cmd: list[str], env: dict[str, str] | None = None) -> subprocess.Popen[bytes]:
@@ -388,7 +395,10 @@ def run_joined(
         log_dir=log_dir,
         metadata={"hub_robot": login.robot},
     )
-    controller = PanelController(spec=spec, make_body=make_body, adjustable_time=False)
+    play_nice = SIM_PLAY_NICE if config is None else None
+    controller = PanelController(
+        spec=spec, make_body=make_body, adjustable_time=False, session_nice=play_nice
+    )
     agent = RobotAgent(
         controller,
         login,

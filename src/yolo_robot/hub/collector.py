@@ -394,7 +394,11 @@ class Collector:
         if rc.is_failure:
             log.warning("the broker refused the hub's command connection: %s", rc)
             return
-        client.subscribe([(f"{PREFIX}/+/cmd/result", 1)])
+        # QoS 0 on this side: the robots publish their answers at QoS 1 (the broker
+        # acknowledges them), and this connection's session is clean, so an answer in
+        # flight when it drops is gone either way; a PUBACK per answer would only make the
+        # thirty answers of a STOP ALL wait longer behind each other.
+        client.subscribe([(f"{PREFIX}/+/cmd/result", 0)])
         self._cmd_connected.set()
 
     def _on_cmd_disconnect(

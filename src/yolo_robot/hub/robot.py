@@ -46,6 +46,12 @@ KEEP_ACKED = 3
 #: costs both ends a round of parsing and an acknowledgement).
 LOG_BATCH = 50
 LOG_BATCH_BYTES = 32_000
+#: After a STOP, how long (s) the robot keeps its log lines and state to itself. A STOP
+#: ALL ends every session at once; without this, each robot's last lines and state (the
+#: hub parses, files and acknowledges them) compete with the other robots' answers for
+#: the broker, the hub and, on one laptop of simulated robots, the processor. The lines
+#: wait in the journal, as they do while the hub is away.
+STOP_QUIET = 0.05
 
 
 @dataclass
@@ -108,6 +114,9 @@ class RobotAgent:
         #: The panel whose commands this robot takes (None: any panel may take it).
         self.lock_holder: str | None = None
         self.commands_done = 0
+        #: Until when (monotonic) the sender holds back, just after a STOP (STOP_QUIET).
+        self._quiet_until = -1e9
+        self._next_state = 0.0
         self._client: mqtt.Client = hubmqtt.new_client(
             f"yolo-robot-{self.name}",
             login,
@@ -230,12 +239,15 @@ class RobotAgent:
         if rc.is_failure:
             log.warning("the hub broker refused robot %s: %s", self.name, rc)
             return
+        # Commands at QoS 0 on this side (panels publish them at QoS 1, acknowledged by the
+        # broker): with a clean session the broker forgets an unacknowledged command when
+        # the link drops anyway, so a PUBACK per command would only cost both ends time.
         subs = [
-            (self.topic("cmd"), 1),
+            (self.topic("cmd"), 0),
             (self.topic("log/ack"), 1),
-            (ALL_CMD, 1),
+            (ALL_CMD, 0),
             (f"{PREFIX}/panels/+/connection", 1),
-            *((group_cmd(g), 1) for g in self.groups),
+            *((group_cmd(g), 0) for g in self.groups),
         ]
         client.subscribe(subs)
         client.publish(self.topic("connection"), hubmqtt.dumps({"status": "online"}), 1, True)
@@ -296,7 +308,12 @@ class RobotAgent:
         if cmd == "stop":
             # From any panel, at once. The answer is queued before the session thread is
             # woken to end the session (else it waits behind that thread's end of the
-            # session); the stop runs whatever happens to the answer.
+            # session); the stop runs whatever happens to the answer. The session's last
+            # lines and its state (ended) follow STOP_QUIET later.
+            now = self.monotonic()
+            if now - self._quiet_until >= 1.0:  # a burst of STOPs never mutes the heartbeat
+                self._quiet_until = now + STOP_QUIET
+                self._next_state = 0.0
             try:
                 self._result(cmd_id, True)
             finally:
@@ -386,18 +403,27 @@ class RobotAgent:
         }
 
     def _run(self) -> None:
-        next_state = 0.0
         while not self._closing.is_set():
             self._wake.wait(min(self.state_period, 0.25))
-            self._wake.clear()
-            if not self._connected:
-                continue  # records wait in the journal; the robot plays on
-            with _Guarded():
-                self._send()
-                now = self.monotonic()
-                if now >= next_state or self._wake.is_set():
-                    self._client.publish(self.topic("state"), hubmqtt.dumps(self._state()), 0, True)
-                    next_state = now + self.state_period
+            hold = self._step()
+            if hold > 0:
+                self._closing.wait(hold)  # then at once: the wake is still set
+
+    def _step(self) -> float:
+        """One round of sending; or, just after a STOP, how long to hold back first."""
+        hold = self._quiet_until - self.monotonic()
+        if hold > 0:
+            return hold
+        self._wake.clear()
+        if not self._connected:
+            return 0.0  # records wait in the journal; the robot plays on
+        with _Guarded():
+            self._send()
+            now = self.monotonic()
+            if now >= self._next_state or self._wake.is_set():
+                self._client.publish(self.topic("state"), hubmqtt.dumps(self._state()), 0, True)
+                self._next_state = now + self.state_period
+        return 0.0
 
     def _send(self) -> None:
         """Send each journal from its ``sent`` mark; rewind it when the ack stalls."""

@@ -128,13 +128,17 @@ class PanelController:
         fsync: bool | None = None,
         spec: SessionSpec | None = None,
         wall: ManualTime | None = None,
+        session_nice: int | None = None,
     ) -> None:
         """``spec``, when given, is what every session is made of (its character, seed,
         rate, recogniser, log folder, study metadata), instead of the other arguments;
         the body comes from ``make_body`` (None: the simulator) and the clock from here.
         ``wall`` (tests) is the wall time of the adjustable clock: a :class:`ManualTime`
-        the test steps, so a panel test runs in exact session time, without sleeping."""
+        the test steps, so a panel test runs in exact session time, without sleeping.
+        ``session_nice``: each session's thread runs at that nice value (a simulated robot
+        sharing a laptop, see ``SessionThread``)."""
         self.wall = wall
+        self.session_nice = session_nice
         if spec is None:
             spec = SessionSpec(
                 find_character(character) if isinstance(character, str) else character,
@@ -259,7 +263,9 @@ class PanelController:
         self._events.clear()
         self._last_shape = None
         self._held = False
-        thread = SessionThread(session, on_end=lambda reason: self._ended(session, reason))
+        thread = SessionThread(
+            session, on_end=lambda reason: self._ended(session, reason), nice=self.session_nice
+        )
         live = _Live(session, clock, world, thread, self._generation)
         with self._stop_lock:
             # Checked and handed over in one step with stop()'s bump-and-read: either the
