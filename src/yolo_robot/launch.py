@@ -405,10 +405,10 @@ class SessionThread:
         self._thread = threading.Thread(target=self._run, name=name, daemon=True)
 
     def _run(self) -> None:
-        if self.nice is not None:
-            lower_thread_priority(self.nice)
         reason = "error"
         try:
+            if self.nice is not None:
+                lower_thread_priority(self.nice)
             reason = self.session.run().reason
         except Exception as exc:  # noqa: BLE001 - reported to on_end; the body is already safe
             reason = f"error: {type(exc).__name__}: {exc}"

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -122,7 +124,9 @@ def test_an_ended_or_gone_session_is_neither_held_nor_running(tmp_path: Path) ->
     assert (view()["status"], view()["session_status"]) == ("offline", "unknown")
 
 
-def _fake_agent(calls: list[str], *, fail_publish: bool = False, clock: Clock | None = None) -> Any:
+def _fake_agent(
+    calls: list[str], *, fail_publish: bool = False, clock: Callable[[], float] | None = None
+) -> Any:
     from yolo_robot.hub.robot import RobotAgent
 
     class Client:
@@ -197,11 +201,45 @@ def test_a_robot_holds_its_last_lines_and_state_for_a_moment_after_a_stop() -> N
     agent._on_message(None, None, Msg("yolo/v1/r1/cmd", b'{"cmd":"ping","cmd_id":"c2"}'))
     assert agent._step() == 0.0
     # STOP pressed again and again: the state (the robot's heartbeat) still goes out.
+    calls.clear()
+    clock.now += 0.3  # the state period is over
     agent._on_message(None, None, Msg("yolo/v1/all/cmd", b'{"cmd":"stop","cmd_id":"c3"}'))
     assert agent._step() == 0.0
-    clock.now += 1.0
+    assert calls[1] == "stop hub_stop"
+    assert [c.split(" ")[1] for c in calls[::2]] == ["yolo/v1/r1/cmd/result", "yolo/v1/r1/state"]
+    clock.now += 1.01
     agent._on_message(None, None, Msg("yolo/v1/all/cmd", b'{"cmd":"stop","cmd_id":"c4"}'))
     assert agent._step() == pytest.approx(STOP_QUIET)
+
+
+def test_the_sender_sends_the_state_when_the_hold_after_a_stop_is_over() -> None:
+    """Even with nothing else due (a STOP to a robot already stopped, its next periodic
+    state far off), the sender's own thread sends the state once the hold is over."""
+    import threading
+
+    calls: list[str] = []
+    agent = _fake_agent(calls, clock=time.monotonic)  # the sender's thread waits for real
+    sent = threading.Event()
+
+    class Client:
+        def publish(self, topic: str, payload: bytes, qos: int, retain: bool) -> None:
+            calls.append(topic)
+            if topic.endswith("/state"):
+                sent.set()
+
+    agent._client = Client()
+    agent._connected = True
+    agent.state_period = 30.0  # no periodic state during the test
+    agent._next_state = agent.monotonic() + 30.0
+    agent._on_message(None, None, Msg("yolo/v1/all/cmd", b'{"cmd":"stop","cmd_id":"c1"}'))
+    thread = threading.Thread(target=agent._run, daemon=True)
+    thread.start()
+    try:
+        assert sent.wait(10.0), "the state never went out after the hold"
+    finally:
+        agent._closing.set()
+        thread.join(5.0)
+    assert calls == ["yolo/v1/r1/cmd/result", "stop hub_stop", "yolo/v1/r1/state"]
 
 
 def test_a_robot_batches_its_log_lines_only_for_hubs_that_take_batches() -> None:
@@ -262,3 +300,23 @@ def test_commands_are_refused_while_the_hub_has_no_broker(tmp_path: Path) -> Non
             r = client.post(path)
             assert r.status_code == 503, path
             assert "not connected to the broker" in r.json()["error"]
+
+
+def test_only_a_stop_is_sent_again_after_the_hub_loses_its_link(tmp_path: Path) -> None:
+    """paho sends an unacknowledged QoS 1 message again on reconnecting (with a fresh
+    expiry): right for a STOP, wrong for a START that would fire whenever the link came
+    back. So a STOP goes at QoS 1 and every other command at QoS 0."""
+    c = Collector(tmp_path, HubLogin("mqtt://127.0.0.1:1", "hub", "x"))
+    sent: list[tuple[str, int]] = []
+
+    class Client:
+        def publish(self, topic: str, payload: bytes, qos: int, retain: bool, props: Any) -> None:
+            sent.append((json.loads(payload)["cmd"], qos))
+
+    c._cmd_client = Client()  # type: ignore[assignment]
+    c._cmd_connected.set()
+    c.stop_all()
+    c.send("start", robot="r1")
+    c.send("stop", group="g1")
+    c.send("character", robot="r1", character="mickey")
+    assert sent == [("stop", 1), ("start", 0), ("stop", 1), ("character", 0)]

@@ -551,8 +551,13 @@ class Collector:
             if len(self.commands) > 1000:
                 del self.commands[next(iter(self.commands))]
         body = {"cmd_id": cmd_id, "cmd": cmd, "panel": self.panel_id, **args}
+        # A STOP at QoS 1: if the link drops before the broker has it, paho sends it again
+        # on reconnecting, and a late STOP is still right. Anything else at QoS 0: sent
+        # again on reconnecting (with a fresh expiry) it would start a robot whenever the
+        # link came back; lost, it has no answer and the panel says so.
+        qos = 1 if cmd == "stop" else 0
         record.sent_at = self.monotonic()
-        self._cmd_client.publish(topic, hubmqtt.dumps(body), 1, False, hubmqtt.expiry(expiry))
+        self._cmd_client.publish(topic, hubmqtt.dumps(body), qos, False, hubmqtt.expiry(expiry))
         return record
 
     def stop_all(self) -> CommandRecord:

@@ -116,6 +116,8 @@ class RobotAgent:
         self.commands_done = 0
         #: Until when (monotonic) the sender holds back, just after a STOP (STOP_QUIET).
         self._quiet_until = -1e9
+        #: Set by paho's thread (a STOP): the sender's next round sends the state.
+        self._state_due = threading.Event()
         self._next_state = 0.0
         self._client: mqtt.Client = hubmqtt.new_client(
             f"yolo-robot-{self.name}",
@@ -310,11 +312,8 @@ class RobotAgent:
             # woken to end the session (else it waits behind that thread's end of the
             # session); the stop runs whatever happens to the answer. The session's last
             # lines and its state (ended) follow STOP_QUIET later.
-            now = self.monotonic()
-            if now - self._quiet_until >= 1.0:  # a burst of STOPs never mutes the heartbeat
-                self._quiet_until = now + STOP_QUIET
-                self._next_state = 0.0
             try:
+                self._hold_after_stop()
                 self._result(cmd_id, True)
             finally:
                 self.controller.stop("hub_stop")
@@ -340,6 +339,12 @@ class RobotAgent:
         threading.Thread(
             target=self._slow_command, args=(cmd_id, cmd, data), name="yolo-hub-cmd", daemon=True
         ).start()
+
+    def _hold_after_stop(self) -> None:
+        now = self.monotonic()
+        if now - self._quiet_until >= 1.0:  # a burst of STOPs never mutes the heartbeat
+            self._quiet_until = now + STOP_QUIET
+            self._state_due.set()  # the state (ended) goes out as soon as the hold is over
 
     def _slow_command(self, cmd_id: str, cmd: str, data: dict[str, Any]) -> None:
         try:
@@ -405,9 +410,9 @@ class RobotAgent:
     def _run(self) -> None:
         while not self._closing.is_set():
             self._wake.wait(min(self.state_period, 0.25))
-            hold = self._step()
-            if hold > 0:
-                self._closing.wait(hold)  # then at once: the wake is still set
+            while (hold := self._step()) > 0:  # after the hold, send at once
+                if self._closing.wait(hold):
+                    return
 
     def _step(self) -> float:
         """One round of sending; or, just after a STOP, how long to hold back first."""
@@ -420,7 +425,9 @@ class RobotAgent:
         with _Guarded():
             self._send()
             now = self.monotonic()
-            if now >= self._next_state or self._wake.is_set():
+            due = self._state_due.is_set()
+            if now >= self._next_state or due or self._wake.is_set():
+                self._state_due.clear()
                 self._client.publish(self.topic("state"), hubmqtt.dumps(self._state()), 0, True)
                 self._next_state = now + self.state_period
         return 0.0
