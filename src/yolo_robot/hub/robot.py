@@ -241,8 +241,8 @@ class RobotAgent:
         if rc.is_failure:
             log.warning("the hub broker refused robot %s: %s", self.name, rc)
             return
-        # Commands at QoS 0 on this side (panels publish them at QoS 1, acknowledged by the
-        # broker): with a clean session the broker forgets an unacknowledged command when
+        # Commands at QoS 0 on this side (a panel publishes a STOP at QoS 1, acknowledged by
+        # the broker): with a clean session the broker forgets an undelivered command when
         # the link drops anyway, so a PUBACK per command would only cost both ends time.
         subs = [
             (self.topic("cmd"), 0),
