@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from yolo_robot.shapes.geometry import Array
+from yolo_robot.shapes.geometry import Array, Mask
 from yolo_robot.vocab import Shape
 
 __all__ = [
@@ -78,7 +78,7 @@ class Features:
     def __init__(self) -> None:
         self._rows: dict[int, tuple[Array | None, Array | None]] = {}
 
-    def of(self, traces: Sequence[Array]) -> tuple[tuple[Array, Array], tuple[Array, Array]]:
+    def of(self, traces: Sequence[Array]) -> tuple[tuple[Array, Mask], tuple[Array, Mask]]:
         from yolo_robot.shapes.features import FEATURE_NAMES, N_RESAMPLE, path_features, prepare
         from yolo_robot.shapes.rocket import CHANNELS, channels
 

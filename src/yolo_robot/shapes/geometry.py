@@ -17,6 +17,7 @@ import numpy.typing as npt
 __all__ = [
     "MAX_POINTS",
     "Array",
+    "Mask",
     "clean",
     "convex_hull",
     "min_area_rect",
@@ -30,6 +31,8 @@ __all__ = [
 ]
 
 Array = npt.NDArray[np.float64]
+#: Which traces of a batch were kept: a boolean mask, the index type numpy accepts.
+Mask = npt.NDArray[np.bool_]
 
 #: Paths longer than this are subsampled evenly before anything else: classification time
 #: stays bounded for any input (a path of millions of points costs one strided copy).

@@ -9,7 +9,7 @@ import numpy as np
 
 from yolo_robot.shapes.features import FEATURE_NAMES, N_RESAMPLE, path_features, prepare
 from yolo_robot.shapes.forest import Forest
-from yolo_robot.shapes.geometry import Array
+from yolo_robot.shapes.geometry import Array, Mask
 from yolo_robot.shapes.model import DEFAULT_ROCKET_MARGIN, DEFAULT_THRESHOLD, ForestRecognizer
 from yolo_robot.shapes.rocket import CHANNELS, Rocket, RocketHead, channels
 from yolo_robot.vocab import Shape
@@ -27,7 +27,7 @@ FOREST_PARAMS: dict[str, Any] = {
 }
 
 
-def feature_matrix(traces: Sequence[Array]) -> tuple[Array, Array]:
+def feature_matrix(traces: Sequence[Array]) -> tuple[Array, Mask]:
     """Feature rows of the traces that have enough motion, and the mask of those kept."""
     rows: list[Array] = []
     keep = np.zeros(len(traces), dtype=bool)
@@ -40,7 +40,7 @@ def feature_matrix(traces: Sequence[Array]) -> tuple[Array, Array]:
     return x, keep
 
 
-def signal_tensor(traces: Sequence[Array]) -> tuple[Array, Array]:
+def signal_tensor(traces: Sequence[Array]) -> tuple[Array, Mask]:
     """Rocket input signals (N, C, L) of the traces with enough motion, and the kept mask."""
     rows: list[Array] = []
     keep = np.zeros(len(traces), dtype=bool)
@@ -92,8 +92,8 @@ def train_forest(
     rocket: bool = False,
     rocket_weight: float = 0.5,
     rocket_margin: float | None = DEFAULT_ROCKET_MARGIN,
-    features: tuple[Array, Array] | None = None,
-    signals: tuple[Array, Array] | None = None,
+    features: tuple[Array, Mask] | None = None,
+    signals: tuple[Array, Mask] | None = None,
 ) -> ForestRecognizer:
     """Fit an extra-trees ensemble on the traces' features and export it to numpy.
 
