@@ -130,10 +130,14 @@ def _fake_agent(
     from yolo_robot.hub.robot import RobotAgent
 
     class Client:
+        def __init__(self) -> None:
+            self.qos: dict[str, int] = {}
+
         def publish(self, topic: str, payload: bytes, qos: int, retain: bool) -> None:
             if fail_publish:
                 raise OSError("the network is gone")
             calls.append(f"publish {topic} {json.loads(payload)}")
+            self.qos[topic] = qos
 
     class Controller:
         def __init__(self) -> None:
@@ -157,11 +161,16 @@ def _fake_agent(
 
 def test_a_robot_queues_its_stop_answer_before_it_stops_the_session() -> None:
     """The answer to STOP is queued before the session thread is woken (which would
-    otherwise take the interpreter to end the session while the answer waits)."""
+    otherwise take the interpreter to end the session while the answer waits); at QoS 0,
+    so no PUBACK wakes the robot again."""
     calls: list[str] = []
     agent = _fake_agent(calls)
     agent._on_message(None, None, Msg("yolo/v1/all/cmd", b'{"cmd":"stop","cmd_id":"c1"}'))
-    assert calls == ["publish yolo/v1/r1/cmd/result {'cmd_id': 'c1', 'ok': True}", "stop hub_stop"]
+    assert calls == [
+        "publish yolo/v1/r1/cmd/result {'cmd_id': 'c1', 'ok': True}",
+        "stop hub_stop",
+    ]
+    assert agent._client.qos["yolo/v1/r1/cmd/result"] == 0
 
 
 def test_a_robot_stops_even_when_its_answer_cannot_be_sent() -> None:
@@ -188,8 +197,14 @@ def test_a_robot_holds_its_last_lines_and_state_for_a_moment_after_a_stop() -> N
     calls.clear()
     agent._on_message(None, None, Msg("yolo/v1/all/cmd", b'{"cmd":"stop","cmd_id":"c1"}'))
     agent._on_record({"seq": 1, "type": "session_end", "t": 3})
+    # The session's end does not wake the sender: it would only wait, in the moment the
+    # other robots' answers need the processor.
+    assert not agent._wake.is_set()
     assert agent._step() == pytest.approx(STOP_QUIET)
-    assert calls == ["publish yolo/v1/r1/cmd/result {'cmd_id': 'c1', 'ok': True}", "stop hub_stop"]
+    assert calls == [
+        "publish yolo/v1/r1/cmd/result {'cmd_id': 'c1', 'ok': True}",
+        "stop hub_stop",
+    ]
     clock.now += STOP_QUIET / 2
     assert agent._step() == pytest.approx(STOP_QUIET / 2)
     assert len(calls) == 2
@@ -197,6 +212,9 @@ def test_a_robot_holds_its_last_lines_and_state_for_a_moment_after_a_stop() -> N
     assert agent._step() == 0.0
     assert [c.split(" ")[1] for c in calls[2:]] == ["yolo/v1/r1/log", "yolo/v1/r1/state"]
     assert "'session_end'" in calls[2]
+    # Once the hold is over, a new line wakes the sender again.
+    agent._on_record({"seq": 2, "type": "note", "t": 3})
+    assert agent._wake.is_set()
     # Other commands answer without holding anything back.
     agent._on_message(None, None, Msg("yolo/v1/r1/cmd", b'{"cmd":"ping","cmd_id":"c2"}'))
     assert agent._step() == 0.0
@@ -205,8 +223,9 @@ def test_a_robot_holds_its_last_lines_and_state_for_a_moment_after_a_stop() -> N
     clock.now += 0.3  # the state period is over
     agent._on_message(None, None, Msg("yolo/v1/all/cmd", b'{"cmd":"stop","cmd_id":"c3"}'))
     assert agent._step() == 0.0
-    assert calls[1] == "stop hub_stop"
-    assert [c.split(" ")[1] for c in calls[::2]] == ["yolo/v1/r1/cmd/result", "yolo/v1/r1/state"]
+    assert "stop hub_stop" in calls
+    published = [c.split(" ")[1] for c in calls if c.startswith("publish")]
+    assert published == ["yolo/v1/r1/cmd/result", "yolo/v1/r1/state"]
     clock.now += 1.01
     agent._on_message(None, None, Msg("yolo/v1/all/cmd", b'{"cmd":"stop","cmd_id":"c4"}'))
     assert agent._step() == pytest.approx(STOP_QUIET)
@@ -214,7 +233,8 @@ def test_a_robot_holds_its_last_lines_and_state_for_a_moment_after_a_stop() -> N
 
 def test_the_sender_sends_the_state_when_the_hold_after_a_stop_is_over() -> None:
     """Even with nothing else due (a STOP to a robot already stopped, its next periodic
-    state far off), the sender's own thread sends the state once the hold is over."""
+    state far off) and nothing waking it, the sender's own thread sends the state at its
+    first round after the hold."""
     import threading
 
     calls: list[str] = []

@@ -128,7 +128,7 @@ class RobotAgent:
         self._client.on_disconnect = self._on_disconnect
         self._client.on_message = self._on_message
         controller.event_listeners.append(self._on_record)
-        controller.wakers.append(self._wake.set)
+        controller.wakers.append(self._waker)
         self._thread = threading.Thread(target=self._run, name="yolo-hub-robot", daemon=True)
         if journal_dir is not None:
             self._load_journals(Path(journal_dir))
@@ -205,7 +205,7 @@ class RobotAgent:
         with _Guarded():
             self.controller.event_listeners.remove(self._on_record)
         with _Guarded():
-            self.controller.wakers.remove(self._wake.set)
+            self.controller.wakers.remove(self._waker)
 
     def set_info(self, **fields: Any) -> None:
         """Add to the retained ``info`` (e.g. ``panel_url``) and publish it again."""
@@ -229,7 +229,14 @@ class RobotAgent:
             if journal is None:
                 return
             journal.records.append(record)
-        self._wake.set()
+        self._waker()
+
+    def _waker(self) -> None:
+        """Wake the sender, except while it holds back after a STOP: the session's end
+        would wake it only to wait, in the moment every robot's answer needs the
+        processor. It sends at its next round after the hold (``_state_due``)."""
+        if self.monotonic() >= self._quiet_until:
+            self._wake.set()
 
     def _forget_old(self) -> None:
         done = [j for j in self.journals.values() if j.complete and j is not self._current]
@@ -359,11 +366,16 @@ class RobotAgent:
         self._result(cmd_id, True)
 
     def _result(self, cmd_id: str, ok: bool, error: str = "") -> None:
+        # QoS 0: the panels take answers at QoS 0 (clean sessions), so QoS 1 here would
+        # only cover the hop to the broker, at the price of a PUBACK to wake each robot
+        # for while thirty answers to a STOP ALL need the processors. An answer lost with
+        # the link reads "no answer yet" on the panel (its STOP ALL is always there to
+        # press again), and the robot's state says whether its session ended.
         self.commands_done += 1
         body: dict[str, Any] = {"cmd_id": cmd_id, "ok": ok}
         if error:
             body["error"] = error
-        self._client.publish(self.topic("cmd/result"), hubmqtt.dumps(body), 1, False)
+        self._client.publish(self.topic("cmd/result"), hubmqtt.dumps(body), 0, False)
 
     # -- the agent's thread: sending -------------------------------------------------------------
     def _info(self) -> dict[str, Any]:
