@@ -21,7 +21,9 @@ It prints:
 6. then every robot's sessions compared line by line with what the hub collected:
    lines lost, lines duplicated, sessions identical.
 
-Figures, not assertions; the machine may be shared, so run it more than once.
+Figures, not assertions; the machine may be shared, so run it more than once. The first
+line is the machine's speed at the start (``timeit`` of ``sum(range(1000))``, best of 5):
+on a virtual machine it moves from hour to hour, and these figures with it.
 """
 
 from __future__ import annotations
@@ -49,6 +51,13 @@ def free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return int(s.getsockname()[1])
+
+
+def machine_speed_us() -> float:
+    """Microseconds for ``sum(range(1000))``, best of 5 (lower is faster)."""
+    import timeit
+
+    return min(timeit.repeat("sum(range(1000))", number=2000, repeat=5)) / 2000 * 1e6
 
 
 def cpu_seconds(pid: int) -> float:
@@ -224,6 +233,7 @@ class Bench:
     # -- the runs -------------------------------------------------------------------------
     def run(self) -> None:
         a = self.args
+        print(f"machine speed: sum(range(1000)) in {machine_speed_us():.1f} µs (best of 5)")
         self.broker.start()
         self.start_hub()
         names = [f"sim{i:02d}" for i in range(1, a.robots + 1)]
