@@ -367,8 +367,8 @@ class RobotAgent:
 
     def _result(self, cmd_id: str, ok: bool, error: str = "") -> None:
         # QoS 0: the panels take answers at QoS 0 (clean sessions), so QoS 1 here would
-        # only cover the hop to the broker, at the price of a PUBACK to wake each robot
-        # for while thirty answers to a STOP ALL need the processors. An answer lost with
+        # only cover the hop to the broker, and its PUBACK wakes each robot once more just
+        # when thirty answers to a STOP ALL need the processors. An answer lost with
         # the link reads "no answer yet" on the panel (its STOP ALL is always there to
         # press again), and the robot's state says whether its session ended.
         self.commands_done += 1
