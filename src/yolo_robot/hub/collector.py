@@ -394,10 +394,10 @@ class Collector:
         if rc.is_failure:
             log.warning("the broker refused the hub's command connection: %s", rc)
             return
-        # QoS 0 on this side: the robots publish their answers at QoS 1 (the broker
-        # acknowledges them), and this connection's session is clean, so an answer in
-        # flight when it drops is gone either way; a PUBACK per answer would only make the
-        # thirty answers of a STOP ALL wait longer behind each other.
+        # QoS 0, as the robots publish their answers: this connection's session is clean,
+        # so an answer in flight when it drops is gone either way, and a PUBACK per answer
+        # would only make the thirty answers of a STOP ALL wait longer behind each other.
+        # A missing answer reads "no answer yet" on the panel, whose STOP ALL stays there.
         client.subscribe([(f"{PREFIX}/+/cmd/result", 0)])
         self._cmd_connected.set()
 
