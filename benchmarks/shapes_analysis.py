@@ -29,18 +29,16 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import os
 import statistics
 import sys
 import time
 from collections import Counter
 from collections.abc import Sequence
-from pathlib import Path
 
 import numpy as np
 
 from yolo_robot.shapes import load_recognizer
-from yolo_robot.shapes.datasets import read_original
+from yolo_robot.shapes.build_default_model import dev_path, read_dev
 from yolo_robot.shapes.evaluation import evaluate, stratified_folds
 from yolo_robot.shapes.features import features_of_resampled, prepare
 from yolo_robot.shapes.geometry import Array
@@ -51,19 +49,13 @@ from yolo_robot.vocab import Shape
 FIVE = (Shape.SPIKES, Shape.CURVED, Shape.LOOPS, Shape.STRAIGHT, Shape.RECT)
 
 
-def dev_file() -> Path:
-    shared = os.environ.get("YOLO_SHARED_DIR")
-    base = Path(shared) if shared else Path(__file__).resolve().parents[1] / ".." / "shared"
-    return base / "data" / "yolo-traces" / "dev.txt"
-
-
 def load_dev() -> tuple[list[Array], list[Shape]]:
-    path = dev_file()
-    if not path.exists():
-        raise SystemExit(f"no real traces at {path} (set YOLO_SHARED_DIR); nothing to measure")
-    traces = read_original(path)
-    print(f"{len(traces)} real traces from {path}")
-    return [t.points for t in traces], [t.label for t in traces]
+    try:
+        x, y = read_dev()
+    except FileNotFoundError as exc:
+        raise SystemExit(f"{exc}; nothing to measure") from None
+    print(f"{len(x)} real traces from {dev_path()}")
+    return x, y
 
 
 def pct(n: float, d: float) -> str:

@@ -28,7 +28,6 @@ Needs the ``train`` extra (scikit-learn) for (c).
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 import time
 from collections.abc import Sequence
@@ -37,7 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from yolo_robot.shapes import OriginalRecognizer, load_recognizer
-from yolo_robot.shapes.datasets import read_original
+from yolo_robot.shapes.build_default_model import dev_path, read_dev
 from yolo_robot.shapes.evaluation import Trainer, cross_validate
 from yolo_robot.shapes.geometry import Array
 from yolo_robot.shapes.model import DEFAULT_MODEL
@@ -46,12 +45,6 @@ from yolo_robot.shapes.training import train_forest
 from yolo_robot.vocab import Shape
 
 FIVE = (Shape.SPIKES, Shape.CURVED, Shape.LOOPS, Shape.STRAIGHT, Shape.RECT)
-
-
-def dev_file() -> Path:
-    shared = os.environ.get("YOLO_SHARED_DIR")
-    base = Path(shared) if shared else Path(__file__).resolve().parents[1] / ".." / "shared"
-    return base / "data" / "yolo-traces" / "dev.txt"
 
 
 def recipe_trainers() -> dict[str, Trainer]:
@@ -102,13 +95,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         help="only (e), the dev+synthetic recipe (slow: about 6 minutes a repeat)",
     )
     args = ap.parse_args(argv)
-    path = args.data or dev_file()
-    if not path.exists():
-        print(f"no real traces at {path} (set YOLO_SHARED_DIR); nothing to measure")
+    try:
+        x, y = read_dev(args.data)
+    except FileNotFoundError as exc:
+        print(f"{exc}; nothing to measure")
         return 2
-    traces = read_original(path)
-    x = [t.points for t in traces]
-    y = [t.label for t in traces]
 
     t0 = time.perf_counter()
     load_recognizer()
@@ -123,7 +114,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     methods = recipe_trainers() if args.recipes else trainers(args.seed)
     res = cross_validate(methods, x, y, k=10, repeats=args.repeats, seed=args.seed)
     took = time.perf_counter() - t0
-    print(f"{len(traces)} real traces from {path}")
+    print(f"{len(x)} real traces from {args.data or dev_path()}")
     print(
         f"{args.repeats} x stratified 10-fold CV, seed {args.seed}, "
         f"same folds for all ({took:.0f} s)"

@@ -46,8 +46,13 @@ import numpy as np
 
 from yolo_robot.shapes import synth
 from yolo_robot.shapes.base import UNKNOWN, Point, Recognition
-from yolo_robot.shapes.build_default_model import ATTRIBUTION, DEFAULT_SEED, Features, dev_path
-from yolo_robot.shapes.datasets import read_original
+from yolo_robot.shapes.build_default_model import (
+    ATTRIBUTION,
+    DEFAULT_SEED,
+    Features,
+    dev_path,
+    read_dev,
+)
 from yolo_robot.shapes.evaluation import stratified_folds
 from yolo_robot.shapes.forest import Forest
 from yolo_robot.shapes.geometry import Array
@@ -223,18 +228,7 @@ class Trainer:
         seed: int = 0,
         info: dict[str, Any] | None = None,
     ) -> ForestRecognizer | Blend:
-        rec = self.fit_one(x, y, r, seed=seed, info=info)
-        return rec if r.default_weight is None else Blend(rec, r.default_weight)
-
-    def fit_one(
-        self,
-        x: Sequence[Array],
-        y: Sequence[Shape],
-        r: Recipe,
-        *,
-        seed: int = 0,
-        info: dict[str, Any] | None = None,
-    ) -> ForestRecognizer:
+        """The recipe's model trained on ``x``; a :class:`Blend` when it has a default weight."""
         from sklearn.ensemble import ExtraTreesClassifier
 
         sx, sy = self.synthetic(r.synthetic)
@@ -259,7 +253,7 @@ class Trainer:
             )  # fmt: skip
         suse = skeep.astype(bool) & (real | r.head_synthetic)
         head = self.head(sig[suse[skeep]], idx[suse], len(classes), weight[suse], r, seed)
-        return ForestRecognizer(
+        rec = ForestRecognizer(
             forest,
             [Shape.parse(c) for c in classes],
             rocket=head,
@@ -267,6 +261,7 @@ class Trainer:
             rocket_margin=r.rocket_margin,
             info=info,
         )
+        return rec if r.default_weight is None else Blend(rec, r.default_weight)
 
     @staticmethod
     def head(sig: Array, y: Array, n_classes: int, w: Array, r: Recipe, seed: int) -> RocketHead:
@@ -396,13 +391,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     if unknown:
         print(f"unknown recipe(s): {', '.join(unknown)} (see --list)", file=sys.stderr)
         return 2
-    path = args.data or dev_path()
-    if not path.exists():
-        print(f"no real traces at {path} (set YOLO_SHARED_DIR); nothing to measure")
+    try:
+        x, y = read_dev(args.data)
+    except FileNotFoundError as exc:
+        print(f"{exc}; nothing to measure")
         return 2
-    traces = read_original(path)
-    x = [t.points for t in traces]
-    y = [t.label for t in traces]
     trainer = Trainer()
     if one:
         info = {"recipe": one, "data": f"{len(x)} dev traces", "attribution": ATTRIBUTION}
@@ -415,7 +408,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         rec.save(args.out)
         print(f"wrote {args.out} (recipe {one}, trained on all {len(x)} dev traces)")
         return 0
-    print(f"{len(x)} real traces from {path}")
+    print(f"{len(x)} real traces from {args.data or dev_path()}")
     print(f"{args.repeats} x stratified 10-fold CV, seed {args.seed}, same folds for all")
     print("accuracy: the model's own answer (classify, none below 0.3 is wrong);")
     print("argmax: its best class, never none (not the target); c/fb, none: real traces")

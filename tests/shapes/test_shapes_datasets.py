@@ -9,6 +9,7 @@ import pytest
 
 from yolo_robot.errors import TraceError, YoloError
 from yolo_robot.shapes import synth
+from yolo_robot.shapes.build_default_model import read_dev
 from yolo_robot.shapes.datasets import Trace, read_jsonl, read_original, read_traces, write_jsonl
 from yolo_robot.vocab import Shape
 
@@ -30,6 +31,23 @@ def test_reads_the_original_format(tmp_path: Path) -> None:
     assert traces[1].source == "train.txt:3"
     assert read_traces(f)[0].label is Shape.SPIKES
 
+
+
+def test_the_benchmarks_read_the_dev_traces_or_say_where_they_are_missing(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    rng = np.random.default_rng(2)
+    a = synth.generate(Shape.RECT, rng)
+    data = tmp_path / "data" / "yolo-traces"
+    data.mkdir(parents=True)
+    (data / "dev.txt").write_text(_original_line(a, "rect") + "\n")
+    monkeypatch.setenv("YOLO_SHARED_DIR", str(tmp_path))
+    x, y = read_dev()
+    assert y == [Shape.RECT]
+    np.testing.assert_array_equal(x[0], a)
+    missing = tmp_path / "elsewhere.txt"
+    with pytest.raises(FileNotFoundError, match=f"no real traces at {missing}"):
+        read_dev(missing)
 
 def test_bad_original_lines_are_reported_with_their_numbers(tmp_path: Path) -> None:
     f = tmp_path / "bad.txt"

@@ -72,6 +72,20 @@ def dev_path(shared: str | os.PathLike[str] | None = None) -> Path:
     return base / "data" / "yolo-traces" / "dev.txt"
 
 
+def read_dev(path: str | os.PathLike[str] | None = None) -> tuple[list[Array], list[Shape]]:
+    """The dev traces' points and labels, from ``path`` or else :func:`dev_path`.
+
+    FileNotFoundError names the path: the benchmarks say so and measure nothing.
+    """
+    from yolo_robot.shapes.datasets import read_original
+
+    where = dev_path() if path is None else Path(path)
+    if not where.is_file():
+        raise FileNotFoundError(f"no real traces at {where} (set YOLO_SHARED_DIR)")
+    traces = read_original(where)
+    return [t.points for t in traces], [t.label for t in traces]
+
+
 class Features:
     """Path features and rocket signals of traces, computed once per trace (for CV)."""
 
