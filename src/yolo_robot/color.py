@@ -83,7 +83,7 @@ class Color:
             key = value.strip().lower()
             if key in NAMED_COLORS:
                 return cls(*NAMED_COLORS[key])
-            m = _HEX.match(key)
+            m = _HEX.fullmatch(key)
             if m:
                 h = m.group(1)
                 return cls(int(h[0:2], 16) / 255, int(h[2:4], 16) / 255, int(h[4:6], 16) / 255)

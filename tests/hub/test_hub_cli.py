@@ -39,7 +39,7 @@ def test_add_robot_writes_a_private_login_and_refuses_bad_or_taken_names(
     assert "topic write yolo/v1/r2" not in acl
     assert main(["hub", "add-robot", "r1", "--data", str(data)]) == 1
     assert "already has a login" in capsys.readouterr().err
-    for bad in ("R1", "all", "a/b", "#", ""):
+    for bad in ("R1", "all", "a/b", "#", "", "r1\n", "r9\n"):  # "$" matched before a "\n"
         assert main(["hub", "add-robot", bad, "--data", str(data)]) == 1
     assert main(["hub", "add-robot", "r1", "--data", str(data), "--reset"]) == 0
     assert load_login(data / "robots" / "r1.toml").password != login.password

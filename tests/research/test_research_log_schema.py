@@ -104,7 +104,7 @@ def test_no_name_anywhere_when_none_given(tmp_path: Path) -> None:
     assert head["participant_id"] is None and head["experimenter"] is None
 
 
-@pytest.mark.parametrize("bad", ["Emma", "Emma Smith", "", "P 07", "x" * 41])
+@pytest.mark.parametrize("bad", ["Emma", "Emma Smith", "", "P 07", "x" * 41, "P07\n"])
 def test_name_like_participant_ids_are_refused(bad: str) -> None:
     with pytest.raises(StudyError):
         StudyInfo(participant_id=bad)

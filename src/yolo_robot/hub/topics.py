@@ -28,7 +28,7 @@ PREFIX = "yolo/v1"
 ALL_CMD = f"{PREFIX}/all/cmd"
 #: Names used by the schema itself, never a robot's.
 RESERVED_NAMES = frozenset({"all", "group", "panels", "hub", "admin"})
-_NAME = re.compile(r"^[a-z0-9][a-z0-9_-]{0,31}$")
+_NAME = re.compile(r"[a-z0-9][a-z0-9_-]{0,31}")  # fullmatch: "$" would let a final "\n" in
 
 
 class HubError(YoloError, ValueError):
@@ -41,7 +41,7 @@ class HubNotConnected(HubError):
 
 def check_name(name: str, what: str = "robot name") -> str:
     """``name`` if it is a valid robot/group name, else a :class:`HubError` saying why."""
-    if not _NAME.match(name):
+    if not _NAME.fullmatch(name):
         raise HubError(
             f"{what} {name!r}: use 1-32 lower-case letters, digits, '-' or '_', "
             "starting with a letter or digit"

@@ -32,7 +32,7 @@ _CODE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,39}$")
 
 def check_code(kind: str, value: str, *, need_digit: bool = False) -> str:
     """Return ``value`` if it is a safe pseudonymous code, else raise ``StudyError``."""
-    if not _CODE.match(value):
+    if not _CODE.fullmatch(value):
         raise StudyError(
             f"{kind} {show(value)}: use a short code of letters, digits, '-', '_' or '.' "
             "(1–40 characters, no spaces)"
@@ -57,7 +57,7 @@ def bids_label(kind: str, value: str) -> str:
     dropping them made ``P-07``, ``P_07`` and ``P07`` all ``sub-P07``, so deleting one child
     deleted another's files.
     """
-    if not isinstance(value, str) or not _BIDS_LABEL.match(value):
+    if not isinstance(value, str) or not _BIDS_LABEL.fullmatch(value):
         shown = show(value)
         suggestion = re.sub(r"[^A-Za-z0-9]", "", value) if isinstance(value, str) else ""
         hint = f" (e.g. {suggestion!r}, if no other participant has it)" if suggestion else ""
@@ -66,7 +66,7 @@ def bids_label(kind: str, value: str) -> str:
 
 
 def is_bids_label(value: str) -> bool:
-    return isinstance(value, str) and bool(_BIDS_LABEL.match(value))
+    return isinstance(value, str) and bool(_BIDS_LABEL.fullmatch(value))
 
 
 @dataclass(frozen=True)
