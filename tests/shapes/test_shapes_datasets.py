@@ -32,7 +32,6 @@ def test_reads_the_original_format(tmp_path: Path) -> None:
     assert read_traces(f)[0].label is Shape.SPIKES
 
 
-
 def test_the_benchmarks_read_the_dev_traces_or_say_where_they_are_missing(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
@@ -48,6 +47,7 @@ def test_the_benchmarks_read_the_dev_traces_or_say_where_they_are_missing(
     missing = tmp_path / "elsewhere.txt"
     with pytest.raises(FileNotFoundError, match=f"no real traces at {missing}"):
         read_dev(missing)
+
 
 def test_bad_original_lines_are_reported_with_their_numbers(tmp_path: Path) -> None:
     f = tmp_path / "bad.txt"
