@@ -377,3 +377,40 @@ def test_a_robot_that_left_is_not_shown_running(hub: HubEnv) -> None:
     assert wait_for(lambda: collector.robots_list()[0]["status"] == "offline")
     assert collector.robots_list()[0]["session_status"] == "unknown"
     assert collector.robots_list()[0]["touched"] is False
+
+
+def test_no_payload_a_login_may_publish_ends_the_hubs_reading(
+    hub: HubEnv, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    collector = hub.collector()
+    calls: list[str] = []
+    real_on_log = collector._on_log
+
+    def on_log_once_broken(robot: str, data: dict[str, Any]) -> None:
+        calls.append(robot)
+        if len(calls) == 1:
+            raise RuntimeError("a bug in the hub's own code")
+        real_on_log(robot, data)
+
+    monkeypatch.setattr(collector, "_on_log", on_log_once_broken)
+    evil = Probe(hub.add_robot("evil"), "evil")
+    try:
+        assert evil.connected.wait(5)
+        deep = b'{"a":' + b"[" * 100_000 + b"]" * 100_000 + b"}"
+        evil.client.publish("yolo/v1/evil/info", deep, 1, True)
+        evil.client.publish("yolo/v1/evil/log", b'{"session_id":"s1","records":[]}', 1)
+        evil.client.publish(
+            "yolo/v1/evil/info", b'{"groups":"x","characters":[1,"a"],"color":"red;x"}', 1, True
+        )
+        evil.client.publish("yolo/v1/evil/connection", b'{"status":"online"}', 1, True)
+        assert wait_for(lambda: any(r["name"] == "evil" for r in collector.robots_list()))
+        assert wait_for(lambda: calls == ["evil"])
+        robot = hub.robot("r1")
+        assert wait_for(lambda: {r["name"]: r["status"] for r in collector.robots_list()}.get("r1")
+                        == "online", 15)  # fmt: skip
+        assert wait_for(lambda: len(calls) > 1)  # r1's log lines reach the store again
+        shown = {r["name"]: r for r in collector.robots_list()}["evil"]
+        assert (shown["groups"], shown["characters"], shown["color"]) == ([], ["a"], None)
+        assert robot.connected
+    finally:
+        evil.close()

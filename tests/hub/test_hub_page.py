@@ -88,3 +88,36 @@ def test_tiles_speak_the_panels_plain_words_and_the_page_has_no_404(
     texts = p.locator(f"{tile} dl dd").all_text_contents()
     assert not any(t in ("ended", "puppeteer", "rising_action") for t in texts), texts
     assert missing == [] and errors == [], (missing, errors)
+
+
+def test_a_tile_keeps_updating_after_its_own_button_and_one_odd_robot_blanks_nothing(
+    page: tuple[Any, HubEnv],
+) -> None:
+    from tests.hub.test_hub_mqtt import Probe
+
+    p, hub = page
+    robot = hub.robot("r1", seed=1)
+    tile = "article[data-robot=r1]"
+    p.wait_for_selector(f"{tile} .badge.online", timeout=30000)
+    assert wait_for(lambda: robot.controller.running)
+    # The clicked button keeps the focus; the tile must still show what happened.
+    p.click(f"{tile} button.stop")
+    p.locator(f"{tile} dd", has_text="stopped from the classroom panel").wait_for(timeout=20000)
+    p.click(f"{tile} button:text('Start')")
+    assert wait_for(lambda: robot.controller.running, 20)
+    p.locator(f"{tile} dd", has_text="stopped from the classroom panel").wait_for(
+        state="detached", timeout=20000
+    )
+    # A login that publishes an info the page does not expect costs nobody a tile.
+    evil = Probe(hub.add_robot("evil"), "evil")
+    try:
+        assert evil.connected.wait(5)
+        evil.client.publish(
+            "yolo/v1/evil/info", b'{"name":"evil","groups":"x","characters":[1]}', 1, True
+        )
+        evil.client.publish("yolo/v1/evil/connection", b'{"status":"online"}', 1, True)
+        p.wait_for_selector("article[data-robot=evil]", timeout=20000)
+        assert p.locator(f"{tile} button.stop").count() == 1
+        assert p.locator("article[data-robot=evil] select option").count() == 0
+    finally:
+        evil.close()

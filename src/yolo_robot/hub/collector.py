@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import json
 import logging
+import re
 import threading
 import time
 import uuid
@@ -56,6 +57,7 @@ CMD_EXPIRY = 5
 MAX_PENDING = 100_000
 #: Sessions whose ack goes into a robot's retained ``log/ack``.
 ACK_SESSIONS = 50
+_HEX_COLOR = re.compile(r"#[0-9a-fA-F]{6}")
 
 
 def _line(record: dict[str, Any]) -> str:
@@ -68,6 +70,29 @@ def _web_url(value: Any) -> str | None:
     if isinstance(value, str) and value.startswith(("http://", "https://")) and len(value) < 300:
         return value
     return None
+
+
+# What a robot says about itself goes to the page as the page reads it, or not at all:
+# any login may publish anything under its own topics, and one robot's bad ``info`` must
+# not blank the other tiles.
+def _text(value: Any) -> str | None:
+    return value if isinstance(value, str) and len(value) <= 200 else None
+
+
+def _texts(value: Any) -> list[str]:
+    return [v for v in value if _text(v) is not None] if isinstance(value, list) else []
+
+
+def _dict(value: Any) -> dict[str, Any] | None:
+    return value if isinstance(value, dict) else None
+
+
+def _light(value: Any) -> dict[str, Any] | None:
+    return value if isinstance(value, dict) and _color(value.get("emitted")) else None
+
+
+def _color(value: Any) -> str | None:
+    return value if isinstance(value, str) and _HEX_COLOR.fullmatch(value) else None
 
 
 class _SessionFile:
@@ -475,28 +500,29 @@ class Collector:
                     # Its last word said running, but it is gone: nobody knows any more.
                     session_status = "unknown"
                 live = status == "online" and session_status == "running"
+                st, info = v.state, v.info
                 out.append(
                     {
                         "name": name,
                         "status": status,
                         "last_seen_s": None if v.seen_at is None else round(now - v.seen_at, 3),
-                        "character": v.state.get("character") or v.info.get("character"),
-                        "phase": v.state.get("phase"),
+                        "character": _text(st.get("character")) or _text(info.get("character")),
+                        "phase": _text(st.get("phase")),
                         # Only a running session of a robot that is there can be held.
-                        "touched": live and bool(v.state.get("touched")),
-                        "session_id": v.state.get("session_id"),
-                        "session_status": session_status,
-                        "end_reason": v.state.get("end_reason"),
-                        "paused": bool(v.state.get("paused")),
-                        "behavior": v.state.get("behavior"),
-                        "doing": v.state.get("doing") if live else None,
-                        "light": v.state.get("light"),
-                        "lock": v.state.get("lock"),
-                        "color": v.info.get("color"),
-                        "characters": v.info.get("characters") or [],
-                        "groups": v.info.get("groups") or [],
-                        "simulated": v.info.get("simulated"),
-                        "version": v.info.get("version"),
+                        "touched": live and bool(st.get("touched")),
+                        "session_id": _text(st.get("session_id")),
+                        "session_status": _text(session_status),
+                        "end_reason": _text(st.get("end_reason")),
+                        "paused": bool(st.get("paused")),
+                        "behavior": _text(st.get("behavior")),
+                        "doing": _dict(st.get("doing")) if live else None,
+                        "light": _light(st.get("light")),
+                        "lock": _text(st.get("lock")),
+                        "color": _color(info.get("color")),
+                        "characters": _texts(info.get("characters")),
+                        "groups": _texts(info.get("groups")),
+                        "simulated": bool(info.get("simulated")),
+                        "version": _text(info.get("version")),
                         "panel_url": _web_url(v.info.get("panel_url")),
                         "log": {
                             "lines": counts.lines if counts else 0,

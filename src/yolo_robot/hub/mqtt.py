@@ -11,6 +11,7 @@ tens of milliseconds on loopback instead of about one.
 from __future__ import annotations
 
 import json
+import logging
 import socket
 from typing import TYPE_CHECKING, Any
 
@@ -82,6 +83,11 @@ def new_client(
     )
     client.username_pw_set(login.robot, login.password)
     client.on_socket_open = _nodelay
+    # A callback that raises must not end paho's thread: that would silently stop the
+    # hub's presence and logs (or a robot's commands), and a QoS 1 message left without
+    # its PUBACK would come back at every start. paho logs it and goes on.
+    client.suppress_exceptions = True
+    client.enable_logger(logging.getLogger("yolo_robot.hub.paho"))
     client.reconnect_delay_set(min_delay=1, max_delay=5)
     client.max_inflight_messages_set(100)
     if will is not None:
@@ -116,8 +122,12 @@ def dumps(value: Any) -> bytes:
 
 
 def loads(payload: bytes) -> Any:
-    """JSON of a payload, or None when it is not JSON (a foreign or broken message)."""
+    """JSON of a payload, or None when it is not JSON (a foreign or broken message).
+
+    Also None for JSON nested too deep for the parser (RecursionError): any login may
+    publish on its own topics, and a payload must never end the thread that reads it.
+    """
     try:
         return json.loads(payload.decode("utf-8"))
-    except (UnicodeDecodeError, json.JSONDecodeError):
+    except (ValueError, RecursionError):  # UnicodeDecodeError, JSONDecodeError are ValueErrors
         return None

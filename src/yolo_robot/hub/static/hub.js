@@ -124,6 +124,18 @@ function tile(robot) {
   return t;
 }
 
+// One robot's odd data costs its own tile, never the others' (nor their Stop buttons).
+function safeTile(robot) {
+  try {
+    return tile(robot);
+  } catch (e) {
+    const t = el("article", { class: "tile lost", "data-robot": String(robot.name) });
+    t.append(el("h2", { text: String(robot.name) }),
+             el("p", { text: "this robot sends data the panel cannot show" }));
+    return t;
+  }
+}
+
 function drawGroups(robots) {
   const groups = [...new Set(robots.flatMap((r) => r.groups))].sort();
   if (groups.join() === knownGroups) return;
@@ -147,11 +159,14 @@ async function refresh() {
       `${counts.lost} lost, ${counts.offline} offline`;
     document.getElementById("empty").hidden = robots.length > 0;
     drawGroups(robots);
-    // Redraw only what changed (a select being used is not replaced under the pointer).
+    // Redraw only what changed, but not while a character list is open under the pointer
+    // (a clicked button keeps the focus: that must not freeze the tiles).
     const key = JSON.stringify(robots.map((x) => ({ ...x, last_seen_s: Math.round(x.last_seen_s) })));
-    if (key !== drawn && !tiles.contains(document.activeElement)) {
+    const picking = document.activeElement?.tagName === "SELECT" &&
+      tiles.contains(document.activeElement);
+    if (key !== drawn && !picking) {
+      tiles.replaceChildren(...robots.map(safeTile));
       drawn = key;
-      tiles.replaceChildren(...robots.map(tile));
     }
   } catch (e) {
     summary.textContent = "the hub does not answer";
