@@ -42,6 +42,9 @@ def test_add_robot_writes_a_private_login_and_refuses_bad_or_taken_names(
     for bad in ("R1", "all", "a/b", "#", "", "r1\n", "r9\n"):  # "$" matched before a "\n"
         assert main(["hub", "add-robot", bad, "--data", str(data)]) == 1
     assert main(["hub", "add-robot", "r1", "--data", str(data), "--reset"]) == 0
+    # --data given before the action counts too
+    assert main(["hub", "--data", str(tmp_path / "other"), "add-robot", "r7"]) == 0
+    assert load_login(tmp_path / "other" / "robots" / "r7.toml").robot == "r7"
     assert load_login(data / "robots" / "r1.toml").password != login.password
 
 
@@ -201,6 +204,67 @@ def test_hub_and_robots_as_processes(tmp_path: Path) -> None:
                 p.stderr.close()
         # A hub killed here leaves its Mosquitto: the next start ends it (and so do we).
         Broker(data)._stop_orphan()
+
+
+def test_one_hub_per_folder_a_refused_start_changes_nothing_and_its_broker_comes_back(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import socket
+
+    need_mosquitto()
+    data = tmp_path / "hub"
+    port, mqtt_port = free_port(), free_port()
+    base = f"http://127.0.0.1:{port}"
+    hub = _spawn(
+        "hub", "--data", str(data), "--port", str(port), "--mqtt-port", str(mqtt_port),
+        "--no-browser",
+    )  # fmt: skip
+    try:
+        assert wait_for(lambda: _up(base), 20)
+        login = (data / "hub-login.toml").read_bytes()
+        pid = int((data / "broker" / "mosquitto.pid").read_text())
+        # A second hub on the folder would end this one's Mosquitto: it is refused.
+        other = ["--port", str(free_port()), "--mqtt-port", str(free_port()), "--no-browser"]
+        assert main(["hub", "--data", str(data), *other]) == 1
+        assert f"a hub already runs on {data} (pid {hub.pid})" in capsys.readouterr().err
+        assert Path(f"/proc/{pid}").exists() and not _zombie(pid)
+        assert (data / "hub-login.toml").read_bytes() == login
+        # The hub's own Mosquitto dies under it: the hub starts it again.
+        os.kill(pid, signal.SIGKILL)
+        assert wait_for(
+            lambda: int((data / "broker" / "mosquitto.pid").read_text() or 0) not in (0, pid), 10
+        )
+        assert wait_for(lambda: _post_ok(base + "/api/stop-all"), 15)
+        hub.send_signal(signal.SIGTERM)
+        assert hub.wait(15) == 0
+        # A start refused for a taken port leaves the folder as it was (the robots' and
+        # the fleet's broker address is read from hub-login.toml).
+        with socket.socket() as taken:
+            taken.bind(("127.0.0.1", 0))
+            taken.listen()
+            busy = str(taken.getsockname()[1])
+            assert main(["hub", "--data", str(data), "--port", busy, "--no-browser"]) == 1
+            assert main(["hub", "--data", str(data), "--mqtt-port", busy, "--no-browser",
+                         "--port", str(free_port())]) == 1  # fmt: skip
+        assert (data / "hub-login.toml").read_bytes() == login
+        with pytest.raises(SystemExit):
+            main(["hub", "--data", str(data), "--mqtt-port", "99999"])
+        assert "not a port number 1-65535" in capsys.readouterr().err
+    finally:
+        if hub.poll() is None:
+            hub.kill()
+            hub.wait()
+        if hub.stderr:
+            hub.stderr.close()
+        Broker(data)._stop_orphan()
+
+
+def _post_ok(url: str) -> bool:
+    try:
+        _post(url)
+        return True
+    except OSError:
+        return False
 
 
 def test_a_hub_that_was_killed_leaves_no_broker_behind_the_next_start(tmp_path: Path) -> None:

@@ -20,9 +20,11 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
+    from collections.abc import Callable
+
     from yolo_robot.apps.options import SessionOptions
     from yolo_robot.body.config import RobotConfig
-    from yolo_robot.hub.broker import HubLogin
+    from yolo_robot.hub.broker import Broker, HubLogin
 
 DEFAULT_HUB_PORT = 8766
 DEFAULT_DATA = "yolo-hub"
@@ -38,16 +40,23 @@ def register(sub: Any) -> None:
     )
     _data_argument(h)
     h.add_argument("--host", default="127.0.0.1", help="address of the page (default 127.0.0.1)")
-    h.add_argument("--port", type=int, default=DEFAULT_HUB_PORT, help="port of the page")
+    h.add_argument(
+        "--port",
+        type=_port,
+        default=DEFAULT_HUB_PORT,
+        help=f"port of the page (default {DEFAULT_HUB_PORT})",
+    )
     h.add_argument("--broker", default=None, help="use this broker (mqtt://HOST:PORT)")
-    h.add_argument("--mqtt-port", type=int, default=1883, help="port of the hub's own broker")
+    h.add_argument(
+        "--mqtt-port", type=_port, default=1883, help="port of the hub's own broker (default 1883)"
+    )
     h.add_argument(
         "--mqtt-bind",
         default="127.0.0.1",
         help="address the hub's broker listens on (default loopback: give the laptop's "
         "address or 0.0.0.0 for real robots)",
     )
-    h.add_argument("--tls-port", type=int, default=None, help="also a TLS listener on this port")
+    h.add_argument("--tls-port", type=_port, default=None, help="also a TLS listener on this port")
     h.add_argument("--tls-cert", default=None, help="PEM certificate of the TLS listener")
     h.add_argument("--tls-key", default=None, help="PEM key of the TLS listener")
     h.add_argument("--no-browser", action="store_true", help="do not open a web browser")
@@ -58,7 +67,7 @@ def register(sub: Any) -> None:
         help="a robot's login: password + ACL for the broker, a file to copy onto the robot",
     )
     a.add_argument("name", help="the robot's name (lower-case letters, digits, - and _)")
-    _data_argument(a)
+    _data_argument(a, inherit=True)
     a.add_argument("--url", default=None, help="the broker URL the robot uses (default: the hub's)")
     a.add_argument("--reset", action="store_true", help="issue a new password for this robot")
     a.set_defaults(func=cmd_add_robot)
@@ -83,12 +92,25 @@ def register(sub: Any) -> None:
     s.set_defaults(func=cmd_fleet_simulate)
 
 
-def _data_argument(p: argparse.ArgumentParser) -> None:
+def _data_argument(p: argparse.ArgumentParser, *, inherit: bool = False) -> None:
+    """``inherit``: a sub-command's ``--data`` that, when not given, keeps the one given
+    before the sub-command (``hub --data X add-robot r01``) instead of the default."""
     p.add_argument(
         "--data",
-        default=DEFAULT_DATA,
+        default=argparse.SUPPRESS if inherit else DEFAULT_DATA,
         help=f"the hub's folder: broker config, logins, collected logs (default ./{DEFAULT_DATA})",
     )
+
+
+def _port(text: str) -> int:
+    """A TCP port, refused by argparse (with the option's name) outside 1-65535."""
+    try:
+        port = int(text)
+    except ValueError:
+        port = 0
+    if not 1 <= port <= 65535:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a port number 1-65535")
+    return port
 
 
 def add_run_arguments(p: argparse.ArgumentParser) -> None:
@@ -144,17 +166,12 @@ def join_hint(data: Path, for_robots: str) -> str:
 
 
 def cmd_hub(args: argparse.Namespace) -> int:
-    import uvicorn
-
-    from yolo_robot.hub.app import create_hub_app
-    from yolo_robot.hub.broker import Broker, BrokerSettings, hub_login, parse_url
-    from yolo_robot.hub.collector import Collector
+    from yolo_robot.hub.broker import Broker, BrokerSettings, HubFolderLock, parse_url
     from yolo_robot.hub.mqtt import paho
-    from yolo_robot.web.server import _has_browser, bind, panel_security, panel_url
+    from yolo_robot.web.server import bind
 
     paho()  # a missing paho is said before anything starts
     data = Path(args.data)
-    data.mkdir(parents=True, exist_ok=True)
     broker: Broker | None = None
     if args.broker:
         parse_url(args.broker)
@@ -172,10 +189,45 @@ def cmd_hub(args: argparse.Namespace) -> int:
         )
         url = broker.url
         for_robots = broker.robots_url()
-    login = hub_login(data, url, for_robots)
-    sock = bind(args.host, args.port)
-    collector: Collector | None = None
+    # Everything that can be refused is refused before the folder changes: the page's
+    # port, another hub on this folder, the broker's start (hub-login.toml, which
+    # add-robot and the fleet read, is put back if the hub does not come up).
+    lock = HubFolderLock(data)
+    lock.acquire()
     try:
+        sock = bind(args.host, args.port)
+        try:
+            _serve_hub(args, data, sock, broker, url, for_robots)
+        finally:
+            sock.close()
+    finally:
+        lock.release()
+    print("yolo-robot: hub stopped", flush=True)
+    return 0
+
+
+def _serve_hub(
+    args: argparse.Namespace,
+    data: Path,
+    sock: Any,
+    broker: Broker | None,
+    url: str,
+    for_robots: str,
+) -> None:
+    import uvicorn
+
+    from yolo_robot.hub.app import create_hub_app
+    from yolo_robot.hub.broker import hub_login
+    from yolo_robot.hub.collector import Collector
+    from yolo_robot.web.server import _has_browser, panel_security, panel_url
+
+    login_file = data / "hub-login.toml"
+    before = login_file.read_bytes() if login_file.exists() else None
+    collector: Collector | None = None
+    up = False
+    stopping = threading.Event()
+    try:
+        login = hub_login(data, url, for_robots)
         if broker is not None:
             broker.start()
             print(f"yolo-robot: Mosquitto (pid {broker.pid}) on {url}, config {broker.conf}")
@@ -192,17 +244,53 @@ def cmd_hub(args: argparse.Namespace) -> int:
             import webbrowser
 
             threading.Timer(0.5, lambda: webbrowser.open(page)).start()
+        if broker is not None:
+            threading.Thread(
+                target=_watch_broker,
+                args=(broker, stopping, lambda: setattr(server, "should_exit", True)),
+                name="yolo-hub-broker-watch",
+                daemon=True,
+            ).start()
         signal.signal(signal.SIGTERM, lambda s, f: setattr(server, "should_exit", True))
+        up = True
         with contextlib.suppress(KeyboardInterrupt):
             server.run(sockets=[sock])
     finally:
+        stopping.set()
         if collector is not None:
             collector.close()
         if broker is not None:
             broker.stop()
-        sock.close()
-    print("yolo-robot: hub stopped", flush=True)
-    return 0
+        if not up:
+            if before is None:
+                login_file.unlink(missing_ok=True)
+            else:
+                login_file.write_bytes(before)
+
+
+def _watch_broker(broker: Broker, stopping: threading.Event, stop_hub: Callable[[], None]) -> None:
+    """Start the hub's own Mosquitto again if it ends under the hub (its store keeps the
+    queued lines); if it cannot start, say so and stop the hub rather than serve a page
+    whose every command fails."""
+    from yolo_robot.hub.topics import HubError
+
+    while not stopping.wait(0.5):
+        process = broker.process
+        if process is None or process.poll() is None:
+            continue
+        print(
+            f"yolo-robot: the hub's Mosquitto (pid {process.pid}) ended with code "
+            f"{process.returncode}; starting it again",
+            file=sys.stderr,
+            flush=True,
+        )
+        try:
+            broker.start()
+        except HubError as exc:
+            print(f"yolo-robot: {exc}; the hub stops", file=sys.stderr, flush=True)
+            stop_hub()
+            return
+        print(f"yolo-robot: Mosquitto (pid {broker.pid}) on {broker.url} again", flush=True)
 
 
 # -- fleet ----------------------------------------------------------------------------------

@@ -34,6 +34,7 @@ __all__ = [
     "ROBOT_LOGIN_PATH",
     "Broker",
     "BrokerSettings",
+    "HubFolderLock",
     "HubLogin",
     "MqttUrl",
     "acl_text",
@@ -260,6 +261,42 @@ def acl_text(robots: list[str] | tuple[str, ...] = ()) -> str:
             f"topic read {PREFIX}/panels/+/connection",
         ]
     return "\n".join([*lines, ""])
+
+
+class HubFolderLock:
+    """One running hub per folder (``DIR/hub.lock``, an advisory ``flock``).
+
+    A second ``yolo-robot hub`` on the same folder would end the first one's Mosquitto
+    (taken for an orphan), and the two would then throw each other off the broker with
+    the same client ids. The lock goes with the process, so a killed hub leaves none.
+    """
+
+    def __init__(self, data: Path) -> None:
+        self.path = data / "hub.lock"
+        self._fd: int | None = None
+
+    def acquire(self) -> None:
+        import fcntl
+
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o600)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            other = os.read(fd, 32).decode(errors="replace").strip() or "?"
+            os.close(fd)
+            raise HubError(
+                f"a hub already runs on {self.path.parent} (pid {other}): use its page, stop "
+                "it first, or give this one another --data folder"
+            ) from None
+        os.ftruncate(fd, 0)
+        os.write(fd, f"{os.getpid()}\n".encode())
+        self._fd = fd
+
+    def release(self) -> None:
+        if self._fd is not None:
+            os.close(self._fd)  # closing the last descriptor drops the flock
+            self._fd = None
 
 
 def hub_login(data: Path, url: str, robots: str | None = None) -> HubLogin:
