@@ -414,3 +414,47 @@ def test_no_payload_a_login_may_publish_ends_the_hubs_reading(
         assert robot.connected
     finally:
         evil.close()
+
+
+def test_a_refused_command_says_why_the_hub_has_no_broker(hub: HubEnv) -> None:
+    from tests.hub.conftest import free_port
+    from yolo_robot.hub.collector import Collector
+    from yolo_robot.hub.topics import HubNotConnected
+
+    wrong = Collector(hub.data / "wrong", HubLogin(hub.url, "hub", "not-the-password"))
+    nowhere = Collector(
+        hub.data / "nowhere", HubLogin(f"mqtt://127.0.0.1:{free_port()}", "hub", "x")
+    )
+    for c, why in ((wrong, "the broker refused the hub's login"), (nowhere, "cannot reach it")):
+        c.start()
+        try:
+            assert wait_for(lambda c=c, why=why: why in c._cmd_down, 10), c._cmd_down
+            with pytest.raises(HubNotConnected, match=f"at {c.login.url} \\({why}"):
+                c.stop_all()
+        finally:
+            c.close()
+
+
+def test_a_robot_says_once_why_it_cannot_join(
+    hub: HubEnv, caplog: pytest.LogCaptureFixture
+) -> None:
+    from tests.hub.conftest import free_port
+    from yolo_robot.hub.robot import RobotAgent
+    from yolo_robot.web.controller import PanelController
+
+    hub.add_robot("r1")
+    logins = {
+        "refused robot r1: Not authorized": HubLogin(hub.url, "r1", "an-old-password"),
+        "cannot reach the hub's broker": HubLogin(f"mqtt://127.0.0.1:{free_port()}", "r1", "x"),
+    }
+    for words, login in logins.items():
+        agent = RobotAgent(PanelController("exuberant", adjustable_time=True), login)
+        caplog.clear()
+        with caplog.at_level("WARNING", logger="yolo_robot.hub"):
+            agent.start()
+            try:
+                assert wait_for(lambda w=words: w in caplog.text, 10), caplog.text
+                time.sleep(2.5)  # paho retries every second or so: said once all the same
+                assert caplog.text.count(words) == 1, caplog.text
+            finally:
+                agent.close(flush=0)

@@ -340,3 +340,36 @@ def test_only_a_stop_is_sent_again_after_the_hub_loses_its_link(tmp_path: Path) 
     c.send("stop", group="g1")
     c.send("character", robot="r1", character="mickey")
     assert sent == [("stop", 1), ("start", 0), ("stop", 1), ("character", 0)]
+
+
+def test_the_api_refuses_bad_requests_before_anything_is_sent(tmp_path: Path) -> None:
+    from starlette.testclient import TestClient
+
+    from yolo_robot.hub.app import MAX_BODY_BYTES, create_hub_app
+
+    c = Collector(tmp_path, HubLogin("mqtt://127.0.0.1:1", "hub", "x"))
+    sent: list[str] = []
+
+    class Client:
+        def publish(self, topic: str, payload: bytes, qos: int, retain: bool, props: Any) -> None:
+            sent.append(topic)
+
+    c._cmd_client = Client()  # type: ignore[assignment]
+    c._cmd_connected.set()
+    deep = '{"character":' + "[" * 1500 + "]" * 1500 + "}"  # within the size limit
+    with TestClient(create_hub_app(c), base_url="http://127.0.0.1:8766") as client:
+        cases = [
+            ("/api/robots/r1/start?wait=abc", None, 400, "wait must be a number"),
+            ("/api/robots/r01%0A/stop", None, 400, "robot name 'r01\\n'"),
+            ("/api/groups/kids%0A/stop", None, 400, "group name 'kids\\n'"),
+            ("/api/robots/r1/character", deep, 400, "nested more than"),
+            ("/api/robots/r1/character", "x" * (MAX_BODY_BYTES + 1), 413, "at most 4096 bytes"),
+            ("/api/robots/r1/character", '{"character": 7}', 400, '{"character": NAME}'),
+            ("/api/robots/r1/fly", None, 404, "unknown action 'fly'"),
+        ]
+        for path, body, status, words in cases:
+            r = client.post(path, content=body)
+            assert (r.status_code, words in r.json()["error"]) == (status, True), (path, r.text)
+        assert sent == []
+        assert client.post("/api/robots/r1/start?wait=0").status_code == 200
+    assert sent == ["yolo/v1/r1/cmd"]

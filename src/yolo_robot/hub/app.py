@@ -19,11 +19,15 @@ from starlette.routing import Mount, Route
 from starlette.staticfiles import StaticFiles
 from starlette.types import ASGIApp
 
+from yolo_robot.checks import Invalid, parse_json
 from yolo_robot.hub.collector import Collector, CommandRecord
 from yolo_robot.hub.topics import HubError, HubNotConnected, check_name
 from yolo_robot.web.app import LOOPBACK_HOSTS, Guard, page_response
 
 __all__ = ["create_hub_app"]
+
+#: A command's body is ``{"character": NAME}``: anything much larger is not one.
+MAX_BODY_BYTES = 4096
 
 
 def _command_json(record: CommandRecord) -> dict[str, Any]:
@@ -55,21 +59,41 @@ def create_hub_app(
 
     async def finish(request: Request, send: Callable[[], CommandRecord]) -> Response:
         """Send the command; answer at once, or (``?wait=SECONDS``) when every robot
-        answered or time ran out. No broker: 503, nothing sent; a bad name: 400."""
+        answered or time ran out. No broker: 503, nothing sent; a bad name or ``wait``:
+        400, nothing sent."""
+        wait = request.query_params.get("wait")
+        seconds = 0.0
+        if wait:
+            try:
+                seconds = min(10.0, max(0.0, float(wait)))
+            except ValueError:
+                return bad("wait must be a number of seconds; nothing was sent")
         try:
             record = send()
         except HubNotConnected as exc:
             return bad(str(exc), 503)
         except HubError as exc:
             return bad(str(exc))
-        wait = request.query_params.get("wait")
-        if wait:
-            try:
-                seconds = min(10.0, max(0.0, float(wait)))
-            except ValueError:
-                return bad("wait must be a number of seconds")
+        if seconds:
             await asyncio.to_thread(collector.wait_results, record, seconds)
         return JSONResponse(_command_json(record))
+
+    async def character_of(request: Request) -> str | Response:
+        """The ``character`` of a bounded JSON body, or the error to answer."""
+        body = b""
+        async for chunk in request.stream():
+            body += chunk
+            if len(body) > MAX_BODY_BYTES:
+                return bad(f"a command's body is at most {MAX_BODY_BYTES} bytes", 413)
+        usage = 'send JSON: {"character": NAME}'
+        try:
+            data = parse_json(body)
+        except Invalid as exc:
+            return bad(f"{usage} ({exc})")
+        character = data.get("character") if isinstance(data, dict) else None
+        if not isinstance(character, str) or not character:
+            return bad(usage)
+        return character
 
     async def index(request: Request) -> Response:
         return page_response(page, token)
@@ -87,18 +111,14 @@ def create_hub_app(
             check_name(name)
         except HubError as exc:
             return bad(str(exc))
-        args: dict[str, Any] = {}
-        if action == "character":
-            try:
-                body = await request.json()
-            except ValueError:
-                return bad('send JSON: {"character": NAME}')
-            character = body.get("character") if isinstance(body, dict) else None
-            if not isinstance(character, str) or not character:
-                return bad('send JSON: {"character": NAME}')
-            args["character"] = character
         if action not in ("stop", "start", "character", "lock", "unlock"):
             return bad(f"unknown action {action!r}", 404)
+        args: dict[str, Any] = {}
+        if action == "character":
+            character = await character_of(request)
+            if isinstance(character, Response):
+                return character
+            args["character"] = character
         return await finish(request, lambda: collector.send(action, robot=name, **args))
 
     async def group_stop(request: Request) -> Response:

@@ -291,6 +291,11 @@ class Collector:
         self._cmd_client: mqtt.Client = hubmqtt.new_client(f"yolo-hub.cmd.{self.panel_id}", login)
         self._cmd_client.on_connect = self._on_cmd_connect
         self._cmd_client.on_disconnect = self._on_cmd_disconnect
+        self._cmd_client.on_connect_fail = self._on_cmd_connect_fail
+        self._client.on_connect_fail = self._on_connect_fail
+        #: Why the command connection is down, for the person who pressed a button.
+        self._cmd_down = "not connected yet (is Mosquitto running?)"
+        self._warned_unreachable = False
         self._cmd_client.on_message = self._on_cmd_message
         self._ticker = threading.Thread(target=self._tick, name="yolo-hub-acks", daemon=True)
 
@@ -334,8 +339,13 @@ class Collector:
     # -- paho's thread --------------------------------------------------------------------------
     def _on_connect(self, client: Any, userdata: Any, flags: Any, rc: Any, props: Any) -> None:
         if rc.is_failure:
-            log.warning("the broker refused the hub: %s", rc)
+            log.warning(
+                "the broker at %s refused the hub: %s (is DIR/hub-login.toml this broker's?)",
+                self.login.url,
+                rc,
+            )
             return
+        self._warned_unreachable = False
         client.subscribe(
             [
                 (f"{PREFIX}/+/connection", 1),
@@ -418,6 +428,7 @@ class Collector:
     def _on_cmd_connect(self, client: Any, userdata: Any, flags: Any, rc: Any, props: Any) -> None:
         if rc.is_failure:
             log.warning("the broker refused the hub's command connection: %s", rc)
+            self._cmd_down = f"the broker refused the hub's login: {rc}"
             return
         # QoS 0, as the robots publish their answers: this connection's session is clean,
         # so an answer in flight when it drops is gone either way, and a PUBACK per answer
@@ -429,7 +440,17 @@ class Collector:
     def _on_cmd_disconnect(
         self, client: Any, userdata: Any, flags: Any, rc: Any, props: Any
     ) -> None:
+        if self._cmd_connected.is_set():  # else the refusal above says more
+            self._cmd_down = f"the connection dropped: {rc}; reconnecting"
         self._cmd_connected.clear()
+
+    def _on_cmd_connect_fail(self, client: Any, userdata: Any) -> None:
+        self._cmd_down = "cannot reach it (is Mosquitto running?)"
+
+    def _on_connect_fail(self, client: Any, userdata: Any) -> None:
+        if not self._warned_unreachable:  # once per outage: paho retries every few seconds
+            self._warned_unreachable = True
+            log.warning("the hub cannot reach the broker at %s; retrying", self.login.url)
 
     def _on_cmd_message(self, client: Any, userdata: Any, msg: Any) -> None:
         now = self.monotonic()
@@ -550,8 +571,8 @@ class Collector:
         """
         if not self._cmd_connected.is_set():
             raise HubNotConnected(
-                f"the hub is not connected to the broker at {self.login.url}: "
-                "nothing was sent (is Mosquitto running?)"
+                f"the hub is not connected to the broker at {self.login.url} "
+                f"({self._cmd_down}): nothing was sent"
             )
         if robot is not None:
             topic = f"{PREFIX}/{check_name(robot)}/cmd"

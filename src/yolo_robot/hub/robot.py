@@ -127,6 +127,9 @@ class RobotAgent:
         self._client.on_connect = self._on_connect
         self._client.on_disconnect = self._on_disconnect
         self._client.on_message = self._on_message
+        self._client.on_connect_fail = self._on_connect_fail
+        #: What was last said about the link, so that a retry every few seconds is not.
+        self._said = ""
         controller.event_listeners.append(self._on_record)
         controller.wakers.append(self._waker)
         self._thread = threading.Thread(target=self._run, name="yolo-hub-robot", daemon=True)
@@ -246,8 +249,13 @@ class RobotAgent:
     # -- paho's thread --------------------------------------------------------------------------
     def _on_connect(self, client: Any, userdata: Any, flags: Any, rc: Any, props: Any) -> None:
         if rc.is_failure:
-            log.warning("the hub broker refused robot %s: %s", self.name, rc)
+            self._say(
+                f"the hub's broker at {self.login.url} refused robot {self.name}: {rc} (is "
+                "its login file from this hub? `yolo-robot hub add-robot NAME --reset` on "
+                "the hub issues a new one); the robot plays on and retries"
+            )
             return
+        self._said = ""
         # Commands at QoS 0 on this side (a panel publishes a STOP at QoS 1, acknowledged by
         # the broker): with a clean session the broker forgets an undelivered command when
         # the link drops anyway, so a PUBACK per command would only cost both ends time.
@@ -269,6 +277,17 @@ class RobotAgent:
 
     def _on_disconnect(self, client: Any, userdata: Any, flags: Any, rc: Any, props: Any) -> None:
         self._connected = False
+
+    def _on_connect_fail(self, client: Any, userdata: Any) -> None:
+        self._say(
+            f"robot {self.name} cannot reach the hub's broker at {self.login.url}; it plays "
+            "on and retries"
+        )
+
+    def _say(self, message: str) -> None:
+        if message != self._said:
+            self._said = message
+            log.warning("%s", message)
 
     def _on_message(self, client: Any, userdata: Any, msg: Any) -> None:
         data = hubmqtt.loads(msg.payload)
