@@ -432,3 +432,65 @@ def test_lan_address_is_never_loopback(monkeypatch: pytest.MonkeyPatch) -> None:
     only_loopback = [(2, 2, 17, "", ("127.0.1.1", 0))]
     monkeypatch.setattr(hub_broker.socket, "getaddrinfo", lambda *a, **k: only_loopback)
     assert hub_broker.lan_address() is None
+
+
+def test_a_fleet_that_cannot_start_whole_leaves_nothing_running(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from yolo_robot.apps import hub_cli
+
+    data = tmp_path / "hub"
+    started: list[subprocess.Popen[bytes]] = []
+
+    def fleet_process(cmd: list[str], env: Any = None) -> subprocess.Popen[bytes]:
+        # every login exists before the first robot starts
+        assert sorted(p.name for p in (data / "robots").glob("*.toml")) == [
+            "sim01.toml",
+            "sim02.toml",
+            "sim03.toml",
+        ]
+        if len(started) == 2:
+            raise OSError("no more processes")
+        started.append(subprocess.Popen(["sleep", "60"]))
+        return started[-1]
+
+    monkeypatch.setattr(hub_cli, "fleet_process", fleet_process)
+    with pytest.raises(OSError, match="no more processes"):
+        hub_cli.spawn_fleet(data, 3, url="mqtt://127.0.0.1:1")
+    assert len(started) == 2 and [p.poll() for p in started] == [-signal.SIGTERM] * 2
+
+
+@pytest.mark.parametrize("detach", [True, False])
+def test_a_fleet_whose_robots_all_die_says_so_and_fails(
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
+    detach: bool,
+) -> None:
+    from yolo_robot.apps import hub_cli
+
+    monkeypatch.setattr(
+        hub_cli,
+        "fleet_process",
+        lambda cmd, env=None: subprocess.Popen([sys.executable, "-c", "raise SystemExit(3)"]),
+    )
+    before = signal.getsignal(signal.SIGTERM)
+    args = ["fleet", "simulate", "--robots", "2", "--data", str(tmp_path / "hub")]
+    args += ["--broker", "mqtt://127.0.0.1:1"] + (["--detach"] if detach else [])
+    assert main(args) == 1
+    err = capsys.readouterr().err
+    assert "sim01 (pid " in err and "sim02 (pid " in err and "exited with code 3" in err
+    assert "all 2 simulated robots exited: none plays" in err
+    assert signal.getsignal(signal.SIGTERM) is before
+
+
+def test_a_misspelt_character_or_scenario_starts_no_fleet(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    data = tmp_path / "hub"
+    base = ["fleet", "simulate", "--robots", "2", "--data", str(data), "--broker", "mqtt://h:1"]
+    assert main([*base, "--character", "mikey"]) != 0
+    assert "no such character" in capsys.readouterr().err
+    assert main([*base, "--scenario", "footbal"]) != 0
+    assert "no such scenario" in capsys.readouterr().err
+    assert not (data / "robots").exists()

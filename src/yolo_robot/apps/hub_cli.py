@@ -15,6 +15,7 @@ import signal
 import subprocess
 import sys
 import threading
+import time
 from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -352,23 +353,34 @@ def spawn_fleet(
     scenario: str = "football",
     character: str = "exuberant",
 ) -> list[tuple[str, subprocess.Popen[bytes]]]:
-    """Logins (made if missing) and one process per simulated robot."""
+    """Logins (made if missing) and one process per simulated robot.
+
+    Every login is made before the first robot starts, and a robot that cannot be started
+    stops the ones already started: a failure never leaves half a fleet playing.
+    """
     from yolo_robot.hub.broker import add_robot, load_login
     from yolo_robot.hub.topics import HubError, check_name
 
     if not 1 <= count <= 500:
         raise HubError(f"--robots {count}: give 1 to 500 robots")
     check_name(f"{prefix}01")
-    out = []
+    commands = []
     for i in range(1, count + 1):
         name = f"{prefix}{i:02d}"
         login_file = data / "robots" / f"{name}.toml"
         if not login_file.exists() or load_login(login_file).url != url:
             login_file = add_robot(data, name, url, reset=True)
-        cmd = robot_command(
-            login_file, data / "fleet" / name, scenario=scenario, character=character
+        log_dir = data / "fleet" / name
+        commands.append(
+            (name, robot_command(login_file, log_dir, scenario=scenario, character=character))
         )
-        out.append((name, fleet_process(cmd)))
+    out: list[tuple[str, subprocess.Popen[bytes]]] = []
+    try:
+        for name, cmd in commands:
+            out.append((name, fleet_process(cmd)))
+    except BaseException:
+        stop_fleet(out)
+        raise
     return out
 
 
@@ -385,12 +397,46 @@ def stop_fleet(fleet: list[tuple[str, subprocess.Popen[bytes]]], timeout: float 
             p.wait()
 
 
+#: How long ``fleet simulate --detach`` watches its robots before it leaves them: a robot
+#: that cannot start (a broken install, a full disk) dies within this, and the user hears
+#: of it instead of reading "started" over a fleet that is not there.
+FLEET_SETTLE_S = 3.0
+
+
+class _FleetWatch:
+    """Says once which robots of a fleet have exited, with their exit codes."""
+
+    def __init__(self, fleet: list[tuple[str, subprocess.Popen[bytes]]]) -> None:
+        self.fleet = fleet
+        self.told: set[str] = set()
+
+    def check(self) -> bool:
+        """Report the robots that exited since the last check; True while one still runs."""
+        for name, p in self.fleet:
+            rc = p.poll()
+            if rc is not None and name not in self.told:
+                self.told.add(name)
+                print(f"yolo-robot: {name} (pid {p.pid}) exited with code {rc}", file=sys.stderr)
+        return len(self.told) < len(self.fleet)
+
+    def all_gone(self) -> str:
+        return (
+            f"yolo-robot: all {len(self.fleet)} simulated robots exited: none plays "
+            "(their messages are above)"
+        )
+
+
 def cmd_fleet_simulate(args: argparse.Namespace) -> int:
+    from yolo_robot.characters.loader import find_character
     from yolo_robot.hub.broker import parse_url
+    from yolo_robot.scenario import find_scenario
 
     data = Path(args.data)
     url = args.broker or _hub_url(data)
     parse_url(url)
+    # Checked here once, so that a misspelt name is one message, not 30 robots dying.
+    find_character(args.character)
+    find_scenario(args.scenario)
     fleet = spawn_fleet(
         data,
         args.robots,
@@ -401,19 +447,28 @@ def cmd_fleet_simulate(args: argparse.Namespace) -> int:
     )
     for name, p in fleet:
         print(f"{name} pid {p.pid}", flush=True)
+    watch = _FleetWatch(fleet)
     if args.detach:
+        deadline = time.monotonic() + FLEET_SETTLE_S
+        while watch.check() and time.monotonic() < deadline:
+            time.sleep(0.1)
+        if not watch.check():
+            print(watch.all_gone(), file=sys.stderr)
+            return 1
         return 0
     print(f"yolo-robot: {len(fleet)} simulated robots on {url}; Ctrl-C stops them", flush=True)
     done = threading.Event()
-    signal.signal(signal.SIGTERM, lambda s, f: done.set())
+    previous = signal.signal(signal.SIGTERM, lambda s, f: done.set())
     try:
         while not done.wait(0.5):
-            if all(p.poll() is not None for _, p in fleet):
-                break
+            if not watch.check():
+                print(watch.all_gone(), file=sys.stderr)
+                return 1
     except KeyboardInterrupt:
         pass
     finally:
         stop_fleet(fleet)
+        signal.signal(signal.SIGTERM, previous)
     return 0
 
 
