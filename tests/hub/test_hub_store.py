@@ -46,6 +46,26 @@ def test_log_store_picks_up_after_a_crash_and_cuts_a_torn_line(tmp_path: Path) -
     assert [json.loads(x)["seq"] for x in path.read_text().splitlines()] == [0, 1, 2]
 
 
+def test_lines_collected_before_a_restart_still_count(tmp_path: Path) -> None:
+    store = LogStore(tmp_path)
+    for seq in range(4):
+        store.add("r1", "s1", rec(seq))
+        store.add("r1", "s2", rec(seq))
+    store.add("r2", "s1", rec(0))
+    store.add("r2", "s1", rec(0))
+    store.close()
+    (tmp_path / "r2" / "s2.jsonl").write_text('{"seq":0}\n{"seq":1,', encoding="utf-8")
+    (tmp_path / "notes.txt").write_text("not a robot", encoding="utf-8")
+    again = LogStore(tmp_path)
+    assert {k: (c.lines, c.duplicates) for k, c in again.counts.items()} == {
+        "r1": (8, 0),
+        "r2": (2, 0),  # 1 + the complete line of the torn file; duplicates: since this start
+    }
+    again.add("r1", "s3", rec(0))
+    assert again.counts["r1"].lines == 9
+    again.close()
+
+
 @dataclass
 class Msg:
     topic: str

@@ -95,6 +95,12 @@ def _color(value: Any) -> str | None:
     return value if isinstance(value, str) and _HEX_COLOR.fullmatch(value) else None
 
 
+def _complete_lines(path: Path) -> int:
+    """Lines ended by a newline (a torn last line is cut when its session is next written)."""
+    with path.open("rb") as f:
+        return sum(block.count(b"\n") for block in iter(lambda: f.read(1 << 20), b""))
+
+
 class _SessionFile:
     """One collected session log: the next seq it needs, lines waiting for a gap."""
 
@@ -144,7 +150,13 @@ class LogStore:
     def __init__(self, root: Path) -> None:
         self.root = Path(root)
         self._files: dict[tuple[str, str], _SessionFile] = {}
-        self.counts: dict[str, _Counts] = {}
+        #: Lines already on disk count from the start: a restarted hub's page must not say
+        #: "0 lines collected" over a folder of logs. Duplicates count since this start.
+        self.counts: dict[str, _Counts] = {
+            folder.name: _Counts(lines=sum(_complete_lines(f) for f in folder.glob("*.jsonl")))
+            for folder in (sorted(self.root.iterdir()) if self.root.is_dir() else [])
+            if folder.is_dir()
+        }
         self._lock = threading.Lock()
 
     def path_of(self, robot: str, session_id: str) -> Path:
