@@ -494,3 +494,20 @@ def test_a_misspelt_character_or_scenario_starts_no_fleet(
     assert main([*base, "--scenario", "footbal"]) != 0
     assert "no such scenario" in capsys.readouterr().err
     assert not (data / "robots").exists()
+
+
+def test_logins_that_cannot_work_are_said_at_once(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from yolo_robot.hub.broker import hub_login
+
+    data = tmp_path / "hub"
+    assert main(["hub", "add-robot", "r01", "--data", str(data)]) == 0
+    err = capsys.readouterr().err
+    assert "points at mqtt://127.0.0.1:1883, which only a robot simulated on this laptop" in err
+    assert f"(no hub has started on {data})" in err
+    assert main(["hub", "add-robot", "r02", "--data", str(data), "--url", "mqtt://h:1"]) == 0
+    assert capsys.readouterr().err == ""
+    hub_login(data, "mqtt://127.0.0.1:1")
+    assert main(["run", "--body", "sim", "--hub-credentials", str(data / "hub-login.toml")]) != 0
+    assert "this is the hub's own login, not a robot's" in capsys.readouterr().err

@@ -62,7 +62,11 @@ def register(sub: Any) -> None:
     h.add_argument("--tls-key", default=None, help="PEM key of the TLS listener")
     h.add_argument("--no-browser", action="store_true", help="do not open a web browser")
     h.set_defaults(func=cmd_hub)
-    hs = h.add_subparsers(dest="hub_action", metavar="ACTION")
+    hs = h.add_subparsers(
+        dest="hub_action",
+        metavar="[ACTION]",
+        title="actions (without one, the hub serves the panel)",
+    )
     a = hs.add_parser(
         "add-robot",
         help="a robot's login: password + ACL for the broker, a file to copy onto the robot",
@@ -134,11 +138,21 @@ def _hub_url(data: Path) -> str:
 
 
 def cmd_add_robot(args: argparse.Namespace) -> int:
-    from yolo_robot.hub.broker import ROBOT_LOGIN_PATH, add_robot, robots_url
+    from yolo_robot.hub.broker import ROBOT_LOGIN_PATH, add_robot, parse_url, robots_url
 
     data = Path(args.data)
-    path = add_robot(data, args.name, args.url or robots_url(data), reset=args.reset)
+    url = args.url or robots_url(data)
+    path = add_robot(data, args.name, url, reset=args.reset)
     print(f"login of robot {args.name} written to {path}")
+    if args.url is None and _loopback(parse_url(url).host):
+        print(
+            f"yolo-robot: the login points at {url}, which only a robot simulated on this "
+            "laptop reaches"
+            + ("" if (data / "hub-login.toml").exists() else f" (no hub has started on {data})")
+            + ": for a real robot start the hub with --mqtt-bind 0.0.0.0 first, or give "
+            "--url mqtt://ADDRESS:PORT (the address robots reach this laptop at)",
+            file=sys.stderr,
+        )
     print(
         f"copy it onto the robot as {ROBOT_LOGIN_PATH} (keep it private) and join with:\n"
         f"  yolo-robot run --hub-credentials {ROBOT_LOGIN_PATH}\n"
@@ -146,6 +160,15 @@ def cmd_add_robot(args: argparse.Namespace) -> int:
         f'  [hub]\n  credentials = "{ROBOT_LOGIN_PATH}"'
     )
     return 0
+
+
+def _loopback(host: str) -> bool:
+    import ipaddress
+
+    try:
+        return host == "localhost" or ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        return False
 
 
 def join_hint(data: Path, for_robots: str) -> str:
@@ -475,7 +498,7 @@ def cmd_fleet_simulate(args: argparse.Namespace) -> int:
 # -- a robot joining ------------------------------------------------------------------------
 def hub_login_for(args: argparse.Namespace, config: RobotConfig | None) -> HubLogin | None:
     """The login ``run`` joins with: the command line first, then the robot config."""
-    from yolo_robot.hub.broker import load_login, parse_url
+    from yolo_robot.hub.broker import HUB_USER, load_login, parse_url
     from yolo_robot.hub.topics import HubError
 
     url = getattr(args, "hub", None)
@@ -492,6 +515,11 @@ def hub_login_for(args: argparse.Namespace, config: RobotConfig | None) -> HubLo
             "(made by `yolo-robot hub add-robot NAME` on the hub)"
         )
     login = load_login(creds)
+    if login.robot == HUB_USER:
+        raise HubError(
+            f"{creds}: this is the hub's own login, not a robot's: give the robot the file "
+            "`yolo-robot hub add-robot NAME` writes (DIR/robots/NAME.toml)"
+        )
     if url is not None:
         parse_url(url)
         login = replace(login, url=url)
