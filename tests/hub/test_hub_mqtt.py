@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import logging
 import threading
 import time
 from collections.abc import Callable
@@ -380,8 +381,9 @@ def test_a_robot_that_left_is_not_shown_running(hub: HubEnv) -> None:
 
 
 def test_no_payload_a_login_may_publish_ends_the_hubs_reading(
-    hub: HubEnv, monkeypatch: pytest.MonkeyPatch
+    hub: HubEnv, monkeypatch: pytest.MonkeyPatch, caplog: pytest.LogCaptureFixture
 ) -> None:
+    caplog.set_level(logging.ERROR, "yolo_robot.hub.paho")
     collector = hub.collector()
     calls: list[str] = []
     real_on_log = collector._on_log
@@ -405,6 +407,8 @@ def test_no_payload_a_login_may_publish_ends_the_hubs_reading(
         evil.client.publish("yolo/v1/evil/connection", b'{"status":"online"}', 1, True)
         assert wait_for(lambda: any(r["name"] == "evil" for r in collector.robots_list()))
         assert wait_for(lambda: calls == ["evil"])
+        # the hub's own bug is said (paho's log), not swallowed
+        assert wait_for(lambda: "a bug in the hub's own code" in caplog.text)
         robot = hub.robot("r1")
         assert wait_for(lambda: {r["name"]: r["status"] for r in collector.robots_list()}.get("r1")
                         == "online", 15)  # fmt: skip
@@ -458,3 +462,35 @@ def test_a_robot_says_once_why_it_cannot_join(
                 assert caplog.text.count(words) == 1, caplog.text
             finally:
                 agent.close(flush=0)
+
+
+def test_a_dropped_link_is_said_once_in_the_hubs_and_the_robots_words(
+    hub: HubEnv, caplog: pytest.LogCaptureFixture
+) -> None:
+    collector = hub.collector()
+    robot = hub.robot("r1")
+    assert wait_for(lambda: robot.connected and collector._connected.is_set())
+    with caplog.at_level("WARNING", logger="yolo_robot.hub"):
+        hub.broker.stop()
+        assert wait_for(lambda: "the hub lost the broker at" in caplog.text)
+        assert wait_for(lambda: "robot r1 lost the hub's broker at" in caplog.text)
+        hub.broker.start()
+        assert wait_for(lambda: robot.connected and collector._connected.is_set(), 15)
+    assert caplog.text.count("robot r1 lost the hub's broker") == 1
+    assert "failed to receive on socket" not in caplog.text
+
+
+def test_pahos_link_errors_are_left_to_the_hubs_own_words(
+    caplog: pytest.LogCaptureFixture,
+) -> None:
+    """Every client said "ERROR: failed to receive on socket" at each broker restart."""
+    client = hubmqtt.new_client("x", HubLogin("mqtt://127.0.0.1:1", "r1", "p"))
+    assert client.logger is hubmqtt.PAHO_LOG
+    err = hubmqtt.paho().MQTT_LOG_ERR
+    with caplog.at_level(logging.DEBUG, "yolo_robot.hub.paho"):
+        client._easy_log(err, "failed to receive on socket: %s", ConnectionResetError(104, "reset"))
+        client._easy_log(err, "Client is not connected. Socket: None).")
+        client._easy_log(err, "Caught exception in on_message: %s", RuntimeError("a bug"))
+    assert [(r.levelname, r.getMessage()) for r in caplog.records] == [
+        ("ERROR", "Caught exception in on_message: a bug")
+    ]

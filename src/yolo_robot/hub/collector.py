@@ -378,6 +378,13 @@ class Collector:
         self._connected.set()
 
     def _on_disconnect(self, client: Any, userdata: Any, flags: Any, rc: Any, props: Any) -> None:
+        if self._connected.is_set() and getattr(rc, "is_failure", False):
+            log.warning(
+                "the hub lost the broker at %s (%s); it reconnects on its own and the "
+                "robots' log lines wait for it in the broker",
+                self.login.url,
+                rc,
+            )
         self._connected.clear()
 
     def _on_message(self, client: Any, userdata: Any, msg: Any) -> None:

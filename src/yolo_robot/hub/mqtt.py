@@ -39,6 +39,21 @@ def paho() -> Any:
     return client
 
 
+#: paho's own messages. It is given a logger for one reason: with ``suppress_exceptions`` a
+#: callback that raises is reported only there. Its link errors ("failed to receive on
+#: socket" from every client at each broker restart) are dropped: the hub and the robots
+#: say once, in their own words, when and why the link is down.
+PAHO_LOG = logging.getLogger("yolo_robot.hub.paho")
+_LINK_NOISE = ("failed to receive on socket", "timeout on socket", "Client is not connected")
+
+
+def _not_link_noise(record: logging.LogRecord) -> bool:
+    return not (isinstance(record.msg, str) and record.msg.startswith(_LINK_NOISE))
+
+
+PAHO_LOG.addFilter(_not_link_noise)
+
+
 def _properties(packet: str, **values: int) -> Properties:
     from paho.mqtt.packettypes import PacketTypes
     from paho.mqtt.properties import Properties
@@ -87,7 +102,7 @@ def new_client(
     # hub's presence and logs (or a robot's commands), and a QoS 1 message left without
     # its PUBACK would come back at every start. paho logs it and goes on.
     client.suppress_exceptions = True
-    client.enable_logger(logging.getLogger("yolo_robot.hub.paho"))
+    client.enable_logger(PAHO_LOG)
     client.reconnect_delay_set(min_delay=1, max_delay=5)
     client.max_inflight_messages_set(100)
     if will is not None:

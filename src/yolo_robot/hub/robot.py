@@ -276,6 +276,11 @@ class RobotAgent:
         self._wake.set()
 
     def _on_disconnect(self, client: Any, userdata: Any, flags: Any, rc: Any, props: Any) -> None:
+        if self._connected and getattr(rc, "is_failure", False):
+            self._say(
+                f"robot {self.name} lost the hub's broker at {self.login.url} ({rc}); it "
+                "plays on and reconnects"
+            )
         self._connected = False
 
     def _on_connect_fail(self, client: Any, userdata: Any) -> None:
