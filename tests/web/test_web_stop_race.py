@@ -14,6 +14,7 @@ import time
 from collections.abc import Callable
 from importlib import resources
 
+import pytest
 from starlette.testclient import TestClient
 
 from tests.web.test_web_api import connect
@@ -177,3 +178,38 @@ def test_stop_wins_against_restarts_at_random_moments() -> None:
             _assert_stopped(controller)
     finally:
         controller.shutdown()
+
+
+def _wait_for(cond: Callable[[], bool], seconds: float) -> bool:
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        if cond():
+            return True
+        time.sleep(0.005)
+    return cond()
+
+
+def test_a_tick_nobody_reads_spells_no_json_frame(monkeypatch: pytest.MonkeyPatch) -> None:
+    """50 frames a second were built for a page that was not open (half a tick's CPU)."""
+    from yolo_robot.web.snapshot import Snapshot
+
+    spelled: list[int] = []
+    to_json = Snapshot.to_json
+    monkeypatch.setattr(
+        Snapshot, "to_json", lambda self: spelled.append(self.ticks) or to_json(self)
+    )
+    controller = PanelController("exuberant", seed=1)
+    controller.start()
+    try:
+        assert _wait_for(lambda: controller.snapshot_seq >= 5, 5)
+        seq, before = controller.snapshot_seq, len(spelled)
+        assert _wait_for(lambda: controller.snapshot_seq >= seq + 25, 5)
+        assert len(spelled) == before  # 25 ticks, nobody read: no frame
+        snap = controller.snapshot()
+        assert len(spelled) == before + 1 and snap["ticks"] == spelled[-1] >= 25
+        assert snap["status"] == "running" and seq + 25 <= snap["seq"] <= controller.snapshot_seq
+    finally:
+        controller.stop()
+        assert controller.wait_ended(5)
+    ended = controller.snapshot()
+    assert ended["status"] == "ended" and controller.snapshot() is ended  # spelled once

@@ -177,6 +177,11 @@ class PanelController:
         self._end_reason = ""
         self._stop_reason = "panel_stop"
         self._snapshot: dict[str, Any] = {}
+        #: The latest tick's view, spelled as a dict only when someone reads it: at 50 Hz
+        #: with nobody watching (a robot without a page open), building a JSON frame each
+        #: tick was half of a tick's CPU.
+        self._unread: tuple[int, dict[str, Any], Snapshot] | None = None
+        self._snap_lock = threading.Lock()
         self._snap_seq = 0
         self._wake_key: tuple[bool, int, str] = (False, 0, "")
         self._events: deque[tuple[int, dict[str, Any]]] = deque(maxlen=EVENT_BACKLOG)
@@ -473,7 +478,15 @@ class PanelController:
 
     def snapshot(self) -> dict[str, Any]:
         """The latest published state (a dict that is never mutated after publication)."""
-        return self._snapshot
+        unread = self._unread
+        if unread is None:
+            return self._snapshot
+        seq, status, view = unread
+        snap = {"seq": seq, **status, **view.to_json()}
+        with self._snap_lock:
+            if self._unread is unread:  # else a newer tick came meanwhile: it stays unread
+                self._snapshot, self._unread = snap, None
+        return snap
 
     @property
     def snapshot_seq(self) -> int:
@@ -566,7 +579,9 @@ class PanelController:
             time_left=self.character.creativity.total_seconds,
         )
         self._snap_seq += 1
-        self._snapshot = {"seq": self._snap_seq, **self._status_fields(), **idle.to_json()}
+        with self._snap_lock:
+            self._snapshot = {"seq": self._snap_seq, **self._status_fields(), **idle.to_json()}
+            self._unread = None
 
     def _wake(self) -> None:
         for waker in list(self.wakers):
@@ -577,7 +592,8 @@ class PanelController:
         """Build and publish the snapshot; ``stopped``: the body has been safely stopped."""
         view = live_snapshot(session, live.world, self._last_shape, stopped=stopped)
         self._snap_seq += 1
-        self._snapshot = {"seq": self._snap_seq, **self._status_fields(), **view.to_json()}
+        with self._snap_lock:
+            self._unread = (self._snap_seq, self._status_fields(), view)
         planner, run = session.planner, session.planner.current
         key = (planner.held, run.id if run is not None else 0, self._status)
         if key != self._wake_key:
