@@ -110,6 +110,18 @@ def _spawn(*args: str) -> subprocess.Popen[bytes]:
     )
 
 
+def _reap(procs: list[subprocess.Popen[bytes]], data: Path) -> None:
+    """End what a test started, and the Mosquitto a killed hub leaves (the next hub's
+    start would end it too)."""
+    for p in procs:
+        if p.poll() is None:
+            p.kill()
+            p.wait()
+        if p.stderr:
+            p.stderr.close()
+    Broker(data)._stop_orphan()
+
+
 def test_hub_and_robots_as_processes(tmp_path: Path) -> None:
     need_mosquitto()
     data = tmp_path / "hub"
@@ -196,14 +208,7 @@ def test_hub_and_robots_as_processes(tmp_path: Path) -> None:
         assert hub.wait(15) == 0
         assert wait_for(lambda: not Path(f"/proc/{pid}").exists(), 5)
     finally:
-        for p in procs:
-            if p.poll() is None:
-                p.kill()
-                p.wait()
-            if p.stderr:
-                p.stderr.close()
-        # A hub killed here leaves its Mosquitto: the next start ends it (and so do we).
-        Broker(data)._stop_orphan()
+        _reap(procs, data)
 
 
 def test_one_hub_per_folder_a_refused_start_changes_nothing_and_its_broker_comes_back(
@@ -251,12 +256,7 @@ def test_one_hub_per_folder_a_refused_start_changes_nothing_and_its_broker_comes
             main(["hub", "--data", str(data), "--mqtt-port", "99999"])
         assert "not a port number 1-65535" in capsys.readouterr().err
     finally:
-        if hub.poll() is None:
-            hub.kill()
-            hub.wait()
-        if hub.stderr:
-            hub.stderr.close()
-        Broker(data)._stop_orphan()
+        _reap([hub], data)
 
 
 def _post_ok(url: str) -> bool:
