@@ -379,7 +379,13 @@ def test_the_api_refuses_bad_requests_before_anything_is_sent(tmp_path: Path) ->
     deep = '{"character":' + "[" * 1500 + "]" * 1500 + "}"  # within the size limit
     with TestClient(create_hub_app(c), base_url="http://127.0.0.1:8766") as client:
         cases = [
-            ("/api/robots/r1/start?wait=abc", None, 400, "wait must be a number"),
+            ("/api/robots/r1/start?wait=abc", None, 400, "wait must be 0 to 10 seconds"),
+            ("/api/robots/r1/start?wait=nan", None, 400, "wait must be 0 to 10 seconds"),
+            ("/api/robots/r1/start?wait=-5", None, 400, "wait must be 0 to 10 seconds"),
+            ("/api/robots/r1/start", "x" * (MAX_BODY_BYTES + 1), 413, "nothing was sent"),
+            ("/api/robots/r1/stop", "x" * 100_000, 413, "at most 4096 bytes"),
+            ("/api/stop-all", "x" * 100_000, 413, "at most 4096 bytes"),
+            ("/api/groups/g1/stop", "x" * 100_000, 413, "at most 4096 bytes"),
             ("/api/robots/r01%0A/stop", None, 400, "robot name 'r01\\n'"),
             ("/api/groups/kids%0A/stop", None, 400, "group name 'kids\\n'"),
             ("/api/robots/r1/character", deep, 400, "nested more than"),
@@ -393,3 +399,43 @@ def test_the_api_refuses_bad_requests_before_anything_is_sent(tmp_path: Path) ->
         assert sent == []
         assert client.post("/api/robots/r1/start?wait=0").status_code == 200
     assert sent == ["yolo/v1/r1/cmd"]
+
+
+def test_waiting_requests_never_hold_up_a_stop_alls_answer(tmp_path: Path) -> None:
+    """Six ``?wait=10`` requests for a robot that never answers filled the server's
+    thread pool (6 threads on 2 cores): a STOP ALL's answer then came 10 s late."""
+    import asyncio
+
+    import httpx
+
+    from yolo_robot.hub.app import create_hub_app
+
+    c = Collector(tmp_path, HubLogin("mqtt://127.0.0.1:1", "hub", "x"))
+    sent: list[str] = []
+
+    class Client:
+        def publish(self, topic: str, payload: bytes, qos: int, retain: bool, props: Any) -> None:
+            sent.append(topic)
+
+    c._cmd_client = Client()  # type: ignore[assignment]
+    c._cmd_connected.set()
+
+    async def scene() -> dict[str, Any]:
+        transport = httpx.ASGITransport(app=create_hub_app(c))
+        async with httpx.AsyncClient(transport=transport, base_url="http://127.0.0.1") as client:
+            waiting = [
+                asyncio.create_task(client.post("/api/robots/ghost/start?wait=10"))
+                for _ in range(12)
+            ]
+            while len(sent) < 12:  # all twelve sent, each waiting for its answer
+                await asyncio.sleep(0.01)
+            # No robot is known, so STOP ALL has no target: answered at once.
+            stop = await asyncio.wait_for(client.post("/api/stop-all?wait=2"), 5)
+            assert not any(t.done() for t in waiting)
+            for t in waiting:
+                t.cancel()
+            await asyncio.gather(*waiting, return_exceptions=True)
+            return dict(stop.json())
+
+    answer = asyncio.run(asyncio.wait_for(scene(), 20))
+    assert answer["targets"] == [] and answer["missing"] == []

@@ -8,6 +8,8 @@ server side speaks MQTT. The same loopback/token rules as the single-robot panel
 from __future__ import annotations
 
 import asyncio
+import contextlib
+import math
 from collections.abc import Callable, Iterable
 from importlib import resources
 from typing import Any
@@ -26,8 +28,10 @@ from yolo_robot.web.app import LOOPBACK_HOSTS, Guard, page_response
 
 __all__ = ["create_hub_app"]
 
-#: A command's body is ``{"character": NAME}``: anything much larger is not one.
+#: A command's body is ``{"character": NAME}`` or empty: anything much larger is not one.
 MAX_BODY_BYTES = 4096
+#: The longest ``?wait=`` a command's answer may be held for.
+MAX_WAIT_S = 10.0
 
 
 def _command_json(record: CommandRecord) -> dict[str, Any]:
@@ -57,17 +61,58 @@ def create_hub_app(
     def bad(message: str, status: int = 400) -> Response:
         return JSONResponse({"type": "error", "error": message}, status_code=status)
 
-    async def finish(request: Request, send: Callable[[], CommandRecord]) -> Response:
-        """Send the command; answer at once, or (``?wait=SECONDS``) when every robot
-        answered or time ran out. No broker: 503, nothing sent; a bad name or ``wait``:
-        400, nothing sent."""
+    async def body_of(request: Request) -> bytes | Response:
+        """The request's body, read up to the limit; over it, the 413 to answer."""
+        body = b""
+        async for chunk in request.stream():
+            body += chunk
+            if len(body) > MAX_BODY_BYTES:
+                return bad(
+                    f"a command's body is at most {MAX_BODY_BYTES} bytes; nothing was sent", 413
+                )
+        return body
+
+    def wait_of(request: Request) -> float | Response:
         wait = request.query_params.get("wait")
-        seconds = 0.0
-        if wait:
-            try:
-                seconds = min(10.0, max(0.0, float(wait)))
-            except ValueError:
-                return bad("wait must be a number of seconds; nothing was sent")
+        if not wait:
+            return 0.0
+        try:
+            seconds = float(wait)
+        except ValueError:
+            seconds = math.nan
+        if not seconds >= 0:  # also NaN
+            return bad(f"wait must be 0 to {MAX_WAIT_S:g} seconds; nothing was sent")
+        return min(MAX_WAIT_S, seconds)
+
+    async def answered(record: CommandRecord, seconds: float) -> None:
+        """Until every robot answered or ``seconds`` passed, holding no thread: a few
+        slow ``wait`` requests must never hold up the answer to a STOP ALL."""
+        loop = asyncio.get_running_loop()
+        done = asyncio.Event()
+
+        def wake() -> None:
+            with contextlib.suppress(RuntimeError):  # the server is closing
+                loop.call_soon_threadsafe(done.set)
+
+        cancel = collector.when_answered(record, wake)
+        try:
+            with contextlib.suppress(TimeoutError):
+                await asyncio.wait_for(done.wait(), seconds)
+        finally:
+            cancel()
+
+    async def finish(
+        request: Request, send: Callable[[], CommandRecord], body: bytes | Response = b""
+    ) -> Response:
+        """Send the command; answer at once, or (``?wait=SECONDS``) when every robot
+        answered or time ran out. Everything is checked first, so that a refused request
+        sends nothing: no broker 503; a bad name or ``wait`` 400; a body over the limit
+        413."""
+        if isinstance(body, Response):
+            return body
+        seconds = wait_of(request)
+        if isinstance(seconds, Response):
+            return seconds
         try:
             record = send()
         except HubNotConnected as exc:
@@ -75,16 +120,11 @@ def create_hub_app(
         except HubError as exc:
             return bad(str(exc))
         if seconds:
-            await asyncio.to_thread(collector.wait_results, record, seconds)
+            await answered(record, seconds)
         return JSONResponse(_command_json(record))
 
-    async def character_of(request: Request) -> str | Response:
-        """The ``character`` of a bounded JSON body, or the error to answer."""
-        body = b""
-        async for chunk in request.stream():
-            body += chunk
-            if len(body) > MAX_BODY_BYTES:
-                return bad(f"a command's body is at most {MAX_BODY_BYTES} bytes", 413)
+    def character_of(body: bytes) -> str | Response:
+        """The ``character`` of a JSON body, or the error to answer."""
         usage = 'send JSON: {"character": NAME}'
         try:
             data = parse_json(body)
@@ -102,7 +142,7 @@ def create_hub_app(
         return JSONResponse(collector.robots_list())
 
     async def stop_all(request: Request) -> Response:
-        return await finish(request, collector.stop_all)
+        return await finish(request, collector.stop_all, await body_of(request))
 
     async def robot_command(request: Request) -> Response:
         name = request.path_params["name"]
@@ -113,17 +153,19 @@ def create_hub_app(
             return bad(str(exc))
         if action not in ("stop", "start", "character", "lock", "unlock"):
             return bad(f"unknown action {action!r}", 404)
+        body = await body_of(request)
         args: dict[str, Any] = {}
-        if action == "character":
-            character = await character_of(request)
+        if action == "character" and not isinstance(body, Response):
+            character = character_of(body)
             if isinstance(character, Response):
                 return character
             args["character"] = character
-        return await finish(request, lambda: collector.send(action, robot=name, **args))
+        return await finish(request, lambda: collector.send(action, robot=name, **args), body)
 
     async def group_stop(request: Request) -> Response:
         group = request.path_params["group"]
-        return await finish(request, lambda: collector.send("stop", group=group))
+        body = await body_of(request)
+        return await finish(request, lambda: collector.send("stop", group=group), body)
 
     async def command(request: Request) -> Response:
         record = collector.commands.get(request.path_params["cmd_id"])

@@ -20,6 +20,7 @@ its keepalive (seconds later).
 
 from __future__ import annotations
 
+import contextlib
 import json
 import logging
 import re
@@ -629,20 +630,35 @@ class Collector:
     def stop_all(self) -> CommandRecord:
         return self.send("stop", expiry=10)
 
-    def wait_results(self, record: CommandRecord, timeout: float = 5.0) -> bool:
-        """Wait until every target answered (tests, the API's ``wait``)."""
-        done = threading.Event()
+    def when_answered(
+        self, record: CommandRecord, callback: Callable[[], None]
+    ) -> Callable[[], None]:
+        """Call ``callback`` once every target answered (now, or from the command
+        connection's thread: it must return at once); returns what cancels it."""
+        fired = threading.Event()
 
         def check() -> None:
-            if all(t in record.results for t in record.targets):
-                done.set()
+            if not fired.is_set() and all(t in record.results for t in record.targets):
+                fired.set()
+                callback()
 
         self._result_waiters.append(check)
+        check()
+
+        def cancel() -> None:
+            with contextlib.suppress(ValueError):
+                self._result_waiters.remove(check)
+
+        return cancel
+
+    def wait_results(self, record: CommandRecord, timeout: float = 5.0) -> bool:
+        """Wait until every target answered (tests, scripts)."""
+        done = threading.Event()
+        cancel = self.when_answered(record, done.set)
         try:
-            check()
             return done.wait(timeout)
         finally:
-            self._result_waiters.remove(check)
+            cancel()
 
     # -- logs -----------------------------------------------------------------------------------
     def log_path(self, robot: str, session_id: str) -> Path:
