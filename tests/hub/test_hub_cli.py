@@ -242,6 +242,23 @@ def test_one_hub_per_folder_a_refused_start_changes_nothing_and_its_broker_comes
         assert wait_for(lambda: _post_ok(base + "/api/stop-all"), 15)
         hub.send_signal(signal.SIGTERM)
         assert hub.wait(15) == 0
+        # Its Mosquitto dies and cannot come back (its port was taken meanwhile): the hub
+        # stops with a failure, for systemd's Restart=on-failure and for scripts.
+        hub = _spawn(
+            "hub", "--data", str(data), "--port", str(port), "--mqtt-port", str(mqtt_port),
+            "--no-browser",
+        )  # fmt: skip
+        assert wait_for(lambda: _up(base), 20)
+        pid = int((data / "broker" / "mosquitto.pid").read_text())
+        hub.send_signal(signal.SIGSTOP)  # its watch cannot restart Mosquitto before we bind
+        os.kill(pid, signal.SIGKILL)
+        with socket.socket() as squatter:
+            squatter.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+            assert wait_for(lambda: _bound(squatter, mqtt_port), 10)
+            squatter.listen()
+            hub.send_signal(signal.SIGCONT)
+            assert hub.wait(20) == 1
+        assert hub.stderr is not None and b"is already taken" in hub.stderr.read()
         # A start refused for a taken port leaves the folder as it was (the robots' and
         # the fleet's broker address is read from hub-login.toml).
         with socket.socket() as taken:
@@ -257,6 +274,14 @@ def test_one_hub_per_folder_a_refused_start_changes_nothing_and_its_broker_comes
         assert "not a port number 1-65535" in capsys.readouterr().err
     finally:
         _reap([hub], data)
+
+
+def _bound(sock: Any, port: int) -> bool:
+    try:
+        sock.bind(("127.0.0.1", port))
+    except OSError:
+        return False
+    return True
 
 
 def _post_ok(url: str) -> bool:

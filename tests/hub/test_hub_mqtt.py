@@ -420,7 +420,9 @@ def test_no_payload_a_login_may_publish_ends_the_hubs_reading(
         evil.close()
 
 
-def test_a_refused_command_says_why_the_hub_has_no_broker(hub: HubEnv) -> None:
+def test_a_refused_command_says_why_the_hub_has_no_broker(
+    hub: HubEnv, caplog: pytest.LogCaptureFixture
+) -> None:
     from tests.hub.conftest import free_port
     from yolo_robot.hub.collector import Collector
     from yolo_robot.hub.topics import HubNotConnected
@@ -429,14 +431,20 @@ def test_a_refused_command_says_why_the_hub_has_no_broker(hub: HubEnv) -> None:
     nowhere = Collector(
         hub.data / "nowhere", HubLogin(f"mqtt://127.0.0.1:{free_port()}", "hub", "x")
     )
+    said = {wrong: "refused the hub: Not authorized", nowhere: "the hub cannot reach the broker"}
     for c, why in ((wrong, "the broker refused the hub's login"), (nowhere, "cannot reach it")):
-        c.start()
-        try:
-            assert wait_for(lambda c=c, why=why: why in c._cmd_down, 10), c._cmd_down
-            with pytest.raises(HubNotConnected, match=f"at {c.login.url} \\({why}"):
-                c.stop_all()
-        finally:
-            c.close()
+        caplog.clear()
+        with caplog.at_level("WARNING", logger="yolo_robot.hub"):
+            c.start()
+            try:
+                assert wait_for(lambda c=c, why=why: why in c._cmd_down, 10), c._cmd_down
+                with pytest.raises(HubNotConnected, match=f"at {c.login.url} \\({why}"):
+                    c.stop_all()
+                time.sleep(2.5)  # paho retries every second or so: said once all the same
+            finally:
+                c.close()
+        assert caplog.text.count(said[c]) == 1, caplog.text
+        assert "command connection" not in caplog.text  # the same login: said once
 
 
 def test_a_robot_says_once_why_it_cannot_join(

@@ -195,6 +195,7 @@ def cmd_hub(args: argparse.Namespace) -> int:
     from yolo_robot.web.server import bind
 
     paho()  # a missing paho is said before anything starts
+    _log_to_terminal()
     data = Path(args.data)
     broker: Broker | None = None
     if args.broker:
@@ -221,11 +222,14 @@ def cmd_hub(args: argparse.Namespace) -> int:
     try:
         sock = bind(args.host, args.port)
         try:
-            _serve_hub(args, data, sock, broker, url, for_robots)
+            lost_broker = _serve_hub(args, data, sock, broker, url, for_robots)
         finally:
             sock.close()
     finally:
         lock.release()
+    if lost_broker:  # a failure, for systemd's Restart=on-failure and for scripts
+        print("yolo-robot: hub stopped: its Mosquitto could not be started again", flush=True)
+        return 1
     print("yolo-robot: hub stopped", flush=True)
     return 0
 
@@ -237,7 +241,8 @@ def _serve_hub(
     broker: Broker | None,
     url: str,
     for_robots: str,
-) -> None:
+) -> bool:
+    """Serve until stopped; True if it stopped because its Mosquitto could not restart."""
     import uvicorn
 
     from yolo_robot.hub.app import create_hub_app
@@ -250,6 +255,7 @@ def _serve_hub(
     collector: Collector | None = None
     up = False
     stopping = threading.Event()
+    lost_broker = threading.Event()
     try:
         login = hub_login(data, url, for_robots)
         if broker is not None:
@@ -271,7 +277,7 @@ def _serve_hub(
         if broker is not None:
             threading.Thread(
                 target=_watch_broker,
-                args=(broker, stopping, lambda: setattr(server, "should_exit", True)),
+                args=(broker, stopping, lambda: _stop_server(server, lost_broker)),
                 name="yolo-hub-broker-watch",
                 daemon=True,
             ).start()
@@ -290,6 +296,20 @@ def _serve_hub(
                 login_file.unlink(missing_ok=True)
             else:
                 login_file.write_bytes(before)
+    return lost_broker.is_set()
+
+
+def _log_to_terminal() -> None:
+    """The hub's and the collector's warnings (a lost broker, a refused login), in the same
+    form as ``run``'s."""
+    import logging
+
+    logging.basicConfig(level=logging.WARNING, format="yolo-robot: %(levelname)s: %(message)s")
+
+
+def _stop_server(server: Any, lost_broker: threading.Event) -> None:
+    lost_broker.set()
+    server.should_exit = True
 
 
 def _watch_broker(broker: Broker, stopping: threading.Event, stop_hub: Callable[[], None]) -> None:

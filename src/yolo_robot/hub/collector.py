@@ -308,7 +308,8 @@ class Collector:
         self._client.on_connect_fail = self._on_connect_fail
         #: Why the command connection is down, for the person who pressed a button.
         self._cmd_down = "not connected yet (is Mosquitto running?)"
-        self._warned_unreachable = False
+        #: What was last said about the link (each reason once, not at every retry).
+        self._said = ""
         self._cmd_client.on_message = self._on_cmd_message
         self._ticker = threading.Thread(target=self._tick, name="yolo-hub-acks", daemon=True)
 
@@ -352,13 +353,12 @@ class Collector:
     # -- paho's thread --------------------------------------------------------------------------
     def _on_connect(self, client: Any, userdata: Any, flags: Any, rc: Any, props: Any) -> None:
         if rc.is_failure:
-            log.warning(
-                "the broker at %s refused the hub: %s (is DIR/hub-login.toml this broker's?)",
-                self.login.url,
-                rc,
+            self._say(
+                f"the broker at {self.login.url} refused the hub: {rc} (is DIR/hub-login.toml "
+                "this broker's?); retrying"
             )
             return
-        self._warned_unreachable = False
+        self._said = ""
         client.subscribe(
             [
                 (f"{PREFIX}/+/connection", 1),
@@ -380,13 +380,17 @@ class Collector:
 
     def _on_disconnect(self, client: Any, userdata: Any, flags: Any, rc: Any, props: Any) -> None:
         if self._connected.is_set() and getattr(rc, "is_failure", False):
-            log.warning(
-                "the hub lost the broker at %s (%s); it reconnects on its own and the "
-                "robots' log lines wait for it in the broker",
-                self.login.url,
-                rc,
+            self._say(
+                f"the hub lost the broker at {self.login.url}{hubmqtt.link_reason(rc)}; it "
+                "reconnects on its own and the robots' log lines wait for it in the broker"
             )
         self._connected.clear()
+
+    def _say(self, message: str) -> None:
+        """Warn once per reason: paho retries every few seconds."""
+        if message != self._said:
+            self._said = message
+            log.warning("%s", message)
 
     def _on_message(self, client: Any, userdata: Any, msg: Any) -> None:
         parts = msg.topic.split("/")
@@ -446,8 +450,7 @@ class Collector:
 
     # -- the command connection's thread ----------------------------------------------------
     def _on_cmd_connect(self, client: Any, userdata: Any, flags: Any, rc: Any, props: Any) -> None:
-        if rc.is_failure:
-            log.warning("the broker refused the hub's command connection: %s", rc)
+        if rc.is_failure:  # the same login as the log connection's, which says so
             self._cmd_down = f"the broker refused the hub's login: {rc}"
             return
         # QoS 0, as the robots publish their answers: this connection's session is clean,
@@ -468,9 +471,7 @@ class Collector:
         self._cmd_down = "cannot reach it (is Mosquitto running?)"
 
     def _on_connect_fail(self, client: Any, userdata: Any) -> None:
-        if not self._warned_unreachable:  # once per outage: paho retries every few seconds
-            self._warned_unreachable = True
-            log.warning("the hub cannot reach the broker at %s; retrying", self.login.url)
+        self._say(f"the hub cannot reach the broker at {self.login.url}; retrying")
 
     def _on_cmd_message(self, client: Any, userdata: Any, msg: Any) -> None:
         now = self.monotonic()

@@ -22,7 +22,7 @@ if TYPE_CHECKING:
     import paho.mqtt.client as mqtt
     from paho.mqtt.properties import Properties
 
-__all__ = ["dumps", "expiry", "loads", "new_client", "paho", "session_expiry"]
+__all__ = ["dumps", "expiry", "link_reason", "loads", "new_client", "paho", "session_expiry"]
 
 
 def paho() -> Any:
@@ -52,6 +52,13 @@ def _not_link_noise(record: logging.LogRecord) -> bool:
 
 
 PAHO_LOG.addFilter(_not_link_noise)
+
+
+def link_reason(rc: Any) -> str:
+    """`` (REASON)`` for a message about a dropped link; nothing for paho's "Unspecified
+    error", which is all it says of a connection that simply ended."""
+    text = str(rc)
+    return "" if not text or text == "Unspecified error" else f" ({text})"
 
 
 def _properties(packet: str, **values: int) -> Properties:

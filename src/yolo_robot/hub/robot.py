@@ -278,8 +278,8 @@ class RobotAgent:
     def _on_disconnect(self, client: Any, userdata: Any, flags: Any, rc: Any, props: Any) -> None:
         if self._connected and getattr(rc, "is_failure", False):
             self._say(
-                f"robot {self.name} lost the hub's broker at {self.login.url} ({rc}); it "
-                "plays on and reconnects"
+                f"robot {self.name} lost the hub's broker at {self.login.url}"
+                f"{hubmqtt.link_reason(rc)}; it plays on and reconnects"
             )
         self._connected = False
 
