@@ -494,17 +494,19 @@ def test_a_fleet_whose_robots_all_die_says_so_and_fails(
 ) -> None:
     from yolo_robot.apps import hub_cli
 
+    codes = iter(["raise SystemExit(3)", "import os; os.kill(os.getpid(), 9)"])
     monkeypatch.setattr(
         hub_cli,
         "fleet_process",
-        lambda cmd, env=None: subprocess.Popen([sys.executable, "-c", "raise SystemExit(3)"]),
+        lambda cmd, env=None: subprocess.Popen([sys.executable, "-c", next(codes)]),
     )
     before = signal.getsignal(signal.SIGTERM)
     args = ["fleet", "simulate", "--robots", "2", "--data", str(tmp_path / "hub")]
     args += ["--broker", "mqtt://127.0.0.1:1"] + (["--detach"] if detach else [])
     assert main(args) == 1
     err = capsys.readouterr().err
-    assert "sim01 (pid " in err and "sim02 (pid " in err and "exited with code 3" in err
+    assert "sim01 (pid " in err and "sim02 (pid " in err
+    assert ") exited with code 3" in err and ") was killed by SIGKILL" in err
     assert "all 2 simulated robots exited: none plays" in err
     assert signal.getsignal(signal.SIGTERM) is before
 
@@ -536,3 +538,63 @@ def test_logins_that_cannot_work_are_said_at_once(
     hub_login(data, "mqtt://127.0.0.1:1")
     assert main(["run", "--body", "sim", "--hub-credentials", str(data / "hub-login.toml")]) != 0
     assert "this is the hub's own login, not a robot's" in capsys.readouterr().err
+
+
+def test_one_copy_of_a_robot_per_login_and_a_fleet_keeps_existing_logins(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A second `fleet simulate` on a folder started a second copy of each robot: the two
+    threw each other off the broker every second. And a login whose URL differed from the
+    fleet's was reset (a new password), locking out a robot that held a copy."""
+    from yolo_robot.apps import hub_cli
+    from yolo_robot.hub.broker import LoginLock, add_robot
+
+    data = tmp_path / "hub"
+    kept = add_robot(data, "sim01", "mqtt://192.0.2.9:1883").read_bytes()
+    add_robot(data, "sim02", "mqtt://127.0.0.1:1")
+    commands: list[list[str]] = []
+
+    def fleet_process(cmd: list[str], env: Any = None) -> subprocess.Popen[bytes]:
+        commands.append(cmd)
+        return subprocess.Popen(["true"])
+
+    monkeypatch.setattr(hub_cli, "fleet_process", fleet_process)
+    playing = LoginLock(data / "robots" / "sim02.toml", "sim02")
+    playing.acquire()  # sim02 plays already (another fleet, here this test)
+    try:
+        with pytest.raises(HubError, match=r"sim02 already play from .* stop them first"):
+            hub_cli.spawn_fleet(data, 3, url="mqtt://127.0.0.1:1")
+        assert commands == [] and not (data / "robots" / "sim03.toml").exists()
+        # and `run` refuses to be a second sim02
+        login = str(data / "robots" / "sim02.toml")
+        assert main(["run", "--body", "sim", "--hub-credentials", login]) != 0
+        assert "robot sim02 already plays with" in capsys.readouterr().err
+    finally:
+        playing.release()
+    for _, p in hub_cli.spawn_fleet(data, 3, url="mqtt://127.0.0.1:1"):
+        p.wait()
+    assert (data / "robots" / "sim01.toml").read_bytes() == kept  # same password, same URL
+    assert commands[0][-2:] == ["--hub", "mqtt://127.0.0.1:1"]  # told the fleet's broker
+    assert "--hub" not in commands[1] and "--hub" not in commands[2]
+
+
+def test_ctrl_c_during_a_fleets_start_stops_it_and_prints_no_traceback(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from yolo_robot.apps import hub_cli
+
+    started: list[subprocess.Popen[bytes]] = []
+
+    def fleet_process(cmd: list[str], env: Any = None) -> subprocess.Popen[bytes]:
+        started.append(subprocess.Popen(["sleep", "60"]))
+        return started[-1]
+
+    def interrupted(self: Any) -> bool:  # Ctrl-C while the fleet settles
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(hub_cli, "fleet_process", fleet_process)
+    monkeypatch.setattr(hub_cli._FleetWatch, "check", interrupted)
+    args = ["fleet", "simulate", "--robots", "2", "--data", str(tmp_path), "--detach"]
+    assert main([*args, "--broker", "mqtt://127.0.0.1:1"]) == 130
+    assert capsys.readouterr().err.strip().endswith("yolo-robot: interrupted")
+    assert [p.poll() for p in started] == [-signal.SIGTERM] * 2  # none left running

@@ -103,6 +103,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     except YoloError as exc:
         print(f"yolo-robot: error: {exc}", file=sys.stderr)
         return 1
+    except KeyboardInterrupt:
+        # Ctrl-C where a command does not catch it: every ``finally`` (the motors' stop,
+        # the lights off, a fleet's robots) has run by now; no traceback for a person.
+        print("yolo-robot: interrupted", file=sys.stderr)
+        return 130
     except BrokenPipeError:
         # The reader went away (``| head``); exit quietly as Unix tools do.
         from yolo_robot.apps.simulate_cli import silence_stdout

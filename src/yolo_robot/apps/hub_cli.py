@@ -399,24 +399,41 @@ def spawn_fleet(
     """Logins (made if missing) and one process per simulated robot.
 
     Every login is made before the first robot starts, and a robot that cannot be started
-    stops the ones already started: a failure never leaves half a fleet playing.
+    stops the ones already started: a failure never leaves half a fleet playing. A login
+    that exists is kept as it is (a robot may hold a copy): a fleet robot whose login
+    points elsewhere is told ``url`` on its command line. A robot of this fleet already
+    playing on the machine (a second ``fleet simulate`` on the folder) stops it all
+    before anything starts.
     """
-    from yolo_robot.hub.broker import add_robot, load_login
+    from yolo_robot.hub.broker import LoginLock, add_robot, load_login
     from yolo_robot.hub.topics import HubError, check_name
 
     if not 1 <= count <= 500:
         raise HubError(f"--robots {count}: give 1 to 500 robots")
     check_name(f"{prefix}01")
-    commands = []
-    for i in range(1, count + 1):
-        name = f"{prefix}{i:02d}"
-        login_file = data / "robots" / f"{name}.toml"
-        if not login_file.exists() or load_login(login_file).url != url:
-            login_file = add_robot(data, name, url, reset=True)
-        log_dir = data / "fleet" / name
-        commands.append(
-            (name, robot_command(login_file, log_dir, scenario=scenario, character=character))
+    names = [f"{prefix}{i:02d}" for i in range(1, count + 1)]
+    playing = [
+        n
+        for n in names
+        if (data / "robots" / f"{n}.toml").is_file()
+        and LoginLock(data / "robots" / f"{n}.toml", n).taken()
+    ]
+    if playing:
+        raise HubError(
+            f"{', '.join(playing)} already play from {data} on this machine (another "
+            "`fleet simulate` on this folder?): stop them first, or give --prefix"
         )
+    commands = []
+    for name in names:
+        login_file = data / "robots" / f"{name}.toml"
+        if not login_file.exists():
+            add_robot(data, name, url)
+        cmd = robot_command(
+            login_file, data / "fleet" / name, scenario=scenario, character=character
+        )
+        if load_login(login_file).url != url:
+            cmd += ["--hub", url]
+        commands.append((name, cmd))
     out: list[tuple[str, subprocess.Popen[bytes]]] = []
     try:
         for name, cmd in commands:
@@ -446,6 +463,13 @@ def stop_fleet(fleet: list[tuple[str, subprocess.Popen[bytes]]], timeout: float 
 FLEET_SETTLE_S = 3.0
 
 
+def _signal_name(number: int) -> str:
+    try:
+        return signal.Signals(number).name
+    except ValueError:
+        return f"signal {number}"
+
+
 class _FleetWatch:
     """Says once which robots of a fleet have exited, with their exit codes."""
 
@@ -459,7 +483,8 @@ class _FleetWatch:
             rc = p.poll()
             if rc is not None and name not in self.told:
                 self.told.add(name)
-                print(f"yolo-robot: {name} (pid {p.pid}) exited with code {rc}", file=sys.stderr)
+                how = f"was killed by {_signal_name(-rc)}" if rc < 0 else f"exited with code {rc}"
+                print(f"yolo-robot: {name} (pid {p.pid}) {how}", file=sys.stderr)
         return len(self.told) < len(self.fleet)
 
     def all_gone(self) -> str:
@@ -493,8 +518,12 @@ def cmd_fleet_simulate(args: argparse.Namespace) -> int:
     watch = _FleetWatch(fleet)
     if args.detach:
         deadline = time.monotonic() + FLEET_SETTLE_S
-        while watch.check() and time.monotonic() < deadline:
-            time.sleep(0.1)
+        try:
+            while watch.check() and time.monotonic() < deadline:
+                time.sleep(0.1)
+        except KeyboardInterrupt:  # before it said the fleet was left running: none is
+            stop_fleet(fleet)
+            raise
         if not watch.check():
             print(watch.all_gone(), file=sys.stderr)
             return 1
@@ -562,6 +591,7 @@ def run_joined(
 
     from yolo_robot.body.sim import SimBody, SimWorld
     from yolo_robot.characters import find_character
+    from yolo_robot.hub.broker import LoginLock
     from yolo_robot.hub.robot import RobotAgent
     from yolo_robot.scenario import find_scenario
     from yolo_robot.shapes import load_recognizer
@@ -597,6 +627,9 @@ def run_joined(
         info={"simulated": config is None},
         journal_dir=log_dir if log_dir.is_dir() else None,
     )
+    lock = LoginLock(login.source, login.robot)
+    if Path(login.source).is_file():
+        lock.acquire()  # before anything plays: a second copy of this robot is refused
     done = threading.Event()
     previous = {
         s: signal.signal(s, lambda n, f: done.set()) for s in (signal.SIGTERM, signal.SIGINT)
@@ -623,6 +656,7 @@ def run_joined(
     finally:
         controller.shutdown()  # the robot is safe first, then the hub is told
         agent.close()
+        lock.release()
         for s, h in previous.items():
             signal.signal(s, h)
     print(f"yolo-robot: {login.robot} left the hub, robot stopped", flush=True)

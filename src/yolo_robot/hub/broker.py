@@ -36,6 +36,7 @@ __all__ = [
     "BrokerSettings",
     "HubFolderLock",
     "HubLogin",
+    "LoginLock",
     "MqttUrl",
     "acl_text",
     "add_robot",
@@ -296,6 +297,49 @@ class HubFolderLock:
     def release(self) -> None:
         if self._fd is not None:
             os.close(self._fd)  # closing the last descriptor drops the flock
+            self._fd = None
+
+
+class LoginLock:
+    """One process per robot login on a machine (an advisory ``flock`` on the login file).
+
+    Two processes with one login are one MQTT client id: the broker drops the older at
+    every connect and they throw each other off about once a second (a second ``fleet
+    simulate`` on a folder, or ``run`` beside the robot's service). Only reading the file
+    is needed, so a login in ``/etc`` that the service reads works too.
+    """
+
+    def __init__(self, path: str | Path, robot: str) -> None:
+        self.path = Path(path)
+        self.robot = robot
+        self._fd: int | None = None
+
+    def acquire(self) -> None:
+        import fcntl
+
+        fd = os.open(self.path, os.O_RDONLY)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            os.close(fd)
+            raise HubError(
+                f"robot {self.robot} already plays with {self.path} on this machine (another "
+                "`fleet simulate` on this folder, or the robot's service?): stop that one first"
+            ) from None
+        self._fd = fd
+
+    def taken(self) -> bool:
+        """Whether another process holds it now (for a check before starting)."""
+        try:
+            self.acquire()
+        except HubError:
+            return True
+        self.release()
+        return False
+
+    def release(self) -> None:
+        if self._fd is not None:
+            os.close(self._fd)
             self._fd = None
 
 
