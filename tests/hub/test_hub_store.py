@@ -362,11 +362,8 @@ def test_only_a_stop_is_sent_again_after_the_hub_loses_its_link(tmp_path: Path) 
     assert sent == [("stop", 1), ("start", 0), ("stop", 1), ("character", 0)]
 
 
-def test_the_api_refuses_bad_requests_before_anything_is_sent(tmp_path: Path) -> None:
-    from starlette.testclient import TestClient
-
-    from yolo_robot.hub.app import MAX_BODY_BYTES, create_hub_app
-
+def _connected_collector(tmp_path: Path) -> tuple[Collector, list[str]]:
+    """A collector whose command connection is up and records the topics it publishes."""
     c = Collector(tmp_path, HubLogin("mqtt://127.0.0.1:1", "hub", "x"))
     sent: list[str] = []
 
@@ -376,6 +373,15 @@ def test_the_api_refuses_bad_requests_before_anything_is_sent(tmp_path: Path) ->
 
     c._cmd_client = Client()  # type: ignore[assignment]
     c._cmd_connected.set()
+    return c, sent
+
+
+def test_the_api_refuses_bad_requests_before_anything_is_sent(tmp_path: Path) -> None:
+    from starlette.testclient import TestClient
+
+    from yolo_robot.hub.app import MAX_BODY_BYTES, create_hub_app
+
+    c, sent = _connected_collector(tmp_path)
     deep = '{"character":' + "[" * 1500 + "]" * 1500 + "}"  # within the size limit
     with TestClient(create_hub_app(c), base_url="http://127.0.0.1:8766") as client:
         cases = [
@@ -410,15 +416,7 @@ def test_waiting_requests_never_hold_up_a_stop_alls_answer(tmp_path: Path) -> No
 
     from yolo_robot.hub.app import create_hub_app
 
-    c = Collector(tmp_path, HubLogin("mqtt://127.0.0.1:1", "hub", "x"))
-    sent: list[str] = []
-
-    class Client:
-        def publish(self, topic: str, payload: bytes, qos: int, retain: bool, props: Any) -> None:
-            sent.append(topic)
-
-    c._cmd_client = Client()  # type: ignore[assignment]
-    c._cmd_connected.set()
+    c, sent = _connected_collector(tmp_path)
 
     async def scene() -> dict[str, Any]:
         transport = httpx.ASGITransport(app=create_hub_app(c))
