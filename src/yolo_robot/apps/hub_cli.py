@@ -138,13 +138,19 @@ def _hub_url(data: Path) -> str:
 
 
 def cmd_add_robot(args: argparse.Namespace) -> int:
-    from yolo_robot.hub.broker import ROBOT_LOGIN_PATH, add_robot, parse_url, robots_url
+    from yolo_robot.hub.broker import (
+        ROBOT_LOGIN_PATH,
+        add_robot,
+        is_loopback,
+        parse_url,
+        robots_url,
+    )
 
     data = Path(args.data)
     url = args.url or robots_url(data)
     path = add_robot(data, args.name, url, reset=args.reset)
     print(f"login of robot {args.name} written to {path}")
-    if args.url is None and _loopback(parse_url(url).host):
+    if args.url is None and is_loopback(parse_url(url).host):
         print(
             f"yolo-robot: the login points at {url}, which only a robot simulated on this "
             "laptop reaches"
@@ -160,15 +166,6 @@ def cmd_add_robot(args: argparse.Namespace) -> int:
         f'  [hub]\n  credentials = "{ROBOT_LOGIN_PATH}"'
     )
     return 0
-
-
-def _loopback(host: str) -> bool:
-    import ipaddress
-
-    try:
-        return host == "localhost" or ipaddress.ip_address(host).is_loopback
-    except ValueError:
-        return False
 
 
 def join_hint(data: Path, for_robots: str) -> str:

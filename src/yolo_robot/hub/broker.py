@@ -42,6 +42,7 @@ __all__ = [
     "add_robot",
     "find_mosquitto",
     "hub_login",
+    "is_loopback",
     "lan_address",
     "load_login",
     "mosquitto_conf",
@@ -159,7 +160,8 @@ ROBOT_LOGIN_PATH = "/etc/yolo-robot/hub.toml"
 ALL_INTERFACES = ("0.0.0.0", "::", "")
 
 
-def _is_loopback(host: str) -> bool:
+def is_loopback(host: str) -> bool:
+    """Whether ``host`` (a name or an address) is this machine only."""
     import ipaddress
 
     if host == "localhost":
@@ -180,12 +182,12 @@ def lan_address() -> str | None:
     with contextlib.suppress(OSError), socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
         s.connect(("10.254.254.254", 9))  # UDP: no traffic, only a route lookup
         host = str(s.getsockname()[0])
-        if host and not _is_loopback(host) and host != "0.0.0.0":
+        if host and not is_loopback(host) and host != "0.0.0.0":
             return host
     with contextlib.suppress(OSError):
         for *_, addr in socket.getaddrinfo(socket.gethostname(), None, socket.AF_INET):
             host = str(addr[0])
-            if not _is_loopback(host):
+            if not is_loopback(host):
                 return host
     return None
 
@@ -264,35 +266,11 @@ def acl_text(robots: list[str] | tuple[str, ...] = ()) -> str:
     return "\n".join([*lines, ""])
 
 
-class HubFolderLock:
-    """One running hub per folder (``DIR/hub.lock``, an advisory ``flock``).
+class _FileLock:
+    """An advisory ``flock`` held through an open descriptor: it goes with the process,
+    so a killed one leaves none."""
 
-    A second ``yolo-robot hub`` on the same folder would end the first one's Mosquitto
-    (taken for an orphan), and the two would then throw each other off the broker with
-    the same client ids. The lock goes with the process, so a killed hub leaves none.
-    """
-
-    def __init__(self, data: Path) -> None:
-        self.path = data / "hub.lock"
-        self._fd: int | None = None
-
-    def acquire(self) -> None:
-        import fcntl
-
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o600)
-        try:
-            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError:
-            other = os.read(fd, 32).decode(errors="replace").strip() or "?"
-            os.close(fd)
-            raise HubError(
-                f"a hub already runs on {self.path.parent} (pid {other}): use its page, stop "
-                "it first, or give this one another --data folder"
-            ) from None
-        os.ftruncate(fd, 0)
-        os.write(fd, f"{os.getpid()}\n".encode())
-        self._fd = fd
+    _fd: int | None = None
 
     def release(self) -> None:
         if self._fd is not None:
@@ -300,7 +278,33 @@ class HubFolderLock:
             self._fd = None
 
 
-class LoginLock:
+class HubFolderLock(_FileLock):
+    """One running hub per folder (``DIR/hub.lock``, an advisory ``flock``).
+
+    A second ``yolo-robot hub`` on the same folder would end the first one's Mosquitto
+    (taken for an orphan), and the two would then throw each other off the broker with
+    the same client ids.
+    """
+
+    def __init__(self, data: Path) -> None:
+        self.path = data / "hub.lock"
+
+    def acquire(self) -> None:
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o600)
+        if not _flock(fd):
+            other = os.read(fd, 32).decode(errors="replace").strip() or "?"
+            os.close(fd)
+            raise HubError(
+                f"a hub already runs on {self.path.parent} (pid {other}): use its page, stop "
+                "it first, or give this one another --data folder"
+            )
+        os.ftruncate(fd, 0)
+        os.write(fd, f"{os.getpid()}\n".encode())
+        self._fd = fd
+
+
+class LoginLock(_FileLock):
     """One process per robot login on a machine (an advisory ``flock`` on the login file).
 
     Two processes with one login are one MQTT client id: the broker drops the older at
@@ -312,20 +316,15 @@ class LoginLock:
     def __init__(self, path: str | Path, robot: str) -> None:
         self.path = Path(path)
         self.robot = robot
-        self._fd: int | None = None
 
     def acquire(self) -> None:
-        import fcntl
-
         fd = os.open(self.path, os.O_RDONLY)
-        try:
-            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError:
+        if not _flock(fd):
             os.close(fd)
             raise HubError(
                 f"robot {self.robot} already plays with {self.path} on this machine (another "
                 "`fleet simulate` on this folder, or the robot's service?): stop that one first"
-            ) from None
+            )
         self._fd = fd
 
     def taken(self) -> bool:
@@ -337,10 +336,16 @@ class LoginLock:
         self.release()
         return False
 
-    def release(self) -> None:
-        if self._fd is not None:
-            os.close(self._fd)
-            self._fd = None
+
+def _flock(fd: int) -> bool:
+    """Take an exclusive advisory lock on ``fd`` if no other process holds one."""
+    import fcntl
+
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        return False
+    return True
 
 
 def hub_login(data: Path, url: str, robots: str | None = None) -> HubLogin:

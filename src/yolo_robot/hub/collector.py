@@ -308,8 +308,7 @@ class Collector:
         self._client.on_connect_fail = self._on_connect_fail
         #: Why the command connection is down, for the person who pressed a button.
         self._cmd_down = "not connected yet (is Mosquitto running?)"
-        #: What was last said about the link (each reason once, not at every retry).
-        self._said = ""
+        self._say = hubmqtt.SayOnce(log)
         self._cmd_client.on_message = self._on_cmd_message
         self._ticker = threading.Thread(target=self._tick, name="yolo-hub-acks", daemon=True)
 
@@ -358,7 +357,7 @@ class Collector:
                 "this broker's?); retrying"
             )
             return
-        self._said = ""
+        self._say.reset()
         client.subscribe(
             [
                 (f"{PREFIX}/+/connection", 1),
@@ -385,12 +384,6 @@ class Collector:
                 "reconnects on its own and the robots' log lines wait for it in the broker"
             )
         self._connected.clear()
-
-    def _say(self, message: str) -> None:
-        """Warn once per reason: paho retries every few seconds."""
-        if message != self._said:
-            self._said = message
-            log.warning("%s", message)
 
     def _on_message(self, client: Any, userdata: Any, msg: Any) -> None:
         parts = msg.topic.split("/")

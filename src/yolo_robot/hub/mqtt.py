@@ -22,7 +22,16 @@ if TYPE_CHECKING:
     import paho.mqtt.client as mqtt
     from paho.mqtt.properties import Properties
 
-__all__ = ["dumps", "expiry", "link_reason", "loads", "new_client", "paho", "session_expiry"]
+__all__ = [
+    "SayOnce",
+    "dumps",
+    "expiry",
+    "link_reason",
+    "loads",
+    "new_client",
+    "paho",
+    "session_expiry",
+]
 
 
 def paho() -> Any:
@@ -52,6 +61,23 @@ def _not_link_noise(record: logging.LogRecord) -> bool:
 
 
 PAHO_LOG.addFilter(_not_link_noise)
+
+
+class SayOnce:
+    """Warn about the link once per reason: paho retries every second or so, and a
+    person reads the first warning, not the fortieth. ``reset`` once the link is up."""
+
+    def __init__(self, logger: logging.Logger) -> None:
+        self._log = logger
+        self._last = ""
+
+    def __call__(self, message: str) -> None:
+        if message != self._last:
+            self._last = message
+            self._log.warning("%s", message)
+
+    def reset(self) -> None:
+        self._last = ""
 
 
 def link_reason(rc: Any) -> str:

@@ -128,8 +128,7 @@ class RobotAgent:
         self._client.on_disconnect = self._on_disconnect
         self._client.on_message = self._on_message
         self._client.on_connect_fail = self._on_connect_fail
-        #: What was last said about the link, so that a retry every few seconds is not.
-        self._said = ""
+        self._say = hubmqtt.SayOnce(log)
         controller.event_listeners.append(self._on_record)
         controller.wakers.append(self._waker)
         self._thread = threading.Thread(target=self._run, name="yolo-hub-robot", daemon=True)
@@ -255,7 +254,7 @@ class RobotAgent:
                 "the hub issues a new one); the robot plays on and retries"
             )
             return
-        self._said = ""
+        self._say.reset()
         # Commands at QoS 0 on this side (a panel publishes a STOP at QoS 1, acknowledged by
         # the broker): with a clean session the broker forgets an undelivered command when
         # the link drops anyway, so a PUBACK per command would only cost both ends time.
@@ -288,11 +287,6 @@ class RobotAgent:
             f"robot {self.name} cannot reach the hub's broker at {self.login.url}; it plays "
             "on and retries"
         )
-
-    def _say(self, message: str) -> None:
-        if message != self._said:
-            self._said = message
-            log.warning("%s", message)
 
     def _on_message(self, client: Any, userdata: Any, msg: Any) -> None:
         data = hubmqtt.loads(msg.payload)
