@@ -27,6 +27,9 @@ import importlib
 from typing import TYPE_CHECKING, Any
 
 __version__ = "0.5.0"
+#: The shipped character a session opens with when none is named (``sim``, ``simulate``,
+#: the panel): made for a first play (characters/data/sunny.toml).
+DEFAULT_CHARACTER = "sunny"
 
 if TYPE_CHECKING:
     from yolo_robot.behaviors import (

@@ -37,7 +37,15 @@ from yolo_robot.checks import (
 from yolo_robot.errors import LogError, LogWriteError
 from yolo_robot.events import Event, EventType
 
-__all__ = ["SCHEMA_VERSION", "SessionLog", "format_event", "read_log", "unique_path", "wall_now"]
+__all__ = [
+    "SCHEMA_VERSION",
+    "SessionLog",
+    "format_event",
+    "read_log",
+    "stamp",
+    "unique_path",
+    "wall_now",
+]
 
 SCHEMA_VERSION = 2
 
@@ -288,11 +296,14 @@ def read_log(path: str | Path) -> Iterator[dict[str, Any]]:
     return iter(records)
 
 
+def stamp(t: float) -> str:
+    """A session time as the terminal shows it: ``01:02.500``."""
+    return f"{int(t // 60):02d}:{t % 60:06.3f}"
+
+
 def format_event(r: dict[str, Any]) -> str:
-    """One event as a line a person can read while the session runs."""
-    t = r.get("t", 0.0)
+    """One event as a line a researcher reads while the session runs (every field)."""
     kind = r.get("type", "?")
-    stamp = f"{int(t // 60):02d}:{t % 60:06.3f}"
     if kind == EventType.BEHAVIOR_START:
         extra = ""
         if r.get("role") == "creativity":
@@ -324,18 +335,30 @@ def format_event(r: dict[str, Any]) -> str:
         skip = {"t", "type", "seq", "wall"}
         text = kind + " " + " ".join(f"{k}={v}" for k, v in r.items() if k not in skip)
     # Names and descriptions come from files: escaped, they cannot forge a line.
-    return f"{stamp}  {escape(text)}"
+    return f"{stamp(r.get('t', 0.0))}  {escape(text)}"
 
 
 class EventPrinter:
     """Prints events readably, folding the idle behaviour's endless restarts into one line.
 
     The log keeps every event; a person watching only needs to know the robot is idling.
+    ``line`` makes each event's line (``format_event``: every field); an event it gives
+    ``None`` for is not printed.
     """
 
-    def __init__(self, write: Callable[[str], None]) -> None:
+    def __init__(
+        self,
+        write: Callable[[str], None],
+        line: Callable[[dict[str, Any]], str | None] = format_event,
+    ) -> None:
         self.write = write
+        self.line = line
         self._held: dict[str, Any] | None = None
+
+    def _print(self, r: dict[str, Any]) -> None:
+        text = self.line(r)
+        if text is not None:
+            self.write(text)
 
     def __call__(self, r: dict[str, Any]) -> None:
         held, self._held = self._held, None
@@ -347,9 +370,9 @@ class EventPrinter:
             )
             if restart:
                 return
-            self.write(format_event(held))
+            self._print(held)
         idle_done = r.get("role") == "idle" and r.get("outcome") == "completed"
         if r.get("type") == EventType.BEHAVIOR_END and idle_done:
             self._held = r
             return
-        self.write(format_event(r))
+        self._print(r)

@@ -545,10 +545,20 @@ class Planner:
 
     def _respond(self, now: float) -> None:
         social = self.character.social.behaviours
-        creative = self._creativity_choice()
+        share = self.character.creativity.creative_share
+        answers = self.character.creative_answers(self.phase, self.shape)
+        technique = self.character.creativity.phase(self.phase).technique if answers else None
+        # The contrast's pick is drawn first, then the share: the original's order of draws.
+        pick = 0
+        if technique is Technique.CONTRAST:
+            pick = self.rng.randrange(len(answers))
         use_social = bool(social)
-        if social and creative is not None:
-            use_social = self.rng.random() < 0.5
+        # Why a friendly move, if it is one (the page says it in words).
+        why = "no_shape" if self.shape is Shape.NONE else "chance" if share == 0 else "no_answer"
+        if social and answers:
+            # ``< 1 - share``: with the published 0.5 the same draw as the original's 50/50.
+            use_social = self.rng.random() < 1.0 - share
+            why = "chance"
         if use_social:
             i = self.rng.randrange(len(social))
             self._end(now, "interrupted")
@@ -559,9 +569,12 @@ class Planner:
                 cause=self._response_cause,
                 trigger="touch_end",
                 index=i,
+                reason=why,
+                drawn=self.shape.value,
+                creative_share=share,
             )
-        elif creative is not None:
-            technique, answered, behavior = creative
+        elif technique is not None:
+            answered, behavior = answers[pick]
             self._end(now, "interrupted")
             self._start(
                 now,
@@ -574,22 +587,3 @@ class Planner:
                 answered_with=answered.value,
                 phase=self.phase.value,
             )
-
-    def _creativity_choice(self) -> tuple[Technique, Shape, Behavior] | None:
-        if self.shape is Shape.NONE or self.phase is Phase.NONE:
-            return None
-        profile = self.character.creativity.phase(self.phase)
-        mirrored = profile.responses.get(self.shape)
-        if mirrored is None:
-            return None
-        if profile.technique is Technique.MIRROR:
-            return (Technique.MIRROR, self.shape, mirrored)
-        order = list(Shape)
-        others: Sequence[tuple[Shape, Behavior]] = sorted(
-            ((s, b) for s, b in profile.responses.items() if s is not self.shape),
-            key=lambda sb: order.index(sb[0]),
-        )
-        if not others:
-            return None
-        s, b = others[self.rng.randrange(len(others))]
-        return (Technique.CONTRAST, s, b)

@@ -32,7 +32,7 @@ from yolo_robot.checks import (
     text,
 )
 from yolo_robot.errors import ScenarioError
-from yolo_robot.vocab import Shape
+from yolo_robot.vocab import Shape, shape_name_problem
 
 __all__ = [
     "Scenario",
@@ -175,9 +175,13 @@ _ALLOWED = ("at", "do", "shape", "points", "seconds", "size")
 
 
 def _drawable(v: object) -> Shape:
-    shape = Shape.parse(v)
+    names = [s.value for s in Shape.drawable()]
+    try:
+        shape = Shape.parse(v)
+    except ValueError:
+        raise Invalid(shape_name_problem(v, names)) from None
     if shape is Shape.NONE:
-        raise Invalid(f"{show(v)} is not one of {', '.join(s.value for s in Shape.drawable())}")
+        raise Invalid(shape_name_problem(v, names))
     return shape
 
 

@@ -6,10 +6,24 @@ also accepts hyphens and any case, so ``"Forward-And-Back"`` reads as FORWARD_AN
 
 from __future__ import annotations
 
+import difflib
+import re
+from collections.abc import Iterable, Mapping
 from enum import StrEnum
+from types import MappingProxyType
 from typing import Self, TypeVar
 
-__all__ = ["Direction", "Phase", "Role", "Shape", "Technique", "parse_enum"]
+__all__ = [
+    "A_SHAPE_WORDS",
+    "SHAPE_WORDS",
+    "Direction",
+    "Phase",
+    "Role",
+    "Shape",
+    "Technique",
+    "parse_enum",
+    "shape_name_problem",
+]
 
 
 class _Word(StrEnum):
@@ -48,6 +62,76 @@ class Shape(_Word):
     def drawable(cls) -> tuple[Shape, ...]:
         """All real shapes (everything but NONE)."""
         return tuple(s for s in cls if s is not cls.NONE)
+
+    @classmethod
+    def parse(cls, value: object) -> Self:
+        """As every word parses, but a page word or a near miss gets a hint in the error."""
+        try:
+            return super().parse(value)
+        except ValueError:
+            raise ValueError(shape_name_problem(value, cls.choices().split(", "))) from None
+
+    @property
+    def word(self) -> str:
+        """What the page calls it ("zig-zag" for ``spikes``)."""
+        return SHAPE_WORDS[self]
+
+    @property
+    def a_word(self) -> str:
+        """The page's word with its article ("a zig-zag")."""
+        return A_SHAPE_WORDS.get(self, self.word)
+
+
+#: The page's (and families') word for each shape; files and logs use the values. The page's
+#: own tables (web/static/words.js ``SHAPE``, ``A_SHAPE``) are tested to equal these.
+SHAPE_WORDS: Mapping[Shape, str] = MappingProxyType(
+    {
+        Shape.SPIKES: "zig-zag",
+        Shape.CURVED: "wave",
+        Shape.LOOPS: "loops",
+        Shape.STRAIGHT: "straight line",
+        Shape.RECT: "rectangle",
+        Shape.CIRCLE: "circle",
+        Shape.FORWARD_AND_BACK: "forward-and-back",
+        Shape.NONE: "no clear shape",
+    }
+)
+A_SHAPE_WORDS: Mapping[Shape, str] = MappingProxyType(
+    {
+        Shape.SPIKES: "a zig-zag",
+        Shape.CURVED: "a wave",
+        Shape.LOOPS: "loops",
+        Shape.STRAIGHT: "a straight line",
+        Shape.RECT: "a rectangle",
+        Shape.CIRCLE: "a circle",
+        Shape.FORWARD_AND_BACK: "a forward-and-back",
+    }
+)
+
+
+def _squash(text: str) -> str:
+    return re.sub(r"[^a-z0-9]", "", text.lower())
+
+
+def shape_name_problem(value: object, names: Iterable[str]) -> str:
+    """Why ``value`` is not one of the shape ``names``, with a way out: the file's name of a
+    page word (``'zigzag' is not a shape name: the zig-zag is spikes``), else the nearest
+    name (``'loop' is not one of ...; did you mean loops?``)."""
+    allowed = list(names)
+    shown = repr(value) if len(repr(value)) <= 60 else repr(value)[:59] + "…"
+    if isinstance(value, str):
+        squashed = _squash(value)
+        for shape, word in SHAPE_WORDS.items():
+            named = shape is not Shape.NONE and shape.value in allowed
+            if named and squashed and squashed == _squash(word):
+                return f"{shown} is not a shape name: the {word} is {shape.value}"
+        key = value.strip().lower().replace("-", "_").replace(" ", "_")
+        words = {SHAPE_WORDS[s]: s.value for s in Shape.drawable() if s.value in allowed}
+        near = difflib.get_close_matches(key, [*allowed, *words], n=1, cutoff=0.6)
+        if near:
+            name = words.get(near[0], near[0])
+            return f"{shown} is not one of {', '.join(allowed)}; did you mean {name}?"
+    return f"{shown} is not one of {', '.join(allowed)}"
 
 
 class Direction(_Word):

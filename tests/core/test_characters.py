@@ -41,6 +41,7 @@ def test_the_shipped_characters_are_listed_by_file_stem() -> None:
             "barbie",
             "bugs-bunny",
             "genie",
+            "sunny",
         ]
     )
 

@@ -24,6 +24,7 @@ def test_characters_lists_the_shipped_ones(capsys: pytest.CaptureFixture[str]) -
         "hello-world",
         "mickey",
         "neutral",
+        "sunny",
     ]
 
 
@@ -62,7 +63,11 @@ def test_simulate_runs_the_story_to_its_end_and_writes_the_log(
         == 0
     )
     out = capsys.readouterr().out
-    assert "▶ hello: hello" in out and "session ended: story_end" in out
+    assert "00:04.000  YOLO says hello" in out and "session ended: story_end" in out
+    # one plain line per event, no raw records (a path's sensor counts)
+    lines = out.splitlines()
+    assert all(len(line) <= 11 + 160 for line in lines)
+    assert not any("dx=" in line or "[" in line for line in lines)
     records = [json.loads(x) for x in log.read_text().splitlines()]
     assert records[0]["seed"] == 3 and records[-1]["reason"] == "story_end"
 

@@ -17,6 +17,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
+from yolo_robot import DEFAULT_CHARACTER
 from yolo_robot.checks import cli_integer, cli_rate
 
 if TYPE_CHECKING:
@@ -38,7 +39,6 @@ __all__ = [
     "study_info",
 ]
 
-DEFAULT_CHARACTER = "exuberant"
 DEFAULT_PORT = 8765
 
 

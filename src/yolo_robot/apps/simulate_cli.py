@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from yolo_robot.apps.options import (
     CHARACTER,
@@ -17,6 +17,10 @@ from yolo_robot.apps.options import (
     session_options,
 )
 from yolo_robot.checks import escape
+from yolo_robot.vocab import Phase
+
+if TYPE_CHECKING:
+    from yolo_robot.characters import Character
 
 
 def register(sub: Any) -> None:
@@ -32,6 +36,12 @@ def register(sub: Any) -> None:
         "-s",
         default="football",
         help="a shipped scenario name or a .toml file (default: football)",
+    )
+    p.add_argument(
+        "--verbose",
+        "-v",
+        action="store_true",
+        help="print every event with all its fields (the log's words), not one plain line",
     )
     p.add_argument(
         "--realtime",
@@ -137,7 +147,38 @@ def cmd_check(args: argparse.Namespace) -> int:
         f"{escape(args.file)}: valid — {escape(ch.name)}, story of {total:g} min, "
         f"{len(ch.social.behaviours)} social behaviour(s)"
     )
+    for line in answer_warnings(ch):
+        print(f"{escape(args.file)}: warning: {line}")
     return 0
+
+
+def answer_warnings(ch: Character) -> list[str]:
+    """One line per shape that gets no creative answer in some phase (the planner's rule,
+    ``Character.creative_answers``): a child who draws it sees no shape in return."""
+    social = bool(ch.social.behaviours)
+    lines = []
+    for shape, phases in ch.unanswered():
+        it = f"{shape.a_word} ({shape.value})"
+        if len(phases) == len(Phase.story()):
+            lines.append(
+                f"{it} never gets a shape answer, only friendly moves"
+                if social
+                else f"{it} never gets an answer"
+            )
+            continue
+        when = " and ".join(f"the {p.value.replace('_', ' ')}" for p in phases)
+        instead = "only ever gets a friendly answer" if social else "gets no answer"
+        lines.append(f"{it} {instead} in {when}")
+    return lines
+
+
+def plain_line(record: dict[str, Any]) -> str | None:
+    """An event as the terminal shows it by default: its time and its plain words."""
+    from yolo_robot.log import stamp
+    from yolo_robot.wording import words
+
+    said = words(record)
+    return None if said is None else f"{stamp(record.get('t', 0.0))}  {said}"
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
@@ -146,6 +187,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         scenario=args.scenario,
         realtime=args.realtime,
         shapes_model=args.shapes_model,
+        verbose=args.verbose,
     )
 
 
@@ -155,13 +197,14 @@ def simulate_session(
     scenario: str,
     realtime: bool = False,
     shapes_model: str | None = None,
+    verbose: bool = False,
 ) -> int:
     """One story on the simulated body, printed as it happens (also ``run`` without a
     robot: a study session there logs like one on the robot)."""
     from yolo_robot.characters import find_character
     from yolo_robot.clock import RealClock, VirtualClock
     from yolo_robot.launch import build_session
-    from yolo_robot.log import EventPrinter
+    from yolo_robot.log import EventPrinter, format_event
     from yolo_robot.scenario import find_scenario
     from yolo_robot.shapes import load_recognizer
 
@@ -175,7 +218,9 @@ def simulate_session(
             clock=RealClock() if realtime else VirtualClock(),
             recognizer=load_recognizer(shapes_model),
             handle_signals=True,
-            log_listeners=() if options.quiet else (EventPrinter(out),),
+            log_listeners=()
+            if options.quiet
+            else (EventPrinter(out, format_event if verbose else plain_line),),
         )
     )
     log = session.log

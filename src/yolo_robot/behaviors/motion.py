@@ -18,10 +18,10 @@ from yolo_robot.behaviors.schema import (
     Param,
     register_behavior_kind,
 )
-from yolo_robot.checks import name_key, number, one_of
+from yolo_robot.checks import Invalid, name_key, number, one_of
 from yolo_robot.errors import BehaviorError
 from yolo_robot.kinematics import clip_speed
-from yolo_robot.vocab import Direction
+from yolo_robot.vocab import Direction, shape_name_problem
 
 __all__ = ["MOVE", "MOVEMENTS", "Move", "MovementPath", "register_movement"]
 
@@ -137,6 +137,14 @@ def _value(d: Direction) -> str:
     return d.value
 
 
+def _movement(value: object) -> str:
+    """A registered movement's name; a page word or a near miss is told its file name."""
+    try:
+        return one_of(MOVEMENTS)(value)
+    except Invalid:
+        raise Invalid(shape_name_problem(value, MOVEMENTS)) from None
+
+
 MOVE = register_behavior_kind(
     BehaviorKind(
         "move",
@@ -144,7 +152,7 @@ MOVE = register_behavior_kind(
         (
             Param(
                 "shape",
-                one_of(MOVEMENTS),
+                _movement,
                 doc="the movement's path",
                 type="text",
                 range=", ".join([*MOVEMENTS, "echo"]) + " (or a registered movement)",

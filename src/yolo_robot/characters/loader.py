@@ -17,6 +17,8 @@ from yolo_robot.behaviors.schema import BEHAVIOR_KINDS
 from yolo_robot.characters.model import (
     ATTENTION_DELAY,
     CHARACTER_NAME,
+    CREATIVE_SHARE,
+    DEFAULT_CREATIVE_SHARE,
     DESCRIPTION,
     MINIMUM_TOUCH_SECONDS,
     PHASE_MINUTES,
@@ -39,7 +41,7 @@ from yolo_robot.checks import (
     show,
 )
 from yolo_robot.errors import CharacterError
-from yolo_robot.vocab import Phase, Shape, Technique
+from yolo_robot.vocab import Phase, Shape, Technique, shape_name_problem
 
 __all__ = [
     "character_from_mapping",
@@ -177,11 +179,8 @@ def _phase(t: Any, phase: Phase, pr: _Problems) -> PhaseProfile:
             if shape is Shape.NONE:
                 raise ValueError("'none' cannot have a response")
         except ValueError:
-            pr.add(
-                _join(rpath, key),
-                f"{show(key)} is not one of "
-                f"{', '.join(s.value for s in Shape.drawable())}, {EVERY}",
-            )
+            names = [*(s.value for s in Shape.drawable()), EVERY]
+            pr.add(_join(rpath, key), shape_name_problem(key, names))
             continue
         responses[shape] = _behavior(
             value, _join(rpath, key), pr, f"creativity.{phase.value}.{shape.value}"
@@ -191,12 +190,17 @@ def _phase(t: Any, phase: Phase, pr: _Problems) -> PhaseProfile:
 
 
 def _creativity(t: Mapping[str, Any], pr: _Problems) -> CreativityProfile:
-    _check_keys(t, (*(p.value for p in Phase.story()), "name"), "creativity", pr)
+    path = "creativity"
+    _check_keys(t, (*(p.value for p in Phase.story()), "creative_share", "name"), path, pr)
     phases = {
         p.value: _phase(t[p.value], p, pr) if p.value in t else PhaseProfile()
         for p in Phase.story()
     }
-    return CreativityProfile(name=_get(t, "name", "creativity", pr, _text, "creativity"), **phases)
+    return CreativityProfile(
+        name=_get(t, "name", path, pr, _text, "creativity"),
+        creative_share=_get(t, "creative_share", path, pr, CREATIVE_SHARE, DEFAULT_CREATIVE_SHARE),
+        **phases,
+    )
 
 
 def character_from_mapping(data: Mapping[str, Any], source: str = "<character>") -> Character:
@@ -251,9 +255,22 @@ load_characters_text = load_character_text
 
 def load_character(path: str | Path, *, label: str | None = None) -> Character:
     """A character from a TOML file, validated; errors name the file (its name, or
-    ``label``: ``yolo-robot check`` names the path as the user typed it)."""
+    ``label``: ``yolo-robot check`` names the path as the user typed it). A shipped name
+    (``"mickey"``: no ``.toml``, no such file) loads that character, as the commands do."""
     p = Path(path)
     name = p.name if label is None else label
+    if p.suffix != ".toml" and not p.exists():
+        shipped = _shipped()
+        key = name_key(str(path)).replace("_", "-")
+        if key in shipped:  # a shipped name, as the commands take it (``find_character``)
+            return find_character(key)
+        raise CharacterError(
+            escape(str(path)),
+            [
+                "no such file, nor a shipped character (find_character names them: "
+                f"{', '.join(sorted(shipped))})"
+            ],
+        )
     try:
         content = read_text(p)
     except Invalid as exc:

@@ -22,6 +22,10 @@ __all__ = ["Character", "CreativityProfile", "GeneralProfile", "PhaseProfile", "
 MINIMUM_TOUCH_SECONDS = number(0, 3600)
 ATTENTION_DELAY = number(0, 86400, low_open=True)
 PHASE_MINUTES = number(0, 24 * 60)
+#: How often a touch that could get either kind of answer gets a creative one (the rest get
+#: a friendly move); 0.5 is the published software's fixed 50/50 choice.
+CREATIVE_SHARE = number(0, 1, what="a share")
+DEFAULT_CREATIVE_SHARE = 0.5
 PROFILE_NAME = text(200)
 CHARACTER_NAME = text(200, non_empty=True)
 DESCRIPTION = text(10_000)
@@ -111,15 +115,21 @@ class PhaseProfile:
 
 @dataclass(frozen=True)
 class CreativityProfile:
-    """The three phases of the story arc, in order."""
+    """The three phases of the story arc, in order, and how often a shape gets its answer.
+
+    ``creative_share``: when a touch could be answered both ways (a social behaviour and a
+    creative answer to its shape), the chance that the answer is the creative one.
+    """
 
     rising_action: PhaseProfile = field(default_factory=PhaseProfile)
     climax: PhaseProfile = field(default_factory=PhaseProfile)
     falling_action: PhaseProfile = field(default_factory=PhaseProfile)
     name: str = "creativity"
+    creative_share: float = DEFAULT_CREATIVE_SHARE
 
     def __post_init__(self) -> None:
         _checked(self, "name", PROFILE_NAME)
+        _checked(self, "creative_share", CREATIVE_SHARE)
         for p in Phase.story():
             if not isinstance(getattr(self, p.value), PhaseProfile):
                 raise CharacterError(
@@ -186,6 +196,46 @@ class Character:
                 raise CharacterError(
                     "Character", [f"{part}: expected a {kind.__name__}, got {got!r}"]
                 )
+
+    def creative_answers(self, phase: Phase, shape: Shape) -> tuple[tuple[Shape, Behavior], ...]:
+        """The creative answers the planner chooses from for ``shape`` drawn in ``phase``:
+        (the shape whose behaviour plays, that behaviour), in shape order; empty when the
+        touch can only get a friendly move (or nothing).
+
+        The one rule, for the planner and ``yolo-robot check``: a shape gets a creative
+        answer only when the phase has an entry for it (the original's rule, spec §5.6, so
+        a replication stays exact): mirror plays that entry, contrast one of the other
+        shapes' entries. A shape without an entry is one the character does not answer with
+        a shape, whatever the technique (``responses.every`` answers them all). With
+        ``creative_share = 0`` and social behaviours, no touch gets a creative answer.
+        """
+        if shape is Shape.NONE or phase is Phase.NONE:
+            return ()
+        if self.creativity.creative_share == 0 and self.social.behaviours:
+            return ()
+        profile = self.creativity.phase(phase)
+        own = profile.responses.get(shape)
+        if own is None:
+            return ()
+        if profile.technique is Technique.MIRROR:
+            return ((shape, own),)
+        order = list(Shape)
+        return tuple(
+            sorted(
+                ((s, b) for s, b in profile.responses.items() if s is not shape),
+                key=lambda sb: order.index(sb[0]),
+            )
+        )
+
+    def unanswered(self) -> list[tuple[Shape, tuple[Phase, ...]]]:
+        """Each drawable shape that gets no creative answer in some phase, with those phases
+        (by :meth:`creative_answers`): what ``yolo-robot check`` warns about."""
+        found = []
+        for shape in Shape.drawable():
+            phases = tuple(p for p in Phase.story() if not self.creative_answers(p, shape))
+            if phases:
+                found.append((shape, phases))
+        return found
 
     def problems(self) -> list[str]:
         """What makes this character unplayable, each with its key path (empty if none).

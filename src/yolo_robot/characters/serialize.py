@@ -88,7 +88,10 @@ def character_data(ch: Character) -> dict[str, Any]:
             "attention_delay": s.attention_delay,
             "behaviours": [behavior_data(b) for b in s.behaviours if not b.is_empty],
         },
-        "creativity": {p.value: _phase_data(c.phase(p)) for p in Phase.story()},
+        "creativity": {
+            "creative_share": c.creative_share,
+            **{p.value: _phase_data(c.phase(p)) for p in Phase.story()},
+        },
     }
 
 
@@ -138,7 +141,7 @@ def character_data_for_file(ch: Character) -> dict[str, Any]:
     if listed:
         social["behaviours"] = listed
     doc["social"] = social
-    creativity: dict[str, Any] = {}
+    creativity: dict[str, Any] = {"creative_share": ch.creativity.creative_share}
     for p in Phase.story():
         ph = ch.creativity.phase(p)
         phase: dict[str, Any] = {"minutes": ph.minutes, "technique": ph.technique.value}

@@ -27,6 +27,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from yolo_robot import DEFAULT_CHARACTER
 from yolo_robot.behaviors import Behavior
 from yolo_robot.body.base import Body
 from yolo_robot.body.sim import COUNTS_PER_METRE, ROBOT_DIAMETER, SimBody, SimWorld
@@ -116,7 +117,7 @@ class PanelController:
 
     def __init__(
         self,
-        character: Character | str = "exuberant",
+        character: Character | str = DEFAULT_CHARACTER,
         *,
         make_body: Callable[[], Body] | None = None,
         recognizer: Recognizer | None = None,
