@@ -21,6 +21,23 @@ from yolo_robot.shapes.base import Recognizer
 REPO = Path(__file__).resolve().parent.parent
 
 
+@pytest.fixture(scope="session", autouse=True)
+def _session_logs_in_a_temporary_folder(tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
+    """``yolo-robot sim`` keeps every session's log (in a checkout: its logs/); the test
+    run's own ``sim`` processes keep theirs in a temporary folder instead."""
+    import os
+
+    from yolo_robot.session import LOG_DIR_ENV
+
+    before = os.environ.get(LOG_DIR_ENV)
+    os.environ[LOG_DIR_ENV] = str(tmp_path_factory.mktemp("sim-logs"))
+    yield
+    if before is None:
+        os.environ.pop(LOG_DIR_ENV, None)
+    else:
+        os.environ[LOG_DIR_ENV] = before
+
+
 @pytest.fixture
 def behavior_registries() -> Iterator[None]:
     """Puts the light-kind and movement registries back as they were after the test, so a

@@ -16,9 +16,10 @@ import signal
 import threading
 import time
 import uuid
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass, field
+from pathlib import Path
 from types import FrameType
 from typing import Any
 
@@ -465,6 +466,25 @@ def session_log_name(character: str, seed: int) -> str:
     stamp = time.strftime("%Y%m%d-%H%M%S")
     safe = "".join(c if c.isalnum() or c in "-_" else "-" for c in character.lower())
     return f"{stamp}-{safe}-seed{seed}.jsonl"
+
+
+#: Overrides :func:`default_log_dir` (tests point it at a temporary folder).
+LOG_DIR_ENV = "YOLO_ROBOT_LOG_DIR"
+
+
+def default_log_dir(env: Mapping[str, str] | None = None) -> Path:
+    """Where ``yolo-robot sim`` (and ``make sim``) keep every session's log: ``$YOLO_ROBOT_LOG_DIR``
+    if set; in a checkout (the package under ``src/`` beside ``pyproject.toml`` and
+    ``.git``), its git-ignored ``logs/``; elsewhere the user's data folder,
+    ``$XDG_DATA_HOME/yolo-robot/logs`` (``~/.local/share/yolo-robot/logs``)."""
+    env = os.environ if env is None else env
+    if env.get(LOG_DIR_ENV):
+        return Path(env[LOG_DIR_ENV])
+    root = Path(__file__).resolve().parents[2]
+    if (root / "pyproject.toml").is_file() and (root / ".git").exists():
+        return root / "logs"
+    data = env.get("XDG_DATA_HOME") or str(Path.home() / ".local" / "share")
+    return Path(data) / "yolo-robot" / "logs"
 
 
 def default_log_name(character: str, seed: int) -> str:

@@ -32,7 +32,7 @@ from starlette.types import ASGIApp, Receive, Scope, Send
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
 from yolo_robot.checks import show
-from yolo_robot.web.controller import PanelController
+from yolo_robot.web.controller import PanelController, PanelError
 from yolo_robot.web.protocol import Command, ProtocolError, error_reply, handle, parse_message
 
 _LOG = logging.getLogger("yolo_robot.web")
@@ -153,11 +153,26 @@ def create_app(
         return JSONResponse(controller.config())
 
     async def log(request: Request) -> Response:
-        name = "".join(c if c.isalnum() else "-" for c in controller.character.name.lower())
         return Response(
             controller.log_jsonl(),
             media_type="application/x-ndjson",
-            headers={"Content-Disposition": f'attachment; filename="yolo-{name}.jsonl"'},
+            headers=_attachment(controller.character.name),
+        )
+
+    async def sessions(request: Request) -> Response:
+        return JSONResponse(controller.sessions())
+
+    async def session_log(request: Request) -> Response:
+        try:
+            character, data = await asyncio.to_thread(
+                controller.session_log, str(request.path_params["id"])
+            )
+        except PanelError as exc:
+            return PlainTextResponse(str(exc), status_code=404)
+        return Response(
+            data,
+            media_type="application/x-ndjson",
+            headers=_attachment(character, request.path_params["id"]),
         )
 
     async def stop(request: Request) -> Response:
@@ -218,6 +233,8 @@ def create_app(
             Route("/api/state", state),
             Route("/api/config", config),
             Route("/api/log", log),
+            Route("/api/sessions", sessions),
+            Route("/api/sessions/{id}/log", session_log),
             Route("/api/stop", stop, methods=["POST"]),
             WebSocketRoute("/ws", ws),
             Mount("/static", static, name="static"),
@@ -225,6 +242,12 @@ def create_app(
         lifespan=lifespan,
     )
     return Guard(app, token, allowed_hosts)
+
+
+def _attachment(character: str, session_id: str = "") -> dict[str, str]:
+    """A download's header: ``yolo-<character>[-<session id>].jsonl``, safe characters only."""
+    name = "".join(c if c.isalnum() else "-" for c in f"{character}-{session_id}".lower())
+    return {"Content-Disposition": f'attachment; filename="yolo-{name.strip("-")}.jsonl"'}
 
 
 async def _handle_safely(controller: PanelController, command: Command) -> dict[str, Any]:

@@ -37,12 +37,11 @@ from yolo_robot.clock import AdjustableClock, Clock, ManualTime, RealClock
 from yolo_robot.errors import CharacterError, PanelError
 from yolo_robot.events import EventType
 from yolo_robot.launch import SessionSpec, SessionThread, build_session
-from yolo_robot.log import format_event
 from yolo_robot.planner import Decision
 from yolo_robot.session import DEFAULT_RATE, Session
 from yolo_robot.shapes.base import Recognizer
 from yolo_robot.vocab import Phase, Shape
-from yolo_robot.web.snapshot import Snapshot, live_snapshot, seconds_or_none
+from yolo_robot.web.snapshot import Snapshot, live_snapshot, page_event, seconds_or_none
 
 if TYPE_CHECKING:
     from yolo_robot.research.study import StudyInfo
@@ -64,6 +63,9 @@ MAX_UPLOAD_BYTES = 64 * 1024
 MAX_MOVE_COUNTS = 2000.0
 #: How many recent events a newly connected page gets, and how many are kept at most.
 EVENT_BACKLOG = 2000
+#: Sessions of this run the panel lists for download (the oldest drop off the list; their
+#: files stay where they were written).
+MAX_LISTED_SESSIONS = 500
 
 
 def behavior_catalogue(character: Character) -> dict[str, Behavior]:
@@ -95,10 +97,33 @@ def behavior_catalogue(character: Character) -> dict[str, Behavior]:
     return out
 
 
+def _jsonl(records: list[dict[str, Any]]) -> str:
+    """Records as the log file has them: one compact JSON object a line."""
+    return "".join(json.dumps(r, ensure_ascii=False, separators=(",", ":")) + "\n" for r in records)
+
+
 def _safe_label(name: str) -> str:
     """A file name from the page reduced to something harmless to display."""
     cleaned = re.sub(r"[^A-Za-z0-9._ -]", "", name)[:80].strip()
     return cleaned or "upload.toml"
+
+
+@dataclass
+class _Kept:
+    """One session of this run as the panel lists it, kept up to date by its own log."""
+
+    character: str
+    session: Session | None = None
+    started: str | None = None
+    ended: str | None = None
+    events: int = 0
+
+    def see(self, record: dict[str, Any]) -> None:
+        self.events += 1
+        if record.get("type") == EventType.SESSION_START:
+            self.started = record.get("wall")
+        elif record.get("type") == EventType.SESSION_END:
+            self.ended = record.get("wall")
 
 
 @dataclass
@@ -186,6 +211,8 @@ class PanelController:
         self._snap_seq = 0
         self._wake_key: tuple[bool, int, str] = (False, 0, "")
         self._events: deque[tuple[int, dict[str, Any]]] = deque(maxlen=EVENT_BACKLOG)
+        #: Every session started here, oldest first: listed and served for download.
+        self._sessions: deque[_Kept] = deque(maxlen=MAX_LISTED_SESSIONS)
         self._event_seq = 0
         self._last_shape: dict[str, Any] | None = None
         self._catalogue = behavior_catalogue(self.character)
@@ -254,6 +281,7 @@ class PanelController:
             "adjustable_time": self.adjustable_time,
             "simulated": self.simulated,
         }
+        kept = _Kept(self.character.name)
         session = build_session(
             replace(
                 self.spec,
@@ -262,13 +290,15 @@ class PanelController:
                 body=body,
                 clock=clock,
                 metadata={**self.spec.metadata, "panel": panel},
-                log_listeners=(self._on_event,),
+                log_listeners=(kept.see, self._on_event),
                 tick_listeners=(self._on_tick,),
             )
         )
+        kept.session = session
         self._events.clear()
         self._last_shape = None
         self._held = False
+        self._keep(kept)
         thread = SessionThread(
             session, on_end=lambda reason: self._ended(session, reason), nice=self.session_nice
         )
@@ -528,10 +558,52 @@ class PanelController:
         return list(live.session.log.records) if live is not None else []
 
     def log_jsonl(self) -> str:
-        return "".join(
-            json.dumps(r, ensure_ascii=False, separators=(",", ":")) + "\n"
-            for r in self.log_records()
-        )
+        return _jsonl(self.log_records())
+
+    # -- every session's log ----------------------------------------------------------------
+    def _keep(self, kept: _Kept) -> None:
+        """List the new session; a past one whose log is in a file is served from there, so
+        its records need not stay in memory."""
+        for past in self._sessions:
+            log = past.session.log if past.session is not None else None
+            if log is not None and log.path is not None and past.ended is not None:
+                log.records = []
+        self._sessions.append(kept)
+
+    def sessions(self) -> list[dict[str, Any]]:
+        """The sessions of this run, oldest first: what ``GET /api/sessions`` lists."""
+        with self._lock:
+            kept = [k for k in self._sessions if k.session is not None]
+        return [
+            {
+                "id": k.session.session_id,
+                "character": k.character,
+                "started": k.started,
+                "ended": k.ended,
+                "events": k.events,
+                "download": f"/api/sessions/{k.session.session_id}/log",
+            }
+            for k in kept
+            if k.session is not None
+        ]
+
+    def session_log(self, session_id: str) -> tuple[str, bytes]:
+        """(character name, the whole JSONL log) of one session of this run, from its file
+        when it has one; :class:`PanelError` for an id that is not one of them."""
+        with self._lock:
+            found = next(
+                (k for k in self._sessions if k.session and k.session.session_id == session_id),
+                None,
+            )
+        if found is None or found.session is None:
+            raise PanelError("no such session in this run")
+        log = found.session.log
+        if log.path is not None and not log.records:
+            try:
+                return found.character, log.path.read_bytes()
+            except OSError as exc:
+                raise PanelError(f"cannot read the log {log.path}: {exc.strerror}") from None
+        return found.character, _jsonl(list(log.records)).encode("utf-8")
 
     # -- publication (session thread) -------------------------------------------------------
     def _on_event(self, record: dict[str, Any]) -> None:
@@ -546,7 +618,7 @@ class PanelController:
             }
         with self._lock:
             self._event_seq += 1
-            self._events.append((self._event_seq, {**record, "text": format_event(record)}))
+            self._events.append((self._event_seq, page_event(record)))
         for listener in list(self.event_listeners):
             with contextlib.suppress(Exception):  # the network side must never hurt the loop
                 listener(record)

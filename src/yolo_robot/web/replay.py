@@ -14,10 +14,9 @@ from collections.abc import Iterable
 from typing import Any
 
 from yolo_robot.characters import Character, find_character, list_characters
-from yolo_robot.log import format_event
 from yolo_robot.research.replay import ReplayFeed
 from yolo_robot.web.controller import PanelController, PanelError
-from yolo_robot.web.snapshot import Snapshot
+from yolo_robot.web.snapshot import Snapshot, page_event
 
 __all__ = ["ReplayController"]
 
@@ -89,7 +88,7 @@ class ReplayController(PanelController):
             self._now = t
             for r in self.feed.events_until(t, self._shown):
                 self._event_seq += 1
-                self._events.append((self._event_seq, {**r, "text": format_event(r)}))
+                self._events.append((self._event_seq, page_event(r)))
                 self._shown += 1
             view = self.feed.state_at(t)
             behavior = view["behavior"]

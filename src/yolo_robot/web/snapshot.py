@@ -14,13 +14,22 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 from yolo_robot.color import OFF, LightState
+from yolo_robot.log import format_event
 from yolo_robot.vocab import Phase, Shape
+from yolo_robot.wording import words
 
 if TYPE_CHECKING:
     from yolo_robot.body.sim import SimWorld
     from yolo_robot.session import Session
 
-__all__ = ["Snapshot", "live_snapshot", "seconds_or_none"]
+__all__ = ["Snapshot", "live_snapshot", "page_event", "seconds_or_none"]
+
+
+def page_event(record: dict[str, Any]) -> dict[str, Any]:
+    """A log record as the page gets it (live or replayed): the record, its log line
+    (``text``, the researcher view) and its plain line for families (``words``: ``None``
+    for records families should not see). The log file itself is unchanged."""
+    return {**record, "text": format_event(record), "words": words(record)}
 
 
 def seconds_or_none(value: float) -> float | None:
