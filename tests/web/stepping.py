@@ -3,6 +3,8 @@ waits (however long the machine takes) until the loop has run every tick due by 
 
 from __future__ import annotations
 
+import itertools
+import math
 import time
 
 from yolo_robot.clock import ManualTime
@@ -36,3 +38,43 @@ def run_for(controller: PanelController, wall: ManualTime, seconds: float) -> No
     for _ in range(max(1, round(seconds / TICK))):
         wall.advance(TICK)
         settle(controller)
+
+
+def draw(
+    controller: PanelController,
+    wall: ManualTime,
+    path: list[tuple[float, float]],
+    *,
+    px_per_metre: float,
+    seconds: float,
+) -> None:
+    """Hold the robot, move it along ``path`` (page pixels, y down) over ``seconds`` as the
+    page sends it (one ``move`` per tick, in sensor counts), pause, and let go."""
+    cpm = controller.config()["counts_per_metre"]
+    controller.hold()
+    run_for(controller, wall, 0.1)
+    ticks = max(1, round(seconds / TICK))
+    x0, y0 = path[0]
+    sent = (0.0, 0.0)
+    for k in range(1, ticks + 1):
+        # where the pointer is after k ticks: along the path by its length, at a steady pace
+        x, y = _along(path, k / ticks)
+        want = ((x - x0) / px_per_metre * cpm, -(y - y0) / px_per_metre * cpm)
+        controller.move(want[0] - sent[0], want[1] - sent[1])
+        sent = want
+        run_for(controller, wall, TICK)
+    run_for(controller, wall, 0.2)
+    controller.release()
+    run_for(controller, wall, TICK)
+
+
+def _along(path: list[tuple[float, float]], f: float) -> tuple[float, float]:
+    """The point a fraction ``f`` of the way along ``path`` by length."""
+    lengths = [math.dist(a, b) for a, b in itertools.pairwise(path)]
+    goal = f * sum(lengths)
+    for (a, b), n in zip(itertools.pairwise(path), lengths, strict=True):
+        if goal <= n and n > 0:
+            u = goal / n
+            return (a[0] + (b[0] - a[0]) * u, a[1] + (b[1] - a[1]) * u)
+        goal -= n
+    return path[-1]
