@@ -21,6 +21,7 @@ __all__ = [
     "InputFileError",
     "LogError",
     "LogWriteError",
+    "MissingExtraError",
     "ModelError",
     "PanelError",
     "ProtocolError",
@@ -93,6 +94,11 @@ class ExportError(YoloError, ValueError):
 
 class StudyError(YoloError, ValueError):
     """A study option is not acceptable (e.g. a participant id that looks like a name)."""
+
+
+class MissingExtraError(YoloError, ImportError):
+    """A command needs an optional part of the package that is not installed; the message
+    says which extra installs it (``pip install 'yolo-robot[research]'``)."""
 
 
 class PanelError(YoloError, ValueError):

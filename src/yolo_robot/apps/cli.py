@@ -103,6 +103,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     except YoloError as exc:
         print(f"yolo-robot: error: {exc}", file=sys.stderr)
         return 1
+    except ModuleNotFoundError as exc:
+        from yolo_robot.extras import missing_extra
+
+        missing = missing_extra(exc)
+        if missing is None:
+            raise
+        print(f"yolo-robot: error: {missing}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         # Ctrl-C where a command does not catch it: every ``finally`` (the motors' stop,
         # the lights off, a fleet's robots) has run by now; no traceback for a person.

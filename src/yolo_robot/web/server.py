@@ -7,6 +7,7 @@ a token is needed, prints the URL, opens a browser when one is there, and serves
 
 from __future__ import annotations
 
+import errno
 import os
 import secrets
 import signal
@@ -47,7 +48,14 @@ def bind(host: str, port: int) -> socket.socket:
         sock.bind((host, port))
     except OSError as exc:
         sock.close()
-        raise YoloError(f"cannot serve on {host}:{port}: {exc.strerror or exc}") from None
+        hint = ""
+        if exc.errno == errno.EADDRINUSE:
+            hint = (
+                f" (another panel or program is using port {port}: stop it, or choose another"
+                f" port with --port {port + 1 if 0 < port < 65535 else 8766}, or --port 0 for"
+                " any free one)"
+            )
+        raise YoloError(f"cannot serve on {host}:{port}: {exc.strerror or exc}{hint}") from None
     sock.listen(64)
     return sock
 
