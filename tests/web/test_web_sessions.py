@@ -113,3 +113,41 @@ def test_the_default_log_folder(tmp_path: Path, monkeypatch: pytest.MonkeyPatch)
     monkeypatch.setattr(session_module, "__file__", str(tmp_path / "site" / "x" / "session.py"))
     assert default_log_dir({"XDG_DATA_HOME": "/d"}) == Path("/d/yolo-robot/logs")
     assert default_log_dir({}) == Path.home() / ".local/share/yolo-robot/logs"
+
+
+def test_every_event_the_page_gets_carries_its_plain_line(tmp_path: Path) -> None:
+    """The page shows ``words`` outside the researcher view: short lines, never arrays, and
+    ``None`` for the log's noise (``path``); live and replayed alike."""
+    from yolo_robot import simulate
+    from yolo_robot.characters import find_character
+    from yolo_robot.log import read_log
+    from yolo_robot.shapes import load_recognizer
+    from yolo_robot.web.replay import ReplayController
+
+    wall = ManualTime()
+    c = PanelController("sunny", seed=5, wall=wall, recognizer=load_recognizer())
+    c.start()
+    try:
+        run_for(c, wall, 0.1)
+        c.hold()
+        for i in range(40):
+            c.move(30.0, 60.0 if i % 6 < 3 else -60.0)
+            run_for(c, wall, 0.06)
+        c.release()
+        run_for(c, wall, 3.0)
+        live, _ = c.events_since(0, limit=10_000)
+    finally:
+        c.shutdown()
+    path = tmp_path / "s.jsonl"
+    simulate(find_character("sunny"), "football", seed=2, log=str(path))
+    replay = ReplayController(read_log(path), speed=1.0)
+    replay.publish_at(replay.feed.end_time)
+    replayed, _ = replay.events_since(0, limit=100_000)
+    for events in (live, replayed):
+        assert all("words" in e and "text" in e for e in events)
+        paths = [e for e in events if e["type"] == "path"]
+        assert paths and all(e["words"] is None for e in paths)
+        said = [e["words"] for e in events if e["words"] is not None]
+        assert "You picked YOLO up" in said
+        assert all(len(w) <= 160 and "[" not in w for w in said)
+    assert any(str(w).startswith("You drew ") for w in (e["words"] for e in live))
