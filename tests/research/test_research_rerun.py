@@ -29,7 +29,7 @@ def test_header_keeps_character_scenario_model_and_command(tmp_path: Path) -> No
     log = _simulate(tmp_path, "a.jsonl", "--participant", "P01", "--condition", "mirror")
     h = _header(log)
     assert h["character_sha256"] == text_sha256(h["character_toml"])
-    assert h["character_toml"].startswith('name = "Exuberant"')
+    assert h["character_toml"].startswith("# Sunny: the character")
     assert h["scenario"] == "taps" and h["scenario_source"] == "taps.toml"
     assert h["scenario_sha256"] == text_sha256(h["scenario_toml"])
     model = h["shapes_model"]

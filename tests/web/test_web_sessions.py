@@ -151,3 +151,17 @@ def test_every_event_the_page_gets_carries_its_plain_line(tmp_path: Path) -> Non
         assert "You picked YOLO up" in said
         assert all(len(w) <= 160 and "[" not in w for w in said)
     assert any(str(w).startswith("You drew ") for w in (e["words"] for e in live))
+
+
+def test_without_a_log_folder_only_the_latest_sessions_stay_in_memory(wall: ManualTime) -> None:
+    from yolo_robot.web.controller import MAX_SESSIONS_IN_MEMORY
+
+    c = PanelController("sunny", seed=5, wall=wall)
+    try:
+        for _ in range(MAX_SESSIONS_IN_MEMORY + 3):
+            c.start()
+        listed = c.sessions()
+        assert len(listed) == MAX_SESSIONS_IN_MEMORY
+        assert listed[-1]["ended"] is None  # the running one is always there
+    finally:
+        c.shutdown()

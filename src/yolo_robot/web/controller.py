@@ -66,6 +66,9 @@ EVENT_BACKLOG = 2000
 #: Sessions of this run the panel lists for download (the oldest drop off the list; their
 #: files stay where they were written).
 MAX_LISTED_SESSIONS = 500
+#: Sessions without a log file (no log folder) whose records stay in memory to be served;
+#: older ones drop off the list (a panel that must keep every log is given a folder).
+MAX_SESSIONS_IN_MEMORY = 20
 
 
 def behavior_catalogue(character: Character) -> dict[str, Behavior]:
@@ -564,10 +567,15 @@ class PanelController:
     def _keep(self, kept: _Kept) -> None:
         """List the new session; a past one whose log is in a file is served from there, so
         its records need not stay in memory."""
+        in_memory = []
         for past in self._sessions:
             log = past.session.log if past.session is not None else None
             if log is not None and log.path is not None and past.ended is not None:
                 log.records = []
+            elif log is not None and log.path is None:
+                in_memory.append(past)
+        for old in in_memory[: max(0, len(in_memory) + 1 - MAX_SESSIONS_IN_MEMORY)]:
+            self._sessions.remove(old)
         self._sessions.append(kept)
 
     def sessions(self) -> list[dict[str, Any]]:
