@@ -16,7 +16,8 @@ from yolo_robot.research.rerun import RerunError, rerun_log
 
 def _simulate(tmp_path: Path, name: str, *extra: str) -> Path:
     log = tmp_path / name
-    argv = ["simulate", "-q", "--seed", "5", "--scenario", "taps", "--log", str(log), *extra]
+    argv = ["simulate", "-q", "-c", "exuberant", "--seed", "5", "--scenario", "taps"]
+    argv += ["--log", str(log), *extra]
     assert main(argv) == 0
     return log
 
@@ -29,7 +30,7 @@ def test_header_keeps_character_scenario_model_and_command(tmp_path: Path) -> No
     log = _simulate(tmp_path, "a.jsonl", "--participant", "P01", "--condition", "mirror")
     h = _header(log)
     assert h["character_sha256"] == text_sha256(h["character_toml"])
-    assert h["character_toml"].startswith("# Sunny: the character")
+    assert h["character_toml"].startswith('name = "Exuberant"')
     assert h["scenario"] == "taps" and h["scenario_source"] == "taps.toml"
     assert h["scenario_sha256"] == text_sha256(h["scenario_toml"])
     model = h["shapes_model"]
