@@ -284,3 +284,18 @@ def test_docs_files_give_both_names_of_every_shape() -> None:
     rows = "\n".join(f"| `{s.value}` | {SHAPE_WORDS[s]} |" for s in Shape.drawable())
     assert "| file name | the page's word |\n|---|---|\n" + rows + "\n" in doc
     assert "creative_share = 0.5" in doc and "`Character.creative_answers`" in doc
+
+
+def test_simulate_prints_plain_lines_and_every_field_only_when_verbose(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    argv = ["simulate", "--scenario", "football", "--seed", "3"]
+    assert main(argv) == 0
+    plain = capsys.readouterr().out.splitlines()
+    assert "00:04.000  YOLO says hello" in plain
+    assert not any("path" in line or "▶" in line for line in plain)
+    assert main([*argv, "--verbose"]) == 0
+    verbose = capsys.readouterr().out.splitlines()
+    assert "00:04.000  ▶ hello: hello" in verbose
+    assert any(line.startswith("00:04.000  path source=touch") for line in verbose)
+    assert len(verbose) > len(plain)

@@ -71,6 +71,12 @@ ONE_SESSION.add_argument(
     "--log", default=None, help="write the JSON Lines session log to this file"
 )
 ONE_SESSION.add_argument("--quiet", "-q", action="store_true", help="print only the summary")
+ONE_SESSION.add_argument(
+    "--verbose",
+    "-v",
+    action="store_true",
+    help="print every event with all its fields (the log's words), not one plain line",
+)
 
 #: ``--shapes-model``: a trained shape recogniser instead of the installed one.
 SHAPES = _parent()
@@ -144,6 +150,8 @@ class SessionOptions:
     log: str | None = None
     log_dir: str | None = None
     quiet: bool = False
+    #: Print every event's fields rather than its plain line.
+    verbose: bool = False
     study: StudyInfo | None = None
     fsync: bool | None = None
     #: ``command`` and ``options`` for the session header: the call as typed, every option.
@@ -180,6 +188,7 @@ def session_options(args: argparse.Namespace) -> SessionOptions:
         log=getattr(args, "log", None),
         log_dir=getattr(args, "log_dir", None),
         quiet=bool(getattr(args, "quiet", False)),
+        verbose=bool(getattr(args, "verbose", False)),
         study=study,
         fsync=getattr(args, "fsync", None),
         header=command_setup(

@@ -18,7 +18,7 @@ from yolo_robot.apps.options import (
     SessionOptions,
     session_options,
 )
-from yolo_robot.apps.simulate_cli import StdoutLines
+from yolo_robot.apps.simulate_cli import StdoutLines, event_printers
 from yolo_robot.apps.stop_motors import DESCRIPTION as STOP_MOTORS_DESCRIPTION
 from yolo_robot.checks import cli_number
 
@@ -222,7 +222,6 @@ def _run_robot(args: argparse.Namespace, options: SessionOptions, **inject: Any)
     from yolo_robot.characters import find_character
     from yolo_robot.clock import RealClock
     from yolo_robot.launch import build_session
-    from yolo_robot.log import format_event
     from yolo_robot.provenance import robot_config_setup
     from yolo_robot.session import ASKED_TO_STOP
     from yolo_robot.shapes import load_recognizer
@@ -241,7 +240,7 @@ def _run_robot(args: argparse.Namespace, options: SessionOptions, **inject: Any)
         metadata=robot_config_setup(config),
         max_seconds=inject.get("max_seconds"),
         handle_signals=True,
-        log_listeners=() if options.quiet else (lambda r: out(format_event(r)),),
+        log_listeners=event_printers(options, out),
         # Under systemd: READY=1 at the first tick (the body is open), then WATCHDOG=1
         # from the loop's own ticks, so a hung loop is killed and ExecStopPost stops it.
         tick_listeners=(notifier.on_tick,) if notifier.enabled else (),

@@ -17,7 +17,6 @@ from yolo_robot.apps.options import (
     session_options,
 )
 from yolo_robot.checks import escape
-from yolo_robot.vocab import Phase
 
 if TYPE_CHECKING:
     from yolo_robot.characters import Character
@@ -36,12 +35,6 @@ def register(sub: Any) -> None:
         "-s",
         default="football",
         help="a shipped scenario name or a .toml file (default: football)",
-    )
-    p.add_argument(
-        "--verbose",
-        "-v",
-        action="store_true",
-        help="print every event with all its fields (the log's words), not one plain line",
     )
     p.add_argument(
         "--realtime",
@@ -155,6 +148,8 @@ def cmd_check(args: argparse.Namespace) -> int:
 def answer_warnings(ch: Character) -> list[str]:
     """One line per shape that gets no creative answer in some phase (the planner's rule,
     ``Character.creative_answers``): a child who draws it sees no shape in return."""
+    from yolo_robot.vocab import Phase
+
     social = bool(ch.social.behaviours)
     lines = []
     for shape, phases in ch.unanswered():
@@ -172,6 +167,16 @@ def answer_warnings(ch: Character) -> list[str]:
     return lines
 
 
+def event_printers(options: SessionOptions, out: StdoutLines) -> tuple[Any, ...]:
+    """What a session in the terminal prints (``simulate``, ``run``): one plain line per
+    event (``yolo_robot.wording``), every field with ``--verbose``, nothing with ``-q``."""
+    from yolo_robot.log import EventPrinter, format_event
+
+    if options.quiet:
+        return ()
+    return (EventPrinter(out, format_event if options.verbose else plain_line),)
+
+
 def plain_line(record: dict[str, Any]) -> str | None:
     """An event as the terminal shows it by default: its time and its plain words."""
     from yolo_robot.log import stamp
@@ -187,7 +192,6 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         scenario=args.scenario,
         realtime=args.realtime,
         shapes_model=args.shapes_model,
-        verbose=args.verbose,
     )
 
 
@@ -197,14 +201,12 @@ def simulate_session(
     scenario: str,
     realtime: bool = False,
     shapes_model: str | None = None,
-    verbose: bool = False,
 ) -> int:
     """One story on the simulated body, printed as it happens (also ``run`` without a
     robot: a study session there logs like one on the robot)."""
     from yolo_robot.characters import find_character
     from yolo_robot.clock import RealClock, VirtualClock
     from yolo_robot.launch import build_session
-    from yolo_robot.log import EventPrinter, format_event
     from yolo_robot.scenario import find_scenario
     from yolo_robot.shapes import load_recognizer
 
@@ -218,9 +220,7 @@ def simulate_session(
             clock=RealClock() if realtime else VirtualClock(),
             recognizer=load_recognizer(shapes_model),
             handle_signals=True,
-            log_listeners=()
-            if options.quiet
-            else (EventPrinter(out, format_event if verbose else plain_line),),
+            log_listeners=event_printers(options, out),
         )
     )
     log = session.log
