@@ -16,7 +16,8 @@ from yolo_robot.research.rerun import RerunError, rerun_log
 
 def _simulate(tmp_path: Path, name: str, *extra: str) -> Path:
     log = tmp_path / name
-    argv = ["simulate", "-q", "--seed", "5", "--scenario", "taps", "--log", str(log), *extra]
+    argv = ["simulate", "-q", "-c", "exuberant", "--seed", "5", "--scenario", "taps"]
+    argv += ["--log", str(log), *extra]
     assert main(argv) == 0
     return log
 

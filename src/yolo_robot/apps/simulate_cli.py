@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from yolo_robot.apps.options import (
     CHARACTER,
@@ -17,6 +17,9 @@ from yolo_robot.apps.options import (
     session_options,
 )
 from yolo_robot.checks import escape
+
+if TYPE_CHECKING:
+    from yolo_robot.characters import Character
 
 
 def register(sub: Any) -> None:
@@ -137,7 +140,50 @@ def cmd_check(args: argparse.Namespace) -> int:
         f"{escape(args.file)}: valid — {escape(ch.name)}, story of {total:g} min, "
         f"{len(ch.social.behaviours)} social behaviour(s)"
     )
+    for line in answer_warnings(ch):
+        print(f"{escape(args.file)}: warning: {line}")
     return 0
+
+
+def answer_warnings(ch: Character) -> list[str]:
+    """One line per shape that gets no creative answer in some phase (the planner's rule,
+    ``Character.creative_answers``): a child who draws it sees no shape in return."""
+    from yolo_robot.vocab import Phase
+
+    social = bool(ch.social.behaviours)
+    lines = []
+    for shape, phases in ch.unanswered():
+        it = f"{shape.a_word} ({shape.value})"
+        if len(phases) == len(Phase.story()):
+            lines.append(
+                f"{it} never gets a shape answer, only friendly moves"
+                if social
+                else f"{it} never gets an answer"
+            )
+            continue
+        when = " and ".join(f"the {p.value.replace('_', ' ')}" for p in phases)
+        instead = "only ever gets a friendly answer" if social else "gets no answer"
+        lines.append(f"{it} {instead} in {when}")
+    return lines
+
+
+def event_printers(options: SessionOptions, out: StdoutLines) -> tuple[Any, ...]:
+    """What a session in the terminal prints (``simulate``, ``run``): one plain line per
+    event (``yolo_robot.wording``), every field with ``--verbose``, nothing with ``-q``."""
+    from yolo_robot.log import EventPrinter, format_event
+
+    if options.quiet:
+        return ()
+    return (EventPrinter(out, format_event if options.verbose else plain_line),)
+
+
+def plain_line(record: dict[str, Any]) -> str | None:
+    """An event as the terminal shows it by default: its time and its plain words."""
+    from yolo_robot.log import stamp
+    from yolo_robot.wording import words
+
+    said = words(record)
+    return None if said is None else f"{stamp(record.get('t', 0.0))}  {said}"
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
@@ -161,7 +207,6 @@ def simulate_session(
     from yolo_robot.characters import find_character
     from yolo_robot.clock import RealClock, VirtualClock
     from yolo_robot.launch import build_session
-    from yolo_robot.log import EventPrinter
     from yolo_robot.scenario import find_scenario
     from yolo_robot.shapes import load_recognizer
 
@@ -175,7 +220,7 @@ def simulate_session(
             clock=RealClock() if realtime else VirtualClock(),
             recognizer=load_recognizer(shapes_model),
             handle_signals=True,
-            log_listeners=() if options.quiet else (EventPrinter(out),),
+            log_listeners=event_printers(options, out),
         )
     )
     log = session.log
