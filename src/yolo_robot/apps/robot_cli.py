@@ -20,6 +20,7 @@ from yolo_robot.apps.options import (
 )
 from yolo_robot.apps.simulate_cli import StdoutLines
 from yolo_robot.apps.stop_motors import DESCRIPTION as STOP_MOTORS_DESCRIPTION
+from yolo_robot.apps.stop_motors import add_arguments as stop_motors_arguments
 from yolo_robot.checks import cli_number
 
 if TYPE_CHECKING:
@@ -101,7 +102,7 @@ def register(sub: Any) -> None:
         help="set every motor pin to 0 and blank the lights (safe after a crash)",
         description=STOP_MOTORS_DESCRIPTION,
     )
-    s.add_argument("--config", default=None, help="robot config file")
+    stop_motors_arguments(s)
     s.set_defaults(func=cmd_stop_motors)
 
     v = sub.add_parser("service", help="start a character at power-up (systemd)")
@@ -301,11 +302,12 @@ def cmd_selftest(args: argparse.Namespace, **inject: Any) -> int:
 
 def cmd_stop_motors(args: argparse.Namespace, **inject: Any) -> int:
     """Claim the motor pins, drive them to 0, blank the lights; each part on its own."""
-    from yolo_robot.apps.stop_motors import stop_motors
+    from yolo_robot.apps.stop_motors import runtime_of, stop_motors
 
     _logging()
     return stop_motors(
         args.config,
+        runtime=runtime_of(args),
         pin_factory=inject.get("pin_factory"),
         pixels_factory=inject.get("pixels_factory"),
     )

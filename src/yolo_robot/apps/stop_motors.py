@@ -11,71 +11,181 @@ from __future__ import annotations
 
 import argparse
 import logging
+import re
 import sys
-from collections.abc import Callable, Sequence
-from typing import Any
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, TypeVar
 
-__all__ = ["DESCRIPTION", "main", "stop_motors"]
+from yolo_robot.body.config import LightsConfig, WheelsConfig
+from yolo_robot.checks import Invalid, load_toml_file, parse_toml, read_text
+from yolo_robot.errors import ConfigError
+
+T = TypeVar("T")
+
+__all__ = ["DESCRIPTION", "Pins", "main", "resolve_pins", "stop_motors"]
 
 #: ``stop-motors --help``, both ways in (here and ``yolo-robot``'s parser, apps/robot_cli.py).
 DESCRIPTION = (
     "Set every motor pin to 0 (then pulled down) and blank the lights; safe after a crash. "
-    "What systemd runs after the robot's process ends (ExecStopPost); exit 1 if the motors "
-    "could not be stopped or the config could not be read (the default pins were stopped)."
+    "What systemd runs after the robot's process ends (ExecStopPost). The pins: those the "
+    "robot recorded claiming (in $RUNTIME_DIRECTORY), else the config's, else the [wheels] "
+    "section of a damaged config if that section alone is valid, else the defaults; it says "
+    "which. Exit 1 if the motors could not be stopped, or the pins came from a damaged "
+    "config or the defaults."
 )
 
 log = logging.getLogger("yolo_robot.robot")
 
 
-def _config(path: str | None) -> tuple[Any, str | None]:
-    """The config, or the default wiring and what was wrong with the file.
+@dataclass(frozen=True, slots=True)
+class Pins:
+    """What to stop, where that came from (said), and what was wrong on the way (said after
+    stopping; ``trusted`` False when the pins may not be the ones the robot drove)."""
 
-    Any error at all falls back (not UTF-8, nested too deep, absurd numbers, a bug in the
-    reader): a broken file must never keep the motors running.
-    """
-    from yolo_robot.body.config import RobotConfig, load_config
+    wheels: WheelsConfig
+    lights: LightsConfig
+    source: str
+    problems: tuple[str, ...] = ()
+    trusted: bool = True
 
+
+def _why(exc: BaseException) -> str:
+    return f"{type(exc).__name__}: {exc}"
+
+
+def _section_alone(path: Path, name: str) -> dict[str, Any]:
+    """The ``[name]`` table of a file whose TOML as a whole does not parse, parsed alone:
+    its header line up to the next table header."""
+    lines = read_text(path).splitlines()
+    header = re.compile(rf"\s*\[\s*{name}\s*\]\s*(#.*)?$")
+    starts = [i for i, line in enumerate(lines) if header.match(line)]
+    if len(starts) != 1:
+        raise ConfigError(str(path), [f"no single [{name}] section to read alone"])
+    body = []
+    for line in lines[starts[0] + 1 :]:
+        if line.lstrip().startswith("["):
+            break
+        body.append(line)
     try:
-        return load_config(path), None
+        return {name: parse_toml("\n".join(body))}
+    except Invalid as exc:
+        raise ConfigError(str(path), [f"[{name}]: {exc}"]) from None
+
+
+def _section(path: Path, name: str, parse: Callable[[Any, str], T]) -> T:
+    """One section of a damaged config, if that section alone is valid."""
+    try:
+        data: Mapping[str, Any] = load_toml_file(path, ConfigError)
+    except ConfigError:
+        data = _section_alone(path, name)
+    return parse(data, str(path))
+
+
+def resolve_pins(config_path: str | None, runtime: Path | None) -> Pins:
+    """The pins to stop, the most certain first. Never raises: any error falls back (not
+    UTF-8, nested too deep, absurd numbers, a bug in a reader)."""
+    from yolo_robot.body.claimed import claimed_path, read_claimed
+    from yolo_robot.body.config import (
+        default_config_path,
+        load_config,
+        parse_lights,
+        parse_wheels,
+    )
+
+    problems: list[str] = []
+    if runtime is not None:
+        try:
+            claimed = read_claimed(runtime)
+        except Exception as exc:  # noqa: BLE001 - stopping matters more than the reason
+            problems.append(f"the record of the claimed pins could not be read ({_why(exc)})")
+        else:
+            if claimed is not None:
+                where = claimed_path(runtime)
+                return Pins(*claimed, source=f"the pins the robot claimed, {where}")
+    try:
+        config = load_config(config_path)
     except Exception as exc:  # noqa: BLE001 - stopping matters more than the reason
-        return RobotConfig(), f"{type(exc).__name__}: {exc}"
+        problems.append(f"the robot config could not be read ({_why(exc)})")
+    else:
+        source = "the default pins" if config.source == "defaults" else config.source
+        return Pins(config.wheels, config.lights, source=source, problems=tuple(problems))
+    path = Path(config_path) if config_path is not None else default_config_path()
+    if path is not None:
+        try:
+            wheels = _section(path, "wheels", parse_wheels)
+        except Exception as exc:  # noqa: BLE001
+            problems.append(f"its [wheels] section is not valid alone either ({_why(exc)})")
+        else:
+            try:
+                lights = _section(path, "lights", parse_lights)
+            except Exception:  # noqa: BLE001 - the default light pin; the wheels matter
+                lights = LightsConfig()
+            return Pins(
+                wheels,
+                lights,
+                source=f"the pins in the [wheels] section of the damaged config, {path}",
+                problems=tuple(problems),
+                trusted=False,
+            )
+    return Pins(
+        WheelsConfig(),
+        LightsConfig(),
+        source="the default pins",
+        problems=tuple(problems),
+        trusted=False,
+    )
+
+
+def _gpio(pins: tuple[int, ...]) -> str:
+    return ", ".join(str(p) for p in pins)
 
 
 def stop_motors(
     config_path: str | None,
     *,
+    runtime: Path | None = None,
     pin_factory: Any = None,
     pixels_factory: Callable[[Any], Any] | None = None,
 ) -> int:
-    """0: the motors were stopped. 1: they could not be, or the config could not be read
-    (then the default pins were stopped, which may not be the ones the robot uses)."""
+    """0: the motors were stopped, on pins the robot claimed or a valid config names. 1: they
+    could not be, or the pins came from a damaged config's [wheels] or the defaults (which
+    may not be the ones the robot uses). ``runtime``: where the robot recorded its pins."""
     from yolo_robot.body.pi.gpio import GpioWheels
     from yolo_robot.body.pi.lights import NeoPixelLights
 
-    config, problem = _config(config_path)
+    pins = resolve_pins(config_path, runtime)
     code = 0
-    wheels = GpioWheels(config.wheels, pin_factory=pin_factory)
+    wheels = GpioWheels(pins.wheels, pin_factory=pin_factory)
     try:
         wheels.open()
         wheels.stop()
-        print("motors stopped" + (" (the default pins)" if problem else ""), flush=True)
+        w = pins.wheels
+        print(
+            f"motors stopped ({pins.source}): speed GPIO {_gpio(w.pwm_pins)}, "
+            f"direction GPIO {_gpio(w.direction_pins)}",
+            flush=True,
+        )
     except Exception as exc:  # noqa: BLE001 - report, then still try the lights
         print(f"yolo-robot: could not stop the motors: {exc}", file=sys.stderr, flush=True)
         code = 1
     finally:
         wheels.close()
-    lights = NeoPixelLights(config.lights, pixels_factory=pixels_factory)
+    lights = NeoPixelLights(pins.lights, pixels_factory=pixels_factory)
     try:
         lights.open()  # opening blanks them
-        print("lights off", flush=True)
+        print(f"lights off (GPIO {pins.lights.pin})", flush=True)
     except Exception as exc:  # noqa: BLE001 - the motors matter more; say it and go on
         print(f"yolo-robot: could not blank the lights: {exc}", file=sys.stderr, flush=True)
     finally:
         lights.close()
-    if problem is not None:  # said after stopping, never before
+    for problem in pins.problems:  # said after stopping, never before
+        print(f"yolo-robot: {problem}", file=sys.stderr, flush=True)
+    if not pins.trusted:
         print(
-            f"yolo-robot: the robot config could not be read ({problem}); the default pins "
-            "were stopped instead: fix the file and run stop-motors again",
+            f"yolo-robot: {pins.source} were stopped instead, which may not be the ones the "
+            "robot used: fix the file and run stop-motors again",
             file=sys.stderr,
             flush=True,
         )
@@ -84,7 +194,23 @@ def stop_motors(
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The options, both ways in (here and ``yolo-robot``'s parser, apps/robot_cli.py)."""
     p.add_argument("--config", default=None, help="robot config file")
+    p.add_argument(
+        "--runtime-dir",
+        type=Path,
+        default=None,
+        help="where the robot recorded the pins it claimed (default: $RUNTIME_DIRECTORY, "
+        "which systemd sets for the service)",
+    )
+
+
+def runtime_of(args: argparse.Namespace) -> Path | None:
+    """``--runtime-dir``, else the service's runtime directory."""
+    from yolo_robot.body.claimed import runtime_dir
+
+    given: Path | None = getattr(args, "runtime_dir", None)
+    return given if given is not None else runtime_dir()
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -95,7 +221,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     add_arguments(parser)
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="yolo-robot: %(levelname)s: %(message)s")
-    return stop_motors(args.config)
+    return stop_motors(args.config, runtime=runtime_of(args))
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -45,6 +45,8 @@ __all__ = [
     "example_toml",
     "load_config",
     "parse_config",
+    "parse_lights",
+    "parse_wheels",
 ]
 
 #: Where ``run``, ``selftest`` and the service look when no ``--config`` is given.
@@ -213,15 +215,8 @@ def _table(data: Mapping[str, Any], name: str, problems: Problems) -> Mapping[st
     return problems.table(data.get(name, {}), name, f"a table ([{name}])")
 
 
-def parse_config(data: Mapping[str, Any], source: str = "<config>") -> RobotConfig:
-    """Check a parsed TOML document; raise :class:`ConfigError` listing every problem."""
-    problems = Problems()
-    for extra in sorted(set(data) - {"touch", "wheels", "lights", "optical", "hub"}):
-        problems.add(
-            join("", extra), "unknown section (known: hub, lights, optical, touch, wheels)"
-        )
-
-    r = _Reader(_table(data, "touch", problems), "touch", problems)
+def _touch(table: Mapping[str, Any], problems: Problems) -> TouchConfig:
+    r = _Reader(table, "touch", problems)
     d = TouchConfig()
     touch = TouchConfig(
         pin=r.get("pin", d.pin, _pin),
@@ -233,8 +228,11 @@ def parse_config(data: Mapping[str, Any], source: str = "<config>") -> RobotConf
         problems.add("touch.pull", "'up' needs active_low = true (pulled up reads as idle)")
     if touch.pull == "down" and touch.active_low:
         problems.add("touch.pull", "'down' needs active_low = false (pulled down reads idle)")
+    return touch
 
-    r = _Reader(_table(data, "wheels", problems), "wheels", problems)
+
+def _wheels(table: Mapping[str, Any], problems: Problems) -> WheelsConfig:
+    r = _Reader(table, "wheels", problems)
     w = WheelsConfig()
     wheels = WheelsConfig(
         pwm_pins=r.get("pwm_pins", w.pwm_pins, _triple(_pin)),
@@ -244,8 +242,11 @@ def parse_config(data: Mapping[str, Any], source: str = "<config>") -> RobotConf
         watchdog_ms=r.get("watchdog_ms", w.watchdog_ms, number(20, 5_000)),
     )
     r.finish()
+    return wheels
 
-    r = _Reader(_table(data, "lights", problems), "lights", problems)
+
+def _lights(table: Mapping[str, Any], problems: Problems) -> LightsConfig:
+    r = _Reader(table, "lights", problems)
     li = LightsConfig()
     lights = LightsConfig(
         pin=r.get("pin", li.pin, _pin),
@@ -263,8 +264,11 @@ def parse_config(data: Mapping[str, Any], source: str = "<config>") -> RobotConf
         problems.add(
             "lights.dma", "channel 5 can corrupt the SD card (rpi_ws281x): use 10 (the default)"
         )
+    return lights
 
-    r = _Reader(_table(data, "optical", problems), "optical", problems)
+
+def _optical(table: Mapping[str, Any], problems: Problems) -> OpticalConfig:
+    r = _Reader(table, "optical", problems)
     o = OpticalConfig()
     optical = OpticalConfig(
         device=r.get("device", o.device, text(4096, strip=True)),
@@ -275,6 +279,43 @@ def parse_config(data: Mapping[str, Any], source: str = "<config>") -> RobotConf
         invert_y=r.get("invert_y", o.invert_y, _bool),
     )
     r.finish()
+    return optical
+
+
+def _pin_users(
+    touch: TouchConfig | None, wheels: WheelsConfig, lights: LightsConfig | None
+) -> dict[int, list[str]]:
+    users: dict[int, list[str]] = {}
+    if touch is not None:
+        users.setdefault(touch.pin, []).append("touch.pin")
+    for i, p in enumerate(wheels.pwm_pins):
+        users.setdefault(p, []).append(f"wheels.pwm_pins[{i}]")
+    for i, p in enumerate(wheels.direction_pins):
+        users.setdefault(p, []).append(f"wheels.direction_pins[{i}]")
+    if lights is not None:
+        users.setdefault(lights.pin, []).append("lights.pin")
+    return users
+
+
+def _shared_pins(users: Mapping[int, list[str]], problems: Problems) -> None:
+    """One physical pin can do one job: report each pin claimed twice, by every key using it."""
+    for pin, keys in sorted(users.items()):
+        if len(keys) > 1:
+            problems.add(keys[0], f"GPIO {pin} is also used by {', '.join(keys[1:])}")
+
+
+_SECTIONS = ("hub", "lights", "optical", "touch", "wheels")
+
+
+def parse_config(data: Mapping[str, Any], source: str = "<config>") -> RobotConfig:
+    """Check a parsed TOML document; raise :class:`ConfigError` listing every problem."""
+    problems = Problems()
+    for extra in sorted(set(data) - set(_SECTIONS)):
+        problems.add(join("", extra), f"unknown section (known: {', '.join(_SECTIONS)})")
+    touch = _touch(_table(data, "touch", problems), problems)
+    wheels = _wheels(_table(data, "wheels", problems), problems)
+    lights = _lights(_table(data, "lights", problems), problems)
+    optical = _optical(_table(data, "optical", problems), problems)
 
     r = _Reader(_table(data, "hub", problems), "hub", problems)
     url: str | None = r.get("url", None, text(4096, strip=True))
@@ -286,22 +327,29 @@ def parse_config(data: Mapping[str, Any], source: str = "<config>") -> RobotConf
         credentials = str(Path(source).parent / credentials)
     hub = HubConfig(url=url, credentials=credentials)
 
-    # One physical pin can do one job: report each pin claimed twice, by every key using it.
-    users: dict[int, list[str]] = {}
-    users.setdefault(touch.pin, []).append("touch.pin")
-    for i, p in enumerate(wheels.pwm_pins):
-        users.setdefault(p, []).append(f"wheels.pwm_pins[{i}]")
-    for i, p in enumerate(wheels.direction_pins):
-        users.setdefault(p, []).append(f"wheels.direction_pins[{i}]")
-    users.setdefault(lights.pin, []).append("lights.pin")
-    for pin, keys in sorted(users.items()):
-        if len(keys) > 1:
-            problems.add(keys[0], f"GPIO {pin} is also used by {', '.join(keys[1:])}")
-
+    _shared_pins(_pin_users(touch, wheels, lights), problems)
     problems.raise_for(ConfigError, source)
     return RobotConfig(
         touch=touch, wheels=wheels, lights=lights, optical=optical, hub=hub, source=source
     )
+
+
+def parse_wheels(data: Mapping[str, Any], source: str = "<config>") -> WheelsConfig:
+    """Only the ``[wheels]`` section of a document, checked as in :func:`parse_config`:
+    what ``stop-motors`` can still trust in a file broken elsewhere."""
+    problems = Problems()
+    wheels = _wheels(_table(data, "wheels", problems), problems)
+    _shared_pins(_pin_users(None, wheels, None), problems)
+    problems.raise_for(ConfigError, source)
+    return wheels
+
+
+def parse_lights(data: Mapping[str, Any], source: str = "<config>") -> LightsConfig:
+    """Only the ``[lights]`` section of a document (see :func:`parse_wheels`)."""
+    problems = Problems()
+    lights = _lights(_table(data, "lights", problems), problems)
+    problems.raise_for(ConfigError, source)
+    return lights
 
 
 def example_toml() -> str:

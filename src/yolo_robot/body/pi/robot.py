@@ -6,9 +6,11 @@ import logging
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from pathlib import Path
+from typing import Any, Literal
 
 from yolo_robot.body.base import Body, Lights
+from yolo_robot.body.claimed import runtime_dir, write_claimed
 from yolo_robot.body.config import LightsConfig, RobotConfig
 from yolo_robot.body.pi.gpio import GpioTouch, GpioWheels
 from yolo_robot.body.pi.lights import NeoPixelLights, PixelStrip
@@ -65,6 +67,16 @@ class PiBody(Body):
     config: RobotConfig = field(default_factory=RobotConfig)
     gpio_wheels: GpioWheels | None = None
     watchdog: WatchdogWheels | None = None
+    #: Where to record the pins before claiming them (for ``stop-motors``), or None.
+    claimed_dir: Path | None = None
+
+    def open(self) -> None:
+        if self.claimed_dir is not None and not self._opened:
+            try:
+                write_claimed(self.claimed_dir, self.config.wheels, self.config.lights)
+            except OSError as exc:  # the robot still runs; stop-motors then reads the config
+                log.warning("cannot record the claimed pins in %s: %s", self.claimed_dir, exc)
+        super().open()
 
 
 def build_pi_body(
@@ -76,11 +88,14 @@ def build_pi_body(
     open_device: Callable[[str], InputDevice] | None = None,
     watchdog: bool = True,
     clock: Callable[[], float] = time.monotonic,
+    claimed_dir: Path | Literal["runtime"] | None = "runtime",
 ) -> PiBody:
     """The robot's body from its config; nothing touches hardware until ``open()``.
 
     Every hardware access can be replaced (gpiozero pin factory, pixel strip, input
     devices), which is how the tests drive it with mock pins and fake devices.
+    ``claimed_dir``: where ``open()`` records the pins it claims; by default the service's
+    runtime directory (``$RUNTIME_DIRECTORY``, none outside systemd).
     """
     config = config or RobotConfig()
     gpio_wheels = GpioWheels(config.wheels, pin_factory=pin_factory, clock=clock)
@@ -104,4 +119,5 @@ def build_pi_body(
         config=config,
         gpio_wheels=gpio_wheels,
         watchdog=guard,
+        claimed_dir=runtime_dir() if claimed_dir == "runtime" else claimed_dir,
     )
