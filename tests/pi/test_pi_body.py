@@ -35,7 +35,7 @@ def test_a_failing_part_releases_the_others(factory: Any, tree: FakeDeviceTree) 
         raise RuntimeError("ws2811_init failed with code -5 (mmap() failed)")
 
     b = build_pi_body(
-        RobotConfig(lights=LightsConfig(required=True)),
+        RobotConfig(lights=LightsConfig(pin=12, driver="pin", required=True)),
         pin_factory=factory,
         pixels_factory=broken,
         list_devices=tree.list_devices,
@@ -55,7 +55,7 @@ def test_lights_that_fail_do_not_stop_the_robot_unless_required(
         raise RuntimeError("ws2811_init failed with code -5 (mmap() failed)")
 
     b = build_pi_body(
-        RobotConfig(),
+        RobotConfig(lights=LightsConfig(pin=12, driver="pin")),
         pin_factory=factory,
         pixels_factory=broken,
         list_devices=tree.list_devices,
@@ -91,13 +91,31 @@ def test_importing_the_drivers_imports_no_hardware_library() -> None:
     assert out.returncode == 0, out.stdout + out.stderr
 
 
-def _root(tmp_path: Path, model: bytes | None, gpio: bool = True) -> Path:
+#: The device tree's root compatible strings of each model (board, then SoC).
+COMPATIBLE = {
+    b"Raspberry Pi 4 Model B Rev 1.4\x00": b"raspberrypi,4-model-b\x00brcm,bcm2711\x00",
+    b"Raspberry Pi 5 Model B Rev 1.0\x00": b"raspberrypi,5-model-b\x00brcm,bcm2712\x00",
+}
+
+
+def _root(
+    tmp_path: Path,
+    model: bytes | None,
+    gpio: bool = True,
+    compatible: bytes | None = None,
+    spi: bool = True,
+) -> Path:
     if model is not None:
         (tmp_path / "proc/device-tree").mkdir(parents=True)
         (tmp_path / "proc/device-tree/model").write_bytes(model)
+        strings = compatible if compatible is not None else COMPATIBLE.get(model)
+        if strings is not None:
+            (tmp_path / "proc/device-tree/compatible").write_bytes(strings)
     (tmp_path / "dev").mkdir()
     if gpio:
         (tmp_path / "dev/gpiochip0").touch()
+    if spi:
+        (tmp_path / "dev/spidev0.0").touch()
     return tmp_path
 
 
@@ -168,13 +186,17 @@ def test_detect_names_the_led_driver_each_model_needs(tmp_path: Path) -> None:
         _root(tmp_path / "a", b"Raspberry Pi 4 Model B Rev 1.4\x00"),
         has_module=without("_rpi_ws281x", "RPi"),
         version=_good_gpiozero,
+        usable=lambda p: p.name != "mem",
+        lights_driver="pin",
     )
-    assert "rpi_ws281x (pip install rpi_ws281x)" in pi4.summary()
+    assert "rpi_ws281x (pip install 'yolo-robot[pi-ws281x]')" in pi4.summary()
     assert "RPi.GPIO" in pi4.summary()
+    assert "/dev/mem (rpi_ws281x maps it: root only" in pi4.summary()
     pi5 = detect(
         _pi5(tmp_path / "b", "gpiochip0", pio=False),
         has_module=without("adafruit_raspberry_pi5_neopixel_write"),
         version=_good_gpiozero,
+        lights_driver="pin",
     )
     assert "Adafruit-Blinka-Raspberry-Pi5-Neopixel (pip install 'yolo-robot[pi5]')" in pi5.summary()
     assert "/dev/pio0" in pi5.summary()
@@ -185,3 +207,89 @@ def test_detect_names_the_led_driver_each_model_needs(tmp_path: Path) -> None:
 def test_detect_wants_the_gpiozero_that_finds_both_pi5_chips(tmp_path: Path, old: str) -> None:
     d = detect(_pi5(tmp_path, "gpiochip0"), has_module=_all_there, version=lambda dist: old)
     assert not d.ok and "gpiozero >= 2.0.1.post3" in d.summary()
+
+
+@pytest.mark.parametrize(
+    ("model", "strings", "chip", "pi5"),
+    [
+        (b"Raspberry Pi 5 Model B Rev 1.0", b"raspberrypi,5-model-b\0brcm,bcm2712\0", "2712", True),
+        (b"Raspberry Pi 500 Rev 1.0", b"raspberrypi,500\0brcm,bcm2712\0", "2712", True),
+        (
+            b"Raspberry Pi Compute Module 5 Rev 1.0",
+            b"raspberrypi,5-compute-module\0brcm,bcm2712\0",
+            "2712",
+            True,
+        ),
+        (  # a later stepping of the SoC names itself so on some boards
+            b"Raspberry Pi Compute Module 5 Lite Rev 1.0",
+            b"raspberrypi,5-compute-module\0brcm,bcm2712d0\0",
+            "2712",
+            True,
+        ),
+        (
+            b"Raspberry Pi 4 Model B Rev 1.5",
+            b"raspberrypi,4-model-b\0brcm,bcm2711\0",
+            "2711",
+            False,
+        ),
+        (
+            b"Raspberry Pi Compute Module 4 Rev 1.1",
+            b"raspberrypi,4-compute-module\0brcm,bcm2711\0",
+            "2711",
+            False,
+        ),
+        (
+            b"Raspberry Pi Zero 2 W Rev 1.0",
+            b"raspberrypi,model-zero-2-w\0brcm,bcm2837\0",
+            "2837",
+            False,
+        ),
+        (
+            b"Raspberry Pi 3 Model B Plus Rev 1.3",
+            b"raspberrypi,3-model-b-plus\0brcm,bcm2837\0",
+            "2837",
+            False,
+        ),
+    ],
+)
+def test_the_pi5_family_is_known_by_its_compatible_strings(
+    tmp_path: Path, model: bytes, strings: bytes, chip: str, pi5: bool
+) -> None:
+    """Not by a model-name substring: the CM5's name has no "Pi 5" in it."""
+    d = detect(
+        _root(tmp_path, model + b"\0", compatible=strings),
+        has_module=_all_there,
+        version=_good_gpiozero,
+        usable=lambda p: True,  # /dev/mem too: as root
+        lights_driver="pin",
+    )
+    assert (d.is_pi, d.chip, d.pi5) == (True, f"brcm,bcm{chip}", pi5)
+    assert d.ok == (not pi5), d.summary()  # no /dev/pio0 here: only the Pi 5 family needs it
+    if pi5:
+        assert "/dev/pio0" in d.summary() and "rpi_ws281x" not in d.summary()
+
+
+def test_a_name_alone_does_not_make_a_pi5(tmp_path: Path) -> None:
+    """A tree with a Pi 5-like model and a Pi 4 SoC is a Pi 4 (the SoC decides)."""
+    d = detect(
+        _root(tmp_path, b"Raspberry Pi 5 Model B Rev 1.0\0", compatible=b"brcm,bcm2711\0"),
+        has_module=_all_there,
+        version=_good_gpiozero,
+    )
+    assert d.is_pi and not d.pi5 and d.chip == "brcm,bcm2711"
+
+
+def test_the_spi_driver_needs_the_spi_device(tmp_path: Path) -> None:
+    pi4 = b"Raspberry Pi 4 Model B Rev 1.4\x00"
+    off = detect(
+        _root(tmp_path / "a", pi4, spi=False), has_module=_all_there, version=_good_gpiozero
+    )
+    assert "/dev/spidev0.0 (SPI is off: dtparam=spi=on" in off.summary()
+    denied = detect(
+        _root(tmp_path / "b", pi4),
+        has_module=_all_there,
+        version=_good_gpiozero,
+        usable=lambda p: p.name != "spidev0.0",
+    )
+    assert "/dev/spidev0.0 (permission: add the user to the spi group)" in denied.summary()
+    assert detect(_root(tmp_path / "c", pi4), has_module=_all_there, version=_good_gpiozero).ok

@@ -95,3 +95,52 @@ def test_real_neopixel_library_on_blinkas_mock_board() -> None:
     # GRBW on the wire: the bytes the LEDs receive for pixel 0.
     assert bytes(strip._post_brightness_buffer[:4]) == bytes([0, 108, 36, 72])  # type: ignore[attr-defined]
     lights.close()
+
+
+class FakeSpiBus:
+    """A spidev stand-in: what ``neopixel_spi`` configures and writes, byte for byte."""
+
+    def __init__(self) -> None:
+        self.frequency = 0
+        self.writes: list[bytes] = []
+
+    def try_lock(self) -> bool:
+        return True
+
+    def unlock(self) -> None:
+        pass
+
+    def configure(self, *, baudrate: int, polarity: int = 0, phase: int = 0, bits: int = 8) -> None:
+        self.frequency = baudrate
+
+    def write(self, buf: bytes, *, start: int = 0, end: int | None = None) -> None:
+        self.writes.append(bytes(buf[start:end]))
+
+
+def wire_bytes(spi: bytes, reset: int) -> bytes:
+    """The NeoPixel bytes in an SPI write: one SPI byte per data bit, between resets."""
+    body = spi[reset : len(spi) - reset]
+    assert spi[:reset] == spi[len(spi) - reset :] == bytes(reset)  # low before and after
+    assert set(body) <= {0b11000000, 0b11110000}, set(body)
+    bits = [1 if b == 0b11110000 else 0 for b in body]
+    return bytes(int("".join(map(str, bits[i : i + 8])), 2) for i in range(0, len(bits), 8))
+
+
+@pytest.mark.skipif(
+    importlib.util.find_spec("neopixel_spi") is None,
+    reason="needs adafruit-circuitpython-neopixel-spi (pip install 'yolo-robot[pi]')",
+)
+def test_real_neopixel_spi_library_sends_grbw_bits_at_6_4_mhz() -> None:
+    """The default driver: the real ``neopixel_spi`` on a fake bus, decoded bit by bit."""
+    from yolo_robot.body.pi import make_neopixel_spi
+
+    bus = FakeSpiBus()
+    lights = NeoPixelLights(RGBW, pixels_factory=lambda c: make_neopixel_spi(c, bus))
+    lights.open()  # opening blanks them
+    lights.show(LightState(Color(1.0, 0.4, 0.6), 180.0))
+    lights.close()
+    assert bus.frequency == 6_400_000
+    reset = round(6_400_000 * 80e-6 / 8)  # 80 µs low: the latch
+    blank, pink, dark = (wire_bytes(w, reset) for w in bus.writes[:3])
+    assert blank == dark == bytes(7 * 4)
+    assert pink == bytes([0, 108, 36, 72]) * 7  # G R B W of (108, 0, 36, 72), all 7 pixels

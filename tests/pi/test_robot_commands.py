@@ -33,8 +33,7 @@ StartLimitIntervalSec=0
 Type=notify
 NotifyAccess=main
 WatchdogSec=1
-User=root
-# lgpio makes its notify FIFO (.lgd-nfy*) in its working directory: one the user owns.
+{sandbox}# lgpio makes its notify FIFO (.lgd-nfy*) in its working directory: one the user owns.
 RuntimeDirectory=yolo-robot
 WorkingDirectory=/run/yolo-robot
 Environment=LG_WD=/run/yolo-robot
@@ -48,7 +47,6 @@ KillSignal=SIGTERM
 # Also the limit for ExecStopPost: stop-motors must get to start on a Pi Zero 2.
 TimeoutStopSec=15
 Environment=PYTHONUNBUFFERED=1
-LogsDirectory=yolo-robot
 
 [Install]
 WantedBy=multi-user.target
@@ -57,12 +55,15 @@ WantedBy=multi-user.target
 
 def test_unit_text() -> None:
     """Line by line what systemd gets, with a character and config and without them."""
-    text = service.unit_text(
-        service.ServiceSpec(command=PY, character="mickey", config="/etc/yolo-robot/robot.toml")
-    )
+    spec = service.ServiceSpec(command=PY, character="mickey", config="/etc/yolo-robot/robot.toml")
+    text = service.unit_text(spec)
+    # The sandbox's lines are checked in test_service_security.py (and by systemd-analyze).
+    sandbox = service._sandbox(spec)
+    assert sandbox.startswith("# Its own system user") and sandbox.endswith("\n")
     assert (
         text.splitlines()
         == EXPECTED_UNIT.format(
+            sandbox=sandbox,
             what="mickey",
             run_args=" --config /etc/yolo-robot/robot.toml --character mickey",
             stop_args=" --config /etc/yolo-robot/robot.toml",
@@ -72,7 +73,7 @@ def test_unit_text() -> None:
     assert (
         bare.splitlines()
         == EXPECTED_UNIT.format(
-            what="the default character", run_args="", stop_args=""
+            sandbox=sandbox, what="the default character", run_args="", stop_args=""
         ).splitlines()
     )
     assert bare.endswith("\n")

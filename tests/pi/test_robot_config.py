@@ -11,14 +11,15 @@ from yolo_robot.body.config import RobotConfig, example_toml, load_config, parse
 from yolo_robot.errors import ConfigError, YoloError
 
 
-def test_defaults_are_the_original_wiring() -> None:
+def test_defaults_are_the_original_wiring_but_the_jewel_on_spi() -> None:
     c = RobotConfig()
     assert c.touch.pin == 16 and c.touch.active_low
     assert c.wheels.pwm_pins == (19, 17, 20)
     assert c.wheels.direction_pins == (26, 27, 21)
     assert c.wheels.frequency == 20.0
     assert c.wheels.watchdog_ms == 200.0
-    assert (c.lights.pin, c.lights.frequency, c.lights.dma) == (12, 800_000, 10)
+    # The one departure: the jewel's data on GPIO 10 (SPI MOSI), not the original's 12.
+    assert (c.lights.pin, c.lights.driver, c.lights.frequency) == (10, "spi", 800_000)
     assert c.lights.order == "GRBW" and c.lights.has_white
     assert c.optical.device == ""
 
@@ -131,3 +132,34 @@ def test_dma_channel_5_is_refused() -> None:
 def test_lights_are_not_required_unless_the_config_says_so() -> None:
     assert not parse_config({}).lights.required
     assert parse_config({"lights": {"required": True}}).lights.required
+
+
+def test_a_jewel_wired_to_another_pin_keeps_the_pin_driver() -> None:
+    """A file written for the original wiring (GPIO 12) keeps working as it did."""
+    c = parse_config({"lights": {"pin": 12}})
+    assert (c.lights.pin, c.lights.driver, c.lights.dma) == (12, "pin", 10)
+    assert parse_config({"lights": {"pin": 10, "driver": "pin"}}).lights.driver == "pin"
+    with pytest.raises(ConfigError, match=r"lights.pin: the spi driver sends on MOSI, GPIO 10"):
+        parse_config({"lights": {"pin": 12, "driver": "spi"}})
+    with pytest.raises(ConfigError, match=r"lights.driver: "):
+        parse_config({"lights": {"driver": "dma"}})
+
+
+def test_the_spi_bus_pins_are_taken_while_the_jewel_is_on_spi() -> None:
+    with pytest.raises(ConfigError, match=r"touch.pin: GPIO 11 is also used by the SPI bus's SCLK"):
+        parse_config({"touch": {"pin": 11}})
+    assert parse_config({"touch": {"pin": 11}, "lights": {"pin": 12}}).touch.pin == 11
+
+
+def test_the_docs_show_the_example_config_and_the_models_table() -> None:
+    """docs/robot.md's config block is the example file; its models table is ``CHIPS``."""
+    from yolo_robot.body.pi.detect import CHIPS
+
+    doc = (Path(__file__).resolve().parents[2] / "docs/robot.md").read_text(encoding="utf-8")
+    assert f"```toml\n{example_toml()}```" in doc
+    rows = [line for line in doc.splitlines() if line.startswith("| `brcm,")]
+    table = {}
+    for row in rows:
+        chip, models, pin_driver, _ = (c.strip() for c in row.strip("|").split("|"))
+        table[chip.strip("`")] = (models, pin_driver)
+    assert table == CHIPS

@@ -112,8 +112,14 @@ def register(sub: Any) -> None:
     i.add_argument("--config", default=None, help="robot config file for the service")
     i.add_argument(
         "--user",
-        default="root",
-        help="user to run as (default root: the LED driver of a Pi 1-4 needs it)",
+        default=service_user(),
+        help="the service's own system user (default %(default)s, made by systemd-sysusers)",
+    )
+    i.add_argument(
+        "--privileged",
+        action="store_true",
+        help="run as root with /dev/mem: only for a jewel on GPIO 12 etc. of a Pi 1-4 "
+        '(lights.driver = "pin", rpi_ws281x); docs/robot.md',
     )
     i.add_argument("--no-start", action="store_true", help="enable only; start at next boot")
     i.add_argument("--print", action="store_true", help="print the unit instead of installing")
@@ -123,6 +129,12 @@ def register(sub: Any) -> None:
     st = vsub.add_parser("status", help="is it installed, and what systemd says")
     st.add_argument("--root", default="/", help=argparse.SUPPRESS)
     v.set_defaults(func=cmd_service)
+
+
+def service_user() -> str:
+    from yolo_robot.apps.service import SERVICE_USER
+
+    return SERVICE_USER
 
 
 def _logging() -> None:
@@ -138,7 +150,9 @@ def cmd_run(args: argparse.Namespace, **inject: Any) -> int:
     joined = _hub_login(args)
     if args.body == "sim":
         return _sim_or_panel(args, options, joined)
-    detection = inject.get("detection") or detect()
+    detection = inject.get("detection") or detect(
+        lights_driver=load_config(args.config).lights.driver
+    )
     if args.body == "auto" and not detection.ok:
         print(f"yolo-robot: {detection.summary()}; running the simulator instead", flush=True)
         return _sim_or_panel(args, options, joined)
@@ -278,11 +292,11 @@ def cmd_selftest(args: argparse.Namespace, **inject: Any) -> int:
     _logging()
     body = inject.get("body")
     if body is None:
-        detection = detect()
+        config = load_config(args.config)
+        detection = detect(lights_driver=config.lights.driver)
         if not detection.ok:
             print(f"yolo-robot: {detection.summary()}; nothing to test", file=sys.stderr)
             return 2
-        config = load_config(args.config)
         # The self-test checks the lights: there, lights that cannot start are a failure.
         lights = dataclasses.replace(config.lights, required=True)
         body = build_pi_body(dataclasses.replace(config, lights=lights))
@@ -328,7 +342,9 @@ def cmd_service(args: argparse.Namespace) -> int:
             find_character(character)  # a bad character fails now, not at every boot
         if config:
             load_config(config)
-        spec = service.ServiceSpec(character=character, config=config, user=args.user)
+        spec = service.ServiceSpec(
+            character=character, config=config, user=args.user, privileged=args.privileged
+        )
         if args.print:
             print(service.unit_text(spec), end="")
             return 0

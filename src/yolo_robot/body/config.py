@@ -8,6 +8,9 @@ reaches the motors.
 One deliberate change from the original: the LED jewel is an SK6812 *RGBW* part, so it is
 driven with 4 bytes per pixel (order GRBW) and 7 pixels. The original sent 3-byte GRB
 pixels to it, which is why it "misbehaved unless given more pixels than it has" (15).
+And a second: the jewel's data goes to GPIO 10 (SPI MOSI), not the original's GPIO 12, so
+the LEDs need no root on any Pi (rpi_ws281x on GPIO 12 maps /dev/mem); a robot wired to
+GPIO 12 says so in its file (docs/robot.md, "Robots wired to GPIO 12").
 """
 
 from __future__ import annotations
@@ -35,6 +38,7 @@ T = TypeVar("T")
 
 __all__ = [
     "DEFAULT_CONFIG_PATH",
+    "LIGHT_DRIVERS",
     "HubConfig",
     "LightsConfig",
     "OpticalConfig",
@@ -82,11 +86,24 @@ class WheelsConfig:
     watchdog_ms: float = 200.0
 
 
+#: The LED drivers (docs/robot.md, "LED drivers"): ``spi`` sends the pixels as SPI bytes on
+#: MOSI (GPIO 10) through /dev/spidev0.0, on every Pi, needing only the ``spi`` group;
+#: ``pin`` drives the data pin itself through Blinka's NeoPixel driver: rpi_ws281x's
+#: PWM and DMA on a Pi 1-4 (which maps /dev/mem: root only), the RP1's PIO on a Pi 5.
+LIGHT_DRIVERS = ("spi", "pin")
+
+#: SPI0 on the header: MOSI carries the data; the bus also holds these while it is enabled.
+SPI_MOSI = 10
+SPI_BUS_PINS = {7: "CE1", 8: "CE0", 9: "MISO", 11: "SCLK"}
+
+
 @dataclass(frozen=True, slots=True)
 class LightsConfig:
     """The NeoPixel jewel."""
 
-    pin: int = 12
+    #: The data pin: GPIO 10 (MOSI) for the ``spi`` driver, the wired pin for ``pin``.
+    pin: int = SPI_MOSI
+    driver: str = "spi"
     count: int = 7
     order: str = "GRBW"
     frequency: int = 800_000
@@ -248,8 +265,13 @@ def _wheels(table: Mapping[str, Any], problems: Problems) -> WheelsConfig:
 def _lights(table: Mapping[str, Any], problems: Problems) -> LightsConfig:
     r = _Reader(table, "lights", problems)
     li = LightsConfig()
+    pin = r.get("pin", li.pin, _pin)
+    # A file written for a jewel wired to another pin (the original's GPIO 12) and no
+    # driver keeps the driver that pin needs.
+    implied = li.driver if pin == SPI_MOSI else "pin"
     lights = LightsConfig(
-        pin=r.get("pin", li.pin, _pin),
+        pin=pin,
+        driver=r.get("driver", implied, _choice(LIGHT_DRIVERS)),
         count=r.get("count", li.count, integer(1, 1024)),
         order=r.get("order", li.order, _choice(_PIXEL_ORDERS, upper=True)),
         frequency=r.get("frequency", li.frequency, integer(800_000, 800_000)),
@@ -259,6 +281,12 @@ def _lights(table: Mapping[str, Any], problems: Problems) -> LightsConfig:
         required=r.get("required", li.required, _bool),
     )
     r.finish()
+    if lights.driver == "spi" and lights.pin != SPI_MOSI:
+        problems.add(
+            "lights.pin",
+            f"the spi driver sends on MOSI, GPIO {SPI_MOSI}, got {lights.pin} "
+            '(a jewel wired to another pin: driver = "pin", see docs/robot.md)',
+        )
     if lights.dma == 5:
         # rpi_ws281x: "DMA channel 5 ... has been known to cause SD card corruption" (Pi 3).
         problems.add(
@@ -294,6 +322,9 @@ def _pin_users(
         users.setdefault(p, []).append(f"wheels.direction_pins[{i}]")
     if lights is not None:
         users.setdefault(lights.pin, []).append("lights.pin")
+        if lights.driver == "spi":
+            for p, name in SPI_BUS_PINS.items():
+                users.setdefault(p, []).append(f"the SPI bus's {name} (lights.driver)")
     return users
 
 
@@ -375,11 +406,12 @@ reverse = [false, false, false]  # flip a wheel wired the other way round
 watchdog_ms = 200                # stop the wheels if the control loop stalls this long
 
 [lights]
-pin = 12            # NeoPixel data pin (Pi 1-4: 10, 12, 18 or 21; Pi 5: any)
+pin = 10            # NeoPixel data pin: 10 (MOSI) for the spi driver
+driver = "spi"      # spi (any Pi, spi group) | pin (GPIO 12 etc.: root on a Pi 1-4)
 count = 7           # pixels on the jewel
 order = "GRBW"      # SK6812 RGBW jewel; use "GRB" for an RGB-only strip
 frequency = 800000  # data rate in Hz (the only one the driver supports)
-dma = 10            # DMA channel (Pi 1-4; never 5: it can corrupt the SD card)
+dma = 10            # DMA channel (driver "pin", Pi 1-4; never 5: it corrupts SD cards)
 max_brightness = 1.0  # cap on all light, 0-1
 use_white = true    # put the common part of R, G, B on the white LED
 required = false    # true: do not run without working lights (false: a warning)

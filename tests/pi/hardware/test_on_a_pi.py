@@ -29,14 +29,16 @@ pytestmark = [
 
 
 def test_detect_says_ready() -> None:
-    d = detect()
+    d = detect(lights_driver=load_config().lights.driver)
     assert d.ok, d.summary()
 
 
 def test_body_opens_stops_and_closes() -> None:
-    if os.geteuid() != 0 and not detect().model.startswith("Raspberry Pi 5"):
-        pytest.skip("the LED driver of a Pi 1-4 needs root: run with sudo")
-    body = build_pi_body(load_config())
+    config = load_config()
+    pin_driver = config.lights.driver == "pin" and not detect().pi5
+    if os.geteuid() != 0 and pin_driver:
+        pytest.skip("the pin LED driver of a Pi 1-4 (rpi_ws281x) needs root: run with sudo")
+    body = build_pi_body(config)
     body.open()
     try:
         assert isinstance(body.touch.is_touched(), bool)

@@ -17,7 +17,12 @@ from yolo_robot.body.pi.detect import Detection, detect
 
 if TYPE_CHECKING:
     from yolo_robot.body.pi.gpio import GpioTouch, GpioWheels
-    from yolo_robot.body.pi.lights import NeoPixelLights, make_neopixel, pixel_values
+    from yolo_robot.body.pi.lights import (
+        NeoPixelLights,
+        make_neopixel,
+        make_neopixel_spi,
+        pixel_values,
+    )
     from yolo_robot.body.pi.optical import EvdevOptical
     from yolo_robot.body.pi.robot import PiBody, build_pi_body
 
@@ -26,6 +31,7 @@ _WHERE = {
     "GpioWheels": "gpio",
     "NeoPixelLights": "lights",
     "make_neopixel": "lights",
+    "make_neopixel_spi": "lights",
     "pixel_values": "lights",
     "EvdevOptical": "optical",
     "PiBody": "robot",
@@ -42,6 +48,7 @@ __all__ = [
     "build_pi_body",
     "detect",
     "make_neopixel",
+    "make_neopixel_spi",
     "pixel_values",
 ]
 
