@@ -6,7 +6,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 EXTRAS ?= dev
 
-.PHONY: sim story demo test lint bench docs screenshots clean
+.PHONY: sim story demo test lint bench docs screenshots clean pi-check
 
 $(BIN)/yolo-robot: pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -44,3 +44,8 @@ screenshots: $(BIN)/yolo-robot
 
 clean:
 	rm -rf $(VENV) .pytest_cache .mypy_cache .ruff_cache site
+
+# Install the checkout on an emulated Pi OS base (Debian bookworm arm64 under qemu-user)
+# and run the Pi tests and the self-test on mock pins there (root; slow; not part of CI).
+pi-check:
+	nice .ci/pi-check

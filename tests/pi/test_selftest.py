@@ -172,7 +172,15 @@ def test_yes_asks_nothing_and_hardware_failure_is_one_row(
     def broken(cfg: object) -> FakePixels:
         raise RuntimeError("ws2811_init failed with code -5 (mmap() failed)")
 
-    # The selftest command makes the lights required (cmd_selftest); so does this body.
+    # Optional lights that do not start: a failed row with the reason; the rest still runs.
+    dark = build_pi_body(RobotConfig(), pin_factory=factory, pixels_factory=broken)
+    rows = run_selftest(
+        dark, Console([]), SelftestOptions(assume_yes=True), clock=world, sleep=world.sleep
+    )
+    assert [r.name for r in rows][:4] == ["lights", "wheel 1", "wheel 2", "wheel 3"]
+    assert not rows[0].passed and rows[0].detail.startswith("did not start: lights on GPIO 10")
+    assert all(r.passed for r in rows[1:4])
+    # lights.required = true: nothing runs without them.
     bad = build_pi_body(
         RobotConfig(lights=LightsConfig(required=True)), pin_factory=factory, pixels_factory=broken
     )

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import logging
 import sys
 from pathlib import Path
@@ -297,9 +296,9 @@ def cmd_selftest(args: argparse.Namespace, **inject: Any) -> int:
         if not detection.ok:
             print(f"yolo-robot: {detection.summary()}; nothing to test", file=sys.stderr)
             return 2
-        # The self-test checks the lights: there, lights that cannot start are a failure.
-        lights = dataclasses.replace(config.lights, required=True)
-        body = build_pi_body(dataclasses.replace(config, lights=lights))
+        # Lights that cannot start are a failed check, and the wheels, touch and sensor are
+        # still checked (lights.required = true: nothing runs without them).
+        body = build_pi_body(config)
     options = SelftestOptions(
         assume_yes=args.yes, touch_timeout=args.timeout, push_timeout=args.timeout
     )

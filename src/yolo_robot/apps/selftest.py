@@ -118,6 +118,9 @@ class _Run:
         return answer in ("y", "yes"), "confirmed" if answer in ("y", "yes") else "not seen"
 
     def lights(self) -> CheckResult:
+        problem = getattr(self.body.lights, "problem", None)
+        if problem:  # optional lights that did not start: the other checks still run
+            return CheckResult("lights", False, f"did not start: {problem}")
         self.console.say("Lights: red, green, blue, white.")
         try:
             for name, colour in COLOURS:

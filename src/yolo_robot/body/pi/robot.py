@@ -35,15 +35,17 @@ class OptionalLights(Lights):
     def __init__(self, inner: Lights) -> None:
         self.inner = inner
         self.working = False
+        #: Why the lights did not start (for the self-test's table), or None.
+        self.problem: str | None = None
 
     def open(self) -> None:
         try:
             self.inner.open()
         except HardwareError as exc:
             log.warning("%s; running without lights (lights.required = false)", exc)
-            self.working = False
+            self.working, self.problem = False, str(exc)
         else:
-            self.working = True
+            self.working, self.problem = True, None
 
     def show(self, state: LightState) -> None:
         if self.working:
