@@ -1,6 +1,7 @@
 """End-to-end gesture benchmark: does the robot answer the shape the child drew?
 
     .venv/bin/python benchmarks/gestures.py [--per-shape 30] [--seed 1] [--dev-model]
+                                            [--model robot|gesture|FILE ...]
 
 Plays hand-like gestures of all seven shapes through the real session (a scenario with
 ``points`` drags on the simulated body, as ``yolo-robot simulate`` does), and reads the shape
@@ -30,7 +31,6 @@ import sys
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 from yolo_robot.body.sim import SimBody, SimWorld
@@ -93,9 +93,7 @@ def _curved(r: random.Random) -> Pts:
     if kind < 0.5:  # one arc
         turn = math.radians(r.uniform(70, 200))
         a0 = r.uniform(0, 2 * math.pi)
-        return [
-            (math.cos(a0 + turn * k / 80), math.sin(a0 + turn * k / 80)) for k in range(81)
-        ]
+        return [(math.cos(a0 + turn * k / 80), math.sin(a0 + turn * k / 80)) for k in range(81)]
     if kind < 0.8:  # an S: two arcs turning opposite ways
         t1, t2 = math.radians(r.uniform(80, 170)), math.radians(r.uniform(80, 170))
         pts: Pts = [(0.0, 0.0)]
@@ -355,7 +353,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0] if __doc__ else None)
     ap.add_argument("--per-shape", type=int, default=30)
     ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--model", type=Path, help="another model file to compare")
+    ap.add_argument(
+        "--model",
+        action="append",
+        default=[],
+        metavar="robot|gesture|FILE",
+        help="another model to compare: a shipped one by name, or a file (repeatable)",
+    )
     ap.add_argument(
         "--dev-model", action="store_true", help="also a model trained on dev + synthetic"
     )
@@ -373,17 +377,17 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     r = random.Random(args.seed)
     gestures = [hand(s, r) for _ in range(args.per_shape) for s in Shape.drawable()]
-    models: dict[str, Recognizer] = {"default model": load_recognizer()}
+    models: dict[str, Recognizer] = {"gesture model (the default)": load_recognizer("gesture")}
     if args.synthetic_model:
         from yolo_robot.shapes.build_default_model import build
 
         models["synthetic-only model"] = build(recipe="synthetic")  # type: ignore[assignment]
     if args.dev_model:
         models["dev-trained model (dev + synthetic)"] = dev_model(2026)
-    if args.model:
-        models[str(args.model)] = load_recognizer(args.model)
+    for name in args.model:
+        models[f"{name} model" if "/" not in name else name] = load_recognizer(name)
     if args.calibrate:
-        calibrate(gestures, models["default model"], args.seed)
+        calibrate(gestures, models["gesture model (the default)"], args.seed)
         return 0
     secs = [g.seconds for g in gestures]
     print(

@@ -11,11 +11,16 @@ every method on the same folds:
 (c) this project's recogniser (path features + extra-trees), trained on the training folds;
 (c') the same plus the rocket head (MiniRocket-style features + ridge), averaged 50/50,
      the head answering alone when it is sure (the cascade, docs/shapes.md);
-(d) the default model shipped in the package (synthetic traces only, never saw a real one;
-    forest + rocket head),
+(r) the robot recipe (``build_default_model --model robot``: forest + rocket head on the
+    real traces only, so five shapes; its own code and seed on each training split): the
+    recipe of the ``robot`` model the Pi body answers with;
+(d) the ``gesture`` model shipped in the package (synthetic traces only, never saw a real
+    one; forest + rocket head; the default, the simulator's and the panel's),
     scored on the same test folds, over its seven shapes and restricted to the five shapes
     the real data knows, with the cascade and without it (always the 50/50 blend).
 
+``--robot`` runs (r) and the (d) rows only, and prints the shipped ``robot`` model's score
+on the same traces, which it was trained on (in-sample: not a measure of it).
 ``--recipes`` runs (e) only: the ``dev+synthetic`` recipe of ``build_default_model``, its own
 code on each training split. The other recipes with dev traces tried for issue 11 (and
 their figures) are ``benchmarks/shapes_recipes.py``, on the same folds.
@@ -56,6 +61,21 @@ def recipe_trainers() -> dict[str, Trainer]:
     return {name: recipe_trainer()}  # type: ignore[dict-item]
 
 
+ROBOT = "(r) robot recipe (real traces only, 5 shapes), train folds"
+
+
+def robot_trainers() -> dict[str, Trainer]:
+    """(r) and the shipped gesture model's (d) rows: the two models' recipes side by side."""
+    from yolo_robot.shapes.build_default_model import robot_trainer
+
+    default = trainers(0)
+    keep = (
+        "(d) default model (synthetic only), 7 shapes",
+        "(d) default model (synthetic only), 5 shapes",
+    )
+    return {ROBOT: robot_trainer(), **{k: default[k] for k in keep}}  # type: ignore[dict-item]
+
+
 def trainers(seed: int) -> dict[str, Trainer]:
     default = load_recognizer()
     default5 = default.restricted(FIVE)
@@ -94,6 +114,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         action="store_true",
         help="only (e), the dev+synthetic recipe (slow: about 6 minutes a repeat)",
     )
+    ap.add_argument(
+        "--robot",
+        action="store_true",
+        help="only (r), the robot model's recipe, and (d), the gesture model",
+    )
     args = ap.parse_args(argv)
     try:
         x, y = read_dev(args.data)
@@ -111,7 +136,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         loads.append((time.perf_counter() - t0) * 1e3)
 
     t0 = time.perf_counter()
-    methods = recipe_trainers() if args.recipes else trainers(args.seed)
+    if args.recipes:
+        methods = recipe_trainers()
+    elif args.robot:
+        methods = robot_trainers()
+    else:
+        methods = {**trainers(args.seed), ROBOT: robot_trainers()[ROBOT]}
     res = cross_validate(methods, x, y, k=10, repeats=args.repeats, seed=args.seed)
     took = time.perf_counter() - t0
     print(f"{len(x)} real traces from {args.data or dev_path()}")
@@ -127,6 +157,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     size = Path(__file__).resolve().parents[1] / "src/yolo_robot/shapes/models" / DEFAULT_MODEL
     kb = size.stat().st_size / 1024 if size.exists() else float("nan")
     print()
+    if args.robot:
+        from yolo_robot.shapes.evaluation import evaluate
+
+        seen = evaluate(load_recognizer("robot"), x, y).accuracy
+        print(f"shipped robot model on these traces, which it was trained on: {100 * seen:.1f} %")
     print(
         f"default model: {kb:.0f} KB; load {load_ms:.1f} ms first, {np.median(loads):.1f} ms median"
     )

@@ -328,11 +328,11 @@ def interact(
     sel = env_settings(env, _stderr if say is None else out)
     metadata: dict[str, Any] = {"entry": "interact"}
     played: Scenario | None = None
-    if recognizer is None:
-        recognizer = load_recognizer()
     if body is None and sel.body == "pi":
         body = _build_pi_body()
-    elif body is None:
+    if recognizer is None:  # the body's own model (robot on the robot, else gesture)
+        recognizer = load_recognizer(getattr(body, "shapes_model", None))
+    if body is None:
         from yolo_robot.scenario import find_scenario
 
         played = (

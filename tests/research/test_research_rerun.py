@@ -33,7 +33,7 @@ def test_header_keeps_character_scenario_model_and_command(tmp_path: Path) -> No
     assert h["scenario"] == "taps" and h["scenario_source"] == "taps.toml"
     assert h["scenario_sha256"] == text_sha256(h["scenario_toml"])
     model = h["shapes_model"]
-    assert model["name"] == "default:default.npz" or model["name"].startswith("default:")
+    assert model["name"] == "gesture"  # the simulator's own model (docs/shapes.md)
     assert len(model["sha256"]) == 64 and model["format"].startswith("yolo-shapes-forest/")
     assert h["versions"]["yolo_robot"] and h["software"].startswith("yolo-robot ")
     assert h["command"][:2] == ["yolo-robot", "simulate"] and "--seed" in h["command"]

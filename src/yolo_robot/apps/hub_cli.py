@@ -586,29 +586,32 @@ def run_joined(
     """
     import random
 
+    from yolo_robot.apps.options import recognizer_for
+    from yolo_robot.body.base import Body
     from yolo_robot.body.sim import SimBody, SimWorld
     from yolo_robot.characters import find_character
     from yolo_robot.hub.broker import LoginLock
     from yolo_robot.hub.robot import RobotAgent
     from yolo_robot.scenario import find_scenario
-    from yolo_robot.shapes import load_recognizer
     from yolo_robot.web.controller import PanelController
 
     character = find_character(options.character)
     make_body: Any
+    body_model = Body.shapes_model
     if config is None:
         scenario = find_scenario(args.scenario)
 
         def make_body() -> SimBody:
             return SimBody(SimWorld(scenario.child_actions(random.Random())))
     else:
-        from yolo_robot.body.pi import build_pi_body
+        from yolo_robot.body.pi import PiBody, build_pi_body
 
         robot_config = config
         make_body = inject.get("make_body") or (lambda: build_pi_body(robot_config))
+        body_model = PiBody.shapes_model
     log_dir = Path(options.log_dir or (Path(options.log).parent if options.log else "logs"))
     spec = replace(
-        options.spec(character, recognizer=load_recognizer(None)),
+        options.spec(character, recognizer=recognizer_for(body_model, args, config)),
         log=None,  # one file per session, in the folder (the robot's journal)
         log_dir=log_dir,
         metadata={"hub_robot": login.robot},

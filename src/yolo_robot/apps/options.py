@@ -34,6 +34,7 @@ __all__ = [
     "SHAPES",
     "STUDY",
     "SessionOptions",
+    "recognizer_for",
     "session_options",
     "study_info",
 ]
@@ -72,9 +73,28 @@ ONE_SESSION.add_argument(
 )
 ONE_SESSION.add_argument("--quiet", "-q", action="store_true", help="print only the summary")
 
-#: ``--shapes-model``: a trained shape recogniser instead of the installed one.
+#: ``--shapes-model``: another shape model than the body's own.
 SHAPES = _parent()
-SHAPES.add_argument("--shapes-model", default=None, help="a shape model made by 'shapes train'")
+SHAPES.add_argument(
+    "--shapes-model",
+    default=None,
+    metavar="robot|gesture|FILE",
+    help="the shape model: robot (trained on real robot traces), gesture (on synthetic "
+    "ones), or a file made by 'shapes train' (default: the body's own: robot on the "
+    "robot, gesture in the simulator and the panel)",
+)
+
+
+def recognizer_for(body_model: str, args: Any, config: Any = None) -> Any:
+    """The shape model to play with: ``--shapes-model``, else the robot config's
+    ``[shapes] model``, else the body's own (``Body.shapes_model``)."""
+    from yolo_robot.shapes import load_recognizer
+
+    chosen = getattr(args, "shapes_model", None)
+    if not chosen and config is not None:
+        chosen = config.shapes.model
+    return load_recognizer(chosen or body_model)
+
 
 #: The study metadata of research sessions (codes, never names).
 STUDY = _parent()

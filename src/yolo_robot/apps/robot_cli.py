@@ -13,8 +13,10 @@ from yolo_robot.apps.options import (
     ONE_SESSION,
     PANEL,
     SESSION,
+    SHAPES,
     STUDY,
     SessionOptions,
+    recognizer_for,
     session_options,
 )
 from yolo_robot.apps.simulate_cli import StdoutLines
@@ -44,7 +46,7 @@ def register(sub: Any) -> None:
         description="Run a character on the real robot in real time until the story ends. "
         "With no robot hardware found, say so and run the simulator instead, on the real "
         "clock too (as the robot would; --virtual-time: as fast as it computes).",
-        parents=[CHARACTER, SESSION, ONE_SESSION, STUDY, PANEL],
+        parents=[CHARACTER, SESSION, ONE_SESSION, SHAPES, STUDY, PANEL],
     )
     r.add_argument(
         "--config",
@@ -190,16 +192,17 @@ def _panel(
     **inject: Any,
 ) -> int:
     """The web panel, steering the robot (``config``) or, without one, the simulator."""
-    from yolo_robot.body.pi import build_pi_body
+    from yolo_robot.body.base import Body
+    from yolo_robot.body.pi import PiBody, build_pi_body
     from yolo_robot.characters import find_character
     from yolo_robot.provenance import robot_config_setup
-    from yolo_robot.shapes import load_recognizer
     from yolo_robot.web import server
     from yolo_robot.web.controller import PanelController
 
+    body_model = (PiBody if config is not None else Body).shapes_model
     spec = options.spec(
         find_character(options.character),
-        recognizer=load_recognizer(None),
+        recognizer=recognizer_for(body_model, args, config),
         metadata=robot_config_setup(config) if config is not None else {},
     )
     make_body = None
@@ -239,17 +242,17 @@ def _run_robot(args: argparse.Namespace, options: SessionOptions, **inject: Any)
     from yolo_robot.log import format_event
     from yolo_robot.provenance import robot_config_setup
     from yolo_robot.session import ASKED_TO_STOP
-    from yolo_robot.shapes import load_recognizer
 
     # Everything that can be wrong in files is checked before any pin is claimed.
     config = load_config(args.config)
     character = find_character(options.character)
-    recognizer = load_recognizer(None)
+    body = inject.get("body") or build_pi_body(config)
+    recognizer = recognizer_for(body.shapes_model, args, config)
     out = StdoutLines()  # a closed pipe silences the printing, never the robot
     notifier = inject.get("notifier") or SdNotifier()
     spec = options.spec(
         character,
-        body=inject.get("body") or build_pi_body(config),
+        body=body,
         clock=inject.get("clock") or RealClock(),
         recognizer=recognizer,
         metadata=robot_config_setup(config),
@@ -302,13 +305,17 @@ def cmd_selftest(args: argparse.Namespace, **inject: Any) -> int:
     options = SelftestOptions(
         assume_yes=args.yes, touch_timeout=args.timeout, push_timeout=args.timeout
     )
+    console = inject.get("console") or TerminalConsole()
     results = run_selftest(
         body,
-        inject.get("console") or TerminalConsole(),
+        console,
         options,
         clock=inject.get("clock") or time.monotonic,
         sleep=inject.get("sleep") or time.sleep,
     )
+    end_live = getattr(console, "end_live", None)
+    if end_live is not None:
+        end_live()
     print(format_table(results))
     return 0 if results and all(r.passed for r in results) else 1
 

@@ -59,13 +59,14 @@ class TerminalConsole:
     def __init__(self) -> None:
         self._live = False
 
-    def _end_live(self) -> None:
+    def end_live(self) -> None:
+        """End a live reading's line (before the table is printed under it)."""
         if self._live:
             print(flush=True)
             self._live = False
 
     def say(self, text: str) -> None:
-        self._end_live()
+        self.end_live()
         print(text, flush=True)
 
     def live(self, text: str) -> None:
@@ -73,7 +74,7 @@ class TerminalConsole:
         self._live = True
 
     def ask(self, prompt: str) -> str:
-        self._end_live()
+        self.end_live()
         try:
             return input(prompt)
         except EOFError:

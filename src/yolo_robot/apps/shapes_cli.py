@@ -1,7 +1,7 @@
 """``yolo-robot shapes``: train, evaluate, classify and record movement shapes.
 
     yolo-robot shapes train --data FILE... [--synthetic N] --out MODEL
-    yolo-robot shapes evaluate --data FILE [--model MODEL | --original] [--json]
+    yolo-robot shapes evaluate --data FILE [--model robot|gesture|FILE | --original] [--json]
     yolo-robot shapes evaluate --from-log LOG... [--model MODEL]
     yolo-robot shapes classify FILE... [--model MODEL] [--from-log]
     yolo-robot shapes record --label NAME [--out FILE] [--device PATH] [--seconds S]
@@ -83,7 +83,12 @@ def register(sub: Any) -> None:
         help="evaluate on the recognition windows of session logs instead, labelled with "
         "what the session recognised (agreement with the logged answers)",
     )
-    e.add_argument("--model", type=Path, default=None, help="model file (default: shipped)")
+    e.add_argument(
+        "--model",
+        default=None,
+        metavar="robot|gesture|FILE",
+        help="a shipped model by name, or a model file (default: gesture)",
+    )
     e.add_argument(
         "--original",
         action="store_true",
@@ -94,7 +99,12 @@ def register(sub: Any) -> None:
 
     c = ssub.add_parser("classify", help="classify the traces of a file")
     c.add_argument("file", type=Path, nargs="+", help="trace file, or a JSON list of [x, y] points")
-    c.add_argument("--model", type=Path, default=None)
+    c.add_argument(
+        "--model",
+        default=None,
+        metavar="robot|gesture|FILE",
+        help="a shipped model by name, or a model file (default: gesture)",
+    )
     c.add_argument(
         "--from-log",
         action="store_true",
@@ -114,7 +124,7 @@ def register(sub: Any) -> None:
     r.set_defaults(func=cmd_record)
 
 
-def _recognizer(model: Path | None) -> Any:
+def _recognizer(model: str | None) -> Any:
     from yolo_robot.shapes import load_recognizer
 
     return load_recognizer(model)
@@ -189,9 +199,10 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(rep.as_dict(), indent=2))
         return 0
+    name = "the original's method" if args.original else f"model {getattr(rec, 'model_name', '?')}"
     print(
         f"{len(traces)} traces, accuracy {100 * rep.accuracy:.1f} %, "
-        f"median classification {rep.median_us:.0f} µs"
+        f"median classification {rep.median_us:.0f} µs ({name})"
     )
     print(f"{'shape':18s} {'precision':>9s} {'recall':>7s}")
     for name, (pr, rc) in rep.precision_recall().items():

@@ -16,11 +16,13 @@ import sys
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
 
-from yolo_robot.body.config import LightsConfig, WheelsConfig
 from yolo_robot.checks import Invalid, load_toml_file, parse_toml, read_text
 from yolo_robot.errors import ConfigError
+
+if TYPE_CHECKING:  # the config reader is imported when stopping, not for `--help`
+    from yolo_robot.body.config import LightsConfig, WheelsConfig
 
 T = TypeVar("T")
 
@@ -88,6 +90,8 @@ def resolve_pins(config_path: str | None, runtime: Path | None) -> Pins:
     UTF-8, nested too deep, absurd numbers, a bug in a reader)."""
     from yolo_robot.body.claimed import claimed_path, read_claimed
     from yolo_robot.body.config import (
+        LightsConfig,
+        WheelsConfig,
         default_config_path,
         load_config,
         parse_lights,

@@ -16,6 +16,7 @@ import logging
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from types import TracebackType
+from typing import ClassVar
 
 from yolo_robot.color import OFF, LightState
 from yolo_robot.errors import HardwareError
@@ -89,6 +90,10 @@ class Body:
     lights: Lights
     name: str = "body"
     _opened: list[Device] = field(default_factory=list, init=False, repr=False)
+    #: The shipped shape model this body's sensor needs (``shapes.model.SHIPPED_MODELS``):
+    #: a hand on a screen or a simulated child draws like ``gesture``'s synthetic traces;
+    #: the real robot's sensor on a floor sees what ``robot``'s dev traces saw.
+    shapes_model: ClassVar[str] = "gesture"
 
     @property
     def devices(self) -> tuple[Device, ...]:

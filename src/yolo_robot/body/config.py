@@ -43,6 +43,7 @@ __all__ = [
     "LightsConfig",
     "OpticalConfig",
     "RobotConfig",
+    "ShapesConfig",
     "TouchConfig",
     "WheelsConfig",
     "default_config_path",
@@ -157,6 +158,14 @@ class HubConfig:
 
 
 @dataclass(frozen=True, slots=True)
+class ShapesConfig:
+    """Which shape model the robot answers with (None: the body's own, ``robot``)."""
+
+    #: ``robot``, ``gesture`` (the shipped models) or a model file.
+    model: str | None = None
+
+
+@dataclass(frozen=True, slots=True)
 class RobotConfig:
     """Everything the Pi body needs; ``source`` says where it came from, for messages."""
 
@@ -165,6 +174,7 @@ class RobotConfig:
     lights: LightsConfig = field(default_factory=LightsConfig)
     optical: OpticalConfig = field(default_factory=OpticalConfig)
     hub: HubConfig = field(default_factory=HubConfig)
+    shapes: ShapesConfig = field(default_factory=ShapesConfig)
     source: str = "defaults"
 
 
@@ -335,7 +345,7 @@ def _shared_pins(users: Mapping[int, list[str]], problems: Problems) -> None:
             problems.add(keys[0], f"GPIO {pin} is also used by {', '.join(keys[1:])}")
 
 
-_SECTIONS = ("hub", "lights", "optical", "touch", "wheels")
+_SECTIONS = ("hub", "lights", "optical", "shapes", "touch", "wheels")
 
 
 def parse_config(data: Mapping[str, Any], source: str = "<config>") -> RobotConfig:
@@ -358,10 +368,24 @@ def parse_config(data: Mapping[str, Any], source: str = "<config>") -> RobotConf
         credentials = str(Path(source).parent / credentials)
     hub = HubConfig(url=url, credentials=credentials)
 
+    r = _Reader(_table(data, "shapes", problems), "shapes", problems)
+    model: str | None = r.get("model", None, text(4096, strip=True))
+    r.finish()
+    # A model file (a path, not a shipped model's name) relative to the config file.
+    is_file = model is not None and ("/" in model or model.endswith(".npz"))
+    if model and is_file and source != "<config>" and not Path(model).is_absolute():
+        model = str(Path(source).parent / model)
+
     _shared_pins(_pin_users(touch, wheels, lights), problems)
     problems.raise_for(ConfigError, source)
     return RobotConfig(
-        touch=touch, wheels=wheels, lights=lights, optical=optical, hub=hub, source=source
+        touch=touch,
+        wheels=wheels,
+        lights=lights,
+        optical=optical,
+        hub=hub,
+        shapes=ShapesConfig(model=model),
+        source=source,
     )
 
 
@@ -423,6 +447,11 @@ grab = true         # keep its motion from also moving a desktop pointer
 swap_xy = false     # the sensor is mounted turned by 90 degrees
 invert_x = false    # its x counts backwards
 invert_y = false    # its y counts the other way round
+
+# The shape model (docs/shapes.md): robot (trained on real robot traces, the default on
+# the robot), gesture (the simulator's) or a model file; --shapes-model overrides it.
+# [shapes]
+# model = "robot"
 
 # Join a classroom hub (docs/classroom.md); without this table the robot plays alone.
 # [hub]

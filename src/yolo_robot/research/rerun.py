@@ -111,13 +111,15 @@ def _recognizer(spec: dict[str, Any] | None, given: Any, model: Path | None) -> 
             "give the same recogniser (rerun_log(..., recognizer=...))"
         )
     from yolo_robot.shapes import load_recognizer
+    from yolo_robot.shapes.model import SHIPPED_MODELS
 
-    candidates: list[Path | None] = [model] if model is not None else []
+    candidates: list[Path | str | None] = [model] if model is not None else []
     name = str(spec.get("name") or "")
     if not candidates:
-        candidates = [None] if name.startswith("default:") else [Path(name)] if name else []
+        shipped = name in SHIPPED_MODELS or name.startswith("default:")
+        candidates = [name] if shipped else [Path(name)] if name else []
     for c in candidates:
-        if c is not None and not c.exists():
+        if isinstance(c, Path) and not c.exists():
             continue
         r = load_recognizer(c)
         if r.model_sha256 == want:

@@ -8,7 +8,7 @@ from typing import Protocol, runtime_checkable
 
 from yolo_robot.vocab import Shape
 
-__all__ = ["UNKNOWN", "FixedRecognizer", "Point", "Recognition", "Recognizer"]
+__all__ = ["UNKNOWN", "FixedRecognizer", "Point", "Recognition", "Recognizer", "reportable_shapes"]
 
 Point = tuple[float, float]
 
@@ -57,3 +57,13 @@ class FixedRecognizer:
         if len(points) < self.min_points:
             return UNKNOWN
         return Recognition(self.shape, self.confidence)
+
+
+def reportable_shapes(recognizer: object) -> tuple[Shape, ...]:
+    """The shapes ``recognizer`` can answer: its ``shapes`` (a model file's classes, e.g.
+    the robot model's five), else every drawable shape. What ``check``'s warnings and the
+    planner go by: a shape the model in use never reports never gets its answer."""
+    shapes = getattr(recognizer, "shapes", None)
+    if shapes is None:
+        return tuple(Shape.drawable())
+    return tuple(shapes)

@@ -1,9 +1,17 @@
-"""Rebuild the default shape model shipped in the package.
+"""Rebuild a shape model shipped in the package: one command each, byte for byte.
 
-    python -m yolo_robot.shapes.build_default_model [--recipe dev+synthetic|synthetic]
-                                                    [--shared DIR] [--out PATH] [--seed S]
+    python -m yolo_robot.shapes.build_default_model --model gesture   # models/default.npz
+    python -m yolo_robot.shapes.build_default_model --model robot     # models/robot.npz
+    python -m yolo_robot.shapes.build_default_model [--recipe RECIPE] [--shared DIR]
+                                                    [--out PATH] [--seed S]
 
-The default recipe, ``synthetic``, trains on synthetic traces of all seven shapes only.
+``--model NAME`` builds a shipped model with its recipe into its file: ``gesture`` (the
+simulator's and the web panel's) is the ``synthetic`` recipe, ``robot`` (the Pi body's) the
+``robot`` recipe: the forest and the rocket head trained on the 213 real dev traces only,
+the recipe (c') of ``benchmarks/shapes_benchmark.py`` (3 x 10-fold CV 78.7 % on them,
+docs/shapes.md), so it knows the five shapes they hold.
+
+The ``synthetic`` recipe trains on synthetic traces of all seven shapes only.
 ``dev+synthetic`` trains on the 213 real development traces
 (``../shared/data/yolo-traces/dev.txt`` beside the repository, or ``--shared`` /
 ``$YOLO_SHARED_DIR``) plus synthetic traces of all seven shapes; the dev traces are from
@@ -35,21 +43,33 @@ __all__ = [
     "DEFAULT_RECIPE",
     "DEFAULT_SEED",
     "DEV_SYNTHETIC_PER_CLASS",
+    "MODEL_RECIPES",
     "RECIPES",
     "Features",
     "build",
     "dev_path",
     "fit_dev_synthetic",
+    "fit_robot",
     "main",
+    "robot_trainer",
 ]
 
 DEFAULT_PER_CLASS = 1000
+#: The robot recipe's rocket kernel draws (one head, one ridge): the variance reduction
+#: that measured best with the real traces alone (docs/shapes.md, "Trying for 80 %").
+ROBOT_ROCKET_DRAWS = 3
 DEFAULT_SEED = 2026
 #: Synthetic traces per shape added to the dev traces (recipe ``dev+synthetic``).
 DEV_SYNTHETIC_PER_CLASS = 300
-RECIPES = ("synthetic", "dev+synthetic")
+RECIPES = ("synthetic", "dev+synthetic", "robot")
+#: Each shipped model's recipe (the file is ``model.SHIPPED_MODELS[name]``).
+MODEL_RECIPES = {"gesture": "synthetic", "robot": "robot"}
 #: The shipped model's recipe (dev+synthetic measured worse on held-out real traces).
 DEFAULT_RECIPE = "synthetic"
+#: The gesture model's data: made here, no recorded traces.
+SYNTHETIC_ATTRIBUTION = (
+    "synthetic traces made by yolo_robot.shapes.synth (this project, CC BY 4.0); no recorded traces"
+)
 ATTRIBUTION = (
     "dev traces from the YOLO-Software repository by P. Alves-Oliveira, S. Gomes, "
     "A. Chandak, P. Arriaga, G. Hoffman, A. Paiva, CC BY 4.0"
@@ -144,6 +164,42 @@ def fit_dev_synthetic(
     )
 
 
+def fit_robot(
+    dev: Sequence[Array],
+    dev_labels: Sequence[Shape],
+    *,
+    seed: int = DEFAULT_SEED,
+    info: dict[str, Any] | None = None,
+    cache: Features | None = None,
+) -> object:
+    """The ``robot`` recipe (the robot model's) on given real traces: the forest and a
+    rocket head of three kernel draws (``c'-3heads`` of benchmarks/shapes_recipes.py),
+    ``training``'s parameters, no synthetic traces (the build and the CV)."""
+    from yolo_robot.shapes.training import train_forest
+
+    feats, sigs = (cache or Features()).of(dev)
+    return train_forest(
+        dev,
+        dev_labels,
+        seed=seed,
+        rocket=True,
+        rocket_draws=ROBOT_ROCKET_DRAWS,
+        info=info,
+        features=feats,
+        signals=sigs,
+    )
+
+
+def robot_trainer(seed: int = DEFAULT_SEED) -> Callable[[Sequence[Array], Sequence[Shape]], object]:
+    """A trainer for cross-validation: the ``robot`` recipe on the training folds."""
+    cache = Features()
+
+    def train(x: Sequence[Array], y: Sequence[Shape]) -> object:
+        return fit_robot(x, y, seed=seed, cache=cache)
+
+    return train
+
+
 def synthetic_set(per_class: int, seed: int) -> tuple[list[Array], list[Shape]]:
     from yolo_robot.shapes import synth
 
@@ -185,7 +241,11 @@ def build(
             seed=seed,
             params=DEFAULT_MODEL_PARAMS,
             rocket=True,
-            info={"data": f"synthetic: {n} per shape, seed {seed}"},
+            info={
+                "data": f"synthetic: {n} per shape, seed {seed}",
+                "recipe": recipe,
+                "attribution": SYNTHETIC_ATTRIBUTION,
+            },
         )
     from yolo_robot.shapes.datasets import read_original
 
@@ -197,9 +257,20 @@ def build(
             "with --recipe synthetic"
         )
     dev = read_original(path)
+    digest = hashlib.sha256(path.read_bytes()).hexdigest()
+    if recipe == "robot":
+        return fit_robot(
+            [t.points for t in dev],
+            [t.label for t in dev],
+            seed=seed,
+            info={
+                "data": f"{len(dev)} dev traces (dev.txt, sha256 {digest[:16]}), no synthetic",
+                "recipe": recipe,
+                "attribution": ATTRIBUTION,
+            },
+        )
     n = DEV_SYNTHETIC_PER_CLASS if per_class is None else per_class
     sx, sy = synthetic_set(n, seed)
-    digest = hashlib.sha256(path.read_bytes()).hexdigest()
     info = {
         "data": (
             f"{len(dev)} dev traces (dev.txt, sha256 {digest[:16]}) + synthetic: "
@@ -214,10 +285,18 @@ def build(
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    here = Path(__file__).resolve().parent / "models" / "default.npz"
+    from yolo_robot.shapes.model import SHIPPED_MODELS
+
+    models = Path(__file__).resolve().parent / "models"
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0] if __doc__ else None)
-    ap.add_argument("--out", type=Path, default=here, help=f"model file (default: {here})")
-    ap.add_argument("--recipe", choices=RECIPES, default=DEFAULT_RECIPE)
+    ap.add_argument(
+        "--model",
+        choices=sorted(MODEL_RECIPES),
+        default=None,
+        help="a shipped model: its recipe, into its file in the package",
+    )
+    ap.add_argument("--out", type=Path, default=None, help="model file (default: the model's)")
+    ap.add_argument("--recipe", choices=RECIPES, default=None)
     ap.add_argument("--shared", type=Path, default=None, help="the shared folder (../shared)")
     ap.add_argument(
         "--per-class",
@@ -230,8 +309,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = ap.parse_args(argv)
     from yolo_robot.shapes.model import ForestRecognizer
 
+    name = args.model or "gesture"
+    recipe = args.recipe or MODEL_RECIPES[name]
+    if args.out is None:
+        args.out = models / SHIPPED_MODELS[name]
     try:
-        model = build(args.per_class, args.seed, recipe=args.recipe, shared=args.shared)
+        model = build(args.per_class, args.seed, recipe=recipe, shared=args.shared)
     except FileNotFoundError as exc:
         print(f"build_default_model: {exc}", file=sys.stderr)
         return 2

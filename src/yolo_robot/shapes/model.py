@@ -42,6 +42,7 @@ __all__ = [
     "DEFAULT_MODEL",
     "DEFAULT_ROCKET_MARGIN",
     "DEFAULT_THRESHOLD",
+    "SHIPPED_MODELS",
     "ForestRecognizer",
     "ModelError",
     "load_recognizer",
@@ -49,6 +50,12 @@ __all__ = [
 
 #: File name of the model shipped in the package (``yolo_robot/shapes/models/``).
 DEFAULT_MODEL = "default.npz"
+
+#: The shipped models by name (docs/shapes.md, "Two shipped models"): ``gesture``, trained
+#: on synthetic traces of all seven shapes, for the simulator and the web panel, where a
+#: hand draws; ``robot``, trained on the real robot's dev traces (the five shapes they
+#: hold), for the Pi body, whose optical sensor on a floor sees what those traces saw.
+SHIPPED_MODELS = {"gesture": DEFAULT_MODEL, "robot": "robot.npz"}
 
 #: Below this probability of the best class the recogniser says Shape.NONE.
 DEFAULT_THRESHOLD = 0.3
@@ -112,6 +119,14 @@ class ForestRecognizer:
             else [c.value for c, m in zip(self.classes, self._mask.tolist(), strict=True) if m],
             "info": self.info,
         }
+
+    @property
+    def shapes(self) -> tuple[Shape, ...]:
+        """The shapes this model can answer (besides ``none``): its classes, less those a
+        :meth:`restricted` copy leaves out. ``check`` and the planner go by these."""
+        if self._mask is None:
+            return self.classes
+        return tuple(c for c, m in zip(self.classes, self._mask.tolist(), strict=True) if m)
 
     def restricted(self, allowed: Sequence[Shape]) -> ForestRecognizer:
         """A copy that only ever answers one of ``allowed``."""
@@ -276,21 +291,27 @@ def _load(source: Any, name: str) -> ForestRecognizer:
 
 
 def load_recognizer(path: str | os.PathLike[str] | None = None) -> ForestRecognizer:
-    """Load a shape model: ``None`` for the default shipped in the package, else a file.
+    """Load a shape model: a shipped one by name (``gesture``, ``robot``; ``None`` is
+    ``gesture``), else a file. The model's ``model_name`` (the session header's) is the
+    name, or the path.
 
     Raises :class:`ModelError` (a :class:`~yolo_robot.errors.YoloError`) for a missing or
     bad file.
     """
-    if path is None:
-        ref = resources.files("yolo_robot.shapes").joinpath("models", DEFAULT_MODEL)
+    name = "gesture" if path is None else os.fspath(path)
+    if name.startswith("default:"):  # logs written before there were two
+        name = "gesture"
+    if name in SHIPPED_MODELS:
+        file = SHIPPED_MODELS[name]
+        ref = resources.files("yolo_robot.shapes").joinpath("models", file)
         with resources.as_file(ref) as real:
-            model = _load(str(real), f"default model {DEFAULT_MODEL}")
+            model = _load(str(real), f"the shipped {name} model ({file})")
             model.model_sha256 = _sha256(str(real))
-        model.model_name = f"default:{DEFAULT_MODEL}"
+        model.model_name = name
         return model
-    model = _load(os.fspath(path), os.fspath(path))
-    model.model_name = os.fspath(path)
-    model.model_sha256 = _sha256(os.fspath(path))
+    model = _load(name, name)
+    model.model_name = name
+    model.model_sha256 = _sha256(name)
     return model
 
 

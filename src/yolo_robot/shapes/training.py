@@ -55,15 +55,29 @@ def signal_tensor(traces: Sequence[Array]) -> tuple[Array, Mask]:
 
 
 def train_rocket_head(
-    signals: Array, cls_index: Array, n_classes: int, *, seed: int = 0
+    signals: Array, cls_index: Array, n_classes: int, *, seed: int = 0, draws: int = 1
 ) -> RocketHead:
-    """Fit the rocket transform (biases from up to 300 of the signals) and a ridge head."""
+    """Fit the rocket transform (biases from up to 300 of the signals) and a ridge head.
+
+    ``draws`` > 1 joins that many random kernel draws (seeds ``seed + 1000 k``) into one
+    transform under one ridge: less dependence on the luck of one draw, for ``draws``
+    times the head's cost (docs/shapes.md, "Trying for 80 %", ``c'-3heads``).
+    """
     from sklearn.linear_model import RidgeClassifierCV
     from sklearn.preprocessing import StandardScaler
 
     rng = np.random.default_rng(seed)
     ref = signals[np.sort(rng.permutation(signals.shape[0])[:300])]
-    rocket = Rocket.fit(ref, seed=seed)
+    parts = [Rocket.fit(ref, seed=seed + 1000 * k) for k in range(draws)]
+    rocket = (
+        parts[0]
+        if draws == 1
+        else Rocket(
+            np.concatenate([r.dilations for r in parts]),
+            np.concatenate([r.order for r in parts]),
+            np.concatenate([r.bias for r in parts]),
+        )
+    )
     f = rocket.transform(signals)
     sc = StandardScaler().fit(f)
     ridge = RidgeClassifierCV(alphas=np.logspace(-1, 5, 13)).fit(sc.transform(f), cls_index)
@@ -92,6 +106,7 @@ def train_forest(
     rocket: bool = False,
     rocket_weight: float = 0.5,
     rocket_margin: float | None = DEFAULT_ROCKET_MARGIN,
+    rocket_draws: int = 1,
     features: tuple[Array, Mask] | None = None,
     signals: tuple[Array, Mask] | None = None,
 ) -> ForestRecognizer:
@@ -127,11 +142,12 @@ def train_forest(
     if rocket:
         sig, skeep = signals if signals is not None else signal_tensor(traces)
         y_sig = np.array([classes.index(v) for v in y_all[skeep]])
-        head = train_rocket_head(sig, y_sig, len(classes), seed=seed)
+        head = train_rocket_head(sig, y_sig, len(classes), seed=seed, draws=rocket_draws)
         meta["rocket"] = {
             "trainer": "sklearn.RidgeClassifierCV",
             "weight": rocket_weight,
             "margin": rocket_margin,
+            **({"draws": rocket_draws} if rocket_draws != 1 else {}),
         }
     meta.update(info or {})
     return ForestRecognizer(

@@ -7,7 +7,7 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any, ClassVar, Literal
 
 from yolo_robot.body.base import Body, Lights
 from yolo_robot.body.claimed import runtime_dir, write_claimed
@@ -67,6 +67,7 @@ class PiBody(Body):
 
     name: str = "pi"
     config: RobotConfig = field(default_factory=RobotConfig)
+    shapes_model: ClassVar[str] = "robot"
     gpio_wheels: GpioWheels | None = None
     watchdog: WatchdogWheels | None = None
     #: Where to record the pins before claiming them (for ``stop-motors``), or None.
