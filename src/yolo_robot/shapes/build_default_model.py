@@ -147,20 +147,25 @@ def fit_dev_synthetic(
     cache: Features | None = None,
 ) -> object:
     """The ``dev+synthetic`` recipe on given traces (the build and the benchmark's CV)."""
-    from yolo_robot.shapes.training import train_forest
-
     traces = [*dev, *synthetic]
     labels = [*dev_labels, *synthetic_labels]
+    return _fit(traces, labels, seed, info, cache, params=DEFAULT_MODEL_PARAMS)
+
+
+def _fit(
+    traces: Sequence[Array],
+    labels: Sequence[Shape],
+    seed: int,
+    info: dict[str, Any] | None,
+    cache: Features | None,
+    **options: Any,
+) -> object:
+    """``train_forest`` with a rocket head, features from ``cache``."""
+    from yolo_robot.shapes.training import train_forest
+
     feats, sigs = (cache or Features()).of(traces)
     return train_forest(
-        traces,
-        labels,
-        seed=seed,
-        params=DEFAULT_MODEL_PARAMS,
-        rocket=True,
-        info=info,
-        features=feats,
-        signals=sigs,
+        traces, labels, seed=seed, rocket=True, info=info, features=feats, signals=sigs, **options
     )
 
 
@@ -175,19 +180,7 @@ def fit_robot(
     """The ``robot`` recipe (the robot model's) on given real traces: the forest and a
     rocket head of three kernel draws (``c'-3heads`` of benchmarks/shapes_recipes.py),
     ``training``'s parameters, no synthetic traces (the build and the CV)."""
-    from yolo_robot.shapes.training import train_forest
-
-    feats, sigs = (cache or Features()).of(dev)
-    return train_forest(
-        dev,
-        dev_labels,
-        seed=seed,
-        rocket=True,
-        rocket_draws=ROBOT_ROCKET_DRAWS,
-        info=info,
-        features=feats,
-        signals=sigs,
-    )
+    return _fit(dev, dev_labels, seed, info, cache, rocket_draws=ROBOT_ROCKET_DRAWS)
 
 
 def robot_trainer(seed: int = DEFAULT_SEED) -> Callable[[Sequence[Array], Sequence[Shape]], object]:

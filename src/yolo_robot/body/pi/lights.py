@@ -101,6 +101,13 @@ class SpidevBus:
         self._spi.close()
 
 
+def _strip_options(config: LightsConfig) -> dict[str, Any]:
+    """Both libraries' options: the library's brightness stays 1 (the values are ours),
+    written only on ``show``."""
+    order = config.order
+    return {"bpp": len(order), "brightness": 1.0, "auto_write": False, "pixel_order": order}
+
+
 def make_neopixel_spi(config: LightsConfig, bus: Any = None) -> PixelStrip:
     """A ``neopixel_spi.NeoPixel_SPI`` on ``bus`` (default: /dev/spidev0.0, MOSI = GPIO 10).
 
@@ -116,14 +123,7 @@ def make_neopixel_spi(config: LightsConfig, bus: Any = None) -> PixelStrip:
             raise HardwareError(
                 f"lights on SPI (GPIO 10): {exc} (SPI off: dtparam=spi=on; or the spi group)"
             ) from exc
-    strip: PixelStrip = neopixel_spi.NeoPixel_SPI(
-        bus,
-        config.count,
-        bpp=len(config.order),
-        brightness=1.0,
-        auto_write=False,
-        pixel_order=config.order,
-    )
+    strip: PixelStrip = neopixel_spi.NeoPixel_SPI(bus, config.count, **_strip_options(config))
     return strip
 
 
@@ -146,14 +146,7 @@ def make_neopixel(config: LightsConfig, pin: Any = None) -> PixelStrip:
         from adafruit_blinka.microcontroller.bcm283x import neopixel as ws
 
         ws.LED_DMA_NUM = config.dma
-    strip: PixelStrip = neopixel.NeoPixel(
-        pin,
-        config.count,
-        bpp=len(config.order),
-        brightness=1.0,
-        auto_write=False,
-        pixel_order=config.order,
-    )
+    strip: PixelStrip = neopixel.NeoPixel(pin, config.count, **_strip_options(config))
     return strip
 
 
