@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import logging
 import sys
 from pathlib import Path
@@ -14,12 +13,15 @@ from yolo_robot.apps.options import (
     ONE_SESSION,
     PANEL,
     SESSION,
+    SHAPES,
     STUDY,
     SessionOptions,
+    recognizer_for,
     session_options,
 )
 from yolo_robot.apps.simulate_cli import StdoutLines, event_printers
 from yolo_robot.apps.stop_motors import DESCRIPTION as STOP_MOTORS_DESCRIPTION
+from yolo_robot.apps.stop_motors import add_arguments as stop_motors_arguments
 from yolo_robot.checks import cli_number
 
 if TYPE_CHECKING:
@@ -44,7 +46,7 @@ def register(sub: Any) -> None:
         description="Run a character on the real robot in real time until the story ends. "
         "With no robot hardware found, say so and run the simulator instead, on the real "
         "clock too (as the robot would; --virtual-time: as fast as it computes).",
-        parents=[CHARACTER, SESSION, ONE_SESSION, STUDY, PANEL],
+        parents=[CHARACTER, SESSION, ONE_SESSION, SHAPES, STUDY, PANEL],
     )
     r.add_argument(
         "--config",
@@ -101,7 +103,7 @@ def register(sub: Any) -> None:
         help="set every motor pin to 0 and blank the lights (safe after a crash)",
         description=STOP_MOTORS_DESCRIPTION,
     )
-    s.add_argument("--config", default=None, help="robot config file")
+    stop_motors_arguments(s)
     s.set_defaults(func=cmd_stop_motors)
 
     v = sub.add_parser("service", help="start a character at power-up (systemd)")
@@ -111,8 +113,14 @@ def register(sub: Any) -> None:
     i.add_argument("--config", default=None, help="robot config file for the service")
     i.add_argument(
         "--user",
-        default="root",
-        help="user to run as (default root: the LED driver of a Pi 1-4 needs it)",
+        default=service_user(),
+        help="the service's own system user (default %(default)s, made by systemd-sysusers)",
+    )
+    i.add_argument(
+        "--privileged",
+        action="store_true",
+        help="run as root with /dev/mem: only for a jewel on GPIO 12 etc. of a Pi 1-4 "
+        '(lights.driver = "pin", rpi_ws281x); docs/robot.md',
     )
     i.add_argument("--no-start", action="store_true", help="enable only; start at next boot")
     i.add_argument("--print", action="store_true", help="print the unit instead of installing")
@@ -122,6 +130,12 @@ def register(sub: Any) -> None:
     st = vsub.add_parser("status", help="is it installed, and what systemd says")
     st.add_argument("--root", default="/", help=argparse.SUPPRESS)
     v.set_defaults(func=cmd_service)
+
+
+def service_user() -> str:
+    from yolo_robot.apps.service import SERVICE_USER
+
+    return SERVICE_USER
 
 
 def _logging() -> None:
@@ -137,7 +151,9 @@ def cmd_run(args: argparse.Namespace, **inject: Any) -> int:
     joined = _hub_login(args)
     if args.body == "sim":
         return _sim_or_panel(args, options, joined)
-    detection = inject.get("detection") or detect()
+    detection = inject.get("detection") or detect(
+        lights_driver=load_config(args.config).lights.driver
+    )
     if args.body == "auto" and not detection.ok:
         print(f"yolo-robot: {detection.summary()}; running the simulator instead", flush=True)
         return _sim_or_panel(args, options, joined)
@@ -176,16 +192,17 @@ def _panel(
     **inject: Any,
 ) -> int:
     """The web panel, steering the robot (``config``) or, without one, the simulator."""
-    from yolo_robot.body.pi import build_pi_body
+    from yolo_robot.body.base import Body
+    from yolo_robot.body.pi import PiBody, build_pi_body
     from yolo_robot.characters import find_character
     from yolo_robot.provenance import robot_config_setup
-    from yolo_robot.shapes import load_recognizer
     from yolo_robot.web import server
     from yolo_robot.web.controller import PanelController
 
+    body_model = (PiBody if config is not None else Body).shapes_model
     spec = options.spec(
         find_character(options.character),
-        recognizer=load_recognizer(None),
+        recognizer=recognizer_for(body_model, args, config),
         metadata=robot_config_setup(config) if config is not None else {},
     )
     make_body = None
@@ -224,17 +241,17 @@ def _run_robot(args: argparse.Namespace, options: SessionOptions, **inject: Any)
     from yolo_robot.launch import build_session
     from yolo_robot.provenance import robot_config_setup
     from yolo_robot.session import ASKED_TO_STOP
-    from yolo_robot.shapes import load_recognizer
 
     # Everything that can be wrong in files is checked before any pin is claimed.
     config = load_config(args.config)
     character = find_character(options.character)
-    recognizer = load_recognizer(None)
+    body = inject.get("body") or build_pi_body(config)
+    recognizer = recognizer_for(body.shapes_model, args, config)
     out = StdoutLines()  # a closed pipe silences the printing, never the robot
     notifier = inject.get("notifier") or SdNotifier()
     spec = options.spec(
         character,
-        body=inject.get("body") or build_pi_body(config),
+        body=body,
         clock=inject.get("clock") or RealClock(),
         recognizer=recognizer,
         metadata=robot_config_setup(config),
@@ -276,35 +293,40 @@ def cmd_selftest(args: argparse.Namespace, **inject: Any) -> int:
     _logging()
     body = inject.get("body")
     if body is None:
-        detection = detect()
+        config = load_config(args.config)
+        detection = detect(lights_driver=config.lights.driver)
         if not detection.ok:
             print(f"yolo-robot: {detection.summary()}; nothing to test", file=sys.stderr)
             return 2
-        config = load_config(args.config)
-        # The self-test checks the lights: there, lights that cannot start are a failure.
-        lights = dataclasses.replace(config.lights, required=True)
-        body = build_pi_body(dataclasses.replace(config, lights=lights))
+        # Lights that cannot start are a failed check, and the wheels, touch and sensor are
+        # still checked (lights.required = true: nothing runs without them).
+        body = build_pi_body(config)
     options = SelftestOptions(
         assume_yes=args.yes, touch_timeout=args.timeout, push_timeout=args.timeout
     )
+    console = inject.get("console") or TerminalConsole()
     results = run_selftest(
         body,
-        inject.get("console") or TerminalConsole(),
+        console,
         options,
         clock=inject.get("clock") or time.monotonic,
         sleep=inject.get("sleep") or time.sleep,
     )
+    end_live = getattr(console, "end_live", None)
+    if end_live is not None:
+        end_live()
     print(format_table(results))
     return 0 if results and all(r.passed for r in results) else 1
 
 
 def cmd_stop_motors(args: argparse.Namespace, **inject: Any) -> int:
     """Claim the motor pins, drive them to 0, blank the lights; each part on its own."""
-    from yolo_robot.apps.stop_motors import stop_motors
+    from yolo_robot.apps.stop_motors import runtime_of, stop_motors
 
     _logging()
     return stop_motors(
         args.config,
+        runtime=runtime_of(args),
         pin_factory=inject.get("pin_factory"),
         pixels_factory=inject.get("pixels_factory"),
     )
@@ -325,7 +347,9 @@ def cmd_service(args: argparse.Namespace) -> int:
             find_character(character)  # a bad character fails now, not at every boot
         if config:
             load_config(config)
-        spec = service.ServiceSpec(character=character, config=config, user=args.user)
+        spec = service.ServiceSpec(
+            character=character, config=config, user=args.user, privileged=args.privileged
+        )
         if args.print:
             print(service.unit_text(spec), end="")
             return 0

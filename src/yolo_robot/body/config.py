@@ -8,6 +8,9 @@ reaches the motors.
 One deliberate change from the original: the LED jewel is an SK6812 *RGBW* part, so it is
 driven with 4 bytes per pixel (order GRBW) and 7 pixels. The original sent 3-byte GRB
 pixels to it, which is why it "misbehaved unless given more pixels than it has" (15).
+And a second: the jewel's data goes to GPIO 10 (SPI MOSI), not the original's GPIO 12, so
+the LEDs need no root on any Pi (rpi_ws281x on GPIO 12 maps /dev/mem); a robot wired to
+GPIO 12 says so in its file (docs/robot.md, "Robots wired to GPIO 12").
 """
 
 from __future__ import annotations
@@ -35,16 +38,20 @@ T = TypeVar("T")
 
 __all__ = [
     "DEFAULT_CONFIG_PATH",
+    "LIGHT_DRIVERS",
     "HubConfig",
     "LightsConfig",
     "OpticalConfig",
     "RobotConfig",
+    "ShapesConfig",
     "TouchConfig",
     "WheelsConfig",
     "default_config_path",
     "example_toml",
     "load_config",
     "parse_config",
+    "parse_lights",
+    "parse_wheels",
 ]
 
 #: Where ``run``, ``selftest`` and the service look when no ``--config`` is given.
@@ -80,11 +87,24 @@ class WheelsConfig:
     watchdog_ms: float = 200.0
 
 
+#: The LED drivers (docs/robot.md, "LED drivers"): ``spi`` sends the pixels as SPI bytes on
+#: MOSI (GPIO 10) through /dev/spidev0.0, on every Pi, needing only the ``spi`` group;
+#: ``pin`` drives the data pin itself through Blinka's NeoPixel driver: rpi_ws281x's
+#: PWM and DMA on a Pi 1-4 (which maps /dev/mem: root only), the RP1's PIO on a Pi 5.
+LIGHT_DRIVERS = ("spi", "pin")
+
+#: SPI0 on the header: MOSI carries the data; the bus also holds these while it is enabled.
+SPI_MOSI = 10
+SPI_BUS_PINS = {7: "CE1", 8: "CE0", 9: "MISO", 11: "SCLK"}
+
+
 @dataclass(frozen=True, slots=True)
 class LightsConfig:
     """The NeoPixel jewel."""
 
-    pin: int = 12
+    #: The data pin: GPIO 10 (MOSI) for the ``spi`` driver, the wired pin for ``pin``.
+    pin: int = SPI_MOSI
+    driver: str = "spi"
     count: int = 7
     order: str = "GRBW"
     frequency: int = 800_000
@@ -138,6 +158,14 @@ class HubConfig:
 
 
 @dataclass(frozen=True, slots=True)
+class ShapesConfig:
+    """Which shape model the robot answers with (None: the body's own, ``robot``)."""
+
+    #: ``robot``, ``gesture`` (the shipped models) or a model file.
+    model: str | None = None
+
+
+@dataclass(frozen=True, slots=True)
 class RobotConfig:
     """Everything the Pi body needs; ``source`` says where it came from, for messages."""
 
@@ -146,6 +174,7 @@ class RobotConfig:
     lights: LightsConfig = field(default_factory=LightsConfig)
     optical: OpticalConfig = field(default_factory=OpticalConfig)
     hub: HubConfig = field(default_factory=HubConfig)
+    shapes: ShapesConfig = field(default_factory=ShapesConfig)
     source: str = "defaults"
 
 
@@ -213,15 +242,8 @@ def _table(data: Mapping[str, Any], name: str, problems: Problems) -> Mapping[st
     return problems.table(data.get(name, {}), name, f"a table ([{name}])")
 
 
-def parse_config(data: Mapping[str, Any], source: str = "<config>") -> RobotConfig:
-    """Check a parsed TOML document; raise :class:`ConfigError` listing every problem."""
-    problems = Problems()
-    for extra in sorted(set(data) - {"touch", "wheels", "lights", "optical", "hub"}):
-        problems.add(
-            join("", extra), "unknown section (known: hub, lights, optical, touch, wheels)"
-        )
-
-    r = _Reader(_table(data, "touch", problems), "touch", problems)
+def _touch(table: Mapping[str, Any], problems: Problems) -> TouchConfig:
+    r = _Reader(table, "touch", problems)
     d = TouchConfig()
     touch = TouchConfig(
         pin=r.get("pin", d.pin, _pin),
@@ -233,8 +255,11 @@ def parse_config(data: Mapping[str, Any], source: str = "<config>") -> RobotConf
         problems.add("touch.pull", "'up' needs active_low = true (pulled up reads as idle)")
     if touch.pull == "down" and touch.active_low:
         problems.add("touch.pull", "'down' needs active_low = false (pulled down reads idle)")
+    return touch
 
-    r = _Reader(_table(data, "wheels", problems), "wheels", problems)
+
+def _wheels(table: Mapping[str, Any], problems: Problems) -> WheelsConfig:
+    r = _Reader(table, "wheels", problems)
     w = WheelsConfig()
     wheels = WheelsConfig(
         pwm_pins=r.get("pwm_pins", w.pwm_pins, _triple(_pin)),
@@ -244,11 +269,19 @@ def parse_config(data: Mapping[str, Any], source: str = "<config>") -> RobotConf
         watchdog_ms=r.get("watchdog_ms", w.watchdog_ms, number(20, 5_000)),
     )
     r.finish()
+    return wheels
 
-    r = _Reader(_table(data, "lights", problems), "lights", problems)
+
+def _lights(table: Mapping[str, Any], problems: Problems) -> LightsConfig:
+    r = _Reader(table, "lights", problems)
     li = LightsConfig()
+    pin = r.get("pin", li.pin, _pin)
+    # A file written for a jewel wired to another pin (the original's GPIO 12) and no
+    # driver keeps the driver that pin needs.
+    implied = li.driver if pin == SPI_MOSI else "pin"
     lights = LightsConfig(
-        pin=r.get("pin", li.pin, _pin),
+        pin=pin,
+        driver=r.get("driver", implied, _choice(LIGHT_DRIVERS)),
         count=r.get("count", li.count, integer(1, 1024)),
         order=r.get("order", li.order, _choice(_PIXEL_ORDERS, upper=True)),
         frequency=r.get("frequency", li.frequency, integer(800_000, 800_000)),
@@ -258,13 +291,22 @@ def parse_config(data: Mapping[str, Any], source: str = "<config>") -> RobotConf
         required=r.get("required", li.required, _bool),
     )
     r.finish()
+    if lights.driver == "spi" and lights.pin != SPI_MOSI:
+        problems.add(
+            "lights.pin",
+            f"the spi driver sends on MOSI, GPIO {SPI_MOSI}, got {lights.pin} "
+            '(a jewel wired to another pin: driver = "pin", see docs/robot.md)',
+        )
     if lights.dma == 5:
         # rpi_ws281x: "DMA channel 5 ... has been known to cause SD card corruption" (Pi 3).
         problems.add(
             "lights.dma", "channel 5 can corrupt the SD card (rpi_ws281x): use 10 (the default)"
         )
+    return lights
 
-    r = _Reader(_table(data, "optical", problems), "optical", problems)
+
+def _optical(table: Mapping[str, Any], problems: Problems) -> OpticalConfig:
+    r = _Reader(table, "optical", problems)
     o = OpticalConfig()
     optical = OpticalConfig(
         device=r.get("device", o.device, text(4096, strip=True)),
@@ -275,6 +317,46 @@ def parse_config(data: Mapping[str, Any], source: str = "<config>") -> RobotConf
         invert_y=r.get("invert_y", o.invert_y, _bool),
     )
     r.finish()
+    return optical
+
+
+def _pin_users(
+    touch: TouchConfig | None, wheels: WheelsConfig, lights: LightsConfig | None
+) -> dict[int, list[str]]:
+    users: dict[int, list[str]] = {}
+    if touch is not None:
+        users.setdefault(touch.pin, []).append("touch.pin")
+    for i, p in enumerate(wheels.pwm_pins):
+        users.setdefault(p, []).append(f"wheels.pwm_pins[{i}]")
+    for i, p in enumerate(wheels.direction_pins):
+        users.setdefault(p, []).append(f"wheels.direction_pins[{i}]")
+    if lights is not None:
+        users.setdefault(lights.pin, []).append("lights.pin")
+        if lights.driver == "spi":
+            for p, name in SPI_BUS_PINS.items():
+                users.setdefault(p, []).append(f"the SPI bus's {name} (lights.driver)")
+    return users
+
+
+def _shared_pins(users: Mapping[int, list[str]], problems: Problems) -> None:
+    """One physical pin can do one job: report each pin claimed twice, by every key using it."""
+    for pin, keys in sorted(users.items()):
+        if len(keys) > 1:
+            problems.add(keys[0], f"GPIO {pin} is also used by {', '.join(keys[1:])}")
+
+
+_SECTIONS = ("hub", "lights", "optical", "shapes", "touch", "wheels")
+
+
+def parse_config(data: Mapping[str, Any], source: str = "<config>") -> RobotConfig:
+    """Check a parsed TOML document; raise :class:`ConfigError` listing every problem."""
+    problems = Problems()
+    for extra in sorted(set(data) - set(_SECTIONS)):
+        problems.add(join("", extra), f"unknown section (known: {', '.join(_SECTIONS)})")
+    touch = _touch(_table(data, "touch", problems), problems)
+    wheels = _wheels(_table(data, "wheels", problems), problems)
+    lights = _lights(_table(data, "lights", problems), problems)
+    optical = _optical(_table(data, "optical", problems), problems)
 
     r = _Reader(_table(data, "hub", problems), "hub", problems)
     url: str | None = r.get("url", None, text(4096, strip=True))
@@ -286,22 +368,43 @@ def parse_config(data: Mapping[str, Any], source: str = "<config>") -> RobotConf
         credentials = str(Path(source).parent / credentials)
     hub = HubConfig(url=url, credentials=credentials)
 
-    # One physical pin can do one job: report each pin claimed twice, by every key using it.
-    users: dict[int, list[str]] = {}
-    users.setdefault(touch.pin, []).append("touch.pin")
-    for i, p in enumerate(wheels.pwm_pins):
-        users.setdefault(p, []).append(f"wheels.pwm_pins[{i}]")
-    for i, p in enumerate(wheels.direction_pins):
-        users.setdefault(p, []).append(f"wheels.direction_pins[{i}]")
-    users.setdefault(lights.pin, []).append("lights.pin")
-    for pin, keys in sorted(users.items()):
-        if len(keys) > 1:
-            problems.add(keys[0], f"GPIO {pin} is also used by {', '.join(keys[1:])}")
+    r = _Reader(_table(data, "shapes", problems), "shapes", problems)
+    model: str | None = r.get("model", None, text(4096, strip=True))
+    r.finish()
+    # A model file (a path, not a shipped model's name) relative to the config file.
+    is_file = model is not None and ("/" in model or model.endswith(".npz"))
+    if model and is_file and source != "<config>" and not Path(model).is_absolute():
+        model = str(Path(source).parent / model)
 
+    _shared_pins(_pin_users(touch, wheels, lights), problems)
     problems.raise_for(ConfigError, source)
     return RobotConfig(
-        touch=touch, wheels=wheels, lights=lights, optical=optical, hub=hub, source=source
+        touch=touch,
+        wheels=wheels,
+        lights=lights,
+        optical=optical,
+        hub=hub,
+        shapes=ShapesConfig(model=model),
+        source=source,
     )
+
+
+def parse_wheels(data: Mapping[str, Any], source: str = "<config>") -> WheelsConfig:
+    """Only the ``[wheels]`` section of a document, checked as in :func:`parse_config`:
+    what ``stop-motors`` can still trust in a file broken elsewhere."""
+    problems = Problems()
+    wheels = _wheels(_table(data, "wheels", problems), problems)
+    _shared_pins(_pin_users(None, wheels, None), problems)
+    problems.raise_for(ConfigError, source)
+    return wheels
+
+
+def parse_lights(data: Mapping[str, Any], source: str = "<config>") -> LightsConfig:
+    """Only the ``[lights]`` section of a document (see :func:`parse_wheels`)."""
+    problems = Problems()
+    lights = _lights(_table(data, "lights", problems), problems)
+    problems.raise_for(ConfigError, source)
+    return lights
 
 
 def example_toml() -> str:
@@ -327,11 +430,12 @@ reverse = [false, false, false]  # flip a wheel wired the other way round
 watchdog_ms = 200                # stop the wheels if the control loop stalls this long
 
 [lights]
-pin = 12            # NeoPixel data pin (Pi 1-4: 10, 12, 18 or 21; Pi 5: any)
+pin = 10            # NeoPixel data pin: 10 (MOSI) for the spi driver
+driver = "spi"      # spi (any Pi, spi group) | pin (GPIO 12 etc.: root on a Pi 1-4)
 count = 7           # pixels on the jewel
 order = "GRBW"      # SK6812 RGBW jewel; use "GRB" for an RGB-only strip
 frequency = 800000  # data rate in Hz (the only one the driver supports)
-dma = 10            # DMA channel (Pi 1-4; never 5: it can corrupt the SD card)
+dma = 10            # DMA channel (driver "pin", Pi 1-4; never 5: it corrupts SD cards)
 max_brightness = 1.0  # cap on all light, 0-1
 use_white = true    # put the common part of R, G, B on the white LED
 required = false    # true: do not run without working lights (false: a warning)
@@ -343,6 +447,11 @@ grab = true         # keep its motion from also moving a desktop pointer
 swap_xy = false     # the sensor is mounted turned by 90 degrees
 invert_x = false    # its x counts backwards
 invert_y = false    # its y counts the other way round
+
+# The shape model (docs/shapes.md): robot (trained on real robot traces, the default on
+# the robot), gesture (the simulator's) or a model file; --shapes-model overrides it.
+# [shapes]
+# model = "robot"
 
 # Join a classroom hub (docs/classroom.md); without this table the robot plays alone.
 # [hub]
