@@ -23,6 +23,7 @@ from __future__ import annotations
 import math
 import os
 import sys
+import weakref
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any, NoReturn, TypeVar
@@ -48,6 +49,7 @@ __all__ = [
     "parse_toml",
     "read_bytes",
     "read_text",
+    "schema_of",
     "show",
     "text",
 ]
@@ -211,6 +213,24 @@ def fail(error: type[InputFileError], source: str, message: str) -> NoReturn:
 
 
 # -- typed parsers: any value in, the typed value or Invalid out -----------------------------
+#: parser → the JSON Schema of what it accepts, noted by the parser factories below, so a
+#: form (the character designer) shows the engine's own ranges without a copy of them.
+_SCHEMAS: weakref.WeakKeyDictionary[Callable[[Any], Any], dict[str, Any]] = (
+    weakref.WeakKeyDictionary()
+)
+
+
+def _noted(parse: Callable[[Any], T], schema: dict[str, Any]) -> Callable[[Any], T]:
+    _SCHEMAS[parse] = schema
+    return parse
+
+
+def schema_of(parse: Callable[[Any], Any]) -> dict[str, Any] | None:
+    """The JSON Schema of a parser made here (a copy), or None for any other parser."""
+    found = _SCHEMAS.get(parse)
+    return None if found is None else found.copy()
+
+
 def _is_number(v: Any) -> bool:
     return isinstance(v, int | float) and not isinstance(v, bool)
 
@@ -244,7 +264,12 @@ def number(
             raise Invalid(f"must be a finite number, got {show(v)}")
         return float(v)
 
-    return parse
+    schema: dict[str, Any] = {"type": "number"}
+    if math.isfinite(lo):
+        schema["exclusiveMinimum" if low_open else "minimum"] = lo
+    if math.isfinite(hi):
+        schema["maximum"] = hi
+    return _noted(parse, schema)
 
 
 def integer(lo: int, hi: int, *, what: str = "a whole number") -> Callable[[Any], int]:
@@ -255,7 +280,7 @@ def integer(lo: int, hi: int, *, what: str = "a whole number") -> Callable[[Any]
             raise Invalid(f"must be {what} from {lo} to {hi}, got {show(v)}")
         return v
 
-    return parse
+    return _noted(parse, {"type": "integer", "minimum": lo, "maximum": hi})
 
 
 def boolean(v: Any) -> bool:
@@ -281,7 +306,10 @@ def text(
             raise Invalid("must not be empty")
         return s
 
-    return parse
+    schema: dict[str, Any] = {"type": "string", "maxLength": max_length}
+    if non_empty:
+        schema["minLength"] = 1
+    return _noted(parse, schema)
 
 
 def _encodable(s: str) -> bool:
@@ -312,7 +340,19 @@ def one_of(
             raise Invalid(f"{show(v)} is not one of {', '.join(names)}")
         return key
 
+    _SCHEMAS[parse] = _Choices(choices)
     return parse
+
+
+class _Choices(dict[str, Any]):
+    """The schema of a ``one_of``: its ``enum`` read when asked, as the registry is live."""
+
+    def __init__(self, choices: Iterable[str]) -> None:
+        super().__init__(type="string")
+        self.choices = choices
+
+    def copy(self) -> dict[str, Any]:
+        return {"type": "string", "enum": list(self.choices)}
 
 
 def list_of(

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from yolo_robot.behaviors import STILL, Behavior, Motion, StartContext
-from yolo_robot.characters.model import Character
+from yolo_robot.characters.model import Character, PhaseProfile
 from yolo_robot.color import OFF, LightState
 from yolo_robot.errors import CharacterError
 from yolo_robot.events import Event, EventType
@@ -35,6 +35,7 @@ __all__ = [
     "GestureLimits",
     "Planner",
     "Sensors",
+    "creative_candidates",
 ]
 
 #: Seconds of motion in one recognition window while the robot is held (spec §5).
@@ -579,17 +580,31 @@ class Planner:
         if self.shape is Shape.NONE or self.phase is Phase.NONE:
             return None
         profile = self.character.creativity.phase(self.phase)
-        mirrored = profile.responses.get(self.shape)
-        if mirrored is None:
+        technique, candidates = creative_candidates(profile, self.shape)
+        if not candidates:
             return None
-        if profile.technique is Technique.MIRROR:
-            return (Technique.MIRROR, self.shape, mirrored)
-        order = list(Shape)
-        others: Sequence[tuple[Shape, Behavior]] = sorted(
-            ((s, b) for s, b in profile.responses.items() if s is not self.shape),
-            key=lambda sb: order.index(sb[0]),
-        )
-        if not others:
-            return None
-        s, b = others[self.rng.randrange(len(others))]
-        return (Technique.CONTRAST, s, b)
+        if technique is Technique.MIRROR:
+            s, b = candidates[0]
+        else:
+            s, b = candidates[self.rng.randrange(len(candidates))]
+        return (technique, s, b)
+
+
+def creative_candidates(
+    profile: PhaseProfile, shape: Shape
+) -> tuple[Technique, list[tuple[Shape, Behavior]]]:
+    """What a phase may answer to ``shape`` (the planner picks one at random), by its
+    technique: mirror, the shape's own response; contrast, any other shape's — and only
+    when the shape has a response of its own. Empty: no creative answer (a social one, or
+    none). The designer's shape board shows exactly these."""
+    mirrored = profile.responses.get(shape)
+    if mirrored is None:
+        return profile.technique, []
+    if profile.technique is Technique.MIRROR:
+        return Technique.MIRROR, [(shape, mirrored)]
+    order = list(Shape)
+    others = sorted(
+        ((s, b) for s, b in profile.responses.items() if s is not shape),
+        key=lambda sb: order.index(sb[0]),
+    )
+    return Technique.CONTRAST, others

@@ -42,9 +42,10 @@ def register(sub: Any) -> None:
 
     c = sub.add_parser(
         "characters",
-        help="list the shipped characters",
-        description="List the characters that come with yolo-robot, one a line: the name "
-        "to give to --character, and what the character is like.",
+        help="list the shipped characters and the robot's own",
+        description="List the characters that come with yolo-robot and those in the "
+        "characters folder (YOLO_ROBOT_CHARACTERS_DIR), one a line: the name to give to "
+        "--character, and what the character is like.",
     )
     c.set_defaults(func=cmd_characters)
 
@@ -102,10 +103,19 @@ def silence_stdout() -> None:
 
 def cmd_characters(args: argparse.Namespace) -> int:
     from yolo_robot.characters import find_character, list_characters
+    from yolo_robot.characters.loader import characters_dir, own_characters
+    from yolo_robot.errors import CharacterError
 
+    own = own_characters()
     for name in list_characters():
-        ch = find_character(name)
-        print(f"{name:12s}  {escape(ch.description)}")
+        try:
+            about = escape(find_character(name).description)
+        except CharacterError as exc:  # a file in the robot's folder: say so, list the rest
+            about = f"(invalid: {exc.problems[0] if exc.problems else exc})"
+        print(f"{name:12s}  {about}" + ("  [characters folder]" if name in own else ""))
+    folder = characters_dir()
+    if folder is not None and not folder.is_dir():
+        print(f"(the characters folder {escape(str(folder))} does not exist yet)")
     return 0
 
 
@@ -137,6 +147,8 @@ def cmd_check(args: argparse.Namespace) -> int:
         f"{escape(args.file)}: valid — {escape(ch.name)}, story of {total:g} min, "
         f"{len(ch.social.behaviours)} social behaviour(s)"
     )
+    for warning in ch.warnings():
+        print(f"{escape(args.file)}: warning: {warning}")
     return 0
 
 

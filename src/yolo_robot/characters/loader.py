@@ -7,6 +7,8 @@ ever runs.
 
 from __future__ import annotations
 
+import os
+import re
 from collections.abc import Callable, Iterator, Mapping
 from importlib import resources
 from pathlib import Path
@@ -21,6 +23,7 @@ from yolo_robot.characters.model import (
     MINIMUM_TOUCH_SECONDS,
     PHASE_MINUTES,
     PROFILE_NAME,
+    RECOGNITION,
     Character,
     CreativityProfile,
     GeneralProfile,
@@ -33,7 +36,6 @@ from yolo_robot.checks import (
     escape,
     join,
     name_key,
-    one_of,
     parse_toml,
     read_text,
     show,
@@ -42,12 +44,17 @@ from yolo_robot.errors import CharacterError
 from yolo_robot.vocab import Phase, Shape, Technique
 
 __all__ = [
+    "CHARACTERS_DIR_ENV",
+    "behavior_from_table",
+    "character_file_name",
     "character_from_mapping",
+    "characters_dir",
     "find_character",
     "list_characters",
     "load_character",
     "load_character_text",
     "load_characters_text",
+    "own_characters",
 ]
 
 T = TypeVar("T")
@@ -113,6 +120,16 @@ def _behavior(value: Any, path: str, pr: Problems, default_name: str) -> Behavio
     return Composed(parts, name=name) if parts else Composed(name=name)
 
 
+def behavior_from_table(value: Any, path: str, name: str | None = None) -> Behavior:
+    """One behaviour table (as in a file) checked alone; ``CharacterError`` at ``path``.
+
+    What the designer's "Try it" plays: exactly the behaviour the form shows."""
+    pr = _Problems()
+    built = _behavior(value, path, pr, name or path)
+    pr.raise_for(CharacterError, path)
+    return built
+
+
 def _general(t: Mapping[str, Any], pr: _Problems) -> GeneralProfile:
     path = "general"
     slots = ("hello", "goodbye", "puppeteer", "idle")
@@ -123,7 +140,7 @@ def _general(t: Mapping[str, Any], pr: _Problems) -> GeneralProfile:
             t, "minimum_touch_seconds", path, pr, MINIMUM_TOUCH_SECONDS, 1.0
         ),
         name=_get(t, "name", path, pr, _text, "general"),
-        recognition=_get(t, "recognition", path, pr, one_of(("gesture", "windows")), "gesture"),
+        recognition=_get(t, "recognition", path, pr, RECOGNITION, "gesture"),
         **behaviours,
     )
 
@@ -266,22 +283,63 @@ def _shipped() -> dict[str, resources.abc.Traversable]:
     return {f.name[:-5]: f for f in folder.iterdir() if f.name.endswith(".toml")}
 
 
+#: The robot's own characters folder (the service sets /var/lib/yolo-robot/characters):
+#: its ``NAME.toml`` files are listed and found by name like the shipped ones, and the
+#: designer saves into it.
+CHARACTERS_DIR_ENV = "YOLO_ROBOT_CHARACTERS_DIR"
+#: A file name the folder lists: what :func:`character_file_name` makes.
+_OWN_NAME = re.compile(r"[a-z0-9][a-z0-9-]{0,63}")
+
+
+def characters_dir(env: Mapping[str, str] | None = None) -> Path | None:
+    """The characters folder from ``YOLO_ROBOT_CHARACTERS_DIR``, or None when unset."""
+    value = (os.environ if env is None else env).get(CHARACTERS_DIR_ENV, "").strip()
+    return Path(value) if value else None
+
+
+def character_file_name(name: str) -> str:
+    """The stem a character named ``name`` is saved under (``Red Fox!`` → ``red-fox``)."""
+    slug = re.sub(r"[^a-z0-9]+", "-", name.lower()).strip("-")[:64].strip("-")
+    return slug or "character"
+
+
+def own_characters(folder: Path | None = None) -> dict[str, Path]:
+    """The folder's character files by name; a shipped name is never shadowed."""
+    folder = characters_dir() if folder is None else folder
+    if folder is None:
+        return {}
+    try:
+        files = sorted(folder.glob("*.toml"))
+    except OSError:
+        return {}
+    shipped = _shipped()
+    return {
+        f.stem: f
+        for f in files
+        if _OWN_NAME.fullmatch(f.stem) and f.stem not in shipped and f.is_file()
+    }
+
+
 def list_characters() -> list[str]:
-    """Names of the characters shipped with the package (their file stems)."""
-    return sorted(_shipped())
+    """Names of the shipped characters (their file stems) and of the characters folder's."""
+    return sorted({*_shipped(), *own_characters()})
 
 
 def find_character(name_or_path: str | Path) -> Character:
-    """A shipped character by name (``mickey``), or a character file by path."""
+    """A shipped character by name (``mickey``), one of the characters folder's by name,
+    or a character file by path."""
     shipped = _shipped()
     key = name_key(str(name_or_path)).replace("_", "-")
     if key in shipped:
         f = shipped[key]
         return load_character_text(f.read_text(encoding="utf-8"), f.name)
+    own = own_characters()
+    if key in own:
+        return load_character(own[key])
     p = Path(name_or_path)
     if p.suffix == ".toml" or p.exists():
         return load_character(p)
     raise CharacterError(
         escape(str(name_or_path)),
-        [f"no such character: use one of {', '.join(sorted(shipped))} or a .toml file"],
+        [f"no such character: use one of {', '.join(list_characters())} or a .toml file"],
     )

@@ -9,7 +9,7 @@ from types import MappingProxyType
 from typing import Any
 
 from yolo_robot.behaviors import NOTHING, Behavior, Composed
-from yolo_robot.checks import Invalid, number, text
+from yolo_robot.checks import Invalid, number, one_of, text
 from yolo_robot.errors import BehaviorError, CharacterError
 from yolo_robot.vocab import Phase, Shape, Technique
 
@@ -25,6 +25,9 @@ PHASE_MINUTES = number(0, 24 * 60)
 PROFILE_NAME = text(200)
 CHARACTER_NAME = text(200, non_empty=True)
 DESCRIPTION = text(10_000)
+#: What the answer after a release recognises (``GeneralProfile.recognition``).
+RECOGNITION_MODES = ("gesture", "windows")
+RECOGNITION = one_of(RECOGNITION_MODES)
 
 
 def _checked(obj: object, name: str, parse: Any) -> None:
@@ -50,9 +53,10 @@ class GeneralProfile:
     recognition: str = "gesture"
 
     def __post_init__(self) -> None:
-        if self.recognition not in ("gesture", "windows"):
+        if self.recognition not in RECOGNITION_MODES:
             raise BehaviorError(
-                f"general.recognition: {self.recognition!r} is not one of gesture, windows"
+                f"general.recognition: {self.recognition!r} is not one of "
+                + ", ".join(RECOGNITION_MODES)
             )
         for slot in ("hello", "goodbye", "puppeteer", "idle"):
             object.__setattr__(self, slot, as_behavior(getattr(self, slot), f"general.{slot}"))
@@ -187,6 +191,20 @@ class Character:
                     "Character", [f"{part}: expected a {kind.__name__}, got {got!r}"]
                 )
 
+    def behaviours(self) -> list[tuple[str, Behavior]]:
+        """Every behaviour slot of the character with its key path in a character file."""
+        g = self.general
+        found: list[tuple[str, Behavior]] = [
+            (f"general.{slot}", getattr(g, slot))
+            for slot in ("hello", "goodbye", "puppeteer", "idle")
+        ]
+        found.append(("social.attention", self.social.attention))
+        found += [(f"social.behaviours[{i}]", b) for i, b in enumerate(self.social.behaviours)]
+        for phase in Phase.story():
+            for shape, b in self.creativity.phase(phase).responses.items():
+                found.append((f"creativity.{phase.value}.responses.{shape.value}", b))
+        return found
+
     def problems(self) -> list[str]:
         """What makes this character unplayable, each with its key path (empty if none).
 
@@ -195,19 +213,26 @@ class Character:
         robot from answering, or the story from ending.
         """
         found = []
-        must_end: list[tuple[str, Behavior]] = [
-            ("general.hello", self.general.hello),
-            ("general.goodbye", self.general.goodbye),
-            ("social.attention", self.social.attention),
-        ]
-        must_end += [(f"social.behaviours[{i}]", b) for i, b in enumerate(self.social.behaviours)]
-        for phase in Phase.story():
-            for shape, b in self.creativity.phase(phase).responses.items():
-                must_end.append((f"creativity.{phase.value}.responses.{shape.value}", b))
-        for path, behavior in must_end:
-            if math.isinf(behavior.total_duration):
+        may_repeat = ("general.puppeteer", "general.idle")
+        for path, behavior in self.behaviours():
+            if path not in may_repeat and math.isinf(behavior.total_duration):
                 found.append(
                     f"{path}: repeats forever (repetitions = 0); only the puppeteer and idle "
                     "behaviours may"
                 )
         return found
+
+    def warnings(self) -> list[str]:
+        """What is playable but unsafe, each with its key path: lights flashing brightly
+        faster than three times a second (``behaviors.safety``). The designer and
+        ``yolo-robot check`` both show these."""
+        from yolo_robot.behaviors.safety import flash_warnings
+
+        seen: dict[int, str] = {}
+        out: list[str] = []
+        for path, behavior in self.behaviours():
+            if id(behavior) in seen:  # one ``responses.every``: one warning, at its first shape
+                continue
+            seen[id(behavior)] = path
+            out += flash_warnings(behavior, path)
+        return out
