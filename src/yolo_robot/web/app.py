@@ -33,6 +33,7 @@ from starlette.websockets import WebSocket, WebSocketDisconnect
 
 from yolo_robot.checks import show
 from yolo_robot.web.controller import PanelController
+from yolo_robot.web.design_app import design_routes
 from yolo_robot.web.protocol import Command, ProtocolError, error_reply, handle, parse_message
 
 _LOG = logging.getLogger("yolo_robot.web")
@@ -219,6 +220,7 @@ def create_app(
             Route("/api/config", config),
             Route("/api/log", log),
             Route("/api/stop", stop, methods=["POST"]),
+            *design_routes(controller, lambda html: page_response(html, token), title),
             WebSocketRoute("/ws", ws),
             Mount("/static", static, name="static"),
         ],

@@ -446,11 +446,26 @@ class PanelController:
         behavior = self._catalogue.get(behavior_id)
         if behavior is None:
             raise PanelError(f"the character has no behaviour {behavior_id!r}")
+        self._play_now(behavior)
+
+    def try_behavior(self, behavior: Behavior) -> None:
+        """Play a behaviour the designer built (checked by the loader) now, starting a
+        session first if none runs: the designer's "Try it"."""
+        if not self.running:
+            self.start()
+        self._play_now(behavior)
+
+    def _play_now(self, behavior: Behavior) -> None:
         live = self._live
         if live is None or not live.thread.alive:
             raise PanelError("no session is running: press Start")
         session = live.session
         session.call_soon(lambda: session.planner.play(session.now, behavior))
+
+    def characters_changed(self) -> None:
+        """The characters folder changed (the designer saved): pages redraw their list."""
+        with self._lock:
+            self.config_version += 1
 
     # -- what the page sees -----------------------------------------------------------------
     def config(self) -> dict[str, Any]:

@@ -1,0 +1,366 @@
+"""The character designer's engine side: a draft checked, tried, previewed and saved.
+
+The page (``static/designer.js``) edits a draft that is a character file's data (the TOML as
+JSON) and owns no rule of its own: it builds its form from :func:`character_json_schema`
+(served at ``/api/design/schema``) and sends each draft to :func:`draft_report`, which loads
+it with the character loader, as ``yolo-robot check`` does, and answers with every problem at
+its field path, the photosensitivity warnings, the shape board (the planner's own rule) and
+the TOML to download. Nothing here writes anywhere but the characters folder.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import tempfile
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from yolo_robot.behaviors import Behavior
+from yolo_robot.characters.loader import (
+    EVERY,
+    character_file_name,
+    character_from_mapping,
+    characters_dir,
+    list_characters,
+    load_character_text,
+    own_characters,
+)
+from yolo_robot.characters.model import Character
+from yolo_robot.characters.serialize import behavior_data, same_character
+from yolo_robot.checks import Invalid, parse_toml, show
+from yolo_robot.color import Color, LightState
+from yolo_robot.errors import CharacterError, PanelError
+from yolo_robot.planner import creative_candidates
+from yolo_robot.vocab import Phase, Shape, Technique
+
+__all__ = [
+    "MAX_PREVIEW_MINUTES",
+    "board",
+    "draft_report",
+    "preview",
+    "save_draft",
+    "split_problem",
+    "start_data",
+]
+
+#: Longest story the whole-story preview plays (virtual time, but each tick still costs).
+MAX_PREVIEW_MINUTES = 60.0
+#: The preview's light is kept at most this often (seconds): enough for a scrubber.
+PREVIEW_STEP = 0.1
+_PATH = re.compile(r"([A-Za-z_][\w\-]*(?:\.[\w\-]+|\[\d+\])*): (.*)", re.S)
+
+
+def split_problem(problem: str) -> dict[str, str]:
+    """A loader problem (``general.hello.blink.seconds: must be …``) as path and message."""
+    m = _PATH.fullmatch(problem)
+    if m is None:
+        return {"path": "", "message": problem}
+    return {"path": m.group(1), "message": m.group(2)}
+
+
+def _every_path(path: str, draft: Mapping[str, Any]) -> str:
+    """A path at a shape the draft answers through ``responses.every``, moved there: the
+    engine sees seven responses, the form shows one field."""
+    m = re.match(r"creativity\.(\w+)\.responses\.(\w+)(.*)", path, re.S)
+    if m is None:
+        return path
+    phase, shape, rest = m.groups()
+    responses = _get(draft, "creativity", phase, "responses")
+    if isinstance(responses, Mapping) and shape not in responses and EVERY in responses:
+        return f"creativity.{phase}.responses.{EVERY}{rest}"
+    return path
+
+
+def _get(data: Any, *keys: str) -> Any:
+    for k in keys:
+        if not isinstance(data, Mapping):
+            return None
+        data = data.get(k)
+    return data
+
+
+def _toml(draft: Mapping[str, Any]) -> str:
+    import tomli_w
+
+    return tomli_w.dumps(dict(draft))
+
+
+def load_draft(draft: Any) -> tuple[Character, str]:
+    """The draft's character and its file text; ``CharacterError`` listing every problem.
+
+    The text is the draft itself written as TOML (so ``responses.every`` stays as written),
+    and it is loaded back: what is downloaded is what was checked."""
+    if not isinstance(draft, Mapping):
+        raise CharacterError("draft", [f"expected a table, got {show(draft)}"])
+    character = character_from_mapping(draft, "draft")
+    text = _toml(draft)
+    again = load_character_text(text, "draft")
+    if not same_character(character, again):  # a writer bug: never offer such a file
+        raise CharacterError("draft", ["the file would not load back to the same character"])
+    return character, text
+
+
+def draft_report(draft: Any) -> dict[str, Any]:
+    """Everything the page shows about a draft: valid or not, each problem and warning at
+    its field, the shape board, the file to download and its name."""
+    data = draft if isinstance(draft, Mapping) else {}
+    try:
+        character, text = load_draft(draft)
+    except CharacterError as exc:
+        problems = [split_problem(p) for p in exc.problems]
+        for p in problems:
+            p["path"] = _every_path(p["path"], data)
+        return {"valid": False, "problems": problems, "warnings": [], "board": None}
+    warnings = [split_problem(w) for w in character.warnings()]
+    for w in warnings:
+        w["path"] = _every_path(w["path"], data)
+    return {
+        "valid": True,
+        "problems": [],
+        "warnings": warnings,
+        "board": board(character, data),
+        "toml": text,
+        "file_name": character_file_name(character.name) + ".toml",
+        "story_seconds": character.creativity.total_seconds,
+    }
+
+
+# -- the shape board -----------------------------------------------------------------------------
+def summary(b: Behavior) -> str:
+    """A behaviour in a few plain words: ``red instant light + circle move``."""
+    words = []
+    for part in behavior_data(b):
+        if part["part"] == "blink":
+            color = part["color"]
+            shown = color if isinstance(color, str) else Color.parse(color).hex()
+            words.append(f"{shown} {part['kind'].replace('_', ' ')} light")
+        elif part["part"] == "move":
+            words.append(f"{part['shape'].replace('_', ' ')} move")
+        else:
+            words.append(str(part["part"]))
+    return " + ".join(words) or "nothing"
+
+
+def _note(technique: Technique, shape: Shape, candidates: list[Any], has_own: bool) -> str:
+    if candidates:
+        return ""
+    if technique is Technique.CONTRAST and has_own:
+        return "a surprise needs an answer for another shape too: none is set"
+    return f"no answer for the {shape.value.replace('_', ' ')}: nothing creative happens"
+
+
+def board(character: Character, draft: Mapping[str, Any] | None = None) -> list[dict[str, Any]]:
+    """The seven shapes × three phases: what the planner may answer in each (its own rule,
+    ``planner.creative_candidates``), with the field each answer is edited in."""
+    data = draft or {}
+    out = []
+    for phase in Phase.story():
+        profile = character.creativity.phase(phase)
+        row = []
+        for shape in Shape.drawable():
+            technique, candidates = creative_candidates(profile, shape)
+            answers = [
+                {
+                    "shape": s.value,
+                    "summary": summary(b),
+                    "path": _every_path(f"creativity.{phase.value}.responses.{s.value}", data),
+                }
+                for s, b in candidates
+            ]
+            row.append(
+                {
+                    "shape": shape.value,
+                    "technique": technique.value,
+                    "answers": answers,
+                    "empty": not answers,
+                    "note": _note(technique, shape, answers, shape in profile.responses),
+                }
+            )
+        social = bool(character.social.behaviours)
+        out.append(
+            {
+                "phase": phase.value,
+                "minutes": profile.minutes,
+                "technique": profile.technique.value,
+                "social_share": 0.5 if social else 0.0,
+                "cells": row,
+            }
+        )
+    return out
+
+
+# -- the whole story in virtual time -------------------------------------------------------
+def _preview_script(character: Character) -> Any:
+    """A pretend child: a first touch (the hello), then in each phase one touch per shape
+    in turn over its first 60 %, so that the rest may bring the attention call."""
+    from yolo_robot.scenario import Scenario, ScenarioAction
+
+    hold = max(2.5, character.general.minimum_touch_seconds + 1.0)
+    actions: list[ScenarioAction] = []
+
+    def touch(at: float, shape: Shape) -> None:
+        actions.append(ScenarioAction(at, "hold"))
+        actions.append(ScenarioAction(at + 0.2, "drag", shape=shape, seconds=hold - 0.4))
+        actions.append(ScenarioAction(at + hold, "release"))
+
+    touch(1.0, Shape.STRAIGHT)
+    story_start = 1.0 + hold  # the story starts at the first release
+    shapes = list(Shape.drawable())
+    k = 0
+    for phase in Phase.story():
+        start = story_start + character.creativity.phase_start(phase)
+        length = 60.0 * character.creativity.phase(phase).minutes
+        # the hello plays first: the first answers come after it
+        begin = start + (
+            character.general.hello.total_duration if phase is Phase.RISING_ACTION else 0
+        )
+        gap = max(hold + 6.0, 0.6 * length / len(shapes))
+        t = begin + 2.0
+        while t + hold < start + 0.6 * length:
+            touch(t, shapes[k % len(shapes)])
+            k += 1
+            t += gap
+    return Scenario(tuple(actions), name="designer preview")
+
+
+def preview(character: Character, seed: int = 0) -> dict[str, Any]:
+    """The character's whole story played by the real engine in virtual time: what ran when
+    (and why), the light as it changed, the phases and the pretend touches."""
+    from yolo_robot.clock import VirtualClock
+    from yolo_robot.launch import ScriptedShapes, SessionSpec, build_session, sim_body
+    from yolo_robot.planner import Decision
+    from yolo_robot.session import Session
+
+    if character.creativity.total_seconds > 60 * MAX_PREVIEW_MINUTES:
+        raise PanelError(
+            f"the preview plays stories of up to {MAX_PREVIEW_MINUTES:g} minutes; this one "
+            f"lasts {character.creativity.total_seconds / 60:g}"
+        )
+    script = _preview_script(character)
+    body = sim_body(script, seed)
+    world = body.world
+    drags = [(a.at, a.shape) for a in script.actions if a.shape is not None]
+    lights: list[list[Any]] = []
+    last: list[Any] = ["", -1.0]
+
+    def on_tick(session: Session, decision: Decision) -> None:
+        """The light when it changed, at most every PREVIEW_STEP (a fade is many changes)."""
+        shown = _hex(decision.light)
+        if shown != last[0] and session.now - last[1] >= PREVIEW_STEP - 1e-9:
+            last[0], last[1] = shown, session.now
+            lights.append([round(session.now, 3), shown])
+
+    session = build_session(
+        SessionSpec(
+            character,
+            body=body,
+            scenario=script,
+            clock=VirtualClock(),
+            recognizer=ScriptedShapes(drags, lambda: world.now),
+            seed=seed,
+            metadata={"app": "designer-preview"},
+            tick_listeners=(on_tick,),
+        )
+    )
+    result = session.run()
+    records = session.log.records
+    behaviours: list[dict[str, Any]] = []
+    open_runs: dict[Any, dict[str, Any]] = {}
+    for r in records:
+        if r.get("type") == "behavior_start":
+            run = {
+                "t": r.get("t"),
+                "end": None,
+                "role": r.get("role"),
+                "name": r.get("name"),
+                "info": {
+                    k: r[k]
+                    for k in ("technique", "shape", "answered_with", "phase", "trigger", "index")
+                    if k in r
+                },
+            }
+            open_runs[r.get("id")] = run
+            behaviours.append(run)
+        elif r.get("type") == "behavior_end":
+            run_end = open_runs.pop(r.get("id"), None)
+            if run_end is not None:
+                run_end["end"] = r.get("t")
+    phases = [
+        {"t": r.get("t"), "phase": r.get("phase")} for r in records if r.get("type") == "phase"
+    ]
+    touches = [{"t": a.at, "shape": a.shape.value} for a in script.actions if a.shape is not None]
+    return {
+        "seconds": round(result.seconds, 3),
+        "end_reason": result.reason,
+        "lights": lights,
+        "behaviours": behaviours,
+        "phases": phases,
+        "touches": touches,
+    }
+
+
+def _hex(light: LightState) -> str:
+    shown = light.as_json()["emitted"]
+    return str(shown)
+
+
+# -- starting points and saving ------------------------------------------------------------
+def start_data(name: str) -> dict[str, Any]:
+    """A shipped character's (or the folder's) file data, as the designer starts from it:
+    the file as written, so ``responses.every`` stays one field."""
+    from importlib import resources
+
+    if name not in list_characters():
+        raise PanelError(f"no character named {show(name)}")
+    own = own_characters()
+    if name in own:
+        text = own[name].read_text(encoding="utf-8")
+    else:
+        folder = resources.files("yolo_robot.characters") / "data"
+        text = (folder / f"{name}.toml").read_text(encoding="utf-8")
+    try:
+        return dict(parse_toml(text))
+    except Invalid as exc:
+        raise PanelError(f"{name}: {exc}") from None
+
+
+def open_text(text: str) -> dict[str, Any]:
+    """A file the user opened, as a draft (problems are the check's to report)."""
+    try:
+        data = parse_toml(text)
+    except Invalid as exc:
+        raise PanelError(f"this is not a character file: {exc}") from None
+    return dict(data)
+
+
+def save_draft(draft: Any, folder: Path | None = None) -> Path:
+    """Save a valid draft into the characters folder as ``NAME.toml`` (atomically), where
+    ``run --character NAME`` and the panel's list find it; ``PanelError`` if it cannot be."""
+    folder = characters_dir() if folder is None else folder
+    if folder is None:
+        raise PanelError(
+            "this panel has no characters folder (YOLO_ROBOT_CHARACTERS_DIR): download "
+            "the file instead"
+        )
+    try:
+        character, text = load_draft(draft)
+    except CharacterError as exc:
+        raise PanelError(f"not saved: {len(exc.problems)} problem(s) to fix first") from None
+    stem = character_file_name(character.name)
+    if stem in list_characters() and stem not in own_characters(folder):
+        raise PanelError(f"{stem!r} is a shipped character: give yours another name")
+    target = folder / f"{stem}.toml"
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{stem}.", suffix=".tmp")
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, target)
+    except OSError as exc:
+        raise PanelError(
+            f"cannot save into {folder}: {exc.strerror or exc}; download the file instead"
+        ) from None
+    return target

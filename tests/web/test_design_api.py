@@ -1,0 +1,375 @@
+"""The character designer's API, in-process: schema, checks, try, use, save, preview."""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import os
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+import pytest
+from starlette.testclient import TestClient
+
+from tests.web.test_web_api import connect
+from tests.web.web_support import BASE
+from yolo_robot.behaviors.light import LIGHT_KINDS
+from yolo_robot.characters import find_character, list_characters, load_character
+from yolo_robot.characters import model as character_model
+from yolo_robot.characters.loader import CHARACTERS_DIR_ENV
+from yolo_robot.characters.serialize import same_character
+from yolo_robot.characters.slots import SLOTS, character_json_schema, slots
+from yolo_robot.clock import ManualTime
+from yolo_robot.vocab import Phase
+from yolo_robot.web.app import create_app
+from yolo_robot.web.controller import PanelController
+from yolo_robot.web.design import draft_report, load_draft, preview
+
+RED_SPIKES: dict[str, Any] = {
+    "name": "Red Fox",
+    "creativity": {
+        "rising_action": {
+            "minutes": 1.0,
+            "technique": "mirror",
+            "responses": {
+                "spikes": {
+                    "blink": {
+                        "kind": "instant",
+                        "color": "#ff0000",
+                        "brightness": "high",
+                        "repetitions": 2,
+                        "seconds": 1.0,
+                    }
+                },
+                "circle": {"move": {"shape": "circle", "speed": 50, "seconds": 2.0}},
+            },
+        }
+    },
+}
+
+
+def _flashing(per_second: float, brightness: str = "high", reps: int = 10) -> dict[str, Any]:
+    blink = {
+        "kind": "instant",
+        "color": "white",
+        "brightness": brightness,
+        "repetitions": reps,
+        "seconds": 1 / per_second,
+    }
+    return {"name": "Strobe", "general": {"hello": {"blink": blink}}}
+
+
+def _with_climax(responses: dict[str, Any]) -> dict[str, Any]:
+    """Red Fox with a contrast climax of these responses."""
+    climax = {"technique": "contrast", "responses": responses}
+    return {**RED_SPIKES, "creativity": {**RED_SPIKES["creativity"], "climax": climax}}
+
+
+# -- the schema ---------------------------------------------------------------------------------
+def test_value_slots_are_the_profile_classes_own_defaults_and_parsers() -> None:
+    """The table cannot drift from the model: each value slot's default is the class's and
+    its parser is the very one the loader reads the key with."""
+    instances = {
+        "general": character_model.GeneralProfile(),
+        "social": character_model.SocialProfile(),
+        "creativity.rising_action": character_model.PhaseProfile(),
+    }
+    parsers = {
+        "name": character_model.CHARACTER_NAME,
+        "description": character_model.DESCRIPTION,
+        "general.minimum_touch_seconds": character_model.MINIMUM_TOUCH_SECONDS,
+        "general.recognition": character_model.RECOGNITION,
+        "social.attention_delay": character_model.ATTENTION_DELAY,
+        "creativity.rising_action.minutes": character_model.PHASE_MINUTES,
+    }
+    checked = 0
+    for slot in slots():
+        if slot.path in parsers:
+            assert slot.parse is parsers[slot.path], slot.path
+        owner, _, leaf = slot.path.rpartition(".")
+        if slot.kind == "value" and owner in instances:
+            value = getattr(instances[owner], leaf)
+            assert slot.default == getattr(value, "value", value), slot.path
+            checked += 1
+        elif slot.kind != "value" and owner in ("general", "social"):
+            assert hasattr(instances[owner], leaf), slot.path
+    assert checked == 5
+
+
+def test_every_slot_is_a_key_the_loader_reads_and_no_key_is_missing() -> None:
+    schema = character_json_schema()
+    general = schema["properties"]["general"]["properties"]
+    assert set(general) == {f.name for f in dataclasses.fields(character_model.GeneralProfile)} - {
+        "name"
+    }
+    social = schema["properties"]["social"]["properties"]
+    assert set(social) == {"attention", "attention_delay", "behaviours"}
+    phase = schema["properties"]["creativity"]["properties"]["climax"]["properties"]
+    assert set(phase) == {"minutes", "technique", "responses"}
+    # the share of creative answers keeps its place until the profile has the field
+    share = [s for s in SLOTS if s.path == "creativity.creative_share"]
+    has_share = "creative_share" in {
+        f.name for f in dataclasses.fields(character_model.CreativityProfile)
+    }
+    assert share and share[0].live == has_share
+
+
+def test_the_schema_carries_the_engines_ranges_and_kinds() -> None:
+    schema = character_json_schema()
+    touch = schema["properties"]["general"]["properties"]["minimum_touch_seconds"]
+    assert (touch["minimum"], touch["maximum"], touch["default"]) == (0, 3600, 1.0)
+    assert touch["x-term"] == "minimumTouchTimeInSeconds"
+    blink = schema["$defs"]["blink"]["properties"]
+    assert blink["kind"]["enum"] == list(LIGHT_KINDS)
+    assert blink["seconds"]["exclusiveMinimum"] == 0 and blink["seconds"]["maximum"] == 86400
+    assert blink["repetitions"] == {**blink["repetitions"], "minimum": 0, "maximum": 1_000_000}
+    assert schema["$defs"]["move"]["properties"]["direction"]["enum"] == [
+        "forward",
+        "reverse",
+        "alternating",
+    ]
+    assert schema["$defs"]["blink"]["required"] == ["kind", "color"]
+
+
+# -- checks ---------------------------------------------------------------------------------------
+def test_a_draft_with_problems_gets_each_at_its_field_and_no_file() -> None:
+    draft = {
+        "name": "Bad",
+        "general": {"minimum_touch_seconds": -3, "hello": {"blink": {"kind": "instant"}}},
+        "creativity": {
+            "climax": {"responses": {"every": {"move": {"shape": "circle", "speed": 2000}}}}
+        },
+    }
+    report = draft_report(draft)
+    assert report["valid"] is False and "toml" not in report
+    where = {p["path"]: p["message"] for p in report["problems"]}
+    assert where == {
+        "general.minimum_touch_seconds": "must be a number from 0 to 3600, got -3",
+        "general.hello.blink.color": "missing (required)",
+        "creativity.climax.responses.every.move.speed": "must be a number from 0 to 1000, got 2000",
+    }
+
+
+def test_a_valid_draft_gives_the_file_that_loads_to_the_same_character(tmp_path: Path) -> None:
+    draft = _with_climax({"every": {"blink": {"kind": "linear", "color": "blue"}}})
+    report = draft_report(draft)
+    assert report["valid"] and report["problems"] == [] and report["warnings"] == []
+    assert report["file_name"] == "red-fox.toml"
+    assert "[creativity.climax.responses.every.blink]" in report["toml"]  # every stays every
+    path = tmp_path / report["file_name"]
+    path.write_text(report["toml"], encoding="utf-8")
+    character, _ = load_draft(draft)
+    assert same_character(load_character(path), character)
+    done = subprocess.run(
+        [sys.executable, "-m", "yolo_robot.apps.cli", "check", str(path)],
+        capture_output=True,
+        check=False,
+        text=True,
+    )
+    assert done.returncode == 0 and ": valid — Red Fox" in done.stdout
+
+
+def test_the_board_is_the_planners_rule_with_its_gaps_flagged() -> None:
+    draft = _with_climax({"loops": {"blink": {"kind": "linear", "color": "blue"}}})
+    board = draft_report(draft)["board"]
+    rising, climax, falling = board
+    spikes = rising["cells"][0]
+    assert spikes["shape"] == "spikes" and spikes["technique"] == "mirror"
+    assert spikes["answers"] == [
+        {
+            "shape": "spikes",
+            "summary": "red instant light",
+            "path": "creativity.rising_action.responses.spikes",
+        }
+    ]
+    assert [c["shape"] for c in rising["cells"] if c["empty"]] == [
+        "curved",
+        "loops",
+        "straight",
+        "rect",
+        "forward_and_back",
+    ]
+    loops = climax["cells"][2]
+    assert loops["empty"] and "another shape" in loops["note"]  # contrast needs two
+    assert all(c["empty"] for c in falling["cells"])
+
+
+def test_five_flashes_a_second_warn_in_the_designer_and_from_check(tmp_path: Path) -> None:
+    report = draft_report(_flashing(5))
+    assert report["valid"]
+    [warning] = report["warnings"]
+    assert warning["path"] == "general.hello.blink"
+    assert warning["message"].startswith("flashes 5 times a second at a bright level")
+    path = tmp_path / "strobe.toml"
+    path.write_text(report["toml"], encoding="utf-8")
+    done = subprocess.run(
+        [sys.executable, "-m", "yolo_robot.apps.cli", "check", str(path)],
+        capture_output=True,
+        check=False,
+        text=True,
+    )
+    assert done.returncode == 0
+    assert f"{path}: warning: general.hello.blink: flashes 5 times a second" in done.stdout
+
+
+@pytest.mark.parametrize(
+    ("draft", "why"),
+    [
+        (_flashing(3), "three a second is the limit, not beyond it"),
+        (_flashing(5, brightness="low"), "dim"),
+        (_flashing(5, reps=1), "one flash is no flashing"),
+    ],
+)
+def test_slow_dim_or_single_flashes_do_not_warn(draft: dict[str, Any], why: str) -> None:
+    assert draft_report(draft)["warnings"] == [], why
+
+
+def test_a_flashing_every_answer_warns_once_at_its_own_field() -> None:
+    blink = _flashing(6)["general"]["hello"]
+    draft = {"name": "S", "creativity": {"climax": {"responses": {"every": blink}}}}
+    [warning] = draft_report(draft)["warnings"]
+    assert warning["path"] == "creativity.climax.responses.every.blink"
+
+
+def test_no_shipped_character_flashes_too_fast() -> None:
+    for name in list_characters():
+        assert find_character(name).warnings() == [], name
+
+
+# -- the HTTP API --------------------------------------------------------------------------------
+@pytest.fixture
+def stepped_app(stepped: PanelController) -> Any:
+    with TestClient(create_app(stepped), base_url=BASE) as tc:
+        yield tc
+
+
+def test_the_designer_page_and_schema_are_served(stepped_app: TestClient) -> None:
+    page = stepped_app.get("/design")
+    assert page.status_code == 200 and 'src="static/designer.js"' in page.text
+    assert "script-src 'self'" in page.headers["content-security-policy"]
+    data = stepped_app.get("/api/design/schema").json()
+    assert data["schema"]["x-slots"][0]["path"] == "name"
+    assert "mickey" in data["characters"]
+    start = stepped_app.get("/api/design/start", params={"name": "mickey"}).json()
+    assert start["draft"]["name"] == "Mickey"
+    assert "every" in start["draft"]["creativity"]["climax"]["responses"]  # as written
+    assert stepped_app.get("/api/design/start", params={"name": "../x"}).status_code == 404
+
+
+@pytest.mark.parametrize(
+    ("body", "error"),
+    [
+        ("not json", "check: not JSON"),
+        ("[1]", "check: the request must be a JSON object"),
+        ('{"draft": {}, "x": 1}', "check: unexpected field(s) 'x'"),
+        ("{}", "check: missing field 'draft'"),
+    ],
+)
+def test_bad_requests_are_refused_saying_why(
+    stepped_app: TestClient, body: str, error: str
+) -> None:
+    r = stepped_app.post("/api/design/check", content=body)
+    assert r.status_code == 400 and r.json()["error"].startswith(error), r.json()
+
+
+def test_try_it_plays_exactly_that_behaviour_now(
+    stepped_app: TestClient, stepped: PanelController, wall: ManualTime
+) -> None:
+    blink = {"kind": "instant", "color": "#12c0ff", "brightness": "high", "repetitions": 3}
+    with connect(stepped_app) as ws:
+        ws.until(lambda s: s["status"] == "running", wall=wall)
+        r = stepped_app.post(
+            "/api/design/try", json={"path": "general.hello", "behaviour": {"blink": blink}}
+        )
+        assert r.json() == {"playing": "general.hello", "seconds": 3.0}
+        s = ws.until(lambda s: s["light"]["emitted"] == "#12c0ff", wall=wall)
+        assert s["behavior"]["role"] == "manual"
+    bad = {"blink": {**blink, "seconds": -1}}
+    r = stepped_app.post("/api/design/try", json={"path": "general.hello", "behaviour": bad})
+    assert r.status_code == 422
+    assert r.json()["problems"] == [
+        {
+            "path": "general.hello.blink.seconds",
+            "message": "must be a number > 0 and ≤ 86400, got -1",
+        }
+    ]
+
+
+def test_use_it_now_starts_a_session_with_the_draft(
+    stepped_app: TestClient, stepped: PanelController
+) -> None:
+    assert stepped_app.post("/api/design/use", json={"draft": RED_SPIKES}).json() == {
+        "using": "Red Fox"
+    }
+    assert stepped.character.name == "Red Fox" and stepped.running
+    character, _ = load_draft(RED_SPIKES)
+    assert same_character(stepped.character, character)
+    bad = stepped_app.post("/api/design/use", json={"draft": {"name": ""}})
+    assert bad.status_code == 422 and stepped.character.name == "Red Fox"  # nothing applied
+
+
+def test_save_writes_into_the_characters_folder_where_every_list_finds_it(
+    stepped_app: TestClient, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.delenv(CHARACTERS_DIR_ENV, raising=False)
+    refused = stepped_app.post("/api/design/save", json={"draft": RED_SPIKES})
+    assert refused.status_code == 409 and "no characters folder" in refused.json()["error"]
+    folder = tmp_path / "characters"
+    monkeypatch.setenv(CHARACTERS_DIR_ENV, str(folder))
+    version = stepped_app.get("/api/config").json()["version"]
+    r = stepped_app.post("/api/design/save", json={"draft": RED_SPIKES})
+    assert r.json()["saved"] == "red-fox"
+    assert (folder / "red-fox.toml").is_file()
+    config = stepped_app.get("/api/config").json()
+    assert "red-fox" in config["characters"] and config["version"] > version
+    assert same_character(find_character("red-fox"), load_draft(RED_SPIKES)[0])
+    shadow = stepped_app.post("/api/design/save", json={"draft": {"name": "Mickey"}})
+    assert shadow.status_code == 409 and "shipped" in shadow.json()["error"]
+    listed = subprocess.run(
+        [sys.executable, "-m", "yolo_robot.apps.cli", "characters"],
+        capture_output=True,
+        check=False,
+        text=True,
+        env={**os.environ, CHARACTERS_DIR_ENV: str(folder)},
+    )
+    assert "red-fox" in listed.stdout and "[characters folder]" in listed.stdout
+
+
+def test_the_designer_obeys_the_panels_token() -> None:
+    controller = PanelController("neutral", wall=ManualTime())
+    try:
+        with TestClient(create_app(controller, token="s3cret"), base_url=BASE) as tc:
+            assert tc.post("/api/design/use", json={"draft": RED_SPIKES}).status_code == 403
+            assert tc.get("/design").status_code == 403
+            ok = tc.post("/api/design/check?token=s3cret", json={"draft": RED_SPIKES})
+            assert ok.status_code == 200 and ok.json()["valid"]
+            cross = tc.post(
+                "/api/design/save?token=s3cret",
+                json={"draft": RED_SPIKES},
+                headers={"origin": "http://evil.example"},
+            )
+            assert cross.status_code == 403
+        assert controller.character.name == "Neutral"
+    finally:
+        controller.shutdown()
+
+
+# -- the whole story ------------------------------------------------------------------------------
+def test_the_preview_plays_the_whole_arc_through_the_engine() -> None:
+    mickey = find_character("mickey")
+    story = preview(mickey)
+    assert story["end_reason"] == "story_end"
+    roles = [b["role"] for b in story["behaviours"]]
+    assert roles[:2] == ["puppeteer", "hello"] and roles[-1] == "goodbye"
+    assert "creativity" in roles
+    first_release = 1.0 + 2.5
+    starts = [p["t"] for p in story["phases"]]
+    edges = [first_release + mickey.creativity.phase_start(p) for p in Phase.story()]
+    assert starts[:3] == pytest.approx(edges, abs=0.03)
+    answered = {b["info"].get("shape") for b in story["behaviours"] if b["role"] == "creativity"}
+    assert answered >= {"spikes", "circle", "loops"}
+    # the light as it changed, in time order, at most every 0.1 s
+    times = [t for t, _ in story["lights"]]
+    assert times == sorted(times) and min(b - a for a, b in itertools.pairwise(times)) >= 0.099
