@@ -221,7 +221,7 @@
   function valueInput(path, schema, label, { term = "", help = "" } = {}) {
     const id = fieldId(path);
     const value = getAt(path);
-    const hint = [help, schema.description, schema["x-range"] ? `(${schema["x-range"]})` : ""].filter(Boolean).join(" ");
+    const hint = [...new Set([help, schema.description])].concat(schema["x-range"] ? `(${schema["x-range"]})` : "").filter(Boolean).join(" ");
     const hintId = id + "-hint";
     const describe = `${hint ? hintId + " " : ""}err-${id}`;
     let input;
