@@ -121,3 +121,15 @@ def test_a_tile_keeps_updating_after_its_own_button_and_one_odd_robot_blanks_not
         assert p.locator("article[data-robot=evil] select option").count() == 0
     finally:
         evil.close()
+
+
+def test_the_classroom_page_has_no_serious_accessibility_violation(
+    page: tuple[Any, HubEnv],
+) -> None:
+    """axe-core (npm, pinned by the lockfile) on the hub with a robot's tile shown."""
+    from tests.web.axe_support import axe_violations
+
+    p, hub = page
+    hub.robot("r1", seed=1)
+    p.wait_for_selector("article[data-robot=r1] .badge.online", timeout=30000)
+    assert axe_violations(p) == []
