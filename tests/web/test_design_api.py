@@ -373,3 +373,10 @@ def test_the_preview_plays_the_whole_arc_through_the_engine() -> None:
     # the light as it changed, in time order, at most every 0.1 s
     times = [t for t, _ in story["lights"]]
     assert times == sorted(times) and min(b - a for a, b in itertools.pairwise(times)) >= 0.099
+
+
+def test_the_docs_table_of_slots_is_the_table() -> None:
+    from tests.web.web_support import REPO
+    from yolo_robot.characters.slots import slots_markdown
+
+    assert slots_markdown() in (REPO / "docs" / "web.md").read_text(encoding="utf-8")

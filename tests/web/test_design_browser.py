@@ -188,7 +188,8 @@ def test_build_from_blank_by_pointer_save_check_and_use(
     assert p.get_attribute("#story-light", "data-light") == "#ff0000"
     assert p.text_content("#story-doing").startswith("Answering your zig-zag with a zig-zag")
     IMG.mkdir(parents=True, exist_ok=True)
-    p.screenshot(path=str(IMG / "designer.png"))
+    p.add_style_tag(content="header, .sticky { position: static !important; }")
+    p.locator("#story-card").screenshot(path=str(IMG / "designer-story.png"))
     # "Use it now", then a zig-zag on the panel's mat: answered with the designed red blink
     p.click("#use")
     p.locator("#tools-message", has_text="Red Fox is playing now").wait_for()
@@ -348,6 +349,9 @@ def test_designer_and_panel_have_no_serious_accessibility_violation_and_fit(
     assert p.evaluate("document.documentElement.scrollWidth") <= width
     IMG.mkdir(parents=True, exist_ok=True)
     p.screenshot(path=str(IMG / f"designer-{width}.png"))
+    # the sticky header and toolbar would cover the top of a picture of one card
+    p.add_style_tag(content="header, .sticky { position: static !important; }")
+    p.locator("#board-card").screenshot(path=str(IMG / f"designer-board-{width}.png"))
     p.goto(designer_sim.url)
     p.wait_for_function("window.yolo && yolo.config && yolo.frames > 2")
     assert axe_violations(p) == []
