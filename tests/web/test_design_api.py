@@ -61,6 +61,17 @@ def _flashing(per_second: float, brightness: str = "high", reps: int = 10) -> di
     return {"name": "Strobe", "general": {"hello": {"blink": blink}}}
 
 
+def cli_run(*args: str, env: dict[str, str] | None = None) -> subprocess.CompletedProcess[str]:
+    """``yolo-robot ARGS`` in its own process, as a person types it."""
+    return subprocess.run(
+        [sys.executable, "-m", "yolo_robot.apps.cli", *args],
+        capture_output=True,
+        text=True,
+        check=False,
+        env=env,
+    )
+
+
 def _with_climax(responses: dict[str, Any]) -> dict[str, Any]:
     """Red Fox with a contrast climax of these responses."""
     climax = {"technique": "contrast", "responses": responses}
@@ -162,12 +173,7 @@ def test_a_valid_draft_gives_the_file_that_loads_to_the_same_character(tmp_path:
     path.write_text(report["toml"], encoding="utf-8")
     character, _ = load_draft(draft)
     assert same_character(load_character(path), character)
-    done = subprocess.run(
-        [sys.executable, "-m", "yolo_robot.apps.cli", "check", str(path)],
-        capture_output=True,
-        check=False,
-        text=True,
-    )
+    done = cli_run("check", str(path))
     assert done.returncode == 0 and ": valid — Red Fox" in done.stdout
 
 
@@ -204,12 +210,7 @@ def test_five_flashes_a_second_warn_in_the_designer_and_from_check(tmp_path: Pat
     assert warning["message"].startswith("flashes 5 times a second at a bright level")
     path = tmp_path / "strobe.toml"
     path.write_text(report["toml"], encoding="utf-8")
-    done = subprocess.run(
-        [sys.executable, "-m", "yolo_robot.apps.cli", "check", str(path)],
-        capture_output=True,
-        check=False,
-        text=True,
-    )
+    done = cli_run("check", str(path))
     assert done.returncode == 0
     assert f"{path}: warning: general.hello.blink: flashes 5 times a second" in done.stdout
 
@@ -327,13 +328,7 @@ def test_save_writes_into_the_characters_folder_where_every_list_finds_it(
     assert same_character(find_character("red-fox"), load_draft(RED_SPIKES)[0])
     shadow = stepped_app.post("/api/design/save", json={"draft": {"name": "Mickey"}})
     assert shadow.status_code == 409 and "shipped" in shadow.json()["error"]
-    listed = subprocess.run(
-        [sys.executable, "-m", "yolo_robot.apps.cli", "characters"],
-        capture_output=True,
-        check=False,
-        text=True,
-        env={**os.environ, CHARACTERS_DIR_ENV: str(folder)},
-    )
+    listed = cli_run("characters", env={**os.environ, CHARACTERS_DIR_ENV: str(folder)})
     assert "red-fox" in listed.stdout and "[characters folder]" in listed.stdout
 
 

@@ -6,8 +6,6 @@ from __future__ import annotations
 
 import json
 import os
-import subprocess
-import sys
 import urllib.request
 from collections.abc import Iterator
 from pathlib import Path
@@ -16,7 +14,8 @@ from typing import Any
 import pytest
 
 from tests.web.axe_support import axe_violations
-from tests.web.test_web_browser import robot, zigzag
+from tests.web.test_design_api import cli_run
+from tests.web.test_web_browser import held_zigzag
 from tests.web.web_support import IMG, SimProcess
 from yolo_robot.behaviors import Blink, Move
 from yolo_robot.characters import load_character
@@ -83,15 +82,6 @@ def checked(page: Any) -> dict[str, Any]:
     )
     report: dict[str, Any] = page.evaluate("designer.report")
     return report
-
-
-def _run(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "yolo_robot.apps.cli", *args],
-        capture_output=True,
-        text=True,
-        check=False,
-    )
 
 
 def download(page: Any, tmp_path: Path, *, keyboard: bool = False) -> Path:
@@ -161,20 +151,14 @@ def test_build_from_blank_by_pointer_save_check_and_use(
     )
     path = download(p, tmp_path)
     assert path.name == "red-fox.toml"
-    done = _run("check", str(path))
+    done = cli_run("check", str(path))
     assert done.returncode == 0 and ": valid — Red Fox" in done.stdout, done.stderr
     assert_form_is_the_file(p, path)
     # saved into the robot's folder: listed, and a session can start with it by name
     p.click("#save")
     p.locator("#tools-message", has_text="Saved on the robot as “red-fox”").wait_for()
     assert (folder / "red-fox.toml").read_text(encoding="utf-8") == path.read_text(encoding="utf-8")
-    listed = subprocess.run(
-        [sys.executable, "-m", "yolo_robot.apps.cli", "characters"],
-        capture_output=True,
-        text=True,
-        check=False,
-        env={**os.environ, CHARACTERS_DIR_ENV: str(folder)},
-    )
+    listed = cli_run("characters", env={**os.environ, CHARACTERS_DIR_ENV: str(folder)})
     assert "red-fox" in listed.stdout
     # the preview plays the arc through the engine; the scrubber shows the light then
     p.click("#preview")
@@ -196,12 +180,7 @@ def test_build_from_blank_by_pointer_save_check_and_use(
     p.click("#go-panel")
     p.wait_for_function("window.yolo && yolo.config && yolo.state && yolo.frames > 2")
     p.wait_for_function("document.getElementById('character-name').textContent === 'Red Fox'")
-    x, y = robot(p)
-    p.mouse.move(x, y)
-    p.mouse.down()
-    p.wait_for_function("document.getElementById('touched').textContent === 'yes'")
-    zigzag(p, strokes=4, step_ms=40)
-    p.mouse.up()
+    held_zigzag(p)
     p.wait_for_function("document.documentElement.dataset.light === '#ff0000'", timeout=15000)
     with urllib.request.urlopen(designer_sim.url + "api/log", timeout=5) as r:
         records = [json.loads(line) for line in r.read().decode().splitlines()]
@@ -236,7 +215,7 @@ def test_build_from_blank_by_keyboard_alone(design: Any, tmp_path: Path) -> None
     report = checked(p)
     assert report["valid"], report["problems"]
     path = download(p, tmp_path, keyboard=True)
-    assert _run("check", str(path)).returncode == 0
+    assert cli_run("check", str(path)).returncode == 0
     assert_form_is_the_file(p, path)
     # every control the keyboard passed had a visible focus ring
     ring = p.evaluate("getComputedStyle(document.activeElement).outlineStyle")
@@ -312,7 +291,7 @@ def test_five_flashes_a_second_warn_in_the_page_and_from_check(design: Any, tmp_
     assert beside.inner_text().startswith("⚠ flashes 5 times a second at a bright level")
     assert "1 warning" in p.text_content("#verdict")
     path = download(p, tmp_path)
-    done = _run("check", str(path))
+    done = cli_run("check", str(path))
     assert done.returncode == 0
     assert "warning: general.hello.blink: flashes 5 times a second" in done.stdout
 

@@ -119,6 +119,16 @@ def test_the_held_robot_stays_in_view_when_dragged_past_the_edge(page: Any) -> N
     page.wait_for_function("!yolo.state.held")
 
 
+def held_zigzag(page: Any) -> None:
+    """Press the robot, draw a zig-zag with it at a child's pace, let go."""
+    x, y = robot(page)
+    page.mouse.move(x, y)
+    page.mouse.down()
+    page.wait_for_function("document.getElementById('touched').textContent === 'yes'")
+    zigzag(page, strokes=4, step_ms=40)
+    page.mouse.up()
+
+
 def test_zigzag_while_held_gets_a_creativity_response(page: Any) -> None:
     """Neutral has no social behaviours, so the answer to a recognised zig-zag can only be
     a creativity response: the one thing the page must show here."""
@@ -126,12 +136,7 @@ def test_zigzag_while_held_gets_a_creativity_response(page: Any) -> None:
     page.wait_for_function("document.getElementById('character-name').textContent === 'Neutral'")
     # Drawn at 1× so the recogniser's windows (3 s of story time) see the gesture as a
     # child makes it; then 10× so the hello and the answer come quickly.
-    x, y = robot(page)
-    page.mouse.move(x, y)
-    page.mouse.down()
-    page.wait_for_function("document.getElementById('touched').textContent === 'yes'")
-    zigzag(page, strokes=4, step_ms=40)
-    page.mouse.up()
+    held_zigzag(page)
     page.click("button.speed[data-speed='10']")
     page.wait_for_selector("button.speed[data-speed='10'][aria-pressed='true']")
     # the first touch is greeted (hello); then the answer to the zig-zag comes
