@@ -213,22 +213,23 @@ def fail(error: type[InputFileError], source: str, message: str) -> NoReturn:
 
 
 # -- typed parsers: any value in, the typed value or Invalid out -----------------------------
-#: parser → the JSON Schema of what it accepts, noted by the parser factories below, so a
-#: form (the character designer) shows the engine's own ranges without a copy of them.
-_SCHEMAS: weakref.WeakKeyDictionary[Callable[[Any], Any], dict[str, Any]] = (
+#: parser → the JSON Schema of what it accepts (made when asked: a ``one_of`` may read a
+#: live registry), noted by the parser factories below, so a form (the character designer)
+#: shows the engine's own ranges and choices without a copy of them.
+_SCHEMAS: weakref.WeakKeyDictionary[Callable[[Any], Any], Callable[[], dict[str, Any]]] = (
     weakref.WeakKeyDictionary()
 )
 
 
-def _noted(parse: Callable[[Any], T], schema: dict[str, Any]) -> Callable[[Any], T]:
+def _noted(parse: Callable[[Any], T], schema: Callable[[], dict[str, Any]]) -> Callable[[Any], T]:
     _SCHEMAS[parse] = schema
     return parse
 
 
 def schema_of(parse: Callable[[Any], Any]) -> dict[str, Any] | None:
-    """The JSON Schema of a parser made here (a copy), or None for any other parser."""
-    found = _SCHEMAS.get(parse)
-    return None if found is None else found.copy()
+    """The JSON Schema of a parser made here (a fresh dict), or None for any other parser."""
+    make = _SCHEMAS.get(parse)
+    return None if make is None else make()
 
 
 def _is_number(v: Any) -> bool:
@@ -269,7 +270,7 @@ def number(
         schema["exclusiveMinimum" if low_open else "minimum"] = lo
     if math.isfinite(hi):
         schema["maximum"] = hi
-    return _noted(parse, schema)
+    return _noted(parse, lambda: dict(schema))
 
 
 def integer(lo: int, hi: int, *, what: str = "a whole number") -> Callable[[Any], int]:
@@ -280,7 +281,7 @@ def integer(lo: int, hi: int, *, what: str = "a whole number") -> Callable[[Any]
             raise Invalid(f"must be {what} from {lo} to {hi}, got {show(v)}")
         return v
 
-    return _noted(parse, {"type": "integer", "minimum": lo, "maximum": hi})
+    return _noted(parse, lambda: {"type": "integer", "minimum": lo, "maximum": hi})
 
 
 def boolean(v: Any) -> bool:
@@ -309,7 +310,7 @@ def text(
     schema: dict[str, Any] = {"type": "string", "maxLength": max_length}
     if non_empty:
         schema["minLength"] = 1
-    return _noted(parse, schema)
+    return _noted(parse, lambda: dict(schema))
 
 
 def _encodable(s: str) -> bool:
@@ -340,19 +341,7 @@ def one_of(
             raise Invalid(f"{show(v)} is not one of {', '.join(names)}")
         return key
 
-    _SCHEMAS[parse] = _Choices(choices)
-    return parse
-
-
-class _Choices(dict[str, Any]):
-    """The schema of a ``one_of``: its ``enum`` read when asked, as the registry is live."""
-
-    def __init__(self, choices: Iterable[str]) -> None:
-        super().__init__(type="string")
-        self.choices = choices
-
-    def copy(self) -> dict[str, Any]:
-        return {"type": "string", "enum": list(self.choices)}
+    return _noted(parse, lambda: {"type": "string", "enum": list(choices)})
 
 
 def list_of(

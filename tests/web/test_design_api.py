@@ -375,3 +375,66 @@ def test_the_docs_table_of_slots_is_the_table() -> None:
     from yolo_robot.characters.slots import slots_markdown
 
     assert slots_markdown() in (REPO / "docs" / "web.md").read_text(encoding="utf-8")
+
+
+def test_the_planners_rules_are_said_beside_the_field_they_come_from() -> None:
+    draft = _with_climax({"loops": {"blink": {"kind": "linear", "color": "blue"}}})
+    notes = {n["path"]: n["message"] for n in draft_report(draft)["notes"]}
+    assert notes["creativity.climax.technique"].startswith("a surprise (contrast) answers")
+    assert notes["creativity.rising_action.responses"] == (
+        "5 of 7 shapes get no creative answer here (see the shape board)"
+    )
+    social = {**draft, "social": {"behaviours": [{"move": {"shape": "circle"}}]}}
+    report = draft_report(social)
+    assert report["notes"][0]["message"].endswith("; a friendly answer may come instead")
+    assert [col["social_share"] for col in report["board"]] == [0.5, 0.5, 0.5]
+
+
+def test_a_file_the_user_opens_becomes_the_draft_as_written(stepped_app: TestClient) -> None:
+    text = 'name = "Opened"\n[creativity.climax.responses.every]\nmove = { shape = "loops" }\n'
+    r = stepped_app.post("/api/design/open", json={"text": text})
+    every = {"every": {"move": {"shape": "loops"}}}
+    assert r.json() == {"draft": {"name": "Opened", "creativity": {"climax": {"responses": every}}}}
+    refused = stepped_app.post("/api/design/open", json={"text": "name = 'x"})
+    assert refused.status_code == 409 and "not a character file" in refused.json()["error"]
+
+
+def test_a_saved_character_is_checked_and_run_by_its_name(tmp_path: Path) -> None:
+    from yolo_robot.web.design import save_draft
+
+    path = save_draft(RED_SPIKES, tmp_path)
+    env = {**os.environ, CHARACTERS_DIR_ENV: str(tmp_path)}
+    assert ": valid — Red Fox" in cli_run("check", "red-fox", env=env).stdout
+    ran = cli_run("simulate", "--character", "red-fox", "--scenario", "taps", "-q", env=env)
+    assert ran.returncode == 0 and "Red Fox with scenario" in ran.stdout, ran.stderr
+    assert path == tmp_path / "red-fox.toml" and oct(path.stat().st_mode & 0o777) == "0o644"
+
+
+def test_no_mutated_draft_gets_past_the_check_unless_it_loads() -> None:
+    """Hostile drafts (types swapped, nulls, huge numbers, strange keys) get problems or a
+    file that loads; never an exception."""
+    import random
+
+    from yolo_robot.characters import load_character_text
+    from yolo_robot.web.design import start_data
+
+    rng = random.Random(27)
+    odd: list[Any] = [None, True, -1, 10**400, 1e308, "", "x" * 300, [], {}, [None], {"a": None}]
+
+    def mutate(node: Any) -> Any:
+        if isinstance(node, dict) and node and rng.random() < 0.7:
+            key = rng.choice(list(node))
+            return {**node, key: mutate(node[key])}
+        if isinstance(node, list) and node and rng.random() < 0.7:
+            i = rng.randrange(len(node))
+            return [*node[:i], mutate(node[i]), *node[i + 1 :]]
+        return rng.choice(odd)
+
+    for name in list_characters():
+        data = start_data(name)
+        for _ in range(40):
+            report = draft_report(mutate(data))
+            if report["valid"]:
+                load_character_text(report["toml"])
+            else:
+                assert report["problems"] and all(p["message"] for p in report["problems"])

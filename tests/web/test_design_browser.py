@@ -336,3 +336,17 @@ def test_designer_and_panel_have_no_serious_accessibility_violation_and_fit(
     assert axe_violations(p) == []
     assert p.locator("#design-link").get_attribute("href") == "design"
     p.context.close()
+
+
+def test_start_from_a_file_the_user_opens(design: Any, tmp_path: Path) -> None:
+    path = tmp_path / "opened.toml"
+    path.write_text(
+        'name = "Opened"\n[creativity.climax.responses.every]\nmove = { shape = "loops" }\n',
+        encoding="utf-8",
+    )
+    design.set_input_files("#open-file", str(path))
+    design.wait_for_function("designer.draft.name === 'Opened'")
+    assert design.input_value("#f-creativity-climax-responses-every-move-shape") == "loops"
+    report = checked(design)
+    assert report["valid"] and all(not c["empty"] for c in report["board"][1]["cells"])
+    assert design.is_visible("#err-f-creativity-rising_action-responses .note")

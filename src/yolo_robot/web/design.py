@@ -95,7 +95,10 @@ def load_draft(draft: Any) -> tuple[Character, str]:
     if not isinstance(draft, Mapping):
         raise CharacterError("draft", [f"expected a table, got {show(draft)}"])
     character = character_from_mapping(draft, "draft")
-    text = _toml(draft)
+    try:
+        text = _toml(draft)
+    except (TypeError, ValueError) as exc:  # a value TOML has no word for (a JSON null)
+        raise CharacterError("draft", [f"cannot be written as TOML: {exc}"]) from None
     again = load_character_text(text, "draft")
     if not same_character(character, again):  # a writer bug: never offer such a file
         raise CharacterError("draft", ["the file would not load back to the same character"])
@@ -112,7 +115,7 @@ def draft_report(draft: Any) -> dict[str, Any]:
         problems = [split_problem(p) for p in exc.problems]
         for p in problems:
             p["path"] = _every_path(p["path"], data)
-        return {"valid": False, "problems": problems, "warnings": [], "board": None}
+        return {"valid": False, "problems": problems, "warnings": [], "notes": [], "board": None}
     warnings = [split_problem(w) for w in character.warnings()]
     for w in warnings:
         w["path"] = _every_path(w["path"], data)
@@ -121,6 +124,7 @@ def draft_report(draft: Any) -> dict[str, Any]:
         "problems": [],
         "warnings": warnings,
         "board": board(character, data),
+        "notes": rule_notes(character),
         "toml": text,
         "file_name": character_file_name(character.name) + ".toml",
         "story_seconds": character.creativity.total_seconds,
@@ -178,17 +182,55 @@ def board(character: Character, draft: Mapping[str, Any] | None = None) -> list[
                     "note": _note(technique, shape, answers, shape in profile.responses),
                 }
             )
-        social = bool(character.social.behaviours)
         out.append(
             {
                 "phase": phase.value,
                 "minutes": profile.minutes,
                 "technique": profile.technique.value,
-                "social_share": 0.5 if social else 0.0,
+                "social_share": social_share(character),
                 "cells": row,
             }
         )
     return out
+
+
+def social_share(character: Character) -> float:
+    """The share of answers to a touch that are social rather than creative (when both
+    could answer): none without social behaviours; else 1 − the character's
+    ``creative_share`` (0.5 where the profile has no such field yet)."""
+    if not character.social.behaviours:
+        return 0.0
+    creative = getattr(character.creativity, "creative_share", 0.5)
+    return round(1.0 - float(creative), 6)
+
+
+def rule_notes(character: Character) -> list[dict[str, str]]:
+    """The planner's rules where they bite, beside the field they come from: a phase whose
+    shapes mostly get no creative answer, a contrast phase that cannot surprise."""
+    notes = []
+    for phase in Phase.story():
+        profile = character.creativity.phase(phase)
+        answered = [s for s in Shape.drawable() if creative_candidates(profile, s)[1]]
+        path = f"creativity.{phase.value}"
+        if profile.technique is Technique.CONTRAST and len(profile.responses) == 1:
+            notes.append(
+                {
+                    "path": f"{path}.technique",
+                    "message": "a surprise (contrast) answers a shape with another shape's "
+                    "answer: with answers for only one shape, nothing can answer",
+                }
+            )
+        elif profile.minutes > 0 and len(answered) < len(Shape.drawable()):
+            missing = len(Shape.drawable()) - len(answered)
+            social = "; a friendly answer may come instead" if character.social.behaviours else ""
+            notes.append(
+                {
+                    "path": f"{path}.responses",
+                    "message": f"{missing} of {len(Shape.drawable())} shapes get no creative "
+                    f"answer here (see the shape board){social}",
+                }
+            )
+    return notes
 
 
 # -- the whole story in virtual time -------------------------------------------------------

@@ -165,10 +165,11 @@
     for (const el of document.querySelectorAll(".part, .behaviour")) el.classList.remove("has-error");
     const r = ui.report;
     for (const p of r.problems) placeMessage(p, "✗ ");
+    for (const n of r.notes || []) placeMessage(n, "ℹ ", "note");
     const list = $("warnings");
     list.textContent = "";
     for (const w of r.warnings) {
-      placeMessage(w, "⚠ ", true);
+      placeMessage(w, "⚠ ", "warning");
       const li = document.createElement("li");
       li.textContent = `⚠ ${w.path}: ${w.message}`;
       li.dataset.path = w.path;
@@ -178,7 +179,8 @@
     renderBoard();
   }
   // The message goes beside the field of its path, or the nearest enclosing part shown.
-  function placeMessage(p, mark, warning = false) {
+  function placeMessage(p, mark, kind = "problem") {
+    const warning = kind !== "problem";
     let path = p.path;
     let box = null;
     while (path) {
@@ -189,7 +191,7 @@
     box = box || $("err-root");
     box.hidden = false;
     const line = document.createElement("span");
-    line.className = warning ? "warning" : "problem";
+    line.className = kind;
     line.textContent = mark + (path === p.path ? p.message : `${p.path.slice(path.length).replace(/^\./, "")}: ${p.message}`);
     box.append(line);
     const input = $(fieldId(path));
@@ -210,7 +212,7 @@
     return e;
   }
   function errorBox(path) {
-    return el("p", { className: "field-error", id: "err-" + fieldId(path), hidden: true, role: "alert", dataset: { errorFor: path } });
+    return el("p", { className: "field-error", id: "err-" + fieldId(path), hidden: true, dataset: { errorFor: path } });
   }
   function nodeAt(schemaPath) {  // the schema node of a slot path ("general.hello")
     let node = ui.schema;
@@ -380,7 +382,7 @@
     const openDetails = new Set([...document.querySelectorAll("details[open]")].map((d) => d.id));
     const root = $("fields");
     root.textContent = "";
-    root.append(el("p", { className: "field-error", id: "err-root", hidden: true, role: "alert", dataset: { errorFor: "" } }));
+    root.append(el("p", { className: "field-error", id: "err-root", hidden: true, dataset: { errorFor: "" } }));
     const groups = {
       "": el("fieldset", { className: "group", id: "g-about" }, el("legend", {}, "Who it is")),
       general: el("fieldset", { className: "group", id: "g-general" }, el("legend", { title: "GeneralProfile" }, "Every story: hello, goodbye, being held, waiting")),
