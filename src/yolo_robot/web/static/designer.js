@@ -169,11 +169,11 @@
     const list = $("warnings");
     list.textContent = "";
     for (const w of r.warnings) {
-      placeMessage(w, "⚠ ", "warning");
-      const li = document.createElement("li");
-      li.textContent = `⚠ ${w.path}: ${w.message}`;
-      li.dataset.path = w.path;
-      list.append(li);
+      const box = placeMessage(w, "⚠ ", "warning");
+      const where = box.closest("fieldset.behaviour");
+      const name = where ? where.querySelector("legend").textContent : w.path;
+      const go = el("a", { href: `#${(where || box).id}`, title: w.path }, name);
+      list.append(el("li", { dataset: { path: w.path } }, "⚠ ", go, `: ${w.message}`));
     }
     setVerdict();
     renderBoard();
@@ -197,7 +197,8 @@
     const input = $(fieldId(path));
     if (input && !warning) input.setAttribute("aria-invalid", "true");
     const open = box.closest("details");
-    if (open && !warning) open.open = true;
+    if (open && kind !== "note") open.open = true;
+    return box;
   }
 
   // -- the form, from the schema ------------------------------------------------------------------
@@ -262,8 +263,8 @@
   function field(id, label, term, hint, input, path) {
     const lab = el("label", { htmlFor: id, title: term ? `In the original software: ${term}` : "" }, label);
     if (term) lab.append(el("span", { className: "term", "aria-hidden": "true" }, "?"));
-    return el("div", { className: "field" }, lab, input,
-      hint ? el("small", { id: id + "-hint", className: "hint" }, hint) : null, errorBox(path));
+    return el("div", { className: "field" }, lab, input, errorBox(path),
+      hint ? el("small", { id: id + "-hint", className: "hint" }, hint) : null);
   }
   function hexOf(value, named) {
     if (typeof value === "string") return named[value.trim().toLowerCase()] || (/^#[0-9a-f]{6}$/i.test(value) ? value.toLowerCase() : "#000000");
@@ -589,7 +590,10 @@
     ui.kinds = ui.schema.$defs;
     const sel = $("start-select");
     for (const name of ui.schemaInfo.characters) sel.append(el("option", { value: name }, name));
-    if (!ui.schemaInfo.folder) $("save").title = "This panel has no characters folder (YOLO_ROBOT_CHARACTERS_DIR): download the file instead";
+    if (!ui.schemaInfo.folder) {
+      $("save").title = "This panel has no characters folder (YOLO_ROBOT_CHARACTERS_DIR): download the file instead";
+      $("save-note").hidden = false;
+    }
     $("start-load").addEventListener("click", () => startFrom(sel.value));
     $("start-blank").addEventListener("click", () => load({ name: "" }, { keepHistory: true }));
     $("open-file").addEventListener("change", async (ev) => {
