@@ -16,6 +16,7 @@ from starlette.testclient import TestClient
 from tests.web.test_web_api import connect
 from tests.web.web_support import BASE
 from yolo_robot.behaviors.light import LIGHT_KINDS
+from yolo_robot.behaviors.schema import BEHAVIOR_KINDS
 from yolo_robot.characters import find_character, list_characters, load_character
 from yolo_robot.characters import model as character_model
 from yolo_robot.characters.loader import CHARACTERS_DIR_ENV
@@ -142,6 +143,11 @@ def test_the_schema_carries_the_engines_ranges_and_kinds() -> None:
         "alternating",
     ]
     assert schema["$defs"]["blink"]["required"] == ["kind", "color"]
+    # plain words from the kinds' own declarations, the file's key as the original's term
+    assert (blink["kind"]["title"], blink["kind"]["x-term"]) == ("How it lights", "kind")
+    for table in ("blink", "move"):
+        kind = BEHAVIOR_KINDS[table]
+        assert kind.label and all(p.label for p in kind.params), table
 
 
 # -- checks ---------------------------------------------------------------------------------------

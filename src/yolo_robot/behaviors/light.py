@@ -167,6 +167,7 @@ BLINK = register_behavior_kind(
             Param(
                 "kind",
                 one_of(LIGHT_KINDS),
+                label="How it lights",
                 doc="the animation toward the colour",
                 type="text",
                 range=", ".join(LIGHT_KINDS) + " (or a registered kind)",
@@ -175,6 +176,7 @@ BLINK = register_behavior_kind(
             Param(
                 "color",
                 Color.parse,
+                label="Colour",
                 doc="the colour shown",
                 type="colour",
                 range='a name, "#rrggbb" or [r, g, b] each 0–1',
@@ -185,6 +187,7 @@ BLINK = register_behavior_kind(
                 "brightness",
                 parse_brightness,
                 "high",
+                label="Brightness",
                 doc="how bright",
                 type="level or number",
                 range="none, low, medium, high, or 0–255",
@@ -195,6 +198,7 @@ BLINK = register_behavior_kind(
                 "end_color",
                 Color.parse,
                 "black",
+                label="Colour at the end",
                 doc="the colour left when it ends or is interrupted",
                 type="colour",
                 range='a name, "#rrggbb" or [r, g, b] each 0–1',
@@ -203,6 +207,7 @@ BLINK = register_behavior_kind(
             ),
         ),
         doc="A light animation.",
+        label="Light",
         order=0,
     )
 )

@@ -145,6 +145,7 @@ MOVE = register_behavior_kind(
             Param(
                 "shape",
                 one_of(MOVEMENTS),
+                label="Path",
                 doc="the movement's path",
                 type="text",
                 range=", ".join([*MOVEMENTS, "echo"]) + " (or a registered movement)",
@@ -154,6 +155,7 @@ MOVE = register_behavior_kind(
                 "speed",
                 number(0, 1000),
                 50.0,
+                label="Speed",
                 doc="percent of full speed (driven at most 90)",
                 type="number",
                 range="0–1000",
@@ -164,6 +166,7 @@ MOVE = register_behavior_kind(
                 "direction",
                 Direction.parse,
                 "forward",
+                label="Direction",
                 doc="forward, reverse (backwards along the path), or alternating",
                 type="text",
                 range=", ".join(d.value for d in Direction),
@@ -173,6 +176,7 @@ MOVE = register_behavior_kind(
             *REPEAT_PARAMS,
         ),
         doc="A movement.",
+        label="Move",
         order=1,
     )
 )

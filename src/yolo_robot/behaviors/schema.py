@@ -66,6 +66,8 @@ class Param:
     to_log: Callable[[Any], Any] = _same
     log_key: str = ""
     log_attr: str = ""
+    #: The field's name in plain words, for a person (the character designer's label).
+    label: str = ""
 
     @property
     def required(self) -> bool:
@@ -90,6 +92,8 @@ class BehaviorKind:
     #: Where its parts go in a composition read from a file (blinks 0, moves 1, plugins
     #: after), whatever order the modules were imported in.
     order: int = 100
+    #: The kind in plain words (``Light``, ``Move``), for the character designer.
+    label: str = ""
     _by_name: Mapping[str, Param] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -190,6 +194,7 @@ REPEAT_PARAMS: tuple[Param, Param] = (
         integer(0, 1_000_000),
         1,
         doc="how many times (0 = repeat until interrupted)",
+        label="How many times",
         type="whole number",
         range="0–1000000",
     ),
@@ -198,6 +203,7 @@ REPEAT_PARAMS: tuple[Param, Param] = (
         number(0, 86400, low_open=True),
         1.0,
         doc="the length of one repetition",
+        label="Seconds each time",
         type="number",
         range="> 0 and ≤ 86400",
     ),

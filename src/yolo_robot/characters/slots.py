@@ -47,6 +47,8 @@ PHASE_WORDS = {
     Phase.CLIMAX: "Climax",
     Phase.FALLING_ACTION: "Ending",
 }
+#: The original's name of each phase, shown beside the plain word on the shape board.
+PHASE_TERMS = {p: p.value.replace("_", " ") for p in Phase.story()}
 
 
 @dataclass(frozen=True)
@@ -252,7 +254,8 @@ def _value_schema(parse: Callable[[Any], Any]) -> dict[str, Any]:
 
 def _param_schema(p: Param) -> dict[str, Any]:
     out = _value_schema(p.parse)
-    out.update({"title": p.name.replace("_", " "), "description": p.doc, "x-range": p.range})
+    title = p.label or p.name.replace("_", " ").capitalize()
+    out.update({"title": title, "description": p.doc, "x-term": p.name, "x-range": p.range})
     if not p.required:
         out["default"] = p.to_file(p.parse(p.default))
     return out
@@ -261,8 +264,9 @@ def _param_schema(p: Param) -> dict[str, Any]:
 def _kind_schema(kind: BehaviorKind) -> dict[str, Any]:
     return {
         "type": "object",
-        "title": kind.table,
+        "title": kind.label or kind.table.capitalize(),
         "description": kind.doc,
+        "x-term": kind.table,
         "properties": {
             **{p.name: _param_schema(p) for p in kind.params},
             "name": {"type": "string", "maxLength": 200},
@@ -327,8 +331,13 @@ def character_json_schema() -> dict[str, Any]:
         ],
         "x-kinds": list(kinds),
         "x-shapes": [s.value for s in Shape.drawable()],
-        "x-phases": {p.value: PHASE_WORDS[p] for p in Phase.story()},
+        "x-phases": {p.value: _phase_title(p) for p in Phase.story()},
     }
+
+
+def _phase_title(p: Phase) -> str:
+    word, term = PHASE_WORDS[p], PHASE_TERMS[p]
+    return word if word.lower() == term else f"{word} ({term})"
 
 
 def slots_markdown() -> str:

@@ -307,7 +307,8 @@
     return field(id, label, term, hint, input, path);
   }
 
-  const KIND_WORDS = { blink: "Light", move: "Move" };
+  const kindWords = (table) => ui.kinds[table].title;
+  const phaseWords = (phase) => ui.schema["x-phases"][phase] || W.phaseWords(phase);
   function partsOf(path, table) {  // a behaviour's parts of one kind, each with its path
     const v = getAt(`${path}.${table}`);
     if (v === undefined) return [];
@@ -331,7 +332,7 @@
     if (help) box.append(el("small", { className: "hint" }, help));
     const bar = el("div", { className: "inline" });
     for (const table of ui.schema["x-kinds"]) {
-      const words = KIND_WORDS[table] || table;
+      const words = kindWords(table);
       const has = partsOf(path, table).length > 0;
       const cb = el("input", { type: "checkbox", id: `${id}-has-${table}`, checked: has });
       cb.addEventListener("change", () => {
@@ -362,22 +363,15 @@
   function partEditor(path, table) {
     const kind = ui.kinds[table];
     const box = el("div", { className: "part", dataset: { kind: table } });
-    box.append(el("h4", {}, `${KIND_WORDS[table] || table}${/\[\d+\]$/.test(path) ? " " + (Number(path.match(/\[(\d+)\]$/)[1]) + 1) : ""}`), errorBox(path));
+    box.append(el("h4", {}, `${kindWords(table)}${/\[\d+\]$/.test(path) ? " " + (Number(path.match(/\[(\d+)\]$/)[1]) + 1) : ""}`), errorBox(path));
     const grid = el("div", { className: "grid" });
     for (const [name, p] of Object.entries(kind.properties)) {
       if (name === "name") continue;
-      grid.append(valueInput(`${path}.${name}`, p, PARAM_WORDS[name] || p.title, { term: name }));
+      grid.append(valueInput(`${path}.${name}`, p, p.title, { term: p["x-term"] }));
     }
     box.append(grid);
     return box;
   }
-  // Labels only (the schema's own descriptions say what each does, under the field).
-  const PARAM_WORDS = {
-    kind: "How it lights", color: "Colour", end_color: "Colour at the end", brightness: "Brightness",
-    repetitions: "How many times", seconds: "Seconds each time", shape: "Path", speed: "Speed",
-    direction: "Direction",
-  };
-
   function render() {
     const focused = document.activeElement && document.activeElement.id;
     const openDetails = new Set([...document.querySelectorAll("details[open]")].map((d) => d.id));
@@ -432,7 +426,7 @@
       const has = getAt(path) !== undefined;
       d.open = has || openDetails.has(d.id);
       d.append(el("summary", {}, `Answer to ${words}`, el("span", { className: "sum" }, has ? "" : " — nothing set")));
-      d.append(behaviourEditor(path, `${W.phaseWords(phase)}: answer to ${words}`, { term: `${slot.term}[${shape}]` }));
+      d.append(behaviourEditor(path, `${phaseWords(phase)}: answer to ${words}`, { term: `${slot.term}[${shape}]` }));
       box.append(d);
     }
     return box;
@@ -483,7 +477,7 @@
     if (!board) { table.append(el("caption", {}, "The board appears when the character has no problem left.")); return; }
     table.append(el("caption", { className: "sr-only" }, "What the robot answers to each shape in each part of the story"));
     const head = el("tr", {}, el("th", { scope: "col" }, "the child draws"));
-    for (const col of board) head.append(el("th", { scope: "col" }, `${W.phaseWords(col.phase)}`, el("br"), el("small", {}, `${col.minutes} min · ${col.technique === "contrast" ? "contrast (surprise)" : "mirror (copy)"}`)));
+    for (const col of board) head.append(el("th", { scope: "col" }, `${phaseWords(col.phase)}`, el("br"), el("small", {}, `${col.minutes} min · ${col.technique === "contrast" ? "contrast (surprise)" : "mirror (copy)"}`)));
     table.append(el("thead", {}, head));
     const body = el("tbody");
     ui.schema["x-shapes"].forEach((shape, row) => {
@@ -499,7 +493,7 @@
             : `a surprise: another shape's answer, ${distinct.length > 1 ? "one of " : ""}${distinct.join("; ")}`;
           td.append(el("span", {}, words));
           const play = el("button", { type: "button", className: "play" }, "▶");
-          play.setAttribute("aria-label", `play the answer to a ${W.shapeName(shape)} in the ${W.phaseWords(col.phase)}`);
+          play.setAttribute("aria-label", `play the answer to a ${W.shapeName(shape)} in the ${phaseWords(col.phase)}`);
           play.addEventListener("click", () => tryIt(first.path, play));
           td.append(" ", play);
         }
@@ -558,7 +552,7 @@
     sw.dataset.light = colour;
     sw.setAttribute("aria-label", `light: ${colour === "#000000" ? "off" : colour}`);
     const phase = lastBefore(st.phases, t);
-    $("story-phase").textContent = phase ? W.phaseWords(phase.phase) : "before the story";
+    $("story-phase").textContent = phase ? phaseWords(phase.phase) : "before the story";
     const b = lastBefore(st.behaviours, t);
     const running = b && (b.end === null || b.end > t);
     $("story-doing").textContent = running ? W.doingWords(b) : "waiting";
