@@ -94,10 +94,14 @@ def in_the_page(url: str, repeat: int) -> None:
             )
             tried.append(page.evaluate("performance.now()") - t0)
         browser.close()
-    for label, values in (("edit → verdict", typed), ("Try it → robot's light", tried)):
+    rows = (
+        ("edit → verdict", typed, "; the check waits 150 ms after a keystroke"),
+        ("Try it → robot's light", tried, ""),
+    )
+    for label, values, note in rows:
         print(
             f"{label:24s} page ms: median {statistics.median(values):6.0f}, "
-            f"max {max(values):6.0f} ({len(values)} times; the check waits 150 ms for typing)"
+            f"max {max(values):6.0f} ({len(values)} times{note})"
         )
 
 
