@@ -350,3 +350,28 @@ def test_start_from_a_file_the_user_opens(design: Any, tmp_path: Path) -> None:
     report = checked(design)
     assert report["valid"] and all(not c["empty"] for c in report["board"][1]["cells"])
     assert design.is_visible("#err-f-creativity-rising_action-responses .note")
+
+
+def test_the_designer_works_under_its_own_content_security_policy(
+    browser: Any, designer_sim: SimProcess, tmp_path: Path
+) -> None:
+    """No bypass: the page's scripts, its WebSocket and the file download all pass the
+    panel's CSP (no inline script, no eval)."""
+    context = browser.new_context(accept_downloads=True)
+    p = context.new_page()
+    refused: list[str] = []
+    p.on(
+        "console", lambda m: refused.append(m.text) if "Content Security Policy" in m.text else None
+    )
+    p.goto(designer_sim.url + "design")
+    p.click("#start-blank")
+    p.fill("#f-name", "Under CSP")
+    p.locator("#verdict", has_text="Valid").wait_for()
+    assert download(p, tmp_path).name == "under-csp.toml"
+    p.locator("#robot-words", has_text="robot:").wait_for()
+    assert "connecting" not in p.text_content("#robot-words")
+    # "Play the story on the robot": a session with it, and the panel to play it
+    p.click("#play-story")
+    p.locator("#character-name", has_text="Under CSP").wait_for()
+    assert refused == []
+    context.close()

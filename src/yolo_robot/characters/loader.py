@@ -47,6 +47,7 @@ __all__ = [
     "CHARACTERS_DIR_ENV",
     "behavior_from_table",
     "character_file_name",
+    "character_file_text",
     "character_from_mapping",
     "characters_dir",
     "find_character",
@@ -325,17 +326,28 @@ def list_characters() -> list[str]:
     return sorted({*_shipped(), *own_characters()})
 
 
+def character_file_text(name: str) -> tuple[str, str] | None:
+    """The file text of a listed character (shipped, else the folder's) and the file's
+    name; None when no character has that name."""
+    key = name_key(name).replace("_", "-")
+    shipped = _shipped()
+    if key in shipped:
+        return shipped[key].read_text(encoding="utf-8"), shipped[key].name
+    own = own_characters()
+    if key in own:
+        try:
+            return read_text(own[key]), own[key].name
+        except Invalid as exc:
+            raise CharacterError(own[key].name, [str(exc)]) from None
+    return None
+
+
 def find_character(name_or_path: str | Path) -> Character:
     """A shipped character by name (``mickey``), one of the characters folder's by name,
     or a character file by path."""
-    shipped = _shipped()
-    key = name_key(str(name_or_path)).replace("_", "-")
-    if key in shipped:
-        f = shipped[key]
-        return load_character_text(f.read_text(encoding="utf-8"), f.name)
-    own = own_characters()
-    if key in own:
-        return load_character(own[key])
+    listed = character_file_text(str(name_or_path))
+    if listed is not None:
+        return load_character_text(*listed)
     p = Path(name_or_path)
     if p.suffix == ".toml" or p.exists():
         return load_character(p)

@@ -21,6 +21,7 @@ from yolo_robot.behaviors import Behavior
 from yolo_robot.characters.loader import (
     EVERY,
     character_file_name,
+    character_file_text,
     character_from_mapping,
     characters_dir,
     list_characters,
@@ -352,18 +353,11 @@ def _hex(light: LightState) -> str:
 def start_data(name: str) -> dict[str, Any]:
     """A shipped character's (or the folder's) file data, as the designer starts from it:
     the file as written, so ``responses.every`` stays one field."""
-    from importlib import resources
-
-    if name not in list_characters():
+    listed = character_file_text(name) if name in list_characters() else None
+    if listed is None:
         raise PanelError(f"no character named {show(name)}")
-    own = own_characters()
-    if name in own:
-        text = own[name].read_text(encoding="utf-8")
-    else:
-        folder = resources.files("yolo_robot.characters") / "data"
-        text = (folder / f"{name}.toml").read_text(encoding="utf-8")
     try:
-        return dict(parse_toml(text))
+        return dict(parse_toml(listed[0]))
     except Invalid as exc:
         raise PanelError(f"{name}: {exc}") from None
 

@@ -103,6 +103,8 @@ def design_routes(
             return JSONResponse({"draft": design.start_data(name)})
         except PanelError as exc:
             return _error(str(exc), 404)
+        except CharacterError as exc:  # a file of the characters folder cannot be read
+            return _error(str(exc), 409)
 
     def post(route: str, work: Callable[[dict[str, Any]], Any]) -> Callable[..., Awaitable[Any]]:
         async def handler(request: Request) -> Response:

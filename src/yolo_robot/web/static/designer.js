@@ -149,7 +149,7 @@
       v.dataset.state = "invalid";
     }
     const ok = ready();
-    for (const id of ["use", "save"]) $(id).disabled = !ok || (id === "save" && !ui.schemaInfo.folder);
+    for (const id of ["use", "play-story", "save"]) $(id).disabled = !ok || (id === "save" && !ui.schemaInfo.folder);
     const dl = $("download");
     dl.setAttribute("aria-disabled", String(!ok));
     if (ok) {
@@ -453,12 +453,13 @@
     $("tools-error").hidden = !isError || !text;
     $(isError ? "tools-error" : "tools-message").textContent = text;
   }
-  async function use() {
+  async function use({ open = false } = {}) {
     if (!ready()) return;
     try {
       const r = await api("api/design/use", { draft: ui.draft });
       say("use", `${r.using} is playing now: open the panel to play with it.`, false);
       $("tools-message").append(" ", el("a", { href: "./", id: "go-panel" }, "Open the panel"));
+      if (open) location.href = "./";
     } catch (e) { say("use", e.message, true); }
   }
   async function save() {
@@ -597,7 +598,8 @@
     });
     $("undo").addEventListener("click", undo);
     $("redo").addEventListener("click", redo);
-    $("use").addEventListener("click", use);
+    $("use").addEventListener("click", () => use());
+    $("play-story").addEventListener("click", () => use({ open: true }));
     $("save").addEventListener("click", save);
     $("preview").addEventListener("click", preview);
     $("scrub").addEventListener("input", scrub);
