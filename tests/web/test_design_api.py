@@ -444,3 +444,39 @@ def test_no_mutated_draft_gets_past_the_check_unless_it_loads() -> None:
                 load_character_text(report["toml"])
             else:
                 assert report["problems"] and all(p["message"] for p in report["problems"])
+
+
+def test_a_second_preview_waits_for_the_first_and_big_drafts_are_not_saved(
+    stepped_app: TestClient, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import threading
+
+    from yolo_robot.web import design
+
+    started, go = threading.Event(), threading.Event()
+    real = design.preview
+
+    def slow(character: Any, seed: int = 0) -> dict[str, Any]:
+        started.set()
+        go.wait(10)
+        return real(character, seed)
+
+    monkeypatch.setattr(design, "preview", slow)
+    first: list[Any] = []
+    worker = threading.Thread(
+        target=lambda: first.append(
+            stepped_app.post("/api/design/preview", json={"draft": RED_SPIKES})
+        )
+    )
+    worker.start()
+    assert started.wait(10)
+    second = stepped_app.post("/api/design/preview", json={"draft": RED_SPIKES})
+    go.set()
+    worker.join(30)
+    assert second.status_code == 409 and "being played already" in second.json()["error"]
+    assert first[0].status_code == 200 and first[0].json()["end_reason"] == "story_end"
+    big = {**RED_SPIKES, "description": "x" * 9000, "social": {"behaviours": [
+        {"blink": {"kind": "instant", "color": "red", "name": "n" * 200}}] * 300}}  # fmt: skip
+    with pytest.raises(Exception, match="larger than 64 KiB"):
+        design.save_draft(big, tmp_path)
+    assert list(tmp_path.iterdir()) == []

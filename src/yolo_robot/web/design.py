@@ -35,6 +35,7 @@ from yolo_robot.color import Color, LightState
 from yolo_robot.errors import CharacterError, PanelError
 from yolo_robot.planner import creative_candidates
 from yolo_robot.vocab import Phase, Shape, Technique
+from yolo_robot.web.controller import MAX_UPLOAD_BYTES
 
 __all__ = [
     "MAX_PREVIEW_MINUTES",
@@ -384,6 +385,8 @@ def save_draft(draft: Any, folder: Path | None = None) -> Path:
         character, text = load_draft(draft)
     except CharacterError as exc:
         raise PanelError(f"not saved: {len(exc.problems)} problem(s) to fix first") from None
+    if len(text.encode("utf-8")) > MAX_UPLOAD_BYTES:
+        raise PanelError(f"not saved: the file would be larger than {MAX_UPLOAD_BYTES // 1024} KiB")
     stem = character_file_name(character.name)
     if stem in list_characters() and stem not in own_characters(folder):
         raise PanelError(f"{stem!r} is a shipped character: give yours another name")

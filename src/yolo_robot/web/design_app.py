@@ -8,6 +8,7 @@ is refused with a 400 and a message saying what is wrong, and nothing is applied
 from __future__ import annotations
 
 import asyncio
+import threading
 from collections.abc import Awaitable, Callable
 from importlib import resources
 from typing import Any
@@ -127,9 +128,17 @@ def design_routes(
     def check(body: dict[str, Any]) -> Any:
         return design.draft_report(body["draft"])
 
+    previewing = threading.Lock()
+
     def preview(body: dict[str, Any]) -> Any:
         character, _ = design.load_draft(body["draft"])
-        return design.preview(character)
+        # one at a time: a preview is a whole story's ticks, and a robot's loop shares the CPU
+        if not previewing.acquire(blocking=False):
+            raise PanelError("a preview is being played already: try again in a moment")
+        try:
+            return design.preview(character)
+        finally:
+            previewing.release()
 
     def use(body: dict[str, Any]) -> Any:
         character, toml = design.load_draft(body["draft"])
