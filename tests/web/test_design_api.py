@@ -23,6 +23,7 @@ from yolo_robot.characters.loader import CHARACTERS_DIR_ENV
 from yolo_robot.characters.serialize import same_character
 from yolo_robot.characters.slots import SLOTS, character_json_schema, slots
 from yolo_robot.clock import ManualTime
+from yolo_robot.errors import PanelError
 from yolo_robot.vocab import Phase
 from yolo_robot.web.app import create_app
 from yolo_robot.web.controller import PanelController
@@ -477,6 +478,6 @@ def test_a_second_preview_waits_for_the_first_and_big_drafts_are_not_saved(
     assert first[0].status_code == 200 and first[0].json()["end_reason"] == "story_end"
     big = {**RED_SPIKES, "description": "x" * 9000, "social": {"behaviours": [
         {"blink": {"kind": "instant", "color": "red", "name": "n" * 200}}] * 300}}  # fmt: skip
-    with pytest.raises(Exception, match="larger than 64 KiB"):
+    with pytest.raises(PanelError, match="larger than 64 KiB"):
         design.save_draft(big, tmp_path)
     assert list(tmp_path.iterdir()) == []
