@@ -17,14 +17,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import signal
 import statistics
 import time
 import urllib.request
 from typing import Any
 
 # run as a script from the repository: its own folder is on the path
-from web_panel import start_sim  # type: ignore[import-not-found]
+from web_panel import sim_running  # type: ignore[import-not-found]
 from yolo_robot.characters import list_characters
 from yolo_robot.web.browser import CHROMIUM, CHROMIUM_ARGS
 
@@ -109,13 +108,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=(__doc__ or "").split("\n")[0])
     parser.add_argument("--repeat", type=int, default=20)
     args = parser.parse_args()
-    proc, url = start_sim()
-    try:
+    with sim_running() as url:
         server_side(url, args.repeat)
         in_the_page(url, args.repeat)
-    finally:
-        proc.send_signal(signal.SIGINT)
-        proc.wait(10)
 
 
 if __name__ == "__main__":

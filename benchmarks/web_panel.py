@@ -16,6 +16,7 @@ Figures are printed, never asserted (timing belongs here, not in tests).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
 import os
@@ -24,6 +25,7 @@ import statistics
 import subprocess
 import sys
 import time
+from collections.abc import Iterator
 
 from websockets.sync.client import connect
 
@@ -42,6 +44,17 @@ def start_sim() -> tuple[subprocess.Popen[str], str]:
     line = proc.stdout.readline()
     url = line.split(" at ")[1].strip().replace("localhost", "127.0.0.1")
     return proc, url
+
+
+@contextlib.contextmanager
+def sim_running() -> Iterator[str]:
+    """A ``yolo-robot sim`` for the body of the ``with``: its URL; stopped (Ctrl-C) after."""
+    proc, url = start_sim()
+    try:
+        yield url
+    finally:
+        proc.send_signal(signal.SIGINT)
+        proc.wait(10)
 
 
 def update_rate(url: str, seconds: float) -> None:
@@ -126,13 +139,9 @@ def main() -> None:
     args = parser.parse_args()
     # Exuberant (the default character): its puppeteer is white at full brightness
     # (#ffffff) and nothing else it shows is, so each touch's white is unambiguous.
-    proc, url = start_sim()
-    try:
+    with sim_running() as url:
         update_rate(url, args.seconds)
         touch_latency(url, args.touches)
-    finally:
-        proc.send_signal(signal.SIGINT)
-        proc.wait(10)
 
 
 if __name__ == "__main__":
