@@ -7,7 +7,9 @@ then
 1. times ``POST /api/design/check`` over HTTP for each shipped character's draft (the
    check that runs after every edit: loader, TOML written and read back, the board);
 2. times ``POST /api/design/preview`` (the whole story in virtual time) for each;
-3. in Debian's headless chromium (when there), measures in the page's own clock the time
+3. measures the session's control loop (ticks a second, from the state frames) while the
+   longest shipped story is previewed in the same process: a preview must not starve it;
+4. in Debian's headless chromium (when there), measures in the page's own clock the time
    from typing a value to the verdict saying valid again, and from pressing "Try it" to
    the page showing the picked colour as the robot's light.
 Figures are printed, never asserted (timing belongs here, not in tests).
@@ -24,7 +26,7 @@ from typing import Any
 
 # run as a script from the repository: its own folder is on the path
 from web_panel import sim_running  # type: ignore[import-not-found]
-from yolo_robot.characters import list_characters
+from yolo_robot.characters import find_character, list_characters
 from yolo_robot.web.browser import CHROMIUM, CHROMIUM_ARGS
 
 
@@ -53,6 +55,45 @@ def server_side(url: str, repeat: int) -> None:
             f"{name:12s}  {statistics.median(times):12.1f}  {max(times):12.1f}  "
             f"{ms / 1000:9.2f}  {story['seconds'] / 60:9.1f}"
         )
+
+
+def loop_during_preview(url: str) -> None:
+    """The session's tick rate while the longest shipped story is previewed beside it."""
+    import threading
+
+    from websockets.sync.client import connect
+
+    longest = max(list_characters(), key=lambda n: find_character(n).creativity.total_seconds)
+    draft = get(f"{url}api/design/start?name={longest}")["draft"]
+    done = threading.Event()
+    spent: list[float] = []
+
+    def previewing() -> None:
+        spent.append(post(url + "api/design/preview", {"draft": draft})[0])
+        done.set()
+
+    with connect(url.replace("http", "ws") + "ws") as ws:
+        first = None
+        while first is None:
+            msg = json.loads(ws.recv())
+            if msg["type"] == "state" and msg["status"] == "running":
+                first = msg
+        t0 = time.monotonic()
+        threading.Thread(target=previewing, daemon=True).start()
+        gaps, last, last_msg = [], t0, first
+        while not done.is_set():
+            msg = json.loads(ws.recv())
+            if msg["type"] == "state":
+                now = time.monotonic()
+                gaps.append(now - last)
+                last, last_msg = now, msg
+        wall = time.monotonic() - t0
+    ticks = int(last_msg["ticks"]) - int(first["ticks"])
+    print(
+        f"control loop while {longest}'s story is previewed ({spent[0] / 1000:.2f} s): "
+        f"{ticks / wall:.1f} ticks/s (target 50), longest gap between state frames "
+        f"{1000 * max(gaps):.0f} ms"
+    )
 
 
 def in_the_page(url: str, repeat: int) -> None:
@@ -110,6 +151,7 @@ def main() -> None:
     args = parser.parse_args()
     with sim_running() as url:
         server_side(url, args.repeat)
+        loop_during_preview(url)
         in_the_page(url, args.repeat)
 
 
