@@ -481,3 +481,14 @@ def test_a_second_preview_waits_for_the_first_and_big_drafts_are_not_saved(
     with pytest.raises(PanelError, match="larger than 64 KiB"):
         design.save_draft(big, tmp_path)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_preview_too_long_to_play_is_refused_saying_why() -> None:
+    from yolo_robot.web.design import MAX_PREVIEW_MINUTES
+
+    long_story = {"name": "Long", "creativity": {"climax": {"minutes": MAX_PREVIEW_MINUTES + 1}}}
+    with pytest.raises(PanelError, match="stories of up to 60 minutes"):
+        preview(load_draft(long_story)[0])
+    slow_touch = {"name": "Slow", "general": {"minimum_touch_seconds": 600}}
+    with pytest.raises(PanelError, match="touches for at most 60 s"):
+        preview(load_draft(slow_touch)[0])

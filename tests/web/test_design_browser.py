@@ -226,7 +226,9 @@ def test_build_from_blank_by_keyboard_alone(design: Any, tmp_path: Path) -> None
     assert checked(p) and p.input_value(f"#f-{RISING}-circle-move-shape") != "circle"
 
 
-def test_try_it_shows_the_picked_colour_as_the_robots_light(design: Any) -> None:
+def test_try_it_shows_the_picked_colour_as_the_robots_light(
+    design: Any, designer_sim: SimProcess
+) -> None:
     p = design
     p.click("#start-blank")
     p.click("#f-name")
@@ -246,6 +248,10 @@ def test_try_it_shows_the_picked_colour_as_the_robots_light(design: Any) -> None
     took = p.evaluate("performance.now()") - t0
     print(f"try it → the robot's light in the page: {took:.0f} ms of page time")
     assert p.get_attribute("#robot", "aria-label") == "the robot's light: #12c0ff"
+    # STOP is on this page too: what Try it plays can always be stopped from here
+    p.click("#stop")
+    p.locator("#tools-message", has_text="Stopped").wait_for()
+    assert designer_sim.wait_status("ended")["end_reason"] == "panel_stop"
 
 
 def test_an_out_of_range_value_shows_beside_its_field_and_blocks_saving(

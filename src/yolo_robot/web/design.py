@@ -49,6 +49,8 @@ __all__ = [
 
 #: Longest story the whole-story preview plays (virtual time, but each tick still costs).
 MAX_PREVIEW_MINUTES = 60.0
+#: The longest touch the preview's pretend child makes (a longer minimum gets no preview).
+MAX_PREVIEW_TOUCH_SECONDS = 60.0
 #: The preview's light is kept at most this often (seconds): enough for a scrubber.
 PREVIEW_STEP = 0.1
 _PATH = re.compile(r"([A-Za-z_][\w\-]*(?:\.[\w\-]+|\[\d+\])*): (.*)", re.S)
@@ -281,6 +283,11 @@ def preview(character: Character, seed: int = 0) -> dict[str, Any]:
         raise PanelError(
             f"the preview plays stories of up to {MAX_PREVIEW_MINUTES:g} minutes; this one "
             f"lasts {character.creativity.total_seconds / 60:g}"
+        )
+    if character.general.minimum_touch_seconds > MAX_PREVIEW_TOUCH_SECONDS:
+        raise PanelError(
+            f"the preview's pretend child touches for at most {MAX_PREVIEW_TOUCH_SECONDS:g} s; "
+            f"this character answers only touches of {character.general.minimum_touch_seconds:g} s"
         )
     script = _preview_script(character)
     body = sim_body(script, seed)

@@ -596,6 +596,9 @@
       if (!file) return;
       try { load((await api("api/design/open", { text: await file.text() })).draft, { keepHistory: true }); $("start-error").hidden = true; } catch (e) { $("start-error").hidden = false; $("start-error").textContent = e.message; }
     });
+    $("stop").addEventListener("click", async () => {
+      try { await fetch("api/stop", { method: "POST" }); say("stop", "Stopped: the wheels are still and the session has ended.", false); } catch (e) { say("stop", `STOP could not reach the robot: ${e.message}`, true); }
+    });
     $("undo").addEventListener("click", undo);
     $("redo").addEventListener("click", redo);
     $("use").addEventListener("click", () => use());
