@@ -23,6 +23,7 @@ from __future__ import annotations
 import math
 import os
 import sys
+import weakref
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any, NoReturn, TypeVar
@@ -48,6 +49,7 @@ __all__ = [
     "parse_toml",
     "read_bytes",
     "read_text",
+    "schema_of",
     "show",
     "text",
 ]
@@ -211,6 +213,25 @@ def fail(error: type[InputFileError], source: str, message: str) -> NoReturn:
 
 
 # -- typed parsers: any value in, the typed value or Invalid out -----------------------------
+#: parser → the JSON Schema of what it accepts (made when asked: a ``one_of`` may read a
+#: live registry), noted by the parser factories below, so a form (the character designer)
+#: shows the engine's own ranges and choices without a copy of them.
+_SCHEMAS: weakref.WeakKeyDictionary[Callable[[Any], Any], Callable[[], dict[str, Any]]] = (
+    weakref.WeakKeyDictionary()
+)
+
+
+def _noted(parse: Callable[[Any], T], schema: Callable[[], dict[str, Any]]) -> Callable[[Any], T]:
+    _SCHEMAS[parse] = schema
+    return parse
+
+
+def schema_of(parse: Callable[[Any], Any]) -> dict[str, Any] | None:
+    """The JSON Schema of a parser made here (a fresh dict), or None for any other parser."""
+    make = _SCHEMAS.get(parse)
+    return None if make is None else make()
+
+
 def _is_number(v: Any) -> bool:
     return isinstance(v, int | float) and not isinstance(v, bool)
 
@@ -244,7 +265,12 @@ def number(
             raise Invalid(f"must be a finite number, got {show(v)}")
         return float(v)
 
-    return parse
+    schema: dict[str, Any] = {"type": "number"}
+    if math.isfinite(lo):
+        schema["exclusiveMinimum" if low_open else "minimum"] = lo
+    if math.isfinite(hi):
+        schema["maximum"] = hi
+    return _noted(parse, lambda: dict(schema))
 
 
 def integer(lo: int, hi: int, *, what: str = "a whole number") -> Callable[[Any], int]:
@@ -255,7 +281,7 @@ def integer(lo: int, hi: int, *, what: str = "a whole number") -> Callable[[Any]
             raise Invalid(f"must be {what} from {lo} to {hi}, got {show(v)}")
         return v
 
-    return parse
+    return _noted(parse, lambda: {"type": "integer", "minimum": lo, "maximum": hi})
 
 
 def boolean(v: Any) -> bool:
@@ -281,7 +307,10 @@ def text(
             raise Invalid("must not be empty")
         return s
 
-    return parse
+    schema: dict[str, Any] = {"type": "string", "maxLength": max_length}
+    if non_empty:
+        schema["minLength"] = 1
+    return _noted(parse, lambda: dict(schema))
 
 
 def _encodable(s: str) -> bool:
@@ -312,7 +341,7 @@ def one_of(
             raise Invalid(f"{show(v)} is not one of {', '.join(names)}")
         return key
 
-    return parse
+    return _noted(parse, lambda: {"type": "string", "enum": list(choices)})
 
 
 def list_of(

@@ -153,6 +153,7 @@ MOVE = register_behavior_kind(
             Param(
                 "shape",
                 _movement,
+                label="Path",
                 doc="the movement's path",
                 type="text",
                 range=", ".join([*MOVEMENTS, "echo"]) + " (or a registered movement)",
@@ -162,6 +163,7 @@ MOVE = register_behavior_kind(
                 "speed",
                 number(0, 1000),
                 50.0,
+                label="Speed",
                 doc="percent of full speed (driven at most 90)",
                 type="number",
                 range="0–1000",
@@ -172,6 +174,7 @@ MOVE = register_behavior_kind(
                 "direction",
                 Direction.parse,
                 "forward",
+                label="Direction",
                 doc="forward, reverse (backwards along the path), or alternating",
                 type="text",
                 range=", ".join(d.value for d in Direction),
@@ -181,6 +184,7 @@ MOVE = register_behavior_kind(
             *REPEAT_PARAMS,
         ),
         doc="A movement.",
+        label="Move",
         order=1,
     )
 )

@@ -9,11 +9,18 @@ from types import MappingProxyType
 from typing import Any
 
 from yolo_robot.behaviors import NOTHING, Behavior, Composed
-from yolo_robot.checks import Invalid, number, text
+from yolo_robot.checks import Invalid, number, one_of, text
 from yolo_robot.errors import BehaviorError, CharacterError
 from yolo_robot.vocab import Phase, Shape, Technique
 
-__all__ = ["Character", "CreativityProfile", "GeneralProfile", "PhaseProfile", "SocialProfile"]
+__all__ = [
+    "Character",
+    "CreativityProfile",
+    "GeneralProfile",
+    "PhaseProfile",
+    "SocialProfile",
+    "creative_candidates",
+]
 
 
 #: The profiles' own values, declared once: the loader reads files with these parsers and
@@ -29,6 +36,9 @@ DEFAULT_CREATIVE_SHARE = 0.5
 PROFILE_NAME = text(200)
 CHARACTER_NAME = text(200, non_empty=True)
 DESCRIPTION = text(10_000)
+#: What the answer after a release recognises (``GeneralProfile.recognition``).
+RECOGNITION_MODES = ("gesture", "windows")
+RECOGNITION = one_of(RECOGNITION_MODES)
 
 
 def _checked(obj: object, name: str, parse: Any) -> None:
@@ -54,9 +64,10 @@ class GeneralProfile:
     recognition: str = "gesture"
 
     def __post_init__(self) -> None:
-        if self.recognition not in ("gesture", "windows"):
+        if self.recognition not in RECOGNITION_MODES:
             raise BehaviorError(
-                f"general.recognition: {self.recognition!r} is not one of gesture, windows"
+                f"general.recognition: {self.recognition!r} is not one of "
+                + ", ".join(RECOGNITION_MODES)
             )
         for slot in ("hello", "goodbye", "puppeteer", "idle"):
             object.__setattr__(self, slot, as_behavior(getattr(self, slot), f"general.{slot}"))
@@ -213,19 +224,7 @@ class Character:
             return ()
         if self.creativity.creative_share == 0 and self.social.behaviours:
             return ()
-        profile = self.creativity.phase(phase)
-        own = profile.responses.get(shape)
-        if own is None:
-            return ()
-        if profile.technique is Technique.MIRROR:
-            return ((shape, own),)
-        order = list(Shape)
-        return tuple(
-            sorted(
-                ((s, b) for s, b in profile.responses.items() if s is not shape),
-                key=lambda sb: order.index(sb[0]),
-            )
-        )
+        return tuple(creative_candidates(self.creativity.phase(phase), shape)[1])
 
     def unanswered(self) -> list[tuple[Shape, tuple[Phase, ...]]]:
         """Each drawable shape that gets no creative answer in some phase, with those phases
@@ -237,6 +236,20 @@ class Character:
                 found.append((shape, phases))
         return found
 
+    def behaviours(self) -> list[tuple[str, Behavior]]:
+        """Every behaviour slot of the character with its key path in a character file."""
+        g = self.general
+        found: list[tuple[str, Behavior]] = [
+            (f"general.{slot}", getattr(g, slot))
+            for slot in ("hello", "goodbye", "puppeteer", "idle")
+        ]
+        found.append(("social.attention", self.social.attention))
+        found += [(f"social.behaviours[{i}]", b) for i, b in enumerate(self.social.behaviours)]
+        for phase in Phase.story():
+            for shape, b in self.creativity.phase(phase).responses.items():
+                found.append((f"creativity.{phase.value}.responses.{shape.value}", b))
+        return found
+
     def problems(self) -> list[str]:
         """What makes this character unplayable, each with its key path (empty if none).
 
@@ -245,19 +258,47 @@ class Character:
         robot from answering, or the story from ending.
         """
         found = []
-        must_end: list[tuple[str, Behavior]] = [
-            ("general.hello", self.general.hello),
-            ("general.goodbye", self.general.goodbye),
-            ("social.attention", self.social.attention),
-        ]
-        must_end += [(f"social.behaviours[{i}]", b) for i, b in enumerate(self.social.behaviours)]
-        for phase in Phase.story():
-            for shape, b in self.creativity.phase(phase).responses.items():
-                must_end.append((f"creativity.{phase.value}.responses.{shape.value}", b))
-        for path, behavior in must_end:
-            if math.isinf(behavior.total_duration):
+        may_repeat = ("general.puppeteer", "general.idle")
+        for path, behavior in self.behaviours():
+            if path not in may_repeat and math.isinf(behavior.total_duration):
                 found.append(
                     f"{path}: repeats forever (repetitions = 0); only the puppeteer and idle "
                     "behaviours may"
                 )
         return found
+
+    def warnings(self) -> list[str]:
+        """What is playable but unsafe, each with its key path: lights flashing brightly
+        faster than three times a second (``behaviors.safety``). The designer and
+        ``yolo-robot check`` both show these."""
+        from yolo_robot.behaviors.safety import flash_warnings
+
+        seen: dict[int, str] = {}
+        out: list[str] = []
+        for path, behavior in self.behaviours():
+            if id(behavior) in seen:  # one ``responses.every``: one warning, at its first shape
+                continue
+            seen[id(behavior)] = path
+            out += flash_warnings(behavior, path)
+        return out
+
+
+def creative_candidates(
+    profile: PhaseProfile, shape: Shape
+) -> tuple[Technique, list[tuple[Shape, Behavior]]]:
+    """What one phase may answer to ``shape`` by its technique (the planner picks one at
+    random): mirror, the shape's own response; contrast, any other shape's, and only when
+    the shape has a response of its own. Empty: no creative answer. The designer's shape
+    board shows exactly these; :meth:`Character.creative_answers` adds the character-wide
+    rule of ``creative_share``."""
+    mirrored = profile.responses.get(shape)
+    if mirrored is None:
+        return profile.technique, []
+    if profile.technique is Technique.MIRROR:
+        return Technique.MIRROR, [(shape, mirrored)]
+    order = list(Shape)
+    others = sorted(
+        ((s, b) for s, b in profile.responses.items() if s is not shape),
+        key=lambda sb: order.index(sb[0]),
+    )
+    return Technique.CONTRAST, others
