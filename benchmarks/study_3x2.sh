@@ -6,20 +6,46 @@
 set -e
 D=${1:-$(mktemp -d)}; mkdir -p "$D"; cd "$D" && rm -rf logs out && mkdir -p out
 echo "study in $D"
+REPO=$(cd "$(dirname "$0")/.." && pwd)
 Y="python -m yolo_robot.apps.cli"
+cat > study.toml <<'TOML'
+[study]
+name = "YOLO 3x2 benchmark study"
+authors = ["A. Researcher", "B. Researcher"]
+license = "CC0"
+ethics_approval = "benchmark: no children involved"
+participant_pattern = "P[0-9]{2}"
+[participants.P01]
+consent_date = 2026-05-01
+assent = "yes"
+age = 7
+[participants.P02]
+consent_date = 2026-05-02
+assent = "not-asked"
+age = "5-6"
+[participants.P03]
+consent_date = 2026-05-03
+assent = "yes"
+age = 9
+TOML
 seed=40
 for p in P01 P02 P03; do
   sc=football; [ $p = P02 ] && sc=taps
   for c in lively calm; do
     seed=$((seed+1)); ch=exuberant; [ $c = calm ] && ch=aloof
     $Y simulate -q -c $ch --scenario $sc --seed $seed --participant $p --condition $c \
-       --experimenter E1 --study-mode --log-dir logs | tail -1
+       --experimenter E1 --study-mode --study study.toml --log-dir logs | tail -1
   done
 done
 LOGS=$(ls logs/*/*.jsonl)
 for l in $LOGS; do $Y replay $l --rerun | tail -1; done
 $Y export $LOGS --to csv --combined --out out/study.csv
 $Y export $LOGS --to bids --out out/bids | wc -l
+if [ -x "$REPO/node_modules/.bin/bids-validator" ]; then
+  "$REPO/node_modules/.bin/bids-validator" out/bids || true   # the official validator
+else
+  echo "bids-validator (npm) not installed: run npm ci in $REPO"
+fi
 $Y export $LOGS --to elan --out out/elan | wc -l
 $Y export $LOGS --to boris --out out/boris | wc -l
 $Y report $LOGS --out out/report

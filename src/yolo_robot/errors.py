@@ -27,6 +27,7 @@ __all__ = [
     "ScenarioError",
     "ServiceError",
     "StudyError",
+    "StudyFileError",
     "TraceError",
     "YoloError",
 ]
@@ -93,6 +94,10 @@ class ExportError(YoloError, ValueError):
 
 class StudyError(YoloError, ValueError):
     """A study option is not acceptable (e.g. a participant id that looks like a name)."""
+
+
+class StudyFileError(InputFileError):
+    """A study file (its metadata, authors, participants' consent) is invalid."""
 
 
 class PanelError(YoloError, ValueError):

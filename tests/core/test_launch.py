@@ -9,6 +9,7 @@ from pathlib import Path
 
 import pytest
 
+from tests.research.research_helpers import CONSENT
 from yolo_robot.body.fake import FakeBody
 from yolo_robot.characters import find_character
 from yolo_robot.clock import RealClock, VirtualClock
@@ -58,7 +59,7 @@ def test_the_log_goes_to_the_file_else_the_study_place_else_the_folder(tmp_path:
     assert given.log.path == tmp_path / "x.jsonl"
     dated = build_session(SessionSpec(mickey, seed=5, log_dir=tmp_path))
     assert dated.log.path is not None and dated.log.path.name.endswith("-mickey-seed5.jsonl")
-    study = StudyInfo("P07", study_mode=True)
+    study = StudyInfo("P07", study_mode=True, consent_date=CONSENT)
     s = build_session(SessionSpec(mickey, log_dir=tmp_path, study=study, session_id="abc"))
     assert s.log.path is not None and s.log.path.parent == tmp_path / "P07"
     assert s.log.path.name.startswith("P07_") and s.log.path.name.endswith("_abc.jsonl")
@@ -66,7 +67,7 @@ def test_the_log_goes_to_the_file_else_the_study_place_else_the_folder(tmp_path:
 
 def test_a_study_session_gets_its_header_sync_flashes_and_fsync(tmp_path: Path) -> None:
     mickey = find_character("mickey")
-    study = StudyInfo("P07", condition="c1", study_mode=True)
+    study = StudyInfo("P07", condition="c1", study_mode=True, consent_date=CONSENT)
     spec = SessionSpec(
         mickey, scenario=find_scenario("taps"), seed=1, log_dir=tmp_path, study=study
     )

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.research.research_helpers import run_session
+from tests.research.research_helpers import CONSENT, run_session
 from yolo_robot.research.study import StudyInfo
 
 
@@ -17,6 +17,8 @@ def shipped_logs(tmp_path_factory: pytest.TempPathFactory) -> list[Path]:
     out = []
     for i, sc in enumerate(("football", "taps", "alone")):
         cond = "mirror" if i % 2 == 0 else "contrast"
-        study = StudyInfo(participant_id=f"P0{i + 1}", condition=cond, study_mode=True)
+        study = StudyInfo(
+            participant_id=f"P0{i + 1}", condition=cond, study_mode=True, consent_date=CONSENT
+        )
         out.append(run_session(folder, sc, seed=10 + i, study=study))
     return out

@@ -30,6 +30,17 @@ class StubRecognizer:
         return Recognition(Shape.STRAIGHT if flat else Shape.SPIKES, 0.9)
 
 
+#: A guardian's consent date: study mode needs one (any past day will do in tests).
+CONSENT = "2026-05-01"
+#: The same on the command line.
+CONSENT_ARGS = ("--consent-date", CONSENT)
+
+
+def consented(participant: str, condition: str | None = None) -> StudyInfo:
+    """A study-mode session's metadata with the guardian's consent recorded."""
+    return StudyInfo(participant, condition, study_mode=True, consent_date=CONSENT)
+
+
 _counter = itertools.count()
 
 
@@ -44,7 +55,9 @@ def run_session(
     """Run one virtual-time session and return its log path."""
     sc = find_scenario(scenario)
     ch = find_character(character)
-    study = study or StudyInfo(participant_id="P07", condition="mirror", study_mode=True)
+    study = study or StudyInfo(
+        participant_id="P07", condition="mirror", study_mode=True, consent_date=CONSENT
+    )
     path = folder / (name or f"{scenario}-{next(_counter)}.jsonl")
     log = SessionLog(path)
     session = Session(

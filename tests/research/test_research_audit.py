@@ -8,6 +8,7 @@ import json
 import os
 import stat
 import xml.etree.ElementTree as ET
+from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
@@ -25,12 +26,38 @@ pd = pytest.importorskip("pandas")
 PARTICIPANTS = ("P01", "P02", "P03")
 CONDITIONS = {"lively": "exuberant", "calm": "aloof"}
 SCENARIOS = {"P01": "football", "P02": "taps", "P03": "football"}
+#: The study file of the audit: study metadata, and each child's consent, assent and age.
+STUDY_FILE = """
+[study]
+name = "YOLO audit study"
+authors = ["A. Researcher", "B. Reviewer"]
+license = "CC0"
+ethics_approval = "Ethics board of the audit, ref. 2026-01"
+participant_pattern = "P[0-9]{2}"
+
+[participants.P01]
+consent_date = 2026-05-01
+assent = "yes"
+age = 7
+
+[participants.P02]
+consent_date = 2026-05-02
+assent = "not-asked"
+age = "5-6"
+
+[participants.P03]
+consent_date = 2026-05-03
+assent = "yes"
+age = 9
+"""
 
 
 @pytest.fixture(scope="module")
 def study(tmp_path_factory: pytest.TempPathFactory) -> list[Path]:
     """Six study sessions through the command line, as an experimenter runs them."""
     folder = tmp_path_factory.mktemp("study")
+    study_file = folder / "study.toml"
+    study_file.write_text(STUDY_FILE, encoding="utf-8")
     seed = 30
     for pid in PARTICIPANTS:
         for condition, character in CONDITIONS.items():
@@ -38,6 +65,7 @@ def study(tmp_path_factory: pytest.TempPathFactory) -> list[Path]:
             argv = ["simulate", "-q", "-c", character, "--scenario", SCENARIOS[pid]]
             argv += ["--seed", str(seed), "--participant", pid, "--condition", condition]
             argv += ["--experimenter", "E1", "--study-mode", "--log-dir", str(folder)]
+            argv += ["--study", str(study_file)]
             assert main(argv) == 0
     logs = sorted(folder.rglob("*.jsonl"))
     assert len(logs) == 6
@@ -121,15 +149,34 @@ def test_bids_dataset_passes_the_bids_validator(study: list[Path], tmp_path: Pat
     validator = BIDSValidator()
     assert [p for p in files if not validator.is_bids("/" + p.relative_to(root).as_posix())] == []
     desc = json.loads((root / "dataset_description.json").read_text())
-    assert desc["BIDSVersion"] and desc["Name"] and desc["DatasetType"] == "raw"
-    parts = pd.read_csv(root / "participants.tsv", sep="\t")
+    assert desc["BIDSVersion"] and desc["DatasetType"] == "raw"
+    assert desc["Name"] == "YOLO audit study" and desc["License"] == "CC0"
+    assert desc["Authors"] == ["A. Researcher", "B. Reviewer"]
+    assert desc["EthicsApprovals"] == ["Ethics board of the audit, ref. 2026-01"]
+    parts = pd.read_csv(root / "participants.tsv", sep="\t", dtype=str, na_values="n/a")
     assert list(parts["participant_id"]) == [f"sub-{p}" for p in PARTICIPANTS]
+    assert list(parts["age"].fillna("")) == ["7", "", "9"]
+    assert list(parts["age_band"].fillna("")) == ["", "5-6", ""]
+    assert list(parts["assent"]) == ["yes", "not-asked", "yes"]
+    assert list(parts["consent_date"]) == ["2026-05-01", "2026-05-02", "2026-05-03"]
+    assert set(json.loads((root / "participants.json").read_text())) == set(parts.columns)
     heads = _headers(study)
     events = sorted(root.glob("sub-*/ses-*/beh/*_events.tsv"))
     assert len(events) == 6
+    labels = {}  # (sub, ses label) -> the log's session id, from each sessions.tsv
+    for pid in PARTICIPANTS:
+        table = pd.read_csv(root / f"sub-{pid}" / f"sub-{pid}_sessions.tsv", sep="\t", dtype=str)
+        # ordinal labels in the order the sessions started, the log's id beside each
+        assert list(table["session_id"]) == ["ses-01", "ses-02"]
+        started = [heads[i]["started_at"] for i in table["yolo_session_id"]]
+        assert started == sorted(started)
+        for _, row in table.iterrows():
+            labels[(pid, row["session_id"][4:])] = row["yolo_session_id"]
+            utc = datetime.fromisoformat(heads[row["yolo_session_id"]]["started_at"])
+            assert row["acq_time"] == utc.astimezone(UTC).strftime("%Y-%m-%dT%H:%M:%S.%fZ")
     for tsv in events:
         sub, ses = tsv.parts[-4][4:], tsv.parts[-3][4:]
-        h = heads[ses]
+        h = heads[labels[(sub, ses)]]
         assert h["participant_id"] == sub
         df = pd.read_csv(tsv, sep="\t", na_values="n/a", keep_default_na=False)
         assert list(df.columns[:3]) == ["onset", "duration", "trial_type"]
@@ -151,6 +198,38 @@ def test_bids_dataset_passes_the_bids_validator(study: list[Path], tmp_path: Pat
         from yolo_robot.research.exports import bids_label
 
         bids_label("P-07")
+
+
+def bids_validator(root: Path) -> dict[str, Any]:
+    """The official validator's (npm bids-validator 1.x) JSON report on ``root``."""
+    import shutil
+    import subprocess
+
+    tool = Path(__file__).parents[2] / "node_modules" / ".bin" / "bids-validator"
+    if shutil.which("node") is None or not tool.exists():
+        pytest.skip("needs node and the npm bids-validator: run `npm ci` in the repository")
+    done = subprocess.run(
+        [str(tool), str(root), "--json"], check=False, capture_output=True, text=True, timeout=300
+    )
+    report: dict[str, Any] = json.loads(done.stdout)
+    return report
+
+
+def test_bids_dataset_has_no_error_under_the_official_validator(
+    study: list[Path], tmp_path: Path
+) -> None:
+    root = tmp_path / "bids"
+    assert main(["export", *map(str, study), "--to", "bids", "--out", str(root)]) == 0
+    issues = bids_validator(root)["issues"]
+    assert [(e["key"], e["files"][:1]) for e in issues["errors"]] == []
+    # the warnings that remain are the ones docs/study.md lists, with why
+    documented = Path(__file__).parents[2].joinpath("docs", "study.md").read_text()
+    for w in issues["warnings"]:
+        assert f"`{w['key']}`" in documented
+    # adding a session later keeps the labels and numbers it after them
+    again = export_logs(study[:1], "bids", out=root, force=True)
+    assert sorted(p.name for p in root.glob("sub-P01/ses-*")) == ["ses-01", "ses-02"]
+    assert any(p.name.endswith("_sessions.tsv") for p in again)
 
 
 def test_elan_read_back_with_pympi(study: list[Path], tmp_path: Path) -> None:

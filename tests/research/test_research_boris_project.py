@@ -8,7 +8,7 @@ from typing import Any
 
 import pytest
 
-from tests.research.research_helpers import run_session
+from tests.research.research_helpers import CONSENT, run_session
 from yolo_robot.apps.cli import main
 from yolo_robot.log import read_log
 from yolo_robot.research.boris import (
@@ -21,7 +21,7 @@ from yolo_robot.research.study import StudyInfo
 
 @pytest.fixture(scope="module")
 def log(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    study = StudyInfo("P07", "contrast-first", study_mode=True)
+    study = StudyInfo("P07", "contrast-first", study_mode=True, consent_date=CONSENT)
     return run_session(tmp_path_factory.mktemp("boris"), "football", seed=4, study=study)
 
 

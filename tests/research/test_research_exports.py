@@ -8,7 +8,7 @@ from typing import Any
 
 import pytest
 
-from tests.research.research_helpers import run_session
+from tests.research.research_helpers import CONSENT, run_session
 from yolo_robot.apps.cli import main
 from yolo_robot.log import read_log
 from yolo_robot.research.elan import check_eaf
@@ -23,7 +23,13 @@ from yolo_robot.research.study import StudyInfo
 
 @pytest.fixture(scope="module")
 def log(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    study = StudyInfo(participant_id="P07", condition="mirror", experimenter="E2", study_mode=True)
+    study = StudyInfo(
+        participant_id="P07",
+        condition="mirror",
+        experimenter="E2",
+        study_mode=True,
+        consent_date=CONSENT,
+    )
     return run_session(tmp_path_factory.mktemp("exp"), "football", seed=4, study=study)
 
 

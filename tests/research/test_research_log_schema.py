@@ -11,7 +11,7 @@ from typing import Any
 
 import pytest
 
-from tests.research.research_helpers import run_session
+from tests.research.research_helpers import CONSENT, run_session
 from yolo_robot.errors import LogError
 from yolo_robot.events import Event, EventType
 from yolo_robot.log import SCHEMA_VERSION, SessionLog, read_log
@@ -20,7 +20,7 @@ from yolo_robot.research.study import StudyError, StudyInfo
 
 
 def test_header_and_every_event(tmp_path: Path) -> None:
-    study = StudyInfo("P07", "contrast-first", "E2", study_mode=True)
+    study = StudyInfo("P07", "contrast-first", "E2", study_mode=True, consent_date=CONSENT)
     records = list(read_log(run_session(tmp_path, study=study)))
     head = records[0]
     assert head["type"] == "session_start" and head["schema_version"] == SCHEMA_VERSION == 2

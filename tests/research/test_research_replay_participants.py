@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.research.research_helpers import run_session
+from tests.research.research_helpers import consented, run_session
 from yolo_robot.apps.cli import main
 from yolo_robot.log import read_log
 from yolo_robot.research.participants import (
@@ -63,8 +63,8 @@ def test_delete_a_participant(tmp_path: Path, capsys: pytest.CaptureFixture[str]
     logs = tmp_path / "logs"
     (logs / "P01").mkdir(parents=True)
     (logs / "P02").mkdir(parents=True)
-    a = run_session(logs / "P01", "taps", study=StudyInfo("P01", study_mode=True))
-    b = run_session(logs / "P02", "taps", study=StudyInfo("P02", study_mode=True))
+    a = run_session(logs / "P01", "taps", study=consented("P01"))
+    b = run_session(logs / "P02", "taps", study=consented("P02"))
     stray = run_session(logs, "taps", study=StudyInfo("P01"), name="elsewhere.jsonl")
     assert main(["export", str(a), "--to", "csv"]) == 0
     bids = tmp_path / "bids"
@@ -95,8 +95,8 @@ def test_delete_searches_more_folders_and_names_what_it_cannot_reach(
     logs, videos, reports, usb = (tmp_path / d for d in ("logs", "videos", "reports", "usb"))
     for d in (logs / "P01", logs / "P02", videos, usb):
         d.mkdir(parents=True)
-    a = run_session(logs / "P01", "taps", study=StudyInfo("P01", study_mode=True))
-    b = run_session(logs / "P02", "taps", study=StudyInfo("P02", study_mode=True))
+    a = run_session(logs / "P01", "taps", study=consented("P01"))
+    b = run_session(logs / "P02", "taps", study=consented("P02"))
     (videos / "child-a.mp4").write_bytes(b"")
     (videos / "child-b.mp4").write_bytes(b"")
     for log, video in ((a, "child-a.mp4"), (b, "child-b.mp4")):
@@ -145,13 +145,16 @@ def test_codes_that_are_not_bids_labels_are_refused_and_never_share_a_label(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     for code in ("P-07", "P_07", "P.07"):
+        # even a study whose code pattern allows them: BIDS does not
         with pytest.raises(StudyError, match="not a BIDS label: use letters and digits only"):
+            StudyInfo(code, participant_pattern=r"P[-_.]07")
+        with pytest.raises(StudyError, match="participant-code pattern"):
             StudyInfo(code)
     assert main(["simulate", "-q", "--participant", "P-07", "--seed", "1"]) == 1
-    assert "not a BIDS label" in capsys.readouterr().err
+    assert "does not match the study's participant-code pattern" in capsys.readouterr().err
     logs = tmp_path / "logs"
     (logs / "P07").mkdir(parents=True)
-    mine = run_session(logs / "P07", "taps", study=StudyInfo("P07", study_mode=True))
+    mine = run_session(logs / "P07", "taps", study=consented("P07"))
     other = _relabel(run_session(logs, "taps", study=StudyInfo("P08"), name="old.jsonl"), "P-07")
     bids = tmp_path / "bids"
     assert main(["export", str(mine), "--to", "bids", "--out", str(bids)]) == 0
@@ -159,7 +162,7 @@ def test_codes_that_are_not_bids_labels_are_refused_and_never_share_a_label(
     assert main(["export", str(other), "--to", "bids", "--out", str(bids)]) == 1
     assert "'P-07' is not a BIDS label" in capsys.readouterr().err
     bids_files = sorted(p.name for p in bids.rglob("sub-*") if p.is_file())
-    assert len(bids_files) == 3 and all(n.startswith("sub-P07_") for n in bids_files)
+    assert len(bids_files) == 4 and all(n.startswith("sub-P07_") for n in bids_files)
     # deleting P-07 matches that code exactly: P07's log and BIDS files stay
     assert main(["participants", "delete", "P-07", "--logs", str(logs), "--yes"]) == 0
     assert not other.exists()
@@ -173,7 +176,11 @@ def test_delete_with_relative_folders_counts_each_file_once_and_is_idempotent(
     monkeypatch.chdir(tmp_path)
     logs = Path("logs")
     (logs / "P01").mkdir(parents=True)
-    a = run_session(tmp_path / "logs" / "P01", "taps", study=StudyInfo("P01", study_mode=True))
+    a = run_session(
+        tmp_path / "logs" / "P01",
+        "taps",
+        study=consented("P01"),
+    )
     for to in ("csv", "elan", "bids"):
         if to == "elan":
             pytest.importorskip("pympi")
@@ -201,7 +208,7 @@ def test_delete_reports_what_it_could_not_delete(
 ) -> None:
     logs = tmp_path / "logs"
     (logs / "P01").mkdir(parents=True)
-    a = run_session(logs / "P01", "taps", study=StudyInfo("P01", study_mode=True))
+    a = run_session(logs / "P01", "taps", study=consented("P01"))
     real_unlink = Path.unlink
 
     def unlink(self: Path, missing_ok: bool = False) -> None:

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 
+from tests.research.research_helpers import CONSENT_ARGS
 from yolo_robot.apps.cli import main
 from yolo_robot.log import read_log
 from yolo_robot.provenance import text_sha256
@@ -60,7 +61,7 @@ def test_same_file_name_different_contents_gives_different_headers(tmp_path: Pat
 
 
 def test_rerun_reproduces_a_simulated_session_from_its_log(tmp_path: Path) -> None:
-    log = _simulate(tmp_path, "s.jsonl", "--participant", "P02", "--study-mode")
+    log = _simulate(tmp_path, "s.jsonl", "--participant", "P02", "--study-mode", *CONSENT_ARGS)
     logged = list(read_log(log))
     result = rerun_log(log)
     assert result.same, result.differences

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import pytest
 
+from tests.research.research_helpers import CONSENT_ARGS
 from yolo_robot.apps.cli import main
 from yolo_robot.log import read_log
 
@@ -33,6 +34,7 @@ def test_run_on_the_simulator_keeps_the_study_options(
             "--experimenter",
             "E2",
             "--study-mode",
+            *CONSENT_ARGS,
         ]
     )
     assert code == 0
@@ -80,13 +82,35 @@ def test_study_logs_fsync_every_event(
     base = ["simulate", "-c", "hello-world", "-s", "taps", "--seed", "2", "-q"]
     assert main([*base, "--log", str(tmp_path / "plain.jsonl")]) == 0
     assert synced == []  # not a study: flushed only
-    assert main([*base, "--log-dir", str(tmp_path), "--participant", "P03", "--study-mode"]) == 0
+    assert (
+        main(
+            [
+                *base,
+                "--log-dir",
+                str(tmp_path),
+                "--participant",
+                "P03",
+                "--study-mode",
+                *CONSENT_ARGS,
+            ]
+        )
+        == 0
+    )
     (log,) = (tmp_path / "P03").glob("*.jsonl")
     n = len(list(read_log(log)))
     # one fsync per event, and one for the folder entry of the new file
     assert len(synced) == n + 1
     synced.clear()
-    no = ["--participant", "P03", "--study-mode", "--no-fsync", "--log-dir", str(tmp_path)]
+    no = [
+        "--participant",
+        "P03",
+        "--study-mode",
+        *CONSENT_ARGS,
+        *CONSENT_ARGS,
+        "--no-fsync",
+        "--log-dir",
+        str(tmp_path),
+    ]
     assert main([*base, *no]) == 0
     assert synced == []
     capsys.readouterr()

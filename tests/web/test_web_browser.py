@@ -268,10 +268,16 @@ def test_study_codes_in_the_page(
         assert controller.study is None
         page.fill("#participant", "P21")
         page.fill("#condition", "contrast-first")
+        page.fill("#consent-date", "2026-05-01")
+        page.select_option("#assent", "yes")
+        page.fill("#age", "7")
         page.click("#study-apply")
         page.wait_for_function("yolo.config.study && yolo.config.study.participant_id === 'P21'")
         assert page.input_value("#condition") == "contrast-first"
+        assert (page.input_value("#consent-date"), page.input_value("#age")) == ("2026-05-01", "7")
         assert controller.study is not None and controller.study.participant_id == "P21"
+        assert (controller.study.consent_date, controller.study.assent) == ("2026-05-01", "yes")
+        assert controller.study.age == "7"
     finally:
         context.close()
         server.close()

@@ -387,7 +387,12 @@ def test_a_fixed_study_code_clears_the_error_and_says_what_was_applied(
     finally:
         context.close()
         # the shared sim goes back to no codes for the other tests
-        assert fresh.command(type="study", participant="", condition="")["type"] == "ok"
+        assert (
+            fresh.command(
+                type="study", participant="", condition="", consent_date="", assent="", age=""
+            )["type"]
+            == "ok"
+        )
 
 
 def test_the_real_robots_panel_on_a_phone(browser: Any) -> None:

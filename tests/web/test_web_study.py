@@ -8,6 +8,7 @@ from typing import Any
 
 import pytest
 
+from tests.research.research_helpers import CONSENT
 from yolo_robot.apps.cli import main
 from yolo_robot.log import read_log
 from yolo_robot.research.study import StudyInfo
@@ -25,7 +26,7 @@ def _wait_for(pred: Any, timeout: float = 10.0) -> None:
 
 
 def test_every_panel_session_is_a_study_session(tmp_path: Path) -> None:
-    study = StudyInfo("P07", "mirror", "E2", study_mode=True)
+    study = StudyInfo("P07", "mirror", "E2", study_mode=True, consent_date=CONSENT)
     c = PanelController("hello-world", seed=3, log_dir=tmp_path, study=study)
     try:
         assert c.config()["study"]["participant_id"] == "P07"
@@ -118,19 +119,38 @@ def test_the_page_sets_validated_codes_for_the_next_sessions(
         ):
 
             def ask(**msg: Any) -> dict[str, Any]:
-                ws.send_json({"type": "study", **msg})
+                blank = {"consent_date": "", "assent": "", "age": ""}
+                ws.send_json({"type": "study", **blank, **msg})
                 while (reply := ws.receive_json())["type"] not in ("ok", "error"):
                     pass
                 return reply
 
-            bad = ask(participant="Emma", condition="")
-            assert bad["type"] == "error" and "may be a name" in bad["message"]
+            for name in ("Emma", "Emma7"):  # the default pattern: capital letters, digits
+                bad = ask(participant=name, condition="")
+                assert bad["type"] == "error" and "may be a name" in bad["message"]
             assert c.study == study  # nothing changed
             assert ask(participant="P 07", condition="")["type"] == "error"
             dashed = ask(participant="P-07", condition="")  # would share sub-P07 with P07
-            assert dashed["type"] == "error" and "not a BIDS label" in dashed["message"]
-            assert ask(participant="P12", condition="mirror-first")["type"] == "ok"
-            assert c.study == StudyInfo("P12", "mirror-first", "E4", sync=False)
+            assert dashed["type"] == "error" and "participant-code pattern" in dashed["message"]
+            bad_age = ask(participant="P12", condition="", age="6 years")
+            assert bad_age["type"] == "error" and "whole years (7) or a band" in bad_age["message"]
+            done = ask(
+                participant="P12",
+                condition="mirror-first",
+                consent_date="2026-05-01",
+                assent="not-asked",
+                age="6-8",
+            )
+            assert done["type"] == "ok"
+            assert c.study == StudyInfo(
+                "P12",
+                "mirror-first",
+                "E4",
+                sync=False,
+                consent_date="2026-05-01",
+                assent="not-asked",
+                age="6-8",
+            )
             assert client.get("/api/config").json()["study"]["participant_id"] == "P12"
             _wait_for(lambda: bool(c.log_records()))
             head = c.log_records()[0]
@@ -138,6 +158,12 @@ def test_the_page_sets_validated_codes_for_the_next_sessions(
                 "P12",
                 "mirror-first",
                 "E4",
+            )
+            assert (head["guardian_consent"], head["consent_date"]) == ("yes", "2026-05-01")
+            assert (head["assent"], head["age_years"], head["age_band"]) == (
+                "not-asked",
+                None,
+                "6-8",
             )
             assert ask(participant="", condition="")["type"] == "ok"  # back to anonymous
             assert c.study == StudyInfo(None, None, "E4", sync=False)
@@ -148,10 +174,23 @@ def test_the_page_sets_validated_codes_for_the_next_sessions(
     assert next(read_log(log))["condition"] == "mirror-first"
 
 
-def test_study_mode_keeps_needing_a_participant(tmp_path: Path) -> None:
+def test_study_mode_keeps_needing_a_participant_and_consent(tmp_path: Path) -> None:
     from yolo_robot.web.controller import PanelError
 
-    c = PanelController("hello-world", log_dir=tmp_path, study=StudyInfo("P01", study_mode=True))
+    c = PanelController(
+        "hello-world",
+        log_dir=tmp_path,
+        study=StudyInfo("P01", study_mode=True, consent_date=CONSENT),
+    )
     with pytest.raises(PanelError, match="needs a participant"):
         c.set_study("", "c1")
     assert c.study is not None and c.study.participant_id == "P01"
+    # the next child needs its own guardian's consent, and its assent if asked
+    with pytest.raises(PanelError, match="needs the guardian's consent recorded for P02"):
+        c.set_study("P02", "c1")
+    with pytest.raises(PanelError, match="did not assent"):
+        c.set_study("P02", "c1", CONSENT, "no")
+    assert c.study is not None and c.study.participant_id == "P01"
+    c.set_study("P02", "c1", CONSENT, "yes", "8")
+    assert (c.study.participant_id, c.study.consent_date, c.study.age) == ("P02", CONSENT, "8")
+    c.shutdown()

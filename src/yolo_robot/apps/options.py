@@ -85,8 +85,24 @@ _study.add_argument("--experimenter", default=None, help="experimenter code, e.g
 _study.add_argument(
     "--study-mode",
     action="store_true",
-    help="a study session: participant required, sync flashes on, log under logs/<participant>/",
+    help="a study session: participant and guardian consent required, sync flashes on, "
+    "log under logs/<participant>/",
 )
+_study.add_argument(
+    "--study",
+    default=None,
+    metavar="FILE",
+    help="a study file (TOML): name, authors, licence, ethics approval, participant-code "
+    "pattern, and each participant's consent date, assent and age (docs/study.md)",
+)
+_study.add_argument(
+    "--consent-date",
+    default=None,
+    metavar="YYYY-MM-DD",
+    help="the day a parent or guardian gave informed consent (required in study mode)",
+)
+_study.add_argument("--assent", default=None, help="did the child assent: yes, no or not-asked")
+_study.add_argument("--age", default=None, help="the child's age in years (7) or a band (6-8)")
 
 
 def _on_off(group: Any, name: str, on: str, off: str) -> None:
@@ -123,12 +139,22 @@ PANEL.add_argument("--no-browser", action="store_true", help="do not open a web 
 def study_info(args: argparse.Namespace) -> StudyInfo:
     """The parsed study options, checked (a participant code that may be a name is
     refused). Options a command does not take count as not given."""
-    from yolo_robot.research.study import StudyInfo
+    from yolo_robot.research.study import StudyInfo, load_study_file
 
+    participant = getattr(args, "participant", None)
+    study_file = getattr(args, "study", None)
+    fields = load_study_file(study_file, participant) if study_file else {}
+    given = {
+        "participant_id": participant,
+        "condition": getattr(args, "condition", None),
+        "experimenter": getattr(args, "experimenter", None),
+        "consent_date": getattr(args, "consent_date", None),
+        "assent": getattr(args, "assent", None),
+        "age": getattr(args, "age", None),
+    }
+    fields.update({k: v for k, v in given.items() if v is not None})  # the command wins
     return StudyInfo(
-        participant_id=getattr(args, "participant", None),
-        condition=getattr(args, "condition", None),
-        experimenter=getattr(args, "experimenter", None),
+        **fields,
         study_mode=bool(getattr(args, "study_mode", False)),
         sync=getattr(args, "sync", None),
     )

@@ -10,6 +10,7 @@ from __future__ import annotations
 import csv
 import json
 from collections.abc import Iterable, Sequence
+from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
@@ -25,6 +26,7 @@ __all__ = [
     "bids_label",
     "bids_paths",
     "export_logs",
+    "session_labels",
     "tidy_rows",
     "write_bids",
     "write_bids_dataset",
@@ -191,12 +193,50 @@ def bids_label(code: str, what: str = "participant id") -> str:
         raise ExportError(f"{exc}; BIDS export refused") from None
 
 
-def bids_paths(session: SessionData) -> tuple[str, str, Path]:
-    """(sub label, ses label, events path relative to the dataset root)."""
+def bids_paths(session: SessionData, ses: str) -> tuple[str, str, Path]:
+    """(sub label, ses label, events path relative to the dataset root); ``ses`` is the
+    session's ordinal label in the dataset (``01``: see :func:`session_labels`)."""
     sub = bids_label(session.participant or "", "participant id")
-    ses = bids_label(session.session_id, "session id")
     stem = f"sub-{sub}_ses-{ses}_task-{BIDS_TASK}_events"
     return sub, ses, Path(f"sub-{sub}") / f"ses-{ses}" / "beh" / f"{stem}.tsv"
+
+
+def session_labels(root: Path, sessions: Sequence[SessionData]) -> dict[str, str]:
+    """session id → ordinal ``ses-`` label per participant (``01``, ``02``… by start time).
+
+    A session already in the dataset keeps its label (its row of ``sessions.tsv`` maps
+    the label to the session id); new ones are numbered after the highest there.
+    """
+    labels: dict[str, str] = {}
+    by_sub: dict[str, list[SessionData]] = {}
+    for s in sessions:
+        by_sub.setdefault(bids_label(s.participant or "", "participant id"), []).append(s)
+    for sub, group in by_sub.items():
+        known = {
+            r.get(_SES_ID, ""): r.get("session_id", "")[4:]
+            for r in _read_tsv(root / f"sub-{sub}" / f"sub-{sub}_sessions.tsv")
+        }
+        used = [int(v) for v in known.values() if v.isdigit() and len(v) <= 4]
+        n = max(used, default=0)
+        for s in sorted(group, key=_started_utc):
+            if s.session_id in known:
+                labels[s.session_id] = known[s.session_id]
+            elif s.session_id not in labels:
+                n += 1
+                labels[s.session_id] = f"{n:02d}"
+    return labels
+
+
+def _started_utc(session: SessionData) -> str:
+    """The session's start as BIDS ``acq_time`` in UTC (``2026-05-14T08:15:02.431000Z``)."""
+    raw = str(session.header.get("started_at") or "")
+    try:
+        when = datetime.fromisoformat(raw)
+    except ValueError:
+        return ""
+    if when.tzinfo is None:
+        when = when.astimezone()  # a naive stamp was local time
+    return when.astimezone(UTC).strftime("%Y-%m-%dT%H:%M:%S.%fZ")
 
 
 def _na(value: Any) -> Any:
@@ -218,13 +258,48 @@ def _write_tsv(path: Path, columns: Sequence[str], rows: Iterable[dict[str, Any]
             w.writerow([_na(r.get(c)) for c in columns])
 
 
-def write_bids(session: SessionData, root: Path, sync: VideoSync | None = None) -> list[Path]:
+#: The column of sessions.tsv that keeps the log's own (random) session id.
+_SES_ID = "yolo_session_id"
+#: participants.tsv: column → (header field, its description): declared once, the table
+#: and its JSON sidecar are written from it.
+PARTICIPANT_FIELDS: dict[str, tuple[str, dict[str, Any]]] = {
+    "age": ("age_years", {"Description": "age of the child in years", "Units": "year"}),
+    "age_band": ("age_band", {"Description": "age band in years (when no exact age)"}),
+    "assent": (
+        "assent",
+        {
+            "Description": "did the child agree to take part",
+            "Levels": {"yes": "assented", "no": "did not assent", "not-asked": "not asked"},
+        },
+    ),
+    "guardian_consent": (
+        "guardian_consent",
+        {"Description": "a parent or guardian gave informed consent", "Levels": {"yes": "yes"}},
+    ),
+    "consent_date": ("consent_date", {"Description": "the day consent was given (YYYY-MM-DD)"}),
+}
+#: sessions.tsv: column → description (session_id and acq_time first, as BIDS has them).
+SESSION_FIELDS: dict[str, str] = {
+    "session_id": "ordinal session label of the participant (ses-01, ses-02... by start time)",
+    "acq_time": "when the session started, UTC",
+    _SES_ID: "the session id in the yolo-robot log (its header's session_id)",
+    "condition": "study condition",
+    "experimenter": "experimenter code",
+    "character": "the robot's character",
+    "character_sha256": "SHA-256 of the character as played (its canonical TOML)",
+    "seed": "random seed of the session",
+}
+
+
+def write_bids(
+    session: SessionData, root: Path, sync: VideoSync | None = None, ses: str = "01"
+) -> list[Path]:
     """One session's events table and JSON sidecar under ``root/sub-*/ses-*/beh/``.
 
     The sidecar describes the columns and holds the set-up (``YoloSetup``: character and
     its hash, seed, experimenter, condition…); empty cells are ``n/a``.
     """
-    _, _, rel = bids_paths(session)
+    _, _, rel = bids_paths(session, ses)
     tsv = root / rel
     sidecar = tsv.with_suffix(".json")
     tsv.parent.mkdir(parents=True, exist_ok=True)
@@ -234,8 +309,8 @@ def write_bids(session: SessionData, root: Path, sync: VideoSync | None = None) 
     _write_tsv(tsv, BIDS_COLUMNS, rows)
     meta = {
         **_BIDS_DESCRIPTION,
-        "TaskName": BIDS_TASK,
         "YoloSetup": {
+            "Description": "the session's set-up (not a column)",
             **session.setup,
             "video_offset_s": (sync or VideoSync()).offset,
             "video_scale": (sync or VideoSync()).scale,
@@ -245,29 +320,52 @@ def write_bids(session: SessionData, root: Path, sync: VideoSync | None = None) 
     return [tsv, sidecar]
 
 
-def _dataset_files(root: Path, sessions: Sequence[SessionData]) -> list[Path]:
-    """dataset_description.json, README, participants.tsv/.json and each participant's
-    sessions.tsv, merged with what the folder already holds (a dataset grows)."""
+def _study_meta(sessions: Sequence[SessionData]) -> dict[str, Any]:
+    """The study metadata of the latest session that has any (its header's ``study``)."""
+    for s in sorted(sessions, key=_started_utc, reverse=True):
+        study = s.header.get("study")
+        if isinstance(study, dict) and any(study.get(k) for k in ("name", "authors")):
+            return study
+    return {}
+
+
+def _description(sessions: Sequence[SessionData], old: dict[str, Any]) -> dict[str, Any]:
+    """dataset_description.json from the study metadata (what a study file gives)."""
     from yolo_robot import __version__
 
+    study = _study_meta(sessions)
+    desc: dict[str, Any] = {
+        "Name": "YOLO robot story sessions",
+        "BIDSVersion": BIDS_VERSION,
+        "DatasetType": "raw",
+        **{k: v for k, v in old.items() if k not in ("BIDSVersion", "GeneratedBy")},
+    }
+    given = {
+        "Name": study.get("name"),
+        "Authors": study.get("authors") or None,
+        "License": study.get("license"),
+        "EthicsApprovals": [study["ethics_approval"]] if study.get("ethics_approval") else None,
+        "Funding": [study["funding"]] if study.get("funding") else None,
+    }
+    desc.update({k: v for k, v in given.items() if v})
+    desc["GeneratedBy"] = [{"Name": "yolo-robot", "Version": __version__}]
+    return desc
+
+
+def _write_json(path: Path, data: Any) -> Path:
+    path.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
+    return path
+
+
+def _dataset_files(
+    root: Path, sessions: Sequence[SessionData], labels: dict[str, str]
+) -> list[Path]:
+    """dataset_description.json, README, participants.tsv/.json and each participant's
+    sessions.tsv/.json, merged with what the folder already holds (a dataset grows)."""
     root.mkdir(parents=True, exist_ok=True)
-    written: list[Path] = []
     desc = root / "dataset_description.json"
-    if not desc.exists():
-        desc.write_text(
-            json.dumps(
-                {
-                    "Name": "YOLO robot story sessions",
-                    "BIDSVersion": BIDS_VERSION,
-                    "DatasetType": "raw",
-                    "GeneratedBy": [{"Name": "yolo-robot", "Version": __version__}],
-                },
-                indent=2,
-            )
-            + "\n",
-            encoding="utf-8",
-        )
-        written.append(desc)
+    old = json.loads(desc.read_text(encoding="utf-8")) if desc.exists() else {}
+    written = [_write_json(desc, _description(sessions, old if isinstance(old, dict) else {}))]
     readme = root / "README"
     if not readme.exists():
         readme.write_text(
@@ -280,36 +378,46 @@ def _dataset_files(root: Path, sessions: Sequence[SessionData]) -> list[Path]:
         written.append(readme)
     parts = root / "participants.tsv"
     known = {r["participant_id"]: r for r in _read_tsv(parts)}
-    for s in sessions:
-        sub, _, _ = bids_paths(s)
-        known.setdefault(f"sub-{sub}", {"participant_id": f"sub-{sub}"})
-    _write_tsv(parts, ("participant_id",), [known[k] for k in sorted(known)])
-    (root / "participants.json").write_text(
-        json.dumps(
-            {"participant_id": {"Description": "pseudonymous participant code (sub-<code>)"}},
-            indent=2,
+    for s in sorted(sessions, key=_started_utc):  # the latest session's values win
+        sub = bids_label(s.participant or "", "participant id")
+        row = known.setdefault(f"sub-{sub}", {"participant_id": f"sub-{sub}"})
+        for column, (key, _) in PARTICIPANT_FIELDS.items():
+            if s.header.get(key) not in (None, ""):
+                row[column] = s.header[key]
+    _write_tsv(parts, ("participant_id", *PARTICIPANT_FIELDS), [known[k] for k in sorted(known)])
+    written.append(parts)
+    written.append(
+        _write_json(
+            root / "participants.json",
+            {
+                "participant_id": {"Description": "pseudonymous participant code (sub-<code>)"},
+                **{column: d for column, (_, d) in PARTICIPANT_FIELDS.items()},
+            },
         )
-        + "\n",
-        encoding="utf-8",
     )
-    written += [parts, root / "participants.json"]
     by_sub: dict[str, list[SessionData]] = {}
     for s in sessions:
-        by_sub.setdefault(bids_paths(s)[0], []).append(s)
-    columns = ("session_id", "acq_time", *SETUP_COLUMNS[2:])
+        by_sub.setdefault(bids_paths(s, labels[s.session_id])[0], []).append(s)
     for sub, group in by_sub.items():
         path = root / f"sub-{sub}" / f"sub-{sub}_sessions.tsv"
         path.parent.mkdir(parents=True, exist_ok=True)
         rows = {r["session_id"]: r for r in _read_tsv(path)}
         for s in group:
-            acq = str(s.header.get("started_at") or "")[:19]
-            rows[f"ses-{bids_paths(s)[1]}"] = {
-                "session_id": f"ses-{bids_paths(s)[1]}",
-                "acq_time": acq,
+            label = f"ses-{labels[s.session_id]}"
+            rows[label] = {
+                "session_id": label,
+                "acq_time": _started_utc(s),
+                _SES_ID: s.session_id,
                 **{k: s.setup[k] for k in SETUP_COLUMNS[2:]},
             }
-        _write_tsv(path, columns, [rows[k] for k in sorted(rows)])
+        _write_tsv(path, tuple(SESSION_FIELDS), [rows[k] for k in sorted(rows)])
         written.append(path)
+        written.append(
+            _write_json(
+                path.with_suffix(".json"),
+                {column: {"Description": d} for column, d in SESSION_FIELDS.items()},
+            )
+        )
     return written
 
 
@@ -319,13 +427,12 @@ def write_bids_dataset(
     sync: VideoSync | Sequence[VideoSync] | None = None,
 ) -> list[Path]:
     """A BIDS dataset at ``root``: its description, participants, per-participant sessions
-    table, and per session ``sub-<p>/ses-<id>/beh/..._events.tsv`` with its sidecar."""
+    table, and per session ``sub-<p>/ses-<n>/beh/..._events.tsv`` with its sidecar."""
     syncs = list(sync) if isinstance(sync, Sequence) else [sync or VideoSync()] * len(sessions)
-    for s in sessions:
-        bids_paths(s)  # refuse bad labels before writing anything
-    written = _dataset_files(root, sessions)
+    labels = session_labels(root, sessions)  # refuses bad labels before writing anything
+    written = _dataset_files(root, sessions, labels)
     for s, vs in zip(sessions, syncs, strict=True):
-        written.extend(write_bids(s, root, vs))
+        written.extend(write_bids(s, root, vs, labels[s.session_id]))
     return written
 
 
@@ -368,15 +475,21 @@ def export_logs(
     written: list[Path] = []
     if to == "bids":
         root = out or Path("bids")
+        labels = session_labels(root, [s for _, s, _ in loaded])
         for _, s, _ in loaded:
-            _, _, rel = bids_paths(s)
+            _, _, rel = bids_paths(s, labels[s.session_id])
             for ext in (".tsv", ".json"):
                 _target(root / rel.with_suffix(ext), force)
         files = write_bids_dataset([s for _, s, _ in loaded], root, [v for _, _, v in loaded])
         for log, s, _ in loaded:
-            sub, _, rel = bids_paths(s)
+            sub, _, rel = bids_paths(s, labels[s.session_id])
             sessions_table = root / f"sub-{sub}" / f"sub-{sub}_sessions.tsv"
-            for path in (root / rel, (root / rel).with_suffix(".json"), sessions_table):
+            for path in (
+                root / rel,
+                (root / rel).with_suffix(".json"),
+                sessions_table,
+                sessions_table.with_suffix(".json"),
+            ):
                 record_export(log, to, path)  # this participant's alone: deleted with them
             record_export(log, "bids-dataset", root / "participants.tsv")  # shared: named
         return files

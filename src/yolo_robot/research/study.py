@@ -1,7 +1,9 @@
 """Study metadata: pseudonymous codes, the session header, and log file names.
 
-Child data protection starts here: participants are codes (``P07``), never names, and a
-code without a digit is refused because it is most likely a name typed by mistake. Logs go
+Child data protection starts here: participants are codes (``P07``), never names: a code
+that does not match the study's participant-code pattern (default: capital letters then
+digits) is refused because it is most likely a name typed by mistake. A study session
+records the guardian's consent, the child's assent and age, or does not start. Logs go
 to a local folder per participant (so deleting a child's data is one command) under names
 made of the code, the date and a random session id, so one never replaces another.
 """
@@ -11,18 +13,26 @@ from __future__ import annotations
 import re
 import time
 from dataclasses import dataclass
+from datetime import date
+from enum import StrEnum
 from pathlib import Path
 from typing import Any
 
-from yolo_robot.checks import show
-from yolo_robot.errors import StudyError
+from yolo_robot.checks import Problems, join, list_of, load_toml_file, show, text
+from yolo_robot.errors import StudyError, StudyFileError
 
 __all__ = [
     "DEFAULT_LOG_DIR",
+    "DEFAULT_PARTICIPANT_PATTERN",
+    "Assent",
     "StudyError",
+    "StudyFileError",
     "StudyInfo",
     "bids_label",
     "check_code",
+    "check_participant",
+    "load_study_file",
+    "parse_age",
     "study_log_path",
 ]
 
@@ -30,17 +40,12 @@ DEFAULT_LOG_DIR = Path("logs")
 _CODE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,39}$")
 
 
-def check_code(kind: str, value: str, *, need_digit: bool = False) -> str:
+def check_code(kind: str, value: str) -> str:
     """Return ``value`` if it is a safe pseudonymous code, else raise ``StudyError``."""
-    if not _CODE.fullmatch(value):
+    if not isinstance(value, str) or not _CODE.fullmatch(value):
         raise StudyError(
             f"{kind} {show(value)}: use a short code of letters, digits, '-', '_' or '.' "
             "(1–40 characters, no spaces)"
-        )
-    if need_digit and not any(c.isdigit() for c in value):
-        raise StudyError(
-            f"{kind} {show(value)} has no digit and may be a name; use a pseudonymous code "
-            "such as P07 (names must never reach the log)"
         )
     return value
 
@@ -69,26 +74,124 @@ def is_bids_label(value: str) -> bool:
     return isinstance(value, str) and bool(_BIDS_LABEL.fullmatch(value))
 
 
+class Assent(StrEnum):
+    """Did the child agree to play while recorded? (Asked in words a child understands.)"""
+
+    YES = "yes"
+    NO = "no"
+    NOT_ASKED = "not-asked"
+
+
+#: The default participant code: one to three capital letters, then one to four digits
+#: (``P07``, ``KG12``): ``Emma7`` or ``emma`` are refused as likely names.
+DEFAULT_PARTICIPANT_PATTERN = r"[A-Z]{1,3}[0-9]{1,4}"
+_AGE_YEARS = re.compile(r"^[0-9]{1,3}$")
+_AGE_BAND = re.compile(r"^([0-9]{1,3})-([0-9]{1,3})$")
+_MAX_AGE = 120
+
+
+def check_participant(value: str, pattern: str = DEFAULT_PARTICIPANT_PATTERN) -> str:
+    """``value`` if it is a safe code matching the study's participant-code ``pattern``."""
+    check_code("participant id", value)
+    try:
+        matches = re.fullmatch(pattern, value) is not None
+    except re.error as exc:
+        raise StudyError(
+            f"participant code pattern {show(pattern)} is not a regex: {exc}"
+        ) from None
+    if not matches:
+        hint = " (one to three capital letters then digits, e.g. P07)"
+        raise StudyError(
+            f"participant id {show(value)} does not match the study's participant-code "
+            f"pattern {show(pattern)}{hint if pattern == DEFAULT_PARTICIPANT_PATTERN else ''}: "
+            "it may be a name (names must never reach the log)"
+        )
+    return value
+
+
+def check_date(kind: str, value: str) -> str:
+    """An ISO calendar date (``2026-05-14``), not in the future."""
+    try:
+        day = date.fromisoformat(value) if isinstance(value, str) and len(value) == 10 else None
+    except ValueError:
+        day = None
+    if day is None:
+        raise StudyError(f"{kind} {show(value)}: use a date YYYY-MM-DD, e.g. 2026-05-14")
+    if day > date.today():
+        raise StudyError(f"{kind} {show(value)} is in the future")
+    return value
+
+
+def parse_age(value: str | int) -> tuple[int | None, str | None]:
+    """(age in years, age band) of ``7`` or ``"6-8"``; a band's lower end below its upper."""
+    raw = str(value).strip() if isinstance(value, int | str) and not isinstance(value, bool) else ""
+    if _AGE_YEARS.fullmatch(raw) and int(raw) <= _MAX_AGE:
+        return int(raw), None
+    band = _AGE_BAND.fullmatch(raw)
+    if band and int(band[1]) < int(band[2]) <= _MAX_AGE:
+        return None, raw
+    raise StudyError(
+        f"age {show(value)}: give whole years (7) or a band of years (6-8), at most {_MAX_AGE}"
+    )
+
+
 @dataclass(frozen=True)
 class StudyInfo:
-    """What the experimenter gives for one session; all optional outside study mode."""
+    """What the experimenter gives for one session; all optional outside study mode.
+
+    The study's own fields (name, authors, licence, ethics approval, funding, the
+    participant-code pattern) usually come from a study file (:func:`load_study_file`);
+    the child's (code, consent, assent, age) from the file's participant table or the
+    command line. Study mode refuses to start without the guardian's consent recorded.
+    """
 
     participant_id: str | None = None
     condition: str | None = None
     experimenter: str | None = None
     study_mode: bool = False
     sync: bool | None = None  # None: on in study mode, off otherwise
+    #: The day a parent or guardian gave informed consent (YYYY-MM-DD): consent is "yes".
+    consent_date: str | None = None
+    assent: str | None = None
+    #: Whole years (``"7"``) or a band (``"6-8"``).
+    age: str | None = None
+    study_name: str | None = None
+    authors: tuple[str, ...] = ()
+    license: str | None = None
+    ethics_approval: str | None = None
+    funding: str | None = None
+    participant_pattern: str = DEFAULT_PARTICIPANT_PATTERN
 
     def __post_init__(self) -> None:
         if self.participant_id is not None:
-            check_code("participant id", self.participant_id, need_digit=True)
+            check_participant(self.participant_id, self.participant_pattern)
             bids_label("participant id", self.participant_id)
         if self.condition is not None:
             check_code("condition", self.condition)
         if self.experimenter is not None:
             check_code("experimenter code", self.experimenter)
+        if self.consent_date is not None:
+            check_date("consent date", self.consent_date)
+        if self.assent is not None and self.assent not in tuple(Assent):
+            raise StudyError(
+                f"assent {show(self.assent)}: use one of {', '.join(a.value for a in Assent)}"
+            )
+        if self.age is not None:
+            parse_age(self.age)
         if self.study_mode and self.participant_id is None:
             raise StudyError("study mode needs a participant id (e.g. --participant P07)")
+        if self.study_mode and self.consent_date is None:
+            raise StudyError(
+                f"study mode needs the guardian's consent recorded for {self.participant_id}: "
+                "--consent-date YYYY-MM-DD (the day it was given), or consent_date in the "
+                "study file's [participants."
+                f"{self.participant_id}] table"
+            )
+        if self.study_mode and self.assent == Assent.NO:
+            raise StudyError(
+                f"{self.participant_id} did not assent (assent = no): no study session "
+                "without the child's agreement"
+            )
 
     @property
     def sync_on(self) -> bool:
@@ -96,12 +199,26 @@ class StudyInfo:
 
     def header(self) -> dict[str, Any]:
         """Fields for the ``session_start`` event (always present, null when not given)."""
+        years, band = parse_age(self.age) if self.age is not None else (None, None)
         return {
             "participant_id": self.participant_id,
             "condition": self.condition,
             "experimenter": self.experimenter,
             "study_mode": self.study_mode,
             "sync": self.sync_on,
+            "guardian_consent": "yes" if self.consent_date else None,
+            "consent_date": self.consent_date,
+            "assent": self.assent,
+            "age_years": years,
+            "age_band": band,
+            "study": {
+                "name": self.study_name,
+                "authors": list(self.authors),
+                "license": self.license,
+                "ethics_approval": self.ethics_approval,
+                "funding": self.funding,
+                "participant_pattern": self.participant_pattern,
+            },
         }
 
     def header_for(self, character_source: str) -> dict[str, Any]:
@@ -117,6 +234,89 @@ class StudyInfo:
         if not (self.study_mode or self.participant_id is not None):
             return None
         return study_log_path(self.participant_id, session_id, folder=folder or DEFAULT_LOG_DIR)
+
+
+#: The keys of a study file's ``[study]`` table → StudyInfo fields (declared once: the
+#: reader, its messages and docs/study.md's table use it).
+STUDY_KEYS: dict[str, str] = {
+    "name": "study_name",
+    "authors": "authors",
+    "license": "license",
+    "ethics_approval": "ethics_approval",
+    "funding": "funding",
+    "participant_pattern": "participant_pattern",
+    "experimenter": "experimenter",
+    "condition": "condition",
+}
+#: The keys of a study file's ``[participants.<code>]`` tables → StudyInfo fields.
+PARTICIPANT_KEYS: dict[str, str] = {
+    "consent_date": "consent_date",
+    "assent": "assent",
+    "age": "age",
+    "condition": "condition",
+}
+_LINE = text(500, strip=True, non_empty=True)
+
+
+def _as_text(v: Any) -> str:
+    if isinstance(v, date):
+        return v.isoformat()  # a TOML date: consent_date = 2026-05-14
+    if isinstance(v, int) and not isinstance(v, bool):
+        return str(v)  # age = 7
+    return _LINE(v)
+
+
+def load_study_file(path: str | Path, participant: str | None = None) -> dict[str, Any]:
+    """The StudyInfo fields a study file gives (for ``participant``: its table too).
+
+    Every problem is reported at once with its key (``StudyFileError``); a participant
+    with no table is fine here (study mode then asks for the consent date).
+    """
+    name = str(path)
+    data = load_toml_file(path, StudyFileError, name)
+    pr = Problems()
+    pr.check_keys(data, ("study", "participants"), "")
+    fields: dict[str, Any] = {}
+    study = pr.table(data.get("study", {}), "study")
+    pr.check_keys(study, STUDY_KEYS, "study")
+    for key, attr in STUDY_KEYS.items():
+        if key == "authors":
+            none: list[str] = []
+            authors = pr.get(study, key, "study", list_of(_LINE, min_length=1), none)
+            if authors:
+                fields[attr] = tuple(authors)
+        elif key in study:
+            value = pr.get(study, key, "study", _as_text, None)
+            if value is not None:
+                fields[attr] = value
+    try:
+        re.compile(str(fields.get("participant_pattern", DEFAULT_PARTICIPANT_PATTERN)))
+    except re.error as exc:
+        pr.add("study.participant_pattern", f"not a regular expression: {exc}")
+        fields.pop("participant_pattern")
+    people = pr.table(data.get("participants", {}), "participants")
+    for code, table in people.items():
+        where = join("participants", code)
+        row = pr.table(table, where)
+        pr.check_keys(row, PARTICIPANT_KEYS, where)
+        values: dict[str, Any] = {
+            attr: pr.get(row, k, where, _as_text, None)
+            for k, attr in PARTICIPANT_KEYS.items()
+            if k in row
+        }
+        values = {k: v for k, v in values.items() if v is not None}
+        try:
+            StudyInfo(
+                participant_id=code,
+                participant_pattern=fields.get("participant_pattern", DEFAULT_PARTICIPANT_PATTERN),
+                **values,
+            )
+        except StudyError as exc:
+            pr.add(where, str(exc))
+        if code == participant:
+            fields.update(values)
+    pr.raise_for(StudyFileError, name)
+    return fields
 
 
 def study_log_path(

@@ -361,22 +361,31 @@ class PanelController:
         self.start()
 
     # -- study codes ----------------------------------------------------------------------
-    def set_study(self, participant: str, condition: str) -> None:
-        """Set the participant and condition codes ("" for none) and start a new session
-        with them, so that its header and log name are right from the first event. The
-        codes are checked as on the command line: a participant without a digit is refused
-        (it may be a name); experimenter, study mode and sync stay as the command gave them.
+    def set_study(
+        self,
+        participant: str,
+        condition: str,
+        consent_date: str = "",
+        assent: str = "",
+        age: str = "",
+    ) -> None:
+        """Set the child's codes and consent ("" for none) and start a new session with
+        them, so that its header and log name are right from the first event. They are
+        checked as on the command line: a participant code not matching the study's pattern
+        is refused (it may be a name), study mode needs the consent date; the study's own
+        metadata, experimenter, study mode and sync stay as the command gave them.
         """
         from yolo_robot.research.study import StudyError, StudyInfo
 
         old = self.study or StudyInfo()
         try:
-            study = StudyInfo(
+            study = replace(
+                old,
                 participant_id=participant or None,
                 condition=condition or None,
-                experimenter=old.experimenter,
-                study_mode=old.study_mode,
-                sync=old.sync,
+                consent_date=consent_date or None,
+                assent=assent or None,
+                age=age or None,
             )
         except StudyError as exc:
             raise PanelError(str(exc)) from None

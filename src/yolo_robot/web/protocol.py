@@ -58,7 +58,13 @@ SCHEMA: Mapping[str, Mapping[str, Field]] = {
     "character": {"name": _name},
     "upload": {"filename": _name, "text": _text},
     "play": {"behavior": _name},
-    "study": {"participant": _code, "condition": _code},
+    "study": {
+        "participant": _code,
+        "condition": _code,
+        "consent_date": _code,
+        "assent": _code,
+        "age": _code,
+    },
     "ping": {},
 }
 
@@ -138,7 +144,9 @@ def handle(controller: PanelController, command: Command) -> dict[str, Any]:
             case "play":
                 controller.play(a["behavior"])
             case "study":
-                controller.set_study(a["participant"], a["condition"])
+                controller.set_study(
+                    a["participant"], a["condition"], a["consent_date"], a["assent"], a["age"]
+                )
             case "ping":
                 pass
     except YoloError as exc:  # PanelError, and any project error a handler lets through

@@ -185,5 +185,12 @@ class ReplayController(PanelController):
     def set_paused(self, paused: bool) -> None:
         raise PanelError(_READ_ONLY)
 
-    def set_study(self, participant: str, condition: str) -> None:
+    def set_study(
+        self,
+        participant: str,
+        condition: str,
+        consent_date: str = "",
+        assent: str = "",
+        age: str = "",
+    ) -> None:
         raise PanelError(_READ_ONLY)

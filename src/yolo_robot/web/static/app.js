@@ -94,6 +94,9 @@
     const study = cfg.study || {};
     $("participant").value = study.participant_id || "";
     $("condition").value = study.condition || "";
+    $("consent-date").value = study.consent_date || "";
+    $("assent").value = study.assent || "";
+    $("age").value = study.age_years ?? study.age_band ?? "";
     const codes = [study.participant_id, study.condition].filter(Boolean);
     $("study-summary").textContent = codes.length ? codes.join(" · ") : "none";
     $("study").hidden = Boolean(cfg.replay);
@@ -671,7 +674,8 @@
   $("start").addEventListener("click", () => { hideMat(); send({ type: "start" }); });
   $("study-form").addEventListener("submit", (ev) => {
     ev.preventDefault();  // codes only: the server refuses anything that may be a name
-    pendingStudy = { participant: $("participant").value.trim(), condition: $("condition").value.trim() };
+    pendingStudy = { participant: $("participant").value.trim(), condition: $("condition").value.trim(),
+      consent_date: $("consent-date").value, assent: $("assent").value, age: $("age").value.trim() };
     send({ type: "study", ...pendingStudy });
   });
   $("end").addEventListener("click", () => send({ type: "stop" }));
