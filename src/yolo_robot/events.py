@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:
     from yolo_robot.behaviors.base import Behavior
 
-__all__ = ["Event", "EventType"]
+__all__ = ["FAULT_TYPES", "Event", "EventType"]
 
 
 class EventType(StrEnum):
@@ -35,6 +35,27 @@ class EventType(StrEnum):
     ERROR = "error"
     #: Raw movement: a touch's sensor counts or a behaviour's wheel commands.
     PATH = "path"
+    #: Faults of the robot (docs/log-schema.md): the optical sensor lost (unplugged, or
+    #: not found at the start) and back, reports the kernel dropped (SYN_DROPPED), control
+    #: ticks late past a threshold (a stall when very late), a light or wheel driver error.
+    SENSOR_LOST = "sensor_lost"
+    SENSOR_BACK = "sensor_back"
+    SENSOR_DROPPED = "sensor_dropped"
+    LATE_TICKS = "late_ticks"
+    DEVICE_ERROR = "device_error"
+
+
+#: The event types that are faults of the robot, not of the child's play (the report, ELAN
+#: and BORIS show them on a tier of their own).
+FAULT_TYPES: frozenset[EventType] = frozenset(
+    {
+        EventType.SENSOR_LOST,
+        EventType.SENSOR_BACK,
+        EventType.SENSOR_DROPPED,
+        EventType.LATE_TICKS,
+        EventType.DEVICE_ERROR,
+    }
+)
 
 
 @dataclass(frozen=True, slots=True)

@@ -209,6 +209,11 @@ _REQUIRED: dict[str, dict[str, Callable[[Any], Any]]] = {
     "behavior_start": {"role": _NAME, "name": _NAME, "id": integer(0, 2**53)},
     "behavior_end": {"role": _NAME, "name": _NAME, "id": integer(0, 2**53)},
     "sync": {"which": _NAME, "flashes": list_of(list_of(_TIME, length=2))},
+    "sensor_lost": {"device": _NAME},
+    "sensor_back": {"device": _NAME},
+    "sensor_dropped": {"device": _NAME, "count": integer(0, 2**53)},
+    "late_ticks": {"count": integer(0, 2**53), "late_ms": number(0, 1e10, what="milliseconds")},
+    "device_error": {"device": _NAME, "error": _NAME},
 }
 
 

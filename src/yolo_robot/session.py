@@ -28,7 +28,7 @@ from yolo_robot.body.base import Body
 from yolo_robot.characters.model import Character
 from yolo_robot.clock import Clock, VirtualClock
 from yolo_robot.color import LightState
-from yolo_robot.events import Event, EventType
+from yolo_robot.events import FAULT_TYPES, Event, EventType
 from yolo_robot.hooks import Hooks
 from yolo_robot.kinematics import WheelCommand, wheel_command
 from yolo_robot.log import SCHEMA_VERSION, SessionLog
@@ -249,6 +249,10 @@ class Session:
     #: ``gesture`` or ``windows`` (see :class:`~yolo_robot.planner.Planner`); None: the
     #: character's ``general.recognition``.
     recognition: str | None = None
+    #: A tick later than this (ms, real clocks) is a ``late_ticks`` fault in the log; at
+    #: ``stall_ms`` it is marked a stall. At most one such event a second (with a count).
+    late_tick_ms: float = 100.0
+    stall_ms: float = 1000.0
 
     def __post_init__(self) -> None:
         if not self.rate > 0:
@@ -273,6 +277,10 @@ class Session:
         #: What the body reported in the latest tick (a live sensor view reads it).
         self.sensors = Sensors()
         self.paths = PathRecorder()
+        #: Late ticks not yet logged: (count, worst lateness s, ticks skipped), and when
+        #: the last ``late_ticks`` event was written (session time).
+        self._late: tuple[int, float, int] = (0, 0.0, 0)
+        self._late_logged = float("-inf")
 
     # -- control from other threads -------------------------------------------------------
     def request_stop(self, reason: str = "stop") -> None:
@@ -339,6 +347,8 @@ class Session:
                     if self._stop_reason is not None:  # came while waiting: no more drive
                         raise _Stop(self._stop_reason)
                     self.now = t
+                    if real:
+                        self._note_late(t, late)
                     self._tick(t)
                     if self.planner.ended:
                         reason = self.planner.end_reason
@@ -377,6 +387,30 @@ class Session:
         )
         return SessionResult(reason, self.ticks, self.now, len(self.log.records), timing)
 
+    def _note_late(self, t: float, late: float) -> None:
+        """Log ticks later than ``late_tick_ms``: at most one event a second, counting."""
+        count, worst, skipped = self._late
+        if late * 1000 >= self.late_tick_ms:
+            count, worst = count + 1, max(worst, late)
+            skipped += int(late * self.rate)
+        if count and t - self._late_logged >= 1.0:
+            fields = {
+                "count": count,
+                "late_ms": round(worst * 1000, 1),
+                "skipped": skipped,
+                "stall": worst * 1000 >= self.stall_ms,
+                "threshold_ms": self.late_tick_ms,
+            }
+            self._write(Event(t, EventType.LATE_TICKS, fields))
+            self._late_logged = t
+            count, worst, skipped = 0, 0.0, 0
+        self._late = (count, worst, skipped)
+
+    def _device_error(self, t: float, device: str, exc: Exception) -> None:
+        """A driver failed: on the record before the session stops (the robot is safe)."""
+        fields = {"device": device, "error": f"{type(exc).__name__}: {exc}", "then": "stop"}
+        self._write(Event(t, EventType.DEVICE_ERROR, fields))
+
     def _tick(self, t: float) -> None:
         while True:
             try:
@@ -386,14 +420,28 @@ class Session:
         self.body.advance(t)
         sensors = Sensors(self.body.touch.is_touched(), self.body.optical.read_motion())
         self.sensors = sensors
+        for fault in self.body.take_faults():  # sensor lost, back, reports dropped…
+            fields: dict[str, Any] = {"device": fault.device, **fault.detail}
+            kind = fault.kind if fault.kind in FAULT_TYPES else EventType.DEVICE_ERROR
+            if kind != fault.kind:  # a plug-in device's own kind of fault: kept, by name
+                fields.setdefault("error", fault.kind)
+            self._write(Event(t, EventType(kind), fields))
         held_before = self.planner.held and not self.planner.ended
         decision = self.planner.tick(t, sensors)
         if decision.motion != self._motion:
             m = self._motion = decision.motion
             self.wheels = wheel_command(m.x, m.y, m.speed)
-        self.body.wheels.drive(self.wheels)
+        try:
+            self.body.wheels.drive(self.wheels)
+        except Exception as exc:
+            self._device_error(t, "wheels", exc)
+            raise
         if decision.light != self._light:
-            self.body.lights.show(decision.light)
+            try:
+                self.body.lights.show(decision.light)
+            except Exception as exc:
+                self._device_error(t, "lights", exc)
+                raise
             self._light = decision.light
         self.ticks += 1
         for event in decision.events:

@@ -109,7 +109,9 @@ def test_elan_read_back_by_pympi(log: Path, tmp_path: Path) -> None:
         "shape window",
         "phase",
         "sync",
+        "robot faults",
     }
+    assert eaf.get_annotation_data_for_tier("robot faults") == []  # a simulated robot: none
     (linked,) = eaf.get_linked_files()
     assert linked["MEDIA_URL"] == video.resolve().as_uri()
     records = _raw(log)

@@ -21,13 +21,49 @@ from yolo_robot.color import OFF, LightState
 from yolo_robot.errors import HardwareError
 from yolo_robot.kinematics import STOP, WheelCommand
 
-__all__ = ["Body", "Device", "Lights", "OpticalSensor", "TouchSensor", "Wheels"]
+__all__ = ["Body", "Device", "Fault", "Lights", "OpticalSensor", "TouchSensor", "Wheels"]
 
 log = logging.getLogger(__name__)
 
 
-class Device(ABC):  # noqa: B024 - a device need implement neither: both are optional
-    """What every part of a body can do: claim its hardware, and release it."""
+@dataclass(frozen=True)
+class Fault:
+    """A hardware fault a device noticed, for the session log (not only for stderr).
+
+    ``kind`` is the log's event type for it (``sensor_lost``, ``sensor_back``,
+    ``sensor_dropped``, ``device_error``), ``device`` the part (``optical``, ``lights``…),
+    ``detail`` the event's other fields. The session takes them every tick.
+    """
+
+    kind: str
+    device: str
+    detail: dict[str, object] = field(default_factory=dict)
+
+
+class Device(ABC):
+    """What every part of a body can do: claim its hardware, and release it, and tell the
+    session of the faults it met (:meth:`take_faults`)."""
+
+    _faults: list[Fault]
+
+    def take_faults(self) -> list[Fault]:
+        """The faults noticed since the last call (a wrapper adds its inner device's)."""
+        faults: list[Fault] | None = vars(self).get("_faults")  # never a wrapped device's
+        inner = vars(self).get("inner")
+        out = list(faults) if faults else []
+        if faults:
+            faults.clear()
+        if isinstance(inner, Device):
+            out += inner.take_faults()
+        return out
+
+    def note_fault(self, kind: str, device: str, **detail: object) -> None:
+        """Keep a fault for the session's next tick."""
+        faults: list[Fault] | None = vars(self).get("_faults")
+        if faults is None:
+            faults = []
+            self._faults = faults
+        faults.append(Fault(kind, device, dict(detail)))
 
     def open(self) -> None:  # noqa: B027 - optional: most devices claim nothing
         """Claim pins, files or threads; raise :class:`HardwareError` naming what failed."""
@@ -121,6 +157,10 @@ class Body:
 
     def advance(self, now: float) -> None:
         """Move simulated devices to session time ``now``; real hardware ignores it."""
+
+    def take_faults(self) -> list[Fault]:
+        """Every device's faults since the last call, in the order the devices open."""
+        return [f for device in self.devices for f in device.take_faults()]
 
     def safe_stop(self) -> None:
         """Stop all motors and turn the lights off; must never raise.

@@ -25,7 +25,7 @@ from pathlib import Path
 from typing import Any
 
 from yolo_robot import __version__
-from yolo_robot.research.model import Interval, SessionData, VideoSync
+from yolo_robot.research.model import FAULT_INSTANTS, Interval, SessionData, VideoSync
 from yolo_robot.vocab import Phase, Role, Shape, Technique
 
 __all__ = [
@@ -50,6 +50,7 @@ _MODIFIER_SETS: dict[str, list[str]] = {
     "phase": _PHASES,
     "shape": [s.value for s in Shape.drawable()],
     "sync": ["start", "end"],
+    "fault": list(FAULT_INSTANTS),
 }
 _ROBOT_ROLES = [r.value for r in Role if r is not Role.SYNC]
 #: code -> (type, subject, description, modifier sets)
@@ -67,6 +68,8 @@ ETHOGRAM: dict[str, tuple[str, str, str, tuple[str, ...]]] = {
     "shape": (STATE, "child", "a movement shape recognised from the child's hand", ("shape",)),
     "phase": (STATE, "story", "story-arc phase of the robot's story clock", ("phase",)),
     "sync": (STATE, "robot", "a white video-sync flash of the robot's lights", ("sync",)),
+    "sensor_lost": (STATE, "robot", "the optical sensor is lost: no shapes meanwhile", ()),
+    "fault": (POINT, "robot", "a robot fault at an instant (comment: what)", ("fault",)),
 }
 SUBJECTS: dict[str, str] = {
     "robot": "YOLO, the robot",
@@ -156,6 +159,11 @@ def _key(iv: Interval) -> tuple[str, str, str, str]:
         return ("child", "shape", iv.value, f"confidence {d.get('confidence')}, {d.get('window')}")
     if iv.tier == "phase":
         return ("story", "phase", iv.value if iv.value in _PHASES else _NONE, "")
+    if iv.tier == "fault":
+        text = str(iv.detail.get("text") or iv.value)
+        if iv.value == "sensor lost":
+            return ("robot", "sensor_lost", "", text)
+        return ("robot", "fault", iv.value, text)
     return ("robot", "sync", str(iv.detail.get("which") or _NONE), iv.value)
 
 
@@ -191,6 +199,10 @@ def _events(session: SessionData, sync: VideoSync, media: bool) -> list[list[Any
         stop = round(max(0.0, sync(iv.end)), 3)
         by_key.setdefault((subject, code, mods), []).append((start, stop, comment))
     rows: list[tuple[float, int, list[Any]]] = []
+    points = {code for code, (kind, *_) in ETHOGRAM.items() if kind == POINT}
+    for key in [k for k in by_key if k[1] in points]:  # an instant: one row, no stop
+        for on, _, comment in by_key.pop(key):
+            rows.append((on, 1, [on, *key, comment, *(["NA"] if media else [])]))
     for (subject, code, mods), spans in by_key.items():
         spans.sort()
         last_stop = -1.0

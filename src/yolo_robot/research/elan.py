@@ -1,7 +1,8 @@
 """ELAN export (.eaf, written by pympi-ling) and an offline structural check of EAF 3.0.
 
 Tiers: ``robot behaviour`` (the behaviour's name) with two symbolic-association children,
-``robot role`` and ``robot technique``; ``child touch``; ``shape``; ``phase``; ``sync``.
+``robot role`` and ``robot technique``; ``child touch``; ``shape``; ``phase``; ``sync``;
+``robot faults`` (a lost sensor as a span, other faults as 1 ms instants).
 Times are whole milliseconds of video time (``VideoSync``); the video is linked, so the
 file opens next to it ready to code. The EAF XSD is not shipped by any installed package
 and there is no network, so ``check_eaf`` verifies what the schema and ELAN require of the
@@ -28,6 +29,7 @@ EAF_TIERS: dict[str, str] = {
     "shape": "shape",
     "phase": "phase",
     "sync": "sync",
+    "robot faults": "fault",
 }
 _ROLE_TIER, _TECHNIQUE_TIER = "robot role", "robot technique"
 #: Symbolic children: the shape a creativity response answered; a shape's confidence/window.
@@ -100,7 +102,8 @@ def write_eaf(
             start = max(start, last_end)  # no overlap within a tier, even after rounding
             if end <= start:
                 end = start + 1
-            eaf.add_annotation(tier_id, start, end, iv.value)
+            label = str(iv.detail.get("text") or iv.value) if tier == "fault" else iv.value
+            eaf.add_annotation(tier_id, start, end, label)
             last_end = end
             mid = (start + end) // 2
             if tier == "behaviour":

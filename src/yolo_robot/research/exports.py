@@ -155,6 +155,8 @@ _BIDS_DESCRIPTION: dict[str, Any] = {
             "touch": "the child held the robot",
             "shape": "a movement shape recognised from the child's manipulation",
             "sync": "a video-sync flash of the robot's lights",
+            "fault": "a fault of the robot: its sensor lost (a span), reports dropped, late "
+            "ticks, a driver error (instants, duration 0)",
         },
     },
     "value": {"Description": "Behaviour name, shape, phase or sync flash"},

@@ -16,10 +16,11 @@ from pathlib import Path
 from typing import Any
 
 from yolo_robot.errors import ExportError
-from yolo_robot.events import EventType
+from yolo_robot.events import FAULT_TYPES, EventType
 from yolo_robot.log import read_log
 
 __all__ = [
+    "FAULT_INSTANTS",
     "RESPONSE_ROLES",
     "TIERS",
     "Interval",
@@ -30,9 +31,20 @@ __all__ = [
 ]
 
 #: Tier names, in display order.
-TIERS: tuple[str, ...] = ("phase", "behaviour", "touch", "shape", "sync")
+TIERS: tuple[str, ...] = ("phase", "behaviour", "touch", "shape", "sync", "fault")
 #: Roles that answer a touch (spec §5 rule 5).
 RESPONSE_ROLES: tuple[str, ...] = ("social", "creativity")
+#: Values of the ``fault`` tier's instants (a lost sensor is a span, ``sensor lost``).
+FAULT_INSTANTS: tuple[str, ...] = (
+    "reports dropped",
+    "late ticks",
+    "tick stall",
+    "lights error",
+    "wheels error",
+    "touch error",
+    "optical error",
+    "device error",
+)
 #: The planner's recognition window (seconds), for logs that do not say where one began.
 _WINDOW_SECONDS = 3.0
 
@@ -160,6 +172,7 @@ def session_from_records(
     last_touch_end: dict[str, Any] | None = None
     open_runs: dict[Any, tuple[dict[str, Any], str, float | None, dict[str, Any] | None]] = {}
     last_shape: dict[str, Any] | None = None
+    lost: dict[str, tuple[float, dict[str, Any]]] = {}  # device -> (since, its event)
     for r in records:
         kind = r.get("type")
         t = _num(r.get("t"))
@@ -243,6 +256,12 @@ def session_from_records(
                 out.append(_behavior(run, t, str(r.get("outcome"))))
         elif kind == EventType.SESSION_END:
             end_reason = str(r.get("reason"))
+        elif kind in FAULT_TYPES:
+            fault = _fault(r, t, lost)
+            if fault is not None:
+                out.append(fault)
+    for device, (since, r) in lost.items():  # still lost when the log ends
+        out.append(_lost_span(since, end_time, r, device))
     for run in open_runs.values():
         if run[0].get("role") != "sync":
             out.append(_behavior(run, end_time, "unfinished"))
@@ -253,6 +272,38 @@ def session_from_records(
     out = _with_phases(out)
     out.sort(key=lambda iv: (TIERS.index(iv.tier) if iv.tier in TIERS else 99, iv.onset))
     return SessionData(path, header, list(records), out, end_time, end_reason)
+
+
+def _lost_span(since: float, until: float, r: dict[str, Any], device: str) -> Interval:
+    detail = {"kind": "sensor_lost", "device": device, "reason": r.get("reason")}
+    text = f"{device} sensor lost ({r.get('reason') or 'unplugged'})"
+    return Interval(
+        "fault", since, max(until - since, 0.0), "sensor lost", detail=detail | {"text": text}
+    )
+
+
+def _fault(
+    r: dict[str, Any], t: float, lost: dict[str, tuple[float, dict[str, Any]]]
+) -> Interval | None:
+    """A fault event as an interval of the ``fault`` tier: a lost sensor spans until it is
+    back (``lost`` holds the open ones); the others are instants (duration 0)."""
+    kind = str(r.get("type"))
+    device = str(r.get("device") or "")
+    if kind == EventType.SENSOR_LOST:
+        lost.setdefault(device, (t, r))
+        return None
+    if kind == EventType.SENSOR_BACK:
+        opened = lost.pop(device, None)
+        return None if opened is None else _lost_span(opened[0], t, opened[1], device)
+    if kind == EventType.SENSOR_DROPPED:
+        value, text = "reports dropped", f"{device}: {r.get('count')} report(s) dropped"
+    elif kind == EventType.LATE_TICKS:
+        value = "tick stall" if r.get("stall") else "late ticks"
+        text = f"{r.get('count')} tick(s) late, worst {r.get('late_ms')} ms"
+    else:
+        value = f"{device} error" if f"{device} error" in FAULT_INSTANTS else "device error"
+        text = f"{device}: {r.get('error')}"
+    return Interval("fault", t, 0.0, value, detail={"kind": kind, "device": device, "text": text})
 
 
 def _behavior(

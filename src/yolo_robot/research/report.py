@@ -83,12 +83,12 @@ def timeline_png(s: SessionData) -> str:
     from matplotlib.figure import Figure
     from matplotlib.patches import Patch
 
-    fig = Figure(figsize=(12, 3.2))
+    fig = Figure(figsize=(12, 3.5))
     ax = fig.add_subplot()
-    rows = ["sync", "shape", "touch", "behaviour", "phase"]
+    rows = ["fault", "sync", "shape", "touch", "behaviour", "phase"]
     for iv in s.tier("phase"):
         ax.axvspan(iv.onset, iv.end, color=_PHASE_COLOURS.get(iv.value, "#eee"), zorder=0)
-        ax.text(iv.onset + 1, 4, iv.value.replace("_", " "), va="center", fontsize=8)
+        ax.text(iv.onset + 1, len(rows) - 1, iv.value.replace("_", " "), va="center", fontsize=8)
     y = {name: i for i, name in enumerate(rows)}
     beh = s.tier("behaviour")
     ax.broken_barh(
@@ -111,6 +111,13 @@ def timeline_png(s: SessionData) -> str:
             ax.text(iv.onset, y["shape"] - 0.3 + 0.22 * level, iv.value, fontsize=6)
     for iv in s.tier("sync"):
         ax.vlines(iv.onset, y["sync"] - 0.35, y["sync"] + 0.35, colors="#000000")
+    for iv in s.tier("fault"):  # a lost sensor as a red span, an instant as a red tick
+        if iv.duration > 0:
+            ax.broken_barh(
+                [(iv.onset, iv.duration)], (y["fault"] - 0.35, 0.7), facecolors="#d62728"
+            )
+        else:
+            ax.vlines(iv.onset, y["fault"] - 0.35, y["fault"] + 0.35, colors="#d62728")
     ax.set_yticks(range(len(rows)), rows)
     ax.set_xlabel("session time (s)")
     ax.set_xlim(0, max(s.end_time, 1.0))
@@ -300,6 +307,20 @@ def write_report(logs: Sequence[Path], out: Path) -> Path:
             )
         )
         parts.append(f"<img alt='timeline' src='{timeline_png(s)}'>")
+        faults = s.tier("fault")
+        if faults:  # a dead sensor must not read like a child who made no shapes
+            parts.append(f"<h3 class='faults'>Robot faults ({len(faults)})</h3>")
+            parts.append(
+                _table(
+                    [
+                        (
+                            f"{iv.onset:.2f} s" + (f" – {iv.end:.2f} s" if iv.duration else ""),
+                            str(iv.detail.get("text") or iv.value),
+                        )
+                        for iv in faults
+                    ]
+                )
+            )
         movement = paths_png(s)
         if movement is not None:
             parts.append("<h3>The child's movement, touch by touch (from the log)</h3>")

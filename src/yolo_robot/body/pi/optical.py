@@ -118,6 +118,8 @@ class EvdevOptical(OpticalSensor):
         self.dropped = 0
         self._denied: set[str] = set()
         self._warned_denied = False
+        #: When the sensor was lost (this clock), while it is missing: for ``sensor_back``.
+        self._lost_at: float | None = None
 
     @property
     def available(self) -> bool:
@@ -131,6 +133,8 @@ class EvdevOptical(OpticalSensor):
         """Look for the sensor now; a missing sensor is logged, not an error."""
         self._next_scan = float("-inf")
         self._scan(in_line=True)
+        if self._dev is None:
+            self._lost("not found when the session started")
 
     def read_motion(self) -> tuple[int, int]:
         """Every motion queued since the last tick, in the robot's frame.
@@ -146,6 +150,7 @@ class EvdevOptical(OpticalSensor):
             if self._dev is None:
                 return (0, 0)
         dx = dy = 0
+        dropped = self.dropped
         try:
             for _ in range(_MAX_READS):
                 for ev in self._dev.read():
@@ -177,7 +182,14 @@ class EvdevOptical(OpticalSensor):
             )
             self._drop()
             self._next_scan = self.clock() + self.config.rescan_seconds
+            self._lost(exc.strerror or str(exc))
+        if self.dropped > dropped:
+            self.note_fault("sensor_dropped", "optical", count=self.dropped - dropped)
         return self.config.to_robot(dx, dy)
+
+    def _lost(self, reason: str) -> None:
+        self._lost_at = self.clock()
+        self.note_fault("sensor_lost", "optical", reason=reason)
 
     def _drop(self) -> None:
         self._pending = [0, 0]
@@ -232,6 +244,10 @@ class EvdevOptical(OpticalSensor):
         self._dev = dev
         self._warned_missing = False
         log.info("optical sensor: %s", self.device_name)
+        if self._lost_at is not None:
+            lost = max(0.0, self.clock() - self._lost_at)
+            self._lost_at = None
+            self.note_fault("sensor_back", "optical", name=dev.name, lost_seconds=round(lost, 3))
 
     def _find(self) -> InputDevice | None:
         want = self.config.device

@@ -40,12 +40,20 @@ class OptionalLights(Lights):
         except HardwareError as exc:
             log.warning("%s; running without lights (lights.required = false)", exc)
             self.working = False
+            self.note_fault("device_error", "lights", error=str(exc), then="running dark")
         else:
             self.working = True
 
     def show(self, state: LightState) -> None:
-        if self.working:
+        if not self.working:
+            return
+        try:
             self.inner.show(state)
+        except (HardwareError, OSError, RuntimeError, ValueError) as exc:
+            log.warning("lights failed (%s); running without lights", exc)
+            self.working = False
+            error = f"{type(exc).__name__}: {exc}"
+            self.note_fault("device_error", "lights", error=error, then="running dark")
 
     def close(self) -> None:
         if self.working:
