@@ -421,7 +421,9 @@ class Session:
         sensors = Sensors(self.body.touch.is_touched(), self.body.optical.read_motion())
         self.sensors = sensors
         for fault in self.body.take_faults():  # sensor lost, back, reports dropped…
-            fields: dict[str, Any] = {"device": fault.device, **fault.detail}
+            fields: dict[str, Any] = dict(fault.detail)
+            if fault.device:
+                fields = {"device": fault.device, **fields}
             kind = fault.kind if fault.kind in FAULT_TYPES else EventType.DEVICE_ERROR
             if kind != fault.kind:  # a plug-in device's own kind of fault: kept, by name
                 fields.setdefault("error", fault.kind)

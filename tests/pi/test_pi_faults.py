@@ -51,10 +51,13 @@ def fault_session(factory: Any, tree: FakeDeviceTree, log: Path, seconds: float 
         if _at(nxt, DROP):
             mouse.push(InputEvent(0, 0, EV_SYN, SYN_DROPPED, 0), *motion(1, 1))
 
+    from yolo_robot.shapes import load_recognizer
+
     Session(
         character=find_character("exuberant"),
         body=body,
         clock=clock,
+        recognizer=load_recognizer(None),  # the shipped model: found again by its hash
         seed=4,
         rate=RATE,
         max_seconds=seconds,
@@ -257,3 +260,29 @@ def test_every_fault_and_its_fields_are_documented(
     assert {str(k) for k in FAULT_TYPES} <= documented
     for r in read_log(fault_session(factory, tree, tmp_path / "pi.jsonl")):
         assert set(r) <= documented, (r["type"], set(r) - documented)
+
+
+def test_a_pi_body_session_re_runs_identically_from_its_log(
+    factory: Any, tree: FakeDeviceTree, tmp_path: Path
+) -> None:
+    from yolo_robot.research.rerun import rerun_log
+
+    log = fault_session(factory, tree, tmp_path / "pi.jsonl", seconds=40.0)
+    records = list(read_log(log))
+    assert records[0]["body"] == "pi"
+    assert sum(r["type"] == "touch_end" for r in records) == 2
+    assert sum(r["type"] == "path" and r["source"] == "touch" for r in records) == 2
+    result = rerun_log(log)
+    assert result.differences == []
+    assert result.compared == len(records) == len(result.records)
+    assert "the child replayed from the log: 2 touch(es), 3 fault(s)" in result.notes
+    from yolo_robot.apps.cli import main
+
+    assert main(["replay", str(log), "--rerun"]) == 0
+    # an edited answer is caught: the planner's shape for the first touch changed
+    shape = next(r for r in records if r["type"] == "shape" and not r.get("provisional"))
+    shape["confidence"] = 0.01
+    edited = tmp_path / "edited.jsonl"
+    edited.write_text("".join(json.dumps(r) + "\n" for r in records), encoding="utf-8")
+    (diff, *_) = rerun_log(edited).differences
+    assert f"event {shape['seq']} (shape at t={shape['t']}): differs in confidence" in diff

@@ -103,11 +103,16 @@ def test_rerun_refuses_an_edited_character(tmp_path: Path) -> None:
         rerun_log(bad)
 
 
-def test_rerun_refuses_a_log_without_scenario(tmp_path: Path) -> None:
+def test_a_log_without_its_scenario_re_runs_from_its_logged_inputs(tmp_path: Path) -> None:
     log = _simulate(tmp_path, "s.jsonl")
     records = list(read_log(log))
-    del records[0]["scenario_toml"]
-    bad = tmp_path / "old.jsonl"
-    bad.write_text("".join(json.dumps(r) + "\n" for r in records), encoding="utf-8")
-    with pytest.raises(RerunError, match="scenario_toml"):
-        rerun_log(bad)
+    del records[0]["scenario_toml"]  # a person played, as in the web panel
+    live = tmp_path / "live.jsonl"
+    live.write_text("".join(json.dumps(r) + "\n" for r in records), encoding="utf-8")
+    result = rerun_log(live)
+    assert result.differences == [] and result.compared == len(records)
+    assert any(n.startswith("the child replayed from the log") for n in result.notes)
+    del records[0]["seed"]
+    live.write_text("".join(json.dumps(r) + "\n" for r in records), encoding="utf-8")
+    with pytest.raises(RerunError, match="lacks seed"):
+        rerun_log(live)

@@ -97,8 +97,9 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--rerun",
         action="store_true",
-        help="re-run a simulated session from the log's header (character, scenario, seed, "
-        "model) and check it gives the same events (exit 1 if not)",
+        help="re-run the session from its log (character, seed, model; the scenario, or the "
+        "child's logged touches and movement) and check it gives the same events (exit 1 "
+        "if not)",
     )
     p.add_argument(
         "--shapes-model",
@@ -198,10 +199,14 @@ def _rerun(args: argparse.Namespace) -> int:
     model = Path(args.shapes_model) if args.shapes_model else None
     result = rerun_log(path, shapes_model=model)
     header = result.records[0] if result.records else {}
+    child = (
+        f"scenario {header.get('scenario')}"
+        if header.get("scenario_toml")
+        else "the child replayed from the log"
+    )
     print(
         f"re-ran {header.get('character')} (sha256 {str(header.get('character_sha256'))[:12]}…) "
-        f"with scenario {header.get('scenario')}, seed {header.get('seed')}: "
-        f"{len(result.records)} events"
+        f"with {child}, seed {header.get('seed')}: {len(result.records)} events"
     )
     for note in result.notes:
         print(f"note: {note}")

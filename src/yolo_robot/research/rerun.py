@@ -1,10 +1,14 @@
-"""Re-run a simulated session from its log's header alone, and compare the events.
+"""Re-run a session from its log, and compare the events.
 
-The header keeps everything a simulated session depends on: the character as played
-(canonical TOML, checked against its SHA-256), the scenario's text and hash, the seed,
-control rate, time limit, sync pattern and the shape model (found again by its hash: the
-shipped default, the file the header names, or one given). The re-run uses the virtual
-clock; a session recorded on the real clock can differ where ticks were late.
+The header keeps everything a session depends on: the character as played (canonical
+TOML, checked against its SHA-256), the seed, control rate, time limit, sync pattern and
+the shape model (found again by its hash: the shipped default, the file the header names,
+or one given). A simulated session's child is its scenario (text and hash in the header);
+any other session's child — on the robot, or a person in the web panel — is replayed from
+the log itself: its touches (``touch_start``/``touch_end``), the sensor counts of each
+touch (``path`` events) and the robot's faults, fed tick by tick to the same planner. The
+re-run uses virtual time; what can differ after a real clock's late ticks is in
+docs/study.md.
 """
 
 from __future__ import annotations
@@ -15,14 +19,30 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from yolo_robot.body.base import Fault, OpticalSensor, TouchSensor
+from yolo_robot.body.fake import FakeBody
+from yolo_robot.body.sim import SimBody, SimWorld
+from yolo_robot.clock import VirtualClock
 from yolo_robot.errors import YoloError
+from yolo_robot.events import FAULT_TYPES, EventType
 from yolo_robot.log import read_log
 from yolo_robot.provenance import text_sha256
+from yolo_robot.scenario import scenario_from_text
 
-__all__ = ["RerunError", "RerunResult", "compare_records", "rerun_log", "session_from_header"]
+__all__ = [
+    "LoggedChildBody",
+    "RerunError",
+    "RerunResult",
+    "compare_records",
+    "rerun_log",
+    "session_from_header",
+]
 
 #: Fields that differ between any two runs (when, not what).
 VOLATILE = frozenset({"wall", "started_at"})
+#: The fields every event has (the rest of a fault event is its detail).
+_EVENT_KEYS = frozenset({"seq", "t", "wall", "type", "cause"})
+_PATH = ("dt", "dx", "dy")
 #: Header fields the Session itself writes (the rest came from the app as metadata).
 _SESSION_FIELDS = frozenset(
     {
@@ -54,6 +74,81 @@ _SESSION_FIELDS = frozenset(
 
 class RerunError(YoloError, ValueError):
     """The log does not hold what a re-run needs (it says what is missing)."""
+
+
+def _ints(value: Any) -> list[int]:
+    """A path event's list of counts or ms (nothing, if it is not one: an odd log)."""
+    if not isinstance(value, list):
+        return []
+    return [int(v) for v in value if isinstance(v, int | float) and not isinstance(v, bool)]
+
+
+class _NamedVirtualClock(VirtualClock):
+    """Virtual time under the recorded clock's name (the header compares equal)."""
+
+    def __init__(self, name: str) -> None:
+        super().__init__()
+        self.name = name
+
+
+class _LoggedTouch(TouchSensor):
+    def __init__(self, spans: list[tuple[float, float]]) -> None:
+        self.spans = spans
+        self.now = 0.0
+
+    def is_touched(self) -> bool:
+        return any(a - 1e-9 <= self.now < b - 1e-9 for a, b in self.spans)
+
+
+class _LoggedOptical(OpticalSensor):
+    def __init__(self, counts: dict[int, tuple[int, int]]) -> None:
+        self.counts = counts
+        self.now = 0.0
+
+    def read_motion(self) -> tuple[int, int]:
+        return self.counts.get(round(self.now * 1000), (0, 0))
+
+
+class LoggedChildBody(FakeBody):
+    """A body whose child is the log: touched between each ``touch_start`` and its
+    ``touch_end``, the sensor counts of each touch's ``path`` event at their ticks, the
+    logged faults again at their ticks; wheels and lights recorded, as a fake's."""
+
+    def __init__(self, records: Sequence[dict[str, Any]], name: str) -> None:
+        spans: list[tuple[float, float]] = []
+        counts: dict[int, tuple[int, int]] = {}
+        self._faults_at: dict[int, list[Fault]] = {}
+        start: float | None = None
+        for r in records:
+            kind, t = r.get("type"), float(r.get("t") or 0.0)
+            if kind == EventType.TOUCH_START:
+                start = t
+            elif kind == EventType.TOUCH_END and start is not None:
+                spans.append((start, t))
+                start = None
+            elif kind == EventType.PATH and r.get("source") == "touch":
+                ms = round(float(r.get("t0") or 0.0) * 1000)
+                dts, dxs, dys = (_ints(r.get(k)) for k in _PATH)
+                for dt, dx, dy in zip(dts, dxs, dys, strict=False):
+                    ms += int(dt)
+                    counts[ms] = (int(dx), int(dy))
+            elif kind in FAULT_TYPES:
+                detail = {k: v for k, v in r.items() if k not in _EVENT_KEYS}
+                device = str(detail.pop("device", ""))
+                fault = Fault(str(kind), device, detail)
+                self._faults_at.setdefault(round(t * 1000), []).append(fault)
+        if start is not None:
+            spans.append((start, float("inf")))  # still held when the log ends
+        self.touches = len(spans)
+        self.faults = sum(len(f) for f in self._faults_at.values())
+        super().__init__(touch=_LoggedTouch(spans), optical=_LoggedOptical(counts), name=name)  # type: ignore[arg-type]
+
+    def advance(self, now: float) -> None:
+        super().advance(now)
+        self.touch.now = self.optical.now = now  # type: ignore[attr-defined]
+
+    def take_faults(self) -> list[Fault]:
+        return self._faults_at.pop(round(self.now * 1000), [])
 
 
 @dataclass
@@ -138,14 +233,13 @@ def session_from_header(
     *,
     recognizer: Any = None,
     shapes_model: Path | None = None,
+    records: Sequence[dict[str, Any]] | None = None,
 ) -> Any:
-    """A Session that repeats the logged one (not run yet; its log is kept in memory)."""
+    """A Session that repeats the logged one (not run yet; its log is kept in memory);
+    a session without a scenario needs the log's ``records`` (its child's inputs)."""
     from yolo_robot.behaviors.sync import SyncFlash
-    from yolo_robot.body.sim import SimBody, SimWorld
     from yolo_robot.characters.loader import load_characters_text
-    from yolo_robot.clock import VirtualClock
     from yolo_robot.log import SessionLog
-    from yolo_robot.scenario import scenario_from_text
     from yolo_robot.session import Session
 
     missing = [
@@ -153,11 +247,11 @@ def session_from_header(
         for k in ("character_toml", "character_sha256", "scenario_toml", "seed", "rate")
         if header.get(k) is None
     ]
-    if header.get("body") not in (None, "sim"):
-        raise RerunError(
-            f"the session ran on body {header.get('body')!r}: only simulated sessions "
-            "(a scenario played the child) can be re-run"
-        )
+    replayed = header.get("scenario_toml") is None or header.get("body") not in (None, "sim")
+    if replayed:
+        missing = [k for k in missing if k != "scenario_toml"]
+        if records is None:
+            raise RerunError("a session without a scenario re-runs from its log's events")
     if missing:
         raise RerunError(
             "the log's header lacks "
@@ -167,12 +261,22 @@ def session_from_header(
     text = str(header["character_toml"])
     if text_sha256(text) != header["character_sha256"]:
         raise RerunError("character_toml does not match character_sha256: the log was edited")
-    scenario_text = str(header["scenario_toml"])
-    if header.get("scenario_sha256") not in (None, text_sha256(scenario_text)):
-        raise RerunError("scenario_toml does not match scenario_sha256: the log was edited")
     character = load_characters_text(text, str(header.get("character_source") or "<log>"))
-    scenario = scenario_from_text(scenario_text, str(header.get("scenario_source") or "<log>"))
     seed = int(header["seed"])
+    body: Any
+    clock: VirtualClock
+    if replayed:
+        assert records is not None
+        body = LoggedChildBody(records, str(header.get("body") or "replay"))
+        clock = _NamedVirtualClock(str(header.get("clock") or "virtual"))
+    else:
+        scenario_text = str(header["scenario_toml"])
+        if header.get("scenario_sha256") not in (None, text_sha256(scenario_text)):
+            raise RerunError("scenario_toml does not match scenario_sha256: the log was edited")
+        source = str(header.get("scenario_source") or "<log>")
+        scenario = scenario_from_text(scenario_text, source)
+        body = SimBody(SimWorld(scenario.child_actions(random.Random(seed))))
+        clock = VirtualClock()
     flashes = header.get("sync_flashes")
     metadata = {k: v for k, v in header.items() if k not in _SESSION_FIELDS}
     extra: dict[str, Any] = {}
@@ -181,8 +285,8 @@ def session_from_header(
     return Session(
         **extra,
         character=character,
-        body=SimBody(SimWorld(scenario.child_actions(random.Random(seed)))),
-        clock=VirtualClock(),
+        body=body,
+        clock=clock,
         recognizer=_recognizer(header.get("shapes_model"), recognizer, shapes_model),
         seed=seed,
         rate=float(header["rate"]),
@@ -205,11 +309,19 @@ def rerun_log(
     if not logged or logged[0].get("type") != "session_start":
         raise RerunError(f"{path}: no session_start header")
     header = logged[0]
-    session = session_from_header(header, recognizer=recognizer, shapes_model=shapes_model)
+    session = session_from_header(
+        header, recognizer=recognizer, shapes_model=shapes_model, records=logged
+    )
     notes = []
+    if isinstance(session.body, LoggedChildBody):
+        notes.append(
+            f"the child replayed from the log: {session.body.touches} touch(es), "
+            f"{session.body.faults} fault(s)"
+        )
     if header.get("clock") not in (None, "virtual"):
         notes.append(
-            f"recorded on the {header.get('clock')} clock: late ticks can make events differ"
+            f"recorded on the {header.get('clock')} clock: ticks skipped after a late tick "
+            "are run here, so events can differ there (docs/study.md)"
         )
     session.run()
     records = session.log.records
