@@ -37,7 +37,16 @@ from yolo_robot.checks import (
 from yolo_robot.errors import LogError, LogWriteError
 from yolo_robot.events import Event, EventType
 
-__all__ = ["SCHEMA_VERSION", "SessionLog", "format_event", "read_log", "unique_path", "wall_now"]
+__all__ = [
+    "LOG_GROUP_ENV",
+    "SCHEMA_VERSION",
+    "SessionLog",
+    "format_event",
+    "read_log",
+    "restrict_mode",
+    "unique_path",
+    "wall_now",
+]
 
 SCHEMA_VERSION = 2
 
@@ -71,6 +80,48 @@ def unique_path(path: Path) -> Path:
         n += 1
 
 
+#: The group that may read session logs (the study's and the robot service's), by name;
+#: unset: only the owner may (docs/study.md, docs/robot.md).
+LOG_GROUP_ENV = "YOLO_ROBOT_LOG_GROUP"
+
+
+def _log_gid(group: str | None) -> int | None:
+    """The gid of ``group`` (or of $YOLO_ROBOT_LOG_GROUP); None: no group set."""
+    name = group if group is not None else os.environ.get(LOG_GROUP_ENV, "").strip()
+    if not name:
+        return None
+    try:
+        import grp
+
+        return grp.getgrnam(name).gr_gid
+    except (ImportError, KeyError):
+        raise LogWriteError(
+            f"log group {show(name)} ({LOG_GROUP_ENV}) does not exist on this computer"
+        ) from None
+
+
+def restrict_mode(path: Path, fd: int | None = None, group: str | None = None) -> None:
+    """Make a log readable by its owner and the log group only: 0640 and that group, or
+    0600 when no group is set. Logs of children are never world-readable."""
+    gid = _log_gid(group)
+    mode = 0o600 if gid is None else 0o640
+    try:
+        if gid is not None:
+            if fd is not None:
+                os.fchown(fd, -1, gid)
+            else:
+                os.chown(path, -1, gid)
+        if fd is not None:
+            os.fchmod(fd, mode)
+        else:
+            os.chmod(path, mode)
+    except OSError as exc:
+        raise LogWriteError(
+            f"cannot restrict who reads {path}: {exc.strerror or exc} (is this user in "
+            f"the log group?)"
+        ) from None
+
+
 def _fsync_dir(folder: Path) -> None:
     """Make a new directory entry durable (POSIX); a no-op where directories can't be opened."""
     try:
@@ -98,8 +149,11 @@ class SessionLog:
         *,
         wall_clock: Callable[[], str] = wall_now,
         fsync: bool = False,
+        group: str | None = None,
     ) -> None:
         self.path = Path(path) if path is not None else None
+        #: Who else may read the log: this group (None: $YOLO_ROBOT_LOG_GROUP, if set).
+        self.group = group
         #: Also ``os.fsync`` after each event, so a power cut loses at most the event being
         #: written (a flush alone leaves it in the OS cache). On by default in study mode.
         self.fsync = fsync
@@ -120,10 +174,18 @@ class SessionLog:
                 while True:
                     self.path = unique_path(self.path)
                     try:
-                        self._file = self.path.open("x", encoding="utf-8")
-                        break
+                        # 0600 from the first byte; then the log group's mode, if one
+                        fd = os.open(self.path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
                     except FileExistsError:
                         continue
+                    try:
+                        restrict_mode(self.path, fd, self.group)
+                    except LogWriteError:
+                        os.close(fd)
+                        self.path.unlink(missing_ok=True)
+                        raise
+                    self._file = os.fdopen(fd, "w", encoding="utf-8")
+                    break
             except OSError as exc:
                 raise LogWriteError(
                     f"cannot create the session log {self.path}: {exc.strerror or exc}"

@@ -4,8 +4,10 @@ pympi-ling for ELAN, BORIS's own checks (ported from its source) for the project
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
+import re
 import stat
 import xml.etree.ElementTree as ET
 from datetime import UTC, datetime
@@ -347,3 +349,77 @@ def test_t_quantiles_match_scipy() -> None:
     s = Summary.of([1.0, 2.0, 4.0])
     assert s.mean == pytest.approx(2.333, abs=1e-3) and s.sd == pytest.approx(1.528, abs=1e-3)
     assert s.ci_low == pytest.approx(2.3333 - 4.303 * 1.5275 / 3**0.5, abs=1e-2)
+
+
+#: What a calendar date or clock time looks like in any file we write.
+_WHEN = re.compile(r"\d{4}-\d{2}-\d{2}|\d{8}-\d{6}|\b\d{1,2}:\d{2}(:\d{2})?\b|\d{4}/\d{2}/\d{2}")
+
+
+def _hashes(folder: Path) -> dict[Path, str]:
+    return {p: hashlib.sha256(p.read_bytes()).hexdigest() for p in folder.rglob("*") if p.is_file()}
+
+
+def test_the_shared_copy_holds_no_date_or_time_and_the_originals_are_untouched(
+    study: list[Path], tmp_path: Path
+) -> None:
+    originals = study[0].parents[1]
+    assert export_logs(study, "csv", combined=True, out=tmp_path / "exports" / "all.csv")
+    before = _hashes(originals)
+    shared = tmp_path / "shared"
+    assert main(["share", *map(str, study), "--out", str(shared)]) == 0
+    assert _hashes(originals) == before  # byte-identical, nothing added beside them
+    files = sorted(p for p in shared.rglob("*") if p.is_file())
+    assert len(files) == 6 + 1 + 1 + 4 + 3 * 2 + 6 * 2  # logs, CSV, SHARING.md, BIDS
+    heads = _headers(study)
+    days = {h["started_at"][:10] for h in heads.values()} | {"2026-05-01", "20260501"}
+    for p in files:
+        text = p.read_text(encoding="utf-8")
+        found = _WHEN.search(text) or _WHEN.search(p.name)
+        assert found is None, (p, found and text[max(0, found.start() - 40) : found.end() + 20])
+        assert not any(d in text or d.replace("-", "") in text for d in days), p
+        for sid in heads:  # the original session ids are gone too
+            assert sid not in text and sid not in p.name, (p, sid)
+    shared_logs = sorted((shared / "logs").rglob("*.jsonl"))
+    for log in shared_logs:
+        records = list(read_log(log))
+        assert all("wall" not in r for r in records)
+        head = records[0]
+        assert "started_at" not in head and "consent_date" not in head
+        assert head["experimenter"] == "X1" and head["guardian_consent"] == "yes"
+        assert "ethics_approval" not in head["study"] and head["study"]["authors"]
+    # each participant's sessions in the order they started
+    for pid in PARTICIPANTS:
+        order = sorted(
+            (h["started_at"], h["condition"]) for h in heads.values() if h["participant_id"] == pid
+        )
+        copies = [next(read_log(shared / "logs" / pid / f"{pid}_s0{i}.jsonl")) for i in (1, 2)]
+        assert [c["condition"] for c in copies] == [c for _, c in order]
+        assert [c["session_index"] for c in copies] == [1, 2]
+    # the copy's BIDS dataset is still valid (acq_time n/a), and a copy re-runs
+    assert "n/a" in (shared / "bids" / "sub-P01" / "sub-P01_sessions.tsv").read_text()
+    from yolo_robot.research.rerun import rerun_log
+
+    assert rerun_log(shared_logs[0]).differences == []
+    sharing = (shared / "SHARING.md").read_text(encoding="utf-8")
+    assert "No calendar date or clock time" in sharing and "`X1`" in sharing
+    # the logs of a study are not world-readable: 0600 without a log group
+    assert {stat.S_IMODE(p.stat().st_mode) for p in [*study, *shared_logs]} == {0o600}
+
+
+def test_logs_are_0640_for_the_log_group(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import grp
+
+    from yolo_robot.errors import LogWriteError
+    from yolo_robot.log import LOG_GROUP_ENV, SessionLog
+
+    group = grp.getgrgid(os.getgid()).gr_name
+    monkeypatch.setenv(LOG_GROUP_ENV, group)
+    log = SessionLog(tmp_path / "g.jsonl")
+    log.open()
+    log.close()
+    st = (tmp_path / "g.jsonl").stat()
+    assert (stat.S_IMODE(st.st_mode), st.st_gid) == (0o640, os.getgid())
+    monkeypatch.setenv(LOG_GROUP_ENV, "no-such-group-here")
+    with pytest.raises(LogWriteError, match="log group 'no-such-group-here'"):
+        SessionLog(tmp_path / "h.jsonl").open()
+    assert not (tmp_path / "h.jsonl").exists()

@@ -69,6 +69,19 @@ def register(sub: Any) -> None:
     e.add_argument("--force", action="store_true", help="replace existing output files")
     e.set_defaults(func=cmd_export)
 
+    sh = sub.add_parser(
+        "share",
+        help="a de-identified copy of session logs and their exports, fit to share",
+        description="Copy session logs without calendar dates or clock times (times from "
+        "each session's start, a participant's sessions in order), experimenter codes "
+        "mapped, free text dropped; with a combined CSV, a BIDS dataset and SHARING.md "
+        "saying what changed. The originals are only read.",
+    )
+    sh.add_argument("logs", nargs="+", metavar="LOG", help="session log(s) (.jsonl)")
+    sh.add_argument("--out", required=True, help="folder for the copy (new or empty)")
+    sh.add_argument("--force", action="store_true", help="write into a folder not empty")
+    sh.set_defaults(func=cmd_share)
+
     r = sub.add_parser(
         "report",
         help="an offline HTML report of session logs (timelines and figures)",
@@ -149,6 +162,17 @@ def cmd_export(args: argparse.Namespace) -> int:
     )
     for path in written:
         print(path)
+    return 0
+
+
+def cmd_share(args: argparse.Namespace) -> int:
+    from yolo_robot.research.share import share_study
+
+    result = share_study([Path(p) for p in args.logs], Path(args.out), force=args.force)
+    print(
+        f"{len(result.logs)} log(s) and {len(result.exports)} export file(s) de-identified "
+        f"in {result.folder} (read {result.folder / 'SHARING.md'})"
+    )
     return 0
 
 
