@@ -82,6 +82,37 @@ def register(sub: Any) -> None:
     sh.add_argument("--force", action="store_true", help="write into a folder not empty")
     sh.set_defaults(func=cmd_share)
 
+    ag = sub.add_parser(
+        "agreement",
+        help="agreement between two coders (ELAN or BORIS): Cohen's kappa, percent",
+        description="Cohen's kappa on time slices and percent agreement per tier and per "
+        "code between two coders' ELAN files (.eaf) or BORIS tabular exports (.tsv/.csv); "
+        "with --log, each coder against the robot's own log too.",
+    )
+    ag.add_argument("coder_a", metavar="CODER_A", help="the first coder's .eaf, .tsv or .csv")
+    ag.add_argument("coder_b", metavar="CODER_B", help="the second coder's file")
+    ag.add_argument(
+        "--tier",
+        action="append",
+        default=[],
+        help="compare this tier (ELAN) or subject (BORIS) only; repeatable (default: all "
+        "both coded)",
+    )
+    ag.add_argument(
+        "--slice",
+        type=cli_number(0.001, 60),
+        default=0.5,
+        help="the time slice in seconds (default 0.5)",
+    )
+    ag.add_argument("--log", default=None, help="the session's log: each coder against it")
+    ag.add_argument(
+        "--offset",
+        type=cli_number(-1e7, 1e7),
+        default=0.0,
+        help="with --log: video time (s) at session time 0",
+    )
+    ag.set_defaults(func=cmd_agreement)
+
     r = sub.add_parser(
         "report",
         help="an offline HTML report of session logs (timelines and figures)",
@@ -162,6 +193,39 @@ def cmd_export(args: argparse.Namespace) -> int:
     )
     for path in written:
         print(path)
+    return 0
+
+
+def cmd_agreement(args: argparse.Namespace) -> int:
+    from yolo_robot.research.agreement import (
+        agreement,
+        format_agreement,
+        log_annotations,
+        read_annotations,
+    )
+    from yolo_robot.research.model import VideoSync, load_session
+
+    a, b = Path(args.coder_a), Path(args.coder_b)
+    coded = {a.name: read_annotations(a), b.name: read_annotations(b)}
+    pairs = [(a.name, b.name)]
+    if args.log:
+        log = Path(args.log)
+        coded["log"] = log_annotations(load_session(log), VideoSync(args.offset))
+        pairs += [(a.name, "log"), (b.name, "log")]
+    for i, (x, y) in enumerate(pairs):
+        if i:
+            print()
+        if y == "log":  # only the tiers whose codes are the log's events
+            mine = {t.tier for t in coded[x]} & {t.tier for t in coded["log"]}
+            tiers = [t for t in (args.tier or sorted(mine)) if t in mine]
+            if not tiers:
+                print(f"{x} vs log: no tier of {x} is one of the log's")
+                continue
+        else:
+            tiers = args.tier
+        result = agreement(coded[x], coded[y], names=(x, y), slice_seconds=args.slice, tiers=tiers)
+        for line in format_agreement(result):
+            print(line)
     return 0
 
 
