@@ -10,8 +10,12 @@ the command its arguments and parsed options. ``yolo-robot replay LOG --rerun`` 
 from __future__ import annotations
 
 import dataclasses
+import functools
 import hashlib
 import os
+import platform
+import subprocess
+import sys
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -19,8 +23,12 @@ from typing import Any
 from yolo_robot.characters.model import Character
 
 __all__ = [
+    "TRACKED_LIBRARIES",
     "character_setup",
     "command_setup",
+    "git_setup",
+    "library_versions",
+    "os_setup",
     "recognizer_setup",
     "robot_config_setup",
     "scenario_setup",
@@ -123,3 +131,78 @@ def command_setup(
         opts[key] = _redact(v, study_mode) if isinstance(v, str) else v
     command = None if argv is None else ["yolo-robot", *(_redact(a, study_mode) for a in argv)]
     return {"command": command, "options": opts}
+
+
+#: Libraries whose versions the header records when they ran (import name → distribution).
+TRACKED_LIBRARIES: dict[str, str] = {
+    "numpy": "numpy",
+    "sklearn": "scikit-learn",
+    "gpiozero": "gpiozero",
+    "lgpio": "lgpio",
+    "evdev": "evdev",
+    "neopixel": "adafruit-circuitpython-neopixel",
+    "board": "Adafruit-Blinka",
+    "adafruit_raspberry_pi5_neopixel_write": "Adafruit-Blinka-Raspberry-Pi5-Neopixel",
+    "_rpi_ws281x": "rpi_ws281x",
+    "starlette": "starlette",
+    "uvicorn": "uvicorn",
+    "paho": "paho-mqtt",
+}
+
+
+def library_versions(modules: Mapping[str, object] | None = None) -> dict[str, str]:
+    """yolo-robot, Python and every tracked library loaded in this process (the ones that
+    ran), with its installed version."""
+    from importlib import metadata
+
+    from yolo_robot import __version__
+
+    loaded = sys.modules if modules is None else modules
+    out = {"yolo_robot": __version__, "python": platform.python_version()}
+    for module, dist in TRACKED_LIBRARIES.items():
+        if module in loaded:
+            try:
+                out[dist] = metadata.version(dist)
+            except metadata.PackageNotFoundError:
+                out[dist] = "unknown"
+    return out
+
+
+def os_setup() -> dict[str, str]:
+    """The operating system and machine the session ran on (no host or user name)."""
+    return {
+        "system": platform.system(),
+        "release": platform.release(),
+        "platform": platform.platform(),
+        "machine": platform.machine(),
+        "implementation": platform.python_implementation(),
+    }
+
+
+@functools.cache
+def git_setup(where: Path | None = None) -> dict[str, Any] | None:
+    """The commit of the checkout yolo-robot runs from, and whether tracked files differ
+    from it (looked up once per process); None when it is not run from a git checkout
+    (an installed package) or git is absent."""
+    here = (where or Path(__file__)).resolve()
+    root = next((d for d in here.parents if (d / ".git").exists()), None)
+    if root is None or not (root / "pyproject.toml").exists():
+        return None
+    try:
+        commit = subprocess.run(
+            ["git", "-C", str(root), "rev-parse", "HEAD"],
+            capture_output=True,
+            text=True,
+            timeout=5,
+            check=True,
+        ).stdout.strip()
+        status = subprocess.run(
+            ["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
+            capture_output=True,
+            text=True,
+            timeout=5,
+            check=True,
+        ).stdout
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return {"commit": commit, "modified": bool(status.strip())}

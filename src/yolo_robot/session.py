@@ -9,7 +9,6 @@ turns the lights off and logs why the session ended.
 from __future__ import annotations
 
 import os
-import platform
 import queue
 import random
 import signal
@@ -33,7 +32,13 @@ from yolo_robot.hooks import Hooks
 from yolo_robot.kinematics import WheelCommand, wheel_command
 from yolo_robot.log import SCHEMA_VERSION, SessionLog
 from yolo_robot.planner import Decision, Planner, Sensors
-from yolo_robot.provenance import character_setup, recognizer_setup
+from yolo_robot.provenance import (
+    character_setup,
+    git_setup,
+    library_versions,
+    os_setup,
+    recognizer_setup,
+)
 from yolo_robot.shapes.base import Recognizer
 
 __all__ = [
@@ -320,7 +325,10 @@ class Session:
                 "body": self.body.name,
                 "shapes_model": recognizer_setup(self.recognizer),
                 "sync_flashes": _flashes(self.sync),
-                "versions": {"yolo_robot": __version__, "python": platform.python_version()},
+                "versions": library_versions(),
+                "os": os_setup(),
+                "git": git_setup(),
+                "body_info": self.body.describe(),
                 **self.metadata,
             },
         )

@@ -73,6 +73,26 @@ def test_a_sensor_unplugged_for_5_s_is_in_the_log_the_report_and_elan(
 ) -> None:
     log = fault_session(factory, tree, tmp_path / "pi.jsonl")
     records = list(read_log(log))
+    # provenance: the model (detect's), the drivers in use, the libraries that ran
+    from yolo_robot.body.pi.detect import detect
+
+    head = records[0]
+    assert head["body_info"] == {
+        "model": detect(check_modules=False).model,
+        "drivers": {
+            "gpio": "gpiozero MockFactory",
+            "lights": "yolo_robot.body.pi.fakes.FakePixels",
+            "optical": "PixArt USB Optical Mouse (/dev/input/event3)",
+            "watchdog_ms": 200,
+        },
+    }
+    from importlib.metadata import version
+
+    import numpy
+
+    assert head["versions"]["gpiozero"] == version("gpiozero")
+    assert head["versions"]["numpy"] == numpy.__version__
+    assert head["os"]["system"] and head["os"]["machine"]
     faults = [
         {k: v for k, v in r.items() if k not in ("seq", "wall")}
         for r in records

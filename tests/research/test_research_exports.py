@@ -159,6 +159,31 @@ def test_sync_marks_give_offset_and_drift(log: Path) -> None:
     assert sync.scale == pytest.approx(1.001)
 
 
+def test_sync_marks_warn_beyond_half_a_percent_and_refuse_impossible_marks(
+    log: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    session = load_session(log)
+    starts = [iv.onset for iv in session.tier("sync") if iv.detail["flash"] == 1]
+    span = starts[1] - starts[0]
+    said: list[str] = []
+    VideoSync.from_marks(session, 12.48, 12.48 + span * 1.004, warn=said.append)
+    assert said == []  # 0.4 %: within the limit
+    VideoSync.from_marks(session, 12.48, 12.48 + span * 1.017, warn=said.append)
+    (message,) = said
+    assert "clock scale of 1.0170 (+1.70 %), beyond ±0.5%" in message
+    with pytest.raises(ExportError, match="a video time cannot be negative"):
+        VideoSync.from_marks(session, -1.0, span)
+    with pytest.raises(ExportError, match=r"after the end of the video \(100 s long\)"):
+        VideoSync.from_marks(session, 12.48, 12.48 + span, video_length=100.0)
+    # the command line: the warning on stderr, the export still written
+    end = f"{12.48 + span * 1.017:.3f}"
+    argv = ["export", str(log), "--to", "csv", "--out", str(tmp_path), "--sync-marks", "12.48"]
+    assert main([*argv, end]) == 0
+    assert "beyond ±0.5%" in capsys.readouterr().err
+    assert main([*argv[:-1], "-3", end, "--force"]) == 1
+    assert "cannot be negative" in capsys.readouterr().err
+
+
 def test_exports_do_not_replace_files(log: Path, tmp_path: Path) -> None:
     (out,) = export_logs([log], "csv", out=tmp_path)
     out.write_text("coder's edits")

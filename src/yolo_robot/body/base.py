@@ -158,6 +158,10 @@ class Body:
     def advance(self, now: float) -> None:
         """Move simulated devices to session time ``now``; real hardware ignores it."""
 
+    def describe(self) -> dict[str, object]:
+        """What a reviewer needs to know of this body (a robot: its model, its drivers)."""
+        return {}
+
     def take_faults(self) -> list[Fault]:
         """Every device's faults since the last call, in the order the devices open."""
         return [f for device in self.devices for f in device.take_faults()]

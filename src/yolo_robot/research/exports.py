@@ -438,6 +438,12 @@ def write_bids_dataset(
     return written
 
 
+def _warn(message: str) -> None:
+    import sys
+
+    print(f"yolo-robot: warning: {message}", file=sys.stderr)
+
+
 def _target(path: Path, force: bool) -> Path:
     if path.exists() and not force:
         raise ExportError(f"{path} exists; not replacing it (use --force)")
@@ -466,10 +472,16 @@ def export_logs(
 
     logs = list(logs)
     loaded = []
+    length = None
+    if sync_marks is not None and video is not None:
+        from yolo_robot.research.boris import probe_media
+
+        media = probe_media(video)  # ffprobe, when installed
+        length = None if media is None else float(media["length"])
     for log in logs:
         session = load_session(log)
         sync = (
-            VideoSync.from_marks(session, *sync_marks)
+            VideoSync.from_marks(session, *sync_marks, video_length=length, warn=_warn)
             if sync_marks is not None
             else VideoSync(offset)
         )

@@ -10,7 +10,7 @@ up to its last whole event, and what was still open is closed at the last time s
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -45,6 +45,9 @@ FAULT_INSTANTS: tuple[str, ...] = (
     "optical error",
     "device error",
 )
+#: Clock drift between camera and robot beyond which ``--sync-marks`` warns (0.5 %: clocks
+#: drift by parts per million; a larger scale means a wrong mark).
+MAX_CLOCK_DRIFT = 0.005
 #: The planner's recognition window (seconds), for logs that do not say where one began.
 _WINDOW_SECONDS = 3.0
 
@@ -78,8 +81,18 @@ class VideoSync:
         return self.offset + self.scale * t
 
     @classmethod
-    def from_marks(cls, session: SessionData, video_start: float, video_end: float) -> VideoSync:
-        """Offset and drift from the video times of the first flash of each sync pattern."""
+    def from_marks(
+        cls,
+        session: SessionData,
+        video_start: float,
+        video_end: float,
+        *,
+        video_length: float | None = None,
+        warn: Callable[[str], None] | None = None,
+    ) -> VideoSync:
+        """Offset and drift from the video times of the first flash of each sync pattern;
+        refused when negative or after the video's end (``video_length``, when known),
+        ``warn`` told when the implied drift is beyond ``MAX_CLOCK_DRIFT``."""
         starts = [iv.onset for iv in session.tier("sync") if iv.detail.get("flash") == 1]
         where = session.path if session.path is not None else "session"
         if len(starts) < 2 or starts[-1] <= starts[0]:
@@ -87,10 +100,27 @@ class VideoSync:
                 f"{where}: --sync-marks needs a start and an end sync pattern in the log "
                 f"(found {len(starts)}; a log cut short has no end pattern): use --offset"
             )
+        if video_start < 0 or video_end < 0:
+            raise ExportError(
+                f"{where}: --sync-marks {video_start:g} {video_end:g}: a video time cannot be "
+                "negative"
+            )
         if video_end <= video_start:
             raise ExportError(f"{where}: --sync-marks: the end mark must come after the start")
+        if video_length is not None and max(video_start, video_end) > video_length:
+            raise ExportError(
+                f"{where}: --sync-marks {video_start:g} {video_end:g}: after the end of the "
+                f"video ({video_length:g} s long)"
+            )
         t0, t1 = starts[0], starts[-1]
         scale = (video_end - video_start) / (t1 - t0)
+        if abs(scale - 1.0) > MAX_CLOCK_DRIFT and warn is not None:
+            warn(
+                f"{where}: --sync-marks {video_start:g} {video_end:g} imply a clock scale of "
+                f"{scale:.4f} ({(scale - 1) * 100:+.2f} %), beyond ±{MAX_CLOCK_DRIFT:.1%}: "
+                "a camera and a robot drift far less; check the marks are the first flash of "
+                "each pattern"
+            )
         return cls(video_start - scale * t0, scale)
 
 

@@ -43,6 +43,8 @@ VOLATILE = frozenset({"wall", "started_at"})
 #: The fields every event has (the rest of a fault event is its detail).
 _EVENT_KEYS = frozenset({"seq", "t", "wall", "type", "cause"})
 _PATH = ("dt", "dx", "dy")
+#: Header fields of the machine a session ran on: a re-run elsewhere differs there.
+_MACHINE = ("versions", "software", "os", "git", "body_info")
 #: Header fields the Session itself writes (the rest came from the app as metadata).
 _SESSION_FIELDS = frozenset(
     {
@@ -67,6 +69,9 @@ _SESSION_FIELDS = frozenset(
         "shapes_model",
         "sync_flashes",
         "versions",
+        "os",
+        "git",
+        "body_info",
         "recognition",
     }
 )
@@ -177,8 +182,8 @@ def compare_records(
     for i, (a, b) in enumerate(zip(logged, rerun, strict=False)):
         a2, b2 = _strip(a), _strip(b)
         if a.get("type") == "session_start":
-            a2.pop("versions", None), b2.pop("versions", None)
-            a2.pop("software", None), b2.pop("software", None)
+            for key in _MACHINE:  # where and with what it ran, not what it did
+                a2.pop(key, None), b2.pop(key, None)
         if a2 != b2:
             keys = sorted(k for k in set(a2) | set(b2) if a2.get(k) != b2.get(k))
             was, now = [a2.get(k) for k in keys], [b2.get(k) for k in keys]

@@ -74,6 +74,26 @@ class PiBody(Body):
     gpio_wheels: GpioWheels | None = None
     watchdog: WatchdogWheels | None = None
 
+    def describe(self) -> dict[str, object]:
+        """The Pi model (``detect``), the drivers in use and what each found."""
+        from yolo_robot.body.pi.detect import detect
+
+        touch = getattr(self.touch, "_dev", None)
+        factory = getattr(touch, "pin_factory", None) if touch is not None else None
+        lights = getattr(self.lights, "inner", self.lights)
+        strip = getattr(lights, "_pixels", None)
+        return {
+            "model": detect(check_modules=False).model,
+            "drivers": {
+                "gpio": "gpiozero" + (f" {type(factory).__name__}" if factory else ""),
+                "lights": type(strip).__module__ + "." + type(strip).__qualname__
+                if strip is not None
+                else "none (running dark)",
+                "optical": getattr(self.optical, "device_name", None) or "none (not found)",
+                "watchdog_ms": self.config.wheels.watchdog_ms if self.watchdog else None,
+            },
+        }
+
 
 def build_pi_body(
     config: RobotConfig | None = None,
