@@ -93,6 +93,8 @@ def test_combined_csv_read_back_with_pandas(study: list[Path], tmp_path: Path) -
         assert set(rows["character"]) == {h["character"]}
         assert set(rows["character_sha256"]) == {h["character_sha256"]}
         assert set(rows["seed"]) == {str(h["seed"])}
+        assert set(rows["assent"]) == {h["assent"]}  # the child's, from the study file
+        assert set(rows["age"].astype(str)) == {str(h["age_years"] or h["age_band"])}
         records = list(read_log(next(p for p in study if sid in p.name)))
         assert (rows["tier"] == "touch").sum() == sum(r["type"] == "touch_end" for r in records)
     # no word for "nothing": empty cells, read by pandas as missing

@@ -21,7 +21,9 @@ from yolo_robot.research.study import StudyInfo
 
 @pytest.fixture(scope="module")
 def log(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    study = StudyInfo("P07", "contrast-first", study_mode=True, consent_date=CONSENT)
+    study = StudyInfo(
+        "P07", "contrast-first", study_mode=True, consent_date=CONSENT, assent="yes", age="6-8"
+    )
     return run_session(tmp_path_factory.mktemp("boris"), "football", seed=4, study=study)
 
 
@@ -54,6 +56,8 @@ def test_project_round_trips_and_matches_the_log(
         "character": head["character"],
         "character_sha256": head["character_sha256"],
         "seed": str(head["seed"]),
+        "age": "6-8",
+        "assent": "yes",
     }
     assert all(len(e) == 5 for e in obs["events"])
     spans = observation_intervals(obs)

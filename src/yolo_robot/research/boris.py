@@ -87,6 +87,8 @@ _VARIABLES: tuple[tuple[str, str, str], ...] = (
     ("character", "character", "the character played"),
     ("character_sha256", "character_sha256", "SHA-256 of the character as played"),
     ("seed", "seed", "the session's random seed"),
+    ("age", "age", "the child's age in years, or a band of years"),
+    ("assent", "assent", "did the child assent (yes, no, not-asked)"),
 )
 
 

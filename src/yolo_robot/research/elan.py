@@ -88,6 +88,9 @@ def write_eaf(
         ("yolo:character_sha256", setup["character_sha256"]),
         ("yolo:seed", setup["seed"]),
         ("yolo:software", setup["software"]),
+        ("yolo:age", setup["age"]),
+        ("yolo:assent", setup["assent"]),
+        ("yolo:guardian_consent", setup["guardian_consent"]),
         ("yolo:video_offset_s", f"{sync.offset:.6f}"),
         ("yolo:video_scale", f"{sync.scale:.9f}"),
     ):

@@ -55,7 +55,17 @@ _EVENT_COLUMNS: tuple[str, ...] = (
     "shape_window",
     "answered_with",
 )
-CSV_COLUMNS: tuple[str, ...] = (*SETUP_COLUMNS, "tier", "onset", "duration", *_EVENT_COLUMNS)
+#: The child's age (years or band) and assent, from the study metadata: last in the CSV,
+#: so that scripts reading the earlier columns by position keep working.
+PARTICIPANT_COLUMNS: tuple[str, ...] = ("age", "assent")
+CSV_COLUMNS: tuple[str, ...] = (
+    *SETUP_COLUMNS,
+    "tier",
+    "onset",
+    "duration",
+    *_EVENT_COLUMNS,
+    *PARTICIPANT_COLUMNS,
+)
 #: Columns of a BIDS events file (onset and duration first, as BIDS requires).
 BIDS_COLUMNS: tuple[str, ...] = ("onset", "duration", "trial_type", *_EVENT_COLUMNS)
 BIDS_VERSION = "1.9.0"
@@ -110,6 +120,7 @@ def tidy_rows(session: SessionData, sync: VideoSync | None = None) -> list[dict[
                 "shape_confidence": "" if confidence is None else confidence,
                 "shape_window": window,
                 "answered_with": answered,
+                **{k: setup[k] for k in PARTICIPANT_COLUMNS},
             }
         )
     return rows

@@ -165,6 +165,11 @@ class SessionData:
             "seed": "" if seed is None else str(seed),
             "scenario": str(h.get("scenario") or ""),
             "software": str(h.get("software") or ""),
+            # the child's, from the study metadata (docs/study.md)
+            "age": str(h.get("age_years") if h.get("age_years") is not None else "")
+            or str(h.get("age_band") or ""),
+            "assent": str(h.get("assent") or ""),
+            "guardian_consent": str(h.get("guardian_consent") or ""),
         }
 
     def tier(self, name: str) -> list[Interval]:
