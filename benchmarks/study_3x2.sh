@@ -4,9 +4,9 @@
 # (default: a new temporary folder). Run from the repository root with the venv on PATH:
 #   PATH=$PWD/.venv/bin:$PATH bash benchmarks/study_3x2.sh
 set -e
+REPO=$(cd "$(dirname "$0")/.." && pwd)
 D=${1:-$(mktemp -d)}; mkdir -p "$D"; cd "$D" && rm -rf logs out && mkdir -p out
 echo "study in $D"
-REPO=$(cd "$(dirname "$0")/.." && pwd)
 Y="python -m yolo_robot.apps.cli"
 cat > study.toml <<'TOML'
 [study]
@@ -49,6 +49,11 @@ fi
 $Y export $LOGS --to elan --out out/elan | wc -l
 $Y export $LOGS --to boris --out out/boris | wc -l
 $Y report $LOGS --out out/report
+$Y share $LOGS --out out/shared
+if [ -x "$REPO/node_modules/.bin/bids-validator" ]; then
+  "$REPO/node_modules/.bin/bids-validator" out/shared/bids | grep -E "compatible|ERR|WARN" || true
+fi
+echo "dates or clock times in the shared copy: $(grep -rEc '[0-9]{4}-[0-9]{2}-[0-9]{2}|[0-9]{2}:[0-9]{2}' out/shared | awk -F: '{s+=$2} END {print s+0}')"
 $Y shapes classify $(echo $LOGS | cut -d' ' -f1) --from-log | tail -1
 python - <<'PY'
 import json, glob, xml.etree.ElementTree as ET
