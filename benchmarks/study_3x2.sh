@@ -8,33 +8,13 @@ REPO=$(cd "$(dirname "$0")/.." && pwd)
 D=${1:-$(mktemp -d)}; mkdir -p "$D"; cd "$D" && rm -rf logs out && mkdir -p out
 echo "study in $D"
 Y="python -m yolo_robot.apps.cli"
-cat > study.toml <<'TOML'
-[study]
-name = "YOLO 3x2 benchmark study"
-authors = ["A. Researcher", "B. Researcher"]
-license = "CC0"
-ethics_approval = "benchmark: no children involved"
-participant_pattern = "P[0-9]{2}"
-[participants.P01]
-consent_date = 2026-05-01
-assent = "yes"
-age = 7
-[participants.P02]
-consent_date = 2026-05-02
-assent = "not-asked"
-age = "5-6"
-[participants.P03]
-consent_date = 2026-05-03
-assent = "yes"
-age = 9
-TOML
 seed=40
 for p in P01 P02 P03; do
   sc=football; [ $p = P02 ] && sc=taps
   for c in lively calm; do
     seed=$((seed+1)); ch=exuberant; [ $c = calm ] && ch=aloof
     $Y simulate -q -c $ch --scenario $sc --seed $seed --participant $p --condition $c \
-       --experimenter E1 --study-mode --study study.toml --log-dir logs | tail -1
+       --experimenter E1 --study-mode --study "$REPO/examples/study.toml" --log-dir logs | tail -1
   done
 done
 LOGS=$(ls logs/*/*.jsonl)

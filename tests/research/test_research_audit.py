@@ -28,38 +28,16 @@ pd = pytest.importorskip("pandas")
 PARTICIPANTS = ("P01", "P02", "P03")
 CONDITIONS = {"lively": "exuberant", "calm": "aloof"}
 SCENARIOS = {"P01": "football", "P02": "taps", "P03": "football"}
-#: The study file of the audit: study metadata, and each child's consent, assent and age.
-STUDY_FILE = """
-[study]
-name = "YOLO audit study"
-authors = ["A. Researcher", "B. Reviewer"]
-license = "CC0"
-ethics_approval = "Ethics board of the audit, ref. 2026-01"
-participant_pattern = "P[0-9]{2}"
-
-[participants.P01]
-consent_date = 2026-05-01
-assent = "yes"
-age = 7
-
-[participants.P02]
-consent_date = 2026-05-02
-assent = "not-asked"
-age = "5-6"
-
-[participants.P03]
-consent_date = 2026-05-03
-assent = "yes"
-age = 9
-"""
+#: The study file of the audit (the example one): study metadata, each child's consent,
+#: assent and age.
+STUDY_FILE = Path(__file__).parents[2] / "examples" / "study.toml"
 
 
 @pytest.fixture(scope="module")
 def study(tmp_path_factory: pytest.TempPathFactory) -> list[Path]:
     """Six study sessions through the command line, as an experimenter runs them."""
     folder = tmp_path_factory.mktemp("study")
-    study_file = folder / "study.toml"
-    study_file.write_text(STUDY_FILE, encoding="utf-8")
+    study_file = STUDY_FILE
     seed = 30
     for pid in PARTICIPANTS:
         for condition, character in CONDITIONS.items():
