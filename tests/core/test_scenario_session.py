@@ -149,7 +149,17 @@ def test_the_log_is_json_lines_flushed_per_event(tmp_log: Path) -> None:
     start = records[0]
     assert start["type"] == "session_start" and start["seed"] == 1
     assert start["character"] == "Exuberant" and start["clock"] == "virtual"
-    assert set(start["versions"]) == {"yolo_robot", "python"}
+    # yolo-robot, Python and the tracked libraries this process loaded (the ones that ran)
+    from importlib.metadata import version
+
+    from yolo_robot.provenance import TRACKED_LIBRARIES, library_versions
+
+    extra = set(start["versions"]) - {"yolo_robot", "python"}
+    assert {"yolo_robot", "python"} <= set(start["versions"])
+    assert extra <= set(TRACKED_LIBRARIES.values())
+    ran = library_versions({"numpy": object(), "gpiozero": object()})
+    assert (ran["numpy"], ran["gpiozero"]) == (version("numpy"), version("gpiozero"))
+    assert "evdev" not in ran and "starlette" not in ran  # not loaded: not named
     assert {r["type"] for r in records} >= {
         "touch_start",
         "touch_end",
