@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import stat
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -31,6 +32,7 @@ def test_log_store_writes_in_order_once_whatever_the_arrival_order(tmp_path: Pat
     assert lines[0] == '{"seq":0,"t":0.0,"wall":"x","type":"phase","phase":"ü"}'
     assert store.acked("r1", "s1") == 5
     assert store.counts["r1"].duplicates == 3
+    assert stat.S_IMODE(path.stat().st_mode) == 0o600  # a child's log: never world-readable
     store.close()
 
 

@@ -28,6 +28,10 @@ def test_stall_stops_the_wheels(clock: Any) -> None:
     clock.now += 0.001
     assert dog.check()
     assert inner.command == STOP and dog.trips == 1
+    (fault,) = dog.take_faults()  # on the session's record at its next tick
+    assert (fault.kind, fault.device) == ("device_error", "wheels")
+    assert fault.detail["error"] == "stopped by the watchdog: no drive for 201 ms"
+    assert dog.take_faults() == []
     clock.now += 1.0
     assert not dog.check()  # already stopped: nothing more to do
     dog.drive(GO)  # the loop is back

@@ -50,9 +50,9 @@ class Device(ABC):
         """The faults noticed since the last call (a wrapper adds its inner device's)."""
         faults: list[Fault] | None = vars(self).get("_faults")  # never a wrapped device's
         inner = vars(self).get("inner")
-        out = list(faults) if faults else []
-        if faults:
-            faults.clear()
+        out = []
+        while faults:  # pop, not copy-and-clear: a watchdog thread may be adding one
+            out.append(faults.pop(0))
         if isinstance(inner, Device):
             out += inner.take_faults()
         return out

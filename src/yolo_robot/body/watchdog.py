@@ -79,6 +79,12 @@ class WatchdogWheels(Wheels):
                 self._stalled = True
                 self.trips += 1
             log.warning("wheels stopped by the watchdog: no drive for %.0f ms", late * 1000)
+            self.note_fault(
+                "device_error",
+                "wheels",
+                error=f"stopped by the watchdog: no drive for {late * 1000:.0f} ms",
+                then="driven again at the next tick",
+            )
             return True
         finally:
             self._lock.release()

@@ -42,6 +42,7 @@ from yolo_robot.hub.topics import (
     group_cmd,
     panel_connection,
 )
+from yolo_robot.log import restrict_mode
 
 if TYPE_CHECKING:
     import paho.mqtt.client as mqtt
@@ -127,6 +128,7 @@ class _SessionFile:
         if self.file is None:
             self.path.parent.mkdir(parents=True, exist_ok=True)
             self.file = self.path.open("a", encoding="utf-8")
+            restrict_mode(self.path, self.file.fileno())  # a child's log: 0600 or 0640
         self.file.write("".join(lines))
         self.file.flush()
 
