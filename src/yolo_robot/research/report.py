@@ -41,6 +41,8 @@ ROLE_COLOURS: dict[str, str] = {
 }
 #: Creativity responses by technique: mirror and contrast must never look alike.
 TECHNIQUE_COLOURS: dict[str, str] = {"mirror": "#377eb8", "contrast": "#e7298a"}
+#: Robot faults: black, a colour no role or technique has.
+FAULT_COLOUR = "#000000"
 _PHASE_COLOURS = {"rising_action": "#fff5d6", "climax": "#ffd9d9", "falling_action": "#e0ecff"}
 
 
@@ -111,13 +113,18 @@ def timeline_png(s: SessionData) -> str:
             ax.text(iv.onset, y["shape"] - 0.3 + 0.22 * level, iv.value, fontsize=6)
     for iv in s.tier("sync"):
         ax.vlines(iv.onset, y["sync"] - 0.35, y["sync"] + 0.35, colors="#000000")
-    for iv in s.tier("fault"):  # a lost sensor as a red span, an instant as a red tick
+    for iv in s.tier("fault"):  # a lost sensor as a span, an instant as a tick
         if iv.duration > 0:
             ax.broken_barh(
-                [(iv.onset, iv.duration)], (y["fault"] - 0.35, 0.7), facecolors="#d62728"
+                [(iv.onset, iv.duration)],
+                (y["fault"] - 0.35, 0.7),
+                facecolors=FAULT_COLOUR,
+                hatch="//",
             )
         else:
-            ax.vlines(iv.onset, y["fault"] - 0.35, y["fault"] + 0.35, colors="#d62728")
+            ax.vlines(
+                iv.onset, y["fault"] - 0.35, y["fault"] + 0.35, colors=FAULT_COLOUR, linewidth=2
+            )
     ax.set_yticks(range(len(rows)), rows)
     ax.set_xlabel("session time (s)")
     ax.set_xlim(0, max(s.end_time, 1.0))
@@ -132,6 +139,8 @@ def timeline_png(s: SessionData) -> str:
             ]
         else:
             handles.append(Patch(color=ROLE_COLOURS[r], label=r))
+    if s.tier("fault"):
+        handles.append(Patch(color=FAULT_COLOUR, label="robot fault"))
     ax.legend(
         handles=handles,
         loc="upper center",
