@@ -98,6 +98,9 @@ def test_bad_input_says_what_is_wrong(tmp_path: Path, capsys: pytest.CaptureFixt
     assert "not a BORIS tabular export" in capsys.readouterr().err
     assert main(["agreement", str(a), str(a), "--tier", "gaze"]) == 1
     assert "tier(s) gaze not coded by both" in capsys.readouterr().err
+    (tmp_path / "e.tsv").write_text("", encoding="utf-8")
+    assert main(["agreement", str(a), str(tmp_path / "e.tsv")]) == 1
+    assert "empty, not a BORIS tabular export" in capsys.readouterr().err
     (tmp_path / "n.eaf").write_text("not xml", encoding="utf-8")
     assert main(["agreement", str(a), str(tmp_path / "n.eaf")]) == 1
     assert "not an ELAN file" in capsys.readouterr().err

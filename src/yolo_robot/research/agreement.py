@@ -93,7 +93,12 @@ def _read_boris(path: Path) -> list[Annotation]:
     """A BORIS tabular export (TSV or CSV): events (``Time``, ``Behavior type``
     START/STOP/POINT) or aggregated (``Start (s)``, ``Stop (s)``). The tier is the
     subject, the code the behaviour (with its modifiers)."""
-    text = path.read_text(encoding="utf-8-sig")
+    try:
+        text = path.read_text(encoding="utf-8-sig")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ExportError(f"{path}: cannot read it as UTF-8 text ({exc})") from None
+    if not text.strip():
+        raise ExportError(f"{path}: empty, not a BORIS tabular export")
     dialect = "excel-tab" if "\t" in text.splitlines()[0] else "excel"
     rows = list(csv.DictReader(text.splitlines(), dialect=dialect))
     names = list(rows[0]) if rows else []
@@ -211,7 +216,7 @@ def agreement(
             else f"tier(s) {', '.join(missing)} not coded by both (both coded: "
             f"{', '.join(both) or 'none'})"
         )
-    span = max(x.end for x in [*a, *b])
+    span = max(x.end for x in [*a, *b])  # both coded a tier: neither is empty
     n = max(1, math.ceil(span / slice_seconds - 1e-9))
     out = []
     for tier in chosen:
