@@ -306,3 +306,38 @@ def test_a_pi_body_session_re_runs_identically_from_its_log(
     edited.write_text("".join(json.dumps(r) + "\n" for r in records), encoding="utf-8")
     (diff, *_) = rerun_log(edited).differences
     assert f"event {shape['seq']} (shape at t={shape['t']}): differs in confidence" in diff
+
+
+def test_a_wheel_driver_error_is_on_the_record_and_the_wheels_stop(
+    factory: Any, tree: FakeDeviceTree, tmp_path: Path
+) -> None:
+    clock = VirtualClock()
+    body = make_body(factory, tree, [], clock)
+    assert body.gpio_wheels is not None
+    real_drive = body.gpio_wheels.drive
+
+    def drive(command: Any) -> None:
+        if clock.now() >= 2.0:
+            raise OSError(5, "PWM write failed")
+        real_drive(command)
+
+    body.gpio_wheels.drive = drive  # type: ignore[method-assign]
+    log = tmp_path / "wheels.jsonl"
+    session = Session(
+        character=find_character("exuberant"),
+        body=body,
+        clock=clock,
+        seed=1,
+        rate=RATE,
+        max_seconds=6.0,
+        log=SessionLog(log),
+    )
+    with pytest.raises(OSError, match="PWM write failed"):
+        session.run()
+    records = list(read_log(log))
+    error = next(r for r in records if r["type"] == "device_error")
+    assert (error["t"], error["device"], error["then"]) == (2.0, "wheels", "stop")
+    assert error["error"] == "OSError: [Errno 5] PWM write failed"
+    assert records[-1]["type"] == "session_end"
+    assert records[-1]["reason"] == "error: OSError: [Errno 5] PWM write failed"
+    assert motor_pins_zero(factory)
