@@ -153,22 +153,8 @@ def test_a_sensor_missing_from_the_start_and_a_failing_light_strip(
     tree.unplug(MOUSE)
     clock = VirtualClock()
     failing: list[FakePixels] = []
-
-    def strip(cfg: object) -> FakePixels:
-        failing.append(FakePixels(7, 4))
-        return failing[-1]
-
-    from yolo_robot.body.pi import build_pi_body
-
-    body = build_pi_body(
-        pin_factory=factory,
-        pixels_factory=strip,
-        list_devices=tree.list_devices,
-        open_device=tree.open_device,
-        clock=clock.now,
-    )
+    body = make_body(factory, tree, failing, clock)
     body.optical.background = False  # type: ignore[attr-defined]
-
     pin = factory.pin(16)
 
     def broken_after_2s(s: Session, d: Decision) -> None:
@@ -178,16 +164,7 @@ def test_a_sensor_missing_from_the_start_and_a_failing_light_strip(
         pin.drive_low() if 3.0 <= nxt < 4.5 else pin.drive_high()  # a touch: lights change
 
     log = tmp_path / "dark.jsonl"
-    Session(
-        character=find_character("exuberant"),
-        body=body,
-        clock=clock,
-        seed=1,
-        rate=RATE,
-        max_seconds=6.0,
-        log=SessionLog(log),
-        tick_listeners=[broken_after_2s],
-    ).run()
+    _session(body, clock, log, broken_after_2s).run()
     faults = [r for r in read_log(log) if r["type"] in ("sensor_lost", "device_error")]
     assert [(r["t"], r["type"], r["device"]) for r in faults][:1] == [
         (0.0, "sensor_lost", "optical")
@@ -198,6 +175,20 @@ def test_a_sensor_missing_from_the_start_and_a_failing_light_strip(
     assert errors[0]["error"] == "OSError: [Errno 5] SPI write failed"
     assert errors[0]["then"] == "running dark" and errors[0]["t"] > 2.0
     assert motor_pins_zero(factory)
+
+
+def _session(body: Any, clock: VirtualClock, log: Path, *listeners: Any) -> Session:
+    """Six seconds of Exuberant on ``body``, logged to ``log``."""
+    return Session(
+        character=find_character("exuberant"),
+        body=body,
+        clock=clock,
+        seed=1,
+        rate=RATE,
+        max_seconds=6.0,
+        log=SessionLog(log),
+        tick_listeners=list(listeners),
+    )
 
 
 def _raise(color: Any) -> None:
@@ -323,17 +314,8 @@ def test_a_wheel_driver_error_is_on_the_record_and_the_wheels_stop(
 
     body.gpio_wheels.drive = drive  # type: ignore[method-assign]
     log = tmp_path / "wheels.jsonl"
-    session = Session(
-        character=find_character("exuberant"),
-        body=body,
-        clock=clock,
-        seed=1,
-        rate=RATE,
-        max_seconds=6.0,
-        log=SessionLog(log),
-    )
     with pytest.raises(OSError, match="PWM write failed"):
-        session.run()
+        _session(body, clock, log).run()
     records = list(read_log(log))
     error = next(r for r in records if r["type"] == "device_error")
     assert (error["t"], error["device"], error["then"]) == (2.0, "wheels", "stop")
