@@ -4,6 +4,7 @@
 # (default: a new temporary folder). Run from the repository root with the venv on PATH:
 #   PATH=$PWD/.venv/bin:$PATH bash benchmarks/study_3x2.sh
 set -e
+REPO=$(cd "$(dirname "$0")/.." && pwd)
 D=${1:-$(mktemp -d)}; mkdir -p "$D"; cd "$D" && rm -rf logs out && mkdir -p out
 echo "study in $D"
 Y="python -m yolo_robot.apps.cli"
@@ -13,16 +14,26 @@ for p in P01 P02 P03; do
   for c in lively calm; do
     seed=$((seed+1)); ch=exuberant; [ $c = calm ] && ch=aloof
     $Y simulate -q -c $ch --scenario $sc --seed $seed --participant $p --condition $c \
-       --experimenter E1 --study-mode --log-dir logs | tail -1
+       --experimenter E1 --study-mode --study "$REPO/examples/study.toml" --log-dir logs | tail -1
   done
 done
 LOGS=$(ls logs/*/*.jsonl)
 for l in $LOGS; do $Y replay $l --rerun | tail -1; done
 $Y export $LOGS --to csv --combined --out out/study.csv
 $Y export $LOGS --to bids --out out/bids | wc -l
+if [ -x "$REPO/node_modules/.bin/bids-validator" ]; then
+  "$REPO/node_modules/.bin/bids-validator" out/bids || true   # the official validator
+else
+  echo "bids-validator (npm) not installed: run npm ci in $REPO"
+fi
 $Y export $LOGS --to elan --out out/elan | wc -l
 $Y export $LOGS --to boris --out out/boris | wc -l
 $Y report $LOGS --out out/report
+$Y share $LOGS --out out/shared
+if [ -x "$REPO/node_modules/.bin/bids-validator" ]; then
+  "$REPO/node_modules/.bin/bids-validator" out/shared/bids | grep -E "compatible|ERR|WARN" || true
+fi
+echo "dates or clock times in the shared copy: $(grep -rEc '[0-9]{4}-[0-9]{2}-[0-9]{2}|[0-9]{2}:[0-9]{2}' out/shared | awk -F: '{s+=$2} END {print s+0}')"
 $Y shapes classify $(echo $LOGS | cut -d' ' -f1) --from-log | tail -1
 python - <<'PY'
 import json, glob, xml.etree.ElementTree as ET

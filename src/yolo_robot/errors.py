@@ -28,6 +28,7 @@ __all__ = [
     "ScenarioError",
     "ServiceError",
     "StudyError",
+    "StudyFileError",
     "TraceError",
     "YoloError",
 ]
@@ -99,6 +100,10 @@ class StudyError(YoloError, ValueError):
 class MissingExtraError(YoloError, ImportError):
     """A command needs an optional part of the package that is not installed; the message
     says which extra installs it (``pip install 'yolo-robot[research]'``)."""
+
+
+class StudyFileError(InputFileError):
+    """A study file (its metadata, authors, participants' consent) is invalid."""
 
 
 class PanelError(YoloError, ValueError):

@@ -4,10 +4,13 @@ pympi-ling for ELAN, BORIS's own checks (ported from its source) for the project
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
+import re
 import stat
 import xml.etree.ElementTree as ET
+from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
@@ -25,12 +28,16 @@ pd = pytest.importorskip("pandas")
 PARTICIPANTS = ("P01", "P02", "P03")
 CONDITIONS = {"lively": "exuberant", "calm": "aloof"}
 SCENARIOS = {"P01": "football", "P02": "taps", "P03": "football"}
+#: The study file of the audit (the example one): study metadata, each child's consent,
+#: assent and age.
+STUDY_FILE = Path(__file__).parents[2] / "examples" / "study.toml"
 
 
 @pytest.fixture(scope="module")
 def study(tmp_path_factory: pytest.TempPathFactory) -> list[Path]:
     """Six study sessions through the command line, as an experimenter runs them."""
     folder = tmp_path_factory.mktemp("study")
+    study_file = STUDY_FILE
     seed = 30
     for pid in PARTICIPANTS:
         for condition, character in CONDITIONS.items():
@@ -38,6 +45,7 @@ def study(tmp_path_factory: pytest.TempPathFactory) -> list[Path]:
             argv = ["simulate", "-q", "-c", character, "--scenario", SCENARIOS[pid]]
             argv += ["--seed", str(seed), "--participant", pid, "--condition", condition]
             argv += ["--experimenter", "E1", "--study-mode", "--log-dir", str(folder)]
+            argv += ["--study", str(study_file)]
             assert main(argv) == 0
     logs = sorted(folder.rglob("*.jsonl"))
     assert len(logs) == 6
@@ -63,6 +71,8 @@ def test_combined_csv_read_back_with_pandas(study: list[Path], tmp_path: Path) -
         assert set(rows["character"]) == {h["character"]}
         assert set(rows["character_sha256"]) == {h["character_sha256"]}
         assert set(rows["seed"]) == {str(h["seed"])}
+        assert set(rows["assent"]) == {h["assent"]}  # the child's, from the study file
+        assert set(rows["age"].astype(str)) == {str(h["age_years"] or h["age_band"])}
         records = list(read_log(next(p for p in study if sid in p.name)))
         assert (rows["tier"] == "touch").sum() == sum(r["type"] == "touch_end" for r in records)
     # no word for "nothing": empty cells, read by pandas as missing
@@ -121,15 +131,34 @@ def test_bids_dataset_passes_the_bids_validator(study: list[Path], tmp_path: Pat
     validator = BIDSValidator()
     assert [p for p in files if not validator.is_bids("/" + p.relative_to(root).as_posix())] == []
     desc = json.loads((root / "dataset_description.json").read_text())
-    assert desc["BIDSVersion"] and desc["Name"] and desc["DatasetType"] == "raw"
-    parts = pd.read_csv(root / "participants.tsv", sep="\t")
+    assert desc["BIDSVersion"] and desc["DatasetType"] == "raw"
+    assert desc["Name"] == "YOLO audit study" and desc["License"] == "CC0"
+    assert desc["Authors"] == ["A. Researcher", "B. Reviewer"]
+    assert desc["EthicsApprovals"] == ["Ethics board of the audit, ref. 2026-01"]
+    parts = pd.read_csv(root / "participants.tsv", sep="\t", dtype=str, na_values="n/a")
     assert list(parts["participant_id"]) == [f"sub-{p}" for p in PARTICIPANTS]
+    assert list(parts["age"].fillna("")) == ["7", "", "9"]
+    assert list(parts["age_band"].fillna("")) == ["", "5-6", ""]
+    assert list(parts["assent"]) == ["yes", "not-asked", "yes"]
+    assert list(parts["consent_date"]) == ["2026-05-01", "2026-05-02", "2026-05-03"]
+    assert set(json.loads((root / "participants.json").read_text())) == set(parts.columns)
     heads = _headers(study)
     events = sorted(root.glob("sub-*/ses-*/beh/*_events.tsv"))
     assert len(events) == 6
+    labels = {}  # (sub, ses label) -> the log's session id, from each sessions.tsv
+    for pid in PARTICIPANTS:
+        table = pd.read_csv(root / f"sub-{pid}" / f"sub-{pid}_sessions.tsv", sep="\t", dtype=str)
+        # ordinal labels in the order the sessions started, the log's id beside each
+        assert list(table["session_id"]) == ["ses-01", "ses-02"]
+        started = [heads[i]["started_at"] for i in table["yolo_session_id"]]
+        assert started == sorted(started)
+        for _, row in table.iterrows():
+            labels[(pid, row["session_id"][4:])] = row["yolo_session_id"]
+            utc = datetime.fromisoformat(heads[row["yolo_session_id"]]["started_at"])
+            assert row["acq_time"] == utc.astimezone(UTC).strftime("%Y-%m-%dT%H:%M:%S.%fZ")
     for tsv in events:
         sub, ses = tsv.parts[-4][4:], tsv.parts[-3][4:]
-        h = heads[ses]
+        h = heads[labels[(sub, ses)]]
         assert h["participant_id"] == sub
         df = pd.read_csv(tsv, sep="\t", na_values="n/a", keep_default_na=False)
         assert list(df.columns[:3]) == ["onset", "duration", "trial_type"]
@@ -151,6 +180,38 @@ def test_bids_dataset_passes_the_bids_validator(study: list[Path], tmp_path: Pat
         from yolo_robot.research.exports import bids_label
 
         bids_label("P-07")
+
+
+def bids_validator(root: Path) -> dict[str, Any]:
+    """The official validator's (npm bids-validator 1.x) JSON report on ``root``."""
+    import shutil
+    import subprocess
+
+    tool = Path(__file__).parents[2] / "node_modules" / ".bin" / "bids-validator"
+    if shutil.which("node") is None or not tool.exists():
+        pytest.skip("needs node and the npm bids-validator: run `npm ci` in the repository")
+    done = subprocess.run(
+        [str(tool), str(root), "--json"], check=False, capture_output=True, text=True, timeout=300
+    )
+    report: dict[str, Any] = json.loads(done.stdout)
+    return report
+
+
+def test_bids_dataset_has_no_error_under_the_official_validator(
+    study: list[Path], tmp_path: Path
+) -> None:
+    root = tmp_path / "bids"
+    assert main(["export", *map(str, study), "--to", "bids", "--out", str(root)]) == 0
+    issues = bids_validator(root)["issues"]
+    assert [(e["key"], e["files"][:1]) for e in issues["errors"]] == []
+    # the warnings that remain are the ones docs/study.md lists, with why
+    documented = Path(__file__).parents[2].joinpath("docs", "study.md").read_text()
+    for w in issues["warnings"]:
+        assert f"`{w['key']}`" in documented
+    # adding a session later keeps the labels and numbers it after them
+    again = export_logs(study[:1], "bids", out=root, force=True)
+    assert sorted(p.name for p in root.glob("sub-P01/ses-*")) == ["ses-01", "ses-02"]
+    assert any(p.name.endswith("_sessions.tsv") for p in again)
 
 
 def test_elan_read_back_with_pympi(study: list[Path], tmp_path: Path) -> None:
@@ -268,3 +329,77 @@ def test_t_quantiles_match_scipy() -> None:
     s = Summary.of([1.0, 2.0, 4.0])
     assert s.mean == pytest.approx(2.333, abs=1e-3) and s.sd == pytest.approx(1.528, abs=1e-3)
     assert s.ci_low == pytest.approx(2.3333 - 4.303 * 1.5275 / 3**0.5, abs=1e-2)
+
+
+#: What a calendar date or clock time looks like in any file we write.
+_WHEN = re.compile(r"\d{4}-\d{2}-\d{2}|\d{8}-\d{6}|\b\d{1,2}:\d{2}(:\d{2})?\b|\d{4}/\d{2}/\d{2}")
+
+
+def _hashes(folder: Path) -> dict[Path, str]:
+    return {p: hashlib.sha256(p.read_bytes()).hexdigest() for p in folder.rglob("*") if p.is_file()}
+
+
+def test_the_shared_copy_holds_no_date_or_time_and_the_originals_are_untouched(
+    study: list[Path], tmp_path: Path
+) -> None:
+    originals = study[0].parents[1]
+    assert export_logs(study, "csv", combined=True, out=tmp_path / "exports" / "all.csv")
+    before = _hashes(originals)
+    shared = tmp_path / "shared"
+    assert main(["share", *map(str, study), "--out", str(shared)]) == 0
+    assert _hashes(originals) == before  # byte-identical, nothing added beside them
+    files = sorted(p for p in shared.rglob("*") if p.is_file())
+    assert len(files) == 6 + 1 + 1 + 4 + 3 * 2 + 6 * 2  # logs, CSV, SHARING.md, BIDS
+    heads = _headers(study)
+    days = {h["started_at"][:10] for h in heads.values()} | {"2026-05-01", "20260501"}
+    for p in files:
+        text = p.read_text(encoding="utf-8")
+        found = _WHEN.search(text) or _WHEN.search(p.name)
+        assert found is None, (p, found and text[max(0, found.start() - 40) : found.end() + 20])
+        assert not any(d in text or d.replace("-", "") in text for d in days), p
+        for sid in heads:  # the original session ids are gone too
+            assert sid not in text and sid not in p.name, (p, sid)
+    shared_logs = sorted((shared / "logs").rglob("*.jsonl"))
+    for log in shared_logs:
+        records = list(read_log(log))
+        assert all("wall" not in r for r in records)
+        head = records[0]
+        assert "started_at" not in head and "consent_date" not in head
+        assert head["experimenter"] == "X1" and head["guardian_consent"] == "yes"
+        assert "ethics_approval" not in head["study"] and head["study"]["authors"]
+    # each participant's sessions in the order they started
+    for pid in PARTICIPANTS:
+        order = sorted(
+            (h["started_at"], h["condition"]) for h in heads.values() if h["participant_id"] == pid
+        )
+        copies = [next(read_log(shared / "logs" / pid / f"{pid}_s0{i}.jsonl")) for i in (1, 2)]
+        assert [c["condition"] for c in copies] == [c for _, c in order]
+        assert [c["session_index"] for c in copies] == [1, 2]
+    # the copy's BIDS dataset is still valid (acq_time n/a), and a copy re-runs
+    assert "n/a" in (shared / "bids" / "sub-P01" / "sub-P01_sessions.tsv").read_text()
+    from yolo_robot.research.rerun import rerun_log
+
+    assert rerun_log(shared_logs[0]).differences == []
+    sharing = (shared / "SHARING.md").read_text(encoding="utf-8")
+    assert "No calendar date or clock time" in sharing and "`X1`" in sharing
+    # the logs of a study are not world-readable: 0600 without a log group
+    assert {stat.S_IMODE(p.stat().st_mode) for p in [*study, *shared_logs]} == {0o600}
+
+
+def test_logs_are_0640_for_the_log_group(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import grp
+
+    from yolo_robot.errors import LogWriteError
+    from yolo_robot.log import LOG_GROUP_ENV, SessionLog
+
+    group = grp.getgrgid(os.getgid()).gr_name
+    monkeypatch.setenv(LOG_GROUP_ENV, group)
+    log = SessionLog(tmp_path / "g.jsonl")
+    log.open()
+    log.close()
+    st = (tmp_path / "g.jsonl").stat()
+    assert (stat.S_IMODE(st.st_mode), st.st_gid) == (0o640, os.getgid())
+    monkeypatch.setenv(LOG_GROUP_ENV, "no-such-group-here")
+    with pytest.raises(LogWriteError, match="log group 'no-such-group-here'"):
+        SessionLog(tmp_path / "h.jsonl").open()
+    assert not (tmp_path / "h.jsonl").exists()

@@ -8,7 +8,7 @@ from typing import Any
 
 import pytest
 
-from tests.research.research_helpers import run_session
+from tests.research.research_helpers import CONSENT, run_session
 from yolo_robot.apps.cli import main
 from yolo_robot.log import read_log
 from yolo_robot.research.elan import check_eaf
@@ -23,7 +23,13 @@ from yolo_robot.research.study import StudyInfo
 
 @pytest.fixture(scope="module")
 def log(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    study = StudyInfo(participant_id="P07", condition="mirror", experimenter="E2", study_mode=True)
+    study = StudyInfo(
+        participant_id="P07",
+        condition="mirror",
+        experimenter="E2",
+        study_mode=True,
+        consent_date=CONSENT,
+    )
     return run_session(tmp_path_factory.mktemp("exp"), "football", seed=4, study=study)
 
 
@@ -103,7 +109,9 @@ def test_elan_read_back_by_pympi(log: Path, tmp_path: Path) -> None:
         "shape window",
         "phase",
         "sync",
+        "robot faults",
     }
+    assert eaf.get_annotation_data_for_tier("robot faults") == []  # a simulated robot: none
     (linked,) = eaf.get_linked_files()
     assert linked["MEDIA_URL"] == video.resolve().as_uri()
     records = _raw(log)
@@ -149,6 +157,31 @@ def test_sync_marks_give_offset_and_drift(log: Path) -> None:
     sync = VideoSync.from_marks(session, 10.0, 10.0 + (starts[1] - starts[0]) * 1.001)
     assert sync(starts[0]) == pytest.approx(10.0)
     assert sync.scale == pytest.approx(1.001)
+
+
+def test_sync_marks_warn_beyond_half_a_percent_and_refuse_impossible_marks(
+    log: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    session = load_session(log)
+    starts = [iv.onset for iv in session.tier("sync") if iv.detail["flash"] == 1]
+    span = starts[1] - starts[0]
+    said: list[str] = []
+    VideoSync.from_marks(session, 12.48, 12.48 + span * 1.004, warn=said.append)
+    assert said == []  # 0.4 %: within the limit
+    VideoSync.from_marks(session, 12.48, 12.48 + span * 1.017, warn=said.append)
+    (message,) = said
+    assert "clock scale of 1.0170 (+1.70 %), beyond ±0.5%" in message
+    with pytest.raises(ExportError, match="a video time cannot be negative"):
+        VideoSync.from_marks(session, -1.0, span)
+    with pytest.raises(ExportError, match=r"after the end of the video \(100 s long\)"):
+        VideoSync.from_marks(session, 12.48, 12.48 + span, video_length=100.0)
+    # the command line: the warning on stderr, the export still written
+    end = f"{12.48 + span * 1.017:.3f}"
+    argv = ["export", str(log), "--to", "csv", "--out", str(tmp_path), "--sync-marks", "12.48"]
+    assert main([*argv, end]) == 0
+    assert "beyond ±0.5%" in capsys.readouterr().err
+    assert main([*argv[:-1], "-3", end, "--force"]) == 1
+    assert "cannot be negative" in capsys.readouterr().err
 
 
 def test_exports_do_not_replace_files(log: Path, tmp_path: Path) -> None:

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 
+from tests.research.research_helpers import CONSENT_ARGS
 from yolo_robot.apps.cli import main
 from yolo_robot.log import read_log
 from yolo_robot.provenance import text_sha256
@@ -61,7 +62,7 @@ def test_same_file_name_different_contents_gives_different_headers(tmp_path: Pat
 
 
 def test_rerun_reproduces_a_simulated_session_from_its_log(tmp_path: Path) -> None:
-    log = _simulate(tmp_path, "s.jsonl", "--participant", "P02", "--study-mode")
+    log = _simulate(tmp_path, "s.jsonl", "--participant", "P02", "--study-mode", *CONSENT_ARGS)
     logged = list(read_log(log))
     result = rerun_log(log)
     assert result.same, result.differences
@@ -103,11 +104,16 @@ def test_rerun_refuses_an_edited_character(tmp_path: Path) -> None:
         rerun_log(bad)
 
 
-def test_rerun_refuses_a_log_without_scenario(tmp_path: Path) -> None:
+def test_a_log_without_its_scenario_re_runs_from_its_logged_inputs(tmp_path: Path) -> None:
     log = _simulate(tmp_path, "s.jsonl")
     records = list(read_log(log))
-    del records[0]["scenario_toml"]
-    bad = tmp_path / "old.jsonl"
-    bad.write_text("".join(json.dumps(r) + "\n" for r in records), encoding="utf-8")
-    with pytest.raises(RerunError, match="scenario_toml"):
-        rerun_log(bad)
+    del records[0]["scenario_toml"]  # a person played, as in the web panel
+    live = tmp_path / "live.jsonl"
+    live.write_text("".join(json.dumps(r) + "\n" for r in records), encoding="utf-8")
+    result = rerun_log(live)
+    assert result.differences == [] and result.compared == len(records)
+    assert any(n.startswith("the child replayed from the log") for n in result.notes)
+    del records[0]["seed"]
+    live.write_text("".join(json.dumps(r) + "\n" for r in records), encoding="utf-8")
+    with pytest.raises(RerunError, match="lacks seed"):
+        rerun_log(live)

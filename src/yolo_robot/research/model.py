@@ -10,16 +10,17 @@ up to its last whole event, and what was still open is closed at the last time s
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 from yolo_robot.errors import ExportError
-from yolo_robot.events import EventType
+from yolo_robot.events import FAULT_TYPES, EventType
 from yolo_robot.log import read_log
 
 __all__ = [
+    "FAULT_INSTANTS",
     "RESPONSE_ROLES",
     "TIERS",
     "Interval",
@@ -30,9 +31,23 @@ __all__ = [
 ]
 
 #: Tier names, in display order.
-TIERS: tuple[str, ...] = ("phase", "behaviour", "touch", "shape", "sync")
+TIERS: tuple[str, ...] = ("phase", "behaviour", "touch", "shape", "sync", "fault")
 #: Roles that answer a touch (spec §5 rule 5).
 RESPONSE_ROLES: tuple[str, ...] = ("social", "creativity")
+#: Values of the ``fault`` tier's instants (a lost sensor is a span, ``sensor lost``).
+FAULT_INSTANTS: tuple[str, ...] = (
+    "reports dropped",
+    "late ticks",
+    "tick stall",
+    "lights error",
+    "wheels error",
+    "touch error",
+    "optical error",
+    "device error",
+)
+#: Clock drift between camera and robot beyond which ``--sync-marks`` warns (0.5 %: clocks
+#: drift by parts per million; a larger scale means a wrong mark).
+MAX_CLOCK_DRIFT = 0.005
 #: The planner's recognition window (seconds), for logs that do not say where one began.
 _WINDOW_SECONDS = 3.0
 
@@ -66,8 +81,18 @@ class VideoSync:
         return self.offset + self.scale * t
 
     @classmethod
-    def from_marks(cls, session: SessionData, video_start: float, video_end: float) -> VideoSync:
-        """Offset and drift from the video times of the first flash of each sync pattern."""
+    def from_marks(
+        cls,
+        session: SessionData,
+        video_start: float,
+        video_end: float,
+        *,
+        video_length: float | None = None,
+        warn: Callable[[str], None] | None = None,
+    ) -> VideoSync:
+        """Offset and drift from the video times of the first flash of each sync pattern;
+        refused when negative or after the video's end (``video_length``, when known),
+        ``warn`` told when the implied drift is beyond ``MAX_CLOCK_DRIFT``."""
         starts = [iv.onset for iv in session.tier("sync") if iv.detail.get("flash") == 1]
         where = session.path if session.path is not None else "session"
         if len(starts) < 2 or starts[-1] <= starts[0]:
@@ -75,10 +100,27 @@ class VideoSync:
                 f"{where}: --sync-marks needs a start and an end sync pattern in the log "
                 f"(found {len(starts)}; a log cut short has no end pattern): use --offset"
             )
+        if video_start < 0 or video_end < 0:
+            raise ExportError(
+                f"{where}: --sync-marks {video_start:g} {video_end:g}: a video time cannot be "
+                "negative"
+            )
         if video_end <= video_start:
             raise ExportError(f"{where}: --sync-marks: the end mark must come after the start")
+        if video_length is not None and max(video_start, video_end) > video_length:
+            raise ExportError(
+                f"{where}: --sync-marks {video_start:g} {video_end:g}: after the end of the "
+                f"video ({video_length:g} s long)"
+            )
         t0, t1 = starts[0], starts[-1]
         scale = (video_end - video_start) / (t1 - t0)
+        if abs(scale - 1.0) > MAX_CLOCK_DRIFT and warn is not None:
+            warn(
+                f"{where}: --sync-marks {video_start:g} {video_end:g} imply a clock scale of "
+                f"{scale:.4f} ({(scale - 1) * 100:+.2f} %), beyond ±{MAX_CLOCK_DRIFT:.1%}: "
+                "a camera and a robot drift far less; check the marks are the first flash of "
+                "each pattern"
+            )
         return cls(video_start - scale * t0, scale)
 
 
@@ -123,6 +165,11 @@ class SessionData:
             "seed": "" if seed is None else str(seed),
             "scenario": str(h.get("scenario") or ""),
             "software": str(h.get("software") or ""),
+            # the child's, from the study metadata (docs/study.md)
+            "age": str(h.get("age_years") if h.get("age_years") is not None else "")
+            or str(h.get("age_band") or ""),
+            "assent": str(h.get("assent") or ""),
+            "guardian_consent": str(h.get("guardian_consent") or ""),
         }
 
     def tier(self, name: str) -> list[Interval]:
@@ -160,6 +207,7 @@ def session_from_records(
     last_touch_end: dict[str, Any] | None = None
     open_runs: dict[Any, tuple[dict[str, Any], str, float | None, dict[str, Any] | None]] = {}
     last_shape: dict[str, Any] | None = None
+    lost: dict[str, tuple[float, dict[str, Any]]] = {}  # device -> (since, its event)
     for r in records:
         kind = r.get("type")
         t = _num(r.get("t"))
@@ -243,6 +291,12 @@ def session_from_records(
                 out.append(_behavior(run, t, str(r.get("outcome"))))
         elif kind == EventType.SESSION_END:
             end_reason = str(r.get("reason"))
+        elif kind in FAULT_TYPES:
+            fault = _fault(r, t, lost)
+            if fault is not None:
+                out.append(fault)
+    for device, (since, r) in lost.items():  # still lost when the log ends
+        out.append(_lost_span(since, end_time, r, device))
     for run in open_runs.values():
         if run[0].get("role") != "sync":
             out.append(_behavior(run, end_time, "unfinished"))
@@ -253,6 +307,38 @@ def session_from_records(
     out = _with_phases(out)
     out.sort(key=lambda iv: (TIERS.index(iv.tier) if iv.tier in TIERS else 99, iv.onset))
     return SessionData(path, header, list(records), out, end_time, end_reason)
+
+
+def _lost_span(since: float, until: float, r: dict[str, Any], device: str) -> Interval:
+    detail = {"kind": "sensor_lost", "device": device, "reason": r.get("reason")}
+    text = f"{device} sensor lost ({r.get('reason') or 'unplugged'})"
+    return Interval(
+        "fault", since, max(until - since, 0.0), "sensor lost", detail=detail | {"text": text}
+    )
+
+
+def _fault(
+    r: dict[str, Any], t: float, lost: dict[str, tuple[float, dict[str, Any]]]
+) -> Interval | None:
+    """A fault event as an interval of the ``fault`` tier: a lost sensor spans until it is
+    back (``lost`` holds the open ones); the others are instants (duration 0)."""
+    kind = str(r.get("type"))
+    device = str(r.get("device") or "")
+    if kind == EventType.SENSOR_LOST:
+        lost.setdefault(device, (t, r))
+        return None
+    if kind == EventType.SENSOR_BACK:
+        opened = lost.pop(device, None)
+        return None if opened is None else _lost_span(opened[0], t, opened[1], device)
+    if kind == EventType.SENSOR_DROPPED:
+        value, text = "reports dropped", f"{device}: {r.get('count')} report(s) dropped"
+    elif kind == EventType.LATE_TICKS:
+        value = "tick stall" if r.get("stall") else "late ticks"
+        text = f"{r.get('count')} tick(s) late, worst {r.get('late_ms')} ms"
+    else:
+        value = f"{device} error" if f"{device} error" in FAULT_INSTANTS else "device error"
+        text = f"{device}: {r.get('error')}"
+    return Interval("fault", t, 0.0, value, detail={"kind": kind, "device": device, "text": text})
 
 
 def _behavior(

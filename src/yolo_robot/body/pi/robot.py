@@ -44,12 +44,20 @@ class OptionalLights(Lights):
         except HardwareError as exc:
             log.warning("%s; running without lights (lights.required = false)", exc)
             self.working, self.problem = False, str(exc)
+            self.note_fault("device_error", "lights", error=str(exc), then="running dark")
         else:
             self.working, self.problem = True, None
 
     def show(self, state: LightState) -> None:
-        if self.working:
+        if not self.working:
+            return
+        try:
             self.inner.show(state)
+        except (HardwareError, OSError, RuntimeError, ValueError) as exc:
+            log.warning("lights failed (%s); running without lights", exc)
+            self.working = False
+            error = f"{type(exc).__name__}: {exc}"
+            self.note_fault("device_error", "lights", error=error, then="running dark")
 
     def close(self) -> None:
         if self.working:
@@ -80,6 +88,26 @@ class PiBody(Body):
             except OSError as exc:  # the robot still runs; stop-motors then reads the config
                 log.warning("cannot record the claimed pins in %s: %s", self.claimed_dir, exc)
         super().open()
+
+    def describe(self) -> dict[str, object]:
+        """The Pi model (``detect``), the drivers in use and what each found."""
+        from yolo_robot.body.pi.detect import detect
+
+        touch = getattr(self.touch, "_dev", None)
+        factory = getattr(touch, "pin_factory", None) if touch is not None else None
+        lights = getattr(self.lights, "inner", self.lights)
+        strip = getattr(lights, "_pixels", None)
+        return {
+            "model": detect(check_modules=False).model,
+            "drivers": {
+                "gpio": "gpiozero" + (f" {type(factory).__name__}" if factory else ""),
+                "lights": type(strip).__module__ + "." + type(strip).__qualname__
+                if strip is not None
+                else "none (running dark)",
+                "optical": getattr(self.optical, "device_name", None) or "none (not found)",
+                "watchdog_ms": self.config.wheels.watchdog_ms if self.watchdog else None,
+            },
+        }
 
 
 def build_pi_body(
