@@ -327,9 +327,13 @@ def name_key(value: str) -> str:
 
 
 def one_of(
-    choices: Iterable[str], *, normalise: Callable[[str], str] = name_key
+    choices: Iterable[str],
+    *,
+    normalise: Callable[[str], str] = name_key,
+    explain: Callable[[Any], str] | None = None,
 ) -> Callable[[Any], str]:
-    """One of ``choices`` (looked up through ``normalise``); the message lists them.
+    """One of ``choices`` (looked up through ``normalise``); the message lists them, or is
+    ``explain(value)`` (a page word or a near miss told its file name).
 
     ``choices`` may be a live registry (a dict): kinds registered later are accepted too.
     """
@@ -338,6 +342,8 @@ def one_of(
         names = tuple(choices)
         key = normalise(v) if isinstance(v, str) else None
         if key not in names:
+            if explain is not None:
+                raise Invalid(explain(v))
             raise Invalid(f"{show(v)} is not one of {', '.join(names)}")
         return key
 

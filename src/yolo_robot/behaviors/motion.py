@@ -18,7 +18,7 @@ from yolo_robot.behaviors.schema import (
     Param,
     register_behavior_kind,
 )
-from yolo_robot.checks import Invalid, name_key, number, one_of
+from yolo_robot.checks import name_key, number, one_of
 from yolo_robot.errors import BehaviorError
 from yolo_robot.kinematics import clip_speed
 from yolo_robot.vocab import Direction, shape_name_problem
@@ -137,12 +137,8 @@ def _value(d: Direction) -> str:
     return d.value
 
 
-def _movement(value: object) -> str:
-    """A registered movement's name; a page word or a near miss is told its file name."""
-    try:
-        return one_of(MOVEMENTS)(value)
-    except Invalid:
-        raise Invalid(shape_name_problem(value, MOVEMENTS)) from None
+#: A registered movement's name; a page word or a near miss is told its file name.
+_movement = one_of(MOVEMENTS, explain=lambda value: shape_name_problem(value, MOVEMENTS))
 
 
 MOVE = register_behavior_kind(
