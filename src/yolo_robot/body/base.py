@@ -49,8 +49,11 @@ class Device(ABC):
 
     def take_faults(self) -> list[Fault]:
         """The faults noticed since the last call (a wrapper adds its inner device's)."""
-        faults: list[Fault] | None = vars(self).get("_faults")  # never a wrapped device's
-        inner = vars(self).get("inner")
+        own = vars(self)
+        faults: list[Fault] | None = own.get("_faults")  # never a wrapped device's
+        inner = own.get("inner")
+        if not faults and inner is None:  # every tick, for every device: the common case
+            return []
         out = []
         while faults:  # pop, not copy-and-clear: a watchdog thread may be adding one
             out.append(faults.pop(0))
@@ -169,7 +172,12 @@ class Body:
 
     def take_faults(self) -> list[Fault]:
         """Every device's faults since the last call, in the order the devices open."""
-        return [f for device in self.devices for f in device.take_faults()]
+        out: list[Fault] = []
+        for device in self.devices:
+            found = device.take_faults()
+            if found:
+                out += found
+        return out
 
     def safe_stop(self) -> None:
         """Stop all motors and turn the lights off; must never raise.
