@@ -58,8 +58,10 @@ def test_page_loads_and_shows_the_robot(page: Any) -> None:
     pos = page.evaluate("yolo.robotClientPos()")
     assert box["x"] < pos["x"] < box["x"] + box["width"]
     assert box["y"] < pos["y"] < box["y"] + box["height"]
-    # to scale: 12 cm across, on a mat about 3 m wide
-    assert pos["radius"] * 2 == pytest.approx(0.12 * box["width"] / 3.0, rel=0.35)
+    # big enough to read across a table, and to scale: 12 cm across at the page's scale
+    scale = float(page.evaluate("yolo.scale"))
+    assert pos["radius"] * 2 >= 40
+    assert pos["radius"] * 2 == pytest.approx(0.12 * scale)
     assert page.is_visible("#stop")
 
 
@@ -146,9 +148,14 @@ def test_zigzag_while_held_gets_a_creativity_response(page: Any) -> None:
     assert "creativity" in title, title
     assert page.evaluate("yolo.trail.length") > 20
     events = page.locator("#events li").all_text_contents()
+    assert any("You held YOLO for " in e for e in events), events
+    assert any("Saying hello" in e for e in events), events
+    assert any(e.endswith("YOLO mirrored your zig-zag") for e in events), events
+    page.check("#researcher")  # the log's own lines
+    events = page.locator("#events li").all_text_contents()
     assert any("release after" in e for e in events)
-    assert any("hello" in e for e in events)
     assert any("creativity" in e and "mirror of" in e for e in events), events[-10:]
+    page.uncheck("#researcher")
     page.wait_for_function("document.getElementById('shape').textContent !== 'none yet'")
     assert page.text_content("#confidence") != "—"
     IMG.mkdir(parents=True, exist_ok=True)

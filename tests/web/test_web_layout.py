@@ -218,11 +218,14 @@ def test_the_panel_works_at_this_size_with_this_hand(person: Hand, sim: SimProce
     hint, bar = rect(page, "#hint"), page.evaluate("yolo.scaleBarRect()")
     assert hint["top"] >= bar["bottom"] or hint["bottom"] <= bar["top"], (hint, bar)
 
-    # fill the events list (Wizard-of-Oz plays): 50 events and more stay inside their card
+    # fill the events list (Wizard-of-Oz plays): 50 log records and more, in the
+    # researcher view (the families' view folds these repeats), stay inside their card
     for _ in range(26):
         assert sim.command(type="play", behavior="hello")["type"] == "ok"
+    page.check("#researcher")
     page.wait_for_function("document.querySelectorAll('#events li').length >= 50")
     assert inside(rect(page, "#events"), rect(page, "#log-card"))
+    page.uncheck("#researcher")
     if setup.width >= 1280:  # the researcher's controls and the events need no scrolling
         for sel in ("#play", "#behavior-select", "#download", "#study summary", "#log-card"):
             assert inside(rect(page, sel), viewport(page)), f"{sel} is below the fold"
@@ -276,12 +279,15 @@ def test_the_panel_works_at_this_size_with_this_hand(person: Hand, sim: SimProce
     # a touch after the end: the message and a Start button on the mat, where the finger is
     person.press_robot()
     page.wait_for_selector("#mat-message:not([hidden])")
-    assert "Press Start" in (page.text_content("#mat-message-text") or "")
-    assert page.text_content("#mat-action") == "Start a new story"
+    # one name for the action: the mat's message, its button, the hint and Controls
+    start = page.text_content("#start")
+    assert start == "Start a new story"
+    assert start in (page.text_content("#mat-message-text") or "")
+    assert page.text_content("#mat-action") == start
     assert inside(rect(page, "#mat-message"), rect(page, "#mat-box"))
     assert_message_clear_of_the_robot(page)
     assert inside(rect(page, "#mat-action"), viewport(page))
-    assert "press Start" in (page.text_content("#hint") or "")
+    assert f"press “{start}”" in (page.text_content("#hint") or "")
     person.let_go()
     if setup.name == "phone-390":
         page.screenshot(path=str(IMG / "web-phone-after-the-end.png"))

@@ -79,7 +79,7 @@ def test_a_replay_shows_its_shapes_without_the_no_recogniser_note(
 
 
 def test_a_live_panel_still_has_its_controls(page: Any) -> None:
-    assert page.text_content("#start") == "Start new session"
+    assert page.text_content("#start") == "Start a new story"
     for selector in LIVE_CONTROLS:
         assert page.is_visible(selector), f"{selector} is hidden on the live panel"
     assert not page.is_visible("#replay-note")

@@ -4,19 +4,26 @@
 
 (() => {
   const $ = (id) => document.getElementById(id);
-  const VIEW_W = 3.0; // metres of mat across the canvas (mouse screens)
+  const VIEW_W = 3.0; // metres of mat across the canvas at most, at the starting zoom
   const VIEW_H = 2.0;
-  const FINGER_PX = 48; // the robot's size on a touch screen: above the 44 px touch target
+  const START_PX = 44; // the robot's size at the starting zoom: it reads across a table
+  const FINGER_PX = 48; // the robot's least size on a touch screen: above the 44 px touch target
   const TRAIL_FADE_S = 60; // session seconds for a trail point to fade to its faintest
   const TRAIL_MAX = 20000;
+  const EVENTS_KEPT = 2000; // records kept to redraw the card when the view changes
   const KEY_STEP_M = 0.01; // one arrow press drags the robot 1 cm (5 cm with Shift)
 
   const yolo = {
-    state: null, config: null, ws: null, trail: [], generation: -1,
+    state: null, config: null, ws: null, trail: [], events: [], generation: -1,
     touchDownAt: null, whiteAt: null, frames: 0, errors: [],
     center: { x: 0, y: 0 }, scale: 100, zoom: 1, holding: false, holdBy: null,
+    heading: Math.PI / 2, draws: 0, drawn: null,
   };
   window.yolo = yolo;
+  // One name for each action: the page's own buttons say it (index.html), the mat's
+  // message and the hint repeat it.
+  const START_WORDS = $("start").textContent;
+  const STOP_TITLE = $("stop").title;
   const touchScreen = () => window.matchMedia("(pointer: coarse)").matches || navigator.maxTouchPoints > 0;
 
   // ---- plain words: words.js, shared with the classroom page (the log's names stay in
@@ -100,8 +107,8 @@
     // A replay can only be watched: none of the controls that steer a live session.
     for (const el of document.querySelectorAll(".live-only")) el.hidden = Boolean(cfg.replay);
     $("replay-note").hidden = !cfg.replay;
-    $("stop").title = cfg.replay ? "End the replay" : "Stop the wheels and end the session";
-    $("start").textContent = cfg.replay ? "Replay from the start" : "Start new session";
+    $("stop").title = cfg.replay ? "End the replay" : STOP_TITLE;
+    $("start").textContent = cfg.replay ? "Replay from the start" : START_WORDS;
     $("time-controls").hidden = !cfg.adjustable_time;
     updateRecognizerNote();
     document.body.classList.toggle("real-robot", !cfg.simulated && !cfg.replay);
@@ -109,6 +116,7 @@
     $("clear-trail").hidden = !cfg.simulated;
     $("legend").hidden = !cfg.simulated;
     resize();
+    redraw();
     updateHint();
   }
 
@@ -128,9 +136,16 @@
 
   function onState(s) {
     yolo.frames += 1;
+    const key = drawKey(s);
+    if (key !== yolo.drawn || s.trail.length || s.reset || s.generation !== yolo.generation) {
+      yolo.drawn = key;
+      redraw();
+    }
+    track(s.robot);
     if (s.reset || s.generation !== yolo.generation) {
       yolo.trail = [];
       yolo.generation = s.generation;
+      yolo.events = [];
       $("events").replaceChildren();
     }
     for (const p of s.trail) yolo.trail.push(p);
@@ -200,15 +215,87 @@
     updateHint();
   }
 
+  // ---- the events card: one plain line per thing for families (the server's `words`,
+  // null for what they need not see), repeats folded; the log's own lines for researchers.
+  const EVENTS_SHOWN = 300;
+  const researcherView = () => document.body.classList.contains("researcher");
+
+  // Until the server sends `words` with every record: the few lines the card needs.
+  function fallbackWords(e) {
+    const secs = (v) => `${Number(v).toFixed(1)} s`;
+    switch (e.type) {
+      case "touch_end": return `You held YOLO for ${secs(e.duration || 0)}`;
+      case "shape":
+        if (e.window !== "gesture") return null;
+        return e.shape === "none" ? "YOLO saw no clear shape in that touch" : `You drew ${aShape(e.shape)}`;
+      case "behavior_start":
+        if (e.role === "creativity") {
+          return e.technique === "contrast"
+            ? `YOLO answered your ${shapeName(e.shape)} with a surprise: ${aShape(e.answered_with)}`
+            : `YOLO mirrored your ${shapeName(e.shape)}`;
+        }
+        if (e.role === "social") {
+          return "This time YOLO answered with a friendly move: it answers with your shape about half the time";
+        }
+        if (e.role === "puppeteer") return null;
+        return doingWords({ role: e.role, info: e });
+      case "phase": return `The story moves on: ${PHASE[e.phase] || e.phase}`;
+      case "session_start": return `A new story with ${e.character}`;
+      case "session_end": return statusWords({ status: "ended", end_reason: e.reason });
+      case "story_end": return "The story is finished";
+      default: return null;
+    }
+  }
+  const familyWords = (e) => (e.words !== undefined ? e.words : fallbackWords(e));
+
+  function eventItem(e, text) {
+    const li = document.createElement("li");
+    li.dataset.type = e.type;
+    if (researcherView()) {
+      li.textContent = e.text;
+      return li;
+    }
+    const stamp = document.createElement("span");
+    stamp.className = "when";
+    stamp.textContent = fmtTime(e.t).replace(/\.\d$/, "");
+    const words = document.createElement("span");
+    words.className = "words";
+    words.textContent = text;
+    li.dataset.words = text;
+    li.dataset.count = "1";
+    li.append(stamp, " ", words);
+    return li;
+  }
+
+  function showEvent(list, e) {
+    if (researcherView()) { list.prepend(eventItem(e, e.text)); return; }
+    const text = familyWords(e);
+    if (!text) return;
+    const top = list.firstElementChild;
+    if (top && top.dataset.words === text) {
+      const n = Number(top.dataset.count) + 1;
+      top.dataset.count = String(n);
+      top.querySelector(".words").textContent = `${text} ×${n}`;
+      return;
+    }
+    list.prepend(eventItem(e, text));
+  }
+
   function addEvents(events) {
     const list = $("events");
     for (const e of events) {
-      const li = document.createElement("li");
-      li.textContent = e.text;
-      li.dataset.type = e.type;
-      list.prepend(li);
+      yolo.events.push(e);
+      showEvent(list, e);
     }
-    while (list.children.length > 300) list.lastChild.remove();
+    if (yolo.events.length > EVENTS_KEPT) yolo.events.splice(0, yolo.events.length - EVENTS_KEPT);
+    while (list.children.length > EVENTS_SHOWN) list.lastChild.remove();
+  }
+
+  function redrawEvents() {
+    const list = $("events");
+    list.replaceChildren();
+    for (const e of yolo.events) showEvent(list, e);
+    while (list.children.length > EVENTS_SHOWN) list.lastChild.remove();
   }
 
   let messageRequest = null;
@@ -255,14 +342,14 @@
     if (msg.request && msg.request === messageRequest) $("message").hidden = true;
     if (msg.request === "upload") {
       $("upload-error").hidden = true;
-      flash($("upload-ok"), `Loaded ${msg.character}: a new session started with it.`, 10);
+      flash($("upload-ok"), `Loaded ${msg.character}: a new story started with it.`, 10);
     } else if (msg.request === "character") {
       $("upload-error").hidden = true;
     } else if (msg.request === "study") {
       $("study-error").hidden = true;
       const p = pendingStudy || { participant: "", condition: "" };
       const codes = [`participant ${p.participant || "none"}`, `condition ${p.condition || "none"}`];
-      flash($("study-ok"), `Codes set (${codes.join(", ")}): a new session started with them.`, 10);
+      flash($("study-ok"), `Codes set (${codes.join(", ")}): a new story started with them.`, 10);
     }
   }
 
@@ -275,7 +362,7 @@
     const btn = $("mat-action");
     btn.hidden = !action;
     btn.dataset.action = action || "";
-    btn.textContent = action === "start" ? "Start a new story" : action === "resume" ? "Resume" : "";
+    btn.textContent = action === "start" ? START_WORDS : action === "resume" ? "Resume" : "";
     $("mat-message").hidden = false;
     matReason = reason;
     placeMat();
@@ -313,7 +400,7 @@
     if (s.status !== "running") {
       const words = s.status === "ended" && s.end_reason === "story_end"
         ? "The story is finished." : s.status === "ended" ? "The robot was stopped." : "No story is running.";
-      showMat(`${words} Press Start to play again.`, "start", "ended");
+      showMat(`${words} To play again: ${START_WORDS}.`, "start", "ended");
       return "ended";
     }
     if (s.paused) {
@@ -328,12 +415,15 @@
     const cfg = yolo.config;
     const s = yolo.state;
     h.hidden = !cfg || !cfg.simulated;
-    let text = "Press and hold the robot to touch it; drag while holding to move it; let go to release. Keyboard: focus the mat, hold Space, arrow keys drag.";
+    const finger = touchScreen();
+    let text = finger
+      ? "Press and hold the robot with your finger to touch it; slide your finger to move it; lift it to let go."
+      : "Press and hold the robot to touch it; drag while holding to move it; let go to release. Keyboard: focus the mat, hold Space, arrow keys drag.";
     let strong = false;
     if (s && s.status !== "running") {
       const what = s.status === "ended" && s.end_reason === "story_end" ? "The story is finished"
         : s.status === "ended" ? "The robot was stopped" : "No story is running";
-      text = `${what}: press Start (on the mat, or in Controls) to play again.`;
+      text = `${what}: to play again, press “${START_WORDS}” (on the mat, or in Controls).`;
       strong = true;
     } else if (s && s.paused) {
       text = "Paused: touches wait until you press Resume.";
@@ -341,7 +431,8 @@
     } else if (yolo.holding) {
       text = yolo.holdBy === "key"
         ? "Holding the robot: arrow keys drag it (Shift: further), let go of Space to release."
-        : "Holding the robot: drag to move it, let go to release.";
+        : finger ? "Holding the robot: slide your finger to move it, lift it to let go."
+          : "Holding the robot: drag to move it, let go to release.";
       strong = true;
     }
     if (h.textContent !== text) h.textContent = text;
@@ -352,9 +443,11 @@
   const canvas = $("mat");
   const ctx = canvas.getContext("2d");
 
+  // The starting zoom shows as much of the mat as fits, but never a robot smaller than
+  // START_PX: the scale is one number, so the grid and the scale bar stay true.
   function fitScale(r) {
-    const fit = Math.min(r.width / VIEW_W, r.height / VIEW_H);
     const d = yolo.config ? yolo.config.robot_diameter : 0.12;
+    const fit = Math.max(Math.min(r.width / VIEW_W, r.height / VIEW_H), START_PX / d);
     const floor = touchScreen() ? FINGER_PX / d : 0;
     return { fit: Math.max(fit, floor), floor };
   }
@@ -377,10 +470,11 @@
     const { fit, floor } = fitScale(r);
     if (fit * yolo.zoom < floor) yolo.zoom = floor / fit;
     resize();
+    redraw();
   }
   $("zoom-in").addEventListener("click", () => zoomBy(1.25));
   $("zoom-out").addEventListener("click", () => zoomBy(0.8));
-  $("clear-trail").addEventListener("click", () => { yolo.trail = []; });
+  $("clear-trail").addEventListener("click", () => { yolo.trail = []; redraw(); });
 
   function toScreen(x, y) {
     const r = canvas.getBoundingClientRect();
@@ -508,31 +602,64 @@
       ctx.beginPath(); ctx.moveTo(0, sy); ctx.lineTo(r.width, sy); ctx.stroke();
     }
     drawTrail();
-    // the robot, to scale, glowing in its light
     const p = robotPos();
     const [sx, sy] = toScreen(p.x, p.y);
     const rad = robotRadiusPx();
     const s = yolo.state;
-    const light = s ? s.light.emitted : "#000000";
-    const level = s ? s.light.brightness / 255 : 0;
-    if (level > 0 && light !== "#000000") {
-      const g = ctx.createRadialGradient(sx, sy, rad * 0.5, sx, sy, rad * 3.2);
-      g.addColorStop(0, light);
-      g.addColorStop(1, "rgba(0,0,0,0)");
-      ctx.globalAlpha = 0.25 + 0.6 * level;
-      ctx.fillStyle = g;
-      ctx.beginPath(); ctx.arc(sx, sy, rad * 3.2, 0, Math.PI * 2); ctx.fill();
-      ctx.globalAlpha = 1;
+    drawRobot(sx, sy, rad, s ? s.light : null, Boolean(s && s.held));
+    // scale bar, bottom left
+    const bar = scaleBar();
+    ctx.fillStyle = "#6d6450";
+    ctx.fillRect(12, r.height - 14, bar.px, 4);
+    ctx.font = "12px system-ui";
+    ctx.fillText(bar.label, 12, r.height - 20);
+    flushMove();
+    if (panning) redraw(); // the glide goes on: the only drawing nothing new asked for
+  }
+
+  // The light as a person sees it: the LED's own colour, its brightness a perceived one
+  // (a white LED at half power still looks white, not grey; a purple one purple, not black).
+  function lampRgb(light) {
+    if (!light || !(light.brightness > 0) || light.emitted === "#000000") return null;
+    const rgb = [1, 3, 5].map((i) => parseInt(light.color.slice(i, i + 2), 16));
+    const top = Math.max(...rgb);
+    if (!(top > 0)) return null;
+    const seen = Math.min(1, 0.3 + 1.2 * Math.sqrt(Math.min(1, light.brightness / 255)));
+    return rgb.map((c) => Math.round((c * 255 * seen) / top));
+  }
+  yolo.lampRgb = () => lampRgb(yolo.state && yolo.state.light);
+
+  // A toy seen from above: a glow of its own colour on a dimmed patch of mat (so that even
+  // white light reads as light on the beige), a dark shell with a soft shadow, a lit dome,
+  // and a yellow nose at its front, pointing the way it last went.
+  function drawRobot(sx, sy, rad, light, held) {
+    const rgb = lampRgb(light);
+    const level = rgb ? Math.min(1, light.brightness / 255) : 0;
+    const TAU = Math.PI * 2;
+    const disc = (r) => { ctx.beginPath(); ctx.arc(sx, sy, r, 0, TAU); };
+    if (rgb) {
+      const reach = rad * (1.8 + 1.2 * level);
+      const dim = ctx.createRadialGradient(sx, sy, rad, sx, sy, reach * 1.35);
+      dim.addColorStop(0, "rgba(43,37,64,0.6)");
+      dim.addColorStop(1, "rgba(43,37,64,0)");
+      ctx.fillStyle = dim;
+      disc(reach * 1.35); ctx.fill();
+      const c = rgb.join(",");
+      const glow = ctx.createRadialGradient(sx, sy, rad * 0.9, sx, sy, reach);
+      glow.addColorStop(0, `rgba(${c},${0.6 + 0.4 * level})`);
+      glow.addColorStop(0.5, `rgba(${c},${0.25 + 0.3 * level})`);
+      glow.addColorStop(1, `rgba(${c},0)`);
+      ctx.fillStyle = glow;
+      disc(reach); ctx.fill();
     }
-    if (s && s.held) {
+    if (held) {
       // Held: a thick dark-and-orange double ring and a "held" tag, plain on the beige mat.
       ctx.lineWidth = 5;
       ctx.strokeStyle = "#2b2540";
-      ctx.beginPath(); ctx.arc(sx, sy, rad + 7, 0, Math.PI * 2); ctx.stroke();
+      disc(rad + 7); ctx.stroke();
       ctx.lineWidth = 4;
       ctx.strokeStyle = "#d9480f";
-      ctx.beginPath(); ctx.arc(sx, sy, rad + 3, 0, Math.PI * 2); ctx.stroke();
-      ctx.lineWidth = 1;
+      disc(rad + 3); ctx.stroke();
       ctx.font = "bold 13px system-ui";
       const label = "HELD";
       const w = ctx.measureText(label).width + 12;
@@ -544,18 +671,67 @@
       ctx.fillText(label, sx, ty + 15);
       ctx.textAlign = "start";
     }
-    ctx.fillStyle = "#3a3548";
-    ctx.beginPath(); ctx.arc(sx, sy, rad, 0, Math.PI * 2); ctx.fill();
-    ctx.fillStyle = light === "#000000" ? "#55506a" : light;
-    ctx.beginPath(); ctx.arc(sx, sy, rad * 0.62, 0, Math.PI * 2); ctx.fill();
-    // scale bar, bottom left
-    const bar = scaleBar();
-    ctx.fillStyle = "#6d6450";
-    ctx.fillRect(12, r.height - 14, bar.px, 4);
-    ctx.font = "12px system-ui";
-    ctx.fillText(bar.label, 12, r.height - 20);
-    flushMove();
-    requestAnimationFrame(draw);
+    ctx.save();
+    ctx.shadowColor = "rgba(0,0,0,0.35)";
+    ctx.shadowBlur = rad * 0.4;
+    ctx.shadowOffsetY = rad * 0.12;
+    ctx.fillStyle = "#2b2540";
+    disc(rad); ctx.fill();
+    ctx.restore();
+    ctx.lineWidth = Math.max(1, rad * 0.06);
+    ctx.strokeStyle = "#6b6385";
+    disc(rad * 0.94); ctx.stroke();
+    const dome = ctx.createRadialGradient(sx - rad * 0.2, sy - rad * 0.25, rad * 0.05, sx, sy, rad * 0.72);
+    if (rgb) {
+      dome.addColorStop(0, `rgb(${rgb.map((v) => Math.round(v + (255 - v) * 0.6)).join(",")})`);
+      dome.addColorStop(0.55, `rgb(${rgb.join(",")})`);
+    } else {
+      dome.addColorStop(0, "#6e688a");
+      dome.addColorStop(1, "#3f3a55");
+    }
+    ctx.fillStyle = dome;
+    disc(rad * 0.72); ctx.fill();
+    // the nose, over the held ring: it shows the heading whatever else is drawn
+    const a = yolo.heading;
+    const at = (r, da) => [sx + r * Math.cos(a + da), sy - r * Math.sin(a + da)];
+    ctx.fillStyle = "#ffd23f";
+    ctx.strokeStyle = "#2b2540";
+    ctx.lineWidth = Math.max(1, rad * 0.06);
+    ctx.beginPath();
+    ctx.moveTo(...at(rad * 1.3, 0));
+    ctx.lineTo(...at(rad * 0.78, 0.36));
+    ctx.lineTo(...at(rad * 0.78, -0.36));
+    ctx.closePath();
+    ctx.fill(); ctx.stroke();
+    ctx.lineWidth = 1;
+  }
+
+  // Drawing only when something changed: a new state that moves, lights or holds the
+  // robot, or adds to the trail; a resize, a zoom, a drag, a glide. At rest: nothing.
+  let frameAsked = false;
+  function redraw() {
+    if (frameAsked) return;
+    frameAsked = true;
+    requestAnimationFrame(() => { frameAsked = false; yolo.draws += 1; draw(); });
+  }
+
+  // The way the robot last went (radians, counter-clockwise from +x; it starts facing up).
+  let headingFrom = null;
+  function track(robot) {
+    if (!robot) return;
+    if (!headingFrom) { headingFrom = robot; return; }
+    const dx = robot.x - headingFrom.x;
+    const dy = robot.y - headingFrom.y;
+    if (Math.hypot(dx, dy) < 0.004) return; // 4 mm: a direction, not jitter
+    yolo.heading = Math.atan2(dy, dx);
+    headingFrom = robot;
+  }
+
+  function drawKey(s) {
+    const r = s.robot || { x: 0, y: 0 };
+    // the trail's fade steps every 6 s of session time (fade(): 60 s in ten steps)
+    return [r.x, r.y, s.light.color, s.light.brightness, s.light.emitted, s.held,
+      Math.floor(s.t / 6)].join(" ");
   }
 
   // ---- the child's hand: pointer (mouse, finger, pen) or keyboard ------------------------
@@ -632,6 +808,7 @@
     pending.x += ev.clientX - last.x;
     pending.y += ev.clientY - last.y;
     last = { x: ev.clientX, y: ev.clientY };
+    redraw();
   });
 
   const pointerRelease = () => { if (yolo.holdBy === "pointer") release(); };
@@ -651,6 +828,7 @@
       const step = KEY_STEP_M * (ev.shiftKey ? 5 : 1) * yolo.scale;
       pending.x += ARROWS[ev.key][0] * step;
       pending.y += ARROWS[ev.key][1] * step;
+      redraw();
     }
   });
   canvas.addEventListener("keyup", (ev) => {
@@ -704,12 +882,14 @@
     document.body.classList.toggle("researcher", researcher.checked);
     $("behavior-why").hidden = !researcher.checked;
     localStorage.setItem("yolo.researcher", researcher.checked ? "1" : "0");
+    redrawEvents();
   };
   researcher.addEventListener("change", applyResearcher);
   applyResearcher();
 
-  window.addEventListener("resize", () => { resize(); placeMat(); });
+  window.addEventListener("resize", placeMat);
+  new ResizeObserver(() => { resize(); placeMat(); redraw(); }).observe(canvas);
   resize();
   connect();
-  requestAnimationFrame(draw);
+  redraw();
 })();
