@@ -523,6 +523,7 @@
     const m = lengths.find((l) => l * yolo.scale <= 120) || 0.05;
     return { metres: m, px: m * yolo.scale, label: m >= 1 ? `${m} m` : `${Math.round(m * 100)} cm` };
   }
+  yolo.scaleBar = scaleBar;
   yolo.scaleBarRect = () => {
     const r = canvas.getBoundingClientRect();
     const bar = scaleBar();
@@ -606,7 +607,8 @@
     const [sx, sy] = toScreen(p.x, p.y);
     const rad = robotRadiusPx();
     const s = yolo.state;
-    drawRobot(sx, sy, rad, s ? s.light : null, Boolean(s && s.held));
+    yolo.drawnLight = s ? s.light : null; // what the canvas shows (tests read both)
+    drawRobot(sx, sy, rad, yolo.drawnLight, Boolean(s && s.held));
     // scale bar, bottom left
     const bar = scaleBar();
     ctx.fillStyle = "#6d6450";
@@ -617,15 +619,18 @@
     if (panning) redraw(); // the glide goes on: the only drawing nothing new asked for
   }
 
-  // The light as a person sees it: the LED's own colour, its brightness a perceived one
-  // (a white LED at half power still looks white, not grey; a purple one purple, not black).
+  // The light as a person sees it: the LED's own hue, at the lightness the eye gives its
+  // intensity (a cube root, as CIE L*): a white LED at half power looks white, not grey, a
+  // purple one purple, not black; one fading in starts dark. Null: the light is off.
   function lampRgb(light) {
-    if (!light || !(light.brightness > 0) || light.emitted === "#000000") return null;
-    const rgb = [1, 3, 5].map((i) => parseInt(light.color.slice(i, i + 2), 16));
-    const top = Math.max(...rgb);
-    if (!(top > 0)) return null;
-    const seen = Math.min(1, 0.3 + 1.2 * Math.sqrt(Math.min(1, light.brightness / 255)));
-    return rgb.map((c) => Math.round((c * 255 * seen) / top));
+    if (!light || light.emitted === "#000000") return null;
+    const channels = (hex) => [1, 3, 5].map((i) => parseInt(hex.slice(i, i + 2), 16));
+    const hue = channels(light.color);
+    const top = Math.max(...hue);
+    const intensity = Math.max(...channels(light.emitted)) / 255;
+    if (!(top > 0) || !(intensity > 0)) return null;
+    const seen = Math.min(1, 1.6 * Math.cbrt(intensity) - 0.2);
+    return hue.map((c) => Math.round((c * 255 * seen) / top));
   }
   yolo.lampRgb = () => lampRgb(yolo.state && yolo.state.light);
 
@@ -634,7 +639,7 @@
   // and a yellow nose at its front, pointing the way it last went.
   function drawRobot(sx, sy, rad, light, held) {
     const rgb = lampRgb(light);
-    const level = rgb ? Math.min(1, light.brightness / 255) : 0;
+    const level = rgb ? Math.max(...rgb) / 255 : 0;
     const TAU = Math.PI * 2;
     const disc = (r) => { ctx.beginPath(); ctx.arc(sx, sy, r, 0, TAU); };
     if (rgb) {
