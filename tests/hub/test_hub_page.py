@@ -80,13 +80,17 @@ def test_tiles_speak_the_panels_plain_words_and_the_page_has_no_404(
     phase = p.locator(f"{tile} dl dd").nth(1)
     assert wait_for(lambda: phase.get_attribute("title") == "rising_action", 20)
     assert phase.text_content() == "beginning (rising action)"
+    robot.controller.release()  # an answer to the touch starts, then STOP ALL
+    held.wait_for(state="detached", timeout=20000)
     p.click("#stop-all")
     ended = p.locator(f"{tile} dd", has_text="stopped from the classroom panel")
     ended.wait_for(timeout=20000)
     assert ended.get_attribute("title") == "ended: hub_stop"
+    assert phase.text_content() == "—"  # a stopped robot is in no part of a story
     assert p.locator(f"{tile} .touched").count() == 0  # an ended session is not held
     texts = p.locator(f"{tile} dl dd").all_text_contents()
     assert not any(t in ("ended", "puppeteer", "rising_action") for t in texts), texts
+    assert not any("Answering" in t or "Saying" in t for t in texts), texts
     assert missing == [] and errors == [], (missing, errors)
 
 

@@ -88,8 +88,10 @@ function tile(robot) {
   t.append(title);
   const dl = el("dl", {});
   field(dl, "character", robot.character);
-  field(dl, "phase", robot.phase == null ? null : words.phaseWords(robot.phase), robot.phase);
-  if (robot.doing) field(dl, "doing", words.doingWords(robot.doing), words.technical(robot.doing));
+  // A stopped robot is doing nothing and is in no part of a story, whatever it last sent.
+  const live = robot.session_status === "running";
+  field(dl, "phase", !live || robot.phase == null ? null : words.phaseWords(robot.phase), robot.phase);
+  if (live && robot.doing) field(dl, "doing", words.doingWords(robot.doing), words.technical(robot.doing));
   else field(dl, "doing", sessionWords(robot),
     [robot.session_status, robot.end_reason].filter(Boolean).join(": "));
   field(dl, "seen", robot.last_seen_s == null ? "never" : `${robot.last_seen_s.toFixed(1)} s ago`);
