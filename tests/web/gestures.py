@@ -115,11 +115,18 @@ Point = Callable[[float, float], None]
 
 def mouse_hand(page: Any) -> tuple[Point, Point, Point]:
     """Press, move and lift as a mouse does."""
-    return (
-        lambda x, y: (page.mouse.move(x, y), page.mouse.down()),
-        page.mouse.move,
-        lambda x, y: page.mouse.up(),
-    )
+
+    def down(x: float, y: float) -> None:
+        page.mouse.move(x, y)
+        page.mouse.down()
+
+    def move(x: float, y: float) -> None:
+        page.mouse.move(x, y)
+
+    def up(x: float, y: float) -> None:
+        page.mouse.up()
+
+    return down, move, up
 
 
 def finger_hand(page: Any) -> tuple[Point, Point, Point]:
