@@ -385,7 +385,7 @@ def test_a_fixed_study_code_clears_the_error_and_says_what_was_applied(
         page.wait_for_selector("#study-ok:not([hidden])")
         assert page.is_hidden("#study-error")
         assert page.text_content("#study-ok") == (
-            "Codes set (participant P33, condition mirror-first): a new session started with them."
+            "Codes set (participant P33, condition mirror-first): a new story started with them."
         )
         page.wait_for_function(
             "document.getElementById('study-summary').textContent === 'P33 · mirror-first'"

@@ -128,10 +128,28 @@
     $("recognizer-note").hidden = !cfg || Boolean(cfg.recognizer) || Boolean(cfg.replay) || shown;
   }
 
+  // Whole seconds: a clock in tenths repaints the page ten times a second for nobody
+  // (the log keeps the exact times).
   function fmtTime(s) {
     if (s === null || s === undefined) return "—";
-    const m = Math.floor(s / 60);
-    return `${m}:${(s - m * 60).toFixed(1).padStart(4, "0")}`;
+    const whole = Math.floor(s);
+    return `${Math.floor(whole / 60)}:${String(whole % 60).padStart(2, "0")}`;
+  }
+
+  // A state comes every tick: the page touches only what changed (a text set to itself
+  // still costs a layout and a paint, 50 times a second).
+  function setText(el, text) {
+    if (el.textContent !== text) el.textContent = text;
+  }
+  function setAttr(el, name, value) {
+    if (el.getAttribute(name) !== value) el.setAttribute(name, value);
+  }
+  const styleSet = new WeakMap();
+  function setStyle(el, prop, value) {
+    const set = styleSet.get(el) || {};
+    if (set[prop] === value) return;
+    el.style[prop] = value;
+    styleSet.set(el, { ...set, [prop]: value });
   }
 
   function onState(s) {
@@ -152,61 +170,61 @@
     if (yolo.trail.length > TRAIL_MAX) yolo.trail.splice(0, yolo.trail.length - TRAIL_MAX);
     yolo.state = s;
     const emitted = s.light.emitted;
-    document.documentElement.dataset.light = emitted;
+    setAttr(document.documentElement, "data-light", emitted);
     if (emitted === "#ffffff" && yolo.touchDownAt !== null && yolo.whiteAt === null) {
       yolo.whiteAt = performance.now();
     }
-    $("character-name").textContent = s.character;
+    setText($("character-name"), s.character);
     const st = $("status");
-    st.textContent = statusWords(s);
-    st.title = s.status === "ended" ? `ended: ${s.end_reason}` : s.status + (s.paused ? " (paused)" : "");
-    st.dataset.status = s.status;
-    st.dataset.reason = s.end_reason || "";
+    setText(st, statusWords(s));
+    setAttr(st, "title", s.status === "ended" ? `ended: ${s.end_reason}` : s.status + (s.paused ? " (paused)" : ""));
+    setAttr(st, "data-status", s.status);
+    setAttr(st, "data-reason", s.end_reason || "");
     const finished = s.status === "ended" && s.end_reason === "story_end";
-    $("phase").textContent = finished ? "the end" : PHASE[s.phase] || s.phase.replace(/_/g, " ");
-    $("phase").title = s.phase;
-    $("time-left").textContent = fmtTime(s.time_left);
-    $("session-time").textContent = fmtTime(s.t);
+    setText($("phase"), finished ? "the end" : PHASE[s.phase] || s.phase.replace(/_/g, " "));
+    setAttr($("phase"), "title", s.phase);
+    setText($("time-left"), fmtTime(s.time_left));
+    setText($("session-time"), fmtTime(s.t));
     const total = s.story_time + s.time_left;
-    $("story-bar").style.width = total > 0 ? `${(100 * s.story_time) / total}%` : "0";
+    setStyle($("story-bar"), "width", total > 0 ? `${((100 * s.story_time) / total).toFixed(1)}%` : "0");
     const b = s.behavior;
     const name = $("behavior-name");
-    name.textContent = doingWords(b);
-    name.title = technical(b);
-    name.dataset.role = b ? b.role : "";
-    $("behavior-why").textContent = technical(b) || "—";
-    $("light-swatch").style.background = emitted;
+    setText(name, doingWords(b));
+    setAttr(name, "title", technical(b));
+    setAttr(name, "data-role", b ? b.role : "");
+    setText($("behavior-why"), technical(b) || "—");
+    setStyle($("light-swatch"), "background", emitted);
     const lt = $("light-text");
-    lt.textContent = lightWords(s.light);
-    lt.title = `${s.light.color} × ${Math.round(s.light.brightness)} (emitted ${emitted})`;
-    $("touched").textContent = s.held ? "yes" : "no";
-    $("mat-box").dataset.held = String(Boolean(s.held));
-    $("wheels").textContent = s.wheels.every((w) => w === 0)
+    setText(lt, lightWords(s.light));
+    setAttr(lt, "title", `${s.light.color} × ${Math.round(s.light.brightness)} (emitted ${emitted})`);
+    setText($("touched"), s.held ? "yes" : "no");
+    setAttr($("mat-box"), "data-held", String(Boolean(s.held)));
+    setText($("wheels"), s.wheels.every((w) => w === 0)
       ? "stopped"
-      : s.wheels.map((w) => `${Math.round(w * 100)}%`).join(" ");
-    $("optical").textContent = `${s.sensors.motion[0]}, ${s.sensors.motion[1]} counts`;
+      : s.wheels.map((w) => `${Math.round(w * 100)}%`).join(" "));
+    setText($("optical"), `${s.sensors.motion[0]}, ${s.sensors.motion[1]} counts`);
     updateRecognizerNote();
     if (s.shape) {
       // while held (gesture recognition) the shape so far is provisional: the answer
       // comes at the release
       const provisional = Boolean(s.shape.provisional);
-      $("shape").textContent = shapeName(s.shape.shape) + (provisional ? " (so far)" : "");
-      $("shape").title = s.shape.shape + (provisional ? " (provisional: the answer comes when you let go)" : "");
-      $("shape").dataset.provisional = String(provisional);
-      $("shape").dataset.shape = s.shape.shape;
-      $("confidence").textContent = s.shape.confidence === null ? "—" : `${Math.round(s.shape.confidence * 100)} %`;
+      setText($("shape"), shapeName(s.shape.shape) + (provisional ? " (so far)" : ""));
+      setAttr($("shape"), "title", s.shape.shape + (provisional ? " (provisional: the answer comes when you let go)" : ""));
+      setAttr($("shape"), "data-provisional", String(provisional));
+      setAttr($("shape"), "data-shape", s.shape.shape);
+      setText($("confidence"), s.shape.confidence === null ? "—" : `${Math.round(s.shape.confidence * 100)} %`);
     } else {
-      $("shape").textContent = "none yet";
-      $("shape").title = "";
-      $("shape").dataset.provisional = "false";
-      $("shape").dataset.shape = "";
-      $("confidence").textContent = "—";
+      setText($("shape"), "none yet");
+      setAttr($("shape"), "title", "");
+      setAttr($("shape"), "data-provisional", "false");
+      setAttr($("shape"), "data-shape", "");
+      setText($("confidence"), "—");
     }
     for (const btn of document.querySelectorAll("button.speed")) {
-      btn.setAttribute("aria-pressed", String(Number(btn.dataset.speed) === s.speed));
+      setAttr(btn, "aria-pressed", String(Number(btn.dataset.speed) === s.speed));
     }
-    $("pause").setAttribute("aria-pressed", String(s.paused));
-    $("pause").textContent = s.paused ? "Resume" : "Pause";
+    setAttr($("pause"), "aria-pressed", String(s.paused));
+    setText($("pause"), s.paused ? "Resume" : "Pause");
     $("end").disabled = s.status !== "running";
     if (s.events.length) addEvents(s.events);
     // A message on the mat goes once what it asked for is done.
@@ -257,7 +275,7 @@
     }
     const stamp = document.createElement("span");
     stamp.className = "when";
-    stamp.textContent = fmtTime(e.t).replace(/\.\d$/, "");
+    stamp.textContent = fmtTime(e.t);
     const words = document.createElement("span");
     words.className = "words";
     words.textContent = text;
