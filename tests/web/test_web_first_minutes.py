@@ -8,6 +8,7 @@ the page shows; nothing measures how fast (benchmarks/page_cpu.py prints the CPU
 
 from __future__ import annotations
 
+import json
 import re
 from collections.abc import Iterator
 from typing import Any
@@ -176,7 +177,7 @@ def test_the_events_card_speaks_plain_words_and_folds_repeats(desk: Any) -> None
         assert len(e["words"]) <= 160, e
         assert not ARRAY.search(e["text"]), e
         assert e["type"] != "path", e
-    assert any(e["text"].endswith("You drew a zig-zag") for e in shown), shown
+    assert any(e["words"].startswith("You drew a zig-zag") for e in shown), shown
     for e in shown:  # a time, the words, and how many times when folded
         assert re.fullmatch(r"\d+:\d\d " + re.escape(e["words"]) + r"( ×\d+)?", e["text"]), e
     # the researcher view: every record as the log writes it, the path's arrays too
@@ -225,3 +226,44 @@ def test_a_page_at_rest_draws_nothing(desk: Any, sim: SimProcess) -> None:
     # a change draws again: a zoom
     page.click("#zoom-in")
     page.wait_for_function("d => yolo.draws > d", arg=draws)
+
+
+def test_every_story_of_this_run_is_listed_with_its_whole_log(desk: Any) -> None:
+    page = desk
+    if not page.evaluate("fetch('api/sessions').then(r => r.ok)"):
+        assert page.is_hidden("#sessions")  # an older server: no list, nothing broken
+        pytest.skip("this server has no GET /api/sessions (issue 24, the engine's half)")
+    before = page.evaluate("document.querySelectorAll('#session-list li').length")
+    page.click("#start")  # a new story: the one before is kept, listed with its log
+    page.wait_for_function(
+        "n => document.querySelectorAll('#session-list li').length > n", arg=before
+    )
+    page.click("#sessions summary")
+    links = page.locator("#session-list a")
+    assert page.is_visible("#session-list a")
+    older = str(links.nth(1).get_attribute("href"))  # newest first
+    text = str(page.evaluate("u => fetch(u).then(r => r.text())", older))
+    records = [json.loads(line) for line in text.splitlines() if line.strip()]
+    assert records[0]["type"] == "session_start", records[:1]
+    assert records[-1]["type"] == "session_end", records[-1:]
+    assert records[-1]["reason"] == "restart"
+
+
+def test_a_friendly_answer_says_why_it_was_not_a_shape(desk: Any) -> None:
+    page = desk
+    pos = page.evaluate("yolo.robotClientPos()")
+    page.mouse.move(pos["x"], pos["y"])
+    page.mouse.down()  # a touch that draws nothing: no shape, so a friendly move answers
+    page.wait_for_function("yolo.state.held")
+    page.wait_for_timeout(1500)
+    page.mouse.up()
+    page.click("button.speed[data-speed='10']")  # the hello first, then the answer
+    doing, said = page.wait_for_function(
+        "() => { const b = yolo.state.behavior; if (!b || b.role !== 'social') return null;"
+        " const e = yolo.events.find(e => e.type === 'behavior_start' && e.id === b.id);"
+        " return [document.getElementById('behavior-name').textContent,"
+        " e ? (e.words !== undefined ? e.words : null) : null]; }",
+        timeout=20000,
+    ).json_value()
+    assert "friendly move" in doing, doing
+    assert said is None or doing == said, (doing, said)  # the server's words, when it sends them

@@ -17,7 +17,7 @@
     state: null, config: null, ws: null, trail: [], events: [], generation: -1,
     touchDownAt: null, whiteAt: null, frames: 0, errors: [],
     center: { x: 0, y: 0 }, scale: 100, zoom: 1, holding: false, holdBy: null,
-    heading: Math.PI / 2, draws: 0, drawn: null,
+    heading: Math.PI / 2, draws: 0, drawn: null, said: null,
   };
   window.yolo = yolo;
   // One name for each action: the page's own buttons say it (index.html), the mat's
@@ -154,6 +154,7 @@
 
   function onState(s) {
     yolo.frames += 1;
+    const was = yolo.state ? yolo.state.status : null;
     const key = drawKey(s);
     if (key !== yolo.drawn || s.trail.length || s.reset || s.generation !== yolo.generation) {
       yolo.drawn = key;
@@ -164,6 +165,7 @@
       yolo.trail = [];
       yolo.generation = s.generation;
       yolo.events = [];
+      loadSessions();
       $("events").replaceChildren();
     }
     for (const p of s.trail) yolo.trail.push(p);
@@ -180,6 +182,7 @@
     setAttr(st, "title", s.status === "ended" ? `ended: ${s.end_reason}` : s.status + (s.paused ? " (paused)" : ""));
     setAttr(st, "data-status", s.status);
     setAttr(st, "data-reason", s.end_reason || "");
+    if (was !== s.status) loadSessions(); // one has ended, or begun
     const finished = s.status === "ended" && s.end_reason === "story_end";
     setText($("phase"), finished ? "the end" : PHASE[s.phase] || s.phase.replace(/_/g, " "));
     setAttr($("phase"), "title", s.phase);
@@ -187,9 +190,12 @@
     setText($("session-time"), fmtTime(s.t));
     const total = s.story_time + s.time_left;
     setStyle($("story-bar"), "width", total > 0 ? `${((100 * s.story_time) / total).toFixed(1)}%` : "0");
+    if (s.events.length) addEvents(s.events);
     const b = s.behavior;
     const name = $("behavior-name");
-    setText(name, doingWords(b));
+    // a friendly answer says why it was not a shape (its behaviour_start's words)
+    const why = b && b.role === "social" && yolo.said && yolo.said.id === b.id ? yolo.said.words : null;
+    setText(name, why || doingWords(b));
     setAttr(name, "title", technical(b));
     setAttr(name, "data-role", b ? b.role : "");
     setText($("behavior-why"), technical(b) || "—");
@@ -226,7 +232,6 @@
     setAttr($("pause"), "aria-pressed", String(s.paused));
     setText($("pause"), s.paused ? "Resume" : "Pause");
     $("end").disabled = s.status !== "running";
-    if (s.events.length) addEvents(s.events);
     // A message on the mat goes once what it asked for is done.
     if (matReason === "ended" && s.status === "running") hideMat();
     if (matReason === "paused" && !(s.paused && s.status === "running")) hideMat();
@@ -303,6 +308,7 @@
     const list = $("events");
     for (const e of events) {
       yolo.events.push(e);
+      if (e.type === "behavior_start") yolo.said = { id: e.id, words: familyWords(e) };
       showEvent(list, e);
     }
     if (yolo.events.length > EVENTS_KEPT) yolo.events.splice(0, yolo.events.length - EVENTS_KEPT);
@@ -314,6 +320,34 @@
     list.replaceChildren();
     for (const e of yolo.events) showEvent(list, e);
     while (list.children.length > EVENTS_SHOWN) list.lastChild.remove();
+  }
+
+  // ---- every session of this run, each log one link away (GET api/sessions); a server
+  // without the list hides it.
+  const clock = (iso) => (iso ? new Date(iso).toLocaleTimeString([], { hour: "2-digit", minute: "2-digit" }) : "now");
+  async function loadSessions() {
+    let sessions;
+    try {
+      const r = await fetch(`api/sessions${location.search}`);
+      if (!r.ok) throw new Error(String(r.status));
+      sessions = await r.json();
+    } catch {
+      $("sessions").hidden = true;
+      return;
+    }
+    const items = sessions.slice().reverse().map((k) => {
+      const li = document.createElement("li");
+      const a = document.createElement("a");
+      a.href = k.download + location.search;
+      a.download = `yolo-${String(k.character).toLowerCase()}-${k.id}.jsonl`;
+      a.textContent = `${k.character}, ${clock(k.started)}–${clock(k.ended)}`;
+      li.append(a, ` (${k.events} events)`);
+      li.dataset.id = k.id;
+      return li;
+    });
+    $("session-list").replaceChildren(...items);
+    $("session-count").textContent = String(items.length);
+    $("sessions").hidden = Boolean(yolo.config && yolo.config.replay) || !items.length;
   }
 
   let messageRequest = null;
