@@ -76,9 +76,11 @@ def draw(
     up: Callable[[float, float], None],
     px: float,
     seconds: float = 2.5,
+    midway: Callable[[], None] | None = None,
 ) -> dict[str, Any]:
     """Draw ``shape`` with the held robot, ``px`` across, in ``seconds`` (a child's pace);
-    the shape the panel answers, read after the release."""
+    the shape the panel answers, read after the release. ``midway`` runs half way through
+    (a screenshot of the robot held)."""
     before = page.evaluate("yolo.state.shape ? yolo.state.shape.t : null")
     pos = page.evaluate("yolo.robotClientPos()")
     x0, y0 = pos["x"], pos["y"]
@@ -93,6 +95,9 @@ def draw(
     began = time.monotonic()
     for i, (x, y) in enumerate(path, 1):
         move(x0 + x - ox, y0 + y - oy)
+        if midway is not None and i == len(path) // 2:
+            midway()
+            began = time.monotonic() - i * step  # the pause is not part of the pace
         ahead = began + i * step - time.monotonic()
         if ahead > 0.001:
             page.wait_for_timeout(1000 * ahead)

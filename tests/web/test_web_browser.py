@@ -158,8 +158,6 @@ def test_zigzag_while_held_gets_a_creativity_response(page: Any) -> None:
     page.uncheck("#researcher")
     page.wait_for_function("document.getElementById('shape').textContent !== 'none yet'")
     assert page.text_content("#confidence") != "—"
-    IMG.mkdir(parents=True, exist_ok=True)
-    page.screenshot(path=str(IMG / "web-panel.png"))
 
 
 def test_switching_character(page: Any) -> None:

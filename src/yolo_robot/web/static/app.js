@@ -199,7 +199,8 @@
     setAttr(name, "title", technical(b));
     setAttr(name, "data-role", b ? b.role : "");
     setText($("behavior-why"), technical(b) || "—");
-    setStyle($("light-swatch"), "background", emitted);
+    const seen = lampRgb(s.light); // as the mat draws it: "bright" is never a black dot
+    setStyle($("light-swatch"), "background", seen ? `rgb(${seen.join(",")})` : "#000000");
     const lt = $("light-text");
     setText(lt, lightWords(s.light));
     setAttr(lt, "title", `${s.light.color} × ${Math.round(s.light.brightness)} (emitted ${emitted})`);
