@@ -73,7 +73,7 @@ def test_pictures_of_a_zigzag_held_answered_and_playing_on(
         # playing on: the answer over, the robot waits in its idle light, the events tell
         page.wait_for_function(
             "document.getElementById('behavior-name').dataset.role === 'idle'"
-            " && yolo.state.light.emitted !== '#000000'",
+            " && Math.max(...(yolo.lampRgb() || [0])) >= 200",
             timeout=30000,
         )
         assert page.text_content("#status") == "Playing"

@@ -698,7 +698,7 @@
     if (rgb) {
       const reach = rad * (1.8 + 1.2 * level);
       const dim = ctx.createRadialGradient(sx, sy, rad, sx, sy, reach * 1.35);
-      dim.addColorStop(0, "rgba(43,37,64,0.6)");
+      dim.addColorStop(0, `rgba(43,37,64,${0.6 * level})`); // a faint light dims little
       dim.addColorStop(1, "rgba(43,37,64,0)");
       ctx.fillStyle = dim;
       disc(reach * 1.35); ctx.fill();
