@@ -129,12 +129,18 @@ def test_the_robot_reads_across_a_table_and_its_light_looks_like_light(
     assert r > g + 20 and b > g + 20, (r, g, b)
 
 
-def test_the_nose_points_where_the_robot_went(desk: Any) -> None:
-    page = desk
-    pos = page.evaluate("yolo.robotClientPos()")
+def hold_the_robot(page: Any) -> dict[str, float]:
+    """Press the robot with the mouse, until the page shows it held; where it was."""
+    pos: dict[str, float] = page.evaluate("yolo.robotClientPos()")
     page.mouse.move(pos["x"], pos["y"])
     page.mouse.down()
     page.wait_for_function("yolo.state.held")
+    return pos
+
+
+def test_the_nose_points_where_the_robot_went(desk: Any) -> None:
+    page = desk
+    pos = hold_the_robot(page)
     for k in range(1, 11):
         page.mouse.move(pos["x"] + 6 * k, pos["y"])
         page.wait_for_timeout(20)
@@ -156,10 +162,7 @@ def events_shown(page: Any) -> list[dict[str, Any]]:
 
 def test_the_events_card_speaks_plain_words_and_folds_repeats(desk: Any) -> None:
     page = desk
-    pos = page.evaluate("yolo.robotClientPos()")
-    page.mouse.move(pos["x"], pos["y"])
-    page.mouse.down()
-    page.wait_for_function("yolo.state.held")
+    pos = hold_the_robot(page)
     for k in range(1, 41):  # a zig-zag: a touch's path record has hundreds of numbers
         page.mouse.move(pos["x"] + 4 * k, pos["y"] + (30 if k % 10 < 5 else -30))
         page.wait_for_timeout(40)
@@ -251,10 +254,7 @@ def test_every_story_of_this_run_is_listed_with_its_whole_log(desk: Any) -> None
 
 def test_a_friendly_answer_says_why_it_was_not_a_shape(desk: Any) -> None:
     page = desk
-    pos = page.evaluate("yolo.robotClientPos()")
-    page.mouse.move(pos["x"], pos["y"])
-    page.mouse.down()  # a touch that draws nothing: no shape, so a friendly move answers
-    page.wait_for_function("yolo.state.held")
+    hold_the_robot(page)  # a touch that draws nothing: no shape, so a friendly move answers
     page.wait_for_timeout(1500)
     page.mouse.up()
     page.click("button.speed[data-speed='10']")  # the hello first, then the answer

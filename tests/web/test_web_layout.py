@@ -214,6 +214,12 @@ def test_the_panel_works_at_this_size_with_this_hand(person: Hand, sim: SimProce
         assert diameter >= 44, f"the robot is {diameter:.1f} px across on a touch screen"
         assert mat["width"] >= setup.width - 1
         assert mat["bottom"] <= rect(page, "#story")["top"]
+    # the hint speaks of this hand: fingers on a touch screen, not Space and arrow keys
+    words = page.text_content("#hint") or ""
+    if setup.hand == "touch":
+        assert "finger" in words and "Space" not in words and "arrow" not in words, words
+    else:
+        assert "Space" in words and "finger" not in words, words
     # the hint under the mat never overlaps the scale bar
     hint, bar = rect(page, "#hint"), page.evaluate("yolo.scaleBarRect()")
     assert hint["top"] >= bar["bottom"] or hint["bottom"] <= bar["top"], (hint, bar)
@@ -235,7 +241,9 @@ def test_the_panel_works_at_this_size_with_this_hand(person: Hand, sim: SimProce
     page.wait_for_function("document.documentElement.dataset.light === '#ffffff'")
     page.wait_for_selector("#mat-box[data-held='true']")
     assert page.text_content("#status") == "Held"
-    assert "Holding the robot" in (page.text_content("#hint") or "")
+    held_hint = page.text_content("#hint") or ""
+    assert "Holding the robot" in held_hint
+    assert ("finger" in held_hint) == (setup.hand == "touch"), held_hint
     person.drag_right(0.1)
     page.wait_for_function("yolo.state.robot.x > 0.07")
     assert page.evaluate("yolo.trail.some(p => p[3] === 1)"), "no point of the trail by hand"
