@@ -15,33 +15,11 @@ from typing import Any
 
 import pytest
 
-from tests.web.web_support import SimProcess
+from tests.web.web_support import SIZES, SimProcess, open_page
 
 pytestmark = pytest.mark.browser
 
-SIZES = {"desktop": (1280, 800, False), "phone": (390, 844, True)}
 ARRAY = re.compile(r"\[|\d+, \d+|\w=")  # a list, a run of numbers, a key=value of the log
-
-
-def open_page(browser: Any, sim: SimProcess, size: str, character: str = "exuberant") -> Any:
-    """A page on a new session of ``character`` at 1x, at one of SIZES."""
-    for msg in ({"type": "pause", "paused": False}, {"type": "speed", "value": 1}):
-        assert sim.command(**msg)["type"] == "ok"
-    other = "neutral" if character != "neutral" else "exuberant"
-    for name in (other, character):  # twice: a new session even if it was running already
-        assert sim.command(type="character", name=name)["type"] == "ok"
-    w, h, touch = SIZES[size]
-    context = browser.new_context(
-        viewport={"width": w, "height": h},
-        has_touch=touch,
-        is_mobile=touch,
-        device_scale_factor=1,
-        bypass_csp=True,
-    )
-    page = context.new_page()
-    page.goto(sim.url)
-    page.wait_for_function("window.yolo && yolo.config && yolo.state && yolo.frames > 2")
-    return page
 
 
 @pytest.fixture(params=list(SIZES))

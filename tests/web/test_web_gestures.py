@@ -19,8 +19,7 @@ from typing import Any
 import pytest
 
 from tests.web.gestures import draw, finger_hand, mouse_hand
-from tests.web.test_web_first_minutes import open_page
-from tests.web.web_support import SimProcess
+from tests.web.web_support import SimProcess, open_page
 from yolo_robot.apps.options import DEFAULT_CHARACTER
 from yolo_robot.characters import find_character
 

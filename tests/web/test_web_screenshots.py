@@ -14,8 +14,7 @@ from typing import Any
 import pytest
 
 from tests.web.gestures import draw, finger_hand, mouse_hand
-from tests.web.test_web_first_minutes import open_page
-from tests.web.web_support import IMG, SimProcess
+from tests.web.web_support import IMG, SimProcess, open_page
 from yolo_robot.apps.options import DEFAULT_CHARACTER
 
 pytestmark = pytest.mark.browser

@@ -127,3 +127,28 @@ class SimProcess:
         except subprocess.TimeoutExpired:
             self.proc.kill()
             self.proc.wait()
+
+
+#: The two screens of the first five minutes (issue 24): width, height, touch screen.
+SIZES = {"desktop": (1280, 800, False), "phone": (390, 844, True)}
+
+
+def open_page(browser: Any, sim: SimProcess, size: str, character: str = "exuberant") -> Any:
+    """A page on a new session of ``character`` at 1x, at one of SIZES."""
+    for msg in ({"type": "pause", "paused": False}, {"type": "speed", "value": 1}):
+        assert sim.command(**msg)["type"] == "ok"
+    other = "neutral" if character != "neutral" else "exuberant"
+    for name in (other, character):  # twice: a new session even if it was running already
+        assert sim.command(type="character", name=name)["type"] == "ok"
+    w, h, touch = SIZES[size]
+    context = browser.new_context(
+        viewport={"width": w, "height": h},
+        has_touch=touch,
+        is_mobile=touch,
+        device_scale_factor=1,
+        bypass_csp=True,
+    )
+    page = context.new_page()
+    page.goto(sim.url)
+    page.wait_for_function("window.yolo && yolo.config && yolo.state && yolo.frames > 2")
+    return page
