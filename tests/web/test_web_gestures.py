@@ -18,12 +18,14 @@ from typing import Any
 
 import pytest
 
-from tests.web.gestures import draw, finger_hand, mouse_hand
+from tests.web.gestures import SHAPES, _scale_to, draw, finger_hand, mouse_hand
 from tests.web.web_support import SimProcess, open_page
 from yolo_robot.apps.options import DEFAULT_CHARACTER
 from yolo_robot.characters import find_character
 
 pytestmark = pytest.mark.browser
+# The paths were defined here before tests/web/gestures.py: other tests import them from here.
+__all__ = ["SHAPES", "_scale_to"]
 
 ORDER = ["circle", "spikes", "rect", "loops"] * 3
 HANDS = {"desktop": (mouse_hand, 220), "phone": (finger_hand, 150)}
