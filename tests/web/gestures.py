@@ -82,6 +82,9 @@ def draw(
     the shape the panel answers, read after the release. ``midway`` runs half way through
     (a screenshot of the robot held)."""
     before = page.evaluate("yolo.state.shape ? yolo.state.shape.t : null")
+    # where the robot is, once the view no longer glides after it (an answer may have
+    # driven it off the middle): a hand aims at a robot that stays put on the screen
+    page.wait_for_function("!yolo.gliding()")
     pos = page.evaluate("yolo.robotClientPos()")
     x0, y0 = pos["x"], pos["y"]
     path = _scale_to(SHAPES[shape](), px)

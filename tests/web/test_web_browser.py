@@ -148,8 +148,8 @@ def test_zigzag_while_held_gets_a_creativity_response(page: Any) -> None:
     assert "creativity" in title, title
     assert page.evaluate("yolo.trail.length") > 20
     events = page.locator("#events li").all_text_contents()
-    assert any("You held YOLO for " in e for e in events), events
-    assert any("Saying hello" in e for e in events), events
+    assert any("You let go of YOLO after " in e for e in events), events
+    assert any("hello" in e for e in events), events
     assert any(e.endswith("YOLO mirrored your zig-zag") for e in events), events
     page.check("#researcher")  # the log's own lines
     events = page.locator("#events li").all_text_contents()

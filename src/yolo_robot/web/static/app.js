@@ -248,7 +248,7 @@
   function fallbackWords(e) {
     const secs = (v) => `${Number(v).toFixed(1)} s`;
     switch (e.type) {
-      case "touch_end": return `You held YOLO for ${secs(e.duration || 0)}`;
+      case "touch_end": return `You let go of YOLO after ${secs(e.duration || 0)}`;
       case "shape":
         if (e.window !== "gesture") return null;
         return e.shape === "none" ? "YOLO saw no clear shape in that touch" : `You drew ${aShape(e.shape)}`;
@@ -554,6 +554,7 @@
 
   // The view follows the robot: when it leaves the middle of the view, pan smoothly to it.
   let panning = false;
+  yolo.gliding = () => panning; // tests press the robot once the view stands still
   function follow(r) {
     const p = robotPos();
     const hx = r.width / 2 / yolo.scale;
