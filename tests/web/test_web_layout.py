@@ -214,15 +214,24 @@ def test_the_panel_works_at_this_size_with_this_hand(person: Hand, sim: SimProce
         assert diameter >= 44, f"the robot is {diameter:.1f} px across on a touch screen"
         assert mat["width"] >= setup.width - 1
         assert mat["bottom"] <= rect(page, "#story")["top"]
+    # the hint speaks of this hand: fingers on a touch screen, not Space and arrow keys
+    words = page.text_content("#hint") or ""
+    if setup.hand == "touch":
+        assert "finger" in words and "Space" not in words and "arrow" not in words, words
+    else:
+        assert "Space" in words and "finger" not in words, words
     # the hint under the mat never overlaps the scale bar
     hint, bar = rect(page, "#hint"), page.evaluate("yolo.scaleBarRect()")
     assert hint["top"] >= bar["bottom"] or hint["bottom"] <= bar["top"], (hint, bar)
 
-    # fill the events list (Wizard-of-Oz plays): 50 events and more stay inside their card
+    # fill the events list (Wizard-of-Oz plays): 50 log records and more, in the
+    # researcher view (the families' view folds these repeats), stay inside their card
     for _ in range(26):
         assert sim.command(type="play", behavior="hello")["type"] == "ok"
+    page.check("#researcher")
     page.wait_for_function("document.querySelectorAll('#events li').length >= 50")
     assert inside(rect(page, "#events"), rect(page, "#log-card"))
+    page.uncheck("#researcher")
     if setup.width >= 1280:  # the researcher's controls and the events need no scrolling
         for sel in ("#play", "#behavior-select", "#download", "#study summary", "#log-card"):
             assert inside(rect(page, sel), viewport(page)), f"{sel} is below the fold"
@@ -232,7 +241,9 @@ def test_the_panel_works_at_this_size_with_this_hand(person: Hand, sim: SimProce
     page.wait_for_function("document.documentElement.dataset.light === '#ffffff'")
     page.wait_for_selector("#mat-box[data-held='true']")
     assert page.text_content("#status") == "Held"
-    assert "Holding the robot" in (page.text_content("#hint") or "")
+    held_hint = page.text_content("#hint") or ""
+    assert "Holding the robot" in held_hint
+    assert ("finger" in held_hint) == (setup.hand == "touch"), held_hint
     person.drag_right(0.1)
     page.wait_for_function("yolo.state.robot.x > 0.07")
     assert page.evaluate("yolo.trail.some(p => p[3] === 1)"), "no point of the trail by hand"
@@ -276,12 +287,15 @@ def test_the_panel_works_at_this_size_with_this_hand(person: Hand, sim: SimProce
     # a touch after the end: the message and a Start button on the mat, where the finger is
     person.press_robot()
     page.wait_for_selector("#mat-message:not([hidden])")
-    assert "Press Start" in (page.text_content("#mat-message-text") or "")
-    assert page.text_content("#mat-action") == "Start a new story"
+    # one name for the action: the mat's message, its button, the hint and Controls
+    start = page.text_content("#start")
+    assert start == "Start a new story"
+    assert start in (page.text_content("#mat-message-text") or "")
+    assert page.text_content("#mat-action") == start
     assert inside(rect(page, "#mat-message"), rect(page, "#mat-box"))
     assert_message_clear_of_the_robot(page)
     assert inside(rect(page, "#mat-action"), viewport(page))
-    assert "press Start" in (page.text_content("#hint") or "")
+    assert f"press “{start}”" in (page.text_content("#hint") or "")
     person.let_go()
     if setup.name == "phone-390":
         page.screenshot(path=str(IMG / "web-phone-after-the-end.png"))
@@ -379,7 +393,7 @@ def test_a_fixed_study_code_clears_the_error_and_says_what_was_applied(
         page.wait_for_selector("#study-ok:not([hidden])")
         assert page.is_hidden("#study-error")
         assert page.text_content("#study-ok") == (
-            "Codes set (participant P33, condition mirror-first): a new session started with them."
+            "Codes set (participant P33, condition mirror-first): a new story started with them."
         )
         page.wait_for_function(
             "document.getElementById('study-summary').textContent === 'P33 · mirror-first'"
