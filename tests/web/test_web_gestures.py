@@ -71,9 +71,4 @@ def test_twelve_shapes_are_recognised_as_drawn_and_answered_with_shapes(
         f"{size}: {len(creative)} of 12 answered with a shape ({', '.join(creative)}),"
         f" {DEFAULT_CHARACTER}, {time.monotonic() - began:.0f} s"
     )
-    if len(creative) < 9 and DEFAULT_CHARACTER == "exuberant":
-        pytest.xfail(
-            f"{len(creative)} of 12 answered with a shape by Exuberant: the default character"
-            " made for a first play (issue 24, the engine's half) is not merged yet"
-        )
     assert len(creative) >= 9, creative
