@@ -247,33 +247,8 @@
   const EVENTS_SHOWN = 300;
   const researcherView = () => document.body.classList.contains("researcher");
 
-  // Until the server sends `words` with every record: the few lines the card needs.
-  function fallbackWords(e) {
-    const secs = (v) => `${Number(v).toFixed(1)} s`;
-    switch (e.type) {
-      case "touch_end": return `You let go of YOLO after ${secs(e.duration || 0)}`;
-      case "shape":
-        if (e.window !== "gesture") return null;
-        return e.shape === "none" ? "YOLO saw no clear shape in that touch" : `You drew ${aShape(e.shape)}`;
-      case "behavior_start":
-        if (e.role === "creativity") {
-          return e.technique === "contrast"
-            ? `YOLO answered your ${shapeName(e.shape)} with a surprise: ${aShape(e.answered_with)}`
-            : `YOLO mirrored your ${shapeName(e.shape)}`;
-        }
-        if (e.role === "social") {
-          return "This time YOLO answered with a friendly move: it answers with your shape about half the time";
-        }
-        if (e.role === "puppeteer") return null;
-        return doingWords({ role: e.role, info: e });
-      case "phase": return `The story moves on: ${PHASE[e.phase] || e.phase}`;
-      case "session_start": return `A new story with ${e.character}`;
-      case "session_end": return statusWords({ status: "ended", end_reason: e.reason });
-      case "story_end": return "The story is finished";
-      default: return null;
-    }
-  }
-  const familyWords = (e) => (e.words !== undefined ? e.words : fallbackWords(e));
+  // The server words every record (wording.py: the one place); null: not for families.
+  const familyWords = (e) => e.words ?? null;
 
   function eventItem(e, text) {
     const li = document.createElement("li");
