@@ -86,18 +86,24 @@ def _number(value: Any) -> float | None:
     return None
 
 
+_COUNTS = ("one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten")
+
+
 def share_words(share: float) -> str:
-    """How often a shape gets a shape answer, in words: ``0.5`` → "about half the time"."""
+    """How often a shape gets a shape answer, in words a family reads: ``0.5`` → "about
+    half the time", ``0.9`` → "nine times in ten"; a share no small fraction says closely
+    (0.95) in percent."""
     if share <= 0:
         return "never"
     if share >= 1:
         return "every time"
-    f = Fraction(share).limit_denominator(5)
+    f = Fraction(share).limit_denominator(10)
+    if abs(float(f) - share) > 0.005 or f.denominator == 1:
+        return f"about {round(share * 100):d} % of the time"
     if f == Fraction(1, 2):
         return "about half the time"
-    if f.numerator == 1:
-        return f"about one time in {f.denominator}"
-    return f"about {f.numerator} times in {f.denominator}"
+    n, d = _COUNTS[f.numerator - 1], _COUNTS[f.denominator - 1]
+    return f"{n} time in {d}" if f.numerator == 1 else f"{n} times in {d}"
 
 
 def _social(r: Mapping[str, Any]) -> str:
