@@ -37,7 +37,15 @@ from yolo_robot.checks import (
 from yolo_robot.errors import LogError, LogWriteError
 from yolo_robot.events import Event, EventType
 
-__all__ = ["SCHEMA_VERSION", "SessionLog", "format_event", "read_log", "unique_path", "wall_now"]
+__all__ = [
+    "SCHEMA_VERSION",
+    "SessionLog",
+    "format_event",
+    "read_header",
+    "read_log",
+    "unique_path",
+    "wall_now",
+]
 
 SCHEMA_VERSION = 2
 
@@ -286,6 +294,34 @@ def read_log(path: str | Path) -> Iterator[dict[str, Any]]:
         pr.add("", "no session events in the file (it is empty)")
     pr.raise_for(LogError, name, limit=20)
     return iter(records)
+
+
+#: Largest header line read by ``read_header`` (the character and scenario TOML are in it).
+MAX_HEADER_BYTES = 16 * 1024 * 1024
+
+
+def read_header(path: str | Path) -> dict[str, Any]:
+    """The ``session_start`` of a log, checked like ``read_log`` checks it, without reading
+    the rest: whose session a file is (deleting a participant) even when a later line is
+    damaged. A :class:`LogError` says why a file is not a session log."""
+    name = str(path)
+    try:
+        with Path(path).open("rb") as f:
+            raw = f.readline(MAX_HEADER_BYTES + 1)
+    except OSError as exc:
+        raise LogError(name, [f"cannot read file: {exc.strerror or exc}"]) from None
+    if len(raw) > MAX_HEADER_BYTES:
+        raise LogError(name, ["line 1: longer than the largest header a log has"])
+    try:
+        record = parse_json(decode(raw))
+    except Invalid as exc:
+        raise LogError(name, [f"line 1: {exc}"]) from None
+    problems = _event_problems(record)
+    if not problems and record.get("type") != EventType.SESSION_START:
+        problems = ["not a session_start: a session log begins with its header"]
+    if problems:
+        raise LogError(name, [f"line 1: {p}" for p in problems])
+    return dict(record)
 
 
 def format_event(r: dict[str, Any]) -> str:

@@ -85,6 +85,11 @@ def test_delete_a_participant(tmp_path: Path, capsys: pytest.CaptureFixture[str]
     assert main(["participants", "list", "--logs", str(logs)]) == 0
     assert "P02" in capsys.readouterr().out
     shutil.rmtree(logs)
+    # without any log left, P02's BIDS files are still P02's: the dataset records sub-P02
+    p02 = sorted(p for p in (bids / "sub-P02").rglob("*") if p.is_file())
+    gone = delete_participant(tmp_path, "P02")
+    assert gone.deleted == p02 and gone.rewritten == [bids / "participants.tsv"]
+    assert (bids / "participants.tsv").read_text(encoding="utf-8") == "participant_id\n"
     assert delete_participant(tmp_path, "P02").deleted == []
 
 
@@ -188,7 +193,7 @@ def test_delete_with_relative_folders_counts_each_file_once_and_is_idempotent(
     monkeypatch.setattr("builtins.input", lambda prompt: print(prompt) or "y")
     assert main(["participants", "delete", "P01", "--logs", "logs", "--also", "logs"]) == 0
     out, err = capsys.readouterr()
-    assert f"delete these {len(on_disk)} file(s)?" in out
+    assert f"delete these {len(on_disk)} file(s) and rewrite 1? [y/N]" in out
     assert f"deleted {len(on_disk)} file(s) of participant P01" in err
     assert "could not delete" not in err and not (tmp_path / "logs" / "P01").exists()
     # a second run: nothing left, nothing fails

@@ -129,6 +129,11 @@ def register(sub: Any) -> None:
         "videos, reports); repeatable",
     )
     qd.add_argument("--yes", action="store_true", help="delete without asking")
+    qd.add_argument(
+        "--dry-run",
+        action="store_true",
+        help="list what would be deleted or rewritten, and why, and delete nothing",
+    )
     qd.set_defaults(func=cmd_participants_delete)
 
 
@@ -222,59 +227,74 @@ def cmd_participants_list(args: argparse.Namespace) -> int:
     return 0
 
 
+def _confirm(prompt: str) -> bool:
+    """A y/N question; the end of input (Ctrl-D, a closed pipe) answers no."""
+    try:
+        answer = input(prompt)
+    except EOFError:
+        print()
+        return False
+    return answer.strip().lower() in ("y", "yes")
+
+
 def cmd_participants_delete(args: argparse.Namespace) -> int:
-    from yolo_robot.research.participants import (
-        SHARED_KINDS,
-        delete_participant,
-        leftovers,
-        participant_files,
-        recorded_exports,
-        session_ids,
-    )
+    from yolo_robot.research.participants import carry_out, leftovers, plan_deletion
 
     logs, pid = Path(args.logs), args.participant
     also = [Path(d) for d in args.also]
-    for d in also:
-        if not d.is_dir():
-            print(f"yolo-robot: warning: --also {d} is not a folder; not searched", file=sys.stderr)
-    files = participant_files(logs, pid, also)
-    own_logs = [f for f in files if f.suffix == ".jsonl"]
-    ids = session_ids(own_logs)
-    known = recorded_exports(own_logs)
-    searched = ", ".join(str(d) for d in [logs, *also])
-    if not files:
-        print(f"no files of participant {pid} under {searched}")
-        return 0
-    for f in files:
-        print(f"  {f}")
-    if not args.yes:
-        answer = input(f"delete these {len(files)} file(s)? [y/N] ")
-        if answer.strip().lower() not in ("y", "yes"):
-            print("nothing deleted")
-            return 1
-    result = delete_participant(logs, pid, also)
-    deleted = result.deleted
-    print(f"deleted {len(deleted)} file(s) of participant {pid}", file=sys.stderr)
 
     def warn(text: str) -> None:
         print(f"yolo-robot: warning: {text}", file=sys.stderr)
 
+    for d in also:
+        if not d.is_dir():
+            warn(f"--also {d} is not a folder; not searched")
+    plan = plan_deletion(logs, pid, also)
+    searched = ", ".join(str(d) for d in [logs, *also])
+    for item in plan.skipped:
+        warn(f"skipped {item.path}: {item.why}")
+    for item in plan.kept:
+        warn(f"keeping {item.path}: {item.why}")
+    if not plan.delete and not plan.rewrite:
+        print(f"no files of participant {pid} under {searched}")
+        return 0
+    verb = "would " if args.dry_run else ""
+    for item in plan.delete:
+        print(f"  {verb}delete   {item.path}  ({item.why})")
+    for item in plan.rewrite:
+        print(f"  {verb}rewrite  {item.path}  ({item.why})")
+    if args.dry_run:
+        print(
+            f"dry run: nothing deleted ({len(plan.delete)} file(s) would be, "
+            f"{len(plan.rewrite)} rewritten)"
+        )
+        return 0
+    question = f"delete these {len(plan.delete)} file(s)"
+    if plan.rewrite:
+        question += f" and rewrite {len(plan.rewrite)}"
+    if not args.yes and not _confirm(f"{question}? [y/N] "):
+        print("nothing deleted")
+        return 1
+    result = carry_out(plan, logs, also)
+    deleted = result.deleted
+    print(f"deleted {len(deleted)} file(s) of participant {pid}", file=sys.stderr)
+    for path in result.rewritten:
+        print(f"rewrote {path} without participant {pid}", file=sys.stderr)
     for path, why in result.failed:
         warn(f"could not delete {path}: {why}")
     for path in result.remaining:
         warn(f"{path} is still a log of {pid} (found again after deleting): delete it by hand")
-
-    gone = {p.resolve() for p in deleted}
-    reported = {p.parent for kind, p in known if kind in SHARED_KINDS}  # report folders
-    for kind, path in known:
-        if kind in SHARED_KINDS:
-            warn(f"{path} ({kind}) holds {pid}'s data with other sessions: regenerate it")
-        elif not path.exists() and path not in gone:
-            warn(
-                f"{path} ({kind} export) was made from {pid}'s session but cannot be reached "
-                "(moved, renamed, or on a drive not mounted): delete it by hand"
-            )
-    for path in leftovers([logs, *also], pid, ids, skip=deleted):
+    for item in plan.shared:
+        warn(f"{item.path} ({item.why}) holds {pid}'s data with other sessions: regenerate it")
+    for item in plan.unreachable:
+        warn(
+            f"{item.path} ({item.why}) was made from {pid}'s session but cannot be reached "
+            "(moved, renamed, or on a drive not mounted): delete it by hand"
+        )
+    reported = {i.path.parent for i in plan.shared}  # report folders
+    done = [*deleted, *result.rewritten, *(i.path for i in plan.kept)]
+    ids = plan.session_ids
+    for path in leftovers([logs, *also], pid, ids, skip=done):
         if path.resolve().parent not in reported:
             warn(f"{path} still mentions {pid} or one of its sessions: edit or regenerate it")
     warn(
