@@ -41,6 +41,7 @@ __all__ = [
     "SCHEMA_VERSION",
     "SessionLog",
     "format_event",
+    "json_line",
     "read_header",
     "read_log",
     "unique_path",
@@ -60,6 +61,18 @@ def _clean(value: Any) -> Any:
     if isinstance(value, list | tuple):
         return [_clean(v) for v in value]
     return value
+
+
+def json_line(record: dict[str, Any]) -> str:
+    """One event as its log line (with the newline). UTF-8 as it is, except a record that
+    holds a lone surrogate (JSON can carry ``"\\ud800"``, UTF-8 cannot): that one is written
+    with ASCII escapes, so it reads back exactly as it came instead of failing to write."""
+    line = json.dumps(record, ensure_ascii=False, separators=(",", ":"))
+    try:
+        line.encode("utf-8")
+    except UnicodeEncodeError:
+        line = json.dumps(record, ensure_ascii=True, separators=(",", ":"))
+    return line + "\n"
 
 
 def wall_now() -> str:
@@ -158,8 +171,7 @@ class SessionLog:
             self.records.append(record)
         if self._file is not None:
             try:
-                line = json.dumps(record, ensure_ascii=False, separators=(",", ":"))
-                self._file.write(line + "\n")
+                self._file.write(json_line(record))
                 self._file.flush()
                 if self.fsync:
                     os.fsync(self._file.fileno())

@@ -502,3 +502,21 @@ def test_pahos_link_errors_are_left_to_the_hubs_own_words(
     assert [(r.levelname, r.getMessage()) for r in caplog.records] == [
         ("ERROR", "Caught exception in on_message: a bug")
     ]
+
+
+def test_a_result_from_a_robot_the_command_did_not_go_to_is_refused(hub: HubEnv) -> None:
+    collector = hub.collector()
+    r1 = Probe(hub.add_robot("r1"), "r1")
+    r2 = Probe(hub.add_robot("r2"), "r2")
+    try:
+        assert r1.connected.wait(5) and r2.connected.wait(5)
+        stop = collector.send("stop", robot="r1")
+        answer = json.dumps({"cmd_id": stop.cmd_id, "ok": True}).encode()
+        r2.client.publish("yolo/v1/r2/cmd/result", answer).wait_for_publish(5)
+        r1.client.publish("yolo/v1/r1/cmd/result", answer).wait_for_publish(5)
+        assert collector.wait_results(stop, 5)
+        time.sleep(0.2)  # r2's answer, sent first, had time to arrive too
+        assert list(stop.results) == ["r1"]
+    finally:
+        r1.close()
+        r2.close()

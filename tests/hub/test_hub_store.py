@@ -437,3 +437,116 @@ def test_waiting_requests_never_hold_up_a_stop_alls_answer(tmp_path: Path) -> No
 
     answer = asyncio.run(asyncio.wait_for(scene(), 20))
     assert answer["targets"] == [] and answer["missing"] == []
+
+
+def _log_message(c: Collector, robot: str, records: list[dict[str, Any]]) -> None:
+    body = json.dumps({"session_id": "s1", "records": records}).encode()  # ASCII escapes
+    c._on_message(None, None, Msg(f"yolo/v1/{robot}/log", body))
+
+
+def test_a_line_with_a_lone_surrogate_is_stored_escaped_and_reads_back_as_it_came(
+    tmp_path: Path,
+) -> None:
+    from yolo_robot.errors import LogError
+    from yolo_robot.log import read_log
+
+    c = Collector(tmp_path, HubLogin("mqtt://127.0.0.1:1", "hub", "x"))
+    odd = {**rec(1), "phase": "\ud800 and ü"}
+    header = {"seq": 0, "t": 0, "wall": "x", "type": "session_start", "schema_version": 2}
+    _log_message(c, "r1", [header, odd, rec(2)])
+    assert c._acks == {"r1": {"s1": 2}}
+    c.store.close()
+    path = tmp_path / "logs" / "r1" / "s1.jsonl"
+    lines = path.read_bytes().splitlines()
+    assert lines[1] == b'{"seq":1,"t":0.1,"wall":"x","type":"phase","phase":"\\ud800 and \\u00fc"}'
+    assert [json.loads(line) for line in lines] == [header, odd, rec(2)]
+    # the project's reader still refuses text that is not Unicode, saying where
+    with pytest.raises(LogError, match="line 2: holds a string that is not valid Unicode"):
+        read_log(path)
+
+
+class _FailingFile:
+    """An open log file on a disk that has just filled up."""
+
+    def __init__(self, real: Any) -> None:
+        self.real = real
+
+    def write(self, text: str) -> int:
+        self.real.write(text[: len(text) // 2])  # half a line reached the disk
+        self.real.flush()
+        raise OSError(28, "No space left on device")
+
+    def flush(self) -> None:
+        pass
+
+    def fileno(self) -> int:
+        return int(self.real.fileno())
+
+    def close(self) -> None:
+        self.real.close()
+
+
+def test_nothing_past_a_failed_write_is_acknowledged_and_the_hub_says_why(
+    tmp_path: Path, caplog: pytest.LogCaptureFixture
+) -> None:
+    c = Collector(tmp_path, HubLogin("mqtt://127.0.0.1:1", "hub", "x"))
+    _log_message(c, "r1", [rec(0), rec(1), rec(2)])
+    assert c._acks["r1"]["s1"] == 2
+    sf = c.store._files[("r1", "s1")]
+    sf.file = _FailingFile(sf.file)  # type: ignore[assignment]
+    _log_message(c, "r1", [rec(3), rec(4), rec(5)])
+    assert c._acks["r1"]["s1"] == 2  # the robot keeps 3..5 and sends them again
+    path = tmp_path / "logs" / "r1" / "s1.jsonl"
+    error = f"cannot write {path}: No space left on device"
+    assert [r.getMessage() for r in caplog.records] == [
+        f"hub: {error}; lines from seq 3 on are not acknowledged (the robot keeps them and "
+        "sends them again)"
+    ]
+    assert c.robots_list()[0]["log"] == {"lines": 3, "duplicates": 0, "error": error}
+    # the disk has room again: the re-sent lines follow the last whole one, the torn one cut
+    _log_message(c, "r1", [rec(3), rec(4), rec(5)])
+    assert c._acks["r1"]["s1"] == 5
+    # (4 and 5 of the failed message waited, unacknowledged, for 3: their copies are dropped)
+    assert c.robots_list()[0]["log"] == {"lines": 6, "duplicates": 2, "error": None}
+    c.store.close()
+    assert [json.loads(x)["seq"] for x in path.read_text().splitlines()] == list(range(6))
+
+
+def test_a_line_is_acknowledged_only_once_it_is_synced_to_disk(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import os
+
+    synced: list[int] = []
+    real_fsync = os.fsync
+
+    def fsync(fd: int) -> None:
+        synced.append(fd)
+        if len(synced) == 2:
+            raise OSError(5, "Input/output error")
+        real_fsync(fd)
+
+    monkeypatch.setattr("yolo_robot.hub.collector.os.fsync", fsync)
+    c = Collector(tmp_path, HubLogin("mqtt://127.0.0.1:1", "hub", "x"))
+    _log_message(c, "r1", [rec(0), rec(1), rec(2), rec(3)])
+    assert len(synced) == 1 and c._acks["r1"]["s1"] == 3  # one sync for the whole message
+    _log_message(c, "r1", [rec(4), rec(5)])
+    assert c._acks["r1"]["s1"] == 3  # written, but the sync failed: not acknowledged
+    _log_message(c, "r1", [rec(4), rec(5)])
+    assert c._acks["r1"]["s1"] == 5
+    c.store.close()
+
+
+def test_a_result_counts_only_from_the_robot_the_command_went_to(
+    tmp_path: Path, caplog: pytest.LogCaptureFixture
+) -> None:
+    from yolo_robot.hub.collector import CommandRecord
+
+    c = Collector(tmp_path, HubLogin("mqtt://127.0.0.1:1", "hub", "x"))
+    c.commands["abc"] = record = CommandRecord("abc", "stop", 0.0, ("r1",))
+    answer = b'{"cmd_id":"abc","ok":true}'
+    c._on_cmd_message(None, None, Msg("yolo/v1/r2/cmd/result", answer))
+    assert record.results == {}
+    assert "r2 answered command abc, which was not sent to it: ignored" in caplog.text
+    c._on_cmd_message(None, None, Msg("yolo/v1/r1/cmd/result", answer))
+    assert list(record.results) == ["r1"]

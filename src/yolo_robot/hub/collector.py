@@ -23,6 +23,7 @@ from __future__ import annotations
 import contextlib
 import json
 import logging
+import os
 import re
 import threading
 import time
@@ -42,6 +43,7 @@ from yolo_robot.hub.topics import (
     group_cmd,
     panel_connection,
 )
+from yolo_robot.log import json_line
 
 if TYPE_CHECKING:
     import paho.mqtt.client as mqtt
@@ -59,11 +61,6 @@ MAX_PENDING = 100_000
 #: Sessions whose ack goes into a robot's retained ``log/ack``.
 ACK_SESSIONS = 50
 _HEX_COLOR = re.compile(r"#[0-9a-fA-F]{6}")
-
-
-def _line(record: dict[str, Any]) -> str:
-    # Exactly as SessionLog writes it, so the collected file equals the robot's journal.
-    return json.dumps(record, ensure_ascii=False, separators=(",", ":")) + "\n"
 
 
 def _web_url(value: Any) -> str | None:
@@ -103,36 +100,84 @@ def _complete_lines(path: Path) -> int:
 
 
 class _SessionFile:
-    """One collected session log: the next seq it needs, lines waiting for a gap."""
+    """One collected session log: the next seq it needs, lines waiting for a gap, and how
+    many lines are durably on disk (``fsync``: only those are acknowledged)."""
 
-    def __init__(self, path: Path) -> None:
+    def __init__(self, path: Path, say: Callable[[str], None]) -> None:
         self.path = path
+        self._say = say
         self.next_seq = 0
+        self.durable = 0
         self.pending: dict[int, str] = {}
         self.file: IO[str] | None = None
         self.last_used = 0.0
-        if path.exists():
-            self._recover()
+        #: Why the last write failed; until the file is repaired nothing more is taken.
+        self.error: str | None = None
+        if path.exists() and not self.repair():
+            self.error = f"cannot read {path} to go on with it"
 
     def _recover(self) -> None:
-        """Count the complete lines; cut a torn last line (a crash mid-write)."""
+        """Count the complete lines; cut a torn last line (a crash, a failed write)."""
         data = self.path.read_bytes()
         end = data.rfind(b"\n") + 1
-        if end < len(data):
-            with self.path.open("r+b") as f:
+        with self.path.open("r+b") as f:
+            if end < len(data):
                 f.truncate(end)
-        self.next_seq = data[:end].count(b"\n")
+            os.fsync(f.fileno())
+        self.next_seq = self.durable = data[:end].count(b"\n")
+        self.pending = {s: line for s, line in self.pending.items() if s >= self.next_seq}
+
+    def repair(self) -> bool:
+        """After a failed write: back to what the disk holds, or still broken (False)."""
+        try:
+            if self.path.exists():
+                self._recover()
+            else:
+                self.next_seq = self.durable = 0
+        except OSError:
+            return False
+        self.error = None
+        return True
 
     def write(self, lines: list[str]) -> None:
-        if self.file is None:
-            self.path.parent.mkdir(parents=True, exist_ok=True)
-            self.file = self.path.open("a", encoding="utf-8")
-        self.file.write("".join(lines))
-        self.file.flush()
+        try:
+            if self.file is None:
+                self.path.parent.mkdir(parents=True, exist_ok=True)
+                self.file = self.path.open("a", encoding="utf-8")
+            self.file.write("".join(lines))
+            self.file.flush()
+        except (OSError, UnicodeError) as exc:
+            self._failed(exc)
+
+    def sync(self) -> None:
+        """Make what was written durable; the ack moves only past lines synced here."""
+        if self.file is None or self.durable == self.next_seq or self.error is not None:
+            return
+        try:
+            os.fsync(self.file.fileno())
+        except OSError as exc:
+            self._failed(exc)
+            return
+        self.durable = self.next_seq
+
+    def _failed(self, exc: BaseException) -> None:
+        why = getattr(exc, "strerror", None) or str(exc)
+        self.error = f"cannot write {self.path}: {why}"
+        self._say(
+            f"hub: {self.error}; lines from seq {self.durable} on are not acknowledged (the "
+            "robot keeps them and sends them again)"
+        )
+        file, self.file = self.file, None
+        if file is not None:
+            with contextlib.suppress(OSError, UnicodeError):
+                file.close()
+        self.next_seq = self.durable
 
     def close(self) -> None:
+        self.sync()
         if self.file is not None:
-            self.file.close()
+            with contextlib.suppress(OSError):
+                self.file.close()
             self.file = None
 
 
@@ -141,6 +186,8 @@ class _Counts:
     lines: int = 0
     duplicates: int = 0
     early: int = 0
+    #: Why the robot's last line could not be written (None once writing works again).
+    error: str | None = None
 
 
 class LogStore:
@@ -159,45 +206,65 @@ class LogStore:
             if folder.is_dir()
         }
         self._lock = threading.Lock()
+        #: A full disk fails every message of every robot: said once per reason.
+        self._say = hubmqtt.SayOnce(log)
 
     def path_of(self, robot: str, session_id: str) -> Path:
         return self.root / robot / f"{session_id}.jsonl"
 
     def add(self, robot: str, session_id: str, record: dict[str, Any]) -> bool:
-        """Store one line; False if it was a duplicate. Session ids are checked names."""
+        """Store one line (written, not yet synced: ``acked`` syncs); False if it was a
+        duplicate or cannot be written now. Session ids are checked names."""
         seq = record.get("seq")
-        if not isinstance(seq, int) or seq < 0:
+        if not isinstance(seq, int) or isinstance(seq, bool) or seq < 0:
             return False
         counts = self.counts.setdefault(robot, _Counts())
         with self._lock:
             sf = self._session(robot, session_id)
+            if sf.error is not None and not sf.repair():
+                counts.error = sf.error
+                return False
             if seq < sf.next_seq or seq in sf.pending:
                 counts.duplicates += 1
                 return False
             if seq > sf.next_seq:
                 if len(sf.pending) < MAX_PENDING:
-                    sf.pending[seq] = _line(record)
+                    sf.pending[seq] = json_line(record)
                     counts.early += 1
                 return True
-            lines = [_line(record)]
+            lines = [json_line(record)]
             sf.next_seq += 1
             while sf.next_seq in sf.pending:
                 lines.append(sf.pending.pop(sf.next_seq))
                 sf.next_seq += 1
             sf.write(lines)
+            counts.error = sf.error
+            if sf.error is not None:
+                return False
             counts.lines += len(lines)
             return True
 
     def acked(self, robot: str, session_id: str) -> int:
-        """The highest seq written contiguously (-1: none)."""
+        """The highest seq durably written contiguously (-1: none): what was written since
+        the last call is ``fsync``ed first, once per file, so a robot's message of many
+        lines costs one sync and an ack never covers a line a power cut could lose."""
         with self._lock:
-            return self._session(robot, session_id).next_seq - 1
+            sf = self._session(robot, session_id)
+            sf.sync()
+            if sf.error is not None:
+                self.counts.setdefault(robot, _Counts()).error = sf.error
+            return sf.durable - 1
+
+    def error(self, robot: str, session_id: str) -> str | None:
+        """Why the session's last write failed (None: it did not)."""
+        with self._lock:
+            return self._session(robot, session_id).error
 
     def _session(self, robot: str, session_id: str) -> _SessionFile:
         key = (robot, session_id)
         sf = self._files.get(key)
         if sf is None:
-            sf = _SessionFile(self.path_of(robot, session_id))
+            sf = _SessionFile(self.path_of(robot, session_id), self._say)
             self._files[key] = sf
             open_files = [f for f in self._files.values() if f.file is not None]
             if len(open_files) > self.MAX_OPEN:
@@ -480,6 +547,15 @@ class Collector:
             record = self.commands.get(str(data.get("cmd_id")))
             if record is None or robot in record.results:
                 return
+            if robot not in record.targets:
+                # Any login may publish a result with any command's id: only the robots
+                # the command went to can answer it (nobody else's "ok" ends a STOP ALL).
+                log.warning(
+                    "hub: %s answered command %s, which was not sent to it: ignored",
+                    robot,
+                    record.cmd_id,
+                )
+                return
             record.results[robot] = {
                 "ok": bool(data.get("ok")),
                 "error": data.get("error"),
@@ -562,6 +638,7 @@ class Collector:
                         "log": {
                             "lines": counts.lines if counts else 0,
                             "duplicates": counts.duplicates if counts else 0,
+                            "error": counts.error if counts else None,
                         },
                     }
                 )
