@@ -517,6 +517,97 @@ def cli_integer(lo: int, hi: int, *, what: str = "a whole number") -> Callable[[
     return convert
 
 
-#: The control rate the session commands accept (Hz): the loop has no use for more.
+# -- the ranges of the numbers users and files give, each declared once -----------------------
+#: The control rate (Hz) the session commands and a log's header accept: the loop has no
+#: use for more, and below 1 Hz a tick's time step is longer than any behaviour's beat.
+MIN_RATE_HZ = 1.0
 MAX_RATE_HZ = 1000.0
-cli_rate = cli_number(0, MAX_RATE_HZ, low_open=True, what="a rate in Hz")
+#: Largest session time accepted anywhere (a log's ``t``, ``max_seconds``): about 115 days.
+MAX_SESSION_SECONDS = 1e7
+#: Longest story a character may tell (the three phases together), and the longest
+#: behaviour part (one repetition's ``seconds``; ``seconds`` × ``repetitions`` likewise):
+#: a session is a child's play time, and a file that says days is a typo.
+MAX_STORY_SECONDS = 2 * 3600.0
+#: How much faster or slower than real time a replay may run.
+MIN_REPLAY_SPEED = 0.01
+MAX_REPLAY_SPEED = 1000.0
+#: Seeds: what a 64-bit integer holds (a log's header and ``--seed`` alike).
+MAX_SEED = 2**63 - 1
+
+rate = number(MIN_RATE_HZ, MAX_RATE_HZ, what="a rate in Hz")
+seed = integer(-MAX_SEED - 1, MAX_SEED, what="a seed")
+session_seconds = number(0, MAX_SESSION_SECONDS, what="a session time in seconds")
+time_limit = number(0, MAX_SESSION_SECONDS, low_open=True, what="a time limit in seconds")
+video_seconds = number(0, MAX_SESSION_SECONDS, what="a time in the video in seconds")
+replay_speed = number(MIN_REPLAY_SPEED, MAX_REPLAY_SPEED, what="a replay speed")
+
+cli_rate = cli_number(MIN_RATE_HZ, MAX_RATE_HZ, what="a rate in Hz")
+cli_seed = cli_integer(-MAX_SEED - 1, MAX_SEED, what="a seed")
+cli_video_seconds = cli_number(0, MAX_SESSION_SECONDS, what="a time in the video in seconds")
+cli_replay_speed = cli_number(MIN_REPLAY_SPEED, MAX_REPLAY_SPEED, what="a replay speed")
+
+
+def path_exists(p: Path) -> bool:
+    """``p.exists()`` for a name a user typed: a name too long for the file system (or
+    otherwise impossible) is a file that is not there, not an ``OSError``."""
+    try:
+        return p.exists()
+    except OSError:
+        return False
+
+
+# -- output paths ------------------------------------------------------------------------------
+def _writable_place(p: Path) -> str | None:
+    """Why ``p`` (not there yet) cannot be made, if it cannot: its nearest existing
+    ancestor must be a folder this process may write in."""
+    for d in p.parents:
+        if d.exists():
+            if not d.is_dir():
+                return f"{d} is a file, not a folder"
+            if not os.access(d, os.W_OK | os.X_OK):
+                return f"cannot write in {d}: permission denied"
+            return None
+    return None
+
+
+def output_file_problem(p: Path) -> str | None:
+    """Why a file cannot be written at ``p``, before any work is done (None: it can)."""
+    if p.is_dir():
+        return "is a folder: give a file name"
+    if p.exists():
+        if not p.is_file():
+            return "is not a regular file (a device, a pipe): give a file name"
+        if not os.access(p, os.W_OK):
+            return "cannot be written: permission denied"
+        return None
+    return _writable_place(p)
+
+
+def output_folder_problem(p: Path) -> str | None:
+    """Why files cannot be written into the folder ``p`` (made if missing), if so."""
+    if p.exists():
+        if not p.is_dir():
+            return "is not a folder (a file, a device)"
+        if not os.access(p, os.W_OK | os.X_OK):
+            return "cannot be written: permission denied"
+        return None
+    return _writable_place(p)
+
+
+def _cli_path(problem: Callable[[Path], str | None]) -> Callable[[str], Path]:
+    def convert(raw: str) -> Path:
+        import argparse
+
+        p = Path(raw)
+        why = problem(p)
+        if why is not None:
+            raise argparse.ArgumentTypeError(f"{escape(raw)}: {why}")
+        return p
+
+    return convert
+
+
+#: argparse ``type``\ s of output paths: a folder where a file goes (or the reverse), a
+#: device such as /dev/full, or a place this process cannot write is refused before work.
+cli_output_file = _cli_path(output_file_problem)
+cli_output_folder = _cli_path(output_folder_problem)

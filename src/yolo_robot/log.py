@@ -16,12 +16,14 @@ import json
 import math
 import os
 import sys
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from datetime import datetime
 from pathlib import Path
 from typing import IO, Any
 
+from yolo_robot import checks
 from yolo_robot.checks import (
+    MAX_SESSION_SECONDS,
     Invalid,
     Problems,
     decode,
@@ -29,6 +31,7 @@ from yolo_robot.checks import (
     integer,
     list_of,
     number,
+    one_of,
     parse_json,
     read_bytes,
     show,
@@ -44,6 +47,7 @@ __all__ = [
     "json_line",
     "read_header",
     "read_log",
+    "read_logs",
     "unique_path",
     "wall_now",
 ]
@@ -215,13 +219,17 @@ class SessionLog:
 
 #: Largest session log read (a 2-hour session at 50 Hz with every event is about 20 MiB).
 MAX_LOG_BYTES = 512 * 1024 * 1024
-#: Largest session time accepted in a log: 10 million seconds (about 115 days).
-MAX_SESSION_SECONDS = 1e7
 #: Fields an event of a type must carry, and what each must be (checked on reading, so a
 #: report or an export never meets an event it cannot use).
-_TIME = number(0, MAX_SESSION_SECONDS, what="a session time in seconds")
+_TIME = checks.session_seconds
 _NAME = text(10_000)
+_CODE = text(200)
 _SEQ = integer(0, 2**53)
+#: A path's samples: milliseconds between them, sensor counts of one tick, wheel duties.
+_MAX_DT_MS = int(MAX_SESSION_SECONDS * 1000)
+_MAX_COUNTS = 1_000_000
+_MAX_DUTY = 1000
+_FLASH = checks.number(0, 60, what="a time in seconds")
 _REQUIRED: dict[str, dict[str, Callable[[Any], Any]]] = {
     "touch_end": {"duration": number(0, MAX_SESSION_SECONDS, what="a duration in seconds")},
     "shape": {"shape": _NAME, "confidence": number(0, 1, what="a confidence")},
@@ -229,7 +237,69 @@ _REQUIRED: dict[str, dict[str, Callable[[Any], Any]]] = {
     "behavior_start": {"role": _NAME, "name": _NAME, "id": integer(0, 2**53)},
     "behavior_end": {"role": _NAME, "name": _NAME, "id": integer(0, 2**53)},
     "sync": {"which": _NAME, "flashes": list_of(list_of(_TIME, length=2))},
+    "path": {"source": one_of(("touch", "drive")), "t0": _TIME},
 }
+#: Fields checked when present and not null: what a re-run, a report or an export reads.
+_OPTIONAL: dict[str, dict[str, Callable[[Any], Any]]] = {
+    "session_start": {
+        "schema_version": integer(1, SCHEMA_VERSION, what="a known schema_version"),
+        "seed": checks.seed,
+        "rate": checks.rate,
+        "max_seconds": checks.time_limit,
+        "sync_flashes": list_of(list_of(_FLASH, length=2), max_length=100),
+        "recognition": one_of(("gesture", "windows")),
+        "clock": one_of(("virtual", "real")),
+        "session_id": _CODE,
+        "participant_id": _CODE,
+        "condition": _CODE,
+        "experimenter": _CODE,
+    },
+    "story_end": {"story_seconds": _TIME},
+    "session_end": {"story_seconds": _TIME, "ticks": integer(0, 2**53)},
+    "path": {"behavior_id": integer(0, 2**53)},
+}
+
+
+def _whole_numbers(value: Any, key: str, lo: int, hi: int, pr: Problems) -> int | None:
+    """The length of a list of whole numbers in [lo, hi] (a path has many: one pass)."""
+    if not isinstance(value, list):
+        pr.add(key, f"must be a list of whole numbers, got {show(value)}")
+        return None
+    for i, v in enumerate(value):
+        if type(v) is not int or not lo <= v <= hi:
+            pr.add(f"{key}[{i}]", f"must be a whole number from {lo} to {hi}, got {show(v)}")
+            return None
+    return len(value)
+
+
+def _path_problems(record: dict[str, Any], pr: Problems) -> None:
+    """A ``path`` event's arrays: whole numbers in range, one of each per sample."""
+    n = _whole_numbers(record.get("dt"), "dt", 0, _MAX_DT_MS, pr)
+    if record.get("source") == "touch":
+        arrays = {
+            k: _whole_numbers(record.get(k), k, -_MAX_COUNTS, _MAX_COUNTS, pr) for k in ("dx", "dy")
+        }
+    elif record.get("source") == "drive":
+        wheels = record.get("wheels")
+        ok = isinstance(wheels, list) and all(
+            isinstance(w, list)
+            and len(w) == 3
+            and all(type(v) is int and -_MAX_DUTY <= v <= _MAX_DUTY for v in w)
+            for w in wheels
+        )
+        if not ok:
+            pr.add("wheels", f"must be a list of [a, b, c] duties from -{_MAX_DUTY} to {_MAX_DUTY}")
+        arrays = {"wheels": len(wheels) if ok and isinstance(wheels, list) else None}
+    else:
+        return
+    lengths = {"dt": n, **arrays}
+    if None not in lengths.values() and len(set(lengths.values())) > 1:
+        pr.add(
+            "dt",
+            "the arrays differ in length ("
+            + ", ".join(f"{k} {v}" for k, v in lengths.items())
+            + "): one of each per sample",
+        )
 
 
 def _event_problems(record: Any) -> list[str]:
@@ -251,11 +321,18 @@ def _event_problems(record: Any) -> list[str]:
     for key in ("seq", "cause"):  # optional, but a number when there
         if key in record:
             pr.value(record[key], key, _SEQ, 0)
-    for key, parse in _REQUIRED.get(kind, {}).items() if isinstance(kind, str) else ():
+    if not isinstance(kind, str):
+        return pr.items
+    for key, parse in _REQUIRED.get(kind, {}).items():
         if key not in record:
             pr.add(key, f"missing (a {kind} event has it)")
         else:
             pr.value(record[key], key, parse, None)
+    for key, parse in _OPTIONAL.get(kind, {}).items():
+        if record.get(key) is not None:
+            pr.value(record[key], key, parse, None)
+    if kind == EventType.PATH:
+        _path_problems(record, pr)
     return pr.items
 
 
@@ -277,9 +354,14 @@ def read_log(path: str | Path) -> Iterator[dict[str, Any]]:
     records: list[dict[str, Any]] = []
     pr = Problems()
     cut_short = 0  # the line number of a skipped cut-short last line, if any
+    first = True
+    header = 0  # the line of the session_start
+    last_seq: tuple[int, int] | None = None  # (seq, line) of the last event with a seq
     for i, raw in enumerate(lines):
         if not raw.strip():
             continue
+        at = f"line {i + 1}"
+        was_first, first = first, False
         try:
             record = parse_json(decode(raw))
         except Invalid as exc:
@@ -287,13 +369,37 @@ def read_log(path: str | Path) -> Iterator[dict[str, Any]]:
             if i == last and raw.lstrip().startswith(b"{") and not raw.rstrip().endswith(b"}"):
                 cut_short = i + 1
                 break
-            pr.add(f"line {i + 1}", str(exc))
+            pr.add(at, str(exc))
             continue
         found = _event_problems(record)
         if found:
             for problem in found:
-                pr.add(f"line {i + 1}", problem)
+                pr.add(at, problem)
             continue
+        kind, seq = record["type"], record.get("seq")
+        if kind == EventType.SESSION_START:
+            if header:
+                pr.add(
+                    at,
+                    f"a second session_start (the header is line {header}): a log "
+                    "holds one session",
+                )
+            header = i + 1
+        elif was_first:
+            pr.add(
+                at,
+                f"the first event is {show(kind)}: a log begins with its "
+                "session_start header (missing)",
+            )
+        if seq is not None:
+            if last_seq is not None and seq <= last_seq[0]:
+                how = "repeats" if seq == last_seq[0] else "goes back"
+                pr.add(
+                    at,
+                    f"seq {seq} {how} (line {last_seq[1]} has seq {last_seq[0]}): "
+                    "each event's seq is greater than the one before",
+                )
+            last_seq = (seq, i + 1)
         records.append(record)
     if pr and not records:
         pr.items.insert(0, "no session events (is this a session log?)")
@@ -306,6 +412,26 @@ def read_log(path: str | Path) -> Iterator[dict[str, Any]]:
         pr.add("", "no session events in the file (it is empty)")
     pr.raise_for(LogError, name, limit=20)
     return iter(records)
+
+
+def read_logs(
+    paths: Iterable[str | Path], skipped: Callable[[LogError], None]
+) -> list[tuple[Path, list[dict[str, Any]]]]:
+    """Several logs for a command that can work on the rest: a log ``read_log`` refuses is
+    left out and handed to ``skipped`` (which says so, with the file, line and rule); when
+    none can be read, the first refusal is raised."""
+    out: list[tuple[Path, list[dict[str, Any]]]] = []
+    errors: list[LogError] = []
+    for p in paths:
+        try:
+            out.append((Path(p), list(read_log(p))))
+        except LogError as exc:
+            errors.append(exc)
+    if errors and not out:
+        raise errors[0]
+    for error in errors:
+        skipped(error)
+    return out
 
 
 #: Largest header line read by ``read_header`` (the character and scenario TOML are in it).

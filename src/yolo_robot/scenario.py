@@ -27,6 +27,7 @@ from yolo_robot.checks import (
     number,
     one_of,
     parse_toml,
+    path_exists,
     read_text,
     show,
     text,
@@ -308,7 +309,7 @@ def find_scenario(name_or_path: str | Path) -> Scenario:
         f = shipped[key]
         return scenario_from_text(f.read_text(encoding="utf-8"), f.name)
     p = Path(name_or_path)
-    if p.suffix == ".toml" or p.exists():
+    if p.suffix == ".toml" or path_exists(p):
         return load_scenario(p)
     raise ScenarioError(
         escape(key),

@@ -41,7 +41,7 @@ def _file_error(toml: str) -> str:
             lambda: PhaseProfile(minutes=-3),
             'name = "x"\n[creativity.climax]\nminutes = -3\n',
             "creativity.climax.minutes",
-            "minutes: must be a number from 0 to 1440, got -3",
+            "minutes: must be a number from 0 to 120, got -3",
         ),
         (
             lambda: SocialProfile(attention_delay=-1),
@@ -54,7 +54,7 @@ def _file_error(toml: str) -> str:
             'name = "x"\n[general.hello]\nblink = { kind = "instant", color = "red", '
             "seconds = -1 }\n",
             "general.hello.blink.seconds",
-            "seconds: must be a number > 0 and ≤ 86400, got -1",
+            "seconds: must be a number > 0 and ≤ 7200, got -1",
         ),
         (
             lambda: Move("circle", speed=10**400),

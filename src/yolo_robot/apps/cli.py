@@ -19,6 +19,7 @@ from collections.abc import Callable, Sequence
 from typing import NoReturn
 
 from yolo_robot import __version__
+from yolo_robot.checks import escape
 from yolo_robot.errors import YoloError
 
 COMMAND_MODULES: tuple[str, ...] = (
@@ -114,6 +115,13 @@ def main(argv: Sequence[str] | None = None) -> int:
 
         silence_stdout()
         return 141
+    except OSError as exc:
+        # A file the command writes or reads failed underneath it (a disk that filled up,
+        # /dev/full, a drive unplugged): said with the file, never a traceback. The
+        # commands check their paths before starting; this is what no check can foresee.
+        where = f"{escape(str(exc.filename))}: " if getattr(exc, "filename", None) else ""
+        print(f"yolo-robot: error: {where}{escape(exc.strerror or str(exc))}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -20,6 +20,8 @@ from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from yolo_robot.checks import cli_integer
+
 if TYPE_CHECKING:
     from collections.abc import Callable
 
@@ -28,6 +30,8 @@ if TYPE_CHECKING:
     from yolo_robot.hub.broker import Broker, HubLogin
 
 DEFAULT_HUB_PORT = 8766
+#: Most simulated robots one ``fleet simulate`` starts (each is a process of its own).
+MAX_FLEET = 200
 DEFAULT_DATA = "yolo-hub"
 
 
@@ -85,7 +89,12 @@ def register(sub: Any) -> None:
         description="Start N simulated robots (sim01, sim02, ...) that join the hub; print "
         "their process ids; stop them all on Ctrl-C.",
     )
-    s.add_argument("--robots", type=int, required=True, help="how many robots")
+    s.add_argument(
+        "--robots",
+        type=cli_integer(1, MAX_FLEET, what="a number of robots"),
+        required=True,
+        help=f"how many robots (1-{MAX_FLEET})",
+    )
     _data_argument(s)
     s.add_argument("--broker", default=None, help="broker URL (default: the hub's in DIR)")
     s.add_argument("--scenario", default="football", help="the simulated child's scenario")
@@ -118,6 +127,16 @@ def _port(text: str) -> int:
     return port
 
 
+def _group(text: str) -> str:
+    """A group name as topics take it: ``bad/+#`` would subscribe to other groups' topics."""
+    from yolo_robot.hub.topics import HubError, check_name
+
+    try:
+        return check_name(text, "group name")
+    except HubError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
 def add_run_arguments(p: argparse.ArgumentParser) -> None:
     """``run``'s options to join a hub (robot_cli adds them to its parser)."""
     p.add_argument("--hub", default=None, help="join the hub's broker at mqtt://HOST:PORT")
@@ -125,7 +144,11 @@ def add_run_arguments(p: argparse.ArgumentParser) -> None:
         "--hub-credentials", default=None, help="the robot's login file (from hub add-robot)"
     )
     p.add_argument(
-        "--hub-group", action="append", default=[], help="also take commands to this group"
+        "--hub-group",
+        action="append",
+        default=[],
+        type=_group,
+        help="also take commands to this group",
     )
 
 

@@ -17,7 +17,13 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
-from yolo_robot.checks import cli_integer, cli_rate
+from yolo_robot.checks import (
+    cli_integer,
+    cli_output_file,
+    cli_output_folder,
+    cli_rate,
+    cli_seed,
+)
 
 if TYPE_CHECKING:
     from yolo_robot.characters import Character
@@ -57,18 +63,24 @@ CHARACTER.add_argument(
 
 #: What every session command takes: seed, control rate, the log folder.
 SESSION = _parent()
-SESSION.add_argument("--seed", type=int, default=None, help="random seed (default: random, logged)")
+SESSION.add_argument(
+    "--seed", type=cli_seed, default=None, help="random seed (default: random, logged)"
+)
 SESSION.add_argument("--rate", type=cli_rate, default=50.0, help="control rate in Hz (default 50)")
 SESSION.add_argument(
     "--log-dir",
     default=None,
+    type=lambda raw: str(cli_output_folder(raw)),
     help="write each session's log into this folder (in study mode: DIR/<participant>/)",
 )
 
 #: What a command that runs one session in the terminal adds: its log file, and quiet.
 ONE_SESSION = _parent()
 ONE_SESSION.add_argument(
-    "--log", default=None, help="write the JSON Lines session log to this file"
+    "--log",
+    default=None,
+    type=lambda raw: str(cli_output_file(raw)),
+    help="write the JSON Lines session log to this file (taken: a free name beside it)",
 )
 ONE_SESSION.add_argument("--quiet", "-q", action="store_true", help="print only the summary")
 

@@ -15,7 +15,12 @@ from pathlib import Path
 from typing import Any
 
 from yolo_robot.apps.options import PANEL
-from yolo_robot.checks import cli_number
+from yolo_robot.checks import (
+    cli_number,
+    cli_output_folder,
+    cli_replay_speed,
+    cli_video_seconds,
+)
 
 _TARGETS = ("elan", "boris", "boris-project", "csv", "bids")
 
@@ -59,7 +64,7 @@ def register(sub: Any) -> None:
     )
     e.add_argument(
         "--sync-marks",
-        type=cli_number(-1e7, 1e7),
+        type=cli_video_seconds,
         nargs=2,
         default=None,
         metavar=("START", "END"),
@@ -76,7 +81,12 @@ def register(sub: Any) -> None:
         "the usual figures per session, and the same figures by condition.",
     )
     r.add_argument("logs", nargs="+", metavar="LOG", help="session log(s) (.jsonl)")
-    r.add_argument("--out", default="report", help="output folder (default: ./report)")
+    r.add_argument(
+        "--out",
+        default="report",
+        type=lambda raw: str(cli_output_folder(raw)),
+        help="output folder (default: ./report)",
+    )
     r.set_defaults(func=cmd_report)
 
     p = sub.add_parser(
@@ -89,7 +99,7 @@ def register(sub: Any) -> None:
     p.add_argument("log", metavar="LOG", help="a session log (.jsonl)")
     p.add_argument(
         "--speed",
-        type=cli_number(0, 1000, low_open=True),
+        type=cli_replay_speed,
         default=1.0,
         help="times faster than real (default 1)",
     )
@@ -139,7 +149,18 @@ def register(sub: Any) -> None:
 
 # -- commands ---------------------------------------------------------------------------
 def cmd_export(args: argparse.Namespace) -> int:
+    from yolo_robot.checks import output_file_problem, output_folder_problem
+    from yolo_robot.errors import ExportError
     from yolo_robot.research.exports import export_logs
+
+    # Said before any log is read or any file written.
+    if args.out:
+        to_file = args.to == "csv" and args.combined and args.out.endswith(".csv")
+        why = (output_file_problem if to_file else output_folder_problem)(Path(args.out))
+        if why is not None:
+            raise ExportError(f"--out {args.out}: {why}")
+    if args.video and Path(args.video).is_dir():
+        raise ExportError(f"--video {args.video}: is a folder: give the video file")
 
     written = export_logs(
         [Path(p) for p in args.logs],
@@ -156,10 +177,15 @@ def cmd_export(args: argparse.Namespace) -> int:
     return 0
 
 
+def _say_skipped(exc: Exception) -> None:
+    """A log left out by a command that works on the rest: said with the reason."""
+    print(f"yolo-robot: warning: skipped {exc}", file=sys.stderr)
+
+
 def cmd_report(args: argparse.Namespace) -> int:
     from yolo_robot.research.report import write_report
 
-    path = write_report([Path(p) for p in args.logs], Path(args.out))
+    path = write_report([Path(p) for p in args.logs], Path(args.out), skipped=_say_skipped)
     print(f"report written to {path}")
     return 0
 
@@ -171,12 +197,9 @@ def cmd_replay(args: argparse.Namespace) -> int:
     if args.rerun:
         return _rerun(args)
     if args.panel:
-        from yolo_robot.errors import YoloError
         from yolo_robot.web import server
         from yolo_robot.web.replay import ReplayController
 
-        if not args.speed > 0:
-            raise YoloError("--speed must be > 0")
         controller = ReplayController(read_log(Path(args.log)), speed=args.speed)
         controller.start()
         return server.serve_panel(

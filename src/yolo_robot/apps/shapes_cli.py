@@ -26,14 +26,16 @@ from yolo_robot.checks import (
     Invalid,
     cli_integer,
     cli_number,
+    cli_output_file,
     cli_rate,
+    cli_seed,
     escape,
     list_of,
     number,
     parse_json,
     read_text,
 )
-from yolo_robot.errors import HardwareError, TraceError
+from yolo_robot.errors import HardwareError, ModelError, TraceError
 from yolo_robot.vocab import Shape
 
 if TYPE_CHECKING:
@@ -56,7 +58,7 @@ def register(sub: Any) -> None:
         metavar="N",
         help="also train on N synthetic traces per shape (all seven shapes)",
     )
-    t.add_argument("--seed", type=int, default=0)
+    t.add_argument("--seed", type=cli_seed, default=0)
     t.add_argument(
         "--rocket",
         action="store_true",
@@ -69,7 +71,8 @@ def register(sub: Any) -> None:
         default=None,
         help="confidence below which the model answers 'none'",
     )
-    t.add_argument("--out", type=Path, required=True, metavar="MODEL")
+    t.add_argument("--out", type=cli_output_file, required=True, metavar="MODEL")
+    t.add_argument("--force", action="store_true", help="replace MODEL if it exists")
     t.set_defaults(func=cmd_train)
 
     e = ssub.add_parser("evaluate", help="accuracy, per-class precision/recall, confusion, time")
@@ -105,7 +108,12 @@ def register(sub: Any) -> None:
 
     r = ssub.add_parser("record", help="record a labelled trace from the optical sensor / a mouse")
     r.add_argument("--label", required=True, help=f"one of {Shape.choices()}")
-    r.add_argument("--out", type=Path, default=Path("recordings.jsonl"))
+    r.add_argument(
+        "--out",
+        type=cli_output_file,
+        default=Path("recordings.jsonl"),
+        help="the trace file the recording is added to (default recordings.jsonl)",
+    )
     r.add_argument("--device", default=None, help="evdev device (default: the first mouse)")
     r.add_argument(
         "--seconds", type=cli_number(0, 3600, low_open=True), default=5.0, help="how long to record"
@@ -122,6 +130,9 @@ def _recognizer(model: Path | None) -> Any:
 
 def cmd_train(args: argparse.Namespace) -> int:
     import numpy as np
+
+    if args.out.exists() and not args.force:  # said before minutes of training
+        raise ModelError(f"{args.out}: exists; not replacing it (use --force)")
 
     from yolo_robot.shapes import synth
     from yolo_robot.shapes.datasets import read_traces
@@ -234,13 +245,14 @@ def log_traces(logs: list[Path]) -> list[Any]:
     """The recognition windows of session logs as traces labelled with the logged shape."""
     import numpy as np
 
-    from yolo_robot.log import read_log
+    from yolo_robot.apps.research_cli import _say_skipped
+    from yolo_robot.log import read_logs
     from yolo_robot.research.paths import shape_windows
     from yolo_robot.shapes.datasets import Trace
 
     out = []
-    for log in logs:
-        for w in shape_windows(list(read_log(log))):
+    for log, records in read_logs(logs, _say_skipped):
+        for w in shape_windows(records):
             source = f"{log.name} t={w.t:.2f} {w.window}".rstrip()
             out.append(Trace(Shape.parse(w.shape), np.asarray(w.points, dtype=float), source))
     return out

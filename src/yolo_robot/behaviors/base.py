@@ -107,6 +107,13 @@ class SimpleBehavior(Behavior):
             or seconds <= 0
         ):
             raise BehaviorError(f"seconds must be a number > 0, got {seconds!r}")
+        from yolo_robot.checks import MAX_STORY_SECONDS
+
+        if repetitions * seconds > MAX_STORY_SECONDS:
+            raise BehaviorError(
+                f"{repetitions} repetitions of {seconds:g} s last longer than the longest "
+                f"story ({MAX_STORY_SECONDS:g} s): use fewer, or 0 to repeat until interrupted"
+            )
         self.repetitions = repetitions
         self.seconds = float(seconds)
         self._total = math.inf if repetitions == 0 else repetitions * self.seconds

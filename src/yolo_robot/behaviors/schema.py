@@ -15,7 +15,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
-from yolo_robot.checks import Problems, integer, number, show, text
+from yolo_robot.checks import MAX_STORY_SECONDS, Problems, integer, number, show, text
 from yolo_robot.errors import BehaviorError
 
 if TYPE_CHECKING:
@@ -195,11 +195,11 @@ REPEAT_PARAMS: tuple[Param, Param] = (
     ),
     Param(
         "seconds",
-        number(0, 86400, low_open=True),
+        number(0, MAX_STORY_SECONDS, low_open=True),
         1.0,
-        doc="the length of one repetition",
+        doc="the length of one repetition (repetitions × seconds at most 7200: the longest story)",
         type="number",
-        range="> 0 and ≤ 86400",
+        range=f"> 0 and ≤ {MAX_STORY_SECONDS:g}",
     ),
 )
 

@@ -26,6 +26,7 @@ from yolo_robot.characters.model import (
     GeneralProfile,
     PhaseProfile,
     SocialProfile,
+    story_problem,
 )
 from yolo_robot.checks import (
     Invalid,
@@ -35,6 +36,7 @@ from yolo_robot.checks import (
     name_key,
     one_of,
     parse_toml,
+    path_exists,
     read_text,
     show,
 )
@@ -196,6 +198,10 @@ def _creativity(t: Mapping[str, Any], pr: _Problems) -> CreativityProfile:
         p.value: _phase(t[p.value], p, pr) if p.value in t else PhaseProfile()
         for p in Phase.story()
     }
+    too_long = story_problem(60.0 * sum(p.minutes for p in phases.values()))
+    if too_long is not None:
+        pr.add("creativity", too_long)
+        phases = {}  # refused above; the defaults keep the other checks going
     return CreativityProfile(name=_get(t, "name", "creativity", pr, _text, "creativity"), **phases)
 
 
@@ -279,7 +285,7 @@ def find_character(name_or_path: str | Path) -> Character:
         f = shipped[key]
         return load_character_text(f.read_text(encoding="utf-8"), f.name)
     p = Path(name_or_path)
-    if p.suffix == ".toml" or p.exists():
+    if p.suffix == ".toml" or path_exists(p):
         return load_character(p)
     raise CharacterError(
         escape(str(name_or_path)),

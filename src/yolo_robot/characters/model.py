@@ -9,7 +9,7 @@ from types import MappingProxyType
 from typing import Any
 
 from yolo_robot.behaviors import NOTHING, Behavior, Composed
-from yolo_robot.checks import Invalid, number, text
+from yolo_robot.checks import MAX_STORY_SECONDS, Invalid, number, text
 from yolo_robot.errors import BehaviorError, CharacterError
 from yolo_robot.vocab import Phase, Shape, Technique
 
@@ -21,10 +21,20 @@ __all__ = ["Character", "CreativityProfile", "GeneralProfile", "PhaseProfile", "
 #: with the message a file gets (``minutes: must be a number from 0 to 1440, got -3``).
 MINIMUM_TOUCH_SECONDS = number(0, 3600)
 ATTENTION_DELAY = number(0, 86400, low_open=True)
-PHASE_MINUTES = number(0, 24 * 60)
+PHASE_MINUTES = number(0, MAX_STORY_SECONDS / 60)
 PROFILE_NAME = text(200)
 CHARACTER_NAME = text(200, non_empty=True)
 DESCRIPTION = text(10_000)
+
+
+def story_problem(total_seconds: float) -> str | None:
+    """What is wrong with a story this long (the phases together), if anything."""
+    if total_seconds > MAX_STORY_SECONDS:
+        return (
+            f"the story lasts {total_seconds / 60:g} minutes (the three phases together): "
+            f"at most {MAX_STORY_SECONDS / 60:g}"
+        )
+    return None
 
 
 def _checked(obj: object, name: str, parse: Any) -> None:
@@ -126,6 +136,9 @@ class CreativityProfile:
                     "CreativityProfile",
                     [f"{p.value}: expected a PhaseProfile, got {getattr(self, p.value)!r}"],
                 )
+        too_long = story_problem(self.total_seconds)
+        if too_long is not None:
+            raise CharacterError("CreativityProfile", [too_long])
 
     def phase(self, phase: Phase) -> PhaseProfile:
         if phase is Phase.RISING_ACTION:

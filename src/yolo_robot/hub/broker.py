@@ -109,13 +109,13 @@ class HubLogin:
 
 def load_login(path: str | Path) -> HubLogin:
     """A credentials file written by ``yolo-robot hub add-robot`` (or the hub's own)."""
+    from yolo_robot.checks import Invalid, parse_toml, read_text
+
     p = Path(path)
     try:
-        data = tomllib.loads(p.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise HubError(f"{p}: cannot read the hub credentials: {exc.strerror or exc}") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise HubError(f"{p}: not valid TOML: {exc}") from None
+        data = parse_toml(read_text(p, 64 * 1024))  # a binary or huge file: said, not raised
+    except Invalid as exc:
+        raise HubError(f"{p}: cannot read the hub credentials: {exc}") from None
     table = data.get("hub")
     if not isinstance(table, dict):
         raise HubError(f"{p}: no [hub] table (write it with `yolo-robot hub add-robot NAME`)")

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from yolo_robot import checks
 from yolo_robot.behaviors.base import Behavior, StartContext
 from yolo_robot.color import OFF, LightState
 from yolo_robot.errors import YoloError
@@ -34,8 +35,7 @@ def replay_timed(
     clock: Callable[[], float] = time.monotonic,
 ) -> Iterator[dict[str, Any]]:
     """Yield events when they are due (session time / speed after the first); at once if fast."""
-    if not speed > 0:
-        raise ValueError("replay speed must be > 0")
+    speed = checks.replay_speed(speed)  # the one range (an Invalid: a ValueError)
     start: float | None = None
     for r in records:
         t = r.get("t", 0.0)

@@ -11,10 +11,12 @@ import base64
 import html
 import io
 import json
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
+from yolo_robot.errors import LogError
+from yolo_robot.log import read_logs
 from yolo_robot.research.figures import (
     MEASURES,
     PHASES,
@@ -25,7 +27,7 @@ from yolo_robot.research.figures import (
     condition_summaries,
     responses_table,
 )
-from yolo_robot.research.model import SessionData, load_session
+from yolo_robot.research.model import SessionData, load_session, session_from_records
 
 __all__ = ["ROLE_COLOURS", "TECHNIQUE_COLOURS", "behaviour_colour", "label_rows", "write_report"]
 
@@ -265,9 +267,17 @@ margin:.5em 0}th,td{border:1px solid #ccc;padding:.2em .6em;text-align:left;font
 img{max-width:100%}section{border-top:2px solid #444;margin-top:2em}"""
 
 
-def write_report(logs: Sequence[Path], out: Path) -> Path:
-    """Write ``out/report.html`` and ``out/figures.json``; returns the HTML path."""
-    sessions = [load_session(p) for p in logs]
+def write_report(
+    logs: Sequence[Path], out: Path, skipped: Callable[[LogError], None] | None = None
+) -> Path:
+    """Write ``out/report.html`` and ``out/figures.json``; returns the HTML path. With
+    ``skipped``, a log that cannot be read is left out and handed to it (else refused)."""
+    if skipped is None:
+        sessions = [load_session(p) for p in logs]
+    else:
+        read = read_logs(logs, skipped)
+        sessions = [session_from_records(records, p) for p, records in read]
+        logs = [p for p, _ in read]
     figures = [SessionFigures.of(s) for s in sessions]
     conditions: list[ConditionFigures] = by_condition(figures)
     participants = by_participant(figures)

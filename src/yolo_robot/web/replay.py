@@ -13,6 +13,7 @@ import time
 from collections.abc import Iterable
 from typing import Any
 
+from yolo_robot import checks
 from yolo_robot.characters import Character, find_character, list_characters
 from yolo_robot.log import format_event
 from yolo_robot.research.replay import ReplayFeed
@@ -40,8 +41,7 @@ class ReplayController(PanelController):
     def __init__(
         self, records: Iterable[dict[str, Any]], *, speed: float = 1.0, rate: float = 50.0
     ) -> None:
-        if not speed > 0:
-            raise ValueError("replay speed must be > 0")
+        speed = checks.replay_speed(speed)  # the one range (an Invalid: a ValueError)
         self.feed = ReplayFeed(records)
         super().__init__(_character_of(self.feed.header), adjustable_time=False)
         self.simulated = False  # no mat to drag: the page shows, it does not touch
