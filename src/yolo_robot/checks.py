@@ -297,6 +297,17 @@ def name_key(value: str) -> str:
     return value.strip().lower().replace("-", "_").replace(" ", "_")
 
 
+def mapping(what: str = "a table") -> Callable[[Any], dict[str, Any]]:
+    """A JSON object / TOML table (its values are checked by whoever reads them)."""
+
+    def parse(v: Any) -> dict[str, Any]:
+        if not isinstance(v, dict):
+            raise Invalid(f"must be {what} (an object), got {show(v)}")
+        return v
+
+    return parse
+
+
 def one_of(
     choices: Iterable[str], *, normalise: Callable[[str], str] = name_key
 ) -> Callable[[Any], str]:
@@ -570,8 +581,19 @@ def _writable_place(p: Path) -> str | None:
     return None
 
 
+def _stat_problem(p: Path) -> str | None:
+    """Why ``p`` cannot even be looked at (a name too long for the file system), if so."""
+    try:
+        p.exists()
+    except OSError as exc:
+        return f"cannot be used: {exc.strerror or exc}"
+    return None
+
+
 def output_file_problem(p: Path) -> str | None:
     """Why a file cannot be written at ``p``, before any work is done (None: it can)."""
+    if (why := _stat_problem(p)) is not None:
+        return why
     if p.is_dir():
         return "is a folder: give a file name"
     if p.exists():
@@ -585,6 +607,8 @@ def output_file_problem(p: Path) -> str | None:
 
 def output_folder_problem(p: Path) -> str | None:
     """Why files cannot be written into the folder ``p`` (made if missing), if so."""
+    if (why := _stat_problem(p)) is not None:
+        return why
     if p.exists():
         if not p.is_dir():
             return "is not a folder (a file, a device)"

@@ -297,3 +297,235 @@ def test_the_documented_limits_are_the_readers_limits() -> None:
     assert 512 * mib == log.MAX_LOG_BYTES and "| 512 MiB |" in table
     assert log.MAX_SESSION_SECONDS == 1e7 and "`t` 0–1e7 s" in table
     assert protocol.MAX_MESSAGE_BYTES // 1024 == 260 and "| 260 KiB" in table
+
+
+# -- every option of every command -------------------------------------------------------------
+def _leaf_commands() -> list[tuple[tuple[str, ...], Any]]:
+    import argparse
+
+    from yolo_robot.apps.cli import build_parser
+
+    out: list[tuple[tuple[str, ...], Any]] = []
+
+    def walk(parser: argparse.ArgumentParser, path: tuple[str, ...]) -> None:
+        subs = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+        if not subs:
+            out.append((path, parser))
+        for a in subs:
+            for name, sub in a.choices.items():
+                if not any(sub is p for _, p in out):
+                    walk(sub, (*path, name))
+
+    walk(build_parser(), ())
+    return out
+
+
+def _options() -> list[tuple[tuple[str, ...], str, int]]:
+    """(command, option, how many values it takes) for every option that takes a value."""
+    out = []
+    for path, parser in _leaf_commands():
+        for a in parser._actions:
+            if a.option_strings and a.nargs != 0 and a.dest != "help":
+                out.append((path, a.option_strings[-1], a.nargs if isinstance(a.nargs, int) else 1))
+    return out
+
+
+OPTIONS = _options()
+_VALUES = st.one_of(
+    st.sampled_from(["nan", "inf", "-inf", "1e400", "9" * 5000, "-1", "0", "1e-300", "\x1b[2J"]),
+    st.text(max_size=30),
+    st.floats().map(repr),
+    st.integers(-(10**40), 10**40).map(str),
+)
+
+
+@settings(FUZZ, max_examples=300)
+@given(st.sampled_from(OPTIONS), _VALUES)
+def test_every_option_of_every_command_is_total(
+    option: tuple[tuple[str, ...], str, int], value: str
+) -> None:
+    """Parsing (every check the options' types make) ends parsed or in a usage message;
+    a number it takes is finite (``nan`` compares false with every bound)."""
+    import contextlib
+    import io
+    import math
+
+    from yolo_robot.apps.cli import build_parser
+
+    path, opt, count = option
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err):
+        try:
+            args = build_parser().parse_known_args([*path, opt, *[value] * count])[0]
+        except SystemExit as exc:
+            assert exc.code != 0 and err.getvalue().strip(), "refused without a message"
+            return
+    for v in vars(args).values():
+        for x in v if isinstance(v, list) else [v]:
+            assert not (isinstance(x, float) and not math.isfinite(x)), (opt, value, x)
+
+
+# -- deleting a participant, two children with any file names -------------------------------------
+@pytest.fixture(scope="module")
+def two_children(tmp: Path) -> tuple[Path, Path]:
+    from tests.research.research_helpers import run_session
+    from yolo_robot.research.study import StudyInfo
+
+    return (
+        run_session(tmp / "p07", "taps", seed=1, study=StudyInfo("P07", study_mode=True)),
+        run_session(tmp / "p08", "taps", seed=2, study=StudyInfo("P08", study_mode=True)),
+    )
+
+
+_NAME = st.text(alphabet=st.sampled_from("abs1[]*?.-_ ()P078"), min_size=1, max_size=12).filter(
+    lambda s: s.strip(". ") == s and "/" not in s
+)
+
+
+@settings(FUZZ, max_examples=25)
+@given(_NAME, _NAME)
+def test_deleting_one_child_never_touches_the_others_files(
+    tmp_path_factory: pytest.TempPathFactory, two_children: tuple[Path, Path], a: str, b: str
+) -> None:
+    import shutil
+
+    from yolo_robot.research.exports import export_logs
+    from yolo_robot.research.participants import delete_participant
+
+    if a == b:
+        return
+    logs = tmp_path_factory.mktemp("children")
+    theirs = logs / f"{b}.jsonl"
+    shutil.copy(two_children[1], theirs)
+    export_logs([theirs], "csv")
+    kept = {p: p.read_bytes() for p in logs.rglob("*") if p.is_file()}
+    mine = logs / f"{a}.jsonl"
+    shutil.copy(two_children[0], mine)
+    export_logs([mine], "csv")
+    result = delete_participant(logs, "P07")
+    assert result.complete and not mine.exists() and not mine.with_suffix(".csv").exists()
+    assert {p: p.read_bytes() for p in logs.rglob("*") if p.is_file()} == kept
+
+
+# -- the hub: each MQTT topic a robot's login may write, and the HTTP API ----------------------
+_PAYLOADS = st.one_of(
+    st.binary(max_size=200),
+    st.recursive(
+        st.one_of(st.none(), st.booleans(), st.integers(), st.floats(), st.text(max_size=20)),
+        lambda inner: (
+            st.lists(inner, max_size=4) | st.dictionaries(st.text(max_size=8), inner, max_size=4)
+        ),
+        max_leaves=12,
+    ).map(lambda v: json.dumps(v).encode()),
+    st.builds(
+        lambda sid, records: json.dumps({"session_id": sid, "records": records}).encode(),
+        st.sampled_from(["s1", "s2", "../x", ""]),
+        st.lists(
+            st.dictionaries(
+                st.sampled_from(["seq", "t", "type", "x"]),
+                st.one_of(st.integers(-3, 6), st.text(max_size=3), st.none()),
+                max_size=4,
+            ),
+            max_size=5,
+        ),
+    ),
+)
+
+
+@settings(FUZZ, max_examples=200)
+@given(st.sampled_from(["connection", "info", "state", "log", "cmd/result"]), _PAYLOADS)
+def test_every_topic_a_robot_may_write_is_total(tmp: Path, leaf: str, payload: bytes) -> None:
+    """Whatever a robot's login publishes on its own topics: no exception in the hub, the
+    page can still be given, and no ack ever covers a line the file does not hold."""
+    pytest.importorskip("paho.mqtt.client", reason="the hub needs paho-mqtt >= 2")
+    from types import SimpleNamespace
+
+    from yolo_robot.hub.broker import HubLogin
+    from yolo_robot.hub.collector import Collector
+
+    msg = SimpleNamespace(topic=f"yolo/v1/r1/{leaf}", payload=payload, retain=False)
+    c = Collector(tmp / "hub-fuzz", HubLogin("mqtt://127.0.0.1:1", "hub", "x"))
+    (c._on_cmd_message if leaf == "cmd/result" else c._on_message)(None, None, msg)
+    json.dumps(c.robots_list())
+    c.store.close()
+    for robot, sessions in c._acks.items():
+        for sid, acked in sessions.items():
+            path = c.store.path_of(robot, sid)
+            assert (
+                acked < (path.read_bytes().count(b"\n") if path.exists() else 0) + 0 or acked == -1
+            )
+
+
+_SEGMENT = st.text(alphabet=st.characters(codec="utf-8", exclude_characters="/?#"), max_size=12)
+
+
+@settings(FUZZ, max_examples=120)
+@given(
+    st.sampled_from(["GET", "POST"]),
+    st.sampled_from(
+        [
+            "/api/robots/{}/stop",
+            "/api/robots/{}/logs",
+            "/api/robots/r1/logs/{}.jsonl",
+            "/api/groups/{}/stop",
+            "/api/commands/{}",
+            "/api/robots/r1/{}",
+            "/{}",
+        ]
+    ),
+    _SEGMENT,
+    st.binary(max_size=300),
+)
+def test_the_hub_http_api_is_total(
+    tmp: Path, method: str, route: str, segment: str, body: bytes
+) -> None:
+    pytest.importorskip("paho.mqtt.client", reason="the hub needs paho-mqtt >= 2")
+    from urllib.parse import quote
+
+    from starlette.testclient import TestClient
+
+    from yolo_robot.hub.app import create_hub_app
+    from yolo_robot.hub.broker import HubLogin
+    from yolo_robot.hub.collector import Collector
+
+    c = Collector(tmp / "hub-http", HubLogin("mqtt://127.0.0.1:1", "hub", "x"))
+
+    class Sent:  # the command connection, up: what would be published is dropped
+        def publish(self, *args: Any) -> None:
+            pass
+
+    c._cmd_client = Sent()  # type: ignore[assignment]
+    c._cmd_connected.set()
+    with TestClient(create_hub_app(c), base_url="http://127.0.0.1:8766") as client:
+        r = client.request(method, route.format(quote(segment, safe="")), content=body)
+        assert r.status_code < 500, r.text
+    c.store.close()
+
+
+@settings(FUZZ, max_examples=80)
+@given(
+    st.sampled_from(["GET", "POST", "PUT"]),
+    st.sampled_from(
+        ["/", "/api/state", "/api/config", "/api/log", "/api/stop", "/static/{}", "/{}"]
+    ),
+    _SEGMENT,
+    st.sampled_from([None, "http://evil.example", "null"]),
+    st.booleans(),
+)
+def test_the_web_http_api_is_total_and_keeps_its_guard(
+    panel: Any, method: str, route: str, segment: str, origin: str | None, with_token: bool
+) -> None:
+    from urllib.parse import quote
+
+    from starlette.testclient import TestClient
+
+    from yolo_robot.web.app import create_app
+
+    url = route.format(quote(segment, safe="")) + ("?token=s3cret" if with_token else "")
+    headers = {"origin": origin} if origin else {}
+    app = create_app(panel, token="s3cret", allowed_hosts=None)
+    with TestClient(app, base_url="http://127.0.0.1") as client:
+        r = client.request(method, url, headers=headers)
+    assert r.status_code < 500, r.text
+    if not with_token or (origin and method != "GET"):
+        assert r.status_code in (403, 405), (method, url, origin, r.status_code)

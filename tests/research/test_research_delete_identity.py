@@ -186,7 +186,7 @@ def test_end_of_input_at_the_question_deletes_nothing(
     mine = _log(logs, "P07", "a.jsonl")
     monkeypatch.setattr(sys, "stdin", io.StringIO(""))
     assert main(["participants", "delete", "P07", "--logs", str(logs)]) == 1
-    assert "nothing deleted" in capsys.readouterr().out and mine.exists()
+    assert "yolo-robot: nothing deleted" in capsys.readouterr().err and mine.exists()
 
 
 def test_logs_and_records_of_older_versions_still_delete(tmp_path: Path) -> None:

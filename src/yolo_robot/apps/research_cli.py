@@ -296,7 +296,7 @@ def cmd_participants_delete(args: argparse.Namespace) -> int:
     if plan.rewrite:
         question += f" and rewrite {len(plan.rewrite)}"
     if not args.yes and not _confirm(f"{question}? [y/N] "):
-        print("nothing deleted")
+        print("yolo-robot: nothing deleted", file=sys.stderr)
         return 1
     result = carry_out(plan, logs, also)
     deleted = result.deleted
