@@ -208,3 +208,16 @@ def test_logs_and_records_of_older_versions_still_delete(tmp_path: Path) -> None
         logs / "old.v2.exports",
         tmp_path / "csv" / "old.v2.csv",
     }
+
+
+def test_list_counts_each_child_and_says_what_it_could_not_read(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    logs = tmp_path / "logs"
+    _log(logs, "P07", "a.jsonl"), _log(logs, "P070", "b.jsonl"), _log(logs, "P07", "c.jsonl")
+    (logs / "notes.jsonl").write_text('{"note": "not a log"}\n', encoding="utf-8")
+    capsys.readouterr()
+    assert main(["participants", "list", "--logs", str(logs)]) == 0
+    out, err = capsys.readouterr()
+    assert out.split() == ["P07", "2", "session(s)", "P070", "1", "session(s)"]
+    assert f"yolo-robot: warning: skipped {logs / 'notes.jsonl'}: line 1: type: missing" in err

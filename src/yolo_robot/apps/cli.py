@@ -119,7 +119,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         # A file the command writes or reads failed underneath it (a disk that filled up,
         # /dev/full, a drive unplugged): said with the file, never a traceback. The
         # commands check their paths before starting; this is what no check can foresee.
-        where = f"{escape(str(exc.filename))}: " if getattr(exc, "filename", None) else ""
+        filename = getattr(exc, "filename", None)
+        where = f"{escape(str(filename))}: " if filename else "an input or output failed: "
         print(f"yolo-robot: error: {where}{escape(exc.strerror or str(exc))}", file=sys.stderr)
         return 1
 

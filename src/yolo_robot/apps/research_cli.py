@@ -244,7 +244,7 @@ def _rerun(args: argparse.Namespace) -> int:
 def cmd_participants_list(args: argparse.Namespace) -> int:
     from yolo_robot.research.participants import find_sessions_by_participant
 
-    found = find_sessions_by_participant(Path(args.logs))
+    found = find_sessions_by_participant(Path(args.logs), _say_skipped)
     for pid, paths in sorted(found.items()):
         print(f"{pid or '(none)':12s}  {len(paths)} session(s)")
     return 0

@@ -25,7 +25,7 @@ import json
 import os
 import re
 import xml.etree.ElementTree as ET
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -108,13 +108,18 @@ def _files(folders: Iterable[Path]) -> list[Path]:
     return sorted(found)
 
 
-def find_sessions_by_participant(folder: Path) -> dict[str, list[Path]]:
-    """participant id ("" for none) → the session logs under ``folder``."""
+def find_sessions_by_participant(
+    folder: Path, skipped: Callable[[LogError], None] | None = None
+) -> dict[str, list[Path]]:
+    """participant id ("" for none) → the session logs under ``folder``; a ``.jsonl`` that
+    is not a session log is left out (and handed to ``skipped``, which says so)."""
     found: dict[str, list[Path]] = {}
     for log in sorted(folder.rglob("*.jsonl")):
         try:
             head = read_header(log)
-        except LogError:
+        except LogError as exc:
+            if skipped is not None:
+                skipped(exc)
             continue
         found.setdefault(_participant_of(head), []).append(log)
     return found
