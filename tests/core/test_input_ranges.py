@@ -30,44 +30,43 @@ def log(tmp_path: Path) -> Path:
     return tmp_path / "s.jsonl"
 
 
-def test_a_story_longer_than_two_hours_is_refused_by_check(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+_PHASES = "".join(
+    f"[creativity.{p}]\nminutes = {m}\n"
+    for p, m in (("rising_action", 50.0), ("climax", 50.0), ("falling_action", 21.0))
+)
+_LONG_PART = (
+    '[general.hello]\nblink = { kind = "instant", color = "red", repetitions = 7201, '
+    "seconds = 1.0 }\n"
+)
+
+
+@pytest.mark.parametrize(
+    ("body", "message"),
+    [
+        (
+            _PHASES,
+            "creativity: the story lasts 121 minutes (the three phases together): at most 120",
+        ),
+        (
+            _LONG_PART,
+            "general.hello.blink: 7201 repetitions of 1 s last longer than the longest story "
+            "(7200 s)",
+        ),
+    ],
+)
+def test_check_refuses_a_story_or_a_behaviour_longer_than_two_hours(
+    body: str, message: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    day = tmp_path / "day.toml"
-    day.write_text(
-        'name = "Day"\n'
-        + "".join(f"[creativity.{p}]\nminutes = 50.0\n" for p in ("rising_action", "climax"))
-        + "[creativity.falling_action]\nminutes = 21.0\n",
-        encoding="utf-8",
-    )
-    code, out = _run(["check", str(day)], capsys)
-    assert code == 1
-    assert (
-        f"{day}: creativity: the story lasts 121 minutes (the three phases together): at most 120"
-    ) in out
+    long = tmp_path / "long.toml"
+    long.write_text(f'name = "Long"\n{body}', encoding="utf-8")
+    code, out = _run(["check", str(long)], capsys)
+    assert code == 1 and f"{long}: {message}" in out
+
+
+def test_python_characters_have_the_same_story_limit() -> None:
     with pytest.raises(CharacterError, match="the story lasts 180 minutes"):
         CreativityProfile(*(PhaseProfile(minutes=60.0) for _ in range(3)))
     assert CreativityProfile(*(PhaseProfile(minutes=40.0) for _ in range(3))).total_seconds == 7200
-
-
-def test_a_behaviour_longer_than_the_longest_story_is_refused(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
-    long = tmp_path / "long.toml"
-    long.write_text(
-        'name = "Long"\n[general.hello]\n'
-        'blink = { kind = "instant", color = "red", repetitions = 7201, seconds = 1.0 }\n',
-        encoding="utf-8",
-    )
-    code, out = _run(["check", str(long)], capsys)
-    assert (
-        code == 1
-        and (
-            f"{long}: general.hello.blink: 7201 repetitions of 1 s last longer than the longest "
-            "story (7200 s)"
-        )
-        in out
-    )
 
 
 @pytest.mark.parametrize(
