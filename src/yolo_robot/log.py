@@ -248,7 +248,7 @@ _OPTIONAL: dict[str, dict[str, Callable[[Any], Any]]] = {
         "max_seconds": checks.time_limit,
         "sync_flashes": list_of(list_of(_FLASH, length=2), max_length=100),
         "recognition": one_of(("gesture", "windows")),
-        "clock": one_of(("virtual", "real")),
+        "clock": _CODE,
         "shapes_model": checks.mapping("the shape model's description"),
         "character_toml": text(checks.MAX_FILE_BYTES),
         "scenario_toml": text(checks.MAX_FILE_BYTES),

@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 from types import FrameType
 from typing import Any
 
-from yolo_robot import __version__
+from yolo_robot import __version__, checks
 from yolo_robot.behaviors import STILL, Behavior
 from yolo_robot.body.base import Body
 from yolo_robot.characters.model import Character
@@ -251,8 +251,14 @@ class Session:
     recognition: str | None = None
 
     def __post_init__(self) -> None:
-        if not self.rate > 0:
-            raise ValueError("the control rate must be > 0 Hz")
+        try:  # the ranges every reader of its log checks too (declared in checks)
+            self.rate = checks.rate(self.rate)
+            if self.seed is not None:
+                self.seed = checks.seed(self.seed)
+            if self.max_seconds is not None:
+                self.max_seconds = checks.time_limit(self.max_seconds)
+        except checks.Invalid as exc:
+            raise ValueError(f"the session's rate, seed or time limit: {exc}") from None
         if self.seed is None:
             self.seed = random.SystemRandom().randrange(2**31)
         self.planner = Planner(
