@@ -83,6 +83,14 @@ def _limit(seconds: int) -> Iterator[None]:
 
 def cli(*argv: str) -> int:
     """``yolo-robot ARGV`` in-process; stdout/stderr captured; SystemExit → its status."""
+    code, _, err = cli_output(*argv)
+    if code != 0 and not err.strip():
+        raise AssertionError(f"exit {code} without a message")
+    return code
+
+
+def cli_output(*argv: str) -> tuple[int, str, str]:
+    """``cli``, with what it printed on stdout and stderr."""
     from yolo_robot.apps.cli import main
 
     out, err = io.StringIO(), io.StringIO()
@@ -91,10 +99,16 @@ def cli(*argv: str) -> int:
             code = main(list(argv))
         except SystemExit as exc:
             code = exc.code if isinstance(exc.code, int) else 1
-    if code != 0 and not err.getvalue().strip():
-        raise AssertionError(f"exit {code} without a message")
     if "Traceback" in err.getvalue():
         raise AssertionError("a traceback was printed")
+    return code, out.getvalue(), err.getvalue()
+
+
+def rerun(log: Path) -> int:
+    """``replay --rerun``: exit 1 with ``differs:`` lines is its answer (the log was edited)."""
+    code, out, err = cli_output("replay", "--rerun", str(log))
+    if code != 0 and not err.strip() and "differs: " not in out:
+        raise AssertionError(f"exit {code} without a message")
     return code
 
 
@@ -661,6 +675,51 @@ def schema_cases(tmp: Path, rng: random.Random, n: int) -> Iterator[Case]:
         ("export elan", lambda p: ("export", str(p), "--to", "elan", "--out", str(tmp / "xr"))),
         ("shapes --from-log", lambda p: ("shapes", "classify", str(p), "--from-log")),
     ]
+    # Every header field a re-run reads, edited: each value refused or re-run, never a crash.
+    rerun_keys = (
+        "seed",
+        "rate",
+        "max_seconds",
+        "sync_flashes",
+        "shapes_model",
+        "recognition",
+        "character_toml",
+        "character_sha256",
+        "scenario_toml",
+        "scenario_sha256",
+        "body",
+        "clock",
+        "versions",
+        "session_id",
+        "scenario_source",
+        "character_source",
+    )
+    odd: list[Any] = [
+        None,
+        True,
+        -1,
+        0,
+        1e308,
+        10**30,
+        "",
+        "x",
+        [],
+        {},
+        [[1]],
+        [[0, 1e9]],
+        {"sha256": 5, "allowed": "abc", "name": {"a": 1}},
+        {"class": 3},
+    ]
+    for key in rerun_keys:
+        for value in odd[: 6 + n]:
+            head = dict(good[0], **{key: value})
+            data = "".join(json.dumps(r) + "\n" for r in [head, *good[1:]]).encode()
+            p = write(tmp, f"head{rng.randrange(10**9)}.jsonl", data)
+            yield (
+                "log rule",
+                f"header {key} = {str(value)[:16]} (rerun)",
+                lambda p=p: rerun(p),
+            )
     for label, breaks in rules:
         lines = json.loads(json.dumps(good))
         breaks(lines)

@@ -250,6 +250,7 @@ _OPTIONAL: dict[str, dict[str, Callable[[Any], Any]]] = {
         "recognition": one_of(("gesture", "windows")),
         "clock": _CODE,
         "shapes_model": checks.mapping("the shape model's description"),
+        "versions": checks.mapping("the versions of the software"),
         "character_toml": text(checks.MAX_FILE_BYTES),
         "scenario_toml": text(checks.MAX_FILE_BYTES),
         "session_id": _CODE,

@@ -114,6 +114,16 @@ def _recognition(lines: Lines) -> str:
     return "line 1: recognition: 'guess' is not one of gesture, windows"
 
 
+def _versions(lines: Lines) -> str:
+    lines[0]["versions"] = "x"
+    return "line 1: versions: must be the versions of the software (an object), got 'x'"
+
+
+def _shapes_model(lines: Lines) -> str:
+    lines[0]["shapes_model"] = 7
+    return "line 1: shapes_model: must be the shape model's description (an object), got 7"
+
+
 def _duration(lines: Lines) -> str:
     i = _first(lines, type="touch_end")
     lines[i]["duration"] = -1
@@ -138,6 +148,8 @@ RULES: dict[str, Callable[[Lines], str]] = {
         _max_seconds,
         _flashes,
         _recognition,
+        _versions,
+        _shapes_model,
         _duration,
     )
 }
