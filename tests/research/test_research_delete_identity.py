@@ -221,3 +221,20 @@ def test_list_counts_each_child_and_says_what_it_could_not_read(
     out, err = capsys.readouterr()
     assert out.split() == ["P07", "2", "session(s)", "P070", "1", "session(s)"]
     assert f"yolo-robot: warning: skipped {logs / 'notes.jsonl'}: line 1: type: missing" in err
+
+
+def test_an_elan_file_of_a_version_that_named_only_the_session_still_goes(
+    tmp_path: Path,
+) -> None:
+    pytest.importorskip("pympi")
+    logs, videos = tmp_path / "logs", tmp_path / "videos"
+    mine, theirs = _log(logs, "P07", "a.jsonl"), _log(logs, "P08", "b.jsonl")
+    for log in (mine, theirs):
+        assert main(["export", str(log), "--to", "elan", "--out", str(videos)]) == 0
+        eaf = videos / f"{log.stem}.eaf"
+        text = eaf.read_text(encoding="utf-8")
+        start = text.index('<PROPERTY NAME="yolo:participant_id">')
+        end = text.index("</PROPERTY>", start) + len("</PROPERTY>")
+        eaf.write_text(text[:start] + text[end:], encoding="utf-8")  # as before 7a1bd53
+    assert _delete("P07", logs, "--also", str(videos)) == 0
+    assert not (videos / "a.eaf").exists() and (videos / "b.eaf").exists() and theirs.exists()

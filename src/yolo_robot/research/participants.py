@@ -341,7 +341,8 @@ def plan_deletion(folder: Path, participant: str, also: Sequence[Path] = ()) -> 
                     "not say whose it is: check it by hand",
                 )
             return
-        theirs = {(p, s) for p, s in owners if p == participant}
+        # An export made before exports carried the participant names only the session.
+        theirs = {(p, s) for p, s in owners if p == participant or (not p and s in ours)}
         if not theirs:
             if named:
                 whose = ", ".join(sorted({p or "(none)" for p, _ in owners})) or "nobody"
