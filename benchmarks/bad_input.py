@@ -1015,6 +1015,7 @@ def hub_cases(tmp: Path, rng: random.Random, n: int) -> Iterator[Case]:
 
     def acks_hold() -> str:
         """No ack past what is on disk: each session's file has every acked line."""
+        c._sync_logs()  # the collector's tick: sync, then acks
         for robot, sessions in c._acks.items():
             for sid, acked in sessions.items():
                 path = c.store.path_of(robot, sid)

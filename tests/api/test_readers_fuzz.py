@@ -446,6 +446,7 @@ def test_every_topic_a_robot_may_write_is_total(tmp: Path, leaf: str, payload: b
     msg = SimpleNamespace(topic=f"yolo/v1/r1/{leaf}", payload=payload, retain=False)
     c = Collector(tmp / "hub-fuzz", HubLogin("mqtt://127.0.0.1:1", "hub", "x"))
     (c._on_cmd_message if leaf == "cmd/result" else c._on_message)(None, None, msg)
+    c._sync_logs()  # the collector's tick: sync, then acks
     json.dumps(c.robots_list())
     c.store.close()
     for robot, sessions in c._acks.items():

@@ -318,6 +318,8 @@ def test_the_collector_takes_batched_records_and_the_single_record_of_older_robo
     old = {"session_id": "s1", "record": rec(3)}  # yolo-robot 0.5.0: one record a message
     c._on_message(None, None, Msg("yolo/v1/r1/log", json.dumps(old).encode()))
     c._on_message(None, None, Msg("yolo/v1/r1/log", b'{"session_id":"s1","records":[1,"x"]}'))
+    assert c._acks == {}  # acknowledged only once synced, at the next tick
+    c._sync_logs()
     c.store.close()
     lines = (tmp_path / "logs" / "r1" / "s1.jsonl").read_text(encoding="utf-8").splitlines()
     assert [json.loads(line)["seq"] for line in lines] == [0, 1, 2, 3]
@@ -440,8 +442,10 @@ def test_waiting_requests_never_hold_up_a_stop_alls_answer(tmp_path: Path) -> No
 
 
 def _log_message(c: Collector, robot: str, records: list[dict[str, Any]]) -> None:
+    """One message from the robot, then the collector's next tick (sync, then acks)."""
     body = json.dumps({"session_id": "s1", "records": records}).encode()  # ASCII escapes
     c._on_message(None, None, Msg(f"yolo/v1/{robot}/log", body))
+    c._sync_logs()
 
 
 def test_a_line_with_a_lone_surrogate_is_stored_escaped_and_reads_back_as_it_came(
@@ -528,8 +532,12 @@ def test_a_line_is_acknowledged_only_once_it_is_synced_to_disk(
 
     monkeypatch.setattr("yolo_robot.hub.collector.os.fsync", fsync)
     c = Collector(tmp_path, HubLogin("mqtt://127.0.0.1:1", "hub", "x"))
-    _log_message(c, "r1", [rec(0), rec(1), rec(2), rec(3)])
-    assert len(synced) == 1 and c._acks["r1"]["s1"] == 3  # one sync for the whole message
+    for records in ([rec(0), rec(1)], [rec(2), rec(3)]):  # two messages within one tick
+        body = json.dumps({"session_id": "s1", "records": records}).encode()
+        c._on_message(None, None, Msg("yolo/v1/r1/log", body))
+    assert c._acks == {} and synced == []  # written, not yet synced: not acknowledged
+    c._sync_logs()
+    assert len(synced) == 1 and c._acks["r1"]["s1"] == 3  # one sync for the whole tick
     _log_message(c, "r1", [rec(4), rec(5)])
     assert c._acks["r1"]["s1"] == 3  # written, but the sync failed: not acknowledged
     _log_message(c, "r1", [rec(4), rec(5)])

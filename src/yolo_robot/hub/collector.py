@@ -351,6 +351,8 @@ class Collector:
         self.commands: dict[str, CommandRecord] = {}
         self._lock = threading.RLock()
         self._dirty_acks: set[str] = set()
+        #: (robot, session) written to but not yet synced: their acks wait for the sync.
+        self._unsynced: set[tuple[str, str]] = set()
         self._acks: dict[str, dict[str, int]] = {}
         self._connected = threading.Event()
         self._cmd_connected = threading.Event()
@@ -402,6 +404,7 @@ class Collector:
         if self._ticker.is_alive():
             self._ticker.join(2.0)
         try:
+            self._sync_logs()
             if self._connected.is_set():
                 self._publish_acks()
                 msg = self._client.publish(
@@ -500,13 +503,27 @@ class Collector:
         for record in records:
             if isinstance(record, dict):
                 self.store.add(robot, sid, record)
-        acked = self.store.acked(robot, sid)
         with self._lock:
-            acks = self._acks.setdefault(robot, {})
-            acks[sid] = acked
-            if len(acks) > ACK_SESSIONS:
-                del acks[next(iter(acks))]
-            self._dirty_acks.add(robot)
+            self._unsynced.add((robot, sid))  # acknowledged once synced (_sync_logs)
+
+    def _sync_logs(self) -> None:
+        """Sync the files written since the last tick, then move their acks.
+
+        One tick's files together: the first ``fsync`` commits the file system's journal
+        with every file written before it, so those after it cost next to nothing. A sync
+        per message instead (30 sessions ending at once: 30 journal commits, one after the
+        other) made the robots' STOP answers wait (STOP ALL p99 214 ms instead of 34).
+        """
+        with self._lock:
+            todo, self._unsynced = self._unsynced, set()
+        acked = {key: self.store.acked(*key) for key in sorted(todo)}
+        with self._lock:
+            for (robot, sid), seq in acked.items():
+                acks = self._acks.setdefault(robot, {})
+                acks[sid] = seq
+                if len(acks) > ACK_SESSIONS:
+                    del acks[next(iter(acks))]
+                self._dirty_acks.add(robot)
 
     # -- the command connection's thread ----------------------------------------------------
     def _on_cmd_connect(self, client: Any, userdata: Any, flags: Any, rc: Any, props: Any) -> None:
@@ -567,6 +584,7 @@ class Collector:
 
     def _tick(self) -> None:
         while not self._closing.wait(0.05):
+            self._sync_logs()
             if self._connected.is_set():
                 self._publish_acks()
             now = self.monotonic()
