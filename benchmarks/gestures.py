@@ -93,7 +93,9 @@ def _curved(r: random.Random) -> Pts:
     if kind < 0.5:  # one arc
         turn = math.radians(r.uniform(70, 200))
         a0 = r.uniform(0, 2 * math.pi)
-        return [(math.cos(a0 + turn * k / 80), math.sin(a0 + turn * k / 80)) for k in range(81)]
+        return [
+            (math.cos(a0 + turn * k / 80), math.sin(a0 + turn * k / 80)) for k in range(81)
+        ]
     if kind < 0.8:  # an S: two arcs turning opposite ways
         t1, t2 = math.radians(r.uniform(80, 170)), math.radians(r.uniform(80, 170))
         pts: Pts = [(0.0, 0.0)]
