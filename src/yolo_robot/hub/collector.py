@@ -512,7 +512,8 @@ class Collector:
         One tick's files together: the first ``fsync`` commits the file system's journal
         with every file written before it, so those after it cost next to nothing. A sync
         per message instead (30 sessions ending at once: 30 journal commits, one after the
-        other) made the robots' STOP answers wait (STOP ALL p99 214 ms instead of 34).
+        other) made the robots' STOP answers wait (benchmarks/classroom.py, 30 robots: STOP
+        ALL p99 212-214 ms, against 34-48 ms without syncs; 80 ms with this, under more load).
         """
         with self._lock:
             todo, self._unsynced = self._unsynced, set()
