@@ -54,16 +54,6 @@ def _backwards_seq(lines: Lines) -> str:
     return f"line 6: seq 1 goes back (line 5 has seq {lines[4]['seq']})"
 
 
-def _schema_two(lines: Lines) -> str:
-    lines[0]["schema_version"] = "two"
-    return "line 1: schema_version: must be a known schema_version from 1 to 2, got 'two'"
-
-
-def _schema_three(lines: Lines) -> str:
-    lines[0]["schema_version"] = 3
-    return "line 1: schema_version: must be a known schema_version from 1 to 2, got 3"
-
-
 def _path_lengths(lines: Lines) -> str:
     i = _first(lines, type="path", source="touch")
     n = len(lines[i]["dt"])
@@ -89,45 +79,64 @@ def _wheels(lines: Lines) -> str:
     return f"line {i + 1}: wheels: must be a list of [a, b, c] duties from -1000 to 1000"
 
 
-def _rate(lines: Lines) -> str:
-    lines[0]["rate"] = 1e9
-    return "line 1: rate: must be a rate in Hz from 1 to 1000, got 1000000000.0"
-
-
-def _seed(lines: Lines) -> str:
-    lines[0]["seed"] = "three"
-    return "line 1: seed: must be a seed from -9223372036854775808 to 9223372036854775807"
-
-
-def _max_seconds(lines: Lines) -> str:
-    lines[0]["max_seconds"] = -5
-    return "line 1: max_seconds: must be a time limit in seconds > 0 and ≤ 1e+07, got -5"
-
-
-def _flashes(lines: Lines) -> str:
-    lines[0]["sync_flashes"] = [[0, 0.1], [0.2, 1e300]]
-    return "line 1: sync_flashes[1][1]: must be a time in seconds from 0 to 60, got 1e+300"
-
-
-def _recognition(lines: Lines) -> str:
-    lines[0]["recognition"] = "guess"
-    return "line 1: recognition: 'guess' is not one of gesture, windows"
-
-
-def _versions(lines: Lines) -> str:
-    lines[0]["versions"] = "x"
-    return "line 1: versions: must be the versions of the software (an object), got 'x'"
-
-
-def _shapes_model(lines: Lines) -> str:
-    lines[0]["shapes_model"] = 7
-    return "line 1: shapes_model: must be the shape model's description (an object), got 7"
-
-
 def _duration(lines: Lines) -> str:
     i = _first(lines, type="touch_end")
     lines[i]["duration"] = -1
     return f"line {i + 1}: duration: must be a duration in seconds from 0 to 1e+07, got -1"
+
+
+#: A header field given a value the reader refuses: (field, value, what it says).
+HEADER_RULES: dict[str, tuple[str, Any, str]] = {
+    "schema_two": (
+        "schema_version",
+        "two",
+        "line 1: schema_version: must be a known schema_version from 1 to 2, got 'two'",
+    ),
+    "schema_three": (
+        "schema_version",
+        3,
+        "line 1: schema_version: must be a known schema_version from 1 to 2, got 3",
+    ),
+    "rate": ("rate", 1e9, "line 1: rate: must be a rate in Hz from 1 to 1000, got 1000000000.0"),
+    "seed": (
+        "seed",
+        "three",
+        "line 1: seed: must be a seed from -9223372036854775808 to 9223372036854775807",
+    ),
+    "max_seconds": (
+        "max_seconds",
+        -5,
+        "line 1: max_seconds: must be a time limit in seconds > 0 and ≤ 1e+07, got -5",
+    ),
+    "flashes": (
+        "sync_flashes",
+        [[0, 0.1], [0.2, 1e300]],
+        "line 1: sync_flashes[1][1]: must be a time in seconds from 0 to 60, got 1e+300",
+    ),
+    "recognition": (
+        "recognition",
+        "guess",
+        "line 1: recognition: 'guess' is not one of gesture, windows",
+    ),
+    "versions": (
+        "versions",
+        "x",
+        "line 1: versions: must be the versions of the software (an object), got 'x'",
+    ),
+    "shapes_model": (
+        "shapes_model",
+        7,
+        "line 1: shapes_model: must be the shape model's description (an object), got 7",
+    ),
+}
+
+
+def _header_rule(key: str, value: Any, message: str) -> Callable[[Lines], str]:
+    def breaks(lines: Lines) -> str:
+        lines[0][key] = value
+        return message
+
+    return breaks
 
 
 RULES: dict[str, Callable[[Lines], str]] = {
@@ -137,22 +146,13 @@ RULES: dict[str, Callable[[Lines], str]] = {
         _second_header,
         _repeated_seq,
         _backwards_seq,
-        _schema_two,
-        _schema_three,
         _path_lengths,
         _path_string,
         _path_huge,
         _wheels,
-        _rate,
-        _seed,
-        _max_seconds,
-        _flashes,
-        _recognition,
-        _versions,
-        _shapes_model,
         _duration,
     )
-}
+} | {name: _header_rule(*rule) for name, rule in HEADER_RULES.items()}
 
 
 def _write(path: Path, lines: Lines) -> Path:
