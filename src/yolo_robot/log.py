@@ -16,12 +16,14 @@ import json
 import math
 import os
 import sys
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from datetime import datetime
 from pathlib import Path
 from typing import IO, Any
 
+from yolo_robot import checks
 from yolo_robot.checks import (
+    MAX_SESSION_SECONDS,
     Invalid,
     Problems,
     decode,
@@ -29,6 +31,7 @@ from yolo_robot.checks import (
     integer,
     list_of,
     number,
+    one_of,
     parse_json,
     read_bytes,
     show,
@@ -42,7 +45,10 @@ __all__ = [
     "SCHEMA_VERSION",
     "SessionLog",
     "format_event",
+    "json_line",
+    "read_header",
     "read_log",
+    "read_logs",
     "restrict_mode",
     "stamp",
     "unique_path",
@@ -62,6 +68,18 @@ def _clean(value: Any) -> Any:
     if isinstance(value, list | tuple):
         return [_clean(v) for v in value]
     return value
+
+
+def json_line(record: dict[str, Any]) -> str:
+    """One event as its log line (with the newline). UTF-8 as it is, except a record that
+    holds a lone surrogate (JSON can carry ``"\\ud800"``, UTF-8 cannot): that one is written
+    with ASCII escapes, so it reads back exactly as it came instead of failing to write."""
+    line = json.dumps(record, ensure_ascii=False, separators=(",", ":"))
+    try:
+        line.encode("utf-8")
+    except UnicodeEncodeError:
+        line = json.dumps(record, ensure_ascii=True, separators=(",", ":"))
+    return line + "\n"
 
 
 def wall_now() -> str:
@@ -213,8 +231,7 @@ class SessionLog:
             self.records.append(record)
         if self._file is not None:
             try:
-                line = json.dumps(record, ensure_ascii=False, separators=(",", ":"))
-                self._file.write(line + "\n")
+                self._file.write(json_line(record))
                 self._file.flush()
                 if self.fsync:
                     os.fsync(self._file.fileno())
@@ -258,13 +275,17 @@ class SessionLog:
 
 #: Largest session log read (a 2-hour session at 50 Hz with every event is about 20 MiB).
 MAX_LOG_BYTES = 512 * 1024 * 1024
-#: Largest session time accepted in a log: 10 million seconds (about 115 days).
-MAX_SESSION_SECONDS = 1e7
 #: Fields an event of a type must carry, and what each must be (checked on reading, so a
 #: report or an export never meets an event it cannot use).
-_TIME = number(0, MAX_SESSION_SECONDS, what="a session time in seconds")
+_TIME = checks.session_seconds
 _NAME = text(10_000)
+_CODE = text(200)
 _SEQ = integer(0, 2**53)
+#: A path's samples: milliseconds between them, sensor counts of one tick, wheel duties.
+_MAX_DT_MS = int(MAX_SESSION_SECONDS * 1000)
+_MAX_COUNTS = 1_000_000
+_MAX_DUTY = 1000
+_FLASH = checks.number(0, 60, what="a time in seconds")
 _REQUIRED: dict[str, dict[str, Callable[[Any], Any]]] = {
     "touch_end": {"duration": number(0, MAX_SESSION_SECONDS, what="a duration in seconds")},
     "shape": {"shape": _NAME, "confidence": number(0, 1, what="a confidence")},
@@ -277,7 +298,73 @@ _REQUIRED: dict[str, dict[str, Callable[[Any], Any]]] = {
     "sensor_dropped": {"device": _NAME, "count": integer(0, 2**53)},
     "late_ticks": {"count": integer(0, 2**53), "late_ms": number(0, 1e10, what="milliseconds")},
     "device_error": {"device": _NAME, "error": _NAME},
+    "path": {"source": one_of(("touch", "drive")), "t0": _TIME},
 }
+#: Fields checked when present and not null: what a re-run, a report or an export reads.
+_OPTIONAL: dict[str, dict[str, Callable[[Any], Any]]] = {
+    "session_start": {
+        "schema_version": integer(1, SCHEMA_VERSION, what="a known schema_version"),
+        "seed": checks.seed,
+        "rate": checks.rate,
+        "max_seconds": checks.time_limit,
+        "sync_flashes": list_of(list_of(_FLASH, length=2), max_length=100),
+        "recognition": one_of(("gesture", "windows")),
+        "clock": _CODE,
+        "shapes_model": checks.mapping("the shape model's description"),
+        "versions": checks.mapping("the versions of the software"),
+        "character_toml": text(checks.MAX_FILE_BYTES),
+        "scenario_toml": text(checks.MAX_FILE_BYTES),
+        "session_id": _CODE,
+        "participant_id": _CODE,
+        "condition": _CODE,
+        "experimenter": _CODE,
+    },
+    "story_end": {"story_seconds": _TIME},
+    "session_end": {"story_seconds": _TIME, "ticks": integer(0, 2**53)},
+    "path": {"behavior_id": integer(0, 2**53)},
+}
+
+
+def _whole_numbers(value: Any, key: str, lo: int, hi: int, pr: Problems) -> int | None:
+    """The length of a list of whole numbers in [lo, hi] (a path has many: one pass)."""
+    if not isinstance(value, list):
+        pr.add(key, f"must be a list of whole numbers, got {show(value)}")
+        return None
+    for i, v in enumerate(value):
+        if type(v) is not int or not lo <= v <= hi:
+            pr.add(f"{key}[{i}]", f"must be a whole number from {lo} to {hi}, got {show(v)}")
+            return None
+    return len(value)
+
+
+def _path_problems(record: dict[str, Any], pr: Problems) -> None:
+    """A ``path`` event's arrays: whole numbers in range, one of each per sample."""
+    n = _whole_numbers(record.get("dt"), "dt", 0, _MAX_DT_MS, pr)
+    if record.get("source") == "touch":
+        arrays = {
+            k: _whole_numbers(record.get(k), k, -_MAX_COUNTS, _MAX_COUNTS, pr) for k in ("dx", "dy")
+        }
+    elif record.get("source") == "drive":
+        wheels = record.get("wheels")
+        ok = isinstance(wheels, list) and all(
+            isinstance(w, list)
+            and len(w) == 3
+            and all(type(v) is int and -_MAX_DUTY <= v <= _MAX_DUTY for v in w)
+            for w in wheels
+        )
+        if not ok:
+            pr.add("wheels", f"must be a list of [a, b, c] duties from -{_MAX_DUTY} to {_MAX_DUTY}")
+        arrays = {"wheels": len(wheels) if ok and isinstance(wheels, list) else None}
+    else:
+        return
+    lengths = {"dt": n, **arrays}
+    if None not in lengths.values() and len(set(lengths.values())) > 1:
+        pr.add(
+            "dt",
+            "the arrays differ in length ("
+            + ", ".join(f"{k} {v}" for k, v in lengths.items())
+            + "): one of each per sample",
+        )
 
 
 def _event_problems(record: Any) -> list[str]:
@@ -299,11 +386,18 @@ def _event_problems(record: Any) -> list[str]:
     for key in ("seq", "cause"):  # optional, but a number when there
         if key in record:
             pr.value(record[key], key, _SEQ, 0)
-    for key, parse in _REQUIRED.get(kind, {}).items() if isinstance(kind, str) else ():
+    if not isinstance(kind, str):
+        return pr.items
+    for key, parse in _REQUIRED.get(kind, {}).items():
         if key not in record:
             pr.add(key, f"missing (a {kind} event has it)")
         else:
             pr.value(record[key], key, parse, None)
+    for key, parse in _OPTIONAL.get(kind, {}).items():
+        if record.get(key) is not None:
+            pr.value(record[key], key, parse, None)
+    if kind == EventType.PATH:
+        _path_problems(record, pr)
     return pr.items
 
 
@@ -325,9 +419,14 @@ def read_log(path: str | Path) -> Iterator[dict[str, Any]]:
     records: list[dict[str, Any]] = []
     pr = Problems()
     cut_short = 0  # the line number of a skipped cut-short last line, if any
+    first = True
+    header = 0  # the line of the session_start
+    last_seq: tuple[int, int] | None = None  # (seq, line) of the last event with a seq
     for i, raw in enumerate(lines):
         if not raw.strip():
             continue
+        at = f"line {i + 1}"
+        was_first, first = first, False
         try:
             record = parse_json(decode(raw))
         except Invalid as exc:
@@ -335,13 +434,37 @@ def read_log(path: str | Path) -> Iterator[dict[str, Any]]:
             if i == last and raw.lstrip().startswith(b"{") and not raw.rstrip().endswith(b"}"):
                 cut_short = i + 1
                 break
-            pr.add(f"line {i + 1}", str(exc))
+            pr.add(at, str(exc))
             continue
         found = _event_problems(record)
         if found:
             for problem in found:
-                pr.add(f"line {i + 1}", problem)
+                pr.add(at, problem)
             continue
+        kind, seq = record["type"], record.get("seq")
+        if kind == EventType.SESSION_START:
+            if header:
+                pr.add(
+                    at,
+                    f"a second session_start (the header is line {header}): a log "
+                    "holds one session",
+                )
+            header = i + 1
+        elif was_first:
+            pr.add(
+                at,
+                f"the first event is {show(kind)}: a log begins with its "
+                "session_start header (missing)",
+            )
+        if seq is not None:
+            if last_seq is not None and seq <= last_seq[0]:
+                how = "repeats" if seq == last_seq[0] else "goes back"
+                pr.add(
+                    at,
+                    f"seq {seq} {how} (line {last_seq[1]} has seq {last_seq[0]}): "
+                    "each event's seq is greater than the one before",
+                )
+            last_seq = (seq, i + 1)
         records.append(record)
     if pr and not records:
         pr.items.insert(0, "no session events (is this a session log?)")
@@ -359,6 +482,54 @@ def read_log(path: str | Path) -> Iterator[dict[str, Any]]:
 def stamp(t: float) -> str:
     """A session time as the terminal shows it: ``01:02.500``."""
     return f"{int(t // 60):02d}:{t % 60:06.3f}"
+
+
+def read_logs(
+    paths: Iterable[str | Path], skipped: Callable[[LogError], None]
+) -> list[tuple[Path, list[dict[str, Any]]]]:
+    """Several logs for a command that can work on the rest: a log ``read_log`` refuses is
+    left out and handed to ``skipped`` (which says so, with the file, line and rule); when
+    none can be read, the first refusal is raised."""
+    out: list[tuple[Path, list[dict[str, Any]]]] = []
+    errors: list[LogError] = []
+    for p in paths:
+        try:
+            out.append((Path(p), list(read_log(p))))
+        except LogError as exc:
+            errors.append(exc)
+    if errors and not out:
+        raise errors[0]
+    for error in errors:
+        skipped(error)
+    return out
+
+
+#: Largest header line read by ``read_header`` (the character and scenario TOML are in it).
+MAX_HEADER_BYTES = 16 * 1024 * 1024
+
+
+def read_header(path: str | Path) -> dict[str, Any]:
+    """The ``session_start`` of a log, checked like ``read_log`` checks it, without reading
+    the rest: whose session a file is (deleting a participant) even when a later line is
+    damaged. A :class:`LogError` says why a file is not a session log."""
+    name = str(path)
+    try:
+        with Path(path).open("rb") as f:
+            raw = f.readline(MAX_HEADER_BYTES + 1)
+    except OSError as exc:
+        raise LogError(name, [f"cannot read file: {exc.strerror or exc}"]) from None
+    if len(raw) > MAX_HEADER_BYTES:
+        raise LogError(name, ["line 1: longer than the largest header a log has"])
+    try:
+        record = parse_json(decode(raw))
+    except Invalid as exc:
+        raise LogError(name, [f"line 1: {exc}"]) from None
+    problems = _event_problems(record)
+    if not problems and record.get("type") != EventType.SESSION_START:
+        problems = ["not a session_start: a session log begins with its header"]
+    if problems:
+        raise LogError(name, [f"line 1: {p}" for p in problems])
+    return dict(record)
 
 
 def format_event(r: dict[str, Any]) -> str:

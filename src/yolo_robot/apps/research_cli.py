@@ -15,7 +15,12 @@ from pathlib import Path
 from typing import Any
 
 from yolo_robot.apps.options import PANEL
-from yolo_robot.checks import cli_number
+from yolo_robot.checks import (
+    cli_number,
+    cli_output_folder,
+    cli_replay_speed,
+    cli_video_seconds,
+)
 
 _TARGETS = ("elan", "boris", "boris-project", "csv", "bids")
 
@@ -59,7 +64,7 @@ def register(sub: Any) -> None:
     )
     e.add_argument(
         "--sync-marks",
-        type=cli_number(-1e7, 1e7),
+        type=cli_video_seconds,
         nargs=2,
         default=None,
         metavar=("START", "END"),
@@ -120,7 +125,12 @@ def register(sub: Any) -> None:
         "the usual figures per session, and the same figures by condition.",
     )
     r.add_argument("logs", nargs="+", metavar="LOG", help="session log(s) (.jsonl)")
-    r.add_argument("--out", default="report", help="output folder (default: ./report)")
+    r.add_argument(
+        "--out",
+        default="report",
+        type=lambda raw: str(cli_output_folder(raw)),
+        help="output folder (default: ./report)",
+    )
     r.set_defaults(func=cmd_report)
 
     p = sub.add_parser(
@@ -133,7 +143,7 @@ def register(sub: Any) -> None:
     p.add_argument("log", metavar="LOG", help="a session log (.jsonl)")
     p.add_argument(
         "--speed",
-        type=cli_number(0, 1000, low_open=True),
+        type=cli_replay_speed,
         default=1.0,
         help="times faster than real (default 1)",
     )
@@ -174,12 +184,28 @@ def register(sub: Any) -> None:
         "videos, reports); repeatable",
     )
     qd.add_argument("--yes", action="store_true", help="delete without asking")
+    qd.add_argument(
+        "--dry-run",
+        action="store_true",
+        help="list what would be deleted or rewritten, and why, and delete nothing",
+    )
     qd.set_defaults(func=cmd_participants_delete)
 
 
 # -- commands ---------------------------------------------------------------------------
 def cmd_export(args: argparse.Namespace) -> int:
+    from yolo_robot.checks import output_file_problem, output_folder_problem
+    from yolo_robot.errors import ExportError
     from yolo_robot.research.exports import export_logs
+
+    # Said before any log is read or any file written.
+    if args.out:
+        to_file = args.to == "csv" and args.combined and args.out.endswith(".csv")
+        why = (output_file_problem if to_file else output_folder_problem)(Path(args.out))
+        if why is not None:
+            raise ExportError(f"--out {args.out}: {why}")
+    if args.video and Path(args.video).is_dir():
+        raise ExportError(f"--video {args.video}: is a folder: give the video file")
 
     written = export_logs(
         [Path(p) for p in args.logs],
@@ -194,6 +220,11 @@ def cmd_export(args: argparse.Namespace) -> int:
     for path in written:
         print(path)
     return 0
+
+
+def _say_skipped(exc: Exception) -> None:
+    """A log left out by a command that works on the rest: said with the reason."""
+    print(f"yolo-robot: warning: skipped {exc}", file=sys.stderr)
 
 
 def cmd_agreement(args: argparse.Namespace) -> int:
@@ -243,7 +274,7 @@ def cmd_share(args: argparse.Namespace) -> int:
 def cmd_report(args: argparse.Namespace) -> int:
     from yolo_robot.research.report import write_report
 
-    path = write_report([Path(p) for p in args.logs], Path(args.out))
+    path = write_report([Path(p) for p in args.logs], Path(args.out), skipped=_say_skipped)
     print(f"report written to {path}")
     return 0
 
@@ -255,12 +286,9 @@ def cmd_replay(args: argparse.Namespace) -> int:
     if args.rerun:
         return _rerun(args)
     if args.panel:
-        from yolo_robot.errors import YoloError
         from yolo_robot.web import server
         from yolo_robot.web.replay import ReplayController
 
-        if not args.speed > 0:
-            raise YoloError("--speed must be > 0")
         controller = ReplayController(read_log(Path(args.log)), speed=args.speed)
         controller.start()
         return server.serve_panel(
@@ -309,65 +337,80 @@ def _rerun(args: argparse.Namespace) -> int:
 def cmd_participants_list(args: argparse.Namespace) -> int:
     from yolo_robot.research.participants import find_sessions_by_participant
 
-    found = find_sessions_by_participant(Path(args.logs))
+    found = find_sessions_by_participant(Path(args.logs), _say_skipped)
     for pid, paths in sorted(found.items()):
         print(f"{pid or '(none)':12s}  {len(paths)} session(s)")
     return 0
 
 
+def _confirm(prompt: str) -> bool:
+    """A y/N question; the end of input (Ctrl-D, a closed pipe) answers no."""
+    try:
+        answer = input(prompt)
+    except EOFError:
+        print()
+        return False
+    return answer.strip().lower() in ("y", "yes")
+
+
 def cmd_participants_delete(args: argparse.Namespace) -> int:
-    from yolo_robot.research.participants import (
-        SHARED_KINDS,
-        delete_participant,
-        leftovers,
-        participant_files,
-        recorded_exports,
-        session_ids,
-    )
+    from yolo_robot.research.participants import carry_out, leftovers, plan_deletion
 
     logs, pid = Path(args.logs), args.participant
     also = [Path(d) for d in args.also]
-    for d in also:
-        if not d.is_dir():
-            print(f"yolo-robot: warning: --also {d} is not a folder; not searched", file=sys.stderr)
-    files = participant_files(logs, pid, also)
-    own_logs = [f for f in files if f.suffix == ".jsonl"]
-    ids = session_ids(own_logs)
-    known = recorded_exports(own_logs)
-    searched = ", ".join(str(d) for d in [logs, *also])
-    if not files:
-        print(f"no files of participant {pid} under {searched}")
-        return 0
-    for f in files:
-        print(f"  {f}")
-    if not args.yes:
-        answer = input(f"delete these {len(files)} file(s)? [y/N] ")
-        if answer.strip().lower() not in ("y", "yes"):
-            print("nothing deleted")
-            return 1
-    result = delete_participant(logs, pid, also)
-    deleted = result.deleted
-    print(f"deleted {len(deleted)} file(s) of participant {pid}", file=sys.stderr)
 
     def warn(text: str) -> None:
         print(f"yolo-robot: warning: {text}", file=sys.stderr)
 
+    for d in also:
+        if not d.is_dir():
+            warn(f"--also {d} is not a folder; not searched")
+    plan = plan_deletion(logs, pid, also)
+    searched = ", ".join(str(d) for d in [logs, *also])
+    for item in plan.skipped:
+        warn(f"skipped {item.path}: {item.why}")
+    for item in plan.kept:
+        warn(f"keeping {item.path}: {item.why}")
+    if not plan.delete and not plan.rewrite:
+        print(f"no files of participant {pid} under {searched}")
+        return 0
+    verb = "would " if args.dry_run else ""
+    for item in plan.delete:
+        print(f"  {verb}delete   {item.path}  ({item.why})")
+    for item in plan.rewrite:
+        print(f"  {verb}rewrite  {item.path}  ({item.why})")
+    if args.dry_run:
+        print(
+            f"dry run: nothing deleted ({len(plan.delete)} file(s) would be, "
+            f"{len(plan.rewrite)} rewritten)"
+        )
+        return 0
+    question = f"delete these {len(plan.delete)} file(s)"
+    if plan.rewrite:
+        question += f" and rewrite {len(plan.rewrite)}"
+    if not args.yes and not _confirm(f"{question}? [y/N] "):
+        print("yolo-robot: nothing deleted", file=sys.stderr)
+        return 1
+    result = carry_out(plan, logs, also)
+    deleted = result.deleted
+    print(f"deleted {len(deleted)} file(s) of participant {pid}", file=sys.stderr)
+    for path in result.rewritten:
+        print(f"rewrote {path} without participant {pid}", file=sys.stderr)
     for path, why in result.failed:
         warn(f"could not delete {path}: {why}")
     for path in result.remaining:
         warn(f"{path} is still a log of {pid} (found again after deleting): delete it by hand")
-
-    gone = {p.resolve() for p in deleted}
-    reported = {p.parent for kind, p in known if kind in SHARED_KINDS}  # report folders
-    for kind, path in known:
-        if kind in SHARED_KINDS:
-            warn(f"{path} ({kind}) holds {pid}'s data with other sessions: regenerate it")
-        elif not path.exists() and path not in gone:
-            warn(
-                f"{path} ({kind} export) was made from {pid}'s session but cannot be reached "
-                "(moved, renamed, or on a drive not mounted): delete it by hand"
-            )
-    for path in leftovers([logs, *also], pid, ids, skip=deleted):
+    for item in plan.shared:
+        warn(f"{item.path} ({item.why}) holds {pid}'s data with other sessions: regenerate it")
+    for item in plan.unreachable:
+        warn(
+            f"{item.path} ({item.why}) was made from {pid}'s session but cannot be reached "
+            "(moved, renamed, or on a drive not mounted): delete it by hand"
+        )
+    reported = {i.path.parent for i in plan.shared}  # report folders
+    done = [*deleted, *result.rewritten, *(i.path for i in plan.kept)]
+    ids = plan.session_ids
+    for path in leftovers([logs, *also], pid, ids, skip=done):
         if path.resolve().parent not in reported:
             warn(f"{path} still mentions {pid} or one of its sessions: edit or regenerate it")
     warn(

@@ -31,6 +31,7 @@ from yolo_robot.characters.model import (
     GeneralProfile,
     PhaseProfile,
     SocialProfile,
+    story_problem,
 )
 from yolo_robot.checks import (
     Invalid,
@@ -39,6 +40,7 @@ from yolo_robot.checks import (
     join,
     name_key,
     parse_toml,
+    path_exists,
     read_text,
     show,
 )
@@ -214,6 +216,10 @@ def _creativity(t: Mapping[str, Any], pr: _Problems) -> CreativityProfile:
         p.value: _phase(t[p.value], p, pr) if p.value in t else PhaseProfile()
         for p in Phase.story()
     }
+    too_long = story_problem(60.0 * sum(p.minutes for p in phases.values()))
+    if too_long is not None:
+        pr.add(path, too_long)
+        phases = {}  # refused above; the defaults keep the other checks going
     return CreativityProfile(
         name=_get(t, "name", path, pr, _text, "creativity"),
         creative_share=_get(t, "creative_share", path, pr, CREATIVE_SHARE, DEFAULT_CREATIVE_SHARE),
@@ -366,7 +372,7 @@ def find_character(name_or_path: str | Path) -> Character:
     if listed is not None:
         return load_character_text(*listed)
     p = Path(name_or_path)
-    if p.suffix == ".toml" or p.exists():
+    if p.suffix == ".toml" or path_exists(p):
         return load_character(p)
     raise CharacterError(
         escape(str(name_or_path)),

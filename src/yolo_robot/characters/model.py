@@ -9,7 +9,7 @@ from types import MappingProxyType
 from typing import Any
 
 from yolo_robot.behaviors import NOTHING, Behavior, Composed
-from yolo_robot.checks import Invalid, number, one_of, text
+from yolo_robot.checks import MAX_STORY_SECONDS, Invalid, number, one_of, text
 from yolo_robot.errors import BehaviorError, CharacterError
 from yolo_robot.vocab import Phase, Shape, Technique
 
@@ -28,7 +28,7 @@ __all__ = [
 #: with the message a file gets (``minutes: must be a number from 0 to 1440, got -3``).
 MINIMUM_TOUCH_SECONDS = number(0, 3600)
 ATTENTION_DELAY = number(0, 86400, low_open=True)
-PHASE_MINUTES = number(0, 24 * 60)
+PHASE_MINUTES = number(0, MAX_STORY_SECONDS / 60)
 #: How often a touch that could get either kind of answer gets a creative one (the rest get
 #: a friendly move); 0.5 is the published software's fixed 50/50 choice.
 CREATIVE_SHARE = number(0, 1, what="a share")
@@ -39,6 +39,16 @@ DESCRIPTION = text(10_000)
 #: What the answer after a release recognises (``GeneralProfile.recognition``).
 RECOGNITION_MODES = ("gesture", "windows")
 RECOGNITION = one_of(RECOGNITION_MODES)
+
+
+def story_problem(total_seconds: float) -> str | None:
+    """What is wrong with a story this long (the phases together), if anything."""
+    if total_seconds > MAX_STORY_SECONDS:
+        return (
+            f"the story lasts {total_seconds / 60:g} minutes (the three phases together): "
+            f"at most {MAX_STORY_SECONDS / 60:g}"
+        )
+    return None
 
 
 def _checked(obj: object, name: str, parse: Any) -> None:
@@ -147,6 +157,9 @@ class CreativityProfile:
                     "CreativityProfile",
                     [f"{p.value}: expected a PhaseProfile, got {getattr(self, p.value)!r}"],
                 )
+        too_long = story_problem(self.total_seconds)
+        if too_long is not None:
+            raise CharacterError("CreativityProfile", [too_long])
 
     def phase(self, phase: Phase) -> PhaseProfile:
         if phase is Phase.RISING_ACTION:
