@@ -372,8 +372,18 @@ def two_children(tmp: Path) -> tuple[Path, Path]:
     from yolo_robot.research.study import StudyInfo
 
     return (
-        run_session(tmp / "p07", "taps", seed=1, study=StudyInfo("P07", study_mode=True)),
-        run_session(tmp / "p08", "taps", seed=2, study=StudyInfo("P08", study_mode=True)),
+        run_session(
+            tmp / "p07",
+            "taps",
+            seed=1,
+            study=StudyInfo("P07", study_mode=True, consent_date="2026-12-01"),
+        ),
+        run_session(
+            tmp / "p08",
+            "taps",
+            seed=2,
+            study=StudyInfo("P08", study_mode=True, consent_date="2026-12-01"),
+        ),
     )
 
 

@@ -20,7 +20,7 @@ from yolo_robot.research.study import StudyInfo
 
 def _log(folder: Path, participant: str, name: str) -> Path:
     folder.mkdir(parents=True, exist_ok=True)
-    study = StudyInfo(participant, study_mode=True)
+    study = StudyInfo(participant, study_mode=True, consent_date="2026-12-01")
     return run_session(folder, "taps", seed=len(name), study=study, name=name)
 
 
@@ -129,10 +129,11 @@ def test_look_alike_codes_are_different_children(tmp_path: Path) -> None:
         == 0
     )
     p070 = _tree(logs / "P070", bids / "sub-P070")
-    assert len(p070) == 8  # log, record, csv, eaf, boris; events, sidecar, sessions.tsv
+    assert len(p070) == 9  # log, record, csv, eaf, boris; events, sidecar, sessions.tsv, .json
     assert _delete("P07", logs, "--also", str(tmp_path)) == 0
     assert _tree(logs, bids / "sub-P070") == p070 and not (bids / "sub-P07").exists()
-    assert (bids / "participants.tsv").read_text(encoding="utf-8") == "participant_id\nsub-P070\n"
+    rows = (bids / "participants.tsv").read_text(encoding="utf-8").splitlines()
+    assert [r.split("\t")[0] for r in rows] == ["participant_id", "sub-P070"]
     assert (tmp_path / "both.csv").exists()  # holds P070's rows too: kept, named
 
 
@@ -176,7 +177,7 @@ def test_dry_run_lists_what_would_go_and_why_and_deletes_nothing(
     assert set(plan.files) == {*_tree(logs / "P07"), *_tree(bids / "sub-P07")}
     assert f"would delete   {mine}  (session log: its header says participant_id P07)" in out
     assert f"would rewrite  {bids / 'participants.tsv'}" in out and "row sub-P07" in out
-    assert "dry run: nothing deleted (6 file(s) would be, 1 rewritten)" in out
+    assert "dry run: nothing deleted (7 file(s) would be, 1 rewritten)" in out
 
 
 def test_end_of_input_at_the_question_deletes_nothing(

@@ -180,8 +180,10 @@ def test_sync_marks_warn_beyond_half_a_percent_and_refuse_impossible_marks(
     argv = ["export", str(log), "--to", "csv", "--out", str(tmp_path), "--sync-marks", "12.48"]
     assert main([*argv, end]) == 0
     assert "beyond ±0.5%" in capsys.readouterr().err
-    assert main([*argv[:-1], "-3", end, "--force"]) == 1
-    assert "cannot be negative" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as refused:  # refused as the option is read
+        main([*argv[:-1], "-3", end, "--force"])
+    assert refused.value.code != 0
+    assert "--sync-marks: must be a time in the video in seconds from 0" in capsys.readouterr().err
 
 
 def test_exports_do_not_replace_files(log: Path, tmp_path: Path) -> None:

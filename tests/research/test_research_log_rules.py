@@ -26,7 +26,12 @@ Lines = list[dict[str, Any]]
 @pytest.fixture(scope="module")
 def good(tmp_path_factory: pytest.TempPathFactory) -> Lines:
     folder = tmp_path_factory.mktemp("good")
-    log = run_session(folder, "football", seed=4, study=StudyInfo("P07", study_mode=True))
+    log = run_session(
+        folder,
+        "football",
+        seed=4,
+        study=StudyInfo("P07", study_mode=True, consent_date="2026-12-01"),
+    )
     return [json.loads(line) for line in log.read_text(encoding="utf-8").splitlines()]
 
 

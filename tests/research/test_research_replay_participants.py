@@ -89,7 +89,8 @@ def test_delete_a_participant(tmp_path: Path, capsys: pytest.CaptureFixture[str]
     p02 = sorted(p for p in (bids / "sub-P02").rglob("*") if p.is_file())
     gone = delete_participant(tmp_path, "P02")
     assert gone.deleted == p02 and gone.rewritten == [bids / "participants.tsv"]
-    assert (bids / "participants.tsv").read_text(encoding="utf-8") == "participant_id\n"
+    rows = (bids / "participants.tsv").read_text(encoding="utf-8").splitlines()
+    assert [r.split("\t")[0] for r in rows] == ["participant_id"]
     assert delete_participant(tmp_path, "P02").deleted == []
 
 

@@ -22,6 +22,7 @@ from yolo_robot.characters import model as character_model
 from yolo_robot.characters.loader import CHARACTERS_DIR_ENV
 from yolo_robot.characters.serialize import same_character
 from yolo_robot.characters.slots import character_json_schema, slots
+from yolo_robot.checks import MAX_STORY_SECONDS
 from yolo_robot.clock import ManualTime
 from yolo_robot.errors import PanelError
 from yolo_robot.vocab import Phase
@@ -137,7 +138,10 @@ def test_the_schema_carries_the_engines_ranges_and_kinds() -> None:
     assert touch["x-term"] == "minimumTouchTimeInSeconds"
     blink = schema["$defs"]["blink"]["properties"]
     assert blink["kind"]["enum"] == list(LIGHT_KINDS)
-    assert blink["seconds"]["exclusiveMinimum"] == 0 and blink["seconds"]["maximum"] == 86400
+    assert (
+        blink["seconds"]["exclusiveMinimum"] == 0
+        and blink["seconds"]["maximum"] == MAX_STORY_SECONDS
+    )
     assert blink["repetitions"] == {**blink["repetitions"], "minimum": 0, "maximum": 1_000_000}
     assert schema["$defs"]["move"]["properties"]["direction"]["enum"] == [
         "forward",
@@ -301,7 +305,7 @@ def test_try_it_plays_exactly_that_behaviour_now(
     assert r.json()["problems"] == [
         {
             "path": "general.hello.blink.seconds",
-            "message": "must be a number > 0 and ≤ 86400, got -1",
+            "message": f"must be a number > 0 and ≤ {MAX_STORY_SECONDS:g}, got -1",
         }
     ]
 
