@@ -23,6 +23,7 @@ from __future__ import annotations
 import math
 import os
 import sys
+import unicodedata
 import weakref
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
@@ -291,9 +292,17 @@ def boolean(v: Any) -> bool:
 
 
 def text(
-    max_length: int = 10_000, *, strip: bool = False, non_empty: bool = False
+    max_length: int = 10_000,
+    *,
+    strip: bool = False,
+    non_empty: bool = False,
+    one_line: bool = False,
 ) -> Callable[[Any], str]:
-    """A string of at most ``max_length`` characters, valid Unicode (no lone surrogates)."""
+    """A string of at most ``max_length`` characters, valid Unicode (no lone surrogates).
+
+    ``one_line``: a name a page and a terminal show in a line, so no control character
+    (a newline, a tab, an escape) and no direction override (U+202E turns the rest of the
+    line around it backwards on the page)."""
 
     def parse(v: Any) -> str:
         if not isinstance(v, str):
@@ -302,6 +311,13 @@ def text(
             raise Invalid(f"must be at most {max_length} characters, got {len(v)}")
         if not _encodable(v):
             raise Invalid("is not valid Unicode (it holds a lone surrogate)")
+        if one_line:
+            bad = next((c for c in v if _unprintable(c)), None)
+            if bad is not None:
+                raise Invalid(
+                    f"must be one line of plain text: it holds U+{ord(bad):04X} "
+                    f"({unicodedata.name(bad, 'a control character').lower()})"
+                )
         s = v.strip() if strip else v
         if non_empty and not s.strip():
             raise Invalid("must not be empty")
@@ -311,6 +327,16 @@ def text(
     if non_empty:
         schema["minLength"] = 1
     return _noted(parse, lambda: dict(schema))
+
+
+#: Direction embeddings, overrides and isolates, and the line and paragraph separators.
+_LAYOUT_CHARS = frozenset(
+    [*map(chr, range(0x202A, 0x202F)), *map(chr, range(0x2066, 0x206A)), "\u2028", "\u2029"]
+)
+
+
+def _unprintable(c: str) -> bool:
+    return c in _LAYOUT_CHARS or unicodedata.category(c) == "Cc"
 
 
 def _encodable(s: str) -> bool:

@@ -1,9 +1,16 @@
+import json
+import re
 from pathlib import Path
 
 import pytest
 
 from yolo_robot.behaviors import Behavior, Blink, Move
-from yolo_robot.characters import find_character, list_characters, load_character
+from yolo_robot.characters import (
+    find_character,
+    list_characters,
+    load_character,
+    load_character_text,
+)
 from yolo_robot.color import WHITE, Color
 from yolo_robot.errors import CharacterError
 from yolo_robot.vocab import Direction, Phase, Shape, Technique
@@ -256,3 +263,23 @@ def test_the_readme_character_example_is_valid() -> None:
     ch = character(readme[start : readme.index("```", start)])
     assert ch.name == "Firefly" and len(ch.social.behaviours) == 1
     assert ch.creativity.total_seconds == (2 + 3 + 5) * 60
+
+
+@pytest.mark.parametrize(
+    ("name", "said"),
+    [
+        ("evil\u202egnp.exe", "U+202E (right-to-left override)"),
+        ("two\nlines", "U+000A (a control character)"),
+        ("bell\x07", "U+0007 (a control character)"),
+        ("isolate\u2066x", "U+2066 (left-to-right isolate)"),
+    ],
+)
+def test_a_name_is_one_line_of_plain_text(name: str, said: str) -> None:
+    """A name the page and the terminal show in a line: an override would turn the rest of
+    the page's header around it backwards, a newline would split a log line."""
+    escaped = json.dumps(name)  # TOML's basic strings take JSON's escapes
+    with pytest.raises(
+        CharacterError, match=re.escape(f"name: must be one line of plain text: it holds {said}")
+    ):
+        load_character_text(f"name = {escaped}", "odd.toml")
+    assert load_character_text('name = "Zoë the Fox"', "ok.toml").name == "Zoë the Fox"

@@ -33,8 +33,8 @@ PHASE_MINUTES = number(0, MAX_STORY_SECONDS / 60)
 #: a friendly move); 0.5 is the published software's fixed 50/50 choice.
 CREATIVE_SHARE = number(0, 1, what="a share")
 DEFAULT_CREATIVE_SHARE = 0.5
-PROFILE_NAME = text(200)
-CHARACTER_NAME = text(200, non_empty=True)
+PROFILE_NAME = text(200, one_line=True)
+CHARACTER_NAME = text(200, non_empty=True, one_line=True)
 DESCRIPTION = text(10_000)
 #: What the answer after a release recognises (``GeneralProfile.recognition``).
 RECOGNITION_MODES = ("gesture", "windows")
