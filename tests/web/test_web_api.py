@@ -349,6 +349,21 @@ def test_stop_ends_the_session_and_stops_the_wheels(
         assert ws.until(lambda s: s["status"] == "running")["reset"]
 
 
+def test_stop_while_the_robot_is_held_lets_it_go(
+    client: TestClient, controller: PanelController
+) -> None:
+    """A STOP pressed while a child holds the robot: the stopped page says it is not held
+    (it kept "HELD" until a new session began)."""
+    with connect(client) as ws:
+        ws.send(type="hold")
+        assert ws.until(lambda s: s["held"])["status"] == "running"
+        ws.send(type="stop")
+        s = ws.until(lambda s: s["status"] == "ended")
+        assert s["held"] is False
+        assert controller.wait_ended()
+        assert controller.snapshot()["held"] is False
+
+
 def test_stop_over_http_while_paused(client: TestClient, controller: PanelController) -> None:
     controller.set_paused(True)
     assert client.post("/api/stop").json()["type"] == "ok"

@@ -105,7 +105,7 @@ def live_snapshot(
     return Snapshot(
         t=now,
         ticks=session.ticks,
-        held=planner.held,
+        held=planner.held and not stopped,  # a stopped robot is let go, whoever held it
         light=planner.light,
         robot=None if world is None else (world.x, world.y),
         trail_len=0 if world is None else len(world.trail),
