@@ -488,15 +488,30 @@ def read_logs(
     paths: Iterable[str | Path], skipped: Callable[[LogError], None]
 ) -> list[tuple[Path, list[dict[str, Any]]]]:
     """Several logs for a command that can work on the rest: a log ``read_log`` refuses is
-    left out and handed to ``skipped`` (which says so, with the file, line and rule); when
-    none can be read, the first refusal is raised."""
+    left out and handed to ``skipped`` (which says so, with the file, line and rule), and so
+    is a second copy of a session already read (it would count twice); when none can be
+    read, the first refusal is raised."""
     out: list[tuple[Path, list[dict[str, Any]]]] = []
     errors: list[LogError] = []
+    seen: dict[str, Path] = {}
     for p in paths:
         try:
-            out.append((Path(p), list(read_log(p))))
+            records = list(read_log(p))
         except LogError as exc:
             errors.append(exc)
+            continue
+        session_id = records[0].get("session_id") if records else None
+        if isinstance(session_id, str) and session_id in seen:
+            errors.append(
+                LogError(
+                    str(p),
+                    [f"the same session ({session_id}) as {seen[session_id]}: a copy counts once"],
+                )
+            )
+            continue
+        if isinstance(session_id, str):
+            seen[session_id] = Path(p)
+        out.append((Path(p), records))
     if errors and not out:
         raise errors[0]
     for error in errors:

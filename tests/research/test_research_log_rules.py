@@ -234,3 +234,17 @@ def test_a_command_that_can_work_on_the_rest_says_what_it_skipped(
     assert f"yolo-robot: warning: skipped {bad}: {expected}" in err
     if command == "report":
         assert "1 session(s)" in (out / "r" / "report.html").read_text(encoding="utf-8")
+
+
+def test_a_copied_log_counts_once(
+    good: Lines, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The same session given twice (a log and its copy) is one session in a report."""
+    one = _write(tmp_path / "day1.jsonl", good)
+    copy = _write(tmp_path / "backup.jsonl", good)
+    out = tmp_path / "r"
+    assert main(["report", str(one), str(copy), "--out", str(out)]) == 0
+    err = capsys.readouterr().err
+    sid = good[0]["session_id"]
+    assert f"skipped {copy}: the same session ({sid}) as {one}: a copy counts once" in err
+    assert "1 session(s)" in (out / "report.html").read_text(encoding="utf-8")
