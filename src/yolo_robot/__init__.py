@@ -1,6 +1,6 @@
 """yolo-robot: the mind, simulator and drivers of YOLO, a creativity-stimulating toy robot.
 
-Everything a character author needs is importable from here::
+Everything a character author needs is importable from here:
 
     from yolo_robot import Blink, Character, GeneralProfile, Move, simulate
 
@@ -9,11 +9,11 @@ Everything a character author needs is importable from here::
     ran = simulate(mickey, "football")
 
 Behaviours are built without any robot, composed with ``+``, and put into the three
-profiles of a :class:`Character` — the same thing a TOML character file says
-(:func:`load_character`, :func:`character_to_toml`). :func:`interact` runs a character on
-the body the environment selects (the robot or the simulator); :class:`Hooks` run your
+profiles of a `Character` — the same thing a TOML character file says
+(`load_character`, `character_to_toml`). `interact` runs a character on
+the body the environment selects (the robot or the simulator); `Hooks` run your
 code on session events. Scripts written for the original YOLO software use
-:mod:`yolo_robot.compat` instead.
+`yolo_robot.compat` instead.
 
 Importing the package costs almost nothing: each name is imported from its module the
 first time it is used (PEP 562), so ``yolo-robot --help`` and a module that only wants

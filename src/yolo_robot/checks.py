@@ -4,17 +4,17 @@ A reader (character, scenario, robot config, trace file, model file, session log
 message) turns *any* input into either a valid object or the project's own error naming the
 source and the place — never a Python traceback. The pieces:
 
-* :func:`read_text` / :func:`read_bytes`: a file's content, or a problem (missing, a folder,
+* `read_text` / `read_bytes`: a file's content, or a problem (missing, a folder,
   unreadable, larger than the reader's limit, not UTF-8 — with the line of the bad byte).
-* :func:`parse_toml` / :func:`parse_json`: text → data, total: syntax errors, numbers with
-  more digits than Python reads (4300), nesting deeper than :data:`MAX_DEPTH`, ``NaN`` in
-  JSON and lone surrogates all become an :class:`Invalid` saying so.
-* :class:`Problems`: collects every problem with its key path (``general.hello.blink[1]
+* `parse_toml` / `parse_json`: text → data, total: syntax errors, numbers with
+  more digits than Python reads (4300), nesting deeper than `MAX_DEPTH`, ``NaN`` in
+  JSON and lone surrogates all become an `Invalid` saying so.
+* `Problems`: collects every problem with its key path (``general.hello.blink[1]
   .seconds``), so a file is fixed in one pass and nothing half-valid is used.
-* typed parsers (:func:`number`, :func:`integer`, :func:`boolean`, :func:`text`,
-  :func:`one_of`, :func:`list_of`): each takes any value and returns the typed value or
-  raises :class:`Invalid`; a 400-digit integer is "out of range", never an OverflowError.
-* :func:`show` / :func:`escape`: values in messages are shortened and their control
+* typed parsers (`number`, `integer`, `boolean`, `text`,
+  `one_of`, `list_of`): each takes any value and returns the typed value or
+  raises `Invalid`; a 400-digit integer is "out of range", never an OverflowError.
+* `show` / `escape`: values in messages are shortened and their control
   characters escaped, so a name cannot forge output lines or colour a terminal.
 """
 
@@ -424,7 +424,7 @@ def list_of(
 
 # -- files and text → data --------------------------------------------------------------------
 def read_bytes(path: str | os.PathLike[str], max_bytes: int) -> bytes:
-    """A file's bytes; :class:`Invalid` saying why not (missing, a folder, too large…)."""
+    """A file's bytes; `Invalid` saying why not (missing, a folder, too large…)."""
     p = Path(path)
     try:
         with p.open("rb") as f:
@@ -450,7 +450,7 @@ def _size(n: int) -> str:
 
 
 def decode(data: bytes) -> str:
-    """UTF-8 text (a BOM is dropped); :class:`Invalid` naming the line of a bad byte."""
+    """UTF-8 text (a BOM is dropped); `Invalid` naming the line of a bad byte."""
     try:
         return data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
@@ -461,12 +461,12 @@ def decode(data: bytes) -> str:
 
 
 def read_text(path: str | os.PathLike[str], max_bytes: int = MAX_FILE_BYTES) -> str:
-    """A UTF-8 text file's content; :class:`Invalid` saying why it cannot be read."""
+    """A UTF-8 text file's content; `Invalid` saying why it cannot be read."""
     return decode(read_bytes(path, max_bytes))
 
 
 def check_depth(data: Any, max_depth: int = MAX_DEPTH) -> None:
-    """Raise :class:`Invalid` if ``data`` nests deeper than ``max_depth`` or holds a string
+    """Raise `Invalid` if ``data`` nests deeper than ``max_depth`` or holds a string
     that is not valid Unicode (a lone surrogate, which JSON's ``\\ud800`` can make)."""
     stack: list[tuple[Any, int]] = [(data, 0)]
     while stack:
@@ -486,7 +486,7 @@ def check_depth(data: Any, max_depth: int = MAX_DEPTH) -> None:
 
 
 def parse_toml(source_text: str, max_depth: int = MAX_DEPTH) -> dict[str, Any]:
-    """TOML text → a table; :class:`Invalid` for anything tomllib or the limits refuse."""
+    """TOML text → a table; `Invalid` for anything tomllib or the limits refuse."""
     import tomllib  # here, not at the top: ``yolo-robot --help`` imports this module
 
     try:
@@ -513,7 +513,7 @@ def _finite_float(literal: str) -> float:
 
 
 def parse_json(source_text: str | bytes, max_depth: int = MAX_DEPTH) -> Any:
-    """JSON text → data; :class:`Invalid` for syntax, NaN/Infinity, huge numbers, depth."""
+    """JSON text → data; `Invalid` for syntax, NaN/Infinity, huge numbers, depth."""
     import json
 
     try:

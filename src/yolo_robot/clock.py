@@ -76,8 +76,8 @@ class RealClock(Clock):
 class ManualTime:
     """Wall time that moves only when told to: tests step the panel's clocks with it.
 
-    An :class:`AdjustableClock` built on it waits without a timeout, is woken by
-    :meth:`advance` and is never late, so a test says "one and a half seconds pass" and the
+    An `AdjustableClock` built on it waits without a timeout, is woken by
+    `advance` and is never late, so a test says "one and a half seconds pass" and the
     loop runs every tick due by then (none skipped), however slow or loaded the machine is.
     """
 
@@ -112,7 +112,7 @@ class AdjustableClock(Clock):
     pause without restarting the story. Session time stays continuous across every change
     (it never jumps), and a paused clock holds the loop in ``wait_until`` without spinning.
     ``interrupt`` lets a waiting loop go at once, so a STOP is seen even while paused.
-    ``wall`` replaces the wall clock (tests: a :class:`ManualTime` they step).
+    ``wall`` replaces the wall clock (tests: a `ManualTime` they step).
     """
 
     name = "real"

@@ -684,7 +684,7 @@ class Agent:
         socialProfile: object = None,  # noqa: N803
         creativityProfile: object = None,  # noqa: N803
     ) -> Character:
-        """The modern :class:`~yolo_robot.characters.Character` these profiles make."""
+        """The modern `Character` these profiles make."""
         return Character(
             name=self.name,
             general=_general(generalProfile),

@@ -1,6 +1,6 @@
 """Errors of yolo-robot.
 
-Every error the package raises derives from :class:`YoloError`, so callers can catch the
+Every error the package raises derives from `YoloError`, so callers can catch the
 project's failures in one place; each leaf also derives from the builtin that describes it
 best (gpiozero's pattern), so generic ``except ValueError`` code keeps working. They are
 all declared here, the errors of the apps and the research tools too, so the whole family

@@ -1,6 +1,6 @@
 """What happens in a session, as data: the event types of the log and the ``Event`` record.
 
-One list of event types (:class:`EventType`) serves the planner and the session that emit
+One list of event types (`EventType`) serves the planner and the session that emit
 them, the log that writes them, the hooks that react to them, the web panel that streams
 them and the research tools that read logs back. Its values are the log schema's ``type``
 strings (docs/log-schema.md), so ``EventType.TOUCH_START == "touch_start"`` and a record

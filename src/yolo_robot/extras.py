@@ -3,7 +3,7 @@ extra that is not installed says which one instead of ending in a traceback.
 
 Heavy and hardware libraries are imported lazily, where they are used; when one is
 missing, its ``ModuleNotFoundError`` reaches the ``yolo-robot`` command, which turns it
-into one line with :func:`missing_extra` ("... pip install 'yolo-robot[research]'").
+into one line with `missing_extra` ("... pip install 'yolo-robot[research]'").
 The table is tested against ``pyproject.toml``'s optional dependencies.
 """
 

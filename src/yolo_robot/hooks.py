@@ -2,8 +2,8 @@
 
 People who run studies with YOLO want to react to the interaction as it happens — mark a
 video, ring a bell, count touches — without touching the engine. Register a function for an
-event type and the session calls it with a :class:`HookEvent` right after the event is
-logged, in the control loop's thread::
+event type and the session calls it with a `HookEvent` right after the event is
+logged, in the control loop's thread:
 
     hooks = Hooks()
 
@@ -41,7 +41,7 @@ class HookEvent(Mapping[str, Any]):
     """One event as a hook sees it: its type, session time and logged fields.
 
     It reads like the log record (``event["phase"]``); ``session`` is the running
-    :class:`~yolo_robot.session.Session`, and for ``behavior_start`` ``behavior`` is the
+    `Session`, and for ``behavior_start`` ``behavior`` is the
     behaviour object that started (``None`` otherwise).
     """
 
@@ -77,7 +77,7 @@ class Hooks:
     def on(self, event_type: str, fn: Hook) -> Hook: ...
 
     def on(self, event_type: str, fn: Hook | None = None) -> Hook | Callable[[Hook], Hook]:
-        """Register ``fn`` for ``event_type`` (an :class:`EventType` or its log name);
+        """Register ``fn`` for ``event_type`` (an `EventType` or its log name);
         without ``fn``, return a decorator."""
         if event_type not in HOOK_EVENTS:
             raise ValueError(f"{event_type!r} is not one of {', '.join(HOOK_EVENTS)}")

@@ -1,12 +1,12 @@
 """How a session is put together and started: one description, one builder.
 
-:class:`SessionSpec` says everything a session is made of (character, body, clock,
-recogniser, seed, rate, log, study metadata, limits) and :func:`build_session` turns it
-into a :class:`~yolo_robot.session.Session`, choosing the seed, the log's place, the
+`SessionSpec` says everything a session is made of (character, body, clock,
+recogniser, seed, rate, log, study metadata, limits) and `build_session` turns it
+into a `Session`, choosing the seed, the log's place, the
 header fields, the sync flashes and the time limit the same way for every caller: the
-``simulate`` and ``run`` commands, the web panel, :func:`interact` and the classroom hub.
+``simulate`` and ``run`` commands, the web panel, `interact` and the classroom hub.
 
-:func:`interact` runs a character on the body the environment selects, used by the
+`interact` runs a character on the body the environment selects, used by the
 original API's ``Agent.interact`` and by new scripts alike, so a script written for the
 robot runs unchanged in the simulator and in tests. The environment chooses:
 
@@ -82,13 +82,13 @@ TickListener = Callable[["Session", "Decision"], None]
 
 @dataclass(frozen=True)
 class SessionSpec:
-    """Everything one session is made of; :func:`build_session` makes the session.
+    """Everything one session is made of; `build_session` makes the session.
 
     Only ``character`` is needed: the rest defaults to a simulated, virtual-time session
     with a random (logged) seed and no log file. ``body=None`` is the simulator, its child
     played from ``scenario``; a given ``scenario`` also names the session in its header
     and bounds its time. ``max_seconds="auto"`` bounds a session that has a scenario or
-    runs in virtual time (:func:`time_limit`); ``None`` never stops it on time.
+    runs in virtual time (`time_limit`); ``None`` never stops it on time.
     """
 
     character: Character
@@ -118,7 +118,7 @@ class SessionSpec:
 
 def time_limit(character: Character, scenario: Scenario | None, clock: Clock) -> float | None:
     """The session-time limit of ``max_seconds="auto"``: the story, the scenario's last
-    action and :data:`GRACE_SECONDS`; ``None`` on a real clock with no scripted child."""
+    action and `GRACE_SECONDS`; ``None`` on a real clock with no scripted child."""
     if scenario is None and clock.name != "virtual":
         return None
     last = scenario.last_time if scenario is not None else 0.0
@@ -286,7 +286,7 @@ class ScriptedShapes(Recognizer):
 
 @dataclass
 class Interaction:
-    """What :func:`interact` ran: the result, the session (its log records) and, in the
+    """What `interact` ran: the result, the session (its log records) and, in the
     simulator, the world (the robot's trail and light history)."""
 
     result: SessionResult
@@ -296,7 +296,7 @@ class Interaction:
 
 @dataclass
 class Simulation(Interaction):
-    """What :func:`simulate` ran; there is always a simulated world."""
+    """What `simulate` ran; there is always a simulated world."""
 
     world: SimWorld
 
@@ -317,7 +317,7 @@ def interact(
 
     Blocks until the story ends (in virtual time with a scenario: as soon as it is
     played), Ctrl-C, or SIGTERM; every way out stops the wheels and turns the lights off.
-    ``scenario`` (a :class:`~yolo_robot.scenario.Scenario`, a name or a file) overrides
+    ``scenario`` (a `Scenario`, a name or a file) overrides
     ``YOLO_ROBOT_SCENARIO``; ``env`` replaces ``os.environ``.
     """
     from yolo_robot.log import format_event

@@ -403,7 +403,7 @@ def _event_problems(record: Any) -> list[str]:
 
 def read_log(path: str | Path) -> Iterator[dict[str, Any]]:
     """Events of a log file, each checked; a truncated last line (a crash mid-write) is
-    skipped, anything else wrong is a :class:`LogError` naming the file and the line.
+    skipped, anything else wrong is a `LogError` naming the file and the line.
 
     The whole file is checked before the first event is given, so a report or an export
     never writes half a result from a damaged log.
@@ -526,7 +526,7 @@ MAX_HEADER_BYTES = 16 * 1024 * 1024
 def read_header(path: str | Path) -> dict[str, Any]:
     """The ``session_start`` of a log, checked like ``read_log`` checks it, without reading
     the rest: whose session a file is (deleting a participant) even when a later line is
-    damaged. A :class:`LogError` says why a file is not a session log."""
+    damaged. A `LogError` says why a file is not a session log."""
     name = str(path)
     try:
         with Path(path).open("rb") as f:

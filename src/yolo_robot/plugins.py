@@ -4,7 +4,7 @@ Registering a kind in a Python script makes it valid for that script. For a kind
 valid in every program — ``yolo-robot simulate -c my.toml``, ``yolo-robot check``, the robot's
 service — a package declares an entry point in the ``yolo_robot.behaviors`` group; the
 first time a character is loaded, each such entry point is imported (and called, if it
-is a function), which registers its kinds::
+is a function), which registers its kinds:
 
     # pyproject.toml of your package
     [project.entry-points."yolo_robot.behaviors"]

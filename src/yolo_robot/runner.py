@@ -1,7 +1,7 @@
-"""Former name of :mod:`yolo_robot.launch` (kept so that older scripts still import).
+"""Former name of `yolo_robot.launch` (kept so that older scripts still import).
 
-``select`` and ``Selection`` are :func:`~yolo_robot.launch.env_settings` and
-:class:`~yolo_robot.launch.EnvSettings`: the old names read like ``select(2)`` and a UI
+``select`` and ``Selection`` are `env_settings` and
+`EnvSettings`: the old names read like ``select(2)`` and a UI
 selection, so the module and its names changed; nothing else did.
 """
 

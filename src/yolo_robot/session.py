@@ -252,7 +252,7 @@ class Session:
     #: so that a video can be aligned with the log; None: no sync flashes.
     sync: Behavior | None = None
     hooks: Hooks | None = None
-    #: ``gesture`` or ``windows`` (see :class:`~yolo_robot.planner.Planner`); None: the
+    #: ``gesture`` or ``windows`` (see `Planner`); None: the
     #: character's ``general.recognition``.
     recognition: str | None = None
     #: A tick later than this (ms, real clocks) is a ``late_ticks`` fault in the log; at
@@ -532,7 +532,7 @@ def session_log_name(character: str, seed: int) -> str:
     return f"{stamp}-{safe}-seed{seed}.jsonl"
 
 
-#: Overrides :func:`default_log_dir` (tests point it at a temporary folder).
+#: Overrides `default_log_dir` (tests point it at a temporary folder).
 LOG_DIR_ENV = "YOLO_ROBOT_LOG_DIR"
 
 

@@ -4,9 +4,9 @@ The log speaks to researchers (``role``, ``trigger``, arrays of sensor counts); 
 watching a child play needs "You drew a zig-zag (3.2 s)" and "YOLO mirrored your
 zig-zag". This is the one place those lines are made: the panel sends each event with its
 line (``"words"``), and ``simulate`` and ``make story`` print them. A line is at most
-:data:`MAX_WORDS` characters, holds no lists of numbers, and names from files are escaped;
+`MAX_WORDS` characters, holds no lists of numbers, and names from files are escaped;
 records a family should not see (``path``, a behaviour's end, a shape still being drawn)
-give ``None``. Shapes are named as the page names them (:data:`yolo_robot.vocab.SHAPE_WORDS`).
+give ``None``. Shapes are named as the page names them (`yolo_robot.vocab.SHAPE_WORDS`).
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ from yolo_robot.vocab import Phase, Role, Shape
 
 __all__ = ["END_WORDS", "MAX_WORDS", "PHASE_WORDS", "share_words", "words"]
 
-#: The longest line :func:`words` gives.
+#: The longest line `words` gives.
 MAX_WORDS = 160
 
 #: A story phase as a family reads it, when it begins.

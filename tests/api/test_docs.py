@@ -4,6 +4,7 @@ on the tutorial and guide pages runs as written."""
 from __future__ import annotations
 
 import contextlib
+import html
 import importlib.util
 import os
 import re
@@ -52,6 +53,12 @@ def test_docs_build_strict(tmp_path: Path) -> None:
     api = (tmp_path / "site" / "api" / "index.html").read_text(encoding="utf-8")
     for name in ("yolo_robot.Character", "yolo_robot.register_movement", "yolo_robot.compat.Agent"):
         assert f'id="{name}"' in api, name
+    # the docstrings speak the renderer's Markdown: no Sphinx role or literal-block marker
+    # reaches a reader as raw text
+    words = html.unescape(re.sub(r"<[^>]+>", "", api))
+    roles = re.findall(r":(?:class|func|meth|attr|mod|data|exc|obj):`?\w", words)
+    assert roles == [], roles[:5]
+    assert re.findall(r"\S::\s", words) == []
 
 
 def test_tutorial_file_is_the_sum_of_its_parts_and_checks(

@@ -3,7 +3,7 @@
 Each module in ``COMMAND_MODULES`` has ``register(subparsers)`` that adds its sub-commands
 with ``set_defaults(func=...)``; a command's function takes the parsed arguments and returns
 the exit code. The options several commands share are declared once, as argparse parents,
-in :mod:`yolo_robot.apps.options`; no module edits another's parser. Modules import their
+in `yolo_robot.apps.options`; no module edits another's parser. Modules import their
 heavy dependencies inside those functions and the package root is lazy, so that
 ``yolo-robot --help`` imports no engine module and stays fast on a Raspberry Pi Zero 2
 (``benchmarks/cli_import.py`` measures it).

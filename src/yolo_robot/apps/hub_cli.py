@@ -1,6 +1,6 @@
 """The classroom: ``hub`` (panel + collector + broker), ``hub add-robot``, ``fleet simulate``.
 
-Also :func:`run_joined`, what ``yolo-robot run --hub URL --hub-credentials FILE`` does:
+Also `run_joined`, what ``yolo-robot run --hub URL --hub-credentials FILE`` does:
 the robot plays its character as ``run`` would, and an MQTT client beside the session
 reports to the hub and takes its commands. paho is imported only here, inside functions.
 """
@@ -395,7 +395,7 @@ SIM_PLAY_NICE = 19
 
 
 def fleet_process(cmd: list[str], env: dict[str, str] | None = None) -> subprocess.Popen[bytes]:
-    """Start one simulated robot (``cmd`` from :func:`robot_command`) as the fleet does.
+    """Start one simulated robot (``cmd`` from `robot_command`) as the fleet does.
 
     Also one BLAS thread: the recogniser's matrices are tiny, and every extra thread costs
     start-up and idle CPU in each of 30 processes (a robot starts in 0.30 s of CPU

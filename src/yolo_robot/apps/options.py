@@ -1,9 +1,9 @@
 """The options that several commands share, declared once as argparse parent parsers.
 
 A command takes the groups it needs (``parents=[CHARACTER, SESSION, STUDY]``), and reads
-them back as typed values: :func:`session_options` gives a :class:`SessionOptions`
+them back as typed values: `session_options` gives a `SessionOptions`
 (character, seed, rate, log, study metadata, fsync) that becomes a
-:class:`~yolo_robot.launch.SessionSpec` with :meth:`SessionOptions.spec`. No command
+`SessionSpec` with `SessionOptions.spec`. No command
 edits another's parser or sees another's arguments: ``simulate``, ``run`` and ``sim`` say
 which groups they take, and that is all.
 
@@ -235,7 +235,7 @@ class SessionOptions:
 
 
 def session_options(args: argparse.Namespace) -> SessionOptions:
-    """The :data:`CHARACTER`, :data:`SESSION` and :data:`STUDY` options of ``args``."""
+    """The `CHARACTER`, `SESSION` and `STUDY` options of ``args``."""
     from yolo_robot.provenance import command_setup
 
     study = study_info(args)

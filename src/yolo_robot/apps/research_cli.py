@@ -1,7 +1,7 @@
 """Research commands: ``export``, ``report``, ``replay``, ``participants``.
 
 The study options of the session commands (``--participant --condition --experimenter
---study-mode``) are declared with the other shared options, in :mod:`yolo_robot.apps.options`.
+--study-mode``) are declared with the other shared options, in `yolo_robot.apps.options`.
 
 Everything heavy (pympi-ling, matplotlib) is imported inside the command functions, so
 registering these commands costs nothing at start-up.

@@ -6,7 +6,7 @@ for any reason (a clean end, ``systemctl stop``, a crash, even SIGKILL), runs
 them to 0, leaves them pulled down and blanks the lights: lgpio's PWM is a thread of the
 process, so a process that dies mid-PWM leaves a pin at whatever level it had, and this is
 the only code that is sure to run after it. ``Type=notify`` with ``WatchdogSec=`` catches a
-loop that hangs without dying (see :mod:`yolo_robot.apps.sdnotify`).
+loop that hangs without dying (see `yolo_robot.apps.sdnotify`).
 
 It runs as its own system user (declared in ``/etc/sysusers.d/yolo-robot.conf``), in the
 groups of its devices only (gpio, input, spi), in systemd's sandbox: the file system read

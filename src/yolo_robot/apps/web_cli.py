@@ -1,7 +1,7 @@
 """The ``sim`` command: YOLO in the browser, on the simulated body.
 
-The panel is served by :func:`yolo_robot.web.server.serve_panel`, which ``run --panel`` and
-``replay --panel`` use too; the options come from :mod:`yolo_robot.apps.options`.
+The panel is served by `yolo_robot.web.server.serve_panel`, which ``run --panel`` and
+``replay --panel`` use too; the options come from `yolo_robot.apps.options`.
 """
 
 from __future__ import annotations

@@ -7,7 +7,7 @@ in optical-sensor counts), smoothed so that sensor jitter does not make it shake
 behaviour's speed and over its duration — so the replay has the child's shape, at the size
 the robot's speed gives it.
 
-It is an ordinary movement registered with :func:`~yolo_robot.behaviors.register_movement`,
+It is an ordinary movement registered with `register_movement`,
 so it works everywhere a movement does: ``Move("echo", 40, "forward", 1, 4.0)`` in Python,
 ``move = { shape = "echo", speed = 40, seconds = 4.0 }`` in a character file (also in
 creativity maps), ``MoveBehaviorEcho(control, ...)`` in original-style scripts. REVERSE
@@ -165,13 +165,13 @@ def shape_distance(
 def travel_distance(
     recorded: Sequence[Vector], driven: Sequence[Vector], samples: int = 200
 ) -> float:
-    """Like :func:`shape_distance`, but along the way: the direction of travel counts.
+    """Like `shape_distance`, but along the way: the direction of travel counts.
 
     Both paths are resampled evenly and brought to the same position and size, then the
     k-th point of one is compared with the k-th point of the other; the result is the
     mean of those distances as a fraction of the figure's size. The same figure driven
     backwards (or from another starting point) is far off here, though its
-    :func:`shape_distance` is 0.
+    `shape_distance` is 0.
     """
     if len(recorded) < 2 or len(driven) < 2:
         return math.inf

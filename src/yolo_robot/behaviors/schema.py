@@ -1,12 +1,12 @@
 """Each behaviour kind's fields, declared once: name, type, default, range and doc.
 
-A :class:`BehaviorKind` is the one description of a simple behaviour's parameters. From it
+A `BehaviorKind` is the one description of a simple behaviour's parameters. From it
 come the checks a behaviour makes when it is built (from Python or a file: the same
 message), reading it from a character file (``characters.loader``), what ``describe()``
 puts in the log, reading it back from a log (``research.replay``), writing it to a
 character file (``characters.serialize``) and the tables in docs/files.md. ``Blink`` and
 ``Move`` declare theirs beside their classes; a plugin declares a new kind the same way and
-registers it with :func:`register_behavior_kind`, and is then valid everywhere.
+registers it with `register_behavior_kind`, and is then valid everywhere.
 """
 
 from __future__ import annotations

@@ -4,7 +4,7 @@ Every implementation (the Raspberry Pi drivers, the simulated floor, the fake fo
 provides these. Devices are built from what is passed in (pins, a device path, a simulated
 world), and nothing touches hardware until ``open()``; every device has ``open()`` and
 ``close()`` (no-ops where there is nothing to claim), a wrapper forwards them to the
-device it wraps, and a :class:`Body` opens its four together (all or none) and is a
+device it wraps, and a `Body` opens its four together (all or none) and is a
 context manager. The session calls ``advance`` once a tick so simulated devices can move
 their world forward, and ``safe_stop`` on every exit.
 """
@@ -43,7 +43,7 @@ class Fault:
 
 class Device(ABC):
     """What every part of a body can do: claim its hardware, and release it, and tell the
-    session of the faults it met (:meth:`take_faults`)."""
+    session of the faults it met (`take_faults`)."""
 
     _faults: list[Fault]
 
@@ -70,7 +70,7 @@ class Device(ABC):
         faults.append(Fault(kind, device, dict(detail)))
 
     def open(self) -> None:  # noqa: B027 - optional: most devices claim nothing
-        """Claim pins, files or threads; raise :class:`HardwareError` naming what failed."""
+        """Claim pins, files or threads; raise `HardwareError` naming what failed."""
 
     def close(self) -> None:  # noqa: B027 - optional: most devices claim nothing
         """Release what ``open`` claimed; safe to call twice, or without ``open``."""

@@ -57,7 +57,7 @@ def write_claimed(directory: Path, wheels: WheelsConfig, lights: LightsConfig) -
 def read_claimed(directory: Path) -> tuple[WheelsConfig, LightsConfig] | None:
     """The recorded wheels and lights, or None when there is no record.
 
-    A record that exists but cannot be trusted raises :class:`ConfigError`.
+    A record that exists but cannot be trusted raises `ConfigError`.
     """
     path = claimed_path(directory)
     if not path.is_file():

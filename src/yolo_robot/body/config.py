@@ -187,7 +187,7 @@ def default_config_path() -> Path | None:
 
 
 def load_config(path: str | Path | None = None) -> RobotConfig:
-    """Read and check a config file; ``None`` means :func:`default_config_path`."""
+    """Read and check a config file; ``None`` means `default_config_path`."""
     if path is None:
         path = default_config_path()
         if path is None:
@@ -198,7 +198,7 @@ def load_config(path: str | Path | None = None) -> RobotConfig:
 
 
 class _Reader:
-    """Takes values out of one table into a shared :class:`Problems`; then flags the rest."""
+    """Takes values out of one table into a shared `Problems`; then flags the rest."""
 
     def __init__(self, table: Mapping[str, Any], path: str, problems: Problems) -> None:
         self.table = table
@@ -349,7 +349,7 @@ _SECTIONS = ("hub", "lights", "optical", "shapes", "touch", "wheels")
 
 
 def parse_config(data: Mapping[str, Any], source: str = "<config>") -> RobotConfig:
-    """Check a parsed TOML document; raise :class:`ConfigError` listing every problem."""
+    """Check a parsed TOML document; raise `ConfigError` listing every problem."""
     problems = Problems()
     for extra in sorted(set(data) - set(_SECTIONS)):
         problems.add(join("", extra), f"unknown section (known: {', '.join(_SECTIONS)})")
@@ -390,7 +390,7 @@ def parse_config(data: Mapping[str, Any], source: str = "<config>") -> RobotConf
 
 
 def parse_wheels(data: Mapping[str, Any], source: str = "<config>") -> WheelsConfig:
-    """Only the ``[wheels]`` section of a document, checked as in :func:`parse_config`:
+    """Only the ``[wheels]`` section of a document, checked as in `parse_config`:
     what ``stop-motors`` can still trust in a file broken elsewhere."""
     problems = Problems()
     wheels = _wheels(_table(data, "wheels", problems), problems)
@@ -400,7 +400,7 @@ def parse_wheels(data: Mapping[str, Any], source: str = "<config>") -> WheelsCon
 
 
 def parse_lights(data: Mapping[str, Any], source: str = "<config>") -> LightsConfig:
-    """Only the ``[lights]`` section of a document (see :func:`parse_wheels`)."""
+    """Only the ``[lights]`` section of a document (see `parse_wheels`)."""
     problems = Problems()
     lights = _lights(_table(data, "lights", problems), problems)
     problems.raise_for(ConfigError, source)

@@ -1,4 +1,4 @@
-"""Former name of :mod:`yolo_robot.characters.serialize` (kept for older imports)."""
+"""Former name of `yolo_robot.characters.serialize` (kept for older imports)."""
 
 from __future__ import annotations
 

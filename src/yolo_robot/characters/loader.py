@@ -311,7 +311,7 @@ def _shipped() -> dict[str, resources.abc.Traversable]:
 #: its ``NAME.toml`` files are listed and found by name like the shipped ones, and the
 #: designer saves into it.
 CHARACTERS_DIR_ENV = "YOLO_ROBOT_CHARACTERS_DIR"
-#: A file name the folder lists: what :func:`character_file_name` makes.
+#: A file name the folder lists: what `character_file_name` makes.
 _OWN_NAME = re.compile(r"[a-z0-9][a-z0-9-]{0,63}")
 
 

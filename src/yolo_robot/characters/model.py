@@ -241,7 +241,7 @@ class Character:
 
     def unanswered(self) -> list[tuple[Shape, tuple[Phase, ...]]]:
         """Each drawable shape that gets no creative answer in some phase, with those phases
-        (by :meth:`creative_answers`): what ``yolo-robot check`` warns about."""
+        (by `creative_answers`): what ``yolo-robot check`` warns about."""
         found = []
         for shape in Shape.drawable():
             phases = tuple(p for p in Phase.story() if not self.creative_answers(p, shape))
@@ -302,7 +302,7 @@ def creative_candidates(
     """What one phase may answer to ``shape`` by its technique (the planner picks one at
     random): mirror, the shape's own response; contrast, any other shape's, and only when
     the shape has a response of its own. Empty: no creative answer. The designer's shape
-    board shows exactly these; :meth:`Character.creative_answers` adds the character-wide
+    board shows exactly these; `Character.creative_answers` adds the character-wide
     rule of ``creative_share``."""
     mirrored = profile.responses.get(shape)
     if mirrored is None:

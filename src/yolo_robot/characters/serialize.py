@@ -1,13 +1,13 @@
 """Characters in Python: small helpers beside the profile classes, and the bridge to files.
 
 The one way to build a character in Python is the data classes themselves — a
-:class:`~yolo_robot.characters.Character` of a :class:`GeneralProfile`, a
-:class:`SocialProfile` and a :class:`CreativityProfile` of three :class:`PhaseProfile`,
-with behaviours made of :class:`~yolo_robot.behaviors.Blink` and
-:class:`~yolo_robot.behaviors.Move` joined with ``+``. This module adds what a file has
+`Character` of a `GeneralProfile`, a
+`SocialProfile` and a `CreativityProfile` of three `PhaseProfile`,
+with behaviours made of `Blink` and
+`Move` joined with ``+``. This module adds what a file has
 and Python lacked: ``every(behaviour)`` (the files' ``responses.every``), a canonical
-plain-data view to compare characters however they were made (:func:`character_data`,
-:func:`same_character`), and :func:`character_to_toml` to save a Python-built character
+plain-data view to compare characters however they were made (`character_data`,
+`same_character`), and `character_to_toml` to save a Python-built character
 as a file that loads back to the same character.
 """
 
@@ -118,7 +118,7 @@ def _behavior_table(b: Behavior, default_name: str) -> dict[str, Any]:
 
 
 def character_data_for_file(ch: Character) -> dict[str, Any]:
-    """The character as the data of a character file (what :func:`character_to_toml` writes)."""
+    """The character as the data of a character file (what `character_to_toml` writes)."""
     doc: dict[str, Any] = {"name": ch.name}
     if ch.description:
         doc["description"] = ch.description

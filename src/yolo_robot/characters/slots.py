@@ -2,7 +2,7 @@
 
 One table says what a character is made of, in a character file's terms. From it come the
 designer's form (its fields, order, words and the original's names in tooltips), the JSON
-Schema the panel serves (:func:`character_json_schema`, with the behaviour kinds of
+Schema the panel serves (`character_json_schema`, with the behaviour kinds of
 ``behaviors/schema.py`` and the ranges of the very parsers the loader uses) and the table in
 docs/web.md. The tests hold it equal to the profile classes (defaults, parsers), so the
 words cannot drift from what the engine reads.
@@ -274,7 +274,7 @@ def _nest(flat: dict[str, dict[str, Any]]) -> dict[str, Any]:
 
 
 def character_json_schema() -> dict[str, Any]:
-    """The JSON Schema of a character file's data, generated from :data:`SLOTS` and the
+    """The JSON Schema of a character file's data, generated from `SLOTS` and the
     registered behaviour kinds; ``x-slots`` lists the slots in the form's order."""
     kinds = {table: _kind_schema(kind) for table, kind in BEHAVIOR_KINDS.items()}
     behaviour = {

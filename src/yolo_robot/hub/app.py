@@ -2,7 +2,7 @@
 
 The page never sees the broker or its credentials: it talks HTTP to the hub, and the hub's
 server side speaks MQTT. The same loopback/token rules as the single-robot panel apply
-(:class:`yolo_robot.web.app.Guard`).
+(`yolo_robot.web.app.Guard`).
 """
 
 from __future__ import annotations

@@ -676,7 +676,7 @@ class Collector:
     ) -> CommandRecord:
         """Send ``cmd`` to one robot, a group, or (neither) every robot.
 
-        Refused (:class:`HubNotConnected`) while the command connection is down: paho
+        Refused (`HubNotConnected`) while the command connection is down: paho
         would queue it and send it on reconnecting with a fresh expiry, so a START pressed
         during an outage would fire whenever the link came back.
         """

@@ -120,7 +120,7 @@ def new_client(
 ) -> mqtt.Client:
     """A paho client (callback API 2, MQTT 5) with the login, TCP_NODELAY and a last will.
 
-    The caller sets its callbacks and then calls :func:`connect`.
+    The caller sets its callbacks and then calls `connect`.
     """
     m = paho()
     client: mqtt.Client = m.Client(

@@ -1,6 +1,6 @@
 """A robot's side of the hub: presence, state, its log (journalled, re-sent) and commands.
 
-The agent watches a :class:`~yolo_robot.web.controller.PanelController` (which runs the
+The agent watches a `PanelController` (which runs the
 robot's sessions) from the outside. The session thread only appends each log record to
 the journal and a queue (never a network call), so a robot whose hub, broker or Wi-Fi
 goes away goes on playing exactly as before. Its own thread sends what is queued; paho's

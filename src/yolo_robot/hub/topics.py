@@ -40,7 +40,7 @@ class HubNotConnected(HubError):
 
 
 def check_name(name: str, what: str = "robot name") -> str:
-    """``name`` if it is a valid robot/group name, else a :class:`HubError` saying why."""
+    """``name`` if it is a valid robot/group name, else a `HubError` saying why."""
     if not _NAME.fullmatch(name):
         raise HubError(
             f"{what} {name!r}: use 1-32 lower-case letters, digits, '-' or '_', "

@@ -208,7 +208,7 @@ def bids_label(code: str, what: str = "participant id") -> str:
 
 def bids_paths(session: SessionData, ses: str) -> tuple[str, str, Path]:
     """(sub label, ses label, events path relative to the dataset root); ``ses`` is the
-    session's ordinal label in the dataset (``01``: see :func:`session_labels`)."""
+    session's ordinal label in the dataset (``01``: see `session_labels`)."""
     sub = bids_label(session.participant or "", "participant id")
     stem = f"sub-{sub}_ses-{ses}_task-{BIDS_TASK}_events"
     return sub, ses, Path(f"sub-{sub}") / f"ses-{ses}" / "beh" / f"{stem}.tsv"

@@ -140,7 +140,7 @@ class StudyInfo:
     """What the experimenter gives for one session; all optional outside study mode.
 
     The study's own fields (name, authors, licence, ethics approval, funding, the
-    participant-code pattern) usually come from a study file (:func:`load_study_file`);
+    participant-code pattern) usually come from a study file (`load_study_file`);
     the child's (code, consent, assent, age) from the file's participant table or the
     command line. Study mode refuses to start without the guardian's consent recorded.
     """

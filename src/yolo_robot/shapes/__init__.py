@@ -1,10 +1,10 @@
 """Shape recognition: a movement path in sensor counts → the shape a child made with it.
 
-* :func:`load_recognizer` — the recogniser to use (the shipped default model, or a file
+* `load_recognizer` — the recogniser to use (the shipped default model, or a file
   made by ``yolo-robot shapes train``); numpy only at run time.
-* :class:`OriginalRecognizer` — the original robot's method (4 CALI ratios + KNN), the
+* `OriginalRecognizer` — the original robot's method (4 CALI ratios + KNN), the
   baseline, and a recogniser that works with no model file at all.
-* :mod:`~yolo_robot.shapes.synth` — synthetic child-like traces; :mod:`.datasets` — trace files.
+* `synth` — synthetic child-like traces; `.datasets` — trace files.
 
 Everything that needs numpy is imported on first use, so the planner (which needs only
 the ``Recognizer`` contract) starts without it: on a Raspberry Pi Zero 2 numpy alone takes

@@ -93,7 +93,7 @@ def dev_path(shared: str | os.PathLike[str] | None = None) -> Path:
 
 
 def read_dev(path: str | os.PathLike[str] | None = None) -> tuple[list[Array], list[Shape]]:
-    """The dev traces' points and labels, from ``path`` or else :func:`dev_path`.
+    """The dev traces' points and labels, from ``path`` or else `dev_path`.
 
     FileNotFoundError names the path: the benchmarks say so and measure nothing.
     """

@@ -1,10 +1,10 @@
 """Labelled movement traces on disk: the original's training file and the project's JSONL.
 
 The original stored one Python literal per line (spec §9) and ``eval``-ed it; here each line
-goes through :func:`ast.literal_eval`, which cannot run code, and every bad line is reported
-with its number in one :class:`~yolo_robot.errors.TraceError`, so a file is fixed in one pass.
+goes through `ast.literal_eval`, which cannot run code, and every bad line is reported
+with its number in one `TraceError`, so a file is fixed in one pass.
 
-The project's own format is JSON Lines, one trace per line::
+The project's own format is JSON Lines, one trace per line:
 
     {"label": "spikes", "points": [[0, 0], [5, 7], ...], "source": "synth:seed=1",
      "timestamps": [0.0, 0.02, ...]}

@@ -39,7 +39,7 @@ def stratified_folds(
 
 @dataclass
 class Report:
-    """What :func:`evaluate` found on one labelled set."""
+    """What `evaluate` found on one labelled set."""
 
     accuracy: float
     classes: list[Shape]

@@ -2,10 +2,10 @@
 
 Two sets:
 
-* :func:`cali_features` — the original's four CALI ratios (spec §9), faithfully: undefined
+* `cali_features` — the original's four CALI ratios (spec §9), faithfully: undefined
   (``None``) when the path encloses no area, which is why the original cannot classify a
   straight push.
-* :func:`path_features` — this project's set. The path is resampled by arc length (so speed
+* `path_features` — this project's set. The path is resampled by arc length (so speed
   changes and hesitations vanish) and every feature is a ratio or a count, so it does not
   depend on where the path starts, its size, its rotation or the direction of travel:
   straightness, closure, aspect ratios, hull ratios, self-crossings, turning-angle
@@ -158,7 +158,7 @@ def _sum(values: list[float]) -> float:
     return float(np.sum(np.asarray(values)))
 
 
-#: What :func:`_strokes` measures, in order (``mean_turn`` only for the coarse scale).
+#: What `_strokes` measures, in order (``mean_turn`` only for the coarse scale).
 _STROKE_NAMES = ("segments", "longest", "second", "right", "sharp", "alternation")
 
 
@@ -417,12 +417,12 @@ def _reference_names() -> tuple[str, ...]:
     return tuple(named)
 
 
-#: The feature names, in the order of :func:`path_features` (derived from the groups).
+#: The feature names, in the order of `path_features` (derived from the groups).
 FEATURE_NAMES: tuple[str, ...] = _reference_names()
 
 
 def path_features(points: Sequence[Sequence[float]] | npt.ArrayLike) -> Array | None:
-    """The project's feature vector (see :data:`FEATURE_NAMES`); ``None`` if too little motion."""
+    """The project's feature vector (see `FEATURE_NAMES`); ``None`` if too little motion."""
     q = prepare(points)
     if q is None:
         return None

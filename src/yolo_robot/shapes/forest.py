@@ -77,7 +77,7 @@ class Forest:
 
     @classmethod
     def from_arrays(cls, data: Any, prefix: str = "forest_") -> Forest:
-        """Rebuild from :meth:`arrays` output (e.g. an opened ``.npz``); checks consistency."""
+        """Rebuild from `arrays` output (e.g. an opened ``.npz``); checks consistency."""
         feature = np.asarray(data[f"{prefix}feature"], dtype=np.int16)
         threshold = np.asarray(data[f"{prefix}threshold"], dtype=np.float32)
         left = np.asarray(data[f"{prefix}left"], dtype=np.int32)

@@ -1,6 +1,6 @@
 """Plane geometry of movement paths, in plain numpy (no OpenCV on the robot).
 
-Everything here takes float64 arrays of shape (N, 2) that :func:`clean` has already made
+Everything here takes float64 arrays of shape (N, 2) that `clean` has already made
 finite and bounded; the functions are total on those (no exceptions for N = 0, 1, 2 or
 collinear points), which is what lets the recognisers promise never to raise.
 """
@@ -47,7 +47,7 @@ def clean(points: Sequence[Sequence[float]] | npt.ArrayLike) -> Array:
     """Return the path as a finite float64 (N, 2) array, duplicates removed, bounded in size.
 
     Rows with NaN/inf are dropped (a glitching sensor), huge inputs are subsampled to
-    :data:`MAX_POINTS`, and coordinates are shifted to start near 0 so that later sums of
+    `MAX_POINTS`, and coordinates are shifted to start near 0 so that later sums of
     squares cannot overflow. Anything that is not a list of real number pairs gives an
     empty array (logged at debug level): this is where a bad path's errors are caught.
     """

@@ -1,7 +1,7 @@
 """The project's recogniser: path features + a numpy tree ensemble, saved as one ``.npz``.
 
 Optionally (format 2) a second member: MiniRocket-style convolutional features of the
-resampled path and a linear head (:mod:`yolo_robot.shapes.rocket`); the answer is then the
+resampled path and a linear head (`yolo_robot.shapes.rocket`); the answer is then the
 weighted mean of both members' class probabilities. The head is the cheaper member (about a
 third of the time), so it runs first and, when it is sure (its best class ahead of the next
 by at least ``rocket_margin``), it answers alone and the path features are never computed.
@@ -73,7 +73,7 @@ log = logging.getLogger(__name__)
 
 
 class ForestRecognizer:
-    """Recogniser: :func:`~yolo_robot.shapes.features.path_features` → :class:`Forest`.
+    """Recogniser: `path_features` → `Forest`.
 
     ``allowed`` optionally restricts the answer to some shapes (e.g. the five the original
     data knows), by taking the best of those classes' probabilities.
@@ -123,7 +123,7 @@ class ForestRecognizer:
     @property
     def shapes(self) -> tuple[Shape, ...]:
         """The shapes this model can answer (besides ``none``): its classes, less those a
-        :meth:`restricted` copy leaves out. ``check`` and the planner go by these."""
+        `restricted` copy leaves out. ``check`` and the planner go by these."""
         if self._mask is None:
             return self.classes
         return tuple(c for c, m in zip(self.classes, self._mask.tolist(), strict=True) if m)
@@ -141,7 +141,7 @@ class ForestRecognizer:
         return r
 
     def proba(self, points: Sequence[Point] | Array, *, cascade: bool = True) -> Array | None:
-        """Class probabilities (order of :attr:`classes`), ``None`` for too little motion.
+        """Class probabilities (order of `classes`), ``None`` for too little motion.
 
         With ``cascade`` a sure rocket head answers alone (see the module docstring);
         ``cascade=False`` always gives the blend of both members.
@@ -171,7 +171,7 @@ class ForestRecognizer:
         """The best class and its probability; Shape.NONE when unsure or too little motion.
 
         Input that is not a path (not number pairs, NaN/inf rows) is handled where it is
-        read (:func:`~yolo_robot.shapes.geometry.clean`). The one error a path can still
+        read (`clean`). The one error a path can still
         cause is numpy's FloatingPointError, when the caller has set numpy to raise and an
         extreme path under/overflows: that is logged and answered Shape.NONE. Anything else
         is a bug and is raised (the planner logs it as an ``error`` event and carries on).
@@ -295,7 +295,7 @@ def load_recognizer(path: str | os.PathLike[str] | None = None) -> ForestRecogni
     ``gesture``), else a file. The model's ``model_name`` (the session header's) is the
     name, or the path.
 
-    Raises :class:`ModelError` (a :class:`~yolo_robot.errors.YoloError`) for a missing or
+    Raises `ModelError` (a `YoloError`) for a missing or
     bad file.
     """
     name = "gesture" if path is None else os.fspath(path)

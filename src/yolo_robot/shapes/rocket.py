@@ -1,6 +1,6 @@
 """Random convolutional features of a path (MiniRocket style) and a linear head, numpy only.
 
-The resampled path becomes a few 1-D signals (:data:`CHANNELS`) that do not depend on where
+The resampled path becomes a few 1-D signals (`CHANNELS`) that do not depend on where
 it is, its size or its rotation: the coordinates along the path's principal axes (signs
 canonicalised: it starts on the negative side of the major axis, the minor axis points to
 its heavier side), the turning angle and its running sum, the distance from the centroid and

@@ -9,9 +9,9 @@ changes and hesitations, sensor noise, integer counts and duplicate removal.
 All randomness comes from the ``numpy.random.Generator`` passed in, so a seed reproduces a
 trace exactly.
 
-* :func:`generate` — one trace, (N, 2) integer-valued sensor counts, 16-460 points.
-* :func:`dataset` — a balanced labelled set (sizes spread like the real traces).
-* :func:`child_stroke` — positions as a function of time, for the simulated child.
+* `generate` — one trace, (N, 2) integer-valued sensor counts, 16-460 points.
+* `dataset` — a balanced labelled set (sizes spread like the real traces).
+* `child_stroke` — positions as a function of time, for the simulated child.
 """
 
 from __future__ import annotations

@@ -112,10 +112,10 @@ def train_forest(
 ) -> ForestRecognizer:
     """Fit an extra-trees ensemble on the traces' features and export it to numpy.
 
-    With ``rocket``, also fit a :class:`~yolo_robot.shapes.rocket.RocketHead` on the same
+    With ``rocket``, also fit a `RocketHead` on the same
     traces; the recogniser averages both (``rocket_weight`` for the rocket head), except
     when the head alone is sure by ``rocket_margin`` (``None``: always average).
-    ``features`` / ``signals``: the traces' :func:`feature_matrix` / :func:`signal_tensor`
+    ``features`` / ``signals``: the traces' `feature_matrix` / `signal_tensor`
     when already computed (cross-validation reuses them; the result is the same).
     """
     from sklearn.ensemble import ExtraTreesClassifier

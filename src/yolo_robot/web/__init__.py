@@ -1,7 +1,7 @@
 """The web simulator and control panel: an ASGI app over a thread-safe session controller.
 
 ``create_app`` is imported on first use (PEP 562), so a robot that only runs sessions
-through :class:`PanelController` (a robot joined to a classroom hub) does not load the
+through `PanelController` (a robot joined to a classroom hub) does not load the
 ASGI framework: about 0.1 s of start-up per robot process, which a classroom of 30
 simulated robots on one laptop pays 30 times.
 """

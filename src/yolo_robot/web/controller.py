@@ -8,10 +8,10 @@ for the page, and a slow or gone browser can only miss snapshots, never stall th
 
 The same controller wraps any ``Body``: the simulator (where the page is the child's hand)
 or a real robot (where the page watches, triggers behaviours and can always STOP it).
-Each session is its :class:`~yolo_robot.launch.SessionSpec` built by ``build_session`` and
-run by a :class:`~yolo_robot.launch.SessionThread`; what the page sees is a
-:class:`~yolo_robot.web.snapshot.Snapshot`. Tests give it a
-:class:`~yolo_robot.clock.ManualTime` (``wall=``) and step session time instead of sleeping.
+Each session is its `SessionSpec` built by ``build_session`` and
+run by a `SessionThread`; what the page sees is a
+`Snapshot`. Tests give it a
+`ManualTime` (``wall=``) and step session time instead of sleeping.
 """
 
 from __future__ import annotations
@@ -162,7 +162,7 @@ class PanelController:
         """``spec``, when given, is what every session is made of (its character, seed,
         rate, recogniser, log folder, study metadata), instead of the other arguments;
         the body comes from ``make_body`` (None: the simulator) and the clock from here.
-        ``wall`` (tests) is the wall time of the adjustable clock: a :class:`ManualTime`
+        ``wall`` (tests) is the wall time of the adjustable clock: a `ManualTime`
         the test steps, so a panel test runs in exact session time, without sleeping.
         ``session_nice``: each session's thread runs at that nice value (a simulated robot
         sharing a laptop, see ``SessionThread``)."""
@@ -621,7 +621,7 @@ class PanelController:
 
     def session_log(self, session_id: str) -> tuple[str, bytes]:
         """(character name, the whole JSONL log) of one session of this run, from its file
-        when it has one; :class:`PanelError` for an id that is not one of them."""
+        when it has one; `PanelError` for an id that is not one of them."""
         with self._lock:
             found = next(
                 (k for k in self._sessions if k.session and k.session.session_id == session_id),

@@ -1,8 +1,8 @@
 """The character designer's engine side: a draft checked, tried, previewed and saved.
 
 The page (``static/designer.js``) edits a draft that is a character file's data (the TOML as
-JSON) and owns no rule of its own: it builds its form from :func:`character_json_schema`
-(served at ``/api/design/schema``) and sends each draft to :func:`draft_report`, which loads
+JSON) and owns no rule of its own: it builds its form from `character_json_schema`
+(served at ``/api/design/schema``) and sends each draft to `draft_report`, which loads
 it with the character loader, as ``yolo-robot check`` does, and answers with every problem at
 its field path, the photosensitivity warnings, the shape board (the planner's own rule) and
 the TOML to download. Nothing here writes anywhere but the characters folder.

@@ -1,8 +1,8 @@
 """The page's view of a session at one moment, built by one pure function.
 
-A :class:`Snapshot` holds every field of the panel's state frame except the controller's
-own status (running / ended, speed, generation…); :meth:`Snapshot.to_json` is the only
-place those fields are spelled, and :func:`live_snapshot` the only place that reads a
+A `Snapshot` holds every field of the panel's state frame except the controller's
+own status (running / ended, speed, generation…); `Snapshot.to_json` is the only
+place those fields are spelled, and `live_snapshot` the only place that reads a
 running session for them. The idle panel, the live session and a replayed log all make a
 ``Snapshot``, so the page sees the same fields whatever it watches.
 """

@@ -4,7 +4,7 @@
 ``read`` of queued events, ENODEV once unplugged) and ``FakeDeviceTree`` like
 ``/dev/input`` (list and open by path, unplug and replug). ``FakePixels`` records what a
 ``neopixel.NeoPixel`` would have shown. Real evdev ``InputEvent`` objects may be queued;
-:class:`Event` has the same fields for machines without evdev.
+`Event` has the same fields for machines without evdev.
 """
 
 from __future__ import annotations

@@ -1,8 +1,8 @@
 """The LED jewel through Adafruit's NeoPixel libraries: over SPI, or on a data pin.
 
-The pixel values are computed here (:func:`pixel_values`, pure) and the library's own
+The pixel values are computed here (`pixel_values`, pure) and the library's own
 brightness stays at 1.0, so the spec's 0–255 levels land exactly on the LEDs. The pixel
-object is made by a factory passed in; the default one (:func:`make_pixels`) follows
+object is made by a factory passed in; the default one (`make_pixels`) follows
 ``lights.driver`` and imports its library only when the lights are opened: ``spi``,
 ``neopixel_spi`` writing /dev/spidev0.0 (GPIO 10, MOSI) through Adafruit_PureIO, which
 needs the ``spi`` group only; ``pin``, ``neopixel`` over Blinka on the data pin (tests

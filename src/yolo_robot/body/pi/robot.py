@@ -70,7 +70,7 @@ class OptionalLights(Lights):
 
 @dataclass
 class PiBody(Body):
-    """A :class:`Body` whose devices hold pins and files between ``open`` and ``close``;
+    """A `Body` whose devices hold pins and files between ``open`` and ``close``;
     its wheels are the GPIO driver behind a watchdog, which opens and closes it."""
 
     name: str = "pi"
