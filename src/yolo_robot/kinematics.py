@@ -35,8 +35,8 @@ class WheelCommand:
 
     def signed(self) -> tuple[float, float, float]:
         """Duty with the direction as sign: what each wheel actually pushes."""
-        a, b, c = (d if f else -d for d, f in zip(self.duties, self.forward, strict=True))
-        return (a, b, c)
+        (a, b, c), (fa, fb, fc) = self.duties, self.forward  # every tick: no generator
+        return (a if fa else -a, b if fb else -b, c if fc else -c)
 
 
 STOP = WheelCommand()

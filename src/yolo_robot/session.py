@@ -120,6 +120,9 @@ class PathRecorder:
             [],
             0,
         )
+        #: The last wheel command and its per-mille duties (made again only when it changes).
+        self._wheels: WheelCommand | None = None
+        self._signed: list[int] = []
 
     def tick(
         self,
@@ -161,7 +164,10 @@ class PathRecorder:
             )
             self._drive = (run_id, begin, [], [], _ms(t))
             rid, start, dts, duties, last = self._drive
-        signed = [round(d * 1000) for d in wheels.signed()]
+        if wheels is not self._wheels:  # a new command only when the motion changed
+            self._wheels = wheels
+            self._signed = [round(d * 1000) for d in wheels.signed()]
+        signed = self._signed
         changed = not duties or duties[-1] != signed
         if run_id is not None and changed and (duties or any(signed)):
             ms = _ms(t)

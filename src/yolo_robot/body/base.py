@@ -41,6 +41,12 @@ class Fault:
     detail: dict[str, object] = field(default_factory=dict)
 
 
+#: How many faults any device has noted in this process: a body looks at its devices only
+#: when this moved since it last did (every tick, so the common case costs one compare). A
+#: watchdog thread may note one at any time; a lost ``+=`` still moves the count.
+_faults_noted = [0]
+
+
 class Device(ABC):
     """What every part of a body can do: claim its hardware, and release it, and tell the
     session of the faults it met (`take_faults`)."""
@@ -68,6 +74,7 @@ class Device(ABC):
             faults = []
             self._faults = faults
         faults.append(Fault(kind, device, dict(detail)))
+        _faults_noted[0] += 1  # after the append: a body that sees the count sees the fault
 
     def open(self) -> None:  # noqa: B027 - optional: most devices claim nothing
         """Claim pins, files or threads; raise `HardwareError` naming what failed."""
@@ -172,6 +179,10 @@ class Body:
 
     def take_faults(self) -> list[Fault]:
         """Every device's faults since the last call, in the order the devices open."""
+        noted = _faults_noted[0]
+        if noted == self.__dict__.get("_faults_seen", 0):
+            return []
+        self._faults_seen = noted  # before taking: one noted meanwhile waits for the next tick
         out: list[Fault] = []
         for device in self.devices:
             found = device.take_faults()
