@@ -21,6 +21,7 @@ from yolo_robot.behaviors import Blink, Move
 from yolo_robot.characters import load_character
 from yolo_robot.characters.loader import CHARACTERS_DIR_ENV
 from yolo_robot.characters.serialize import same_character
+from yolo_robot.checks import MAX_STORY_SECONDS
 from yolo_robot.color import Color
 from yolo_robot.vocab import Shape
 from yolo_robot.web.design import load_draft
@@ -266,11 +267,14 @@ def test_an_out_of_range_value_shows_beside_its_field_and_blocks_saving(
     assert report["problems"] == [
         {
             "path": "general.hello.blink.seconds",
-            "message": "must be a number > 0 and ≤ 86400, got -1",
+            "message": f"must be a number > 0 and ≤ {MAX_STORY_SECONDS:g}, got -1",
         }
     ]
     error = p.locator("#err-f-general-hello-blink-seconds")
-    assert error.is_visible() and error.inner_text() == "✗ must be a number > 0 and ≤ 86400, got -1"
+    assert (
+        error.is_visible()
+        and error.inner_text() == f"✗ must be a number > 0 and ≤ {MAX_STORY_SECONDS:g}, got -1"
+    )
     assert p.get_attribute("#f-general-hello-blink-seconds", "aria-invalid") == "true"
     # beside its field: just below it, in the same box
     box = p.locator("#f-general-hello-blink-seconds").bounding_box()
