@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import io
 import json
+import shutil
 import sys
 from pathlib import Path
 
@@ -239,3 +240,17 @@ def test_an_elan_file_of_a_version_that_named_only_the_session_still_goes(
         eaf.write_text(text[:start] + text[end:], encoding="utf-8")  # as before 7a1bd53
     assert _delete("P07", logs, "--also", str(videos)) == 0
     assert not (videos / "a.eaf").exists() and (videos / "b.eaf").exists() and theirs.exists()
+
+
+def test_deleting_in_a_copied_study_folder_never_reaches_the_original(tmp_path: Path) -> None:
+    """A study folder copied (``cp -a``) for a trial deletion: its export records name the
+    copy's own files, so the original stays whole."""
+    original = tmp_path / "study"
+    log = _log(original / "logs", "P07", "day1.jsonl")
+    assert main(["export", str(log), "--to", "csv", "--out", str(original / "tables")]) == 0
+    copy = tmp_path / "copy"
+    shutil.copytree(original, copy)
+    before = {p: p.read_bytes() for p in _tree(original)}
+    assert _delete("P07", copy / "logs") == 0
+    assert {p: p.read_bytes() for p in _tree(original)} == before
+    assert _tree(copy) == set()  # the copy's csv went too: its record names the copy's own

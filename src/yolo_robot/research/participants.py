@@ -201,7 +201,8 @@ def recorded_exports(logs: Iterable[Path]) -> list[tuple[str, Path]]:
         for line in lines:
             try:
                 entry = json.loads(line)
-                out.append((str(entry["kind"]), Path(entry["path"])))
+                named = Path(entry["path"])  # older records: absolute
+                out.append((str(entry["kind"]), Path(os.path.normpath(log.parent / named))))
             except (ValueError, KeyError, TypeError):
                 continue  # a cut-off last line
     return out
@@ -214,9 +215,13 @@ def _manifest(log: Path) -> Path:
 def record_export(log: Path, kind: str, path: Path) -> None:
     """Note beside ``log`` that ``path`` was made from it, so deleting the participant can
     find it wherever it went (or say it cannot). Best effort: a read-only folder is fine."""
-    entry = json.dumps({"kind": kind, "path": str(path.resolve())})
+    manifest = _manifest(log)
+    # relative to the record: a copied study folder's records name the copy's own files
+    # (an absolute path would name the original's, and deleting in the copy would reach it)
+    where = os.path.relpath(path.resolve(), manifest.parent.resolve())
+    entry = json.dumps({"kind": kind, "path": where})
     try:
-        with _manifest(log).open("a", encoding="utf-8") as f:
+        with manifest.open("a", encoding="utf-8") as f:
             f.write(entry + "\n")
     except OSError:
         pass
