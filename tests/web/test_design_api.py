@@ -493,3 +493,135 @@ def test_a_preview_too_long_to_play_is_refused_saying_why() -> None:
     slow_touch = {"name": "Slow", "general": {"minimum_touch_seconds": 600}}
     with pytest.raises(PanelError, match="touches for at most 60 s"):
         preview(load_draft(slow_touch)[0])
+
+
+def test_the_page_words_are_the_vocabularys_and_no_code_term_reaches_a_hint() -> None:
+    from yolo_robot.behaviors.motion import PATH_WORDS
+    from yolo_robot.vocab import A_SHAPE_WORDS, SHAPE_WORDS, Shape
+
+    schema = character_json_schema()
+    words = schema["x-words"]
+    assert words["shape"] == {s.value: w for s, w in SHAPE_WORDS.items()}
+    assert words["a_shape"] == {s.value: w for s, w in A_SHAPE_WORDS.items()}
+    assert words["colour"]["#ff0000"] == "red" and words["colour"]["#808080"] == "grey"
+    move = schema["$defs"]["move"]["properties"]
+    # the path list: family words as labels, the file's names as values
+    assert move["shape"]["x-labels"] == {
+        **{s.value: SHAPE_WORDS[s] for s in Shape.drawable()},
+        "echo": PATH_WORDS["echo"],
+    }
+    assert move["shape"]["x-labels"]["echo"] == "replay the child's own path"
+    assert move["speed"]["x-hint"] == "percent of full speed, 0–90 (more is driven at 90)"
+    hints = [
+        p["x-hint"]
+        for kind in BEHAVIOR_KINDS
+        for p in schema["$defs"][kind]["properties"].values()
+        if "x-hint" in p
+    ]
+    assert len(hints) == sum(len(kind.params) for kind in BEHAVIOR_KINDS.values())
+    for hint in hints:
+        for code in ("registered", "[r, g, b]", "1000", "spikes", "rect", "curved"):
+            assert code not in hint, (code, hint)
+
+
+def test_the_board_and_its_notes_use_the_familys_words() -> None:
+    draft = _with_climax({"loops": {"blink": {"kind": "linear", "color": "blue"}}})
+    draft["creativity"]["rising_action"]["responses"]["rect"] = {
+        "blink": {"kind": "instant", "color": [1.0, 0.4, 0.0]},
+        "move": {"shape": "curved"},
+    }
+    rising = draft_report(draft)["board"][0]["cells"]
+    by_shape = {c["shape"]: c for c in rising}
+    assert by_shape["rect"]["answers"][0]["summary"] == "orange instant light + wave move"
+    assert by_shape["curved"]["note"] == "no answer for a wave: nothing creative happens"
+    assert by_shape["forward_and_back"]["note"].startswith("no answer for a forward-and-back:")
+    assert by_shape["loops"]["note"].startswith("no answer for loops:")
+
+
+def test_the_preview_says_what_the_answer_plays_not_the_shape_it_mirrors() -> None:
+    character = load_draft(RED_SPIKES)[0]
+    story = preview(character)
+    spikes = [
+        b
+        for b in story["behaviours"]
+        if b["role"] == "creativity" and b["info"]["shape"] == "spikes"
+    ]
+    assert spikes, "the pretend child draws a zig-zag in the beginning"
+    assert spikes[0]["words"] == "Answering your zig-zag: red instant light (copying your shape)"
+    mickey = [b["words"] for b in preview(find_character("mickey"))["behaviours"]]
+    assert mickey[:2] == ["Being held: red instant light", "Saying hello: red ease in light"]
+    contrast = preview(
+        load_draft(
+            _with_climax(
+                {
+                    "loops": {"blink": {"kind": "linear", "color": "blue"}},
+                    "spikes": {"move": {"shape": "echo"}},
+                }
+            )
+        )[0]
+    )
+    surprised = [
+        b["words"]
+        for b in contrast["behaviours"]
+        if b["role"] == "creativity" and b["info"].get("technique") == "contrast"
+    ]
+    assert (
+        "Answering your zig-zag: blue linear light (a surprise: the answer to loops)" in surprised
+    )
+    assert (
+        "Answering your loops: replay the child's own path move "
+        "(a surprise: the answer to a zig-zag)"
+        in surprised
+    )
+
+
+def test_an_answer_longer_than_its_part_or_the_story_warns_in_the_designer_and_check(
+    tmp_path: Path,
+) -> None:
+    long_blink = {
+        "kind": "instant",
+        "color": "red",
+        "brightness": "low",
+        "repetitions": 1000,
+        "seconds": 1.0,
+    }
+    draft = {
+        "name": "Long",
+        "general": {"hello": {"blink": long_blink}},
+        "creativity": {
+            "rising_action": {"minutes": 5.0, "responses": {"every": {"blink": long_blink}}}
+        },
+    }
+    report = draft_report(draft)
+    assert report["valid"]
+    assert report["warnings"] == [
+        {
+            "path": "general.hello",
+            "message": "lasts 16.7 min, longer than the whole story (15 min)",
+        },
+        {
+            "path": "creativity.rising_action.responses.every",
+            "message": "lasts 16.7 min, longer than its part of the story (5 min)",
+        },
+    ]
+    fine = {**long_blink, "repetitions": 299}  # 299 s: within its 5 minutes
+    assert (
+        draft_report(
+            {
+                **draft,
+                "general": {},
+                "creativity": {
+                    "rising_action": {"minutes": 5.0, "responses": {"spikes": {"blink": fine}}}
+                },
+            }
+        )["warnings"]
+        == []
+    )
+    path = tmp_path / "long.toml"
+    path.write_text(report["toml"], encoding="utf-8")
+    done = cli_run("check", str(path))
+    assert done.returncode == 0
+    assert (
+        f"{path}: warning: creativity.rising_action.responses.spikes: lasts 16.7 min, longer "
+        "than its part of the story (5 min)" in done.stdout
+    )

@@ -159,6 +159,9 @@ def brightness_for_file(level: float) -> str | float:
     return level
 
 
+#: The designer's hint for a colour field (the picker beside it does the rest).
+COLOUR_HINT = "a colour's name (red, blue, orange…) or pick one"
+
 BLINK = register_behavior_kind(
     BehaviorKind(
         "blink",
@@ -171,6 +174,7 @@ BLINK = register_behavior_kind(
                 doc="the animation toward the colour",
                 type="text",
                 range=", ".join(LIGHT_KINDS) + " (or a registered kind)",
+                hint="instant: at once; the others fade toward the colour",
                 log_key="blink",
             ),
             Param(
@@ -180,6 +184,7 @@ BLINK = register_behavior_kind(
                 doc="the colour shown",
                 type="colour",
                 range='a name, "#rrggbb" or [r, g, b] each 0–1',
+                hint=COLOUR_HINT,
                 to_file=color_for_file,
                 to_log=Color.hex,
             ),
@@ -202,6 +207,7 @@ BLINK = register_behavior_kind(
                 doc="the colour left when it ends or is interrupted",
                 type="colour",
                 range='a name, "#rrggbb" or [r, g, b] each 0–1',
+                hint=COLOUR_HINT,
                 to_file=color_for_file,
                 to_log=Color.hex,
             ),

@@ -20,8 +20,8 @@ from yolo_robot.behaviors.schema import (
 )
 from yolo_robot.checks import name_key, number, one_of
 from yolo_robot.errors import BehaviorError
-from yolo_robot.kinematics import clip_speed
-from yolo_robot.vocab import Direction, shape_name_problem
+from yolo_robot.kinematics import MAX_SPEED, clip_speed
+from yolo_robot.vocab import SHAPE_WORDS, Direction, Shape, shape_name_problem
 
 __all__ = ["MOVE", "MOVEMENTS", "Move", "MovementPath", "register_movement"]
 
@@ -55,6 +55,18 @@ MOVEMENTS: dict[str, MovementPath] = {
 
 
 normalise_movement = name_key
+
+#: The plain words of a path that is no shape of the child's (the others are the shape's).
+PATH_WORDS = {"echo": "replay the child's own path"}
+
+
+def path_words(name: str) -> str:
+    """A path as a parent reads it: the shape's word ("zig-zag" for ``spikes``), else
+    :data:`PATH_WORDS`, else the registered name."""
+    try:
+        return SHAPE_WORDS[Shape.parse(name)]
+    except ValueError:
+        return PATH_WORDS.get(name, name.replace("_", " "))
 
 
 def register_movement(name: str, path: MovementPath) -> None:
@@ -153,6 +165,8 @@ MOVE = register_behavior_kind(
                 doc="the movement's path",
                 type="text",
                 range=", ".join([*MOVEMENTS, "echo"]) + " (or a registered movement)",
+                hint="the path it drives",
+                words=path_words,
                 log_key="move",
             ),
             Param(
@@ -163,6 +177,7 @@ MOVE = register_behavior_kind(
                 doc="percent of full speed (driven at most 90)",
                 type="number",
                 range="0–1000",
+                hint=f"percent of full speed, 0–{MAX_SPEED:g} (more is driven at {MAX_SPEED:g})",
                 attr="requested_speed",
                 log_attr="speed",
             ),

@@ -68,6 +68,11 @@ class Param:
     log_attr: str = ""
     #: The field's name in plain words, for a person (the character designer's label).
     label: str = ""
+    #: What to enter, in plain words (the designer's hint); ``doc`` and ``range`` stay
+    #: the reference's, which names code terms a parent need not read.
+    hint: str = ""
+    #: A choice's plain words (the designer's option label; the value stays the file's).
+    words: Callable[[str], str] | None = None
 
     @property
     def required(self) -> bool:
@@ -197,6 +202,7 @@ REPEAT_PARAMS: tuple[Param, Param] = (
         label="How many times",
         type="whole number",
         range="0–1000000",
+        hint="how many times; 0: again and again until something else plays",
     ),
     Param(
         "seconds",
@@ -206,6 +212,7 @@ REPEAT_PARAMS: tuple[Param, Param] = (
         label="Seconds each time",
         type="number",
         range="> 0 and ≤ 86400",
+        hint="how long one time lasts, in seconds (more than 0)",
     ),
 )
 

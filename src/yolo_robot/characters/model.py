@@ -280,7 +280,41 @@ class Character:
                 continue
             seen[id(behavior)] = path
             out += flash_warnings(behavior, path)
+        return out + self._length_warnings()
+
+    def _length_warnings(self) -> list[str]:
+        """Answers that outlast their part of the story, and behaviours that outlast the
+        whole story (1000 repetitions of 1 s): playable, but surely not what was meant."""
+        out: list[str] = []
+        story = self.creativity.total_seconds
+        seen: set[tuple[int, str]] = set()
+        for path, behavior in self.behaviours():
+            seconds = behavior.total_duration
+            if math.isinf(seconds) or path in ("general.puppeteer", "general.idle"):
+                continue  # repeating forever is a problem (or allowed) elsewhere
+            phase = path.split(".")[1] if path.startswith("creativity.") else ""
+            if (id(behavior), phase) in seen:  # one ``responses.every``: one warning
+                continue
+            seen.add((id(behavior), phase))
+            if phase and seconds > 60 * self.creativity.phase(Phase.parse(phase)).minutes:
+                limit = 60 * self.creativity.phase(Phase.parse(phase)).minutes
+                out.append(
+                    f"{path}: lasts {_duration(seconds)}, longer than its part of the story "
+                    f"({_duration(limit)})"
+                )
+            elif seconds > story:
+                out.append(
+                    f"{path}: lasts {_duration(seconds)}, longer than the whole story "
+                    f"({_duration(story)})"
+                )
         return out
+
+
+def _duration(seconds: float) -> str:
+    """A length as people say it: ``40 s``, ``16.7 min``."""
+    if seconds < 120:
+        return f"{seconds:.3g} s"
+    return f"{seconds / 60:.3g} min"
 
 
 def creative_candidates(

@@ -28,7 +28,7 @@ from yolo_robot.characters.model import (
 )
 from yolo_robot.checks import schema_of
 from yolo_robot.color import NAMED_COLORS, Brightness, Color, parse_brightness
-from yolo_robot.vocab import Direction, Phase, Shape, Technique
+from yolo_robot.vocab import SHAPE_WORDS, Direction, Phase, Shape, Technique
 
 __all__ = [
     "PHASE_WORDS",
@@ -239,6 +239,13 @@ def _param_schema(p: Param) -> dict[str, Any]:
     out = _value_schema(p.parse)
     title = p.label or p.name.replace("_", " ").capitalize()
     out.update({"title": title, "description": p.doc, "x-term": p.name, "x-range": p.range})
+    # the designer's hint: plain words, never the reference's code terms; a list of choices
+    # or a colour picker shows its own range
+    shown_range = "" if ("enum" in out or "anyOf" in out) else f"({p.range})"
+    out["x-hint"] = p.hint or " ".join(w for w in (p.doc, shown_range) if w)
+    if "enum" in out:
+        words = p.words or (lambda v: v.replace("_", " "))
+        out["x-labels"] = {v: words(v) for v in out["enum"]}
     if not p.required:
         out["default"] = p.to_file(p.parse(p.default))
     return out
@@ -315,6 +322,20 @@ def character_json_schema() -> dict[str, Any]:
         "x-kinds": list(kinds),
         "x-shapes": [s.value for s in Shape.drawable()],
         "x-phases": {p.value: _phase_title(p) for p in Phase.story()},
+        "x-words": page_words(),
+    }
+
+
+def page_words() -> dict[str, Any]:
+    """The words the designer shows for shapes and colours, from their one declaration
+    (``vocab``, ``color``): the page keeps no copy of its own."""
+    names: dict[str, str] = {}
+    for name in NAMED_COLORS:  # the first name of a colour (grey before gray)
+        names.setdefault(Color.parse(name).hex(), name)
+    return {
+        "shape": {s.value: SHAPE_WORDS[s] for s in Shape},
+        "a_shape": {s.value: s.a_word for s in Shape.drawable()},
+        "colour": names,
     }
 
 

@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from yolo_robot.behaviors import Behavior
+from yolo_robot.behaviors.motion import path_words
 from yolo_robot.characters.loader import (
     EVERY,
     character_file_name,
@@ -30,6 +31,7 @@ from yolo_robot.characters.loader import (
 )
 from yolo_robot.characters.model import Character, creative_candidates
 from yolo_robot.characters.serialize import behavior_data, same_character
+from yolo_robot.characters.slots import page_words
 from yolo_robot.checks import Invalid, parse_toml, show
 from yolo_robot.color import Color, LightState
 from yolo_robot.errors import CharacterError, PanelError
@@ -135,16 +137,20 @@ def draft_report(draft: Any) -> dict[str, Any]:
 
 
 # -- the shape board -----------------------------------------------------------------------------
+def colour_words(value: Any) -> str:
+    """A colour as a parent reads it: its name when it has one, else ``#rrggbb``."""
+    shown = Color.parse(value).hex()
+    return str(page_words()["colour"].get(shown, shown))
+
+
 def summary(b: Behavior) -> str:
     """A behaviour in a few plain words: ``red instant light + circle move``."""
     words = []
     for part in behavior_data(b):
         if part["part"] == "blink":
-            color = part["color"]
-            shown = color if isinstance(color, str) else Color.parse(color).hex()
-            words.append(f"{shown} {part['kind'].replace('_', ' ')} light")
+            words.append(f"{colour_words(part['color'])} {part['kind'].replace('_', ' ')} light")
         elif part["part"] == "move":
-            words.append(f"{part['shape'].replace('_', ' ')} move")
+            words.append(f"{path_words(str(part['shape']))} move")
         else:
             words.append(str(part["part"]))
     return " + ".join(words) or "nothing"
@@ -155,7 +161,7 @@ def _note(technique: Technique, shape: Shape, candidates: list[Any], has_own: bo
         return ""
     if technique is Technique.CONTRAST and has_own:
         return "a surprise needs an answer for another shape too: none is set"
-    return f"no answer for the {shape.value.replace('_', ' ')}: nothing creative happens"
+    return f"no answer for {shape.a_word}: nothing creative happens"
 
 
 def board(character: Character, draft: Mapping[str, Any] | None = None) -> list[dict[str, Any]]:
@@ -331,6 +337,7 @@ def preview(character: Character, seed: int = 0) -> dict[str, Any]:
                     if k in r
                 },
             }
+            run["words"] = run_words(character, run)
             open_runs[r.get("id")] = run
             behaviours.append(run)
         elif r.get("type") == "behavior_end":
@@ -349,6 +356,56 @@ def preview(character: Character, seed: int = 0) -> dict[str, Any]:
         "phases": phases,
         "touches": touches,
     }
+
+
+#: Why each kind of behaviour plays, as the preview says it (a creative answer says more).
+_ROLE_WORDS = {
+    "hello": "Saying hello",
+    "goodbye": "Saying goodbye",
+    "puppeteer": "Being held",
+    "idle": "Waiting quietly",
+    "attention": "Calling for attention",
+    "social": "A friendly answer to your touch",
+}
+
+
+def _played(character: Character, run: Mapping[str, Any]) -> Behavior | None:
+    """The character's behaviour a run of the preview played (from its log record)."""
+    role, info = run.get("role"), run.get("info", {})
+    try:
+        if role in ("hello", "goodbye", "puppeteer", "idle"):
+            return getattr(character.general, str(role))  # type: ignore[no-any-return]
+        if role == "attention":
+            return character.social.attention
+        if role == "social":
+            return character.social.behaviours[int(info["index"])]
+        if role == "creativity":
+            profile = character.creativity.phase(Phase.parse(info["phase"]))
+            return profile.responses[Shape.parse(info["answered_with"])]
+    except (KeyError, IndexError, ValueError, TypeError):
+        return None
+    return None
+
+
+def run_words(character: Character, run: Mapping[str, Any]) -> str:
+    """What a run of the preview plays and why, in a parent's words: the behaviour's own
+    light and move (``Answering your zig-zag: red instant light (copying your shape)``)."""
+    played = _played(character, run)
+    what = summary(played) if played is not None else str(run.get("name", ""))
+    info = run.get("info", {})
+    if run.get("role") != "creativity":
+        return f"{_ROLE_WORDS.get(str(run.get('role')), str(run.get('role')))}: {what}"
+    try:
+        drawn = Shape.parse(info.get("shape")).word
+        answer = Shape.parse(info.get("answered_with"))
+    except ValueError:
+        return f"Answering your shape: {what}"
+    why = (
+        "copying your shape"
+        if info.get("technique") != Technique.CONTRAST.value
+        else f"a surprise: the answer to {answer.a_word}"
+    )
+    return f"Answering your {drawn}: {what} ({why})"
 
 
 def _hex(light: LightState) -> str:
