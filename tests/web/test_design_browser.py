@@ -170,7 +170,10 @@ def test_build_from_blank_by_pointer_save_check_and_use(
         "#scrub", "(s, t) => { s.value = t; s.dispatchEvent(new Event('input')); }", red["t"] + 0.1
     )
     assert p.get_attribute("#story-light", "data-light") == "#ff0000"
-    assert p.text_content("#story-doing").startswith("Answering your zig-zag with a zig-zag")
+    # what plays, not the shape it mirrors: the designed red blink
+    assert p.text_content("#story-doing") == (
+        "Answering your zig-zag: red instant light (copying your shape)"
+    )
     IMG.mkdir(parents=True, exist_ok=True)
     p.add_style_tag(content="header, .sticky { position: static !important; }")
     p.locator("#story-card").screenshot(path=str(IMG / "designer-story.png"))

@@ -65,10 +65,19 @@
     if (!coalesce) { ui.past.push(ui.snapshot); ui.future = []; }
     ui.lastEdit = { path, at: now };
   }
+  // The draft is kept with its undo history (the last KEPT steps each way), so that
+  // "Bring it back" after a reload can still undo what was done before it.
+  const KEPT = 30;
+  function store() {
+    const kept = { draft: ui.draft, past: ui.past.slice(-KEPT), future: ui.future.slice(-KEPT), at: Date.now() };
+    try { localStorage.setItem(STORE, JSON.stringify(kept)); } catch (e) {
+      try { localStorage.setItem(STORE, JSON.stringify({ draft: ui.draft, at: kept.at })); } catch (e2) { /* private mode: no autosave */ }
+    }
+  }
   function changed(path, { structural = false } = {}) {
     remember(structural ? "" : path);
     ui.snapshot = JSON.stringify(ui.draft);
-    try { localStorage.setItem(STORE, JSON.stringify({ draft: ui.draft, at: Date.now() })); } catch (e) { /* private mode: no autosave */ }
+    store();
     if (structural) render();
     scheduleCheck();
     updateHistoryButtons();
@@ -79,7 +88,7 @@
     ui.snapshot = from.pop();
     ui.draft = JSON.parse(ui.snapshot);
     ui.lastEdit = { path: "", at: 0 };
-    try { localStorage.setItem(STORE, JSON.stringify({ draft: ui.draft, at: Date.now() })); } catch (e) { /* ignore */ }
+    store();
     render();
     scheduleCheck();
     updateHistoryButtons();
@@ -90,12 +99,12 @@
     $("undo").disabled = !ui.past.length;
     $("redo").disabled = !ui.future.length;
   }
-  function load(draft, { keepHistory = false, store = true } = {}) {
+  function load(draft, { keepHistory = false, save = true, history = null } = {}) {
     if (keepHistory && ui.snapshot) ui.past.push(ui.snapshot);
     ui.draft = draft;
     ui.snapshot = JSON.stringify(draft);
-    if (!keepHistory) { ui.past = []; ui.future = []; }
-    if (store) try { localStorage.setItem(STORE, JSON.stringify({ draft, at: Date.now() })); } catch (e) { /* ignore */ }
+    if (history) { ui.past = history.past; ui.future = history.future; } else if (!keepHistory) { ui.past = []; ui.future = []; }
+    if (save) store();
     ui.story = null;
     $("story").hidden = true;
     render();
@@ -168,6 +177,9 @@
     for (const n of r.notes || []) placeMessage(n, "ℹ ", "note");
     const list = $("warnings");
     list.textContent = "";
+    const n = r.warnings.length;  // folded, so that the sticky bar stays one line high
+    $("warnings-box").hidden = !n;
+    $("warnings-count").textContent = `⚠ ${n} warning${n > 1 ? "s" : ""}: show`;
     for (const w of r.warnings) {
       const box = placeMessage(w, "⚠ ", "warning");
       const where = box.closest("fieldset.behaviour");
@@ -196,7 +208,7 @@
     box.append(line);
     const input = $(fieldId(path));
     if (input && !warning) input.setAttribute("aria-invalid", "true");
-    const open = box.closest("details");
+    const open = box.closest("details.response");
     if (open && kind !== "note") open.open = true;
     return box;
   }
@@ -224,7 +236,7 @@
   function valueInput(path, schema, label, { term = "", help = "" } = {}) {
     const id = fieldId(path);
     const value = getAt(path);
-    const hint = [...new Set([help, schema.description])].concat(schema["x-range"] ? `(${schema["x-range"]})` : "").filter(Boolean).join(" ");
+    const hint = [...new Set([help, schema["x-hint"] ?? schema.description])].filter(Boolean).join(" ");
     const hintId = id + "-hint";
     const describe = `${hint ? hintId + " " : ""}err-${id}`;
     let input;
@@ -232,7 +244,8 @@
     if (schema.enum) {
       input = el("select", { id, "aria-describedby": describe });
       if (schema.default === undefined) input.append(el("option", { value: "" }, "— choose —"));
-      for (const option of schema.enum) input.append(el("option", { value: option }, option.replace(/_/g, " ")));
+      const labels = schema["x-labels"] || {};
+      for (const option of schema.enum) input.append(el("option", { value: option }, labels[option] || option));
       if (value !== undefined && !schema.enum.includes(value)) input.append(el("option", { value: String(value) }, String(value)));
       input.value = value === undefined ? (schema.default ?? "") : String(value);
       input.addEventListener("change", () => commit(input.value === "" ? undefined : input.value));
@@ -260,10 +273,23 @@
     }
     return field(id, label, term, hint, input, path);
   }
+  // The original software's name for a part, behind a "?" that a tap, a click or the
+  // keyboard opens (a tooltip alone cannot be read on a touch screen).
+  function termToggle(id, label, term) {
+    if (!term) return [];
+    const note = el("small", { className: "term-note", id: `${id}-term`, hidden: true }, `In the original software: ${term}`);
+    const button = el("button", { type: "button", className: "term", "aria-expanded": "false", "aria-controls": note.id }, "?");
+    button.setAttribute("aria-label", `original name of ${label}`);
+    button.addEventListener("click", () => {
+      note.hidden = !note.hidden;
+      button.setAttribute("aria-expanded", String(!note.hidden));
+    });
+    return [button, note];
+  }
   function field(id, label, term, hint, input, path) {
-    const lab = el("label", { htmlFor: id, title: term ? `In the original software: ${term}` : "" }, label);
-    if (term) lab.append(el("span", { className: "term", "aria-hidden": "true" }, "?"));
-    return el("div", { className: "field" }, lab, input, errorBox(path),
+    const [button, note] = termToggle(id, label, term);
+    const lab = el("label", { htmlFor: id }, label);
+    return el("div", { className: "field" }, el("div", { className: "label-row" }, lab, button), note, input, errorBox(path),
       hint ? el("small", { id: id + "-hint", className: "hint" }, hint) : null);
   }
   function hexOf(value, named) {
@@ -308,6 +334,10 @@
   }
 
   const kindWords = (table) => ui.kinds[table].title;
+  // shapes and colours in the words the server declares (vocab, color): no copy here
+  const shapeName = (shape) => ui.words.shape[shape] || shape;
+  const aShape = (shape) => ui.words.a_shape[shape] || shapeName(shape);
+  const colourName = (hex) => ui.words.colour[hex] || hex;
   const phaseWords = (phase) => ui.schema["x-phases"][phase] || W.phaseWords(phase);
   function partsOf(path, table) {  // a behaviour's parts of one kind, each with its path
     const v = getAt(`${path}.${table}`);
@@ -328,7 +358,7 @@
   function behaviourEditor(path, label, { term = "", help = "", removable = null } = {}) {
     const id = fieldId(path);
     const box = el("fieldset", { className: "behaviour", id });
-    box.append(el("legend", { title: term ? `In the original software: ${term}` : "" }, label));
+    box.append(el("legend", {}, label), ...termToggle(id, label, term));
     if (help) box.append(el("small", { className: "hint" }, help));
     const bar = el("div", { className: "inline" });
     for (const table of ui.schema["x-kinds"]) {
@@ -400,7 +430,7 @@
   function socialList(slot) {
     const list = getAt(slot.path) || [];
     const box = el("div", { className: "social", id: fieldId(slot.path) },
-      el("h3", { title: `In the original software: ${slot.term}` }, slot.label), el("small", { className: "hint" }, slot.help), errorBox(slot.path));
+      el("div", { className: "label-row" }, el("h3", {}, slot.label), ...termToggle(fieldId(slot.path), slot.label, slot.term)), el("small", { className: "hint" }, slot.help), errorBox(slot.path));
     list.forEach((_, i) => {
       box.append(behaviourEditor(`${slot.path}[${i}]`, `Friendly answer ${i + 1}`, {
         removable: () => { setAt(`${slot.path}[${i}]`, undefined); if (!(getAt(slot.path) || []).length) setAt(slot.path, undefined); changed(slot.path, { structural: true }); },
@@ -418,10 +448,15 @@
   function responsesEditor(slot, openDetails) {
     const phase = slot.path.split(".")[1];
     const box = el("div", { className: "responses", id: fieldId(slot.path) },
-      el("h3", { title: `In the original software: ${slot.term}` }, slot.label), el("small", { className: "hint" }, slot.help), errorBox(slot.path));
+      el("div", { className: "label-row" }, el("h3", {}, slot.label), ...termToggle(fieldId(slot.path), slot.label, slot.term)), el("small", { className: "hint" }, slot.help), errorBox(slot.path));
+    const everywhere = el("button", { type: "button", className: "everywhere", id: `${fieldId(slot.path)}-everywhere` },
+      "Same answers in every part");
+    everywhere.title = `Copy the ${phaseWords(phase)}'s answers to the other parts of the story (Undo takes it back)`;
+    everywhere.addEventListener("click", () => sameEverywhere(phase, everywhere));
+    box.append(everywhere);
     for (const shape of [...ui.schema["x-shapes"], "every"]) {
       const path = `${slot.path}.${shape}`;
-      const words = shape === "every" ? "every other shape" : `a ${W.shapeName(shape)}`;
+      const words = shape === "every" ? "every other shape" : aShape(shape);
       const d = el("details", { id: `d-${fieldId(path)}`, className: "response" });
       const has = getAt(path) !== undefined;
       d.open = has || openDetails.has(d.id);
@@ -432,6 +467,20 @@
     return box;
   }
 
+  // One answer for the whole story: a phase's answers copied to the other phases, one step
+  // to undo. The parts' minutes and techniques stay theirs.
+  function sameEverywhere(phase, button) {
+    const answers = getAt(`creativity.${phase}.responses`);
+    for (const other of Object.keys(ui.schema["x-phases"])) {
+      if (other === phase) continue;
+      setAt(`creativity.${other}.responses`, answers === undefined ? undefined : JSON.parse(JSON.stringify(answers)));
+    }
+    changed(`creativity.${phase}.responses`, { structural: true });
+    say("everywhere", `Every part of the story now answers as the ${phaseWords(phase)} does (Undo takes it back).`, false);
+    const again = $(button.id);
+    if (again) again.focus();
+  }
+
   // -- try it, use it, save it -----------------------------------------------------------------------
   async function tryIt(path, button) {
     const out = $(`${fieldId(path)}-try-result`);
@@ -440,6 +489,7 @@
     out.textContent = "playing…";
     try {
       const r = await api("api/design/try", { path, behaviour });
+      if (ui.said === "stop") say("", "", false);  // a new session runs: "Stopped" is no longer true
       out.textContent = r.seconds === null ? "Playing on the robot (until something else plays)." : `Playing on the robot for ${r.seconds} s.`;
     } catch (e) {
       out.textContent = "";
@@ -449,6 +499,7 @@
     if (button) button.focus();
   }
   function say(id, text, isError) {
+    ui.said = text ? id : "";
     $("tools-message").hidden = isError || !text;
     $("tools-error").hidden = !isError || !text;
     $(isError ? "tools-error" : "tools-message").textContent = text;
@@ -482,7 +533,7 @@
     table.append(el("thead", {}, head));
     const body = el("tbody");
     ui.schema["x-shapes"].forEach((shape, row) => {
-      const tr = el("tr", {}, el("th", { scope: "row" }, W.shapeName(shape)));
+      const tr = el("tr", {}, el("th", { scope: "row" }, shapeName(shape)));
       for (const col of board) {
         const cell = col.cells[row];
         const td = el("td", { className: cell.empty ? "empty" : "", dataset: { phase: col.phase, shape } });
@@ -494,7 +545,7 @@
             : `a surprise: another shape's answer, ${distinct.length > 1 ? "one of " : ""}${distinct.join("; ")}`;
           td.append(el("span", {}, words));
           const play = el("button", { type: "button", className: "play" }, "▶");
-          play.setAttribute("aria-label", `play the answer to a ${W.shapeName(shape)} in the ${phaseWords(col.phase)}`);
+          play.setAttribute("aria-label", `play the answer to ${aShape(shape)} in the ${phaseWords(col.phase)}`);
           play.addEventListener("click", () => tryIt(first.path, play));
           td.append(" ", play);
         }
@@ -521,7 +572,7 @@
       const list = $("story-events");
       list.textContent = "";
       for (const b of ui.story.behaviours) {
-        const li = el("li", {}, el("button", { type: "button", className: "link" }, `${b.t.toFixed(1)} s`), ` ${W.doingWords(b)}`);
+        const li = el("li", {}, el("button", { type: "button", className: "link" }, `${b.t.toFixed(1)} s`), ` ${b.words}`);
         li.querySelector("button").addEventListener("click", () => { s.value = String(b.t + 0.05); scrub(); s.focus(); });
         list.append(li);
       }
@@ -551,12 +602,12 @@
     const sw = $("story-light");
     sw.style.background = colour;
     sw.dataset.light = colour;
-    sw.setAttribute("aria-label", `light: ${colour === "#000000" ? "off" : colour}`);
+    sw.setAttribute("aria-label", `light: ${colour === "#000000" ? "off" : colourName(colour)}`);
     const phase = lastBefore(st.phases, t);
     $("story-phase").textContent = phase ? phaseWords(phase.phase) : "before the story";
     const b = lastBefore(st.behaviours, t);
     const running = b && (b.end === null || b.end > t);
-    $("story-doing").textContent = running ? W.doingWords(b) : "waiting";
+    $("story-doing").textContent = running ? b.words : "waiting";
   }
 
   // -- the robot's light, live ---------------------------------------------------------------------
@@ -569,8 +620,8 @@
       document.documentElement.dataset.light = emitted;
       $("robot").style.background = emitted;
       const off = emitted === "#000000";
-      $("robot").setAttribute("aria-label", `the robot's light: ${off ? "off" : emitted}`);
-      $("robot-words").textContent = msg.status === "running" ? `robot: ${off ? "light off" : "light " + emitted}${msg.behavior ? " · " + W.doingWords(msg.behavior) : ""}` : "robot: no session (Try it starts one)";
+      $("robot").setAttribute("aria-label", `the robot's light: ${off ? "off" : colourName(emitted)}`);
+      $("robot-words").textContent = msg.status === "running" ? `robot: ${off ? "light off" : "light " + colourName(emitted)}${msg.behavior ? " · " + W.doingWords(msg.behavior) : ""}` : "robot: no session (Try it starts one)";
     };
     ws.onclose = () => { $("robot-words").textContent = "robot: offline, reconnecting…"; setTimeout(connect, 1000); };
   }
@@ -583,6 +634,7 @@
     ui.schemaInfo = await api("api/design/schema");
     ui.schema = ui.schemaInfo.schema;
     ui.kinds = ui.schema.$defs;
+    ui.words = ui.schema["x-words"];
     const sel = $("start-select");
     for (const name of ui.schemaInfo.characters) sel.append(el("option", { value: name }, name));
     if (!ui.schemaInfo.folder) {
@@ -614,11 +666,17 @@
     });
     let kept = null;
     try { kept = JSON.parse(localStorage.getItem(STORE) || "null"); } catch (e) { kept = null; }
-    load({ name: "" }, { store: false });  // the kept draft stays kept until the user chooses
+    load({ name: "" }, { save: false });  // the kept draft stays kept until the user chooses
     if (kept && kept.draft && JSON.stringify(kept.draft) !== JSON.stringify({ name: "" })) {
       $("restore").hidden = false;
       $("restore-name").textContent = kept.draft.name || "without a name";
-      $("restore-yes").addEventListener("click", () => { load(kept.draft); $("restore").hidden = true; });
+      const strings = (list) => (Array.isArray(list) ? list.filter((x) => typeof x === "string") : []);
+      $("restore-yes").addEventListener("click", () => {
+        load(kept.draft, { history: { past: strings(kept.past), future: strings(kept.future) } });
+        $("restore").hidden = true;
+        const steps = ui.past.length;
+        say("restore", steps ? `Brought back, with its last ${steps} step${steps > 1 ? "s" : ""} still undoable.` : "Brought back.", false);
+      });
       $("restore-no").addEventListener("click", () => {
         $("restore").hidden = true;
         try { localStorage.removeItem(STORE); } catch (e) { /* ignore */ }
