@@ -384,3 +384,143 @@ def test_the_designer_works_under_its_own_content_security_policy(
     p.locator("#character-name", has_text="Under CSP").wait_for()
     assert refused == []
     context.close()
+
+
+def test_the_page_speaks_a_parents_words_not_the_logs(
+    design: Any, designer_sim: SimProcess
+) -> None:
+    p = design
+    p.select_option("#start-select", "mickey")
+    p.click("#start-load")
+    p.wait_for_function("designer.draft.name === 'Mickey'")
+    checked(p)
+    labels = p.eval_on_selector(
+        "select[id$='-move-shape']",
+        "s => Object.fromEntries([...s.options].filter(o => o.value).map(o => [o.value, o.text]))",
+    )
+    assert labels == {
+        "straight": "straight line",
+        "spikes": "zig-zag",
+        "rect": "rectangle",
+        "forward_and_back": "forward-and-back",
+        "circle": "circle",
+        "loops": "loops",
+        "curved": "wave",
+        "echo": "replay the child's own path",
+    }
+    summaries = p.eval_on_selector_all(
+        f"[id^='d-f-{RISING}'] > summary", "ss => ss.map(s => s.firstChild.textContent)"
+    )
+    assert summaries[:3] == ["Answer to a zig-zag", "Answer to a wave", "Answer to loops"]
+    page_text = p.inner_text("main")
+    for code in ("registered kind", "[r, g, b]", "(0–1000)", "a loops", "forward and back"):
+        assert code not in page_text, code
+    board = p.inner_text("#board")
+    for word in ("spikes", "curved", "rect ", "forward_and_back"):
+        assert word not in board, word
+    # the header names the robot's light by its colour's name
+    p.click("#start-blank")
+    p.fill("#f-name", "Named")
+    p.click("#f-general-hello-has-blink")
+    p.fill("#f-general-hello-blink-color", "red")
+    p.fill("#f-general-hello-blink-repetitions", "3")
+    checked(p)
+    p.click("#stop")
+    p.locator("#tools-message", has_text="Stopped").wait_for()
+    p.click("#f-general-hello-try")
+    p.locator("#robot-words", has_text="light red").wait_for(timeout=3000)
+    assert p.get_attribute("#robot", "aria-label") == "the robot's light: red"
+    # a new session plays: "Stopped" is gone
+    assert not p.is_visible("#tools-message")
+    p.click("#stop")
+
+
+def test_same_answers_in_every_part_in_one_undoable_step(design: Any) -> None:
+    p = design
+    p.click("#start-blank")
+    p.fill("#f-name", "Everywhere")
+    p.click(f"#d-f-{RISING}-spikes > summary")
+    p.click(f"#f-{RISING}-spikes-has-blink")
+    p.fill(f"#f-{RISING}-spikes-blink-color", "red")
+    checked(p)
+    p.click("#f-creativity-rising_action-responses-everywhere")
+    report = checked(p)
+    answers = p.evaluate("designer.draft.creativity")
+    red = {
+        "spikes": {
+            "blink": {
+                "kind": "instant",
+                "color": "red",
+                "brightness": "high",
+                "repetitions": 1,
+                "seconds": 1.0,
+                "end_color": "black",
+            }
+        }
+    }
+    assert answers["rising_action"]["responses"] == red
+    assert answers["climax"]["responses"] == red == answers["falling_action"]["responses"]
+    assert [row["cells"][0]["answers"][0]["summary"] for row in report["board"]] == [
+        "red instant light"
+    ] * 3
+    assert p.input_value("#f-creativity-falling_action-responses-spikes-blink-color") == "red"
+    assert "Undo takes it back" in p.text_content("#tools-message")
+    p.click("#undo")
+    after = p.evaluate("designer.draft.creativity")
+    assert "climax" not in after and "falling_action" not in after
+    assert after["rising_action"]["responses"] == red
+
+
+def test_bring_it_back_keeps_the_undo_history(design: Any) -> None:
+    p = design
+    p.click("#start-blank")
+    p.fill("#f-name", "Kept")
+    p.click("#f-general-hello-has-blink")
+    checked(p)
+    p.reload()
+    p.wait_for_function("window.designer && designer.started")
+    p.click("#restore-yes")
+    assert p.is_visible("#f-general-hello-blink-kind")
+    assert "still undoable" in p.text_content("#tools-message")
+    p.click("#undo")  # the step made before the reload
+    assert not p.locator("#f-general-hello-blink-kind").count()
+    assert p.input_value("#f-name") == "Kept"
+
+
+@pytest.mark.parametrize("by", ["tap", "keyboard"])
+def test_the_originals_term_opens_by_tap_or_keyboard(
+    browser: Any, designer_sim: SimProcess, by: str
+) -> None:
+    p = _page(browser, designer_sim.url + "design", 390, 844)
+    p.click("#start-blank")
+    term = p.locator("#f-general-minimum_touch_seconds-term")
+    assert not term.is_visible()
+    button = p.locator("#f-general-minimum_touch_seconds").locator(
+        "xpath=preceding-sibling::div[@class='label-row']/button"
+    )
+    if by == "tap":
+        button.click()
+    else:
+        button.focus()
+        p.keyboard.press("Enter")
+    assert term.is_visible()
+    assert term.inner_text() == "In the original software: minimumTouchTimeInSeconds"
+    assert button.get_attribute("aria-expanded") == "true"
+    p.context.close()
+
+
+def test_header_and_tools_bar_are_compact_at_1280x800(
+    browser: Any, designer_sim: SimProcess
+) -> None:
+    p = _page(browser, designer_sim.url + "design", 1280, 800)
+    p.select_option("#start-select", "mickey")
+    p.click("#start-load")
+    p.wait_for_function("designer.draft.name === 'Mickey'")
+    checked(p)
+    p.mouse.wheel(0, 1500)  # scrolled: both stick to the top
+    p.wait_for_function("window.scrollY > 1000")
+    covered = p.evaluate("document.querySelector('#tools').getBoundingClientRect().bottom")
+    header = p.evaluate("document.querySelector('header').getBoundingClientRect().height")
+    print(f"header {header:.0f} px, header + tools bar {covered:.0f} px of 800")
+    assert covered <= 120
+    p.context.close()
