@@ -570,8 +570,7 @@ def test_the_preview_says_what_the_answer_plays_not_the_shape_it_mirrors() -> No
     )
     assert (
         "Answering your loops: replay the child's own path move "
-        "(a surprise: the answer to a zig-zag)"
-        in surprised
+        "(a surprise: the answer to a zig-zag)" in surprised
     )
 
 
