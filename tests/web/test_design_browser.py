@@ -524,3 +524,24 @@ def test_header_and_tools_bar_are_compact_at_1280x800(
     print(f"header {header:.0f} px, header + tools bar {covered:.0f} px of 800")
     assert covered <= 120
     p.context.close()
+
+
+def test_an_answer_longer_than_its_part_warns_beside_it(design: Any) -> None:
+    p = design
+    p.click("#start-blank")
+    p.fill("#f-name", "Long")
+    p.fill("#f-creativity-rising_action-minutes", "1")
+    p.click(f"#d-f-{RISING}-spikes > summary")
+    p.click(f"#f-{RISING}-spikes-has-blink")
+    p.fill(f"#f-{RISING}-spikes-blink-repetitions", "1000")
+    report = checked(p)
+    assert report["valid"] and report["warnings"] == [
+        {
+            "path": "creativity.rising_action.responses.spikes",
+            "message": "lasts 16.7 min, longer than its part of the story (1 min)",
+        }
+    ]
+    beside = p.locator(f"#err-f-{RISING}-spikes .warning")
+    assert beside.inner_text() == "⚠ lasts 16.7 min, longer than its part of the story (1 min)"
+    assert "1 warning" in p.text_content("#verdict")
+    assert p.text_content("#warnings-count") == "⚠ 1 warning: show"

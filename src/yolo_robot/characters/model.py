@@ -312,7 +312,7 @@ class Character:
 
 def _duration(seconds: float) -> str:
     """A length as people say it: ``40 s``, ``16.7 min``."""
-    if seconds < 120:
+    if seconds < 60:
         return f"{seconds:.3g} s"
     return f"{seconds / 60:.3g} min"
 
