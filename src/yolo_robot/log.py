@@ -16,7 +16,7 @@ import json
 import math
 import os
 import sys
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from datetime import datetime
 from pathlib import Path
 from typing import IO, Any
@@ -42,8 +42,11 @@ __all__ = [
     "SCHEMA_VERSION",
     "SessionLog",
     "format_event",
+    "private_dirs",
     "read_log",
+    "restrict_folder",
     "restrict_mode",
+    "restrict_written",
     "stamp",
     "unique_path",
     "wall_now",
@@ -123,6 +126,44 @@ def restrict_mode(path: Path, fd: int | None = None, group: str | None = None) -
         ) from None
 
 
+def restrict_folder(path: Path, group: str | None = None) -> None:
+    """A folder of logs or exports: 0700, or with the log group 2750 and that group (setgid,
+    so files made inside get the group too: a 0640 file in a folder of the owner's group
+    is unreadable to the group)."""
+    gid = _log_gid(group)
+    try:
+        if gid is not None:
+            os.chown(path, -1, gid)
+        os.chmod(path, 0o700 if gid is None else 0o2750)
+    except OSError as exc:
+        raise LogWriteError(
+            f"cannot restrict who opens {path}: {exc.strerror or exc} (is this user in "
+            f"the log group?)"
+        ) from None
+
+
+def private_dirs(folder: Path, group: str | None = None) -> Path:
+    """``folder`` made with its missing parents, each made one restricted
+    (:func:`restrict_folder`); folders that were already there are left as they are."""
+    missing = []
+    for p in (folder, *folder.parents):
+        if p.exists():
+            break
+        missing.append(p)
+    folder.mkdir(parents=True, exist_ok=True)
+    for p in reversed(missing):
+        restrict_folder(p, group)
+    return folder
+
+
+def restrict_written(paths: Iterable[Path], group: str | None = None) -> None:
+    """Give every file just written the logs' mode (:func:`restrict_mode`): exports hold
+    the same children's data as the logs they come from."""
+    for path in paths:
+        if path.is_file():
+            restrict_mode(path, group=group)
+
+
 def _fsync_dir(folder: Path) -> None:
     """Make a new directory entry durable (POSIX); a no-op where directories can't be opened."""
     try:
@@ -170,7 +211,7 @@ class SessionLog:
     def open(self) -> None:
         if self.path is not None and self._file is None:
             try:
-                self.path.parent.mkdir(parents=True, exist_ok=True)
+                private_dirs(self.path.parent, self.group)
                 # "x": refuse to open over an existing file even if one appeared just now.
                 while True:
                     self.path = unique_path(self.path)

@@ -241,9 +241,19 @@ def cmd_share(args: argparse.Namespace) -> int:
 
 
 def cmd_report(args: argparse.Namespace) -> int:
+    from yolo_robot.log import restrict_folder, restrict_written
+    from yolo_robot.research.participants import MANIFEST_SUFFIX
     from yolo_robot.research.report import write_report
 
-    path = write_report([Path(p) for p in args.logs], Path(args.out))
+    out, logs = Path(args.out), [Path(p) for p in args.logs]
+    new = not out.exists()
+    path = write_report(logs, out)
+    # the children's data as in the logs: the logs' mode (and the manifests beside them)
+    restrict_written(
+        [path, out / "figures.json", *(p.with_name(p.stem + MANIFEST_SUFFIX) for p in logs)]
+    )
+    if new:
+        restrict_folder(out)
     print(f"report written to {path}")
     return 0
 

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from yolo_robot.errors import ExportError
+from yolo_robot.log import private_dirs, restrict_mode, restrict_written
 from yolo_robot.research.model import Interval, SessionData, VideoSync, load_session
 from yolo_robot.research.study import StudyError
 from yolo_robot.research.study import bids_label as study_bids_label
@@ -142,6 +143,7 @@ def write_csv(
         w.writeheader()
         for s, vs in zip(sessions, syncs, strict=True):
             w.writerows(tidy_rows(s, vs))
+    restrict_mode(path)
     return path
 
 
@@ -315,7 +317,7 @@ def write_bids(
     _, _, rel = bids_paths(session, ses)
     tsv = root / rel
     sidecar = tsv.with_suffix(".json")
-    tsv.parent.mkdir(parents=True, exist_ok=True)
+    private_dirs(tsv.parent)
     rows = sorted(tidy_rows(session, sync), key=lambda r: (r["onset"], r["tier"]))
     for r in rows:
         r["trial_type"] = r["tier"]
@@ -375,7 +377,7 @@ def _dataset_files(
 ) -> list[Path]:
     """dataset_description.json, README, participants.tsv/.json and each participant's
     sessions.tsv/.json, merged with what the folder already holds (a dataset grows)."""
-    root.mkdir(parents=True, exist_ok=True)
+    private_dirs(root)
     desc = root / "dataset_description.json"
     old = json.loads(desc.read_text(encoding="utf-8")) if desc.exists() else {}
     written = [_write_json(desc, _description(sessions, old if isinstance(old, dict) else {}))]
@@ -413,7 +415,7 @@ def _dataset_files(
         by_sub.setdefault(bids_paths(s, labels[s.session_id])[0], []).append(s)
     for sub, group in by_sub.items():
         path = root / f"sub-{sub}" / f"sub-{sub}_sessions.tsv"
-        path.parent.mkdir(parents=True, exist_ok=True)
+        private_dirs(path.parent)
         rows = {r["session_id"]: r for r in _read_tsv(path)}
         for s in group:
             label = f"ses-{labels[s.session_id]}"
@@ -446,6 +448,7 @@ def write_bids_dataset(
     written = _dataset_files(root, sessions, labels)
     for s, vs in zip(sessions, syncs, strict=True):
         written.extend(write_bids(s, root, vs, labels[s.session_id]))
+    restrict_written(written)
     return written
 
 
@@ -458,8 +461,18 @@ def _warn(message: str) -> None:
 def _target(path: Path, force: bool) -> Path:
     if path.exists() and not force:
         raise ExportError(f"{path} exists; not replacing it (use --force)")
-    path.parent.mkdir(parents=True, exist_ok=True)
+    private_dirs(path.parent)
     return path
+
+
+def record_export(log: Path, kind: str, path: Path) -> None:
+    """``participants.record_export``, its manifest (a list of where a child's data went)
+    given the logs' mode."""
+    from yolo_robot.research.participants import MANIFEST_SUFFIX
+    from yolo_robot.research.participants import record_export as record
+
+    record(log, kind, path)
+    restrict_written([log.with_name(log.stem + MANIFEST_SUFFIX)])
 
 
 def export_logs(
@@ -479,8 +492,6 @@ def export_logs(
     ``bids`` writes (or adds to) one dataset at ``out`` (default: ``./bids``); ``csv``
     with ``combined`` one long table of every log (``out``: a file name ending in .csv,
     or a folder for ``sessions.csv``)."""
-    from yolo_robot.research.participants import record_export
-
     logs = list(logs)
     loaded = []
     length = None
@@ -546,6 +557,7 @@ def export_logs(
             written.append(write_eaf(session, _target(folder / name, force), sync, video=video))
         else:
             raise ExportError(f"unknown export format {to!r}")
+        restrict_written(written[before:])
         for path in written[before:]:  # so that deleting the participant finds them
             record_export(log, "boris-project" if to == "boris" else to, path)
     return written

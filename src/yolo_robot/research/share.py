@@ -129,9 +129,28 @@ made, and they belong beside a video, which is not shared. Made from the copy's 
 """
 
 
+def _checked_names(loaded: Sequence[tuple[str, str, list[dict[str, Any]], dict[str, Any]]]) -> None:
+    """Refuse, before anything is written, a log whose participant id cannot name a file
+    and a BIDS subject (``../../etc`` would write outside the copy): letters and digits,
+    the one rule of BIDS labels."""
+    from yolo_robot.research.study import StudyError, bids_label
+
+    for _, log, _, head in loaded:
+        who = head.get("participant_id") or "anonymous"
+        try:
+            bids_label("participant id", who)
+        except StudyError as exc:
+            raise ExportError(f"{log}: {exc}; nothing shared") from None
+
+
 def share_study(logs: Iterable[Path], out: Path, *, force: bool = False) -> ShareResult:
-    """Write the de-identified copy of ``logs`` (and its exports) into ``out``."""
-    from yolo_robot.log import restrict_mode
+    """Write the de-identified copy of ``logs`` (and its exports) into ``out``: into a
+    private temporary folder beside it first, renamed to ``out`` when all is written, so a
+    failure leaves no half copy."""
+    import shutil
+    import tempfile
+
+    from yolo_robot.log import restrict_folder, restrict_mode
     from yolo_robot.research.exports import write_bids_dataset, write_csv
     from yolo_robot.research.model import session_from_records
 
@@ -142,31 +161,55 @@ def share_study(logs: Iterable[Path], out: Path, *, force: bool = False) -> Shar
         records = list(read_log(log))
         head = records[0] if records[0].get("type") == EventType.SESSION_START else {}
         loaded.append((str(head.get("started_at") or ""), str(log), records, head))
+    _checked_names(loaded)
     loaded.sort(key=lambda x: (_utc(x[0]), x[1]))  # in the order they started
-    result = ShareResult(out)
-    counts: dict[str, int] = {}
-    shared_sessions = []
-    for _, _, records, head in loaded:
-        who = str(head.get("participant_id") or "anonymous")
-        counts[who] = counts.get(who, 0) + 1
-        name = f"{who}s{counts[who]:02d}"
-        copy = deidentify(records, name, counts[who], result.experimenters)
-        path = out / "logs" / who / f"{who}_s{counts[who]:02d}.jsonl"
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(
-            "".join(json.dumps(r, ensure_ascii=False, separators=(",", ":")) + "\n" for r in copy),
-            encoding="utf-8",
-        )
-        restrict_mode(path)
-        result.logs.append(path)
-        shared_sessions.append(session_from_records(copy, path))
-    if shared_sessions:
-        result.exports.append(write_csv(shared_sessions, out / "study.csv"))
-        result.exports += write_bids_dataset(shared_sessions, out / "bids")
-    sharing = out / "SHARING.md"
-    sharing.write_text(_sharing_md(result, len(loaded)), encoding="utf-8")
-    result.exports.append(sharing)
-    return result
+    out.parent.mkdir(parents=True, exist_ok=True)
+    work = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))  # 0700
+    try:
+        restrict_folder(work)
+        result = ShareResult(work)
+        counts: dict[str, int] = {}
+        shared_sessions = []
+        for _, _, records, head in loaded:
+            who = str(head.get("participant_id") or "anonymous")
+            counts[who] = counts.get(who, 0) + 1
+            name = f"{who}s{counts[who]:02d}"
+            copy = deidentify(records, name, counts[who], result.experimenters)
+            path = work / "logs" / who / f"{who}_s{counts[who]:02d}.jsonl"
+            for folder in (path.parent.parent, path.parent):
+                if not folder.exists():
+                    folder.mkdir()
+                    restrict_folder(folder)
+            path.write_text(
+                "".join(
+                    json.dumps(r, ensure_ascii=False, separators=(",", ":")) + "\n" for r in copy
+                ),
+                encoding="utf-8",
+            )
+            restrict_mode(path)
+            result.logs.append(path)
+            shared_sessions.append(session_from_records(copy, path))
+        if shared_sessions:
+            result.exports.append(write_csv(shared_sessions, work / "study.csv"))
+            result.exports += write_bids_dataset(shared_sessions, work / "bids")
+        sharing = work / "SHARING.md"
+        sharing.write_text(_sharing_md(result, len(loaded)), encoding="utf-8")
+        restrict_mode(sharing)
+        result.exports.append(sharing)
+        old = None
+        if out.exists():  # empty, or replaced with --force: moved aside, removed once done
+            old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old.", dir=out.parent))
+            out.rename(old / out.name)
+        work.rename(out)
+    except BaseException:
+        shutil.rmtree(work, ignore_errors=True)
+        raise
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True)
+    moved = ShareResult(out, experimenters=result.experimenters)
+    moved.logs = [out / p.relative_to(work) for p in result.logs]
+    moved.exports = [out / p.relative_to(work) for p in result.exports]
+    return moved
 
 
 def _utc(stamp: str) -> str:
