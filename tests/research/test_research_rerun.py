@@ -117,3 +117,50 @@ def test_a_log_without_its_scenario_re_runs_from_its_logged_inputs(tmp_path: Pat
     live.write_text("".join(json.dumps(r) + "\n" for r in records), encoding="utf-8")
     with pytest.raises(RerunError, match="lacks seed"):
         rerun_log(live)
+
+
+def _stopped(tmp_path: Path, stop: str) -> Path:
+    """The taps session stopped from outside at about 15 s: by SIGTERM while waiting for
+    a tick (``sigterm``), or by the panel's stop during a tick (``stop``)."""
+    import os
+    import signal
+
+    from yolo_robot.clock import VirtualClock
+    from yolo_robot.log import SessionLog
+    from yolo_robot.research.rerun import session_from_header
+
+    full = _simulate(tmp_path, "full.jsonl")
+    session = session_from_header(_header(full))
+    session.log = SessionLog(tmp_path / f"{stop}.jsonl")
+    session.handle_signals = True  # as the command line runs it
+    if stop == "sigterm":
+
+        class Killed(VirtualClock):
+            def wait_until(self, t: float) -> float:
+                if t >= 15.0:
+                    os.kill(os.getpid(), signal.SIGTERM)
+                return super().wait_until(t)
+
+        session.clock = Killed()
+    else:
+        session.log.listeners.append(
+            lambda r: session.request_stop("stop") if r["t"] >= 15.0 else None
+        )
+    session.run()
+    assert session.log.path is not None
+    return session.log.path
+
+
+@pytest.mark.parametrize("stop", ["sigterm", "stop"])
+def test_a_session_stopped_early_re_runs_to_the_same_stop(tmp_path: Path, stop: str) -> None:
+    log = _stopped(tmp_path, stop)
+    logged = list(read_log(log))
+    end = logged[-1]
+    assert (end["type"], end["reason"]) == ("session_end", stop)
+    assert 14.9 <= end["t"] <= 16.0 and 10 < len(logged) < len(
+        list(read_log(log.with_name("full.jsonl")))
+    )
+    result = rerun_log(log)
+    assert result.differences == [] and result.compared == len(logged) == len(result.records)
+    assert result.records[-1]["t"] == end["t"] and result.records[-1]["reason"] == stop
+    assert f"stopped early ({stop}): the re-run stops at the same tick" in result.notes

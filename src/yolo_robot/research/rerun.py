@@ -14,7 +14,7 @@ docs/study.md.
 from __future__ import annotations
 
 import random
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -89,11 +89,39 @@ def _ints(value: Any) -> list[int]:
 
 
 class _NamedVirtualClock(VirtualClock):
-    """Virtual time under the recorded clock's name (the header compares equal)."""
+    """Virtual time under the recorded clock's name (the header compares equal), that can
+    ask for the stop the logged session had (``stop_after``)."""
 
-    def __init__(self, name: str) -> None:
+    def __init__(self, name: str = "virtual") -> None:
         super().__init__()
         self.name = name
+        #: (t, stop): call ``stop`` when a tick after ``t`` is waited for (t < 0: the first).
+        self.stop_after: tuple[float, Callable[[], None]] | None = None
+
+    def wait_until(self, t: float) -> float:
+        if self.stop_after is not None and t > self.stop_after[0] + 1e-9:
+            self.stop_after[1]()
+            self.stop_after = None
+        return super().wait_until(t)
+
+
+#: How a session ends by itself; any other end (a signal, Ctrl-C, the panel's stop, a
+#: driver error's stop) came from outside, and the re-run is stopped at the same tick.
+_OWN_ENDS = ("story_end", "time_limit")
+
+
+def _stop_as_logged(session: Any, logged: Sequence[dict[str, Any]]) -> str | None:
+    """Make the re-run stop where the logged session was stopped (same time, same
+    reason); the reason, or None for a session that ended by itself."""
+    end = logged[-1] if logged and logged[-1].get("type") == EventType.SESSION_END else None
+    reason = str(end.get("reason") or "") if end is not None else ""
+    if end is None or reason in _OWN_ENDS or reason.startswith("error"):
+        return None
+    clock = session.clock
+    assert isinstance(clock, _NamedVirtualClock)
+    t = float(end.get("t") or 0.0) if int(end.get("ticks") or 0) > 0 else -1.0
+    clock.stop_after = (t, lambda: session.request_stop(reason))
+    return reason
 
 
 class _LoggedTouch(TouchSensor):
@@ -283,7 +311,7 @@ def session_from_header(
         source = str(header.get("scenario_source") or "<log>")
         scenario = scenario_from_text(scenario_text, source)
         body = SimBody(SimWorld(scenario.child_actions(random.Random(seed))))
-        clock = VirtualClock()
+        clock = _NamedVirtualClock()
     flashes = header.get("sync_flashes")
     metadata = {k: v for k, v in header.items() if k not in _SESSION_FIELDS}
     extra: dict[str, Any] = {}
@@ -330,6 +358,9 @@ def rerun_log(
             f"recorded on the {header.get('clock')} clock: ticks skipped after a late tick "
             "are run here, so events can differ there (docs/study.md)"
         )
+    stopped = _stop_as_logged(session, logged)
+    if stopped is not None:
+        notes.append(f"stopped early ({stopped}): the re-run stops at the same tick")
     session.run()
     records = session.log.records
     from yolo_robot import __version__
