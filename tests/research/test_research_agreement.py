@@ -104,3 +104,22 @@ def test_bad_input_says_what_is_wrong(tmp_path: Path, capsys: pytest.CaptureFixt
     (tmp_path / "n.eaf").write_text("not xml", encoding="utf-8")
     assert main(["agreement", str(a), str(tmp_path / "n.eaf")]) == 1
     assert "not an ELAN file" in capsys.readouterr().err
+
+
+def test_an_elan_export_with_sync_marks_scores_one_against_its_log(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from tests.research.research_helpers import run_session
+    from yolo_robot.research.exports import export_logs
+    from yolo_robot.research.model import load_session
+
+    log = run_session(tmp_path, "taps")
+    flashes = [iv.onset for iv in load_session(log).tier("sync") if iv.detail.get("flash") == 1]
+    marks = (flashes[0] + 7.25, 7.25 + flashes[-1] * 1.004)  # 7.25 s in, a 0.4 % drift
+    (eaf,) = export_logs([log], "elan", out=tmp_path, sync_marks=marks)
+    other = _eaf(tmp_path / "b.eaf", CODERS["b"])
+    assert main(["agreement", str(eaf), str(other), "--log", str(log), "--slice", "0.1"]) == 0
+    mine = capsys.readouterr().out.split(f"{eaf.name} vs log")[1].split("b.eaf vs log")[0]
+    assert "tier 'child touch': Cohen's kappa 1.000, agreement 100.0%" in mine
+    assert "tier 'shape': Cohen's kappa 1.000, agreement 100.0%" in mine
+    assert "tier 'robot behaviour': Cohen's kappa 1.000, agreement 100.0%" in mine

@@ -109,7 +109,8 @@ def register(sub: Any) -> None:
         "--offset",
         type=cli_number(-1e7, 1e7),
         default=0.0,
-        help="with --log: video time (s) at session time 0",
+        help="with --log: video time (s) at session time 0, for a coder file that does not "
+        "record it (an ELAN export records its --offset or --sync-marks and that is used)",
     )
     ag.set_defaults(func=cmd_agreement)
 
@@ -200,17 +201,23 @@ def cmd_agreement(args: argparse.Namespace) -> int:
     from yolo_robot.research.agreement import (
         agreement,
         format_agreement,
+        in_session_time,
         log_annotations,
         read_annotations,
+        read_sync,
     )
     from yolo_robot.research.model import VideoSync, load_session
 
     a, b = Path(args.coder_a), Path(args.coder_b)
     coded = {a.name: read_annotations(a), b.name: read_annotations(b)}
     pairs = [(a.name, b.name)]
+    in_session = {}  # each coder's video time back to the log's (the file's own mapping)
     if args.log:
-        log = Path(args.log)
-        coded["log"] = log_annotations(load_session(log), VideoSync(args.offset))
+        coded["log"] = log_annotations(load_session(Path(args.log)))
+        for p in (a, b):
+            in_session[p.name] = in_session_time(
+                coded[p.name], read_sync(p) or VideoSync(args.offset)
+            )
         pairs += [(a.name, "log"), (b.name, "log")]
     for i, (x, y) in enumerate(pairs):
         if i:
@@ -223,7 +230,8 @@ def cmd_agreement(args: argparse.Namespace) -> int:
                 continue
         else:
             tiers = args.tier
-        result = agreement(coded[x], coded[y], names=(x, y), slice_seconds=args.slice, tiers=tiers)
+        xs = in_session[x] if y == "log" else coded[x]
+        result = agreement(xs, coded[y], names=(x, y), slice_seconds=args.slice, tiers=tiers)
         for line in format_agreement(result):
             print(line)
     return 0

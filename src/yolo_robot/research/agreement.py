@@ -26,8 +26,10 @@ __all__ = [
     "Annotation",
     "TierAgreement",
     "agreement",
+    "in_session_time",
     "log_annotations",
     "read_annotations",
+    "read_sync",
     "slices",
 ]
 
@@ -150,6 +152,38 @@ def read_annotations(path: Path) -> list[Annotation]:
     if path.suffix.lower() in (".tsv", ".csv", ".txt"):
         return _read_boris(path)
     raise ExportError(f"{path}: give an ELAN file (.eaf) or a BORIS tabular export (.tsv, .csv)")
+
+
+def read_sync(path: Path) -> VideoSync | None:
+    """The video mapping an ELAN export recorded (``yolo:video_offset_s``,
+    ``yolo:video_scale``: ``--offset`` or ``--sync-marks``); None for a file without one
+    (a BORIS export, an ELAN file made by hand)."""
+    if path.suffix.lower() != ".eaf":
+        return None
+    from pympi.Elan import Eaf
+
+    props = dict(Eaf(str(path)).properties)
+    offset, scale = props.get("yolo:video_offset_s"), props.get("yolo:video_scale")
+    if offset is None and scale is None:
+        return None
+    try:
+        sync = VideoSync(float(offset or 0.0), float(scale or 1.0))
+    except ValueError:
+        raise ExportError(
+            f"{path}: yolo:video_offset_s {offset!r} / yolo:video_scale {scale!r} are not numbers"
+        ) from None
+    if not (math.isfinite(sync.offset) and math.isfinite(sync.scale) and sync.scale > 0):
+        raise ExportError(f"{path}: yolo:video_scale {scale!r} must be a number > 0")
+    return sync
+
+
+def in_session_time(annotations: Sequence[Annotation], sync: VideoSync) -> list[Annotation]:
+    """Video-time annotations back in session time (``t = (video - offset) / scale``)."""
+
+    def back(v: float) -> float:
+        return (v - sync.offset) / sync.scale
+
+    return [Annotation(a.tier, back(a.start), back(a.end), a.code) for a in annotations]
 
 
 def log_annotations(session: SessionData, sync: VideoSync | None = None) -> list[Annotation]:
