@@ -199,3 +199,40 @@ def test_export_command(log: Path, tmp_path: Path, capsys: pytest.CaptureFixture
     assert main(["export", str(log), "--to", "boris", "--out", str(tmp_path)]) == 0
     assert capsys.readouterr().out.strip().endswith(".boris")
     assert main(["export", str(log), "--to", "boris", "--out", str(tmp_path)]) == 1
+
+
+def test_a_negative_offset_drops_what_ended_before_the_video_and_says_so(
+    log: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The video started 30 s into the session: what was over by then is not in it."""
+    import json
+
+    from pympi.Elan import Eaf
+
+    from yolo_robot.research.boris import observation_intervals
+
+    session = load_session(log)
+    gone = [iv for iv in session.intervals if (iv.onset if iv.duration <= 0 else iv.end) < 30.0]
+    kept = [iv for iv in session.intervals if iv not in gone]
+    assert gone and kept
+    (eaf,) = export_logs([log], "elan", out=tmp_path, offset=-30.0)
+    warning = capsys.readouterr().err
+    assert f"{len(gone)} annotation(s) ended before the video started" in warning
+    doc = Eaf(str(eaf))
+    aligned = [
+        a
+        for t in doc.get_tier_names()
+        if not doc.tiers[t][1]  # not a symbolic (label) tier
+        for a in doc.get_annotation_data_for_tier(t)
+    ]
+    assert len(aligned) == len(kept)  # one annotation per interval still in the video
+    straddling = [iv for iv in kept if iv.onset < 30.0]  # going on when the video started
+    assert min(a[0] for a in aligned) >= 0
+    assert sum(a[0] == 0 for a in aligned) == len(straddling)
+    (boris,) = export_logs([log], "boris", out=tmp_path, offset=-30.0)
+    assert "ended before the video started" in capsys.readouterr().err
+    (obs,) = json.loads(boris.read_text(encoding="utf-8"))["observations"].values()
+    spans = observation_intervals(obs)
+    assert min(start for *_, start, _ in spans) >= 0
+    assert sum(start == 0 for *_, start, _ in spans) <= len(straddling)
+    assert not [s for s in spans if s[4] - s[3] <= 0.003 and s[3] < 0.004]  # none squashed

@@ -197,6 +197,8 @@ def _events(session: SessionData, sync: VideoSync, media: bool) -> list[list[Any
         subject, code, mods, comment = _key(iv)
         if iv.tier == "phase" and mods == _NONE:
             continue  # before the story starts: nothing to code
+        if not sync.sees(iv):
+            continue  # over before the video started
         start = round(max(0.0, sync(iv.onset)), 3)
         stop = round(max(0.0, sync(iv.end)), 3)
         by_key.setdefault((subject, code, mods), []).append((start, stop, comment))

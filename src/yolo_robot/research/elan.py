@@ -101,6 +101,8 @@ def write_eaf(
     for tier_id, tier in EAF_TIERS.items():
         last_end = -1
         for iv in session.tier(tier):
+            if not sync.sees(iv):
+                continue
             start, end = _span(iv, sync)
             start = max(start, last_end)  # no overlap within a tier, even after rounding
             if end <= start:

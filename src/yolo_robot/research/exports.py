@@ -541,6 +541,12 @@ def export_logs(
         return [target]
     for log, session, sync in loaded:
         before = len(written)
+        unseen = sum(not sync.sees(iv) for iv in session.intervals)
+        if unseen and to in ("elan", "boris", "boris-project"):
+            _warn(
+                f"{log}: {unseen} annotation(s) ended before the video started (video time "
+                f"{sync(0.0):g} s at session time 0): left out of the {to} export"
+            )
         folder = out or (video.parent if video is not None and to == "elan" else log.parent)
         stem = log.stem
         if to == "csv":

@@ -80,6 +80,15 @@ class VideoSync:
     def __call__(self, t: float) -> float:
         return self.offset + self.scale * t
 
+    def sees(self, iv: Interval) -> bool:
+        """Is ``iv`` in the video? Not when it ended before the video started (a negative
+        offset): ELAN and BORIS leave it out (``export`` warns how many) rather than
+        squash it to the first milliseconds; one still going on at video time 0 starts
+        there."""
+        if iv.duration <= 0:
+            return self(iv.onset) >= 0
+        return self(iv.end) > 0
+
     @classmethod
     def from_marks(
         cls,
