@@ -236,3 +236,39 @@ def test_a_negative_offset_drops_what_ended_before_the_video_and_says_so(
     assert min(start for *_, start, _ in spans) >= 0
     assert sum(start == 0 for *_, start, _ in spans) <= len(straddling)
     assert not [s for s in spans if s[4] - s[3] <= 0.003 and s[3] < 0.004]  # none squashed
+
+
+#: A release at 2.0 s, a social answer 0.25 s later, then the attention call 30 s after the
+#: release: only the answer has a latency (the report's latency_mean is 0.25 too).
+_LATENCY_LOG = [
+    {"seq": 0, "t": 0.0, "type": "session_start", "session_id": "abc", "participant_id": "P01"},
+    {"seq": 1, "t": 1.0, "type": "touch_start"},
+    {"seq": 2, "t": 2.0, "type": "touch_end", "duration": 1.0},
+    {"seq": 3, "t": 2.25, "type": "behavior_start", "id": 1, "name": "wiggle", "role": "social"}
+    | {"cause": 2, "trigger": "touch_end"},
+    {"seq": 4, "t": 4.0, "type": "behavior_end", "id": 1, "outcome": "done"},
+    {"seq": 5, "t": 32.0, "type": "behavior_start", "id": 2, "name": "call", "role": "attention"}
+    | {"cause": 2, "trigger": "touch_end"},
+    {"seq": 6, "t": 34.0, "type": "behavior_end", "id": 2, "outcome": "done"},
+    {"seq": 7, "t": 35.0, "type": "session_end", "reason": "story_end"},
+]
+
+
+def test_latency_only_on_rows_that_answer_a_touch(tmp_path: Path) -> None:
+    from yolo_robot.research.exports import write_bids, write_csv
+    from yolo_robot.research.figures import SessionFigures
+    from yolo_robot.research.model import session_from_records
+
+    session = session_from_records(_LATENCY_LOG)
+    with write_csv([session], tmp_path / "s.csv").open(encoding="utf-8") as f:
+        csv_rows = {(r["tier"], r["role"]): r["latency"] for r in csv.DictReader(f)}
+    assert csv_rows == {
+        ("behaviour", "social"): "0.25",
+        ("behaviour", "attention"): "",
+        ("touch", ""): "",
+    }
+    tsv, _ = write_bids(session, tmp_path / "bids")
+    with tsv.open(encoding="utf-8") as f:
+        bids_rows = {r["role"]: r["latency"] for r in csv.DictReader(f, delimiter="\t")}
+    assert bids_rows == {"social": "0.25", "attention": "n/a", "n/a": "n/a"}
+    assert SessionFigures.of(session).as_dict()["latency_mean"] == 0.25

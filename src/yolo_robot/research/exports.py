@@ -183,7 +183,8 @@ _BIDS_DESCRIPTION: dict[str, Any] = {
     },
     "phase": {"Description": "Story phase at the onset (n/a before and after the story)"},
     "latency": {
-        "Description": "Response start minus the end of the touch it answers",
+        "Description": "Response start minus the end of the touch it answers (social and "
+        "creativity rows; n/a on rows that answer no touch)",
         "Units": "s",
     },
     "shape": {

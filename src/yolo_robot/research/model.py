@@ -283,7 +283,8 @@ def session_from_records(
                 cause = by_seq.get(cause.get("cause")) or last_touch_end
             elif r.get("role") == "creativity" and last_shape is not None:
                 answered = last_shape  # older logs: the planner answers the latest shape
-            if cause is not None and cause.get("type") == EventType.TOUCH_END:
+            answers_touch = r.get("role") in RESPONSE_ROLES  # not attention, idle, goodbye…
+            if answers_touch and cause is not None and cause.get("type") == EventType.TOUCH_END:
                 latency = round(t - _num(cause.get("t")), 6)
             if answered is not None and str(answered.get("shape")) != str(r.get("shape")):
                 answered = None  # not the shape this response names: do not guess
