@@ -132,3 +132,34 @@ def test_record_with_no_motion_saves_nothing(tmp_path: Path) -> None:
         sensor=FakeOptical(),
     )
     assert code == 1 and not out.exists()
+
+
+def test_evaluate_on_the_training_file_warns_in_sample(
+    traces_file: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    pytest.importorskip("sklearn")
+    model = tmp_path / "m.npz"
+    assert _run(["shapes", "train", "--data", str(traces_file), "--out", str(model)]) == 0
+    capsys.readouterr()
+    assert _run(["shapes", "evaluate", "--model", str(model), "--data", str(traces_file)]) == 0
+    err = capsys.readouterr().err
+    assert f"in-sample: the {model} model was trained on this file ({traces_file})" in err
+    other = tmp_path / "other.jsonl"
+    rng = np.random.default_rng(7)
+    write_jsonl(other, [Trace(s, synth.generate(s, rng), "synth") for s in Shape.drawable()])
+    assert _run(["shapes", "evaluate", "--model", str(model), "--data", str(other)]) == 0
+    assert "in-sample" not in capsys.readouterr().err
+
+
+def test_the_robot_model_knows_the_file_it_was_trained_on(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    from yolo_robot.shapes.build_default_model import dev_path
+
+    robot = load_recognizer("robot")
+    assert robot.trained_on() == {"5a70a1e4e78cb5a0"}  # dev.txt, as its info records
+    dev = dev_path(None)
+    if not dev.is_file():
+        pytest.skip(f"the dev traces are not at {dev} (the shared folder)")
+    assert _run(["shapes", "evaluate", "--model", "robot", "--data", str(dev)]) == 0
+    assert "in-sample: the robot model was trained on this file" in capsys.readouterr().err

@@ -165,7 +165,13 @@ def cmd_train(args: argparse.Namespace) -> int:
     kw: dict[str, Any] = {}
     if args.threshold is not None:
         kw["threshold"] = args.threshold
-    info = {"data": [str(f) for f in args.data], "synthetic_per_shape": args.synthetic}
+    from yolo_robot.shapes.model import DATA_SHA256
+
+    info = {
+        "data": [str(f) for f in args.data],
+        DATA_SHA256: [_file_sha256(Path(f)) for f in args.data],
+        "synthetic_per_shape": args.synthetic,
+    }
     try:
         model = train_forest(x, y, seed=args.seed, info=info, rocket=args.rocket, **kw)
     except ValueError as exc:  # e.g. no trace moves enough to have features
@@ -177,6 +183,15 @@ def cmd_train(args: argparse.Namespace) -> int:
         f"wrote {args.out}"
     )
     return 0
+
+
+def _file_sha256(path: Path) -> str:
+    import hashlib
+
+    try:
+        return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+    except OSError as exc:
+        raise TraceError(str(path), [f"cannot read it: {exc.strerror or exc}"]) from None
 
 
 def cmd_evaluate(args: argparse.Namespace) -> int:
@@ -195,6 +210,14 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     else:
         raise TraceError("evaluate", ["give --data FILE or --from-log LOG..."])
     rec = OriginalRecognizer(k=3) if args.original else _recognizer(args.model)
+    trained_on = getattr(rec, "was_trained_on", None)
+    if args.data is not None and callable(trained_on) and trained_on(_file_sha256(args.data)):
+        print(
+            f"yolo-robot: warning: in-sample: the {args.model or 'default'} model was trained "
+            f"on this file ({args.data}); its accuracy here is not a measure (use the CV of "
+            "docs/shapes.md, or traces it never saw)",
+            file=sys.stderr,
+        )
     rep = evaluate(rec, [t.points for t in traces], [t.label for t in traces])
     if args.json:
         print(json.dumps(rep.as_dict(), indent=2))

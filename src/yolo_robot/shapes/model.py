@@ -21,6 +21,7 @@ import json
 import logging
 import math
 import os
+import re
 import zipfile
 import zlib
 from collections.abc import Sequence
@@ -39,6 +40,7 @@ from yolo_robot.shapes.rocket import CHANNELS, RocketHead, channels
 from yolo_robot.vocab import Shape
 
 __all__ = [
+    "DATA_SHA256",
     "DEFAULT_MODEL",
     "DEFAULT_ROCKET_MARGIN",
     "DEFAULT_THRESHOLD",
@@ -64,6 +66,9 @@ DEFAULT_THRESHOLD = 0.3
 #: 213 development traces the blend then disagreed with it once, and the head was right
 #: (docs/shapes.md, "How it works").
 DEFAULT_ROCKET_MARGIN = 0.5
+
+#: The model info's list of the SHA-256 of each training file (``trained_on``).
+DATA_SHA256 = "data_sha256"
 
 _FORMAT = "yolo-shapes-forest/1"  # forest only
 _FORMAT2 = "yolo-shapes-forest/2"  # forest + optional rocket head
@@ -119,6 +124,19 @@ class ForestRecognizer:
             else [c.value for c, m in zip(self.classes, self._mask.tolist(), strict=True) if m],
             "info": self.info,
         }
+
+    def trained_on(self) -> set[str]:
+        """The SHA-256 (or its first 16 hex digits, in older files) of each file the model
+        was trained on, from its info: ``data_sha256``, or the ``sha256 …`` its ``data``
+        line names. An evaluation on one of them is in-sample, not a measure."""
+        found = {str(h).lower() for h in self.info.get(DATA_SHA256) or [] if h}
+        data = self.info.get("data")
+        if isinstance(data, str):
+            found |= {m.lower() for m in re.findall(r"sha256 ([0-9a-fA-F]{16,64})", data)}
+        return found
+
+    def was_trained_on(self, digest: str) -> bool:
+        return any(digest.lower().startswith(h) for h in self.trained_on())
 
     @property
     def shapes(self) -> tuple[Shape, ...]:
