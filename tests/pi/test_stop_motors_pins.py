@@ -175,3 +175,23 @@ def test_the_command_line_takes_the_runtime_directory(
     with pytest.raises(SystemExit):
         stop_motors_main(["--help"])
     assert "--runtime-dir" in capfd.readouterr().out
+
+
+@pytest.mark.parametrize("typo", ["", "[touch]\npinn = 16\n"])
+def test_a_damaged_wheels_section_stops_its_valid_pins_and_the_defaults(
+    factory: Any, tmp_path: Path, capfd: pytest.CaptureFixture[str], typo: str
+) -> None:
+    config = tmp_path / "robot.toml"
+    config.write_text(
+        typo + "[wheels]\npwm_pins = [5, 6, 99]\ndirection_pins = [22, 23, 24]\n",
+        encoding="utf-8",
+    )
+    wired = driven_high(factory, WheelsConfig(pwm_pins=(5, 6, 13), direction_pins=(22, 23, 24)))
+    del wired[13]  # not named by the file: nothing says it is a motor pin
+    defaults = driven_high(factory, DEFAULT)
+    assert stop(factory, config) == 1  # stopped, but maybe not every pin the robot drove
+    assert parked(wired) and parked(defaults)
+    out, err = capfd.readouterr()
+    assert "motors stopped (the default pins): speed GPIO 19, 17, 20" in out
+    assert "also stopped GPIO 5, 6, 22, 23, 24: the valid pins of the damaged [wheels]" in out
+    assert "its [wheels] section is not valid alone either" in err

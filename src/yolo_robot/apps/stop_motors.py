@@ -33,9 +33,9 @@ DESCRIPTION = (
     "Set every motor pin to 0 (then pulled down) and blank the lights; safe after a crash. "
     "What systemd runs after the robot's process ends (ExecStopPost). The pins: those the "
     "robot recorded claiming (in $RUNTIME_DIRECTORY), else the config's, else the [wheels] "
-    "section of a damaged config if that section alone is valid, else the defaults; it says "
-    "which. Exit 1 if the motors could not be stopped, or the pins came from a damaged "
-    "config or the defaults."
+    "section of a damaged config if that section alone is valid, else the defaults and the "
+    "valid pins that section names; it says which. Exit 1 if the motors could not be "
+    "stopped, or the pins came from a damaged config or the defaults."
 )
 
 log = logging.getLogger("yolo_robot.robot")
@@ -51,6 +51,9 @@ class Pins:
     source: str
     problems: tuple[str, ...] = ()
     trusted: bool = True
+    #: Pins stopped as well: the valid ones of a damaged [wheels] section that is not
+    #: valid as a whole (the defaults are stopped too: one of them may be wrong).
+    also: tuple[int, ...] = ()
 
 
 def _why(exc: BaseException) -> str:
@@ -76,13 +79,28 @@ def _section_alone(path: Path, name: str) -> dict[str, Any]:
         raise ConfigError(str(path), [f"[{name}]: {exc}"]) from None
 
 
+def _raw_section(path: Path, name: str) -> Mapping[str, Any]:
+    """The document holding ``[name]`` of a damaged config, as TOML (that section alone
+    when the file as a whole does not parse)."""
+    try:
+        return load_toml_file(path, ConfigError)
+    except ConfigError:
+        return _section_alone(path, name)
+
+
 def _section(path: Path, name: str, parse: Callable[[Any, str], T]) -> T:
     """One section of a damaged config, if that section alone is valid."""
+    return parse(_raw_section(path, name), str(path))
+
+
+def _salvaged(path: Path) -> tuple[int, ...]:
+    """The valid pins of a damaged [wheels] section (none when it cannot be read)."""
+    from yolo_robot.body.config import salvage_wheel_pins
+
     try:
-        data: Mapping[str, Any] = load_toml_file(path, ConfigError)
-    except ConfigError:
-        data = _section_alone(path, name)
-    return parse(data, str(path))
+        return salvage_wheel_pins(_raw_section(path, "wheels"))
+    except Exception:  # noqa: BLE001 - the defaults are stopped anyway
+        return ()
 
 
 def resolve_pins(config_path: str | None, runtime: Path | None) -> Pins:
@@ -133,12 +151,16 @@ def resolve_pins(config_path: str | None, runtime: Path | None) -> Pins:
                 problems=tuple(problems),
                 trusted=False,
             )
+    defaults = WheelsConfig()
+    known = (*defaults.pwm_pins, *defaults.direction_pins)
+    also = tuple(p for p in _salvaged(path) if p not in known) if path is not None else ()
     return Pins(
-        WheelsConfig(),
+        defaults,
         LightsConfig(),
         source="the default pins",
         problems=tuple(problems),
         trusted=False,
+        also=also,
     )
 
 
@@ -176,6 +198,19 @@ def stop_motors(
         code = 1
     finally:
         wheels.close()
+    if pins.also:
+        from yolo_robot.body.pi.gpio import stop_pins
+
+        try:
+            stop_pins(wheels.factory(), pins.also)
+            print(
+                f"also stopped GPIO {_gpio(pins.also)}: the valid pins of the damaged "
+                "[wheels] section",
+                flush=True,
+            )
+        except Exception as exc:  # noqa: BLE001 - report, then still try the lights
+            print(f"yolo-robot: could not stop GPIO {_gpio(pins.also)}: {exc}", file=sys.stderr)
+            code = 1
     lights = NeoPixelLights(pins.lights, pixels_factory=pixels_factory)
     try:
         lights.open()  # opening blanks them

@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import Any, TypeVar
 
 from yolo_robot.checks import (
+    Invalid,
     Problems,
     boolean,
     integer,
@@ -52,6 +53,7 @@ __all__ = [
     "parse_config",
     "parse_lights",
     "parse_wheels",
+    "salvage_wheel_pins",
 ]
 
 #: Where ``run``, ``selftest`` and the service look when no ``--config`` is given.
@@ -397,6 +399,24 @@ def parse_wheels(data: Mapping[str, Any], source: str = "<config>") -> WheelsCon
     _shared_pins(_pin_users(None, wheels, None), problems)
     problems.raise_for(ConfigError, source)
     return wheels
+
+
+def salvage_wheel_pins(data: Mapping[str, Any]) -> tuple[int, ...]:
+    """The valid BCM numbers among a ``[wheels]`` section's pins when the section as a
+    whole is not valid (``pwm_pins = [5, 6, 99]``): ``stop-motors`` stops those too,
+    with the defaults, rather than leaving a robot's own pins driven."""
+    table = data.get("wheels")
+    out: list[int] = []
+    for key in ("pwm_pins", "direction_pins"):
+        values = table.get(key) if isinstance(table, Mapping) else None
+        for v in values if isinstance(values, list) else []:
+            try:
+                pin = _pin(v)
+            except Invalid:
+                continue
+            if pin not in out:
+                out.append(pin)
+    return tuple(out)
 
 
 def parse_lights(data: Mapping[str, Any], source: str = "<config>") -> LightsConfig:

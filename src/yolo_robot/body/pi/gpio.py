@@ -239,17 +239,33 @@ class GpioWheels(Wheels):
             except Exception:
                 log.exception("could not release a wheel's direction pin")
         if self._pwm or self._dir:
-            park_pins(self._factory(), (*self.config.pwm_pins, *self.config.direction_pins))
+            park_pins(self.factory(), (*self.config.pwm_pins, *self.config.direction_pins))
         self._pwm.clear()
         self._dir.clear()
         self._high = [False, False, False]
 
-    def _factory(self) -> Any:
+    def factory(self) -> Any:
+        """The pin factory the wheels use (gpiozero's default unless one was given)."""
         if self.pin_factory is not None:
             return self.pin_factory
         from gpiozero import Device
 
         return Device.pin_factory
+
+
+def stop_pins(factory: Any, pins: tuple[int, ...]) -> None:
+    """Drive each line low, then park it (:func:`park_pins`): for pins known only as
+    numbers (a damaged config's), not as a wheel's speed or direction."""
+    if factory is None:
+        return
+    for number in pins:
+        try:
+            pin = factory.pin(number)
+            pin.function = "output"
+            pin.state = 0
+        except Exception:
+            log.exception("could not set GPIO %s to 0", number)
+    park_pins(factory, pins)
 
 
 def park_pins(factory: Any, pins: tuple[int, ...]) -> None:
