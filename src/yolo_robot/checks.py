@@ -526,7 +526,9 @@ def cli_number(
         try:
             return check(value)
         except Invalid as exc:
-            raise argparse.ArgumentTypeError(str(exc).replace(repr(value), raw)) from None
+            # the value as typed, in the "got" part only (never inside the bounds: 0.001)
+            said = str(exc).replace(f"got {show(value)}", f"got {raw}")
+            raise argparse.ArgumentTypeError(said) from None
 
     return convert
 

@@ -29,7 +29,7 @@ KAPPA = 7 / 12
 
 def _eaf(path: Path, rows: list[tuple[str, float, float, str]]) -> Path:
     eaf = pympi.Elan.Eaf()
-    for tier in ("child touch", "phase"):
+    for tier in ("child touch", "phase", *{r[0] for r in rows} - {"child touch", "phase"}):
         eaf.add_tier(tier)
     for tier, start, end, code in rows:
         eaf.add_annotation(tier, int(start * 1000), int(end * 1000), code)
@@ -101,6 +101,9 @@ def test_bad_input_says_what_is_wrong(tmp_path: Path, capsys: pytest.CaptureFixt
     (tmp_path / "e.tsv").write_text("", encoding="utf-8")
     assert main(["agreement", str(a), str(tmp_path / "e.tsv")]) == 1
     assert "empty, not a BORIS tabular export" in capsys.readouterr().err
+    with pytest.raises(SystemExit):  # a usage error
+        main(["agreement", str(a), str(a), "--slice", "0"])
+    assert "must be a number from 0.001 to 60, got 0" in capsys.readouterr().err
     (tmp_path / "n.eaf").write_text("not xml", encoding="utf-8")
     assert main(["agreement", str(a), str(tmp_path / "n.eaf")]) == 1
     assert "not an ELAN file" in capsys.readouterr().err
@@ -123,3 +126,15 @@ def test_an_elan_export_with_sync_marks_scores_one_against_its_log(
     assert "tier 'child touch': Cohen's kappa 1.000, agreement 100.0%" in mine
     assert "tier 'shape': Cohen's kappa 1.000, agreement 100.0%" in mine
     assert "tier 'robot behaviour': Cohen's kappa 1.000, agreement 100.0%" in mine
+
+
+def test_a_tier_only_one_coder_has_is_said_not_dropped(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    a = _eaf(tmp_path / "a.eaf", [*CODERS["a"], ("gaze", 1, 2, "robot")])
+    b = _eaf(tmp_path / "b.eaf", CODERS["b"])
+    result = agreement(read_annotations(a), read_annotations(b), slice_seconds=1.0)
+    assert [t.tier for t in result.tiers] == ["child touch", "phase"]
+    assert result.one_coder == {"gaze": "A"}
+    assert main(["agreement", str(a), str(b), "--slice", "1"]) == 0
+    assert "tier 'gaze': coded by a.eaf only, not compared" in capsys.readouterr().out

@@ -64,6 +64,8 @@ class Agreement:
     b: str
     slice_seconds: float
     tiers: list[TierAgreement]
+    #: tier -> the one coder who coded it (not compared: said, never dropped silently)
+    one_coder: dict[str, str] = field(default_factory=dict)
 
 
 def _read_eaf(path: Path) -> list[Annotation]:
@@ -252,6 +254,8 @@ def agreement(
         )
     span = max(x.end for x in [*a, *b])  # both coded a tier: neither is empty
     n = max(1, math.ceil(span / slice_seconds - 1e-9))
+    only_a, only_b = {x.tier for x in a} - set(both), {x.tier for x in b} - set(both)
+    one_coder = {t: names[0] for t in only_a} | {t: names[1] for t in only_b}
     out = []
     for tier in chosen:
         sa, sb = slices(a, tier, n, slice_seconds), slices(b, tier, n, slice_seconds)
@@ -264,7 +268,8 @@ def agreement(
             ka = _kappa([str(x) for x in pa], [str(x) for x in pb])
             codes[code] = (ka, pct, sum(pa), sum(pb))
         out.append(TierAgreement(tier, n, _kappa(sa, sb), agree, codes))
-    return Agreement(names[0], names[1], slice_seconds, out)
+    skipped = {} if tiers else dict(sorted(one_coder.items()))
+    return Agreement(names[0], names[1], slice_seconds, out, skipped)
 
 
 def format_agreement(result: Agreement) -> list[str]:
@@ -274,6 +279,8 @@ def format_agreement(result: Agreement) -> list[str]:
         return "undefined (one code only)" if v is None else f"{v:.3f}"
 
     lines = [f"{result.a} vs {result.b}, slices of {result.slice_seconds:g} s"]
+    for tier, coder in result.one_coder.items():
+        lines.append(f"tier {tier!r}: coded by {coder} only, not compared")
     for t in result.tiers:
         lines.append(
             f"tier {t.tier!r}: Cohen's kappa {k(t.kappa)}, agreement {t.percent:.1%} "
