@@ -126,3 +126,17 @@ def test_ages() -> None:
     for bad in ("6-6", "-3", "7.5", "", "200", True):
         with pytest.raises(StudyError):
             parse_age(bad)  # type: ignore[arg-type]
+
+
+def test_every_wrong_field_of_a_participant_is_said_at_once(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.toml"
+    bad.write_text(
+        '[participants.P07]\nconsent_date = "yesterday"\nassent = "sure"\nage = -3\n',
+        encoding="utf-8",
+    )
+    with pytest.raises(StudyFileError) as err:
+        load_study_file(bad, "P07")
+    text = str(err.value)
+    assert "participants.P07: consent date 'yesterday': use a date YYYY-MM-DD" in text
+    assert "participants.P07: assent 'sure': use one of yes, no, not-asked" in text
+    assert "participants.P07: age '-3': give whole years (7) or a band" in text

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import re
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from datetime import date
 from enum import StrEnum
@@ -31,6 +32,7 @@ __all__ = [
     "bids_label",
     "check_code",
     "check_participant",
+    "field_problems",
     "load_study_file",
     "parse_age",
     "study_log_path",
@@ -163,21 +165,10 @@ class StudyInfo:
     participant_pattern: str = DEFAULT_PARTICIPANT_PATTERN
 
     def __post_init__(self) -> None:
-        if self.participant_id is not None:
-            check_participant(self.participant_id, self.participant_pattern)
-            bids_label("participant id", self.participant_id)
-        if self.condition is not None:
-            check_code("condition", self.condition)
-        if self.experimenter is not None:
-            check_code("experimenter code", self.experimenter)
-        if self.consent_date is not None:
-            check_date("consent date", self.consent_date)
-        if self.assent is not None and self.assent not in tuple(Assent):
-            raise StudyError(
-                f"assent {show(self.assent)}: use one of {', '.join(a.value for a in Assent)}"
-            )
-        if self.age is not None:
-            parse_age(self.age)
+        given = {attr: getattr(self, attr) for attr in _FIELD_CHECKS}
+        problems = field_problems(given, self.participant_pattern)
+        if problems:
+            raise StudyError("; ".join(problems))
         if self.study_mode and self.participant_id is None:
             raise StudyError("study mode needs a participant id (e.g. --participant P07)")
         if self.study_mode and self.consent_date is None:
@@ -234,6 +225,41 @@ class StudyInfo:
         if not (self.study_mode or self.participant_id is not None):
             return None
         return study_log_path(self.participant_id, session_id, folder=folder or DEFAULT_LOG_DIR)
+
+
+def _check_assent(value: str, _: str) -> None:
+    if value not in tuple(Assent):
+        raise StudyError(f"assent {show(value)}: use one of {', '.join(a.value for a in Assent)}")
+
+
+def _check_participant(value: str, pattern: str) -> None:
+    check_participant(value, pattern)
+    bids_label("participant id", value)
+
+
+#: Each field's check (StudyError if it is wrong), given the value and the participant-code
+#: pattern; run one by one so that every wrong field is said at once.
+_FIELD_CHECKS: dict[str, Callable[[str, str], Any]] = {
+    "participant_id": _check_participant,
+    "condition": lambda v, _: check_code("condition", v),
+    "experimenter": lambda v, _: check_code("experimenter code", v),
+    "consent_date": lambda v, _: check_date("consent date", v),
+    "assent": _check_assent,
+    "age": lambda v, _: parse_age(v),
+}
+
+
+def field_problems(values: dict[str, Any], pattern: str = DEFAULT_PARTICIPANT_PATTERN) -> list[str]:
+    """What is wrong with each given StudyInfo field in ``values`` (all, not the first)."""
+    out = []
+    for attr, check in _FIELD_CHECKS.items():
+        if values.get(attr) is None:
+            continue
+        try:
+            check(values[attr], pattern)
+        except StudyError as exc:
+            out.append(str(exc))
+    return out
 
 
 #: The keys of a study file's ``[study]`` table → StudyInfo fields (declared once: the
@@ -305,14 +331,9 @@ def load_study_file(path: str | Path, participant: str | None = None) -> dict[st
             if k in row
         }
         values = {k: v for k, v in values.items() if v is not None}
-        try:
-            StudyInfo(
-                participant_id=code,
-                participant_pattern=fields.get("participant_pattern", DEFAULT_PARTICIPANT_PATTERN),
-                **values,
-            )
-        except StudyError as exc:
-            pr.add(where, str(exc))
+        pattern = fields.get("participant_pattern", DEFAULT_PARTICIPANT_PATTERN)
+        for problem in field_problems({**values, "participant_id": code}, pattern):
+            pr.add(where, problem)
         if code == participant:
             fields.update(values)
     pr.raise_for(StudyFileError, name)
