@@ -106,3 +106,27 @@ def test_with_the_log_group_folders_are_setgid_and_the_groups(
     export_logs([log], "bids", out=tmp_path / "bids")
     assert _modes(tmp_path / "bids") == {"files": {0o640}, "dirs": {0o2750}}
     assert {p.stat().st_gid for p in (tmp_path / "bids").rglob("*")} == {group.gr_gid}
+
+
+def test_the_shared_copy_drops_the_commit_and_kernel_release_and_sharing_md_nests(
+    tmp_path: Path,
+) -> None:
+    markdown = pytest.importorskip("markdown", reason="needs the dev extra (mkdocs brings it)")
+
+    from yolo_robot.log import read_log
+
+    log = run_session(tmp_path / "logs", "taps", seed=4)
+    lines = log.read_text(encoding="utf-8").splitlines()
+    head = json.loads(lines[0])
+    head["git"] = {"commit": "f7796226181a2abf1d5c405cbfc307449f39c280", "modified": False}
+    head["os"] = {"system": "Linux", "release": "6.6.31+rpt-rpi-v8", "platform": "Linux-6.6.31"}
+    log.write_text("\n".join([json.dumps(head), *lines[1:]]) + "\n", encoding="utf-8")
+    result = share_study([log], tmp_path / "share")
+    shared = next(read_log(result.logs[0]))
+    assert "git" not in shared and shared["os"] == {"system": "Linux"}
+    text = (tmp_path / "share" / "SHARING.md").read_text(encoding="utf-8")
+    assert "f77962" not in text and "6.6.31" not in text
+    page = markdown.markdown(text)
+    fields = page.split("Header fields dropped:</strong>")[1].split("</ul>")[0]
+    assert fields.lstrip().startswith("<ul>")  # a sub-list, not the items flattened
+    assert "<li><code>git</code>: the commit" in fields and "<code>release</code>" in fields

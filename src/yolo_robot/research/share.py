@@ -1,9 +1,10 @@
 """A de-identified copy of a study's logs and exports, fit to share with other researchers.
 
 What may identify a child or a session beyond the pseudonymous code goes: every calendar
-date and clock time (``wall``, ``started_at``, the consent date, dates in file names;
-times stay relative to each session's start and a participant's sessions keep their order
-as ``session_index``), the experimenter codes (mapped to ``X1``, ``X2``… in the order they
+date and clock time (``wall``, ``started_at``, the consent date, dates in file names, and
+what dates a session indirectly: the git commit, the kernel release; times stay relative
+to each session's start and a participant's sessions keep their order as
+``session_index``), the experimenter codes (mapped to ``X1``, ``X2``… in the order they
 first appear), free text typed by people or written by the machine (error messages, the
 command line and its options with their paths, the ethics approval and funding lines) and
 the session ids (renamed ``<participant>s01``…, so the copy cannot be matched with the
@@ -23,7 +24,7 @@ from yolo_robot.errors import ExportError
 from yolo_robot.events import EventType
 from yolo_robot.log import read_log
 
-__all__ = ["DROPPED_HEADER", "ShareResult", "deidentify", "share_study"]
+__all__ = ["DROPPED_HEADER", "DROPPED_OS", "ShareResult", "deidentify", "share_study"]
 
 #: Header fields dropped from the shared copy, and why (SHARING.md lists them).
 DROPPED_HEADER: dict[str, str] = {
@@ -32,7 +33,10 @@ DROPPED_HEADER: dict[str, str] = {
     "command": "the command line as typed (paths can hold names, dates)",
     "options": "every option as parsed (paths, log folders)",
     "robot_config": "the robot's configuration file path",
+    "git": "the commit of the checkout it ran from (a commit has a date)",
 }
+#: Fields of the header's ``os`` table dropped: the kernel release dates the session too.
+DROPPED_OS = ("release", "platform")
 #: Fields of the header's ``study`` table dropped (free text that may hold names, dates).
 DROPPED_STUDY = ("ethics_approval", "funding")
 #: Event fields dropped everywhere: the wall-clock time of each event.
@@ -81,6 +85,8 @@ def deidentify(
                 r["experimenter"] = experimenters.setdefault(
                     str(code), f"X{len(experimenters) + 1}"
                 )
+            if isinstance(r.get("os"), dict):
+                r["os"] = {k: v for k, v in r["os"].items() if k not in DROPPED_OS}
             study = r.get("study")
             if isinstance(study, dict):
                 r["study"] = {k: v for k, v in study.items() if k not in DROPPED_STUDY}
@@ -90,7 +96,8 @@ def deidentify(
 
 
 def _sharing_md(result: ShareResult, sessions: int) -> str:
-    header = "\n".join(f"- `{k}`: {why}" for k, why in DROPPED_HEADER.items())
+    header = "\n".join(f"    - `{k}`: {why}" for k, why in DROPPED_HEADER.items())
+    os_fields = ", ".join(f"`{k}`" for k in DROPPED_OS)
     return f"""# A de-identified copy of a yolo-robot study
 
 Made by `yolo-robot share` from {sessions} session log(s). The originals were only read.
@@ -106,7 +113,8 @@ Made by `yolo-robot share` from {sessions} session log(s). The originals were on
 - **Experimenter codes mapped** to `X1`, `X2`, … in the order they first appear.
 - **Header fields dropped:**
 {header}
-  and, in the study's metadata, {", ".join(f"`{k}`" for k in DROPPED_STUDY)} (free text).
+    - in the study's metadata: {", ".join(f"`{k}`" for k in DROPPED_STUDY)} (free text);
+    - in the operating system's (`os`): {os_fields} (the kernel release dates the session).
 - `character_source` keeps the file name only (a folder can hold a person's name).
 - **Free text dropped:** error messages (`error` events: `message`), driver errors keep
   the exception's type only (`device_error`: `error`; `session_end`: `reason`).
