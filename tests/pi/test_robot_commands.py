@@ -119,6 +119,24 @@ def test_service_command(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> 
     assert not (tmp_path / "etc/systemd/system/yolo-robot.service").exists()
 
 
+def test_service_install_refuses_files_under_tmp(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The unit's PrivateTmp=yes hides the installer's /tmp: the robot would not start."""
+    character = tmp_path / "mine.toml"
+    shipped = Path(service.__file__).parents[1] / "characters" / "data" / "mickey.toml"
+    character.write_bytes(shipped.read_bytes())
+    root = tmp_path / "root"
+    assert main(["service", "install", "--character", str(character), "--root", str(root)]) == 1
+    err = capsys.readouterr().err
+    assert f"the character {character} is under /tmp, which the service cannot see" in err
+    assert "PrivateTmp=yes" in err and not (root / "etc/systemd/system").exists()
+    config = tmp_path / "robot.toml"
+    config.write_text("", encoding="utf-8")
+    assert main(["service", "install", "--print", "--config", str(config)]) == 1
+    assert f"the config {config} is under /tmp" in capsys.readouterr().err
+
+
 def test_stop_motors_zeroes_pins_and_blanks_lights(factory: Any) -> None:
     """What ExecStopPost runs once the robot's process is gone (its pins free again)."""
     made: list[FakePixels] = []

@@ -95,6 +95,26 @@ def _in_home(path: Path) -> bool:
     return any(path == home or home in path.parents for home in _HOMES)
 
 
+#: Folders the service cannot see: PrivateTmp= gives it its own, empty /tmp and /var/tmp
+#: (and what is there is gone at the next boot).
+_PRIVATE_TMP = (Path("/tmp"), Path("/var/tmp"))
+
+
+def _check_visible(spec: ServiceSpec) -> None:
+    """Refuse a character or config file under /tmp: the service would not find it."""
+    for what, given in (("character", spec.character), ("config", spec.config)):
+        if not given or not Path(given).is_absolute():
+            continue
+        path = Path(given)
+        for tmp in (t for t in _PRIVATE_TMP if t == path or t in path.parents):
+            raise ServiceError(
+                f"the {what} {given} is under {tmp}, which the service cannot see "
+                f"(PrivateTmp=yes gives it an empty {tmp} of its own, and /tmp is emptied at "
+                f"boot): copy it to /etc/yolo-robot/ or {CHARACTERS_DIR}/ and install with "
+                "that path"
+            )
+
+
 def _read_only_binds(spec: ServiceSpec) -> list[str]:
     """What the service runs from inside a home directory: the venv, the package's source
     (an editable install), the config and character files."""
@@ -187,6 +207,7 @@ def unit_text(spec: ServiceSpec) -> str:
     """The unit file's text; the same spec always gives the same text."""
     if not spec.command or not Path(spec.command[0]).is_absolute():
         raise ServiceError(f"the command must start with an absolute path, got {spec.command!r}")
+    _check_visible(spec)
     config = ["--config", spec.config] if spec.config else []
     run = [*spec.command, "run", "--body", "pi", "--log-dir", spec.log_dir, *config]
     if spec.character:
