@@ -130,3 +130,23 @@ def test_the_shared_copy_drops_the_commit_and_kernel_release_and_sharing_md_nest
     fields = page.split("Header fields dropped:</strong>")[1].split("</ul>")[0]
     assert fields.lstrip().startswith("<ul>")  # a sub-list, not the items flattened
     assert "<li><code>git</code>: the commit" in fields and "<code>release</code>" in fields
+
+
+def test_a_participant_without_every_session_leaves_a_documented_warning(
+    tmp_path: Path,
+) -> None:
+    """MISSING_SESSION: P02 came once, P01 twice (docs/study.md lists it, with why)."""
+    from tests.research.research_helpers import consented
+    from tests.research.test_research_audit import bids_validator
+
+    logs = [
+        run_session(tmp_path / "logs", "taps", seed=s, study=consented(p))
+        for s, p in ((1, "P01"), (2, "P01"), (3, "P02"))
+    ]
+    export_logs(logs, "bids", out=tmp_path / "bids")
+    issues = bids_validator(tmp_path / "bids")["issues"]
+    assert issues["errors"] == []
+    keys = {w["key"] for w in issues["warnings"]}
+    assert "MISSING_SESSION" in keys
+    documented = Path(__file__).parents[2].joinpath("docs", "study.md").read_text()
+    assert all(f"`{k}`" in documented for k in keys), keys
