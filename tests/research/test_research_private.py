@@ -150,3 +150,12 @@ def test_a_participant_without_every_session_leaves_a_documented_warning(
     assert "MISSING_SESSION" in keys
     documented = Path(__file__).parents[2].joinpath("docs", "study.md").read_text()
     assert all(f"`{k}`" in documented for k in keys), keys
+
+
+def test_a_bids_export_refuses_a_participant_id_naming_the_log(tmp_path: Path) -> None:
+    good = run_session(tmp_path / "logs", "taps", seed=4)
+    bad = _with_participant(good, "../../etc", tmp_path / "logs" / "bad.jsonl")
+    before = sorted(tmp_path.rglob("*"))
+    with pytest.raises(ExportError, match=r"bad\.jsonl: participant id '\.\./\.\./etc'"):
+        export_logs([good, bad], "bids", out=tmp_path / "out" / "bids")
+    assert sorted(tmp_path.rglob("*")) == before

@@ -503,6 +503,11 @@ def export_logs(
         length = None if media is None else float(media["length"])
     for log in logs:
         session = load_session(log)
+        if to == "bids":  # its folder names: refused here, naming the log, before writing
+            try:
+                bids_label(session.participant or "", "participant id")
+            except ExportError as exc:
+                raise ExportError(f"{log}: {exc}") from None
         sync = (
             VideoSync.from_marks(session, *sync_marks, video_length=length, warn=_warn)
             if sync_marks is not None
