@@ -104,11 +104,11 @@ def _log_gid(group: str | None) -> int | None:
         ) from None
 
 
-def restrict_mode(path: Path, fd: int | None = None, group: str | None = None) -> None:
-    """Make a log readable by its owner and the log group only: 0640 and that group, or
-    0600 when no group is set. Logs of children are never world-readable."""
+def _restrict(path: Path, fd: int | None, group: str | None, modes: tuple[int, int]) -> None:
+    """``path`` (or its open ``fd``) given the log group and ``modes[1]``, or ``modes[0]``
+    when no group is set."""
     gid = _log_gid(group)
-    mode = 0o600 if gid is None else 0o640
+    mode = modes[0] if gid is None else modes[1]
     try:
         if gid is not None:
             if fd is not None:
@@ -126,20 +126,17 @@ def restrict_mode(path: Path, fd: int | None = None, group: str | None = None) -
         ) from None
 
 
+def restrict_mode(path: Path, fd: int | None = None, group: str | None = None) -> None:
+    """Make a log readable by its owner and the log group only: 0640 and that group, or
+    0600 when no group is set. Logs of children are never world-readable."""
+    _restrict(path, fd, group, (0o600, 0o640))
+
+
 def restrict_folder(path: Path, group: str | None = None) -> None:
     """A folder of logs or exports: 0700, or with the log group 2750 and that group (setgid,
     so files made inside get the group too: a 0640 file in a folder of the owner's group
     is unreadable to the group)."""
-    gid = _log_gid(group)
-    try:
-        if gid is not None:
-            os.chown(path, -1, gid)
-        os.chmod(path, 0o700 if gid is None else 0o2750)
-    except OSError as exc:
-        raise LogWriteError(
-            f"cannot restrict who opens {path}: {exc.strerror or exc} (is this user in "
-            f"the log group?)"
-        ) from None
+    _restrict(path, None, group, (0o700, 0o2750))
 
 
 def private_dirs(folder: Path, group: str | None = None) -> Path:
