@@ -164,3 +164,13 @@ def test_a_session_stopped_early_re_runs_to_the_same_stop(tmp_path: Path, stop: 
     assert result.differences == [] and result.compared == len(logged) == len(result.records)
     assert result.records[-1]["t"] == end["t"] and result.records[-1]["reason"] == stop
     assert f"stopped early ({stop}): the re-run stops at the same tick" in result.notes
+
+
+def test_a_realtime_simulation_re_runs_under_its_clocks_name(tmp_path: Path) -> None:
+    """`simulate --realtime` records clock "real": the re-run's header says the same."""
+    records = list(read_log(_simulate(tmp_path, "s.jsonl")))
+    records[0]["clock"] = "real"
+    real = tmp_path / "real.jsonl"
+    real.write_text("".join(json.dumps(r) + "\n" for r in records), encoding="utf-8")
+    result = rerun_log(real)
+    assert result.differences == [] and result.records[0]["clock"] == "real"

@@ -299,11 +299,11 @@ def session_from_header(
     character = load_characters_text(text, str(header.get("character_source") or "<log>"))
     seed = int(header["seed"])
     body: Any
-    clock: VirtualClock
+    # virtual time under the recorded clock's name (a --realtime or robot session's "real")
+    clock = _NamedVirtualClock(str(header.get("clock") or "virtual"))
     if replayed:
         assert records is not None
         body = LoggedChildBody(records, str(header.get("body") or "replay"))
-        clock = _NamedVirtualClock(str(header.get("clock") or "virtual"))
     else:
         scenario_text = str(header["scenario_toml"])
         if header.get("scenario_sha256") not in (None, text_sha256(scenario_text)):
@@ -311,7 +311,6 @@ def session_from_header(
         source = str(header.get("scenario_source") or "<log>")
         scenario = scenario_from_text(scenario_text, source)
         body = SimBody(SimWorld(scenario.child_actions(random.Random(seed))))
-        clock = _NamedVirtualClock()
     flashes = header.get("sync_flashes")
     metadata = {k: v for k, v in header.items() if k not in _SESSION_FIELDS}
     extra: dict[str, Any] = {}
