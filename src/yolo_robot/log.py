@@ -46,10 +46,13 @@ __all__ = [
     "SessionLog",
     "format_event",
     "json_line",
+    "private_dirs",
     "read_header",
     "read_log",
     "read_logs",
+    "restrict_folder",
     "restrict_mode",
+    "restrict_written",
     "stamp",
     "unique_path",
     "wall_now",
@@ -119,11 +122,11 @@ def _log_gid(group: str | None) -> int | None:
         ) from None
 
 
-def restrict_mode(path: Path, fd: int | None = None, group: str | None = None) -> None:
-    """Make a log readable by its owner and the log group only: 0640 and that group, or
-    0600 when no group is set. Logs of children are never world-readable."""
+def _restrict(path: Path, fd: int | None, group: str | None, modes: tuple[int, int]) -> None:
+    """``path`` (or its open ``fd``) given the log group and ``modes[1]``, or ``modes[0]``
+    when no group is set."""
     gid = _log_gid(group)
-    mode = 0o600 if gid is None else 0o640
+    mode = modes[0] if gid is None else modes[1]
     try:
         if gid is not None:
             if fd is not None:
@@ -139,6 +142,41 @@ def restrict_mode(path: Path, fd: int | None = None, group: str | None = None) -
             f"cannot restrict who reads {path}: {exc.strerror or exc} (is this user in "
             f"the log group?)"
         ) from None
+
+
+def restrict_mode(path: Path, fd: int | None = None, group: str | None = None) -> None:
+    """Make a log readable by its owner and the log group only: 0640 and that group, or
+    0600 when no group is set. Logs of children are never world-readable."""
+    _restrict(path, fd, group, (0o600, 0o640))
+
+
+def restrict_folder(path: Path, group: str | None = None) -> None:
+    """A folder of logs or exports: 0700, or with the log group 2750 and that group (setgid,
+    so files made inside get the group too: a 0640 file in a folder of the owner's group
+    is unreadable to the group)."""
+    _restrict(path, None, group, (0o700, 0o2750))
+
+
+def private_dirs(folder: Path, group: str | None = None) -> Path:
+    """``folder`` made with its missing parents, each made one restricted
+    (:func:`restrict_folder`); folders that were already there are left as they are."""
+    missing = []
+    for p in (folder, *folder.parents):
+        if p.exists():
+            break
+        missing.append(p)
+    folder.mkdir(parents=True, exist_ok=True)
+    for p in reversed(missing):
+        restrict_folder(p, group)
+    return folder
+
+
+def restrict_written(paths: Iterable[Path], group: str | None = None) -> None:
+    """Give every file just written the logs' mode (:func:`restrict_mode`): exports hold
+    the same children's data as the logs they come from."""
+    for path in paths:
+        if path.is_file():
+            restrict_mode(path, group=group)
 
 
 def _fsync_dir(folder: Path) -> None:
@@ -188,7 +226,7 @@ class SessionLog:
     def open(self) -> None:
         if self.path is not None and self._file is None:
             try:
-                self.path.parent.mkdir(parents=True, exist_ok=True)
+                private_dirs(self.path.parent, self.group)
                 # "x": refuse to open over an existing file even if one appeared just now.
                 while True:
                     self.path = unique_path(self.path)

@@ -201,3 +201,76 @@ def test_export_command(log: Path, tmp_path: Path, capsys: pytest.CaptureFixture
     assert main(["export", str(log), "--to", "boris", "--out", str(tmp_path)]) == 0
     assert capsys.readouterr().out.strip().endswith(".boris")
     assert main(["export", str(log), "--to", "boris", "--out", str(tmp_path)]) == 1
+
+
+def test_a_negative_offset_drops_what_ended_before_the_video_and_says_so(
+    log: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The video started 30 s into the session: what was over by then is not in it."""
+    import json
+
+    from pympi.Elan import Eaf
+
+    from yolo_robot.research.boris import observation_intervals
+
+    session = load_session(log)
+    gone = [iv for iv in session.intervals if (iv.onset if iv.duration <= 0 else iv.end) < 30.0]
+    kept = [iv for iv in session.intervals if iv not in gone]
+    assert gone and kept
+    (eaf,) = export_logs([log], "elan", out=tmp_path, offset=-30.0)
+    warning = capsys.readouterr().err
+    assert f"{len(gone)} annotation(s) ended before the video started" in warning
+    doc = Eaf(str(eaf))
+    aligned = [
+        a
+        for t in doc.get_tier_names()
+        if not doc.tiers[t][1]  # not a symbolic (label) tier
+        for a in doc.get_annotation_data_for_tier(t)
+    ]
+    assert len(aligned) == len(kept)  # one annotation per interval still in the video
+    straddling = [iv for iv in kept if iv.onset < 30.0]  # going on when the video started
+    assert min(a[0] for a in aligned) >= 0
+    assert sum(a[0] == 0 for a in aligned) == len(straddling)
+    (boris,) = export_logs([log], "boris", out=tmp_path, offset=-30.0)
+    assert "ended before the video started" in capsys.readouterr().err
+    (obs,) = json.loads(boris.read_text(encoding="utf-8"))["observations"].values()
+    spans = observation_intervals(obs)
+    assert min(start for *_, start, _ in spans) >= 0
+    assert sum(start == 0 for *_, start, _ in spans) <= len(straddling)
+    assert not [s for s in spans if s[4] - s[3] <= 0.003 and s[3] < 0.004]  # none squashed
+
+
+#: A release at 2.0 s, a social answer 0.25 s later, then the attention call 30 s after the
+#: release: only the answer has a latency (the report's latency_mean is 0.25 too).
+_LATENCY_LOG = [
+    {"seq": 0, "t": 0.0, "type": "session_start", "session_id": "abc", "participant_id": "P01"},
+    {"seq": 1, "t": 1.0, "type": "touch_start"},
+    {"seq": 2, "t": 2.0, "type": "touch_end", "duration": 1.0},
+    {"seq": 3, "t": 2.25, "type": "behavior_start", "id": 1, "name": "wiggle", "role": "social"}
+    | {"cause": 2, "trigger": "touch_end"},
+    {"seq": 4, "t": 4.0, "type": "behavior_end", "id": 1, "outcome": "done"},
+    {"seq": 5, "t": 32.0, "type": "behavior_start", "id": 2, "name": "call", "role": "attention"}
+    | {"cause": 2, "trigger": "touch_end"},
+    {"seq": 6, "t": 34.0, "type": "behavior_end", "id": 2, "outcome": "done"},
+    {"seq": 7, "t": 35.0, "type": "session_end", "reason": "story_end"},
+]
+
+
+def test_latency_only_on_rows_that_answer_a_touch(tmp_path: Path) -> None:
+    from yolo_robot.research.exports import write_bids, write_csv
+    from yolo_robot.research.figures import SessionFigures
+    from yolo_robot.research.model import session_from_records
+
+    session = session_from_records(_LATENCY_LOG)
+    with write_csv([session], tmp_path / "s.csv").open(encoding="utf-8") as f:
+        csv_rows = {(r["tier"], r["role"]): r["latency"] for r in csv.DictReader(f)}
+    assert csv_rows == {
+        ("behaviour", "social"): "0.25",
+        ("behaviour", "attention"): "",
+        ("touch", ""): "",
+    }
+    tsv, _ = write_bids(session, tmp_path / "bids")
+    with tsv.open(encoding="utf-8") as f:
+        bids_rows = {r["role"]: r["latency"] for r in csv.DictReader(f, delimiter="\t")}
+    assert bids_rows == {"social": "0.25", "attention": "n/a", "n/a": "n/a"}
+    assert SessionFigures.of(session).as_dict()["latency_mean"] == 0.25

@@ -114,7 +114,8 @@ def register(sub: Any) -> None:
         "--offset",
         type=cli_number(-1e7, 1e7),
         default=0.0,
-        help="with --log: video time (s) at session time 0",
+        help="with --log: video time (s) at session time 0, for a coder file that does not "
+        "record it (an ELAN export records its --offset or --sync-marks and that is used)",
     )
     ag.set_defaults(func=cmd_agreement)
 
@@ -231,17 +232,23 @@ def cmd_agreement(args: argparse.Namespace) -> int:
     from yolo_robot.research.agreement import (
         agreement,
         format_agreement,
+        in_session_time,
         log_annotations,
         read_annotations,
+        read_sync,
     )
     from yolo_robot.research.model import VideoSync, load_session
 
     a, b = Path(args.coder_a), Path(args.coder_b)
     coded = {a.name: read_annotations(a), b.name: read_annotations(b)}
     pairs = [(a.name, b.name)]
+    in_session = {}  # each coder's video time back to the log's (the file's own mapping)
     if args.log:
-        log = Path(args.log)
-        coded["log"] = log_annotations(load_session(log), VideoSync(args.offset))
+        coded["log"] = log_annotations(load_session(Path(args.log)))
+        for p in (a, b):
+            in_session[p.name] = in_session_time(
+                coded[p.name], read_sync(p) or VideoSync(args.offset)
+            )
         pairs += [(a.name, "log"), (b.name, "log")]
     for i, (x, y) in enumerate(pairs):
         if i:
@@ -254,7 +261,8 @@ def cmd_agreement(args: argparse.Namespace) -> int:
                 continue
         else:
             tiers = args.tier
-        result = agreement(coded[x], coded[y], names=(x, y), slice_seconds=args.slice, tiers=tiers)
+        xs = in_session[x] if y == "log" else coded[x]
+        result = agreement(xs, coded[y], names=(x, y), slice_seconds=args.slice, tiers=tiers)
         for line in format_agreement(result):
             print(line)
     return 0
@@ -272,9 +280,19 @@ def cmd_share(args: argparse.Namespace) -> int:
 
 
 def cmd_report(args: argparse.Namespace) -> int:
+    from yolo_robot.log import restrict_folder, restrict_written
+    from yolo_robot.research.participants import MANIFEST_SUFFIX
     from yolo_robot.research.report import write_report
 
-    path = write_report([Path(p) for p in args.logs], Path(args.out), skipped=_say_skipped)
+    out, logs = Path(args.out), [Path(p) for p in args.logs]
+    new = not out.exists()
+    path = write_report(logs, out, skipped=_say_skipped)
+    # the children's data as in the logs: the logs' mode (and the manifests beside them)
+    restrict_written(
+        [path, out / "figures.json", *(p.with_name(p.stem + MANIFEST_SUFFIX) for p in logs)]
+    )
+    if new:
+        restrict_folder(out)
     print(f"report written to {path}")
     return 0
 

@@ -26,8 +26,10 @@ __all__ = [
     "Annotation",
     "TierAgreement",
     "agreement",
+    "in_session_time",
     "log_annotations",
     "read_annotations",
+    "read_sync",
     "slices",
 ]
 
@@ -62,6 +64,8 @@ class Agreement:
     b: str
     slice_seconds: float
     tiers: list[TierAgreement]
+    #: tier -> the one coder who coded it (not compared: said, never dropped silently)
+    one_coder: dict[str, str] = field(default_factory=dict)
 
 
 def _read_eaf(path: Path) -> list[Annotation]:
@@ -152,6 +156,38 @@ def read_annotations(path: Path) -> list[Annotation]:
     raise ExportError(f"{path}: give an ELAN file (.eaf) or a BORIS tabular export (.tsv, .csv)")
 
 
+def read_sync(path: Path) -> VideoSync | None:
+    """The video mapping an ELAN export recorded (``yolo:video_offset_s``,
+    ``yolo:video_scale``: ``--offset`` or ``--sync-marks``); None for a file without one
+    (a BORIS export, an ELAN file made by hand)."""
+    if path.suffix.lower() != ".eaf":
+        return None
+    from pympi.Elan import Eaf
+
+    props = dict(Eaf(str(path)).properties)
+    offset, scale = props.get("yolo:video_offset_s"), props.get("yolo:video_scale")
+    if offset is None and scale is None:
+        return None
+    try:
+        sync = VideoSync(float(offset or 0.0), float(scale or 1.0))
+    except ValueError:
+        raise ExportError(
+            f"{path}: yolo:video_offset_s {offset!r} / yolo:video_scale {scale!r} are not numbers"
+        ) from None
+    if not (math.isfinite(sync.offset) and math.isfinite(sync.scale) and sync.scale > 0):
+        raise ExportError(f"{path}: yolo:video_scale {scale!r} must be a number > 0")
+    return sync
+
+
+def in_session_time(annotations: Sequence[Annotation], sync: VideoSync) -> list[Annotation]:
+    """Video-time annotations back in session time (``t = (video - offset) / scale``)."""
+
+    def back(v: float) -> float:
+        return (v - sync.offset) / sync.scale
+
+    return [Annotation(a.tier, back(a.start), back(a.end), a.code) for a in annotations]
+
+
 def log_annotations(session: SessionData, sync: VideoSync | None = None) -> list[Annotation]:
     """The robot's own log as a coder's annotations, under the ELAN export's tier names."""
     from yolo_robot.research.elan import EAF_TIERS
@@ -218,6 +254,8 @@ def agreement(
         )
     span = max(x.end for x in [*a, *b])  # both coded a tier: neither is empty
     n = max(1, math.ceil(span / slice_seconds - 1e-9))
+    only_a, only_b = {x.tier for x in a} - set(both), {x.tier for x in b} - set(both)
+    one_coder = {t: names[0] for t in only_a} | {t: names[1] for t in only_b}
     out = []
     for tier in chosen:
         sa, sb = slices(a, tier, n, slice_seconds), slices(b, tier, n, slice_seconds)
@@ -230,7 +268,8 @@ def agreement(
             ka = _kappa([str(x) for x in pa], [str(x) for x in pb])
             codes[code] = (ka, pct, sum(pa), sum(pb))
         out.append(TierAgreement(tier, n, _kappa(sa, sb), agree, codes))
-    return Agreement(names[0], names[1], slice_seconds, out)
+    skipped = {} if tiers else dict(sorted(one_coder.items()))
+    return Agreement(names[0], names[1], slice_seconds, out, skipped)
 
 
 def format_agreement(result: Agreement) -> list[str]:
@@ -240,6 +279,8 @@ def format_agreement(result: Agreement) -> list[str]:
         return "undefined (one code only)" if v is None else f"{v:.3f}"
 
     lines = [f"{result.a} vs {result.b}, slices of {result.slice_seconds:g} s"]
+    for tier, coder in result.one_coder.items():
+        lines.append(f"tier {tier!r}: coded by {coder} only, not compared")
     for t in result.tiers:
         lines.append(
             f"tier {t.tier!r}: Cohen's kappa {k(t.kappa)}, agreement {t.percent:.1%} "

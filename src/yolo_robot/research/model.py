@@ -80,6 +80,15 @@ class VideoSync:
     def __call__(self, t: float) -> float:
         return self.offset + self.scale * t
 
+    def sees(self, iv: Interval) -> bool:
+        """Is ``iv`` in the video? Not when it ended before the video started (a negative
+        offset): ELAN and BORIS leave it out (``export`` warns how many) rather than
+        squash it to the first milliseconds; one still going on at video time 0 starts
+        there."""
+        if iv.duration <= 0:
+            return self(iv.onset) >= 0
+        return self(iv.end) > 0
+
     @classmethod
     def from_marks(
         cls,
@@ -274,7 +283,8 @@ def session_from_records(
                 cause = by_seq.get(cause.get("cause")) or last_touch_end
             elif r.get("role") == "creativity" and last_shape is not None:
                 answered = last_shape  # older logs: the planner answers the latest shape
-            if cause is not None and cause.get("type") == EventType.TOUCH_END:
+            answers_touch = r.get("role") in RESPONSE_ROLES  # not attention, idle, goodbye…
+            if answers_touch and cause is not None and cause.get("type") == EventType.TOUCH_END:
                 latency = round(t - _num(cause.get("t")), 6)
             if answered is not None and str(answered.get("shape")) != str(r.get("shape")):
                 answered = None  # not the shape this response names: do not guess
