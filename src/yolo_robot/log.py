@@ -29,16 +29,12 @@ from yolo_robot.checks import (
     decode,
     escape,
     integer,
-    list_of,
-    number,
-    one_of,
     parse_json,
     read_bytes,
     show,
-    text,
 )
 from yolo_robot.errors import LogError, LogWriteError
-from yolo_robot.events import Event, EventType
+from yolo_robot.events import EVENTS, SCHEMA_VERSION, Event, EventType
 
 __all__ = [
     "LOG_GROUP_ENV",
@@ -55,7 +51,6 @@ __all__ = [
     "wall_now",
 ]
 
-SCHEMA_VERSION = 2
 
 Listener = Callable[[dict[str, Any]], None]
 
@@ -276,53 +271,30 @@ class SessionLog:
 #: Largest session log read (a 2-hour session at 50 Hz with every event is about 20 MiB).
 MAX_LOG_BYTES = 512 * 1024 * 1024
 #: Fields an event of a type must carry, and what each must be (checked on reading, so a
-#: report or an export never meets an event it cannot use).
+#: report or an export never meets an event it cannot use); then the fields checked when
+#: present and not null (what a re-run, a report or an export reads). Both come from the
+#: declarations in `yolo_robot.events`.
 _TIME = checks.session_seconds
-_NAME = text(10_000)
-_CODE = text(200)
 _SEQ = integer(0, 2**53)
 #: A path's samples: milliseconds between them, sensor counts of one tick, wheel duties.
 _MAX_DT_MS = int(MAX_SESSION_SECONDS * 1000)
 _MAX_COUNTS = 1_000_000
 _MAX_DUTY = 1000
-_FLASH = checks.number(0, 60, what="a time in seconds")
-_REQUIRED: dict[str, dict[str, Callable[[Any], Any]]] = {
-    "touch_end": {"duration": number(0, MAX_SESSION_SECONDS, what="a duration in seconds")},
-    "shape": {"shape": _NAME, "confidence": number(0, 1, what="a confidence")},
-    "phase": {"phase": _NAME},
-    "behavior_start": {"role": _NAME, "name": _NAME, "id": integer(0, 2**53)},
-    "behavior_end": {"role": _NAME, "name": _NAME, "id": integer(0, 2**53)},
-    "sync": {"which": _NAME, "flashes": list_of(list_of(_TIME, length=2))},
-    "sensor_lost": {"device": _NAME},
-    "sensor_back": {"device": _NAME},
-    "sensor_dropped": {"device": _NAME, "count": integer(0, 2**53)},
-    "late_ticks": {"count": integer(0, 2**53), "late_ms": number(0, 1e10, what="milliseconds")},
-    "device_error": {"device": _NAME, "error": _NAME},
-    "path": {"source": one_of(("touch", "drive")), "t0": _TIME},
-}
-#: Fields checked when present and not null: what a re-run, a report or an export reads.
-_OPTIONAL: dict[str, dict[str, Callable[[Any], Any]]] = {
-    "session_start": {
-        "schema_version": integer(1, SCHEMA_VERSION, what="a known schema_version"),
-        "seed": checks.seed,
-        "rate": checks.rate,
-        "max_seconds": checks.time_limit,
-        "sync_flashes": list_of(list_of(_FLASH, length=2), max_length=100),
-        "recognition": one_of(("gesture", "windows")),
-        "clock": _CODE,
-        "shapes_model": checks.mapping("the shape model's description"),
-        "versions": checks.mapping("the versions of the software"),
-        "character_toml": text(checks.MAX_FILE_BYTES),
-        "scenario_toml": text(checks.MAX_FILE_BYTES),
-        "session_id": _CODE,
-        "participant_id": _CODE,
-        "condition": _CODE,
-        "experimenter": _CODE,
-    },
-    "story_end": {"story_seconds": _TIME},
-    "session_end": {"story_seconds": _TIME, "ticks": integer(0, 2**53)},
-    "path": {"behavior_id": integer(0, 2**53)},
-}
+
+
+def _checks(required: bool) -> dict[str, dict[str, Callable[[Any], Any]]]:
+    out: dict[str, dict[str, Callable[[Any], Any]]] = {}
+    for kind, spec in EVENTS.items():
+        fields = {
+            f.name: f.check for f in spec.fields if f.required is required and f.check is not None
+        }
+        if fields:
+            out[kind.value] = fields
+    return out
+
+
+_REQUIRED = _checks(required=True)
+_OPTIONAL = _checks(required=False)
 
 
 def _whole_numbers(value: Any, key: str, lo: int, hi: int, pr: Problems) -> int | None:

@@ -24,7 +24,17 @@ from yolo_robot.behaviors import STILL, Behavior, Motion, StartContext
 from yolo_robot.characters.model import Character
 from yolo_robot.color import OFF, LightState
 from yolo_robot.errors import CharacterError
-from yolo_robot.events import Event, EventType
+from yolo_robot.events import (
+    RECOGNITION_MODES,
+    EndReason,
+    Event,
+    EventType,
+    Key,
+    Outcome,
+    Trigger,
+    Window,
+    shape_fields,
+)
 from yolo_robot.shapes.base import Point, Recognition, Recognizer
 from yolo_robot.vocab import Phase, Role, Shape, Technique
 
@@ -41,9 +51,6 @@ __all__ = [
 WINDOW_SECONDS = 3.0
 #: Fewer distinct positions than this is too little motion to classify.
 MIN_WINDOW_POINTS = 8
-#: ``gesture``: the answer after a release is the shape of that touch's whole path (its
-#: last ``GestureLimits.seconds``); ``windows``: the original's 3 s windows + the rest.
-RECOGNITION_MODES = ("gesture", "windows")
 
 
 @dataclass(frozen=True, slots=True)
@@ -216,7 +223,8 @@ class Planner:
             name=self.sync.name,
             flashes=[[round(now + a, 6), round(now + b, 6)] for a, b in flashes],
         )
-        self._start(now, self.sync, Role.SYNC, cause=ev, trigger=f"sync_{which}")
+        trigger = Trigger.SYNC_START if which == "start" else Trigger.SYNC_END
+        self._start(now, self.sync, Role.SYNC, cause=ev, trigger=trigger)
 
     # -- behaviours -----------------------------------------------------------------------
     def _start(
@@ -249,7 +257,7 @@ class Planner:
         self._events.append(event)
         return event
 
-    def _end(self, now: float, outcome: str) -> None:
+    def _end(self, now: float, outcome: Outcome) -> None:
         run = self.current
         if run is None:
             return
@@ -268,7 +276,7 @@ class Planner:
 
     def _finish_if_over(self, now: float) -> None:
         if self.current is not None and self.current.is_over(now):
-            self._end(now, "completed")
+            self._end(now, Outcome.COMPLETED)
 
     def _sample(self, now: float) -> Motion:
         run = self.current
@@ -286,13 +294,13 @@ class Planner:
         """
         if self.ended:
             return
-        self._end(now, "interrupted")
-        self._start(now, behavior, role, trigger="manual")
+        self._end(now, Outcome.INTERRUPTED)
+        self._start(now, behavior, role, trigger=Trigger.MANUAL)
 
     def stop(self, now: float, reason: str) -> tuple[Event, ...]:
         """End the story now (STOP, Ctrl-C, a fault): interrupt what runs, lights off."""
         if not self.ended:
-            self._end(now, "interrupted")
+            self._end(now, Outcome.INTERRUPTED)
             self.ended = True
             self.end_reason = reason
         self.light = OFF
@@ -312,20 +320,20 @@ class Planner:
             self._window_start = now
             # A response still pending (a tap during the hello) is kept: responses don't
             # stack, but no long touch goes unanswered.
-            self._end(now, "interrupted")
+            self._end(now, Outcome.INTERRUPTED)
             self._start(
                 now,
                 self.character.general.puppeteer,
                 Role.PUPPETEER,
                 cause=self._touch_start_ev,
-                trigger="touch_start",
+                trigger=Trigger.TOUCH_START,
             )
         elif self.held:
             self._record(now, sensors.motion)
             window_due = now - self._window_start >= self.window_seconds - 1e-9
             if sensors.touched and window_due and not self.ending:
                 if self.recognition == "windows":
-                    self._classify(now, "held")
+                    self._classify(now, Window.HELD)
                 else:
                     self._provisional(now)
                 self._window = self._window[-1:]
@@ -366,12 +374,14 @@ class Planner:
             self._shape_ev = self._emit(
                 now,
                 EventType.SHAPE,
-                shape=result.shape.value,
-                confidence=round(result.confidence, 4),
-                window=window,
-                points=len(self._window),
-                window_start=round(self._window_start, 6),
-                window_end=round(now, 6),
+                **shape_fields(
+                    result.shape.value,
+                    result.confidence,
+                    window,
+                    len(self._window),
+                    self._window_start,
+                    now,
+                ),
             )
 
     def _gesture(self) -> tuple[list[Point], float]:
@@ -398,12 +408,9 @@ class Planner:
         self._emit(
             now,
             EventType.SHAPE,
-            shape=result.shape.value,
-            confidence=round(result.confidence, 4),
-            window="held",
-            points=len(points),
-            window_start=round(start, 6),
-            window_end=round(now, 6),
+            **shape_fields(
+                result.shape.value, result.confidence, Window.HELD, len(points), start, now
+            ),
             provisional=True,
         )
 
@@ -422,16 +429,11 @@ class Planner:
         self._shape_ev = None
         if len(points) < 2:
             return  # no motion at all (a tap): nothing to say
-        fields: dict[str, Any] = {
-            "shape": result.shape.value,
-            "confidence": round(result.confidence, 4),
-            "window": "gesture",
-            "points": len(points),
-            "window_start": round(start, 6),
-            "window_end": round(now, 6),
-        }
+        fields = shape_fields(
+            result.shape.value, result.confidence, Window.GESTURE, len(points), start, now
+        )
         if why:
-            fields["reason"] = why
+            fields[Key.REASON] = why
         self._shape_ev = Event(now, EventType.SHAPE, fields, cause=self._touch_end_ev)
         self._events.append(self._shape_ev)
 
@@ -440,7 +442,7 @@ class Planner:
         duration = now - self._touch_start
         self._touch_end_ev = self._emit(now, EventType.TOUCH_END, duration=round(duration, 6))
         if self.current is not None and self.current.role is Role.PUPPETEER:
-            self._end(now, "interrupted")
+            self._end(now, Outcome.INTERRUPTED)
         self.last_path = tuple(self._touch_path)
         self._attention_since = now
         self._attention_cause = self._touch_end_ev
@@ -451,11 +453,11 @@ class Planner:
                 self.character.general.goodbye,
                 Role.GOODBYE,
                 cause=self._touch_end_ev,
-                trigger="release",
+                trigger=Trigger.RELEASE,
             )
             return
         if self.recognition == "windows":
-            self._classify(now, "release")
+            self._classify(now, Window.RELEASE)
         else:
             self._answer_gesture(now)
         if self.story_start is None:
@@ -466,7 +468,7 @@ class Planner:
                 self.character.general.hello,
                 Role.HELLO,
                 cause=self._touch_end_ev,
-                trigger="first_touch",
+                trigger=Trigger.FIRST_TOUCH,
             )
         if duration > self.character.general.minimum_touch_seconds:
             self._pending_response = True
@@ -490,13 +492,13 @@ class Planner:
             self._story_end_ev = self._emit(
                 now, EventType.STORY_END, story_seconds=round(self.story_time(now), 6)
             )
-            self._end(now, "interrupted")
+            self._end(now, Outcome.INTERRUPTED)
             self._start(
                 now,
                 self.character.general.goodbye,
                 Role.GOODBYE,
                 cause=self._story_end_ev,
-                trigger="story_end",
+                trigger=Trigger.STORY_END,
             )
         elif phase is not self.phase:
             self._set_phase(now, phase)
@@ -509,7 +511,7 @@ class Planner:
                 self._play_sync(now, "end")
             if self.current is None and not self.held:
                 self.ended = True
-                self.end_reason = "story_end"
+                self.end_reason = EndReason.STORY_END
                 self.light = OFF
             return
         if self.held or self.story_start is None:
@@ -525,14 +527,14 @@ class Planner:
             and not social.attention.is_empty
             and now - self._attention_since >= social.attention_delay - 1e-9
         ):
-            self._end(now, "interrupted")
+            self._end(now, Outcome.INTERRUPTED)
             self._attention_since = now
             self._attention_cause = self._start(
                 now,
                 social.attention,
                 Role.ATTENTION,
                 cause=self._attention_cause,
-                trigger="attention_timer",
+                trigger=Trigger.ATTENTION_TIMER,
             )
         if self.current is None:
             self._start(
@@ -540,7 +542,7 @@ class Planner:
                 self.character.general.idle,
                 Role.IDLE,
                 cause=self._last_end_ev,
-                trigger="nothing_due",
+                trigger=Trigger.NOTHING_DUE,
             )
 
     def _respond(self, now: float) -> None:
@@ -561,13 +563,13 @@ class Planner:
             why = "chance"
         if use_social:
             i = self.rng.randrange(len(social))
-            self._end(now, "interrupted")
+            self._end(now, Outcome.INTERRUPTED)
             self._start(
                 now,
                 social[i],
                 Role.SOCIAL,
                 cause=self._response_cause,
-                trigger="touch_end",
+                trigger=Trigger.TOUCH_END,
                 index=i,
                 reason=why,
                 drawn=self.shape.value,
@@ -575,13 +577,13 @@ class Planner:
             )
         elif technique is not None:
             answered, behavior = answers[pick]
-            self._end(now, "interrupted")
+            self._end(now, Outcome.INTERRUPTED)
             self._start(
                 now,
                 behavior,
                 Role.CREATIVITY,
                 cause=self._shape_ev or self._response_cause,
-                trigger="touch_end",
+                trigger=Trigger.TOUCH_END,
                 technique=technique.value,
                 shape=self.shape.value,
                 answered_with=answered.value,
