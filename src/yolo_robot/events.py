@@ -31,6 +31,7 @@ __all__ = [
     "FieldSpec",
     "Key",
     "Outcome",
+    "SocialReason",
     "Trigger",
     "Window",
     "shape_fields",
@@ -146,6 +147,14 @@ class Window(StrEnum):
     GESTURE = "gesture"
     HELD = "held"
     RELEASE = "release"
+
+
+class SocialReason(StrEnum):
+    """Why a social move answered a touch, not a shape (``behavior_start.reason``)."""
+
+    CHANCE = "chance"
+    NO_ANSWER = "no_answer"
+    NO_SHAPE = "no_shape"
 
 
 class Key(StrEnum):

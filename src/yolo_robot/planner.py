@@ -31,6 +31,7 @@ from yolo_robot.events import (
     EventType,
     Key,
     Outcome,
+    SocialReason,
     Trigger,
     Window,
     shape_fields,
@@ -556,11 +557,17 @@ class Planner:
             pick = self.rng.randrange(len(answers))
         use_social = bool(social)
         # Why a friendly move, if it is one (the page says it in words).
-        why = "no_shape" if self.shape is Shape.NONE else "chance" if share == 0 else "no_answer"
+        why = (
+            SocialReason.NO_SHAPE
+            if self.shape is Shape.NONE
+            else SocialReason.CHANCE
+            if share == 0
+            else SocialReason.NO_ANSWER
+        )
         if social and answers:
             # ``< 1 - share``: with the published 0.5 the same draw as the original's 50/50.
             use_social = self.rng.random() < 1.0 - share
-            why = "chance"
+            why = SocialReason.CHANCE
         if use_social:
             i = self.rng.randrange(len(social))
             self._end(now, Outcome.INTERRUPTED)

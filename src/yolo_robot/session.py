@@ -28,7 +28,7 @@ from yolo_robot.body.base import Body
 from yolo_robot.characters.model import Character
 from yolo_robot.clock import Clock, VirtualClock
 from yolo_robot.color import LightState
-from yolo_robot.events import FAULT_TYPES, Event, EventType
+from yolo_robot.events import FAULT_TYPES, EndReason, Event, EventType
 from yolo_robot.hooks import Hooks
 from yolo_robot.kinematics import WheelCommand, wheel_command
 from yolo_robot.log import SCHEMA_VERSION, SessionLog
@@ -225,7 +225,15 @@ STOP_SIGNALS: tuple[signal.Signals, ...] = tuple(
     if hasattr(signal, name)  # Windows has no SIGHUP or SIGQUIT
 )
 #: Session end reasons that are a stop somebody asked for, not a failure (exit code 0).
-ASKED_TO_STOP = frozenset({"sigterm", "sigint", "sighup", "sigquit", "interrupted"})
+ASKED_TO_STOP = frozenset(
+    {
+        EndReason.SIGTERM,
+        EndReason.SIGINT,
+        EndReason.SIGHUP,
+        EndReason.SIGQUIT,
+        EndReason.INTERRUPTED,
+    }
+)
 
 
 class _Stop(Exception):
@@ -295,7 +303,7 @@ class Session:
         self._late_logged = float("-inf")
 
     # -- control from other threads -------------------------------------------------------
-    def request_stop(self, reason: str = "stop") -> None:
+    def request_stop(self, reason: str = EndReason.STOP) -> None:
         """Ask the loop to end at its next tick (thread-safe); the first reason is kept
         (a SIGHUP followed by the server's own shutdown ends the session as ``sighup``)."""
         if self._stop_reason is None:
@@ -342,7 +350,7 @@ class Session:
 
     def run(self) -> SessionResult:
         """Run until the story ends or something stops it; always leaves the robot safe."""
-        reason = "error"
+        reason: str = EndReason.ERROR
         lateness: list[float] = []
         skipped = 0
         wall0, cpu0 = time.monotonic(), time.process_time()
@@ -371,7 +379,7 @@ class Session:
                     if self._stop_reason is not None:
                         raise _Stop(self._stop_reason)
                     if self.max_seconds is not None and t >= self.max_seconds:
-                        reason = "time_limit"
+                        reason = EndReason.TIME_LIMIT
                         break
                     n += 1
                     if real and late * self.rate >= 1.0:
@@ -381,7 +389,7 @@ class Session:
             except _Stop as stop:
                 reason = str(stop)
             except KeyboardInterrupt:
-                reason = "interrupted"
+                reason = EndReason.INTERRUPTED
             except BaseException as exc:
                 reason = f"error: {type(exc).__name__}: {exc}"
                 raise

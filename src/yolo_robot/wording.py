@@ -16,10 +16,10 @@ from fractions import Fraction
 from typing import Any
 
 from yolo_robot.checks import escape
-from yolo_robot.events import EventType
-from yolo_robot.vocab import Phase, Role, Shape
+from yolo_robot.events import FAULT_TYPES, EndReason, EventType, Key, SocialReason, Trigger, Window
+from yolo_robot.vocab import Phase, Role, Shape, Technique
 
-__all__ = ["END_WORDS", "MAX_WORDS", "PHASE_WORDS", "share_words", "words"]
+__all__ = ["END_WORDS", "MAX_WORDS", "PHASE_WORDS", "SILENT", "share_words", "words"]
 
 #: The longest line `words` gives.
 MAX_WORDS = 160
@@ -33,19 +33,19 @@ PHASE_WORDS: Mapping[str, str] = {
 
 #: Why a session ended (``session_end.reason``), in words.
 END_WORDS: Mapping[str, str] = {
-    "story_end": "the story is finished",
-    "panel_stop": "stopped from the panel",
-    "hub_stop": "stopped from the classroom panel",
-    "restart": "a new session was started",
-    "shutdown": "the server stopped",
-    "time_limit": "the time limit was reached",
-    "interrupted": "stopped",
-    "sigint": "stopped (Ctrl-C)",
-    "sigterm": "stopped",
-    "sigquit": "stopped",
-    "sighup": "stopped (its terminal closed)",
-    "replay_end": "the replay finished",
-    "replay_stopped": "the replay was stopped",
+    EndReason.STORY_END: "the story is finished",
+    EndReason.PANEL_STOP: "stopped from the panel",
+    EndReason.HUB_STOP: "stopped from the classroom panel",
+    EndReason.RESTART: "a new session was started",
+    EndReason.SHUTDOWN: "the server stopped",
+    EndReason.TIME_LIMIT: "the time limit was reached",
+    EndReason.INTERRUPTED: "stopped",
+    EndReason.SIGINT: "stopped (Ctrl-C)",
+    EndReason.SIGTERM: "stopped",
+    EndReason.SIGQUIT: "stopped",
+    EndReason.SIGHUP: "stopped (its terminal closed)",
+    EndReason.REPLAY_END: "the replay finished",
+    EndReason.REPLAY_STOPPED: "the replay was stopped",
 }
 
 #: Why a shape is ``none`` (``shape.reason``), in words.
@@ -107,8 +107,8 @@ def share_words(share: float) -> str:
 
 
 def _social(r: Mapping[str, Any]) -> str:
-    reason = r.get("reason")
-    if reason == "chance":
+    reason = r.get(Key.REASON)
+    if reason == SocialReason.CHANCE:
         share = _number(r.get("creative_share"))
         if share is None:
             return "This time YOLO answered with a friendly move"
@@ -118,41 +118,41 @@ def _social(r: Mapping[str, Any]) -> str:
             "This time YOLO answered with a friendly move: it answers with your shape "
             f"{share_words(share)}"
         )
-    if reason == "no_answer":
+    if reason == SocialReason.NO_ANSWER:
         return (
             f"YOLO answered your {_word(r.get('drawn'))} with a friendly move: it has no "
             "shape answer for it in this part of the story"
         )
-    if reason == "no_shape":
+    if reason == SocialReason.NO_SHAPE:
         return "YOLO answered your touch with a friendly move (it saw no clear shape)"
     return "YOLO answered your touch with a friendly move"
 
 
 def _behavior_start(r: Mapping[str, Any]) -> str | None:
-    role = r.get("role")
+    role = r.get(Key.ROLE)
     if role == Role.CREATIVITY:
-        if r.get("technique") == "contrast":
+        if r.get("technique") == Technique.CONTRAST:
             return (
-                f"YOLO answered your {_word(r.get('shape'))} with "
+                f"YOLO answered your {_word(r.get(Key.SHAPE))} with "
                 f"{_a_word(r.get('answered_with'))}: a surprise (contrast)"
             )
-        return f"YOLO mirrored your {_word(r.get('shape'))}"
+        return f"YOLO mirrored your {_word(r.get(Key.SHAPE))}"
     if role == Role.SOCIAL:
         return _social(r)
-    if role == Role.MANUAL or r.get("trigger") == "manual":
+    if role == Role.MANUAL or r.get(Key.TRIGGER) == Trigger.MANUAL:
         return f"YOLO plays {escape(str(r.get('name', 'a behaviour')))} (chosen by hand)"
     return _ROLE_WORDS.get(str(role))
 
 
 def _shape_line(r: Mapping[str, Any]) -> str | None:
-    if r.get("provisional"):
+    if r.get(Key.PROVISIONAL):
         return None  # still being drawn: the shape card shows it, the answer comes later
-    shape = _shape(r.get("shape"))
+    shape = _shape(r.get(Key.SHAPE))
     if shape is None or shape is Shape.NONE:
-        return _NO_SHAPE.get(str(r.get("reason")), "YOLO saw no clear shape")
-    if r.get("window") != "gesture":
+        return _NO_SHAPE.get(str(r.get(Key.REASON)), "YOLO saw no clear shape")
+    if r.get(Key.WINDOW) != Window.GESTURE:
         return f"YOLO saw {shape.a_word}"
-    start, end = _number(r.get("window_start")), _number(r.get("window_end"))
+    start, end = _number(r.get(Key.WINDOW_START)), _number(r.get(Key.WINDOW_END))
     took = f" ({end - start:.1f} s)" if start is not None and end is not None else ""
     return f"You drew {shape.a_word}{took}"
 
@@ -163,7 +163,7 @@ def _touch_end(r: Mapping[str, Any]) -> str:
 
 
 def _session_end(r: Mapping[str, Any]) -> str:
-    reason = str(r.get("reason", ""))
+    reason = str(r.get(Key.REASON, ""))
     return f"The session ended: {END_WORDS.get(reason, escape(reason).replace('_', ' '))}"
 
 
@@ -186,6 +186,11 @@ _LINES: Mapping[str, Callable[[Mapping[str, Any]], str | None]] = {
     EventType.SESSION_END: _session_end,
     EventType.ERROR: _error,
 }
+
+
+#: The event types a family is not shown (raw movement, a behaviour's end, the robot's
+#: faults); every other declared type has a line above (tests/core/test_wording.py).
+SILENT: frozenset[EventType] = frozenset({EventType.PATH, EventType.BEHAVIOR_END}) | FAULT_TYPES
 
 
 def words(record: Mapping[str, Any]) -> str | None:

@@ -168,3 +168,22 @@ def test_a_long_name_is_cut_to_the_limit() -> None:
 )
 def test_share_words(share: float, said: str) -> None:
     assert share_words(share) == said
+
+
+def test_every_declared_event_type_has_words_or_is_silent() -> None:
+    """A new event type must be given a family's line or be declared noise (wording.SILENT)."""
+    from yolo_robot.events import EVENTS
+    from yolo_robot.wording import _LINES, SILENT
+
+    assert set(_LINES).isdisjoint(SILENT)
+    assert set(_LINES) | SILENT == set(EVENTS)
+
+
+def test_every_end_reason_but_a_code_stop_has_words() -> None:
+    from yolo_robot.events import EndReason
+    from yolo_robot.wording import END_WORDS
+
+    assert set(EndReason) - set(END_WORDS) == {EndReason.STOP, EndReason.ERROR}
+    assert words({"type": "session_end", "reason": EndReason.HUB_STOP}) == (
+        "The session ended: stopped from the classroom panel"
+    )
