@@ -30,6 +30,7 @@ from yolo_robot.characters.model import SocialProfile as _SocialProfile
 from yolo_robot.color import BLACK, parse_brightness
 from yolo_robot.color import Color as _EngineColor
 from yolo_robot.errors import BehaviorError
+from yolo_robot.events import EndReason
 from yolo_robot.hooks import Hooks
 from yolo_robot.vocab import Direction, Shape, Technique
 
@@ -712,6 +713,6 @@ class Agent:
         character = self.character(generalProfile, social, creativityProfile)
         ran = interact(character, hooks=self.hooks)
         self.session, self.world, self.result = ran.session, ran.world, ran.result
-        if ran.result.reason in ("interrupted", "sigint"):
+        if ran.result.reason in (EndReason.INTERRUPTED, EndReason.SIGINT):
             print("Current interaction finished due to user input!", flush=True)
         return ran.result

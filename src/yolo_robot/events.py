@@ -169,6 +169,10 @@ class Key(StrEnum):
     PROVISIONAL = "provisional"
     REASON = "reason"
     ROLE = "role"
+    PHASE = "phase"
+    TECHNIQUE = "technique"
+    ANSWERED_WITH = "answered_with"
+    INDEX = "index"
     TRIGGER = "trigger"
     OUTCOME = "outcome"
 

@@ -42,6 +42,7 @@ from yolo_robot.body.base import Body
 from yolo_robot.characters.model import Character
 from yolo_robot.clock import Clock, RealClock, VirtualClock
 from yolo_robot.errors import ConfigError, HardwareError
+from yolo_robot.events import EndReason
 from yolo_robot.hooks import Hooks
 from yolo_robot.scenario import Scenario
 from yolo_robot.session import DEFAULT_RATE, Session, SessionResult
@@ -405,7 +406,7 @@ class SessionThread:
         self._thread = threading.Thread(target=self._run, name=name, daemon=True)
 
     def _run(self) -> None:
-        reason = "error"
+        reason: str = EndReason.ERROR
         try:
             if self.nice is not None:
                 lower_thread_priority(self.nice)
@@ -419,7 +420,7 @@ class SessionThread:
     def start(self) -> None:
         self._thread.start()
 
-    def stop(self, reason: str = "stop") -> None:
+    def stop(self, reason: str = EndReason.STOP) -> None:
         """End the session at its next tick (thread-safe, never waits)."""
         self.session.request_stop(reason)
         interrupt = getattr(self.session.clock, "interrupt", None)

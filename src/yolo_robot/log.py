@@ -34,7 +34,8 @@ from yolo_robot.checks import (
     show,
 )
 from yolo_robot.errors import LogError, LogWriteError
-from yolo_robot.events import EVENTS, SCHEMA_VERSION, Event, EventType
+from yolo_robot.events import EVENTS, SCHEMA_VERSION, Event, EventType, Key, Outcome
+from yolo_robot.vocab import Role
 
 __all__ = [
     "LOG_GROUP_ENV",
@@ -524,7 +525,7 @@ def format_event(r: dict[str, Any]) -> str:
     kind = r.get("type", "?")
     if kind == EventType.BEHAVIOR_START:
         extra = ""
-        if r.get("role") == "creativity":
+        if r.get(Key.ROLE) == Role.CREATIVITY:
             extra = f" ({r.get('technique')} of {r.get('shape')} → {r.get('answered_with')})"
         text = f"▶ {r.get('role')}: {r.get('name')}{extra}"
     elif kind == EventType.BEHAVIOR_END:
@@ -583,13 +584,13 @@ class EventPrinter:
         if held is not None:
             restart = (
                 r.get("type") == EventType.BEHAVIOR_START
-                and r.get("role") == "idle"
+                and r.get(Key.ROLE) == Role.IDLE
                 and r.get("t") == held.get("t")
             )
             if restart:
                 return
             self._print(held)
-        idle_done = r.get("role") == "idle" and r.get("outcome") == "completed"
+        idle_done = r.get(Key.ROLE) == Role.IDLE and r.get(Key.OUTCOME) == Outcome.COMPLETED
         if r.get("type") == EventType.BEHAVIOR_END and idle_done:
             self._held = r
             return

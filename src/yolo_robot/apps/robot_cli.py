@@ -23,6 +23,7 @@ from yolo_robot.apps.simulate_cli import StdoutLines, event_printers
 from yolo_robot.apps.stop_motors import DESCRIPTION as STOP_MOTORS_DESCRIPTION
 from yolo_robot.apps.stop_motors import add_arguments as stop_motors_arguments
 from yolo_robot.checks import cli_number
+from yolo_robot.events import EndReason
 
 if TYPE_CHECKING:
     from yolo_robot.body.config import RobotConfig
@@ -273,7 +274,7 @@ def _run_robot(args: argparse.Namespace, options: SessionOptions, **inject: Any)
     if session.log.path is not None:
         print(f"log written to {session.log.path}")
     # A stop asked for (systemctl stop, Ctrl-C) is not a failure: systemd must not restart.
-    return 0 if result.reason == "story_end" or result.reason in ASKED_TO_STOP else 1
+    return 0 if result.reason == EndReason.STORY_END or result.reason in ASKED_TO_STOP else 1
 
 
 def cmd_selftest(args: argparse.Namespace, **inject: Any) -> int:

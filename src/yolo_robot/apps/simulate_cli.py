@@ -17,6 +17,7 @@ from yolo_robot.apps.options import (
     session_options,
 )
 from yolo_robot.checks import escape
+from yolo_robot.events import EndReason
 
 if TYPE_CHECKING:
     from yolo_robot.characters import Character
@@ -258,4 +259,4 @@ def simulate_session(
             f"{t.p50_late_ms:.2f} ms, p99 {t.p99_late_ms:.2f} ms, max {t.max_late_ms:.2f} ms, "
             f"skipped {t.skipped}, CPU {100 * t.cpu_share:.1f} % of one core"
         )
-    return 0 if result.reason == "story_end" else 1
+    return 0 if result.reason == EndReason.STORY_END else 1

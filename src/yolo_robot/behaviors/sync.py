@@ -14,6 +14,7 @@ from collections.abc import Sequence
 
 from yolo_robot.behaviors.base import STILL, Behavior, Output, StartContext
 from yolo_robot.color import OFF, WHITE, LightState
+from yolo_robot.vocab import Role
 
 __all__ = ["DEFAULT_FLASHES", "SyncFlash"]
 
@@ -30,7 +31,7 @@ class SyncFlash(Behavior):
         flashes: Sequence[tuple[float, float]] = DEFAULT_FLASHES,
         *,
         tail: float = 0.04,
-        name: str = "sync",
+        name: str = Role.SYNC,
     ) -> None:
         last = 0.0
         for on, off in flashes:

@@ -15,6 +15,7 @@ import time
 from collections.abc import Callable
 
 from yolo_robot.body.base import Wheels
+from yolo_robot.events import EventType
 from yolo_robot.kinematics import WheelCommand
 
 __all__ = ["WatchdogWheels"]
@@ -80,7 +81,7 @@ class WatchdogWheels(Wheels):
                 self.trips += 1
             log.warning("wheels stopped by the watchdog: no drive for %.0f ms", late * 1000)
             self.note_fault(
-                "device_error",
+                EventType.DEVICE_ERROR,
                 "wheels",
                 error=f"stopped by the watchdog: no drive for {late * 1000:.0f} ms",
                 then="driven again at the next tick",

@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from yolo_robot import __version__
+from yolo_robot.events import EndReason, EventType
 from yolo_robot.hub import mqtt as hubmqtt
 from yolo_robot.hub.broker import HubLogin
 from yolo_robot.hub.topics import ALL_CMD, PREFIX, check_name, group_cmd, robot_topic
@@ -151,7 +152,7 @@ class RobotAgent:
                 continue
             first = records[0] if records else {}
             sid = first.get("session_id")
-            if first.get("type") == "session_start" and isinstance(sid, str):
+            if first.get("type") == EventType.SESSION_START and isinstance(sid, str):
                 # Offered after the next connect, once the retained ack said what the hub has.
                 j = Journal(sid, records, progress_at=self.monotonic())
                 j.sent = len(records) - 1
@@ -223,7 +224,9 @@ class RobotAgent:
     # -- the session thread: never a network call ------------------------------------------------
     def _on_record(self, record: dict[str, Any]) -> None:
         with self._jlock:
-            if record.get("type") == "session_start" and isinstance(record.get("session_id"), str):
+            if record.get("type") == EventType.SESSION_START and isinstance(
+                record.get("session_id"), str
+            ):
                 self._current = Journal(str(record["session_id"]), progress_at=self.monotonic())
                 self.journals[self._current.session_id] = self._current
                 self._forget_old()
@@ -341,7 +344,7 @@ class RobotAgent:
                 self._hold_after_stop()
                 self._result(cmd_id, True)
             finally:
-                self.controller.stop("hub_stop")
+                self.controller.stop(EndReason.HUB_STOP)
             return
         if cmd not in COMMANDS:
             self._result(cmd_id, False, f"unknown command {cmd!r}")

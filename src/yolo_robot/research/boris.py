@@ -25,7 +25,8 @@ from pathlib import Path
 from typing import Any
 
 from yolo_robot import __version__
-from yolo_robot.research.model import FAULT_INSTANTS, Interval, SessionData, VideoSync
+from yolo_robot.events import EventType, Key
+from yolo_robot.research.model import FAULT_INSTANTS, Interval, SessionData, Tier, VideoSync
 from yolo_robot.vocab import Phase, Role, Shape, Technique
 
 __all__ = [
@@ -60,15 +61,37 @@ ETHOGRAM: dict[str, tuple[str, str, str, tuple[str, ...]]] = {
             STATE,
             "robot",
             f"the robot plays a {role} behaviour (comment: its name)",
-            ("technique", "phase") if role == Role.CREATIVITY.value else ("phase",),
+            (Key.TECHNIQUE.value, Key.PHASE.value)
+            if role == Role.CREATIVITY.value
+            else (Key.PHASE.value,),
         )
         for role in _ROBOT_ROLES
     },
     "touch": (STATE, "child", "the child holds the robot", ()),
-    "shape": (STATE, "child", "a movement shape recognised from the child's hand", ("shape",)),
-    "phase": (STATE, "story", "story-arc phase of the robot's story clock", ("phase",)),
-    "sync": (STATE, "robot", "a white video-sync flash of the robot's lights", ("sync",)),
-    "sensor_lost": (STATE, "robot", "the optical sensor is lost: no shapes meanwhile", ()),
+    Tier.SHAPE.value: (
+        STATE,
+        "child",
+        "a movement shape recognised from the child's hand",
+        (Key.SHAPE.value,),
+    ),
+    Tier.PHASE.value: (
+        STATE,
+        "story",
+        "story-arc phase of the robot's story clock",
+        (Key.PHASE.value,),
+    ),
+    Tier.SYNC.value: (
+        STATE,
+        "robot",
+        "a white video-sync flash of the robot's lights",
+        (Tier.SYNC.value,),
+    ),
+    EventType.SENSOR_LOST.value: (
+        STATE,
+        "robot",
+        "the optical sensor is lost: no shapes meanwhile",
+        (),
+    ),
     "fault": (POINT, "robot", "a robot fault at an instant (comment: what)", ("fault",)),
 }
 SUBJECTS: dict[str, str] = {
@@ -141,7 +164,7 @@ def probe_media(video: Path) -> dict[str, Any] | None:
 
 def _key(iv: Interval) -> tuple[str, str, str, str]:
     """(subject, code, modifier, comment) of one interval."""
-    if iv.tier == "behaviour":
+    if iv.tier == Tier.BEHAVIOUR.value:
         code = iv.role if iv.role in _ROBOT_ROLES else Role.MANUAL.value
         phase = iv.phase if iv.phase in _PHASES else _NONE
         mods = f"{iv.technique or _NONE}|{phase}" if code == Role.CREATIVITY.value else phase
@@ -154,19 +177,24 @@ def _key(iv: Interval) -> tuple[str, str, str, str]:
             if d.get("answered_with") and d.get("answered_with") != d.get("shape"):
                 comment += f" with {d['answered_with']}"
         return ("robot", code, mods, comment)
-    if iv.tier == "touch":
+    if iv.tier == Tier.TOUCH.value:
         return ("child", "touch", "", "")
-    if iv.tier == "shape":
+    if iv.tier == Tier.SHAPE.value:
         d = iv.detail
-        return ("child", "shape", iv.value, f"confidence {d.get('confidence')}, {d.get('window')}")
-    if iv.tier == "phase":
-        return ("story", "phase", iv.value if iv.value in _PHASES else _NONE, "")
-    if iv.tier == "fault":
+        return (
+            "child",
+            Tier.SHAPE.value,
+            iv.value,
+            f"confidence {d.get('confidence')}, {d.get('window')}",
+        )
+    if iv.tier == Tier.PHASE.value:
+        return ("story", Tier.PHASE.value, iv.value if iv.value in _PHASES else _NONE, "")
+    if iv.tier == Tier.FAULT.value:
         text = str(iv.detail.get("text") or iv.value)
         if iv.value == "sensor lost":
-            return ("robot", "sensor_lost", "", text)
+            return ("robot", EventType.SENSOR_LOST.value, "", text)
         return ("robot", "fault", iv.value, text)
-    return ("robot", "sync", str(iv.detail.get("which") or _NONE), iv.value)
+    return ("robot", Tier.SYNC.value, str(iv.detail.get("which") or _NONE), iv.value)
 
 
 def _ethogram() -> dict[str, dict[str, Any]]:
@@ -195,7 +223,7 @@ def _events(session: SessionData, sync: VideoSync, media: bool) -> list[list[Any
     by_key: dict[tuple[str, str, str], list[tuple[float, float, str]]] = {}
     for iv in session.intervals:
         subject, code, mods, comment = _key(iv)
-        if iv.tier == "phase" and mods == _NONE:
+        if iv.tier == Tier.PHASE.value and mods == _NONE:
             continue  # before the story starts: nothing to code
         start = round(max(0.0, sync(iv.onset)), 3)
         stop = round(max(0.0, sync(iv.end)), 3)

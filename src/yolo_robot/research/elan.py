@@ -18,7 +18,7 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 from typing import Any
 
-from yolo_robot.research.model import Interval, SessionData, VideoSync
+from yolo_robot.research.model import Interval, SessionData, Tier, VideoSync
 
 __all__ = ["EAF_TIERS", "check_eaf", "eaf_ms", "write_eaf"]
 
@@ -26,9 +26,9 @@ __all__ = ["EAF_TIERS", "check_eaf", "eaf_ms", "write_eaf"]
 EAF_TIERS: dict[str, str] = {
     "robot behaviour": "behaviour",
     "child touch": "touch",
-    "shape": "shape",
-    "phase": "phase",
-    "sync": "sync",
+    Tier.SHAPE.value: Tier.SHAPE.value,
+    Tier.PHASE.value: Tier.PHASE.value,
+    Tier.SYNC.value: Tier.SYNC.value,
     "robot faults": "fault",
 }
 _ROLE_TIER, _TECHNIQUE_TIER = "robot role", "robot technique"
@@ -74,8 +74,8 @@ def write_eaf(
     eaf.add_tier(_ROLE_TIER, ling="yolo-label", parent="robot behaviour")
     eaf.add_tier(_TECHNIQUE_TIER, ling="yolo-label", parent="robot behaviour")
     eaf.add_tier(_ANSWERED_TIER, ling="yolo-label", parent="robot behaviour")
-    eaf.add_tier(_CONFIDENCE_TIER, ling="yolo-label", parent="shape")
-    eaf.add_tier(_WINDOW_TIER, ling="yolo-label", parent="shape")
+    eaf.add_tier(_CONFIDENCE_TIER, ling="yolo-label", parent=Tier.SHAPE.value)
+    eaf.add_tier(_WINDOW_TIER, ling="yolo-label", parent=Tier.SHAPE.value)
     eaf.remove_tier("default")
     eaf.remove_linguistic_type("default-lt")
     setup = session.setup
@@ -115,7 +115,7 @@ def write_eaf(
                     eaf.add_ref_annotation(_TECHNIQUE_TIER, tier_id, mid, iv.technique)
                 if iv.detail.get("shape"):
                     eaf.add_ref_annotation(_ANSWERED_TIER, tier_id, mid, _answered(iv))
-            elif tier == "shape":
+            elif tier == Tier.SHAPE.value:
                 conf = iv.detail.get("confidence")
                 if conf is not None:
                     eaf.add_ref_annotation(_CONFIDENCE_TIER, tier_id, mid, str(conf))

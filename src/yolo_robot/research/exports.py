@@ -15,9 +15,10 @@ from pathlib import Path
 from typing import Any
 
 from yolo_robot.errors import ExportError
-from yolo_robot.research.model import Interval, SessionData, VideoSync, load_session
+from yolo_robot.research.model import Interval, SessionData, Tier, VideoSync, load_session
 from yolo_robot.research.study import StudyError
 from yolo_robot.research.study import bids_label as study_bids_label
+from yolo_robot.vocab import Role
 
 __all__ = [
     "BIDS_COLUMNS",
@@ -80,9 +81,9 @@ def _s(t: float) -> float:
 def _shape_fields(iv: Interval) -> tuple[str, Any, str, str]:
     """(shape, confidence, window, answered_with) of a shape or creativity interval."""
     d = iv.detail
-    if iv.tier == "shape":
+    if iv.tier == Tier.SHAPE:
         return (iv.value, d.get("confidence"), str(d.get("window") or ""), "")
-    if iv.tier == "behaviour" and d.get("shape"):
+    if iv.tier == Tier.BEHAVIOUR and d.get("shape"):
         return (
             str(d.get("shape")),
             d.get("shape_confidence"),
@@ -146,14 +147,14 @@ def write_csv(
 
 
 _LEVELS_ROLE = {
-    "hello": "first touch",
-    "goodbye": "end of story",
-    "puppeteer": "while held",
-    "idle": "nothing else due",
-    "attention": "nobody touched the robot for the attention delay",
-    "social": "response to a touch, from the social profile",
-    "creativity": "response to a touch, from the creativity profile",
-    "manual": "played by the experimenter",
+    Role.HELLO: "first touch",
+    Role.GOODBYE: "end of story",
+    Role.PUPPETEER: "while held",
+    Role.IDLE: "nothing else due",
+    Role.ATTENTION: "nobody touched the robot for the attention delay",
+    Role.SOCIAL: "response to a touch, from the social profile",
+    Role.CREATIVITY: "response to a touch, from the creativity profile",
+    Role.MANUAL: "played by the experimenter",
 }
 _BIDS_DESCRIPTION: dict[str, Any] = {
     "onset": {"Description": "Start, seconds from the video (or session) start", "Units": "s"},

@@ -12,7 +12,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from yolo_robot.research.model import RESPONSE_ROLES, SessionData
+from yolo_robot.research.model import RESPONSE_KEYS, RESPONSE_ROLES, SessionData, Tier
+from yolo_robot.vocab import Role
 
 __all__ = [
     "MEASURES",
@@ -61,11 +62,11 @@ class SessionFigures:
 
     @classmethod
     def of(cls, s: SessionData) -> SessionFigures:
-        touches = s.tier("touch")
+        touches = s.tier(Tier.TOUCH)
         responses: dict[str, dict[str, int]] = {}
         latencies: list[float] = []
         by_role: dict[str, int] = {}
-        for iv in s.tier("behaviour"):
+        for iv in s.tier(Tier.BEHAVIOUR):
             by_role[iv.role] = by_role.get(iv.role, 0) + 1
             if iv.role in RESPONSE_ROLES:
                 row = responses.setdefault(iv.phase or "none", {})
@@ -81,7 +82,7 @@ class SessionFigures:
             manipulation_seconds=round(sum(iv.duration for iv in touches), 3),
             responses=responses,
             latencies=latencies,
-            attention_calls=by_role.get("attention", 0),
+            attention_calls=by_role.get(Role.ATTENTION, 0),
             behaviours_by_role=by_role,
         )
 
@@ -266,7 +267,7 @@ def responses_table(
     figures: Sequence[SessionFigures],
 ) -> list[tuple[str, str, dict[str, int], int]]:
     """(condition, phase, response key → count, sessions) for every condition and phase."""
-    keys = ("social", "creativity/mirror", "creativity/contrast")
+    keys = RESPONSE_KEYS
     rows = []
     for cond in sorted({f.condition for f in figures}):
         group = [f for f in figures if f.condition == cond]

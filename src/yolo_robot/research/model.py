@@ -12,28 +12,49 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field, replace
+from enum import StrEnum
 from pathlib import Path
 from typing import Any
 
 from yolo_robot.errors import ExportError
-from yolo_robot.events import FAULT_TYPES, EventType
+from yolo_robot.events import FAULT_TYPES, EventType, Key, Trigger
 from yolo_robot.log import read_log
+from yolo_robot.vocab import Role, Technique
 
 __all__ = [
     "FAULT_INSTANTS",
+    "RESPONSE_KEYS",
     "RESPONSE_ROLES",
     "TIERS",
     "Interval",
     "SessionData",
+    "Tier",
     "VideoSync",
     "load_session",
     "session_from_records",
 ]
 
+
+class Tier(StrEnum):
+    """The annotation tiers, in display order (those named after an event type spell it)."""
+
+    PHASE = EventType.PHASE.value
+    BEHAVIOUR = "behaviour"
+    TOUCH = "touch"
+    SHAPE = EventType.SHAPE.value
+    SYNC = EventType.SYNC.value
+    FAULT = "fault"
+
+
 #: Tier names, in display order.
-TIERS: tuple[str, ...] = ("phase", "behaviour", "touch", "shape", "sync", "fault")
+TIERS: tuple[str, ...] = tuple(Tier)
 #: Roles that answer a touch (spec §5 rule 5).
-RESPONSE_ROLES: tuple[str, ...] = ("social", "creativity")
+RESPONSE_ROLES: tuple[str, ...] = (Role.SOCIAL, Role.CREATIVITY)
+#: How a response is counted: a social move, or a creativity answer by its technique.
+RESPONSE_KEYS: tuple[str, ...] = (
+    Role.SOCIAL,
+    *(f"{Role.CREATIVITY}/{t}" for t in (Technique.MIRROR, Technique.CONTRAST)),
+)
 #: Values of the ``fault`` tier's instants (a lost sensor is a span, ``sensor lost``).
 FAULT_INSTANTS: tuple[str, ...] = (
     "reports dropped",
@@ -93,7 +114,7 @@ class VideoSync:
         """Offset and drift from the video times of the first flash of each sync pattern;
         refused when negative or after the video's end (``video_length``, when known),
         ``warn`` told when the implied drift is beyond ``MAX_CLOCK_DRIFT``."""
-        starts = [iv.onset for iv in session.tier("sync") if iv.detail.get("flash") == 1]
+        starts = [iv.onset for iv in session.tier(Tier.SYNC) if iv.detail.get("flash") == 1]
         where = session.path if session.path is not None else "session"
         if len(starts) < 2 or starts[-1] <= starts[0]:
             raise ExportError(
@@ -213,17 +234,17 @@ def session_from_records(
         t = _num(r.get("t"))
         if kind == EventType.PHASE:
             if phase != "none":
-                out.append(Interval("phase", phase_start, t - phase_start, phase))
+                out.append(Interval(Tier.PHASE.value, phase_start, t - phase_start, phase))
             phase, phase_start = str(r.get("phase")), t
         elif kind == EventType.STORY_END:
             if phase != "none":
-                out.append(Interval("phase", phase_start, t - phase_start, phase))
+                out.append(Interval(Tier.PHASE.value, phase_start, t - phase_start, phase))
             phase = "none"
         elif kind == EventType.TOUCH_START:
             touch_start = t
         elif kind == EventType.TOUCH_END:
             start = touch_start if touch_start is not None else t - _num(r.get("duration"))
-            out.append(Interval("touch", start, t - start, "touch"))
+            out.append(Interval(Tier.TOUCH.value, start, t - start, "touch"))
             touch_start = None
             last_touch_end = r
         elif kind == EventType.SHAPE:
@@ -238,7 +259,7 @@ def session_from_records(
             until = _num(r.get("window_end", r.get("end")), t)
             out.append(
                 Interval(
-                    "shape",
+                    Tier.SHAPE.value,
                     since,
                     max(until - since, 0.0),
                     str(r.get("shape")),
@@ -255,7 +276,7 @@ def session_from_records(
                 on, off = _num(pair[0]), _num(pair[1])
                 out.append(
                     Interval(
-                        "sync",
+                        Tier.SYNC.value,
                         on,
                         off - on,
                         f"{r.get('which')} flash {i}",
@@ -265,14 +286,14 @@ def session_from_records(
         elif kind == EventType.BEHAVIOR_START:
             latency: float | None = None
             cause = by_seq.get(r.get("cause")) if "cause" in r else None
-            if cause is None and "cause" not in r and r.get("trigger") == "touch_end":
+            if cause is None and "cause" not in r and r.get(Key.TRIGGER) == Trigger.TOUCH_END:
                 cause = last_touch_end  # schema 1: the latest release is the cause
             answered: dict[str, Any] | None = None
             if cause is not None and cause.get("type") == EventType.SHAPE:
                 # a creativity answers a shape; the latency runs from the release before it
                 answered = cause
                 cause = by_seq.get(cause.get("cause")) or last_touch_end
-            elif r.get("role") == "creativity" and last_shape is not None:
+            elif r.get(Key.ROLE) == Role.CREATIVITY and last_shape is not None:
                 answered = last_shape  # older logs: the planner answers the latest shape
             if cause is not None and cause.get("type") == EventType.TOUCH_END:
                 latency = round(t - _num(cause.get("t")), 6)
@@ -287,7 +308,7 @@ def session_from_records(
             )
         elif kind == EventType.BEHAVIOR_END:
             run = open_runs.pop(r.get("id"), None)
-            if run is not None and run[0].get("role") != "sync":  # flashes are the sync tier
+            if run is not None and run[0].get(Key.ROLE) != Role.SYNC:  # flashes are the sync tier
                 out.append(_behavior(run, t, str(r.get("outcome"))))
         elif kind == EventType.SESSION_END:
             end_reason = str(r.get("reason"))
@@ -298,22 +319,26 @@ def session_from_records(
     for device, (since, r) in lost.items():  # still lost when the log ends
         out.append(_lost_span(since, end_time, r, device))
     for run in open_runs.values():
-        if run[0].get("role") != "sync":
+        if run[0].get(Key.ROLE) != Role.SYNC:
             out.append(_behavior(run, end_time, "unfinished"))
     if touch_start is not None:
-        out.append(Interval("touch", touch_start, end_time - touch_start, "touch"))
+        out.append(Interval(Tier.TOUCH.value, touch_start, end_time - touch_start, "touch"))
     if phase != "none":
-        out.append(Interval("phase", phase_start, end_time - phase_start, phase))
+        out.append(Interval(Tier.PHASE.value, phase_start, end_time - phase_start, phase))
     out = _with_phases(out)
     out.sort(key=lambda iv: (TIERS.index(iv.tier) if iv.tier in TIERS else 99, iv.onset))
     return SessionData(path, header, list(records), out, end_time, end_reason)
 
 
 def _lost_span(since: float, until: float, r: dict[str, Any], device: str) -> Interval:
-    detail = {"kind": "sensor_lost", "device": device, "reason": r.get("reason")}
+    detail = {"kind": EventType.SENSOR_LOST.value, "device": device, "reason": r.get("reason")}
     text = f"{device} sensor lost ({r.get('reason') or 'unplugged'})"
     return Interval(
-        "fault", since, max(until - since, 0.0), "sensor lost", detail=detail | {"text": text}
+        Tier.FAULT.value,
+        since,
+        max(until - since, 0.0),
+        "sensor lost",
+        detail=detail | {"text": text},
     )
 
 
@@ -338,7 +363,9 @@ def _fault(
     else:
         value = f"{device} error" if f"{device} error" in FAULT_INSTANTS else "device error"
         text = f"{device}: {r.get('error')}"
-    return Interval("fault", t, 0.0, value, detail={"kind": kind, "device": device, "text": text})
+    return Interval(
+        Tier.FAULT.value, t, 0.0, value, detail={"kind": kind, "device": device, "text": text}
+    )
 
 
 def _behavior(
@@ -348,7 +375,7 @@ def _behavior(
     onset = _num(r.get("t"))
     role = str(r.get("role") or "")
     return Interval(
-        "behaviour",
+        Tier.BEHAVIOUR.value,
         onset,
         max(end - onset, 0.0),
         str(r.get("name") or ""),
@@ -374,10 +401,10 @@ def _behavior(
 
 def _with_phases(intervals: list[Interval]) -> list[Interval]:
     """Every interval gets the story phase at its onset ("" before and after the story)."""
-    phases = sorted((iv.onset, iv.end, iv.value) for iv in intervals if iv.tier == "phase")
+    phases = sorted((iv.onset, iv.end, iv.value) for iv in intervals if iv.tier == Tier.PHASE)
     out = []
     for iv in intervals:
-        if iv.tier == "phase":
+        if iv.tier == Tier.PHASE:
             out.append(replace(iv, phase=iv.value))
         elif not iv.phase:
             here = next((p for a, b, p in phases if a - 1e-9 <= iv.onset < b - 1e-9), "")

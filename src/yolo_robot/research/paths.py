@@ -17,6 +17,8 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from yolo_robot.events import EventType
+
 __all__ = [
     "DrivePath",
     "ShapeWindow",
@@ -101,7 +103,9 @@ def _touch(r: dict[str, Any]) -> TouchPath:
 
 def touch_paths(records: Iterable[dict[str, Any]]) -> list[TouchPath]:
     """Every touch's path, in log order (an empty list for logs made before paths)."""
-    return [_touch(r) for r in records if r.get("type") == "path" and r.get("source") == "touch"]
+    return [
+        _touch(r) for r in records if r.get("type") == EventType.PATH and r.get("source") == "touch"
+    ]
 
 
 def shape_windows(records: Sequence[dict[str, Any]]) -> list[ShapeWindow]:
@@ -113,7 +117,7 @@ def shape_windows(records: Sequence[dict[str, Any]]) -> list[ShapeWindow]:
     touches = touch_paths(records)
     out: list[ShapeWindow] = []
     for r in records:
-        if r.get("type") != "shape":
+        if r.get("type") != EventType.SHAPE:
             continue
         t = float(r.get("window_end", r.get("end", r.get("t", 0.0))))
         since = r.get("start", r.get("window_start"))
@@ -139,7 +143,7 @@ def drive_paths(records: Iterable[dict[str, Any]]) -> list[DrivePath]:
     """Every behaviour's wheel commands, in log order."""
     out = []
     for r in records:
-        if r.get("type") != "path" or r.get("source") != "drive":
+        if r.get("type") != EventType.PATH or r.get("source") != "drive":
             continue
         t0 = float(r.get("t0", 0.0))
         wheels = [tuple(int(v) / 1000 for v in w) for w in r.get("wheels") or []]

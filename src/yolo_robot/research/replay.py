@@ -20,7 +20,7 @@ from yolo_robot import checks
 from yolo_robot.behaviors.base import Behavior, StartContext
 from yolo_robot.color import OFF, LightState
 from yolo_robot.errors import YoloError
-from yolo_robot.events import EventType
+from yolo_robot.events import EventType, Key
 from yolo_robot.log import read_log
 
 __all__ = ["ReplayFeed", "behavior_from_parts", "behaviour_from_parts", "replay", "replay_timed"]
@@ -67,7 +67,7 @@ def replay(
 
 
 # -- the panel's replay: what the page showed at session time t ----------------------------
-_INFO_KEYS = ("trigger", "technique", "shape", "answered_with", "phase", "index")
+_INFO_KEYS = (Key.TRIGGER, Key.TECHNIQUE, Key.SHAPE, Key.ANSWERED_WITH, Key.PHASE, Key.INDEX)
 
 
 def _num(value: Any) -> float | None:

@@ -27,19 +27,26 @@ from yolo_robot.research.figures import (
     condition_summaries,
     responses_table,
 )
-from yolo_robot.research.model import SessionData, load_session, session_from_records
+from yolo_robot.research.model import (
+    RESPONSE_KEYS,
+    SessionData,
+    Tier,
+    load_session,
+    session_from_records,
+)
+from yolo_robot.vocab import Role, Technique
 
 __all__ = ["ROLE_COLOURS", "TECHNIQUE_COLOURS", "behaviour_colour", "label_rows", "write_report"]
 
 ROLE_COLOURS: dict[str, str] = {
-    "hello": "#4daf4a",
-    "goodbye": "#984ea3",
-    "puppeteer": "#bbbbbb",
-    "idle": "#e5e5e5",
-    "attention": "#e41a1c",
-    "social": "#ff7f00",
-    "creativity": "#377eb8",
-    "manual": "#a65628",
+    Role.HELLO: "#4daf4a",
+    Role.GOODBYE: "#984ea3",
+    Role.PUPPETEER: "#bbbbbb",
+    Role.IDLE: "#e5e5e5",
+    Role.ATTENTION: "#e41a1c",
+    Role.SOCIAL: "#ff7f00",
+    Role.CREATIVITY: "#377eb8",
+    Role.MANUAL: "#a65628",
 }
 #: Creativity responses by technique: mirror and contrast must never look alike.
 TECHNIQUE_COLOURS: dict[str, str] = {"mirror": "#377eb8", "contrast": "#e7298a"}
@@ -50,7 +57,7 @@ _PHASE_COLOURS = {"rising_action": "#fff5d6", "climax": "#ffd9d9", "falling_acti
 
 def behaviour_colour(role: str, technique: str = "") -> str:
     """A creativity response is coloured by its technique, anything else by its role."""
-    if role == "creativity" and technique in TECHNIQUE_COLOURS:
+    if role == Role.CREATIVITY and technique in TECHNIQUE_COLOURS:
         return TECHNIQUE_COLOURS[technique]
     return ROLE_COLOURS.get(role, "#666666")
 
@@ -70,7 +77,7 @@ def label_rows(
     return out
 
 
-_RESPONSE_KEYS = ("social", "creativity/mirror", "creativity/contrast")
+_RESPONSE_KEYS = RESPONSE_KEYS
 
 
 def _png(fig: Any) -> str:
@@ -89,23 +96,23 @@ def timeline_png(s: SessionData) -> str:
 
     fig = Figure(figsize=(12, 3.5))
     ax = fig.add_subplot()
-    rows = ["fault", "sync", "shape", "touch", "behaviour", "phase"]
-    for iv in s.tier("phase"):
+    rows: list[str] = [Tier.FAULT, Tier.SYNC, Tier.SHAPE, Tier.TOUCH, Tier.BEHAVIOUR, Tier.PHASE]
+    for iv in s.tier(Tier.PHASE):
         ax.axvspan(iv.onset, iv.end, color=_PHASE_COLOURS.get(iv.value, "#eee"), zorder=0)
         ax.text(iv.onset + 1, len(rows) - 1, iv.value.replace("_", " "), va="center", fontsize=8)
     y = {name: i for i, name in enumerate(rows)}
-    beh = s.tier("behaviour")
+    beh = s.tier(Tier.BEHAVIOUR)
     ax.broken_barh(
         [(iv.onset, max(iv.duration, 0.2)) for iv in beh],
         (y["behaviour"] - 0.35, 0.7),
         facecolors=[behaviour_colour(iv.role, iv.technique) for iv in beh],
     )
     ax.broken_barh(
-        [(iv.onset, iv.duration) for iv in s.tier("touch")],
+        [(iv.onset, iv.duration) for iv in s.tier(Tier.TOUCH)],
         (y["touch"] - 0.35, 0.7),
         facecolors="#333333",
     )
-    shapes = s.tier("shape")
+    shapes = s.tier(Tier.SHAPE)
     span = max(s.end_time, 1.0)
     # about 4.2 px per character at 6 pt, on an axis about 1150 px wide
     levels = label_rows([(iv.onset, iv.value) for iv in shapes], span * 4.2 / 1150)
@@ -113,9 +120,9 @@ def timeline_png(s: SessionData) -> str:
         ax.broken_barh([(iv.onset, iv.duration)], (y["shape"] - 0.35, 0.7), facecolors="#66c2a5")
         if level is not None:
             ax.text(iv.onset, y["shape"] - 0.3 + 0.22 * level, iv.value, fontsize=6)
-    for iv in s.tier("sync"):
+    for iv in s.tier(Tier.SYNC):
         ax.vlines(iv.onset, y["sync"] - 0.35, y["sync"] + 0.35, colors="#000000")
-    for iv in s.tier("fault"):  # a lost sensor as a span, an instant as a tick
+    for iv in s.tier(Tier.FAULT):  # a lost sensor as a span, an instant as a tick
         if iv.duration > 0:
             ax.broken_barh(
                 [(iv.onset, iv.duration)],
@@ -133,7 +140,7 @@ def timeline_png(s: SessionData) -> str:
     used = sorted({iv.role for iv in beh if iv.role in ROLE_COLOURS}, key=list(ROLE_COLOURS).index)
     handles = []
     for r in used:
-        if r == "creativity":
+        if r == Role.CREATIVITY:
             techniques = sorted({iv.technique for iv in beh if iv.role == r and iv.technique})
             handles += [
                 Patch(color=TECHNIQUE_COLOURS.get(t, ROLE_COLOURS[r]), label=f"creativity/{t}")
@@ -141,7 +148,7 @@ def timeline_png(s: SessionData) -> str:
             ]
         else:
             handles.append(Patch(color=ROLE_COLOURS[r], label=r))
-    if s.tier("fault"):
+    if s.tier(Tier.FAULT):
         handles.append(Patch(color=FAULT_COLOUR, label="robot fault"))
     ax.legend(
         handles=handles,
@@ -163,9 +170,9 @@ def responses_png(responses: dict[str, dict[str, int]], title: str) -> str:
     ax = fig.add_subplot()
     bottom = [0.0] * len(PHASES)
     colours = {
-        "social": ROLE_COLOURS["social"],
-        "creativity/mirror": TECHNIQUE_COLOURS["mirror"],
-        "creativity/contrast": TECHNIQUE_COLOURS["contrast"],
+        RESPONSE_KEYS[0]: ROLE_COLOURS[Role.SOCIAL],
+        RESPONSE_KEYS[1]: TECHNIQUE_COLOURS[Technique.MIRROR],
+        RESPONSE_KEYS[2]: TECHNIQUE_COLOURS[Technique.CONTRAST],
     }
     for key in _RESPONSE_KEYS:
         vals = [float(responses.get(p, {}).get(key, 0)) for p in PHASES]
@@ -197,7 +204,7 @@ def paths_png(s: SessionData, limit: int = 24) -> str | None:
     cols = min(8, len(paths))
     rows = (len(paths) + cols - 1) // cols
     fig = Figure(figsize=(1.5 * cols, 1.6 * rows))
-    shapes = s.tier("shape")
+    shapes = s.tier(Tier.SHAPE)
     for i, p in enumerate(paths):
         ax = fig.add_subplot(rows, cols, i + 1)
         xs, ys = [q[0] for q in p.points], [q[1] for q in p.points]
@@ -326,7 +333,7 @@ def write_report(
             )
         )
         parts.append(f"<img alt='timeline' src='{timeline_png(s)}'>")
-        faults = s.tier("fault")
+        faults = s.tier(Tier.FAULT)
         if faults:  # a dead sensor must not read like a child who made no shapes
             parts.append(f"<h3 class='faults'>Robot faults ({len(faults)})</h3>")
             parts.append(

@@ -181,7 +181,7 @@ def compare_records(
     out: list[str] = []
     for i, (a, b) in enumerate(zip(logged, rerun, strict=False)):
         a2, b2 = _strip(a), _strip(b)
-        if a.get("type") == "session_start":
+        if a.get("type") == EventType.SESSION_START:
             for key in _MACHINE:  # where and with what it ran, not what it did
                 a2.pop(key, None), b2.pop(key, None)
         if a2 != b2:
@@ -313,7 +313,7 @@ def rerun_log(
 ) -> RerunResult:
     """Re-run the session of ``path`` from its header; compare every event with the log."""
     logged = list(read_log(path))
-    if not logged or logged[0].get("type") != "session_start":
+    if not logged or logged[0].get("type") != EventType.SESSION_START:
         raise RerunError(f"{path}: no session_start header")
     header = logged[0]
     session = session_from_header(

@@ -35,7 +35,7 @@ from yolo_robot.characters import Character, find_character, list_characters
 from yolo_robot.characters.loader import load_character_text
 from yolo_robot.clock import AdjustableClock, Clock, ManualTime, RealClock
 from yolo_robot.errors import CharacterError, PanelError
-from yolo_robot.events import EventType
+from yolo_robot.events import EndReason, EventType
 from yolo_robot.launch import SessionSpec, SessionThread, build_session
 from yolo_robot.planner import Decision
 from yolo_robot.session import DEFAULT_RATE, Session
@@ -204,7 +204,7 @@ class PanelController:
         self._held = False
         self._status = "stopped"
         self._end_reason = ""
-        self._stop_reason = "panel_stop"
+        self._stop_reason: str = EndReason.PANEL_STOP
         self._snapshot: dict[str, Any] = {}
         #: The latest tick's view, spelled as a dict only when someone reads it: at 50 Hz
         #: with nobody watching (a robot without a page open), building a JSON frame each
@@ -250,7 +250,7 @@ class PanelController:
                 old, self._live = self._live, None
             if old is not None:
                 # Joined outside the data lock: the old loop takes it to publish its end.
-                self._end(old, "restart", wait=True)
+                self._end(old, EndReason.RESTART, wait=True)
             if self._stop_epoch != epoch:
                 with self._lock:
                     self._cancelled()
@@ -328,7 +328,7 @@ class PanelController:
                 self._held = False
                 self._publish(session, live, stopped=True)
 
-    def stop(self, reason: str = "panel_stop") -> None:
+    def stop(self, reason: str = EndReason.PANEL_STOP) -> None:
         """Stop the wheels and end the session now; safe to call at any time, repeatedly.
 
         Also voids every start in progress (see ``start``), so a STOP is never lost in a
@@ -352,7 +352,7 @@ class PanelController:
         with self._start_lock:
             live = self._live
             if live is not None:
-                self._end(live, "shutdown", wait=True)
+                self._end(live, EndReason.SHUTDOWN, wait=True)
 
     @property
     def running(self) -> bool:

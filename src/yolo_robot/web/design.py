@@ -33,6 +33,7 @@ from yolo_robot.characters.serialize import behavior_data, same_character
 from yolo_robot.checks import Invalid, parse_toml, show
 from yolo_robot.color import Color, LightState
 from yolo_robot.errors import CharacterError, PanelError
+from yolo_robot.events import EventType, Key
 from yolo_robot.vocab import Phase, Shape, Technique
 from yolo_robot.web.controller import MAX_UPLOAD_BYTES
 
@@ -319,7 +320,7 @@ def preview(character: Character, seed: int = 0) -> dict[str, Any]:
     behaviours: list[dict[str, Any]] = []
     open_runs: dict[Any, dict[str, Any]] = {}
     for r in records:
-        if r.get("type") == "behavior_start":
+        if r.get("type") == EventType.BEHAVIOR_START:
             run = {
                 "t": r.get("t"),
                 "end": None,
@@ -327,18 +328,27 @@ def preview(character: Character, seed: int = 0) -> dict[str, Any]:
                 "name": r.get("name"),
                 "info": {
                     k: r[k]
-                    for k in ("technique", "shape", "answered_with", "phase", "trigger", "index")
+                    for k in (
+                        Key.TECHNIQUE,
+                        Key.SHAPE,
+                        Key.ANSWERED_WITH,
+                        Key.PHASE,
+                        Key.TRIGGER,
+                        Key.INDEX,
+                    )
                     if k in r
                 },
             }
             open_runs[r.get("id")] = run
             behaviours.append(run)
-        elif r.get("type") == "behavior_end":
+        elif r.get("type") == EventType.BEHAVIOR_END:
             run_end = open_runs.pop(r.get("id"), None)
             if run_end is not None:
                 run_end["end"] = r.get("t")
     phases = [
-        {"t": r.get("t"), "phase": r.get("phase")} for r in records if r.get("type") == "phase"
+        {"t": r.get("t"), "phase": r.get("phase")}
+        for r in records
+        if r.get("type") == EventType.PHASE
     ]
     touches = [{"t": a.at, "shape": a.shape.value} for a in script.actions if a.shape is not None]
     return {

@@ -15,6 +15,7 @@ from typing import Any
 
 from yolo_robot import checks
 from yolo_robot.characters import Character, find_character, list_characters
+from yolo_robot.events import EndReason
 from yolo_robot.research.replay import ReplayFeed
 from yolo_robot.web.controller import PanelController, PanelError
 from yolo_robot.web.snapshot import Snapshot, page_event
@@ -79,7 +80,9 @@ class ReplayController(PanelController):
         with self._lock:
             if self._status == "running":
                 self._status = "ended"
-                self._end_reason = "replay_end" if not stop.is_set() else "replay_stopped"
+                self._end_reason = (
+                    EndReason.REPLAY_END if not stop.is_set() else EndReason.REPLAY_STOPPED
+                )
         self.publish_at(self._now)
 
     def publish_at(self, t: float) -> None:
@@ -116,7 +119,7 @@ class ReplayController(PanelController):
             self._wake_key = key
             self._wake()
 
-    def stop(self, reason: str = "panel_stop") -> None:
+    def stop(self, reason: str = EndReason.PANEL_STOP) -> None:
         self._stop_replay.set()
 
     def shutdown(self) -> None:

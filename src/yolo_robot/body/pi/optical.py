@@ -23,6 +23,7 @@ from typing import Any, Protocol
 
 from yolo_robot.body.base import OpticalSensor
 from yolo_robot.body.config import OpticalConfig
+from yolo_robot.events import EventType
 
 __all__ = [
     "BTN_MOUSE",
@@ -184,12 +185,12 @@ class EvdevOptical(OpticalSensor):
             self._next_scan = self.clock() + self.config.rescan_seconds
             self._lost(exc.strerror or str(exc))
         if self.dropped > dropped:
-            self.note_fault("sensor_dropped", "optical", count=self.dropped - dropped)
+            self.note_fault(EventType.SENSOR_DROPPED, "optical", count=self.dropped - dropped)
         return self.config.to_robot(dx, dy)
 
     def _lost(self, reason: str) -> None:
         self._lost_at = self.clock()
-        self.note_fault("sensor_lost", "optical", reason=reason)
+        self.note_fault(EventType.SENSOR_LOST, "optical", reason=reason)
 
     def _drop(self) -> None:
         self._pending = [0, 0]
@@ -247,7 +248,9 @@ class EvdevOptical(OpticalSensor):
         if self._lost_at is not None:
             lost = max(0.0, self.clock() - self._lost_at)
             self._lost_at = None
-            self.note_fault("sensor_back", "optical", name=dev.name, lost_seconds=round(lost, 3))
+            self.note_fault(
+                EventType.SENSOR_BACK, "optical", name=dev.name, lost_seconds=round(lost, 3)
+            )
 
     def _find(self) -> InputDevice | None:
         want = self.config.device

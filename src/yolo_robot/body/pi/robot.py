@@ -18,6 +18,7 @@ from yolo_robot.body.pi.optical import EvdevOptical, InputDevice
 from yolo_robot.body.watchdog import WatchdogWheels
 from yolo_robot.color import LightState
 from yolo_robot.errors import HardwareError
+from yolo_robot.events import EventType
 
 __all__ = ["OptionalLights", "PiBody", "build_pi_body"]
 
@@ -44,7 +45,7 @@ class OptionalLights(Lights):
         except HardwareError as exc:
             log.warning("%s; running without lights (lights.required = false)", exc)
             self.working, self.problem = False, str(exc)
-            self.note_fault("device_error", "lights", error=str(exc), then="running dark")
+            self.note_fault(EventType.DEVICE_ERROR, "lights", error=str(exc), then="running dark")
         else:
             self.working, self.problem = True, None
 
@@ -57,7 +58,7 @@ class OptionalLights(Lights):
             log.warning("lights failed (%s); running without lights", exc)
             self.working = False
             error = f"{type(exc).__name__}: {exc}"
-            self.note_fault("device_error", "lights", error=error, then="running dark")
+            self.note_fault(EventType.DEVICE_ERROR, "lights", error=error, then="running dark")
 
     def close(self) -> None:
         if self.working:
