@@ -227,6 +227,11 @@ def _f(
     return FieldSpec(name, kind, unit, required, check)
 
 
+#: The device of a fault (``optical``, ``lights``, ``wheels``…), and how many times it hit.
+_DEVICE = _f("device", str, required=True, check=_NAME)
+_COUNTED = _f("count", int, required=True, check=_COUNT)
+
+
 def _behavior(*more: FieldSpec) -> tuple[FieldSpec, ...]:
     return (
         _f("name", str, required=True, check=_NAME),
@@ -358,12 +363,12 @@ _SPECS = (
     EventSpec(EventType.ERROR, (_f("where", str), _f("hook", str), _f("message", str))),
     EventSpec(
         EventType.SENSOR_LOST,
-        (_f("device", str, required=True, check=_NAME), _f(Key.REASON, str)),
+        (_DEVICE, _f(Key.REASON, str)),
     ),
     EventSpec(
         EventType.SENSOR_BACK,
         (
-            _f("device", str, required=True, check=_NAME),
+            _DEVICE,
             _f("name", str),
             _f("lost_seconds", float, "s"),
         ),
@@ -371,14 +376,14 @@ _SPECS = (
     EventSpec(
         EventType.SENSOR_DROPPED,
         (
-            _f("device", str, required=True, check=_NAME),
-            _f("count", int, required=True, check=_COUNT),
+            _DEVICE,
+            _COUNTED,
         ),
     ),
     EventSpec(
         EventType.LATE_TICKS,
         (
-            _f("count", int, required=True, check=_COUNT),
+            _COUNTED,
             _f(
                 "late_ms",
                 float,
@@ -394,7 +399,7 @@ _SPECS = (
     EventSpec(
         EventType.DEVICE_ERROR,
         (
-            _f("device", str, required=True, check=_NAME),
+            _DEVICE,
             _f("error", str, required=True, check=_NAME),
             _f("then", str),
         ),

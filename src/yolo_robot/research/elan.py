@@ -18,6 +18,7 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 from typing import Any
 
+from yolo_robot.events import Key
 from yolo_robot.research.model import Interval, SessionData, Tier, VideoSync
 
 __all__ = ["EAF_TIERS", "check_eaf", "eaf_ms", "write_eaf"]
@@ -116,7 +117,7 @@ def write_eaf(
                 if iv.detail.get("shape"):
                     eaf.add_ref_annotation(_ANSWERED_TIER, tier_id, mid, _answered(iv))
             elif tier == Tier.SHAPE.value:
-                conf = iv.detail.get("confidence")
+                conf = iv.detail.get(Key.CONFIDENCE)
                 if conf is not None:
                     eaf.add_ref_annotation(_CONFIDENCE_TIER, tier_id, mid, str(conf))
                 if iv.detail.get("window"):

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from yolo_robot.errors import ExportError
+from yolo_robot.events import Key
 from yolo_robot.research.model import Interval, SessionData, Tier, VideoSync, load_session
 from yolo_robot.research.study import StudyError
 from yolo_robot.research.study import bids_label as study_bids_label
@@ -82,7 +83,7 @@ def _shape_fields(iv: Interval) -> tuple[str, Any, str, str]:
     """(shape, confidence, window, answered_with) of a shape or creativity interval."""
     d = iv.detail
     if iv.tier == Tier.SHAPE:
-        return (iv.value, d.get("confidence"), str(d.get("window") or ""), "")
+        return (iv.value, d.get(Key.CONFIDENCE), str(d.get("window") or ""), "")
     if iv.tier == Tier.BEHAVIOUR and d.get("shape"):
         return (
             str(d.get("shape")),

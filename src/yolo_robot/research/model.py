@@ -265,7 +265,7 @@ def session_from_records(
                     str(r.get("shape")),
                     phase="" if phase == "none" else phase,
                     detail={
-                        "confidence": r.get("confidence"),
+                        Key.CONFIDENCE.value: r.get(Key.CONFIDENCE),
                         "window": r.get("window"),
                         "seq": r.get("seq"),
                     },
@@ -392,7 +392,7 @@ def _behavior(
             "answered_with": r.get("answered_with"),
             "seq": r.get("seq"),
             # the shape event this response answered: its confidence, window and time
-            "shape_confidence": None if answered is None else answered.get("confidence"),
+            "shape_confidence": None if answered is None else answered.get(Key.CONFIDENCE),
             "shape_window": None if answered is None else answered.get("window"),
             "shape_t": None if answered is None else answered.get("t"),
         },

@@ -17,7 +17,7 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from yolo_robot.events import EventType
+from yolo_robot.events import EventType, Key
 
 __all__ = [
     "DrivePath",
@@ -125,7 +125,7 @@ def shape_windows(records: Sequence[dict[str, Any]]) -> list[ShapeWindow]:
         if touch is None:
             continue
         start = float(since) if isinstance(since, int | float) else touch.start
-        conf = r.get("confidence")
+        conf = r.get(Key.CONFIDENCE)
         out.append(
             ShapeWindow(
                 t,

@@ -213,7 +213,7 @@ class ReplayFeed:
             if shape is None
             else {
                 "shape": shape.get("shape"),
-                "confidence": shape.get("confidence"),
+                Key.CONFIDENCE.value: shape.get(Key.CONFIDENCE),
                 "window": shape.get("window"),
                 "provisional": bool(shape.get("provisional")),
             },

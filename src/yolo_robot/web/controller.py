@@ -35,7 +35,7 @@ from yolo_robot.characters import Character, find_character, list_characters
 from yolo_robot.characters.loader import load_character_text
 from yolo_robot.clock import AdjustableClock, Clock, ManualTime, RealClock
 from yolo_robot.errors import CharacterError, PanelError
-from yolo_robot.events import EndReason, EventType
+from yolo_robot.events import EndReason, EventType, Key
 from yolo_robot.launch import SessionSpec, SessionThread, build_session
 from yolo_robot.planner import Decision
 from yolo_robot.session import DEFAULT_RATE, Session
@@ -642,7 +642,7 @@ class PanelController:
         if record.get("type") == EventType.SHAPE:
             self._last_shape = {
                 "shape": record.get("shape"),
-                "confidence": record.get("confidence"),
+                Key.CONFIDENCE.value: record.get(Key.CONFIDENCE),
                 "t": record.get("t"),
                 "window": record.get("window"),
                 # a held shape in gesture mode: the path so far, shown but not answered

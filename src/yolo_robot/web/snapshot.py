@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 from yolo_robot.color import OFF, LightState
+from yolo_robot.events import Key
 from yolo_robot.log import format_event
 from yolo_robot.vocab import Phase, Shape
 from yolo_robot.wording import words
@@ -98,7 +99,7 @@ def live_snapshot(
     story = planner.story_time(now)
     shape: dict[str, Any] | None = None
     if planner.shape is not Shape.NONE:
-        shape = {"shape": planner.shape.value, "confidence": None}
+        shape = {"shape": planner.shape.value, Key.CONFIDENCE.value: None}
         if last_shape is not None and last_shape["shape"] == planner.shape.value:
             shape = dict(last_shape)
     wheels = session.wheels.signed()
