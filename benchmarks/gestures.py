@@ -36,7 +36,7 @@ from typing import Any
 from yolo_robot.body.sim import SimBody, SimWorld
 from yolo_robot.characters import Character, load_character_text
 from yolo_robot.events import EventType
-from yolo_robot.log import SessionLog
+from yolo_robot.launch import SessionSpec, build_session
 from yolo_robot.planner import Decision, GestureLimits
 from yolo_robot.scenario import parse_scenario
 from yolo_robot.session import Session
@@ -253,14 +253,15 @@ def answers(
     confidence of the gesture's recognition (0 when none was logged)."""
     sc = parse_scenario(scenario_of(gestures), "gestures.toml")
     world = SimWorld(sc.child_actions(random.Random(seed)))
-    session = Session(
-        character=character,
-        body=SimBody(world),
-        recognizer=recognizer,
-        seed=seed,
-        log=SessionLog(None),
-        max_seconds=sc.last_time + 1.0,
-        recognition=recognition,
+    session = build_session(
+        SessionSpec(
+            character,
+            body=SimBody(world),
+            recognizer=recognizer,
+            seed=seed,
+            max_seconds=sc.last_time + 1.0,
+            recognition=recognition,
+        )
     )
     if limits is not None:
         session.planner.gesture_limits = limits

@@ -11,28 +11,35 @@ care about (a Raspberry Pi Zero 2 is several times slower than a laptop).
 from __future__ import annotations
 
 import argparse
-import random
 import statistics
 import time
 
-from yolo_robot.body.sim import SimBody, SimWorld
 from yolo_robot.characters import find_character
-from yolo_robot.clock import RealClock, VirtualClock
+from yolo_robot.clock import Clock, RealClock, VirtualClock
+from yolo_robot.launch import SessionSpec, build_session
 from yolo_robot.scenario import find_scenario
 from yolo_robot.session import Session
 from yolo_robot.shapes import load_recognizer
 
 
-def run_virtual(character: str, scenario: str, seed: int) -> tuple[float, float, int]:
-    ch = find_character(character)
-    sc = find_scenario(scenario)
-    session = Session(
-        ch,
-        SimBody(SimWorld(sc.child_actions(random.Random(seed)))),
-        clock=VirtualClock(),
-        recognizer=load_recognizer(),
-        seed=seed,
+def story_session(
+    character: str, scenario: str, clock: Clock, seed: int, max_seconds: float | None
+) -> Session:
+    """The character's story with the scenario's child, built as every session is."""
+    return build_session(
+        SessionSpec(
+            find_character(character),
+            scenario=find_scenario(scenario),
+            clock=clock,
+            recognizer=load_recognizer(),
+            seed=seed,
+            max_seconds=max_seconds,
+        )
     )
+
+
+def run_virtual(character: str, scenario: str, seed: int) -> tuple[float, float, int]:
+    session = story_session(character, scenario, VirtualClock(), seed, None)
     t0 = time.perf_counter()
     result = session.run()
     return time.perf_counter() - t0, result.seconds, result.ticks
@@ -58,16 +65,7 @@ def main() -> None:
         f"{med / ticks * 1e6:.1f} µs per tick"
     )
 
-    ch = find_character(args.character)
-    sc = find_scenario(args.scenario)
-    session = Session(
-        ch,
-        SimBody(SimWorld(sc.child_actions(random.Random(1)))),
-        clock=RealClock(),
-        recognizer=load_recognizer(),
-        seed=1,
-        max_seconds=args.realtime_seconds,
-    )
+    session = story_session(args.character, args.scenario, RealClock(), 1, args.realtime_seconds)
     r = session.run()
     t = r.timing
     print(

@@ -13,6 +13,7 @@ import pytest
 
 from yolo_robot.body.sim import SimBody, SimWorld
 from yolo_robot.characters import Character, find_character, load_character_text
+from yolo_robot.clock import VirtualClock
 from yolo_robot.log import SessionLog
 from yolo_robot.scenario import Scenario, parse_scenario
 from yolo_robot.session import Session, SessionResult
@@ -107,6 +108,7 @@ def play(
     )
     world = SimWorld(sc.child_actions(random.Random(seed)))
     session = Session(
+        clock=VirtualClock(),
         character=ch,
         body=SimBody(world),
         recognizer=recognizer,

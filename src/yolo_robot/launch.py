@@ -49,6 +49,7 @@ from yolo_robot.shapes.base import Point, Recognition, Recognizer
 from yolo_robot.vocab import Shape
 
 if TYPE_CHECKING:
+    from yolo_robot.behaviors.base import Behavior
     from yolo_robot.body.sim import SimBody, SimWorld
     from yolo_robot.log import Listener
     from yolo_robot.planner import Decision
@@ -62,6 +63,7 @@ __all__ = [
     "SessionThread",
     "Simulation",
     "build_session",
+    "choose_seed",
     "env_settings",
     "interact",
     "lower_thread_priority",
@@ -114,6 +116,10 @@ class SessionSpec:
     hooks: Hooks | None = None
     log_listeners: Sequence[Listener] = ()
     tick_listeners: Sequence[TickListener] = ()
+    #: The sync flashes as logged (a re-run); None: the study's, if it flashes.
+    sync: Behavior | None = None
+    #: ``gesture`` or ``windows``; None: the character's ``general.recognition``.
+    recognition: str | None = None
 
 
 def time_limit(character: Character, scenario: Scenario | None, clock: Clock) -> float | None:
@@ -133,13 +139,19 @@ def sim_body(scenario: Scenario | None, seed: int) -> SimBody:
     return SimBody(SimWorld(actions))
 
 
+def choose_seed(seed: int | None = None) -> int:
+    """``seed``, or a random one when none was asked for: the one place a seed is chosen
+    (it is logged, so the session can be re-run)."""
+    return seed if seed is not None else random.SystemRandom().randrange(2**31)
+
+
 def build_session(spec: SessionSpec) -> Session:
     """The session ``spec`` describes, ready to ``run()``; its log is not opened yet."""
     from yolo_robot.log import SessionLog
     from yolo_robot.session import new_session_id, session_log_name
 
     character, study = spec.character, spec.study
-    seed = spec.seed if spec.seed is not None else random.SystemRandom().randrange(2**31)
+    seed = choose_seed(spec.seed)
     session_id = spec.session_id or new_session_id()
     body = spec.body if spec.body is not None else sim_body(spec.scenario, seed)
     clock = spec.clock if spec.clock is not None else VirtualClock()
@@ -148,10 +160,10 @@ def build_session(spec: SessionSpec) -> Session:
         from yolo_robot.provenance import scenario_setup
 
         metadata.update(scenario_setup(spec.scenario))
-    sync = None
+    sync = spec.sync
     if study is not None:
         metadata.update(study.header_for(character.source))
-        if study.sync_on:
+        if study.sync_on and sync is None:
             from yolo_robot.behaviors.sync import SyncFlash
 
             sync = SyncFlash()
@@ -181,6 +193,7 @@ def build_session(spec: SessionSpec) -> Session:
         session_id=session_id,
         sync=sync,
         hooks=spec.hooks,
+        recognition=spec.recognition,
     )
     session.tick_listeners.extend(spec.tick_listeners)
     return session
@@ -235,7 +248,7 @@ def env_settings(env: Mapping[str, str] | None = None, say: Say = _stderr) -> En
     if clock and clock not in CLOCKS:
         problems.append(f"YOLO_ROBOT_CLOCK: {clock!r} is not one of {', '.join(CLOCKS)}")
     seed_text = env.get("YOLO_ROBOT_SEED", "").strip()
-    seed = random.SystemRandom().randrange(2**31)
+    seed = choose_seed()
     if seed_text:
         try:
             seed = int(seed_text)

@@ -26,7 +26,7 @@ from yolo_robot import __version__, checks
 from yolo_robot.behaviors import STILL, Behavior
 from yolo_robot.body.base import Body
 from yolo_robot.characters.model import Character
-from yolo_robot.clock import Clock, VirtualClock
+from yolo_robot.clock import Clock
 from yolo_robot.color import LightState
 from yolo_robot.events import FAULT_TYPES, Event, EventType
 from yolo_robot.hooks import Hooks
@@ -238,11 +238,13 @@ class Session:
 
     character: Character
     body: Body
-    clock: Clock = field(default_factory=VirtualClock)
+    #: The clock, seed and log are resolved by `launch.build_session` (the one place
+    #: that chooses them); a session has no defaults of its own for them.
+    clock: Clock
+    seed: int
+    log: SessionLog
     recognizer: Recognizer | None = None
-    seed: int | None = None
     rate: float = DEFAULT_RATE
-    log: SessionLog = field(default_factory=SessionLog)
     max_seconds: float | None = None
     handle_signals: bool = False
     metadata: dict[str, Any] = field(default_factory=dict)
@@ -263,14 +265,11 @@ class Session:
     def __post_init__(self) -> None:
         try:  # the ranges every reader of its log checks too (declared in checks)
             self.rate = checks.rate(self.rate)
-            if self.seed is not None:
-                self.seed = checks.seed(self.seed)
+            self.seed = checks.seed(self.seed)
             if self.max_seconds is not None:
                 self.max_seconds = checks.time_limit(self.max_seconds)
         except checks.Invalid as exc:
             raise ValueError(f"the session's rate, seed or time limit: {exc}") from None
-        if self.seed is None:
-            self.seed = random.SystemRandom().randrange(2**31)
         self.planner = Planner(
             self.character,
             self.recognizer,

@@ -9,6 +9,8 @@ import pytest
 
 from yolo_robot import HOOK_EVENTS, HookEvent, Hooks, find_character, find_scenario, simulate
 from yolo_robot.behaviors import Behavior
+from yolo_robot.clock import VirtualClock
+from yolo_robot.log import SessionLog
 
 
 def test_every_event_type_reaches_its_hooks_in_order() -> None:
@@ -80,7 +82,14 @@ def test_a_strict_hook_stops_the_session_safely() -> None:
     from yolo_robot.session import Session
 
     world = SimWorld(find_scenario("football").child_actions(random.Random(1)))
-    session = Session(find_character("mickey"), SimBody(world), seed=1, hooks=hooks)
+    session = Session(
+        find_character("mickey"),
+        SimBody(world),
+        clock=VirtualClock(),
+        log=SessionLog(None),
+        seed=1,
+        hooks=hooks,
+    )
     with pytest.raises(KeyError):
         session.run()
     assert world.light.is_off and world.command.is_stopped
@@ -118,7 +127,15 @@ def test_each_start_hook_gets_its_own_behaviour_when_two_start_in_one_tick() -> 
     got: list[tuple[str, str | None]] = []
     hooks.behavior_start(lambda e: got.append((e.fields["name"], e.behavior and e.behavior.name)))
     body = FakeBody()
-    session = Session(find_character("exuberant"), body, seed=1, hooks=hooks, max_seconds=1.0)
+    session = Session(
+        find_character("exuberant"),
+        body,
+        clock=VirtualClock(),
+        log=SessionLog(None),
+        seed=1,
+        hooks=hooks,
+        max_seconds=1.0,
+    )
     wink = Blink("instant", "green", name="wink")
 
     def at_half_second(s: Session, decision: object) -> None:

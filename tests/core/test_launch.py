@@ -155,3 +155,55 @@ def test_a_session_thread_can_play_below_the_other_threads_of_its_process() -> N
     t.start()
     t.join()
     assert lowered == [before < 19, False, True]
+
+
+def test_a_session_is_built_only_by_build_session_in_the_package_and_benchmarks() -> None:
+    """``Session(`` is called in one place in src/ and benchmarks/: `build_session`."""
+    import ast
+
+    root = Path(__file__).resolve().parents[2]
+    calls: list[str] = []
+
+    class Calls(ast.NodeVisitor):
+        def __init__(self, where: str) -> None:
+            self.where, self.scope = where, ["<module>"]
+
+        def visit_FunctionDef(self, node: ast.FunctionDef | ast.AsyncFunctionDef) -> None:
+            self.scope.append(node.name)
+            self.generic_visit(node)
+            self.scope.pop()
+
+        visit_AsyncFunctionDef = visit_FunctionDef  # noqa: N815 - ast.NodeVisitor spelling
+
+        def visit_Call(self, node: ast.Call) -> None:
+            f = node.func
+            name = (
+                f.id if isinstance(f, ast.Name) else f.attr if isinstance(f, ast.Attribute) else ""
+            )
+            if name == "Session":
+                calls.append(f"{self.where}:{self.scope[-1]}")
+            self.generic_visit(node)
+
+    for folder in ("src", "benchmarks"):
+        for path in sorted((root / folder).rglob("*.py")):
+            tree = ast.parse(path.read_text(encoding="utf-8"), str(path))
+            Calls(path.relative_to(root).as_posix()).visit(tree)
+    assert calls == ["src/yolo_robot/launch.py:build_session"]
+
+
+def test_a_session_has_no_seed_clock_or_log_of_its_own() -> None:
+    """The builder resolves them: leaving one out of ``Session`` is an error, not a default."""
+    import dataclasses
+
+    from yolo_robot.body.sim import SimBody, SimWorld
+    from yolo_robot.log import SessionLog
+    from yolo_robot.session import Session
+
+    fields = {f.name: f for f in dataclasses.fields(Session)}
+    for name in ("clock", "seed", "log"):
+        f = fields[name]
+        assert f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
+    with pytest.raises(TypeError, match="seed"):
+        Session(  # type: ignore[call-arg]
+            find_character("mickey"), SimBody(SimWorld()), clock=VirtualClock(), log=SessionLog()
+        )

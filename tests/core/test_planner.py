@@ -9,8 +9,10 @@ import pytest
 
 from yolo_robot.body.sim import SimBody, SimWorld
 from yolo_robot.characters import Character, list_characters
+from yolo_robot.clock import VirtualClock
 from yolo_robot.color import BLACK, WHITE, Color, LightState
 from yolo_robot.kinematics import WheelCommand
+from yolo_robot.log import SessionLog
 from yolo_robot.scenario import parse_scenario
 from yolo_robot.session import Session
 from yolo_robot.shapes.base import FixedRecognizer
@@ -103,7 +105,14 @@ def test_a_touch_stops_the_wheels_in_the_same_tick() -> None:
     p_ticks: list[tuple[float, WheelCommand, LightState]] = []
     sc = parse_scenario(tomllib.loads(touches((1.0, 3.0), (6.0, 8.0))), "t.toml")
     world = SimWorld(sc.child_actions(random.Random(1)))
-    s = Session(make_tester(), SimBody(world), seed=1, max_seconds=10.0)
+    s = Session(
+        make_tester(),
+        SimBody(world),
+        clock=VirtualClock(),
+        log=SessionLog(None),
+        seed=1,
+        max_seconds=10.0,
+    )
     record_ticks(s, p_ticks)
     s.run()
     moving = [t for t, cmd, _ in p_ticks if not cmd.is_stopped]

@@ -17,6 +17,7 @@ from typing import Any
 
 from yolo_robot.body.sim import SimBody, SimWorld
 from yolo_robot.characters import find_character
+from yolo_robot.clock import VirtualClock
 from yolo_robot.log import SessionLog
 from yolo_robot.scenario import parse_scenario
 from yolo_robot.session import Session
@@ -150,6 +151,7 @@ def _play(recognition: str | None) -> Played:
     sc = parse_scenario(tomllib.loads(SCENARIO), "pin.toml")
     world = SimWorld(sc.child_actions(random.Random(3)))
     session = Session(
+        clock=VirtualClock(),
         character=find_character("barbie"),
         body=SimBody(world),
         recognizer=PathRecognizer(),

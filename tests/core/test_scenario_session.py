@@ -12,7 +12,7 @@ from yolo_robot.behaviors import Blink, Move, Output, StartContext
 from yolo_robot.body.fake import FakeBody
 from yolo_robot.body.sim import COUNTS_PER_METRE, SimBody, SimWorld
 from yolo_robot.characters import Character, GeneralProfile, find_character
-from yolo_robot.clock import RealClock
+from yolo_robot.clock import RealClock, VirtualClock
 from yolo_robot.errors import ScenarioError
 from yolo_robot.log import SessionLog, read_log
 from yolo_robot.scenario import find_scenario, list_scenarios, load_scenario, parse_scenario
@@ -82,7 +82,14 @@ def test_a_drag_of_points_reaches_the_planner_as_sensor_counts() -> None:
         'seconds = 2.0\n[[actions]]\nat = 4.0\ndo = "release"\n'
     )
     world = SimWorld(sc.child_actions(random.Random(1)))  # type: ignore[attr-defined]
-    s = Session(find_character("neutral"), SimBody(world), seed=1, max_seconds=4.5)
+    s = Session(
+        find_character("neutral"),
+        SimBody(world),
+        clock=VirtualClock(),
+        log=SessionLog(None),
+        seed=1,
+        max_seconds=4.5,
+    )
     s.run()
     assert s.planner.last_path[-1] == (400.0, 300.0)
     assert (world.x, world.y) == pytest.approx((400 / COUNTS_PER_METRE, 300 / COUNTS_PER_METRE))
@@ -114,7 +121,7 @@ def test_an_exception_in_a_behaviour_stops_the_robot_and_is_logged(tmp_log: Path
     )
     body = FakeBody()
     body.touch.touched = True
-    s = Session(ch, body, seed=1, log=SessionLog(tmp_log), max_seconds=10)
+    s = Session(ch, body, clock=VirtualClock(), seed=1, log=SessionLog(tmp_log), max_seconds=10)
     s.tick_listeners.append(lambda sess, d: setattr(body.touch, "touched", sess.now < 1.0))
     with pytest.raises(RuntimeError, match="light driver fault"):
         s.run()
@@ -127,7 +134,9 @@ def test_an_exception_in_a_behaviour_stops_the_robot_and_is_logged(tmp_log: Path
 
 def test_a_stop_request_ends_the_session_safely() -> None:
     body = FakeBody()
-    s = Session(find_character("exuberant"), body, seed=1)
+    s = Session(
+        find_character("exuberant"), body, clock=VirtualClock(), log=SessionLog(None), seed=1
+    )
     s.tick_listeners.append(
         lambda sess, d: sess.request_stop("stop_button") if sess.now >= 2 else None
     )
@@ -142,7 +151,14 @@ def test_the_log_is_json_lines_flushed_per_event(tmp_log: Path) -> None:
     log.listeners.append(lambda r: seen.append(len(tmp_log.read_text().splitlines())))
     sc = scenario(touches((1.0, 3.0)))
     world = SimWorld(sc.child_actions(random.Random(1)))  # type: ignore[attr-defined]
-    Session(find_character("exuberant"), SimBody(world), seed=1, log=log, max_seconds=20).run()
+    Session(
+        find_character("exuberant"),
+        SimBody(world),
+        clock=VirtualClock(),
+        seed=1,
+        log=log,
+        max_seconds=20,
+    ).run()
     records = [json.loads(x) for x in tmp_log.read_text().splitlines()]
     assert records == log.records
     assert seen == list(range(1, len(records) + 1))  # each event on disk before the next
@@ -178,7 +194,13 @@ def test_a_truncated_last_line_is_tolerated(tmp_log: Path) -> None:
 
 def test_real_time_runs_at_the_fixed_rate_without_busy_waiting() -> None:
     s = Session(
-        find_character("exuberant"), FakeBody(), clock=RealClock(), seed=1, rate=50, max_seconds=0.5
+        find_character("exuberant"),
+        FakeBody(),
+        log=SessionLog(None),
+        clock=RealClock(),
+        seed=1,
+        rate=50,
+        max_seconds=0.5,
     )
     r = s.run()
     # Every tick slot at 50 Hz up to the last one (t >= 0.5 s) ran, or was skipped
@@ -215,7 +237,9 @@ def test_a_failing_log_listener_is_dropped_and_the_story_goes_on(
     log.listeners.append(display)
     sc = scenario(touches((1.0, 3.0)))
     world = SimWorld(sc.child_actions(random.Random(1)))  # type: ignore[attr-defined]
-    r = Session(find_character("exuberant"), SimBody(world), seed=1, log=log).run()
+    r = Session(
+        find_character("exuberant"), SimBody(world), clock=VirtualClock(), seed=1, log=log
+    ).run()
     assert r.reason == "story_end"
     assert seen[-1] == "touch_start" and log.records[-1]["type"] == "session_end"
     assert "a log listener failed (BrokenPipeError" in capsys.readouterr().err

@@ -215,6 +215,7 @@ def test_late_ticks_and_a_stall_are_on_the_record(factory: Any, tree: FakeDevice
     # 1.5 s late: a stall
     clock = LaggingClock({1.0: 0.03, 2.0: 0.15, 2.5: 0.12, 5.0: 1.5})
     session = Session(
+        log=SessionLog(None),
         character=find_character("exuberant"),
         body=make_body(factory, tree, [], clock),
         clock=clock,

@@ -18,6 +18,7 @@ from yolo_robot.body.pi.fakes import FakeDeviceTree, FakePixels, mock_wheel_pins
 from yolo_robot.characters.loader import load_character_text
 from yolo_robot.clock import VirtualClock
 from yolo_robot.kinematics import wheel_command
+from yolo_robot.log import SessionLog
 from yolo_robot.planner import Decision
 from yolo_robot.session import Session
 
@@ -112,6 +113,7 @@ def run(
             extra(s)
 
     session = Session(
+        log=SessionLog(None),
         character=load_character_text(text),
         body=body,
         clock=clock or VirtualClock(),

@@ -20,6 +20,7 @@ from yolo_robot.body.pi.fakes import FakeDeviceTree, FakePixels
 from yolo_robot.characters import find_character
 from yolo_robot.clock import VirtualClock
 from yolo_robot.kinematics import WheelCommand
+from yolo_robot.log import SessionLog
 from yolo_robot.session import Session
 
 MOTOR_PINS = (*WheelsConfig().pwm_pins, *WheelsConfig().direction_pins)
@@ -62,6 +63,7 @@ def test_a_session_that_ends_any_way_parks_them(factory: Any, tree: FakeDeviceTr
             raise RuntimeError("a behaviour crashed")
 
     session = Session(
+        log=SessionLog(None),
         character=find_character("exuberant"),
         body=body,
         clock=VirtualClock(),

@@ -10,6 +10,7 @@ from pathlib import Path
 from yolo_robot.behaviors.sync import SyncFlash
 from yolo_robot.body.sim import SimBody, SimWorld
 from yolo_robot.characters import find_character
+from yolo_robot.clock import VirtualClock
 from yolo_robot.log import SessionLog
 from yolo_robot.research.study import StudyInfo
 from yolo_robot.scenario import find_scenario
@@ -61,6 +62,7 @@ def run_session(
     path = folder / (name or f"{scenario}-{next(_counter)}.jsonl")
     log = SessionLog(path)
     session = Session(
+        clock=VirtualClock(),
         character=ch,
         body=SimBody(SimWorld(sc.child_actions(random.Random(seed)))),
         recognizer=StubRecognizer(),

@@ -17,6 +17,7 @@ from typing import Any
 import pytest
 
 from yolo_robot.apps.cli import main
+from yolo_robot.clock import VirtualClock
 from yolo_robot.log import read_log
 from yolo_robot.research.boris import boris_open_checks, check_boris_project
 from yolo_robot.research.elan import check_eaf
@@ -108,6 +109,7 @@ def test_session_ids_of_digits_stay_text(tmp_path: Path) -> None:
     sc = find_scenario("taps")
     log = SessionLog(tmp_path / "digits.jsonl")
     Session(
+        clock=VirtualClock(),
         character=find_character("hello-world"),
         body=SimBody(SimWorld(sc.child_actions(random.Random(1)))),
         recognizer=StubRecognizer(),

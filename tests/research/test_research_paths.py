@@ -13,6 +13,7 @@ from tests.research.research_helpers import StubRecognizer
 from yolo_robot.apps.cli import main
 from yolo_robot.body.sim import SimBody, SimWorld
 from yolo_robot.characters import find_character
+from yolo_robot.clock import VirtualClock
 from yolo_robot.log import SessionLog, read_log
 from yolo_robot.research.paths import drive_paths, driven_points, shape_windows, touch_paths
 from yolo_robot.scenario import find_scenario
@@ -36,6 +37,7 @@ def _run(tmp_path: Path, rec: Recording, scenario: str = "football") -> list[dic
     ch = find_character("exuberant")
     log = SessionLog(tmp_path / "s.jsonl")
     Session(
+        clock=VirtualClock(),
         character=ch,
         body=SimBody(SimWorld(sc.child_actions(random.Random(4)))),
         recognizer=rec,

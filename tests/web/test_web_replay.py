@@ -15,6 +15,7 @@ from yolo_robot.apps.cli import main
 from yolo_robot.behaviors.sync import SyncFlash
 from yolo_robot.body.sim import SimBody, SimWorld
 from yolo_robot.characters import find_character
+from yolo_robot.clock import VirtualClock
 from yolo_robot.log import SessionLog, read_log
 from yolo_robot.planner import Decision
 from yolo_robot.research.replay import ReplayFeed
@@ -58,6 +59,7 @@ def recorded(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, list[tuple
         )
 
     session = Session(
+        clock=VirtualClock(),
         character=ch,
         body=SimBody(SimWorld(sc.child_actions(random.Random(5)))),
         recognizer=StubRecognizer(),

@@ -28,6 +28,7 @@ if TYPE_CHECKING:
     from yolo_robot.apps.options import SessionOptions
     from yolo_robot.body.config import RobotConfig
     from yolo_robot.hub.broker import Broker, HubLogin
+    from yolo_robot.web.controller import PanelController
 
 DEFAULT_HUB_PORT = 8766
 #: Most simulated robots one ``fleet simulate`` starts (each is a process of its own).
@@ -595,6 +596,57 @@ def hub_login_for(args: argparse.Namespace, config: RobotConfig | None) -> HubLo
     return login
 
 
+def joined_controller(
+    args: argparse.Namespace,
+    options: SessionOptions,
+    login: HubLogin,
+    config: RobotConfig | None,
+    **inject: Any,
+) -> tuple[PanelController, Path]:
+    """The sessions of a robot joined to the hub and the folder of their logs.
+
+    A simulated robot's child comes from ``--scenario``, drawn with each session's seed
+    (chosen by the session builder and logged), so every session re-runs from its log.
+    ``inject`` (tests): ``make_body``, ``clock_factory``.
+    """
+    from yolo_robot.apps.options import recognizer_for
+    from yolo_robot.body.base import Body
+    from yolo_robot.characters import find_character
+    from yolo_robot.scenario import Scenario, find_scenario
+    from yolo_robot.web.controller import PanelController
+
+    character = find_character(options.character)
+    make_body: Any = None  # the simulator, its child played from the scenario
+    scenario: Scenario | None = None
+    body_model = Body.shapes_model
+    if config is None:
+        scenario = find_scenario(args.scenario)
+    else:
+        from yolo_robot.body.pi import PiBody, build_pi_body
+
+        robot_config = config
+        make_body = inject.get("make_body") or (lambda: build_pi_body(robot_config))
+        body_model = PiBody.shapes_model
+    log_dir = Path(options.log_dir or (Path(options.log).parent if options.log else "logs"))
+    spec = replace(
+        options.spec(character, recognizer=recognizer_for(body_model, args, config)),
+        log=None,  # one file per session, in the folder (the robot's journal)
+        log_dir=log_dir,
+        scenario=scenario,
+        metadata={"hub_robot": login.robot},
+    )
+    play_nice = SIM_PLAY_NICE if config is None else None
+    controller = PanelController(
+        spec=spec,
+        make_body=make_body,
+        adjustable_time=False,
+        session_nice=play_nice,
+        simulated=False,  # a robot of the hub: its page shows no mat to drag
+        clock_factory=inject.get("clock_factory"),
+    )
+    return controller, log_dir
+
+
 def run_joined(
     args: argparse.Namespace,
     options: SessionOptions,
@@ -607,42 +659,10 @@ def run_joined(
     Each session's log is written locally (``--log-dir``, default ./logs) as by ``run``:
     that file is the journal the hub's copy is checked against.
     """
-    import random
-
-    from yolo_robot.apps.options import recognizer_for
-    from yolo_robot.body.base import Body
-    from yolo_robot.body.sim import SimBody, SimWorld
-    from yolo_robot.characters import find_character
     from yolo_robot.hub.broker import LoginLock
     from yolo_robot.hub.robot import RobotAgent
-    from yolo_robot.scenario import find_scenario
-    from yolo_robot.web.controller import PanelController
 
-    character = find_character(options.character)
-    make_body: Any
-    body_model = Body.shapes_model
-    if config is None:
-        scenario = find_scenario(args.scenario)
-
-        def make_body() -> SimBody:
-            return SimBody(SimWorld(scenario.child_actions(random.Random())))
-    else:
-        from yolo_robot.body.pi import PiBody, build_pi_body
-
-        robot_config = config
-        make_body = inject.get("make_body") or (lambda: build_pi_body(robot_config))
-        body_model = PiBody.shapes_model
-    log_dir = Path(options.log_dir or (Path(options.log).parent if options.log else "logs"))
-    spec = replace(
-        options.spec(character, recognizer=recognizer_for(body_model, args, config)),
-        log=None,  # one file per session, in the folder (the robot's journal)
-        log_dir=log_dir,
-        metadata={"hub_robot": login.robot},
-    )
-    play_nice = SIM_PLAY_NICE if config is None else None
-    controller = PanelController(
-        spec=spec, make_body=make_body, adjustable_time=False, session_nice=play_nice
-    )
+    controller, log_dir = joined_controller(args, options, login, config, **inject)
     agent = RobotAgent(
         controller,
         login,

@@ -246,8 +246,7 @@ def session_from_header(
     a session without a scenario needs the log's ``records`` (its child's inputs)."""
     from yolo_robot.behaviors.sync import SyncFlash
     from yolo_robot.characters.loader import load_characters_text
-    from yolo_robot.log import SessionLog
-    from yolo_robot.session import Session
+    from yolo_robot.launch import SessionSpec, build_session
 
     missing = [
         k
@@ -286,22 +285,22 @@ def session_from_header(
         clock = VirtualClock()
     flashes = header.get("sync_flashes")
     metadata = {k: v for k, v in header.items() if k not in _SESSION_FIELDS}
-    extra: dict[str, Any] = {}
-    if "recognition" in header and "recognition" in getattr(Session, "__dataclass_fields__", {}):
-        extra["recognition"] = header["recognition"]  # how shapes were recognised
-    return Session(
-        **extra,
-        character=character,
-        body=body,
-        clock=clock,
-        recognizer=_recognizer(header.get("shapes_model"), recognizer, shapes_model),
-        seed=seed,
-        rate=float(header["rate"]),
-        log=SessionLog(None),
-        max_seconds=header.get("max_seconds"),
-        metadata=metadata,
-        session_id=str(header.get("session_id") or ""),
-        sync=SyncFlash([(float(a), float(b)) for a, b in flashes]) if flashes else None,
+    recognition = header.get("recognition")  # how shapes were recognised
+    return build_session(
+        SessionSpec(
+            character,
+            body=body,
+            clock=clock,
+            recognizer=_recognizer(header.get("shapes_model"), recognizer, shapes_model),
+            seed=seed,
+            rate=float(header["rate"]),
+            log=None,  # kept in memory
+            max_seconds=header.get("max_seconds"),
+            metadata=metadata,
+            session_id=str(header.get("session_id") or "") or None,
+            sync=SyncFlash([(float(a), float(b)) for a, b in flashes]) if flashes else None,
+            recognition=None if recognition is None else str(recognition),
+        )
     )
 
 

@@ -50,11 +50,14 @@ __all__ = [
     "MAX_MOVE_COUNTS",
     "MAX_UPLOAD_BYTES",
     "SPEEDS",
+    "ClockFactory",
     "PanelController",
     "PanelError",
     "behavior_catalogue",
 ]
 
+#: Makes each session's clock from the panel's speed and pause when it starts.
+ClockFactory = Callable[[float, bool], Clock]
 #: Time speeds the page may choose (a simulated body only).
 SPEEDS: tuple[float, ...] = (1.0, 2.0, 10.0)
 #: Largest character upload accepted, in bytes of UTF-8 text.
@@ -158,10 +161,16 @@ class PanelController:
         spec: SessionSpec | None = None,
         wall: ManualTime | None = None,
         session_nice: int | None = None,
+        clock_factory: ClockFactory | None = None,
+        simulated: bool | None = None,
     ) -> None:
         """``spec``, when given, is what every session is made of (its character, seed,
         rate, recogniser, log folder, study metadata), instead of the other arguments;
-        the body comes from ``make_body`` (None: the simulator) and the clock from here.
+        the body comes from ``make_body`` (None: the simulator `build_session` makes,
+        its child played from the spec's scenario with the session's seed, so the
+        session re-runs from its log) and the clock from ``clock_factory(speed, paused)``
+        (None: an `AdjustableClock` where time may be adjusted, else the real clock).
+        ``simulated`` (default: no ``make_body``) says whether the page shows the mat.
         ``wall`` (tests) is the wall time of the adjustable clock: a `ManualTime`
         the test steps, so a panel test runs in exact session time, without sleeping.
         ``session_nice``: each session's thread runs at that nice value (a simulated robot
@@ -183,11 +192,12 @@ class PanelController:
         self.character = spec.character
         #: The study metadata of every session started here (header, sync, log name).
         self.study = spec.study
-        self._make_body = make_body or (lambda: SimBody(SimWorld()))
-        self.simulated = make_body is None
+        self._make_body = make_body
+        self.simulated = make_body is None if simulated is None else simulated
         self.recognizer = spec.recognizer
         #: Speed and pause only make sense where no real wheels turn.
         self.adjustable_time = self.simulated if adjustable_time is None else adjustable_time
+        self._clock_factory = clock_factory or self._default_clock
         self._lock = threading.RLock()
         self._start_lock = threading.Lock()
         #: Guards ``_stop_epoch`` and the hand-over of ``_live`` to a new session, and
@@ -230,6 +240,11 @@ class PanelController:
         self.event_listeners: list[Callable[[dict[str, Any]], None]] = []
         self._publish_idle()
 
+    def _default_clock(self, speed: float, paused: bool) -> Clock:
+        if self.adjustable_time:
+            return AdjustableClock(speed, paused=paused, wall=self.wall)
+        return RealClock()
+
     @property
     def rate(self) -> float:
         """The control rate of the sessions (Hz)."""
@@ -257,7 +272,7 @@ class PanelController:
                 return
             # Made outside the data lock: opening a robot may take a while, and the page's
             # event loop takes that lock (a STOP over HTTP must be answered meanwhile).
-            body = self._make_body()
+            body = self._make_body() if self._make_body is not None else None
             with self._lock:
                 self._begin(epoch, body)
 
@@ -269,14 +284,9 @@ class PanelController:
         self._publish_idle()
         self._wake()
 
-    def _begin(self, epoch: int, body: Body) -> None:
+    def _begin(self, epoch: int, body: Body | None) -> None:
         self._generation += 1
-        world = body.world if isinstance(body, SimBody) else None
-        clock: Clock
-        if self.adjustable_time:
-            clock = AdjustableClock(self._speed, paused=self._paused, wall=self.wall)
-        else:
-            clock = RealClock()
+        clock = self._clock_factory(self._speed, self._paused)
         # the panel's own settings when this session started (speed and pause change time)
         panel = {
             "speed": self._speed,
@@ -298,6 +308,7 @@ class PanelController:
             )
         )
         kept.session = session
+        world = session.body.world if isinstance(session.body, SimBody) else None
         self._events.clear()
         self._last_shape = None
         self._held = False
