@@ -599,3 +599,31 @@ def test_a_handler_that_crashes_gets_one_error_reply_and_one_log_line(
     assert len(records) == 1
     assert records[0].exc_info is None  # one line, no traceback
     assert "'play' message failed (KeyError" in records[0].getMessage()
+
+
+def test_hold_move_and_release_are_done_without_a_worker_thread(
+    client: TestClient, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The hand's commands only queue a call for the session: the event loop does them."""
+    import asyncio
+
+    import yolo_robot.web.app as app_module
+
+    threaded: list[str] = []
+    real_to_thread = asyncio.to_thread
+
+    async def to_thread(fn: Any, *args: Any) -> Any:
+        threaded.append(getattr(args[-1], "type", "?") if args else "?")
+        return await real_to_thread(fn, *args)
+
+    monkeypatch.setattr(app_module.asyncio, "to_thread", to_thread)
+    with connect(client) as ws:
+        ws.send(type="hold")
+        assert ws.reply("hold")["type"] == "ok"
+        ws.send(type="move", dx=40.0, dy=0.0)
+        assert ws.reply("move")["type"] == "ok"
+        ws.send(type="release")
+        assert ws.reply("release")["type"] == "ok"
+        ws.send(type="speed", value=2.0)
+        assert ws.reply("speed")["type"] == "ok"
+    assert threaded == ["speed"]

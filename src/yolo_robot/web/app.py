@@ -34,7 +34,14 @@ from starlette.websockets import WebSocket, WebSocketDisconnect
 from yolo_robot.checks import show
 from yolo_robot.web.controller import PanelController, PanelError
 from yolo_robot.web.design_app import design_routes
-from yolo_robot.web.protocol import Command, ProtocolError, error_reply, handle, parse_message
+from yolo_robot.web.protocol import (
+    INLINE,
+    Command,
+    ProtocolError,
+    error_reply,
+    handle,
+    parse_message,
+)
 
 _LOG = logging.getLogger("yolo_robot.web")
 
@@ -205,7 +212,6 @@ def create_app(
                 except ProtocolError as exc:
                     reply = error_reply(str(exc), exc.request)
                 else:
-                    # In a worker thread: a restart may join the old session thread.
                     reply = await _handle_safely(controller, command)
                     if reply["type"] == "ok" and command.type in ("hold", "release"):
                         holding = command.type == "hold"
@@ -253,9 +259,12 @@ def _attachment(character: str, session_id: str = "") -> dict[str, str]:
 
 
 async def _handle_safely(controller: PanelController, command: Command) -> dict[str, Any]:
-    """``handle`` in a worker thread; a handler that fails gets one error reply and one
-    log line (no traceback), and the page's connection stays open (docs/web.md)."""
+    """``handle`` here for the cheap commands (`INLINE`), else in a worker thread (a
+    restart may join the old session thread); a handler that fails gets one error reply
+    and one log line (no traceback), and the page's connection stays open (docs/web.md)."""
     try:
+        if command.type in INLINE:
+            return handle(controller, command)
         return await asyncio.to_thread(handle, controller, command)
     except Exception as exc:  # noqa: BLE001 - one bad message must not drop the page
         _LOG.error(

@@ -17,7 +17,7 @@ from yolo_robot.checks import Invalid, boolean, number, parse_json, show, text
 from yolo_robot.errors import ProtocolError, YoloError
 from yolo_robot.web.controller import MAX_UPLOAD_BYTES, PanelController
 
-__all__ = ["MAX_MESSAGE_BYTES", "Command", "ProtocolError", "handle", "parse_message"]
+__all__ = ["INLINE", "MAX_MESSAGE_BYTES", "Command", "ProtocolError", "handle", "parse_message"]
 
 #: Largest message accepted (an upload with JSON escaping fits; more is refused unread).
 MAX_MESSAGE_BYTES = 4 * MAX_UPLOAD_BYTES + 4096
@@ -67,6 +67,9 @@ SCHEMA: Mapping[str, Mapping[str, Field]] = {
     },
     "ping": {},
 }
+#: Commands that only queue a call for the session's loop (the hand) or do nothing: the
+#: event loop does them itself, at once, instead of handing each to a worker thread.
+INLINE = frozenset({"hold", "release", "move", "ping"})
 
 
 @dataclass(frozen=True)
