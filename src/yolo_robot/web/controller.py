@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import contextlib
 import json
-import math
 import re
 import threading
 from collections import deque
@@ -41,6 +40,7 @@ from yolo_robot.planner import Decision
 from yolo_robot.session import DEFAULT_RATE, Session
 from yolo_robot.shapes.base import Recognizer
 from yolo_robot.vocab import Phase, Shape
+from yolo_robot.web.hand import MAX_MOVE_COUNTS, SimulatedHand
 from yolo_robot.web.snapshot import Snapshot, live_snapshot, page_event, seconds_or_none
 
 if TYPE_CHECKING:
@@ -62,8 +62,6 @@ ClockFactory = Callable[[float, bool], Clock]
 SPEEDS: tuple[float, ...] = (1.0, 2.0, 10.0)
 #: Largest character upload accepted, in bytes of UTF-8 text.
 MAX_UPLOAD_BYTES = 64 * 1024
-#: Largest hand movement in one message, in sensor counts (half a metre): more is absurd.
-MAX_MOVE_COUNTS = 2000.0
 #: How many recent events a newly connected page gets, and how many are kept at most.
 EVENT_BACKLOG = 2000
 #: Sessions of this run the panel lists for download (the oldest drop off the list; their
@@ -141,6 +139,8 @@ class _Live:
     world: SimWorld | None
     thread: SessionThread
     generation: int
+    #: The page's hand on this session's robot: whether it holds it lives there.
+    hand: SimulatedHand
 
 
 class PanelController:
@@ -211,7 +211,6 @@ class PanelController:
         self._generation = 0
         self._speed = 1.0
         self._paused = False
-        self._held = False
         self._status = "stopped"
         self._end_reason = ""
         self._stop_reason = "panel_stop"
@@ -280,7 +279,6 @@ class PanelController:
         """A stop came during the restart: no new session; the page shows the stop."""
         self._status = "ended"
         self._end_reason = self._stop_reason
-        self._held = False
         self._publish_idle()
         self._wake()
 
@@ -311,12 +309,12 @@ class PanelController:
         world = session.body.world if isinstance(session.body, SimBody) else None
         self._events.clear()
         self._last_shape = None
-        self._held = False
         self._keep(kept)
         thread = SessionThread(
             session, on_end=lambda reason: self._ended(session, reason), nice=self.session_nice
         )
-        live = _Live(session, clock, world, thread, self._generation)
+        hand = SimulatedHand(session, world, lambda: thread.alive)
+        live = _Live(session, clock, world, thread, self._generation, hand)
         with self._stop_lock:
             # Checked and handed over in one step with stop()'s bump-and-read: either the
             # stop sees this session (and ends it), or this sees the stop.
@@ -336,7 +334,6 @@ class PanelController:
             if live is not None and live.session is session:
                 self._status = "ended"
                 self._end_reason = reason
-                self._held = False
                 self._publish(session, live, stopped=True)
 
     def stop(self, reason: str = "panel_stop") -> None:
@@ -440,33 +437,21 @@ class PanelController:
         self.start()
 
     # -- the child's hand (simulated body) ---------------------------------------------------
-    def _world(self) -> tuple[Session, SimWorld]:
+    def _hand(self) -> SimulatedHand:
         live = self._live
-        if live is None or not live.thread.alive:
+        if live is None:
             raise PanelError("no session is running: press Start")
-        if live.world is None:
-            raise PanelError("this is a real robot: touch the robot itself, not the page")
-        return live.session, live.world
+        return live.hand
 
     def hold(self) -> None:
-        session, world = self._world()
-        self._held = True
-        session.call_soon(world.hold)
+        self._hand().hold()
 
     def release(self) -> None:
-        session, world = self._world()
-        self._held = False
-        session.call_soon(world.release)
+        self._hand().release()
 
     def move(self, dx: float, dy: float) -> None:
         """Move the held robot by a hand movement in optical-sensor counts."""
-        for v in (dx, dy):
-            if not (math.isfinite(v) and abs(v) <= MAX_MOVE_COUNTS):
-                raise PanelError(f"a move is at most {MAX_MOVE_COUNTS:g} counts per message")
-        session, world = self._world()
-        if not self._held:
-            raise PanelError("hold the robot before moving it")
-        session.call_soon(lambda: world.nudge(dx, dy))
+        self._hand().move(dx, dy)
 
     # -- time -----------------------------------------------------------------------------
     def _adjustable(self) -> AdjustableClock | None:
