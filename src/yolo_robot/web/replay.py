@@ -42,8 +42,8 @@ class ReplayController(PanelController):
     ) -> None:
         speed = checks.replay_speed(speed)  # the one range (an Invalid: a ValueError)
         self.feed = ReplayFeed(records)
-        super().__init__(_character_of(self.feed.header), adjustable_time=False)
-        self.simulated = False  # no mat to drag: the page shows, it does not touch
+        # simulated=False: no mat to drag, the page shows, it does not touch
+        super().__init__(_character_of(self.feed.header), adjustable_time=False, simulated=False)
         self.replay_speed = float(speed)
         self.frame_period = 1.0 / rate
         self._replay_thread: threading.Thread | None = None
