@@ -30,7 +30,7 @@ _FIELDS = {f.name for spec in EVENTS.values() for f in spec.fields}
 #: how many times. Exact, so a new literal fails and a removed one must be struck off.
 _OTHER_CONCEPTS: dict[tuple[str, str], int] = {
     # commands of the page, the hub and scenario actions ("stop", "release", "hold")
-    ("web/protocol.py", "release"): 2,
+    ("web/protocol.py", "release"): 3,
     ("web/protocol.py", "stop"): 2,
     ("web/app.py", "stop"): 1,
     ("web/app.py", "release"): 1,
@@ -54,6 +54,7 @@ _OTHER_CONCEPTS: dict[tuple[str, str], int] = {
     ("session.py", "stop"): 1,
     ("research/replay.py", "sync"): 1,
     ("provenance.py", "release"): 1,
+    ("research/share.py", "release"): 1,
     # a function's name in ``__all__``; a scenario action; a profile section's name
     ("launch.py", "time_limit"): 1,
     ("web/design.py", "release"): 1,

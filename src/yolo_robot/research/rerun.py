@@ -24,7 +24,7 @@ from yolo_robot.body.fake import FakeBody
 from yolo_robot.body.sim import SimBody, SimWorld
 from yolo_robot.clock import VirtualClock
 from yolo_robot.errors import YoloError
-from yolo_robot.events import FAULT_TYPES, EventType
+from yolo_robot.events import FAULT_TYPES, EndReason, EventType
 from yolo_robot.log import read_log
 from yolo_robot.provenance import text_sha256
 from yolo_robot.scenario import scenario_from_text
@@ -107,7 +107,7 @@ class _NamedVirtualClock(VirtualClock):
 
 #: How a session ends by itself; any other end (a signal, Ctrl-C, the panel's stop, a
 #: driver error's stop) came from outside, and the re-run is stopped at the same tick.
-_OWN_ENDS = ("story_end", "time_limit")
+_OWN_ENDS = (EndReason.STORY_END, EndReason.TIME_LIMIT)
 
 
 def _stop_as_logged(session: Any, logged: Sequence[dict[str, Any]]) -> str | None:
@@ -115,7 +115,7 @@ def _stop_as_logged(session: Any, logged: Sequence[dict[str, Any]]) -> str | Non
     reason); the reason, or None for a session that ended by itself."""
     end = logged[-1] if logged and logged[-1].get("type") == EventType.SESSION_END else None
     reason = str(end.get("reason") or "") if end is not None else ""
-    if end is None or reason in _OWN_ENDS or reason.startswith("error"):
+    if end is None or reason in _OWN_ENDS or reason.startswith(EndReason.ERROR):
         return None
     clock = session.clock
     assert isinstance(clock, _NamedVirtualClock)

@@ -36,7 +36,7 @@ from yolo_robot.checks import Invalid, parse_toml, show
 from yolo_robot.color import Color, LightState
 from yolo_robot.errors import CharacterError, PanelError
 from yolo_robot.events import EventType, Key
-from yolo_robot.vocab import Phase, Shape, Technique
+from yolo_robot.vocab import Phase, Role, Shape, Technique
 from yolo_robot.web.controller import MAX_UPLOAD_BYTES
 
 __all__ = [
@@ -369,13 +369,13 @@ def preview(character: Character, seed: int = 0) -> dict[str, Any]:
 
 
 #: Why each kind of behaviour plays, as the preview says it (a creative answer says more).
-_ROLE_WORDS = {
-    "hello": "Saying hello",
-    "goodbye": "Saying goodbye",
-    "puppeteer": "Being held",
-    "idle": "Waiting quietly",
-    "attention": "Calling for attention",
-    "social": "A friendly answer to your touch",
+_ROLE_WORDS: dict[str, str] = {
+    Role.HELLO: "Saying hello",
+    Role.GOODBYE: "Saying goodbye",
+    Role.PUPPETEER: "Being held",
+    Role.IDLE: "Waiting quietly",
+    Role.ATTENTION: "Calling for attention",
+    Role.SOCIAL: "A friendly answer to your touch",
 }
 
 
@@ -383,13 +383,13 @@ def _played(character: Character, run: Mapping[str, Any]) -> Behavior | None:
     """The character's behaviour a run of the preview played (from its log record)."""
     role, info = run.get("role"), run.get("info", {})
     try:
-        if role in ("hello", "goodbye", "puppeteer", "idle"):
+        if role in (Role.HELLO, Role.GOODBYE, Role.PUPPETEER, Role.IDLE):
             return getattr(character.general, str(role))  # type: ignore[no-any-return]
-        if role == "attention":
+        if role == Role.ATTENTION:
             return character.social.attention
-        if role == "social":
+        if role == Role.SOCIAL:
             return character.social.behaviours[int(info["index"])]
-        if role == "creativity":
+        if role == Role.CREATIVITY:
             profile = character.creativity.phase(Phase.parse(info["phase"]))
             return profile.responses[Shape.parse(info["answered_with"])]
     except (KeyError, IndexError, ValueError, TypeError):
@@ -403,7 +403,7 @@ def run_words(character: Character, run: Mapping[str, Any]) -> str:
     played = _played(character, run)
     what = summary(played) if played is not None else str(run.get("name", ""))
     info = run.get("info", {})
-    if run.get("role") != "creativity":
+    if run.get("role") != Role.CREATIVITY:
         return f"{_ROLE_WORDS.get(str(run.get('role')), str(run.get('role')))}: {what}"
     try:
         drawn = Shape.parse(info.get("shape")).word
