@@ -26,9 +26,9 @@ from yolo_robot import __version__, checks
 from yolo_robot.behaviors import STILL, Behavior
 from yolo_robot.body.base import Body
 from yolo_robot.characters.model import Character
-from yolo_robot.clock import Clock, VirtualClock
+from yolo_robot.clock import Clock
 from yolo_robot.color import LightState
-from yolo_robot.events import FAULT_TYPES, Event, EventType
+from yolo_robot.events import FAULT_TYPES, EndReason, Event, EventType
 from yolo_robot.hooks import Hooks
 from yolo_robot.kinematics import WheelCommand, wheel_command
 from yolo_robot.log import SCHEMA_VERSION, SessionLog
@@ -231,7 +231,15 @@ STOP_SIGNALS: tuple[signal.Signals, ...] = tuple(
     if hasattr(signal, name)  # Windows has no SIGHUP or SIGQUIT
 )
 #: Session end reasons that are a stop somebody asked for, not a failure (exit code 0).
-ASKED_TO_STOP = frozenset({"sigterm", "sigint", "sighup", "sigquit", "interrupted"})
+ASKED_TO_STOP = frozenset(
+    {
+        EndReason.SIGTERM,
+        EndReason.SIGINT,
+        EndReason.SIGHUP,
+        EndReason.SIGQUIT,
+        EndReason.INTERRUPTED,
+    }
+)
 
 
 class _Stop(Exception):
@@ -244,11 +252,13 @@ class Session:
 
     character: Character
     body: Body
-    clock: Clock = field(default_factory=VirtualClock)
+    #: The clock, seed and log are resolved by `launch.build_session` (the one place
+    #: that chooses them); a session has no defaults of its own for them.
+    clock: Clock
+    seed: int
+    log: SessionLog
     recognizer: Recognizer | None = None
-    seed: int | None = None
     rate: float = DEFAULT_RATE
-    log: SessionLog = field(default_factory=SessionLog)
     max_seconds: float | None = None
     handle_signals: bool = False
     metadata: dict[str, Any] = field(default_factory=dict)
@@ -269,14 +279,11 @@ class Session:
     def __post_init__(self) -> None:
         try:  # the ranges every reader of its log checks too (declared in checks)
             self.rate = checks.rate(self.rate)
-            if self.seed is not None:
-                self.seed = checks.seed(self.seed)
+            self.seed = checks.seed(self.seed)
             if self.max_seconds is not None:
                 self.max_seconds = checks.time_limit(self.max_seconds)
         except checks.Invalid as exc:
             raise ValueError(f"the session's rate, seed or time limit: {exc}") from None
-        if self.seed is None:
-            self.seed = random.SystemRandom().randrange(2**31)
         self.planner = Planner(
             self.character,
             self.recognizer,
@@ -301,7 +308,7 @@ class Session:
         self._late_logged = float("-inf")
 
     # -- control from other threads -------------------------------------------------------
-    def request_stop(self, reason: str = "stop") -> None:
+    def request_stop(self, reason: str = EndReason.STOP) -> None:
         """Ask the loop to end at its next tick (thread-safe); the first reason is kept
         (a SIGHUP followed by the server's own shutdown ends the session as ``sighup``)."""
         if self._stop_reason is None:
@@ -348,7 +355,7 @@ class Session:
 
     def run(self) -> SessionResult:
         """Run until the story ends or something stops it; always leaves the robot safe."""
-        reason = "error"
+        reason: str = EndReason.ERROR
         lateness: list[float] = []
         skipped = 0
         wall0, cpu0 = time.monotonic(), time.process_time()
@@ -377,7 +384,7 @@ class Session:
                     if self._stop_reason is not None:
                         raise _Stop(self._stop_reason)
                     if self.max_seconds is not None and t >= self.max_seconds:
-                        reason = "time_limit"
+                        reason = EndReason.TIME_LIMIT
                         break
                     n += 1
                     if real and late * self.rate >= 1.0:
@@ -387,7 +394,7 @@ class Session:
             except _Stop as stop:
                 reason = str(stop)
             except KeyboardInterrupt:
-                reason = "interrupted"
+                reason = EndReason.INTERRUPTED
             except BaseException as exc:
                 reason = f"error: {type(exc).__name__}: {exc}"
                 raise

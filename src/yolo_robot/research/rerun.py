@@ -24,7 +24,7 @@ from yolo_robot.body.fake import FakeBody
 from yolo_robot.body.sim import SimBody, SimWorld
 from yolo_robot.clock import VirtualClock
 from yolo_robot.errors import YoloError
-from yolo_robot.events import FAULT_TYPES, EventType
+from yolo_robot.events import FAULT_TYPES, EndReason, EventType
 from yolo_robot.log import read_log
 from yolo_robot.provenance import text_sha256
 from yolo_robot.scenario import scenario_from_text
@@ -107,7 +107,7 @@ class _NamedVirtualClock(VirtualClock):
 
 #: How a session ends by itself; any other end (a signal, Ctrl-C, the panel's stop, a
 #: driver error's stop) came from outside, and the re-run is stopped at the same tick.
-_OWN_ENDS = ("story_end", "time_limit")
+_OWN_ENDS = (EndReason.STORY_END, EndReason.TIME_LIMIT)
 
 
 def _stop_as_logged(session: Any, logged: Sequence[dict[str, Any]]) -> str | None:
@@ -115,7 +115,7 @@ def _stop_as_logged(session: Any, logged: Sequence[dict[str, Any]]) -> str | Non
     reason); the reason, or None for a session that ended by itself."""
     end = logged[-1] if logged and logged[-1].get("type") == EventType.SESSION_END else None
     reason = str(end.get("reason") or "") if end is not None else ""
-    if end is None or reason in _OWN_ENDS or reason.startswith("error"):
+    if end is None or reason in _OWN_ENDS or reason.startswith(EndReason.ERROR):
         return None
     clock = session.clock
     assert isinstance(clock, _NamedVirtualClock)
@@ -209,7 +209,7 @@ def compare_records(
     out: list[str] = []
     for i, (a, b) in enumerate(zip(logged, rerun, strict=False)):
         a2, b2 = _strip(a), _strip(b)
-        if a.get("type") == "session_start":
+        if a.get("type") == EventType.SESSION_START:
             for key in _MACHINE:  # where and with what it ran, not what it did
                 a2.pop(key, None), b2.pop(key, None)
         if a2 != b2:
@@ -274,8 +274,7 @@ def session_from_header(
     a session without a scenario needs the log's ``records`` (its child's inputs)."""
     from yolo_robot.behaviors.sync import SyncFlash
     from yolo_robot.characters.loader import load_characters_text
-    from yolo_robot.log import SessionLog
-    from yolo_robot.session import Session
+    from yolo_robot.launch import SessionSpec, build_session
 
     missing = [
         k
@@ -313,22 +312,22 @@ def session_from_header(
         body = SimBody(SimWorld(scenario.child_actions(random.Random(seed))))
     flashes = header.get("sync_flashes")
     metadata = {k: v for k, v in header.items() if k not in _SESSION_FIELDS}
-    extra: dict[str, Any] = {}
-    if "recognition" in header and "recognition" in getattr(Session, "__dataclass_fields__", {}):
-        extra["recognition"] = header["recognition"]  # how shapes were recognised
-    return Session(
-        **extra,
-        character=character,
-        body=body,
-        clock=clock,
-        recognizer=_recognizer(header.get("shapes_model"), recognizer, shapes_model),
-        seed=seed,
-        rate=float(header["rate"]),
-        log=SessionLog(None),
-        max_seconds=header.get("max_seconds"),
-        metadata=metadata,
-        session_id=str(header.get("session_id") or ""),
-        sync=SyncFlash([(float(a), float(b)) for a, b in flashes]) if flashes else None,
+    recognition = header.get("recognition")  # how shapes were recognised
+    return build_session(
+        SessionSpec(
+            character,
+            body=body,
+            clock=clock,
+            recognizer=_recognizer(header.get("shapes_model"), recognizer, shapes_model),
+            seed=seed,
+            rate=float(header["rate"]),
+            log=None,  # kept in memory
+            max_seconds=header.get("max_seconds"),
+            metadata=metadata,
+            session_id=str(header.get("session_id") or "") or None,
+            sync=SyncFlash([(float(a), float(b)) for a, b in flashes]) if flashes else None,
+            recognition=None if recognition is None else str(recognition),
+        )
     )
 
 
@@ -340,7 +339,7 @@ def rerun_log(
 ) -> RerunResult:
     """Re-run the session of ``path`` from its header; compare every event with the log."""
     logged = list(read_log(path))
-    if not logged or logged[0].get("type") != "session_start":
+    if not logged or logged[0].get("type") != EventType.SESSION_START:
         raise RerunError(f"{path}: no session_start header")
     header = logged[0]
     session = session_from_header(

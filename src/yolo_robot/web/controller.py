@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import contextlib
 import json
-import math
 import re
 import threading
 from collections import deque
@@ -35,12 +34,13 @@ from yolo_robot.characters import Character, find_character, list_characters
 from yolo_robot.characters.loader import load_character_text
 from yolo_robot.clock import AdjustableClock, Clock, ManualTime, RealClock
 from yolo_robot.errors import CharacterError, PanelError
-from yolo_robot.events import EventType
+from yolo_robot.events import EndReason, EventType, Key
 from yolo_robot.launch import SessionSpec, SessionThread, build_session
 from yolo_robot.planner import Decision
 from yolo_robot.session import DEFAULT_RATE, Session
 from yolo_robot.shapes.base import Recognizer
 from yolo_robot.vocab import Phase, Shape
+from yolo_robot.web.hand import MAX_MOVE_COUNTS, SimulatedHand
 from yolo_robot.web.snapshot import Snapshot, live_snapshot, page_event, seconds_or_none
 
 if TYPE_CHECKING:
@@ -50,17 +50,18 @@ __all__ = [
     "MAX_MOVE_COUNTS",
     "MAX_UPLOAD_BYTES",
     "SPEEDS",
+    "ClockFactory",
     "PanelController",
     "PanelError",
     "behavior_catalogue",
 ]
 
+#: Makes each session's clock from the panel's speed and pause when it starts.
+ClockFactory = Callable[[float, bool], Clock]
 #: Time speeds the page may choose (a simulated body only).
 SPEEDS: tuple[float, ...] = (1.0, 2.0, 10.0)
 #: Largest character upload accepted, in bytes of UTF-8 text.
 MAX_UPLOAD_BYTES = 64 * 1024
-#: Largest hand movement in one message, in sensor counts (half a metre): more is absurd.
-MAX_MOVE_COUNTS = 2000.0
 #: How many recent events a newly connected page gets, and how many are kept at most.
 EVENT_BACKLOG = 2000
 #: Sessions of this run the panel lists for download (the oldest drop off the list; their
@@ -138,6 +139,8 @@ class _Live:
     world: SimWorld | None
     thread: SessionThread
     generation: int
+    #: The page's hand on this session's robot: whether it holds it lives there.
+    hand: SimulatedHand
 
 
 class PanelController:
@@ -158,10 +161,16 @@ class PanelController:
         spec: SessionSpec | None = None,
         wall: ManualTime | None = None,
         session_nice: int | None = None,
+        clock_factory: ClockFactory | None = None,
+        simulated: bool | None = None,
     ) -> None:
         """``spec``, when given, is what every session is made of (its character, seed,
         rate, recogniser, log folder, study metadata), instead of the other arguments;
-        the body comes from ``make_body`` (None: the simulator) and the clock from here.
+        the body comes from ``make_body`` (None: the simulator `build_session` makes,
+        its child played from the spec's scenario with the session's seed, so the
+        session re-runs from its log) and the clock from ``clock_factory(speed, paused)``
+        (None: an `AdjustableClock` where time may be adjusted, else the real clock).
+        ``simulated`` (default: no ``make_body``) says whether the page shows the mat.
         ``wall`` (tests) is the wall time of the adjustable clock: a `ManualTime`
         the test steps, so a panel test runs in exact session time, without sleeping.
         ``session_nice``: each session's thread runs at that nice value (a simulated robot
@@ -183,11 +192,12 @@ class PanelController:
         self.character = spec.character
         #: The study metadata of every session started here (header, sync, log name).
         self.study = spec.study
-        self._make_body = make_body or (lambda: SimBody(SimWorld()))
-        self.simulated = make_body is None
+        self._make_body = make_body
+        self.simulated = make_body is None if simulated is None else simulated
         self.recognizer = spec.recognizer
         #: Speed and pause only make sense where no real wheels turn.
         self.adjustable_time = self.simulated if adjustable_time is None else adjustable_time
+        self._clock_factory = clock_factory or self._default_clock
         self._lock = threading.RLock()
         self._start_lock = threading.Lock()
         #: Guards ``_stop_epoch`` and the hand-over of ``_live`` to a new session, and
@@ -201,10 +211,9 @@ class PanelController:
         self._generation = 0
         self._speed = 1.0
         self._paused = False
-        self._held = False
         self._status = "stopped"
         self._end_reason = ""
-        self._stop_reason = "panel_stop"
+        self._stop_reason: str = EndReason.PANEL_STOP
         self._snapshot: dict[str, Any] = {}
         #: The latest tick's view, spelled as a dict only when someone reads it: at 50 Hz
         #: with nobody watching (a robot without a page open), building a JSON frame each
@@ -230,6 +239,11 @@ class PanelController:
         self.event_listeners: list[Callable[[dict[str, Any]], None]] = []
         self._publish_idle()
 
+    def _default_clock(self, speed: float, paused: bool) -> Clock:
+        if self.adjustable_time:
+            return AdjustableClock(speed, paused=paused, wall=self.wall)
+        return RealClock()
+
     @property
     def rate(self) -> float:
         """The control rate of the sessions (Hz)."""
@@ -250,14 +264,14 @@ class PanelController:
                 old, self._live = self._live, None
             if old is not None:
                 # Joined outside the data lock: the old loop takes it to publish its end.
-                self._end(old, "restart", wait=True)
+                self._end(old, EndReason.RESTART, wait=True)
             if self._stop_epoch != epoch:
                 with self._lock:
                     self._cancelled()
                 return
             # Made outside the data lock: opening a robot may take a while, and the page's
             # event loop takes that lock (a STOP over HTTP must be answered meanwhile).
-            body = self._make_body()
+            body = self._make_body() if self._make_body is not None else None
             with self._lock:
                 self._begin(epoch, body)
 
@@ -265,18 +279,12 @@ class PanelController:
         """A stop came during the restart: no new session; the page shows the stop."""
         self._status = "ended"
         self._end_reason = self._stop_reason
-        self._held = False
         self._publish_idle()
         self._wake()
 
-    def _begin(self, epoch: int, body: Body) -> None:
+    def _begin(self, epoch: int, body: Body | None) -> None:
         self._generation += 1
-        world = body.world if isinstance(body, SimBody) else None
-        clock: Clock
-        if self.adjustable_time:
-            clock = AdjustableClock(self._speed, paused=self._paused, wall=self.wall)
-        else:
-            clock = RealClock()
+        clock = self._clock_factory(self._speed, self._paused)
         # the panel's own settings when this session started (speed and pause change time)
         panel = {
             "speed": self._speed,
@@ -298,14 +306,15 @@ class PanelController:
             )
         )
         kept.session = session
+        world = session.body.world if isinstance(session.body, SimBody) else None
         self._events.clear()
         self._last_shape = None
-        self._held = False
         self._keep(kept)
         thread = SessionThread(
             session, on_end=lambda reason: self._ended(session, reason), nice=self.session_nice
         )
-        live = _Live(session, clock, world, thread, self._generation)
+        hand = SimulatedHand(session, world, lambda: thread.alive)
+        live = _Live(session, clock, world, thread, self._generation, hand)
         with self._stop_lock:
             # Checked and handed over in one step with stop()'s bump-and-read: either the
             # stop sees this session (and ends it), or this sees the stop.
@@ -325,10 +334,9 @@ class PanelController:
             if live is not None and live.session is session:
                 self._status = "ended"
                 self._end_reason = reason
-                self._held = False
                 self._publish(session, live, stopped=True)
 
-    def stop(self, reason: str = "panel_stop") -> None:
+    def stop(self, reason: str = EndReason.PANEL_STOP) -> None:
         """Stop the wheels and end the session now; safe to call at any time, repeatedly.
 
         Also voids every start in progress (see ``start``), so a STOP is never lost in a
@@ -352,7 +360,7 @@ class PanelController:
         with self._start_lock:
             live = self._live
             if live is not None:
-                self._end(live, "shutdown", wait=True)
+                self._end(live, EndReason.SHUTDOWN, wait=True)
 
     @property
     def running(self) -> bool:
@@ -429,33 +437,21 @@ class PanelController:
         self.start()
 
     # -- the child's hand (simulated body) ---------------------------------------------------
-    def _world(self) -> tuple[Session, SimWorld]:
+    def _hand(self) -> SimulatedHand:
         live = self._live
-        if live is None or not live.thread.alive:
+        if live is None:
             raise PanelError("no session is running: press Start")
-        if live.world is None:
-            raise PanelError("this is a real robot: touch the robot itself, not the page")
-        return live.session, live.world
+        return live.hand
 
     def hold(self) -> None:
-        session, world = self._world()
-        self._held = True
-        session.call_soon(world.hold)
+        self._hand().hold()
 
     def release(self) -> None:
-        session, world = self._world()
-        self._held = False
-        session.call_soon(world.release)
+        self._hand().release()
 
     def move(self, dx: float, dy: float) -> None:
         """Move the held robot by a hand movement in optical-sensor counts."""
-        for v in (dx, dy):
-            if not (math.isfinite(v) and abs(v) <= MAX_MOVE_COUNTS):
-                raise PanelError(f"a move is at most {MAX_MOVE_COUNTS:g} counts per message")
-        session, world = self._world()
-        if not self._held:
-            raise PanelError("hold the robot before moving it")
-        session.call_soon(lambda: world.nudge(dx, dy))
+        self._hand().move(dx, dy)
 
     # -- time -----------------------------------------------------------------------------
     def _adjustable(self) -> AdjustableClock | None:
@@ -642,7 +638,7 @@ class PanelController:
         if record.get("type") == EventType.SHAPE:
             self._last_shape = {
                 "shape": record.get("shape"),
-                "confidence": record.get("confidence"),
+                Key.CONFIDENCE.value: record.get(Key.CONFIDENCE),
                 "t": record.get("t"),
                 "window": record.get("window"),
                 # a held shape in gesture mode: the path so far, shown but not answered

@@ -35,7 +35,8 @@ from yolo_robot.characters.slots import page_words
 from yolo_robot.checks import Invalid, parse_toml, show
 from yolo_robot.color import Color, LightState
 from yolo_robot.errors import CharacterError, PanelError
-from yolo_robot.vocab import Phase, Shape, Technique
+from yolo_robot.events import EventType, Key
+from yolo_robot.vocab import Phase, Role, Shape, Technique
 from yolo_robot.web.controller import MAX_UPLOAD_BYTES
 
 __all__ = [
@@ -325,7 +326,7 @@ def preview(character: Character, seed: int = 0) -> dict[str, Any]:
     behaviours: list[dict[str, Any]] = []
     open_runs: dict[Any, dict[str, Any]] = {}
     for r in records:
-        if r.get("type") == "behavior_start":
+        if r.get("type") == EventType.BEHAVIOR_START:
             run = {
                 "t": r.get("t"),
                 "end": None,
@@ -333,19 +334,28 @@ def preview(character: Character, seed: int = 0) -> dict[str, Any]:
                 "name": r.get("name"),
                 "info": {
                     k: r[k]
-                    for k in ("technique", "shape", "answered_with", "phase", "trigger", "index")
+                    for k in (
+                        Key.TECHNIQUE,
+                        Key.SHAPE,
+                        Key.ANSWERED_WITH,
+                        Key.PHASE,
+                        Key.TRIGGER,
+                        Key.INDEX,
+                    )
                     if k in r
                 },
             }
             run["words"] = run_words(character, run)
             open_runs[r.get("id")] = run
             behaviours.append(run)
-        elif r.get("type") == "behavior_end":
+        elif r.get("type") == EventType.BEHAVIOR_END:
             run_end = open_runs.pop(r.get("id"), None)
             if run_end is not None:
                 run_end["end"] = r.get("t")
     phases = [
-        {"t": r.get("t"), "phase": r.get("phase")} for r in records if r.get("type") == "phase"
+        {"t": r.get("t"), "phase": r.get("phase")}
+        for r in records
+        if r.get("type") == EventType.PHASE
     ]
     touches = [{"t": a.at, "shape": a.shape.value} for a in script.actions if a.shape is not None]
     return {
@@ -359,13 +369,13 @@ def preview(character: Character, seed: int = 0) -> dict[str, Any]:
 
 
 #: Why each kind of behaviour plays, as the preview says it (a creative answer says more).
-_ROLE_WORDS = {
-    "hello": "Saying hello",
-    "goodbye": "Saying goodbye",
-    "puppeteer": "Being held",
-    "idle": "Waiting quietly",
-    "attention": "Calling for attention",
-    "social": "A friendly answer to your touch",
+_ROLE_WORDS: dict[str, str] = {
+    Role.HELLO: "Saying hello",
+    Role.GOODBYE: "Saying goodbye",
+    Role.PUPPETEER: "Being held",
+    Role.IDLE: "Waiting quietly",
+    Role.ATTENTION: "Calling for attention",
+    Role.SOCIAL: "A friendly answer to your touch",
 }
 
 
@@ -373,13 +383,13 @@ def _played(character: Character, run: Mapping[str, Any]) -> Behavior | None:
     """The character's behaviour a run of the preview played (from its log record)."""
     role, info = run.get("role"), run.get("info", {})
     try:
-        if role in ("hello", "goodbye", "puppeteer", "idle"):
+        if role in (Role.HELLO, Role.GOODBYE, Role.PUPPETEER, Role.IDLE):
             return getattr(character.general, str(role))  # type: ignore[no-any-return]
-        if role == "attention":
+        if role == Role.ATTENTION:
             return character.social.attention
-        if role == "social":
+        if role == Role.SOCIAL:
             return character.social.behaviours[int(info["index"])]
-        if role == "creativity":
+        if role == Role.CREATIVITY:
             profile = character.creativity.phase(Phase.parse(info["phase"]))
             return profile.responses[Shape.parse(info["answered_with"])]
     except (KeyError, IndexError, ValueError, TypeError):
@@ -393,7 +403,7 @@ def run_words(character: Character, run: Mapping[str, Any]) -> str:
     played = _played(character, run)
     what = summary(played) if played is not None else str(run.get("name", ""))
     info = run.get("info", {})
-    if run.get("role") != "creativity":
+    if run.get("role") != Role.CREATIVITY:
         return f"{_ROLE_WORDS.get(str(run.get('role')), str(run.get('role')))}: {what}"
     try:
         drawn = Shape.parse(info.get("shape")).word
