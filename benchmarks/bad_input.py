@@ -838,7 +838,8 @@ def participants_cases(tmp: Path, rng: random.Random, n: int) -> Iterator[Case]:
         table = root / "bids" / "participants.tsv"  # rewritten without P07's row, by design
         mine = made_for_p07 | p07_bids | {a.with_suffix(".exports")}
         outcome = judge(mine, root, argv, {table})
-        rows = table.read_text(encoding="utf-8").split()
+        # the first column: participants.tsv also holds age, assent and consent columns
+        rows = [r.split("\t")[0] for r in table.read_text(encoding="utf-8").splitlines()]
         return outcome if rows == ["participant_id", "sub-P08"] else LOST
 
     yield "participants", "delete: a table and a BIDS dataset of both children", combined
