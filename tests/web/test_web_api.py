@@ -27,6 +27,10 @@ puppeteer = { blink = { kind = "instant", color = "green", brightness = "high", 
 """  # noqa: E501
 
 
+# How long a stepped wait may take on the machine's clock before it is called stuck.
+STUCK_SECONDS = 30.0
+
+
 class WS:
     """A WebSocket test session with helpers that skip frames until a condition holds."""
 
@@ -64,8 +68,13 @@ class WS:
         frame lets ``step`` seconds of wall time pass, and ``seconds`` is that time, not
         the machine's: the session moves only as the test says."""
         deadline = time.monotonic() + seconds
+        # A stepped panel whose time stands still (step 0) waits for ticks already due: if
+        # they never meet ``cond``, only the machine's clock can end the wait.
+        stuck = time.monotonic() + max(seconds, STUCK_SECONDS)
         waited = 0.0
         while (waited <= seconds) if wall is not None else (time.monotonic() < deadline):
+            if time.monotonic() > stuck:
+                raise AssertionError(f"stepped time stood still; last state {self.state}")
             msg = self.next()
             if msg["type"] == "state" and cond(msg):
                 return msg
@@ -175,7 +184,9 @@ def test_a_long_touch_gets_hello_then_a_response(
         ws.send(type="speed", value=10)
         ws.send(type="hold")
         held = ws.until(lambda s: s["held"], wall=wall)
-        wall.advance(0.15)  # 1.5 s of session time: longer than the minimum touch
+        # 1.6 s of session time: longer than the minimum touch. The wait asks for 1.5 s of
+        # it, so that rounding in the ticks due by then can never leave it waiting forever.
+        wall.advance(0.16)
         s = ws.until(lambda s: s["t"] >= held["t"] + 1.5, wall=wall, step=0.0)
         ws.send(type="release")
 
