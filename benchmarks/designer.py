@@ -27,7 +27,7 @@ from typing import Any
 # run as a script from the repository: its own folder is on the path
 from web_panel import sim_running  # type: ignore[import-not-found]
 from yolo_robot.characters import find_character, list_characters
-from yolo_robot.web.browser import CHROMIUM, CHROMIUM_ARGS
+from yolo_robot.testing import CHROMIUM, CHROMIUM_ARGS
 
 
 def post(url: str, body: dict[str, Any]) -> tuple[float, dict[str, Any]]:

@@ -33,7 +33,7 @@ from pathlib import Path
 from typing import Any
 
 from web_panel import start_sim
-from yolo_robot.web.browser import CHROMIUM, CHROMIUM_ARGS
+from yolo_robot.testing import CHROMIUM, CHROMIUM_ARGS
 
 TICKS = os.sysconf("SC_CLK_TCK")
 

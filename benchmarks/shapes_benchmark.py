@@ -23,7 +23,7 @@ every method on the same folds:
 on the same traces, which it was trained on (in-sample: not a measure of it).
 ``--recipes`` runs (e) only: the ``dev+synthetic`` recipe of ``build_default_model``, its own
 code on each training split. The other recipes with dev traces tried for issue 11 (and
-their figures) are ``benchmarks/shapes_recipes.py``, on the same folds.
+their figures) are ``scripts/shapes_recipes.py``, on the same folds.
 
 Prints accuracy mean ± std over the repeats and the median and 90th-percentile time of one
 classification (the cascade makes the times bimodal: the head alone, or both members).
@@ -45,8 +45,8 @@ from yolo_robot.shapes.build_default_model import dev_path, read_dev
 from yolo_robot.shapes.evaluation import Trainer, cross_validate
 from yolo_robot.shapes.geometry import Array
 from yolo_robot.shapes.model import DEFAULT_MODEL
-from yolo_robot.shapes.protractor import ProtractorRecognizer
 from yolo_robot.shapes.training import train_forest
+from yolo_robot.testing import ProtractorRecognizer
 from yolo_robot.vocab import Shape
 
 FIVE = (Shape.SPIKES, Shape.CURVED, Shape.LOOPS, Shape.STRAIGHT, Shape.RECT)

@@ -29,7 +29,7 @@ from collections.abc import Iterator
 
 from websockets.sync.client import connect
 
-from yolo_robot.web.browser import CHROMIUM, CHROMIUM_ARGS
+from yolo_robot.testing import CHROMIUM, CHROMIUM_ARGS
 
 
 def start_sim() -> tuple[subprocess.Popen[str], str]:

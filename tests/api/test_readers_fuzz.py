@@ -5,7 +5,7 @@ file, session log, web message. Each feeds bounded random bytes, mutations of a 
 (bytes flipped, cut, inserted: huge numbers, deep nesting, control characters, latin-1) and
 structured nonsense; the reader must return, or raise a ``YoloError`` whose message names
 the source. Any other exception, or a hang (hypothesis' deadline), fails the test.
-``benchmarks/bad_input.py`` runs the same kinds of cases through the commands and prints
+``tests/tools/bad_input.py`` runs the same kinds of cases through the commands and prints
 the table of outcomes.
 """
 

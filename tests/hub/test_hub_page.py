@@ -10,7 +10,7 @@ import pytest
 
 from tests.hub.conftest import HubEnv, free_port
 from tests.hub.test_hub_mqtt import wait_for
-from yolo_robot.web.browser import CHROMIUM, CHROMIUM_ARGS
+from yolo_robot.testing import CHROMIUM, CHROMIUM_ARGS
 
 pytestmark = pytest.mark.browser
 

@@ -14,7 +14,7 @@ from yolo_robot.shapes import OriginalRecognizer
 from yolo_robot.shapes.datasets import Trace
 from yolo_robot.shapes.evaluation import cross_validate, stratified_folds
 from yolo_robot.shapes.geometry import Array
-from yolo_robot.shapes.protractor import ProtractorRecognizer
+from yolo_robot.testing import ProtractorRecognizer
 from yolo_robot.vocab import Shape
 
 

@@ -23,8 +23,8 @@ from yolo_robot.shapes import OriginalRecognizer, Recognition, load_recognizer, 
 from yolo_robot.shapes.features import cali_features, path_features, prepare
 from yolo_robot.shapes.geometry import MAX_POINTS, clean
 from yolo_robot.shapes.model import ForestRecognizer
-from yolo_robot.shapes.protractor import ProtractorRecognizer
 from yolo_robot.shapes.rocket import channels
+from yolo_robot.testing import ProtractorRecognizer
 from yolo_robot.vocab import Shape
 
 DEFAULT = load_recognizer()

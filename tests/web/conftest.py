@@ -14,8 +14,8 @@ from starlette.testclient import TestClient
 
 from tests.web.web_support import BASE, SimProcess
 from yolo_robot.clock import ManualTime
+from yolo_robot.testing import CHROMIUM, CHROMIUM_ARGS
 from yolo_robot.web.app import create_app
-from yolo_robot.web.browser import CHROMIUM, CHROMIUM_ARGS
 from yolo_robot.web.controller import PanelController
 
 

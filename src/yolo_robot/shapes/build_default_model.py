@@ -178,7 +178,7 @@ def fit_robot(
     cache: Features | None = None,
 ) -> object:
     """The ``robot`` recipe (the robot model's) on given real traces: the forest and a
-    rocket head of three kernel draws (``c'-3heads`` of benchmarks/shapes_recipes.py),
+    rocket head of three kernel draws (``c'-3heads`` of scripts/shapes_recipes.py),
     ``training``'s parameters, no synthetic traces (the build and the CV)."""
     return _fit(dev, dev_labels, seed, info, cache, rocket_draws=ROBOT_ROCKET_DRAWS)
 

@@ -1,6 +1,6 @@
 """Do the tests catch what they claim to? Break the code on purpose and watch them fail.
 
-    .venv/bin/python benchmarks/mutation_check.py [--list] [NAME ...]
+    .venv/bin/python tests/tools/mutation_check.py [--list] [NAME ...]
 
 Each mutation replaces one snippet of ``src/`` in a temporary copy of the package (the work
 tree is never touched), runs the tests that should catch it with ``PYTHONPATH`` pointing at
@@ -21,7 +21,7 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 
 
 @dataclass(frozen=True)

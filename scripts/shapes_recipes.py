@@ -1,9 +1,9 @@
 """Training recipes for a default model that knows real traces, cross-validated on them.
 
-    .venv/bin/python benchmarks/shapes_recipes.py [--repeats 3] [--seed 0] [RECIPE ...]
-    .venv/bin/python benchmarks/shapes_recipes.py --list
-    .venv/bin/python benchmarks/shapes_recipes.py --build RECIPE --out model.npz
-    .venv/bin/python benchmarks/shapes_recipes.py --gestures RECIPE [--gesture-seed 8]
+    .venv/bin/python scripts/shapes_recipes.py [--repeats 3] [--seed 0] [RECIPE ...]
+    .venv/bin/python scripts/shapes_recipes.py --list
+    .venv/bin/python scripts/shapes_recipes.py --build RECIPE --out model.npz
+    .venv/bin/python scripts/shapes_recipes.py --gestures RECIPE [--gesture-seed 8]
 
 Issue 11 asks for a default model that scores at least 80 % on real traces it was not
 trained on. The honest measure here is cross-validation on the 213 dev traces
@@ -352,7 +352,7 @@ def play_gestures(name: str, rec: ForestRecognizer | Blend, per_shape: int, seed
     """``gestures.py --per-shape N --seed S``'s gestures, gesture recognition, this model."""
     import random
 
-    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
     import gestures
 
     r = random.Random(seed)

@@ -1,16 +1,22 @@
-"""Protractor (Li 2010), the fast cousin of the $1 recogniser: a gesture baseline.
+"""What the tests and the benchmarks share, for your own tests too; nothing the robot runs.
 
-Each training trace is a template: resampled to 16 points, centred, scaled to a unit
-vector; the distance to a template is the angle between the vectors at the best rotation
-(closed form). Templates are stored in both directions of travel, so a path drawn
-backwards matches too. Used by the benchmark only, to show what gesture matching scores
-on the children's traces.
+- `CHROMIUM`, `CHROMIUM_ARGS`: how to start Debian's headless chromium for the panel's
+  browser tests and benchmarks (Playwright's ``executable_path`` and ``args``). One place
+  for the flags: without the background-networking ones chromium keeps trying to reach
+  the network, which CI refuses.
+- `ProtractorRecognizer`: Protractor (Li 2010), the fast cousin of the $1 recogniser, a
+  gesture baseline to compare a shape model with (the shapes benchmark's row (b)). Each
+  training trace is a template: resampled to 16 points, centred, scaled to a unit vector;
+  the distance to a template is the angle between the vectors at the best rotation (closed
+  form). Templates are stored in both directions of travel, so a path drawn backwards
+  matches too.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from pathlib import Path
 
 import numpy as np
 
@@ -19,7 +25,18 @@ from yolo_robot.shapes.features import MIN_EXTENT
 from yolo_robot.shapes.geometry import Array, clean, resample
 from yolo_robot.vocab import Shape
 
-__all__ = ["ProtractorRecognizer"]
+__all__ = ["CHROMIUM", "CHROMIUM_ARGS", "ProtractorRecognizer"]
+
+CHROMIUM = Path("/usr/bin/chromium")
+CHROMIUM_ARGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+]
 
 _N = 16
 
@@ -43,6 +60,12 @@ class ProtractorRecognizer:
         self._y: list[Shape] = []
 
     def fit(self, traces: Sequence[Array], labels: Sequence[Shape]) -> ProtractorRecognizer:
+        """Keep every trace as a template (both directions of travel).
+
+        Args:
+            traces: the training paths, one array of (x, y) points each.
+            labels: the shape of each trace.
+        """
         rows: list[Array] = []
         ys: list[Shape] = []
         for pts, label in zip(traces, labels, strict=True):
@@ -57,6 +80,11 @@ class ProtractorRecognizer:
         return self
 
     def classify(self, points: Sequence[Point] | Array) -> Recognition:
+        """The nearest template's shape; confidence 1 at no angle, 0 at a right angle.
+
+        Args:
+            points: the path to recognise.
+        """
         v = _vector(points)
         if v is None or not self._y:
             return UNKNOWN

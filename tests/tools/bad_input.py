@@ -1,6 +1,6 @@
 """Feed every reader, command, page and hub hostile input; print how each kind ended.
 
-    PYTHONPATH=src python benchmarks/bad_input.py [--seed 1] [--per-file 12] [--quick]
+    PYTHONPATH=src python tests/tools/bad_input.py [--seed 1] [--per-file 12] [--quick]
 
 Mutates the shipped characters, scenarios, robot config example, trace files, the shipped
 shape model and session logs made here (numbers too large for a float or over Python's

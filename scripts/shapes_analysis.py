@@ -1,8 +1,8 @@
 """The figures of docs/shapes.md beyond the benchmark table, each from one command.
 
-    .venv/bin/python benchmarks/shapes_analysis.py cascade [--repeats 20]
-    .venv/bin/python benchmarks/shapes_analysis.py seeds   [--seeds 0 1 2 3 2026]
-    .venv/bin/python benchmarks/shapes_analysis.py errors  [--repeats 10] [--seed 0]
+    .venv/bin/python scripts/shapes_analysis.py cascade [--repeats 20]
+    .venv/bin/python scripts/shapes_analysis.py seeds   [--seeds 0 1 2 3 2026]
+    .venv/bin/python scripts/shapes_analysis.py errors  [--repeats 10] [--seed 0]
 
 All on the 213 real traces of ``../shared/data/yolo-traces/dev.txt`` (override the shared
 folder with $YOLO_SHARED_DIR; the traces are read there, never copied).
