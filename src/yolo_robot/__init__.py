@@ -56,7 +56,6 @@ if TYPE_CHECKING:
         list_characters,
         load_character,
         load_character_text,
-        load_characters_text,
     )
     from yolo_robot.characters.serialize import (
         character_data,
@@ -138,7 +137,6 @@ __all__ = [
     "list_characters",
     "load_character",
     "load_character_text",
-    "load_characters_text",
     "load_scenario",
     "register_light_kind",
     "register_movement",
@@ -172,7 +170,6 @@ _MODULES: dict[str, tuple[str, ...]] = {
         "list_characters",
         "load_character",
         "load_character_text",
-        "load_characters_text",
     ),
     "yolo_robot.characters.serialize": (
         "character_data",

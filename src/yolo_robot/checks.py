@@ -209,10 +209,6 @@ def _clean_message(exc: BaseException) -> str:
     return escape(text if len(text) <= 300 else text[:299] + "…")
 
 
-def fail(error: type[InputFileError], source: str, message: str) -> NoReturn:
-    raise error(source, [message])
-
-
 # -- typed parsers: any value in, the typed value or Invalid out -----------------------------
 #: parser → the JSON Schema of what it accepts (made when asked: a ``one_of`` may read a
 #: live registry), noted by the parser factories below, so a form (the character designer)

@@ -44,12 +44,12 @@ def text_sha256(text: str) -> str:
 def character_setup(character: Character) -> dict[str, Any]:
     """``character_toml`` and ``character_sha256`` (null with a reason when a character
     built in Python holds behaviours that TOML cannot say)."""
-    from yolo_robot.characters.builder import character_to_toml, same_character
-    from yolo_robot.characters.loader import load_characters_text
+    from yolo_robot.characters.loader import load_character_text
+    from yolo_robot.characters.serialize import character_to_toml, same_character
 
     try:
         text = character_to_toml(character)
-        if not same_character(load_characters_text(text), character):
+        if not same_character(load_character_text(text), character):
             raise ValueError("its TOML form plays differently")
     except Exception as exc:  # noqa: BLE001 - any custom behaviour: say why, keep running
         return {

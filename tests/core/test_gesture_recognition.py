@@ -6,7 +6,7 @@ from collections.abc import Sequence
 
 import pytest
 
-from yolo_robot.characters import load_characters_text
+from yolo_robot.characters import load_character_text
 from yolo_robot.errors import CharacterError
 from yolo_robot.planner import GestureLimits
 from yolo_robot.shapes.base import FixedRecognizer, Point, Recognition
@@ -103,7 +103,7 @@ def test_a_very_long_touch_answers_its_last_seconds() -> None:
 
 def test_recognition_is_a_character_option_and_bad_values_are_refused() -> None:
     text = 'name = "x"\n[general]\nrecognition = "%s"\n'
-    assert load_characters_text(text % "windows", "x.toml").general.recognition == "windows"
+    assert load_character_text(text % "windows", "x.toml").general.recognition == "windows"
     with pytest.raises(CharacterError) as info:
-        load_characters_text(text % "window", "x.toml")
+        load_character_text(text % "window", "x.toml")
     assert "general.recognition: 'window' is not one of gesture, windows" in info.value.problems

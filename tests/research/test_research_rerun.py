@@ -45,7 +45,7 @@ def test_header_keeps_character_scenario_model_and_command(tmp_path: Path) -> No
 
 def test_same_file_name_different_contents_gives_different_headers(tmp_path: Path) -> None:
     from yolo_robot.characters import find_character
-    from yolo_robot.characters.builder import character_to_toml
+    from yolo_robot.characters.serialize import character_to_toml
 
     text = character_to_toml(find_character("exuberant"))
     one, two = tmp_path / "one", tmp_path / "two"

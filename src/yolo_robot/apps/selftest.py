@@ -9,7 +9,6 @@ in tests against mock pins in no real time.
 
 from __future__ import annotations
 
-import sys
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -243,7 +242,3 @@ def format_table(results: list[CheckResult]) -> str:
     verdict = "all checks passed" if passed == len(results) else "SOME CHECKS FAILED"
     lines.append(f"self-test: {passed} of {len(results)} checks passed; {verdict}")
     return "\n".join(lines)
-
-
-def print_table(results: list[CheckResult]) -> None:
-    sys.stdout.write(format_table(results) + "\n")

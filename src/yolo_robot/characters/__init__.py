@@ -6,7 +6,6 @@ from yolo_robot.characters.loader import (
     list_characters,
     load_character,
     load_character_text,
-    load_characters_text,
 )
 from yolo_robot.characters.model import (
     Character,
@@ -27,5 +26,4 @@ __all__ = [
     "list_characters",
     "load_character",
     "load_character_text",
-    "load_characters_text",
 ]

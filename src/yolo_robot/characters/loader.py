@@ -58,7 +58,6 @@ __all__ = [
     "list_characters",
     "load_character",
     "load_character_text",
-    "load_characters_text",
     "own_characters",
 ]
 
@@ -271,10 +270,6 @@ def load_character_text(text: str, source: str = "<character>") -> Character:
     except Invalid as exc:
         raise CharacterError(source, [str(exc)]) from None
     return character_from_mapping(data, source)
-
-
-#: The former name (it loads one character); kept for scripts written against it.
-load_characters_text = load_character_text
 
 
 def load_character(path: str | Path, *, label: str | None = None) -> Character:

@@ -23,7 +23,7 @@ from yolo_robot.errors import YoloError
 from yolo_robot.events import EventType, Key
 from yolo_robot.log import read_log
 
-__all__ = ["ReplayFeed", "behavior_from_parts", "behaviour_from_parts", "replay", "replay_timed"]
+__all__ = ["ReplayFeed", "behavior_from_parts", "replay", "replay_timed"]
 
 
 def replay_timed(
@@ -98,10 +98,6 @@ def behavior_from_parts(parts: Any) -> Behavior:
         except (KeyError, TypeError, ValueError, ArithmeticError, YoloError):
             continue  # a part this version cannot rebuild: its light is not shown
     return Composed(built)
-
-
-#: The former spelling, kept for scripts that import it.
-behaviour_from_parts = behavior_from_parts
 
 
 @dataclass

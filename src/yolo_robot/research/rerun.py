@@ -273,7 +273,7 @@ def session_from_header(
     """A Session that repeats the logged one (not run yet; its log is kept in memory);
     a session without a scenario needs the log's ``records`` (its child's inputs)."""
     from yolo_robot.behaviors.sync import SyncFlash
-    from yolo_robot.characters.loader import load_characters_text
+    from yolo_robot.characters.loader import load_character_text
     from yolo_robot.launch import SessionSpec, build_session
 
     missing = [
@@ -295,7 +295,7 @@ def session_from_header(
     text = str(header["character_toml"])
     if text_sha256(text) != header["character_sha256"]:
         raise RerunError("character_toml does not match character_sha256: the log was edited")
-    character = load_characters_text(text, str(header.get("character_source") or "<log>"))
+    character = load_character_text(text, str(header.get("character_source") or "<log>"))
     seed = int(header["seed"])
     body: Any
     # virtual time under the recorded clock's name (a --realtime or robot session's "real")
