@@ -608,7 +608,6 @@ rate = number(MIN_RATE_HZ, MAX_RATE_HZ, what="a rate in Hz")
 seed = integer(-MAX_SEED - 1, MAX_SEED, what="a seed")
 session_seconds = number(0, MAX_SESSION_SECONDS, what="a session time in seconds")
 time_limit = number(0, MAX_SESSION_SECONDS, low_open=True, what="a time limit in seconds")
-video_seconds = number(0, MAX_SESSION_SECONDS, what="a time in the video in seconds")
 replay_speed = number(MIN_REPLAY_SPEED, MAX_REPLAY_SPEED, what="a replay speed")
 
 cli_rate = cli_number(MIN_RATE_HZ, MAX_RATE_HZ, what="a rate in Hz")

@@ -186,7 +186,6 @@ class _SessionFile:
 class _Counts:
     lines: int = 0
     duplicates: int = 0
-    early: int = 0
     #: Why the robot's last line could not be written (None once writing works again).
     error: str | None = None
 
@@ -231,7 +230,6 @@ class LogStore:
             if seq > sf.next_seq:
                 if len(sf.pending) < MAX_PENDING:
                     sf.pending[seq] = json_line(record)
-                    counts.early += 1
                 return True
             lines = [json_line(record)]
             sf.next_seq += 1
@@ -311,9 +309,6 @@ class RobotView:
     state: dict[str, Any] = field(default_factory=dict)
     state_at: float | None = None
     seen_at: float | None = None
-    #: When the robot's status last changed (monotonic), for the benchmark's figures.
-    changed_at: float = 0.0
-    last_status: str = "offline"
 
 
 @dataclass
@@ -476,7 +471,7 @@ class Collector:
         with self._lock:
             view = self.robots.get(robot)
             if view is None:
-                view = self.robots[robot] = RobotView(robot, changed_at=now)
+                view = self.robots[robot] = RobotView(robot)
             if leaf == "connection":
                 view.connection = str(data.get("status"))
             elif leaf == "info":
@@ -489,7 +484,6 @@ class Collector:
                     view.seen_at = now
             elif leaf == "log":
                 view.seen_at = now
-            self._status(view, now)
 
     def _on_log(self, robot: str, data: dict[str, Any]) -> None:
         """``{"session_id", "records": [...]}``, or one ``"record"`` (robots of 0.5.0)."""
@@ -589,10 +583,6 @@ class Collector:
             self._sync_logs()
             if self._connected.is_set():
                 self._publish_acks()
-            now = self.monotonic()
-            with self._lock:
-                for view in self.robots.values():
-                    self._status(view, now)
 
     def _publish_acks(self) -> None:
         with self._lock:
@@ -607,15 +597,8 @@ class Collector:
     def _status(self, view: RobotView, now: float) -> str:
         if view.connection == "online":
             fresh = view.state_at is not None and now - view.state_at < self.lost_after
-            status = "online" if fresh else "lost"
-        elif view.connection == "lost":
-            status = "lost"
-        else:
-            status = "offline"
-        if status != view.last_status:
-            view.last_status = status
-            view.changed_at = now
-        return status
+            return "online" if fresh else "lost"
+        return "lost" if view.connection == "lost" else "offline"
 
     def robots_list(self) -> list[dict[str, Any]]:
         """``GET /api/robots``: every robot the hub has heard of, by name."""
