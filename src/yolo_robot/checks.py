@@ -25,11 +25,11 @@ import os
 import sys
 import unicodedata
 import weakref
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 from typing import Any, NoReturn, TypeVar
 
-from yolo_robot.errors import InputFileError
+from yolo_robot.errors import InputFileError, Invalid
 
 __all__ = [
     "MAX_DEPTH",
@@ -63,18 +63,6 @@ MAX_DEPTH = 32
 MAX_FILE_BYTES = 1 * 1024 * 1024
 #: Longest value shown in a message before it is cut.
 MAX_MESSAGE_LENGTH = 60
-
-
-class Invalid(ValueError):
-    """A value (or text) that is not what a reader accepts; ``at`` adds to the key path.
-
-    ``items`` holds (sub-path, message) pairs, so one list parser can report each bad
-    element at its own place.
-    """
-
-    def __init__(self, message: str = "", at: str = "", *, items: Sequence[tuple[str, str]] = ()):
-        self.items = list(items) if items else [(at, message)]
-        super().__init__("; ".join(f"{a}: {m}" if a else m for a, m in self.items))
 
 
 # -- showing values in messages --------------------------------------------------------------

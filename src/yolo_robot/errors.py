@@ -18,13 +18,17 @@ __all__ = [
     "ConfigError",
     "ExportError",
     "HardwareError",
+    "HubError",
+    "HubNotConnected",
     "InputFileError",
+    "Invalid",
     "LogError",
     "LogWriteError",
     "MissingExtraError",
     "ModelError",
     "PanelError",
     "ProtocolError",
+    "RerunError",
     "ScenarioError",
     "ServiceError",
     "StudyError",
@@ -120,3 +124,34 @@ class ProtocolError(YoloError, ValueError):
 
 class ServiceError(YoloError, OSError):
     """The service could not be installed or removed."""
+
+
+class Invalid(YoloError, ValueError):
+    """A value (or text) that is not what a reader accepts; ``at`` adds to the key path.
+
+    The typed parsers of `yolo_robot.checks` raise it; the readers turn it into a problem
+    of their own error (a `CharacterError` naming the file and the key). ``items`` holds
+    (sub-path, message) pairs, so one list parser can report each bad element at its own
+    place.
+
+    Args:
+        message: what is wrong.
+        at: where, as a key path (``"general.hello.blink"``); empty at the top.
+        items: several (where, what) pairs instead of one message.
+    """
+
+    def __init__(self, message: str = "", at: str = "", *, items: Sequence[tuple[str, str]] = ()):
+        self.items = list(items) if items else [(at, message)]
+        super().__init__("; ".join(f"{a}: {m}" if a else m for a, m in self.items))
+
+
+class RerunError(YoloError, ValueError):
+    """The log does not hold what a re-run needs (it says what is missing)."""
+
+
+class HubError(YoloError, ValueError):
+    """A hub or robot-login problem that the person can fix (the message says how)."""
+
+
+class HubNotConnected(HubError):
+    """The hub has no connection to its broker right now: a command was not sent."""

@@ -39,9 +39,8 @@ _OTHER_CONCEPTS: dict[tuple[str, str], int] = {
     ("hub/collector.py", "stop"): 2,
     ("scenario.py", "release"): 4,
     ("body/sim.py", "release"): 1,
-    # the error reply's ``type`` of the web and hub protocols, ffprobe's log level
+    # the error reply's ``type`` of the web protocol, ffprobe's log level
     ("web/protocol.py", "error"): 1,
-    ("hub/app.py", "error"): 1,
     ("research/boris.py", "error"): 1,
     # field and column names (a scenario's shape, an export's columns, a behaviour's
     # parameter, a CLI option, a table header, a device_error's ``then``)

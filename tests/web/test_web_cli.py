@@ -12,7 +12,7 @@ import urllib.request
 import pytest
 
 from yolo_robot.apps.cli import build_parser
-from yolo_robot.web.app import is_loopback
+from yolo_robot.net import is_loopback
 from yolo_robot.web.server import panel_security, panel_url
 
 

@@ -162,13 +162,8 @@ def _hub_url(data: Path) -> str:
 
 
 def cmd_add_robot(args: argparse.Namespace) -> int:
-    from yolo_robot.hub.broker import (
-        ROBOT_LOGIN_PATH,
-        add_robot,
-        is_loopback,
-        parse_url,
-        robots_url,
-    )
+    from yolo_robot.hub.broker import ROBOT_LOGIN_PATH, add_robot, parse_url, robots_url
+    from yolo_robot.net import is_loopback
 
     data = Path(args.data)
     url = args.url or robots_url(data)

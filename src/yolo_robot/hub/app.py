@@ -24,7 +24,9 @@ from starlette.types import ASGIApp
 from yolo_robot.checks import Invalid, parse_json
 from yolo_robot.hub.collector import Collector, CommandRecord
 from yolo_robot.hub.topics import HubError, HubNotConnected, check_name
-from yolo_robot.web.app import LOOPBACK_HOSTS, Guard, page_response
+from yolo_robot.net import LOOPBACK_HOSTS
+from yolo_robot.web.app import Guard, page_response
+from yolo_robot.web.http import EXCEPTION_HANDLERS, error_response
 
 __all__ = ["create_hub_app"]
 
@@ -58,16 +60,13 @@ def create_hub_app(
 ) -> ASGIApp:
     page = (resources.files("yolo_robot.hub") / "static" / "hub.html").read_text("utf-8")
 
-    def bad(message: str, status: int = 400) -> Response:
-        return JSONResponse({"type": "error", "error": message}, status_code=status)
-
     async def body_of(request: Request) -> bytes | Response:
         """The request's body, read up to the limit; over it, the 413 to answer."""
         body = b""
         async for chunk in request.stream():
             body += chunk
             if len(body) > MAX_BODY_BYTES:
-                return bad(
+                return error_response(
                     f"a command's body is at most {MAX_BODY_BYTES} bytes; nothing was sent", 413
                 )
         return body
@@ -81,7 +80,7 @@ def create_hub_app(
         except ValueError:
             seconds = math.nan
         if not seconds >= 0:  # also NaN
-            return bad(f"wait must be 0 to {MAX_WAIT_S:g} seconds; nothing was sent")
+            return error_response(f"wait must be 0 to {MAX_WAIT_S:g} seconds; nothing was sent")
         return min(MAX_WAIT_S, seconds)
 
     async def answered(record: CommandRecord, seconds: float) -> None:
@@ -116,9 +115,9 @@ def create_hub_app(
         try:
             record = send()
         except HubNotConnected as exc:
-            return bad(str(exc), 503)
+            return error_response(str(exc), 503)
         except HubError as exc:
-            return bad(str(exc))
+            return error_response(str(exc))
         if seconds:
             await answered(record, seconds)
         return JSONResponse(_command_json(record))
@@ -129,10 +128,10 @@ def create_hub_app(
         try:
             data = parse_json(body)
         except Invalid as exc:
-            return bad(f"{usage} ({exc})")
+            return error_response(f"{usage} ({exc})")
         character = data.get("character") if isinstance(data, dict) else None
         if not isinstance(character, str) or not character:
-            return bad(usage)
+            return error_response(usage)
         return character
 
     async def index(request: Request) -> Response:
@@ -150,9 +149,9 @@ def create_hub_app(
         try:
             check_name(name)
         except HubError as exc:
-            return bad(str(exc))
+            return error_response(str(exc))
         if action not in ("stop", "start", "character", "lock", "unlock"):
-            return bad(f"unknown action {action!r}", 404)
+            return error_response(f"unknown action {action!r}", 404)
         body = await body_of(request)
         args: dict[str, Any] = {}
         if action == "character" and not isinstance(body, Response):
@@ -170,7 +169,7 @@ def create_hub_app(
     async def command(request: Request) -> Response:
         record = collector.commands.get(request.path_params["cmd_id"])
         if record is None:
-            return bad("no such command", 404)
+            return error_response("no such command", 404)
         return JSONResponse(_command_json(record))
 
     async def logs(request: Request) -> Response:
@@ -178,7 +177,7 @@ def create_hub_app(
         try:
             check_name(name)
         except HubError as exc:
-            return bad(str(exc))
+            return error_response(str(exc))
         return JSONResponse(collector.store.sessions(name))
 
     async def log_file(request: Request) -> Response:
@@ -186,9 +185,9 @@ def create_hub_app(
         try:
             path = collector.log_path(name, session)
         except HubError as exc:
-            return bad(str(exc))
+            return error_response(str(exc))
         if not path.is_file():
-            return bad("no such log", 404)
+            return error_response("no such log", 404)
         return FileResponse(
             path,
             media_type="application/x-ndjson",
@@ -216,5 +215,6 @@ def create_hub_app(
             Route("/static/words.js", words_file),
             Mount("/static", static, name="static"),
         ],
+        exception_handlers=EXCEPTION_HANDLERS,
     )
     return Guard(app, token, allowed_hosts)

@@ -27,6 +27,7 @@ from pathlib import Path
 from urllib.parse import urlsplit
 
 from yolo_robot.hub.topics import PREFIX, HubError, check_name
+from yolo_robot.net import is_loopback
 
 __all__ = [
     "DEFAULT_MQTT_PORT",
@@ -42,7 +43,6 @@ __all__ = [
     "add_robot",
     "find_mosquitto",
     "hub_login",
-    "is_loopback",
     "lan_address",
     "load_login",
     "mosquitto_conf",
@@ -158,18 +158,6 @@ def _login_toml(login: HubLogin, note: str, extra: str = "") -> str:
 #: Where a robot keeps its login; ``hub add-robot`` and the docs say the same path.
 ROBOT_LOGIN_PATH = "/etc/yolo-robot/hub.toml"
 ALL_INTERFACES = ("0.0.0.0", "::", "")
-
-
-def is_loopback(host: str) -> bool:
-    """Whether ``host`` (a name or an address) is this machine only."""
-    import ipaddress
-
-    if host == "localhost":
-        return True
-    try:
-        return ipaddress.ip_address(host).is_loopback
-    except ValueError:
-        return False
 
 
 def lan_address() -> str | None:

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import re
 
-from yolo_robot.errors import YoloError
+from yolo_robot.errors import HubError, HubNotConnected
 
 __all__ = [
     "ALL_CMD",
@@ -29,14 +29,6 @@ ALL_CMD = f"{PREFIX}/all/cmd"
 #: Names used by the schema itself, never a robot's.
 RESERVED_NAMES = frozenset({"all", "group", "panels", "hub", "admin"})
 _NAME = re.compile(r"[a-z0-9][a-z0-9_-]{0,31}")  # fullmatch: "$" would let a final "\n" in
-
-
-class HubError(YoloError, ValueError):
-    """A hub or robot-login problem that the person can fix (the message says how)."""
-
-
-class HubNotConnected(HubError):
-    """The hub has no connection to its broker right now: a command was not sent."""
 
 
 def check_name(name: str, what: str = "robot name") -> str:

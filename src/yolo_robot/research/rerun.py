@@ -23,7 +23,7 @@ from yolo_robot.body.base import Fault, OpticalSensor, TouchSensor
 from yolo_robot.body.fake import FakeBody
 from yolo_robot.body.sim import SimBody, SimWorld
 from yolo_robot.clock import VirtualClock
-from yolo_robot.errors import YoloError
+from yolo_robot.errors import RerunError
 from yolo_robot.events import FAULT_TYPES, EndReason, EventType
 from yolo_robot.log import read_log
 from yolo_robot.provenance import text_sha256
@@ -75,10 +75,6 @@ _SESSION_FIELDS = frozenset(
         "recognition",
     }
 )
-
-
-class RerunError(YoloError, ValueError):
-    """The log does not hold what a re-run needs (it says what is missing)."""
 
 
 def _ints(value: Any) -> list[int]:

@@ -13,7 +13,6 @@ from __future__ import annotations
 import asyncio
 import contextlib
 import hmac
-import ipaddress
 import json
 import logging
 from collections.abc import AsyncIterator, Iterable
@@ -25,15 +24,17 @@ from urllib.parse import parse_qs, urlsplit
 
 from starlette.applications import Starlette
 from starlette.requests import Request
-from starlette.responses import HTMLResponse, JSONResponse, PlainTextResponse, Response
+from starlette.responses import HTMLResponse, JSONResponse, Response
 from starlette.routing import Mount, Route, WebSocketRoute
 from starlette.staticfiles import StaticFiles
 from starlette.types import ASGIApp, Receive, Scope, Send
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
 from yolo_robot.checks import show
+from yolo_robot.net import LOOPBACK_HOSTS
 from yolo_robot.web.controller import PanelController, PanelError
 from yolo_robot.web.design_app import design_routes
+from yolo_robot.web.http import EXCEPTION_HANDLERS, error_response
 from yolo_robot.web.protocol import (
     INLINE,
     Command,
@@ -45,26 +46,15 @@ from yolo_robot.web.protocol import (
 
 _LOG = logging.getLogger("yolo_robot.web")
 
-__all__ = ["DEFAULT_FRAME_RATE", "LOOPBACK_HOSTS", "TOKEN_COOKIE", "create_app", "is_loopback"]
+__all__ = ["DEFAULT_FRAME_RATE", "TOKEN_COOKIE", "create_app"]
 
 #: State frames per second sent to each page (the control loop runs at its own rate).
 DEFAULT_FRAME_RATE = 60.0
 #: When nothing changes (stopped, paused), a frame this often keeps the page's clock honest.
 HEARTBEAT_SECONDS = 0.5
 TOKEN_COOKIE = "yolo_token"
-LOOPBACK_HOSTS = ("127.0.0.1", "localhost", "::1")
 #: Events a newly connected page gets from before it connected.
 BACKLOG_EVENTS = 200
-
-
-def is_loopback(host: str) -> bool:
-    """True for addresses only this machine can reach (no token needed there)."""
-    if host == "localhost":
-        return True
-    try:
-        return ipaddress.ip_address(host.strip("[]")).is_loopback
-    except ValueError:
-        return False
 
 
 def _host_name(host_header: str) -> str:
@@ -103,7 +93,7 @@ class Guard:
         elif scope["type"] == "websocket":
             await send({"type": "websocket.close", "code": 1008, "reason": problem})
         else:
-            await PlainTextResponse(problem, status_code=403)(scope, receive, send)
+            await error_response(problem, 403)(scope, receive, send)
 
     def _problem(self, scope: Scope, headers: dict[str, str]) -> str | None:
         host = headers.get("host", "")
@@ -176,7 +166,7 @@ def create_app(
                 controller.session_log, str(request.path_params["id"])
             )
         except PanelError as exc:
-            return PlainTextResponse(str(exc), status_code=404)
+            return error_response(str(exc), 404)
         return Response(
             data,
             media_type="application/x-ndjson",
@@ -248,6 +238,7 @@ def create_app(
             Mount("/static", static, name="static"),
         ],
         lifespan=lifespan,
+        exception_handlers=EXCEPTION_HANDLERS,
     )
     return Guard(app, token, allowed_hosts)
 

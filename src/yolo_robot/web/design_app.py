@@ -28,6 +28,7 @@ from yolo_robot.checks import Invalid, parse_json, show, text
 from yolo_robot.errors import CharacterError, PanelError
 from yolo_robot.web import design
 from yolo_robot.web.controller import MAX_UPLOAD_BYTES, PanelController
+from yolo_robot.web.http import error_response
 from yolo_robot.web.snapshot import seconds_or_none
 
 __all__ = ["MAX_BODY_BYTES", "design_routes"]
@@ -46,10 +47,6 @@ BODIES: dict[str, dict[str, Callable[[Any], Any]]] = {
     "open": {"text": _TEXT},
     "try": {"path": _PATH, "behaviour": lambda v: v},
 }
-
-
-def _error(message: str, status: int = 400) -> JSONResponse:
-    return JSONResponse({"error": message}, status_code=status)
 
 
 async def _body(request: Request, route: str) -> dict[str, Any]:
@@ -103,24 +100,24 @@ def design_routes(
         try:
             return JSONResponse({"draft": design.start_data(name)})
         except PanelError as exc:
-            return _error(str(exc), 404)
+            return error_response(str(exc), 404)
         except CharacterError as exc:  # a file of the characters folder cannot be read
-            return _error(str(exc), 409)
+            return error_response(str(exc), 409)
 
     def post(route: str, work: Callable[[dict[str, Any]], Any]) -> Callable[..., Awaitable[Any]]:
         async def handler(request: Request) -> Response:
             try:
                 body = await _body(request, route)
             except Invalid as exc:
-                return _error(f"{route}: {exc}")
+                return error_response(f"{route}: {exc}")
             try:
                 # a worker thread: a preview runs a whole story, a use restarts a session
                 result = await asyncio.to_thread(work, body)
             except PanelError as exc:
-                return _error(str(exc), 409)
+                return error_response(str(exc), 409)
             except CharacterError as exc:
                 problems = [design.split_problem(p) for p in exc.problems]
-                return JSONResponse({"error": "the draft has problems", "problems": problems}, 422)
+                return error_response("the draft has problems", 422, problems=problems)
             return JSONResponse(result)
 
         return handler

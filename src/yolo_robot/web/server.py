@@ -20,6 +20,7 @@ from types import FrameType
 from typing import TYPE_CHECKING, Any
 
 from yolo_robot.errors import YoloError
+from yolo_robot.net import LOOPBACK_HOSTS, is_loopback
 
 if TYPE_CHECKING:
     from yolo_robot.web.controller import PanelController
@@ -76,8 +77,6 @@ def panel_security(host: str) -> tuple[str | None, tuple[str, ...] | None]:
     page cannot reach the panel). Beyond loopback a fresh random token is required on every
     request, and any Host is accepted (the robot may be reached by any of its names).
     """
-    from yolo_robot.web.app import LOOPBACK_HOSTS, is_loopback
-
     if is_loopback(host):
         return None, (*LOOPBACK_HOSTS, host)
     return secrets.token_urlsafe(18), None
