@@ -28,6 +28,7 @@ EXTRA_LIBRARIES: tuple[tuple[str, str, str], ...] = (
     ("gpiozero", "gpiozero", "pi"),
     ("evdev", "evdev", "pi"),
     ("neopixel", "adafruit-circuitpython-neopixel", "pi"),
+    ("neopixel_spi", "adafruit-circuitpython-neopixel-spi", "pi"),
     ("board", "Adafruit-Blinka", "pi"),
 )
 

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import contextlib
 import html
-import importlib.util
 import os
 import re
 import subprocess
@@ -39,8 +38,8 @@ def inside(folder: Path) -> Iterator[None]:
         os.chdir(old)
 
 
-@pytest.mark.skipif(importlib.util.find_spec("mkdocs") is None, reason="needs the docs extra")
 def test_docs_build_strict(tmp_path: Path) -> None:
+    pytest.importorskip("mkdocs", reason="pip install 'yolo-robot[docs]'")
     done = subprocess.run(
         [sys.executable, "-m", "mkdocs", "build", "--strict", "-q", "-d", str(tmp_path / "site")],
         cwd=REPO,

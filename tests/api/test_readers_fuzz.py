@@ -205,7 +205,7 @@ def test_session_log_reader_is_total(tmp: Path, session_log: Path, data: st.Data
 
 @pytest.fixture(scope="module")
 def panel() -> Iterator[Any]:
-    pytest.importorskip("starlette")
+    pytest.importorskip("starlette", reason="pip install 'yolo-robot[web]'")
     from yolo_robot.web.controller import PanelController
 
     controller = PanelController("exuberant", seed=3)
@@ -447,7 +447,7 @@ _PAYLOADS = st.one_of(
 def test_every_topic_a_robot_may_write_is_total(tmp: Path, leaf: str, payload: bytes) -> None:
     """Whatever a robot's login publishes on its own topics: no exception in the hub, the
     page can still be given, and no ack ever covers a line the file does not hold."""
-    pytest.importorskip("paho.mqtt.client", reason="the hub needs paho-mqtt >= 2")
+    pytest.importorskip("paho.mqtt.client", reason="pip install 'yolo-robot[hub]'")
     from types import SimpleNamespace
 
     from yolo_robot.hub.broker import HubLogin
@@ -490,7 +490,7 @@ _SEGMENT = st.text(alphabet=st.characters(codec="utf-8", exclude_characters="/?#
 def test_the_hub_http_api_is_total(
     tmp: Path, method: str, route: str, segment: str, body: bytes
 ) -> None:
-    pytest.importorskip("paho.mqtt.client", reason="the hub needs paho-mqtt >= 2")
+    pytest.importorskip("paho.mqtt.client", reason="pip install 'yolo-robot[hub]'")
     from urllib.parse import quote
 
     from starlette.testclient import TestClient

@@ -59,7 +59,7 @@ def test_a_missing_extra_is_named_not_a_traceback(
 
 
 def test_a_busy_port_suggests_another() -> None:
-    pytest.importorskip("uvicorn", reason="the web extra: pip install 'yolo-robot[web]'")
+    pytest.importorskip("uvicorn", reason="pip install 'yolo-robot[web]'")
     from yolo_robot.errors import YoloError
     from yolo_robot.web.server import bind
 

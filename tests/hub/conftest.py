@@ -12,7 +12,7 @@ from typing import Any
 
 import pytest
 
-pytest.importorskip("paho.mqtt.client", reason="the hub tests need paho-mqtt >= 2")
+pytest.importorskip("paho.mqtt.client", reason="pip install 'yolo-robot[hub]'")
 
 from yolo_robot.body.sim import SimBody, SimWorld
 from yolo_robot.hub.broker import Broker, BrokerSettings, HubLogin, add_robot, hub_login, load_login

@@ -19,8 +19,8 @@ pytestmark = pytest.mark.browser
 def page(hub: HubEnv) -> Iterator[tuple[Any, HubEnv]]:
     if not CHROMIUM.exists():
         pytest.skip("Debian's chromium is not installed (apt-get install -y chromium)")
-    sync_api = pytest.importorskip("playwright.sync_api", reason="needs playwright")
-    import uvicorn
+    sync_api = pytest.importorskip("playwright.sync_api", reason="pip install 'yolo-robot[dev]'")
+    uvicorn = pytest.importorskip("uvicorn", reason="pip install 'yolo-robot[web]'")
 
     from yolo_robot.hub.app import create_hub_app
 

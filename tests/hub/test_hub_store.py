@@ -12,7 +12,7 @@ from typing import Any
 
 import pytest
 
-pytest.importorskip("paho.mqtt.client", reason="the hub tests need paho-mqtt >= 2")
+pytest.importorskip("paho.mqtt.client", reason="pip install 'yolo-robot[hub]'")
 
 from yolo_robot.hub.broker import HubLogin
 from yolo_robot.hub.collector import Collector, LogStore
@@ -330,6 +330,7 @@ def test_the_collector_takes_batched_records_and_the_single_record_of_older_robo
 
 def test_commands_are_refused_while_the_hub_has_no_broker(tmp_path: Path) -> None:
     """Nothing is queued to fire later: the person is told, and the API says 503."""
+    pytest.importorskip("starlette", reason="pip install 'yolo-robot[web]'")
     from starlette.testclient import TestClient
 
     from yolo_robot.hub.app import create_hub_app
@@ -381,6 +382,7 @@ def _connected_collector(tmp_path: Path) -> tuple[Collector, list[str]]:
 
 
 def test_the_api_refuses_bad_requests_before_anything_is_sent(tmp_path: Path) -> None:
+    pytest.importorskip("starlette", reason="pip install 'yolo-robot[web]'")
     from starlette.testclient import TestClient
 
     from yolo_robot.hub.app import MAX_BODY_BYTES, create_hub_app
@@ -416,7 +418,7 @@ def test_waiting_requests_never_hold_up_a_stop_alls_answer(tmp_path: Path) -> No
     thread pool (6 threads on 2 cores): a STOP ALL's answer then came 10 s late."""
     import asyncio
 
-    import httpx
+    httpx = pytest.importorskip("httpx", reason="pip install 'yolo-robot[dev]'")
 
     from yolo_robot.hub.app import create_hub_app
 

@@ -7,7 +7,6 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
-from gpiozero.pins.mock import MockFactory, MockPWMPin
 
 from yolo_robot.body.config import RobotConfig
 from yolo_robot.body.pi import PiBody, build_pi_body
@@ -48,7 +47,8 @@ def clock() -> Clock:
 
 @pytest.fixture
 def factory() -> Iterator[object]:
-    f = MockFactory(pin_class=MockPWMPin)
+    mock = pytest.importorskip("gpiozero.pins.mock", reason="pip install 'yolo-robot[pi]'")
+    f = mock.MockFactory(pin_class=mock.MockPWMPin)
     yield f
     f.reset()
 

@@ -6,6 +6,9 @@ import logging
 import warnings
 
 import pytest
+
+pytest.importorskip("gpiozero", reason="pip install 'yolo-robot[pi]'")
+
 from gpiozero import PinFactoryFallback
 
 from yolo_robot.body.pi.gpio import _quiet_fallbacks

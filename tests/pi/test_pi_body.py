@@ -8,6 +8,9 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+
+pytest.importorskip("gpiozero", reason="pip install 'yolo-robot[pi]'")
+
 from gpiozero import DigitalOutputDevice
 
 from yolo_robot.body.config import LightsConfig, RobotConfig

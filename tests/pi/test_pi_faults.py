@@ -117,7 +117,7 @@ def test_a_sensor_unplugged_for_5_s_is_in_the_log_the_report_and_elan(
     assert "<th>10.00 s – 15.00 s</th><td>optical sensor lost (No such device)</td>" in html
     assert "<th>20.00 s</th><td>optical: 1 report(s) dropped</td>" in html
     # ELAN: a "robot faults" tier, read back with pympi
-    pytest.importorskip("pympi", reason="needs pympi-ling: pip install 'yolo-robot[research]'")
+    pytest.importorskip("pympi", reason="pip install 'yolo-robot[research]'")
     from pympi.Elan import Eaf
 
     from yolo_robot.research.elan import check_eaf

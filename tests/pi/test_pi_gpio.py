@@ -6,6 +6,9 @@ import math
 from typing import Any
 
 import pytest
+
+pytest.importorskip("gpiozero", reason="pip install 'yolo-robot[pi]'")
+
 from gpiozero import DigitalOutputDevice
 
 from tests.pi.conftest import Clock

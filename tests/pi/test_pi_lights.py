@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import importlib.util
 import os
 
 import pytest
@@ -77,12 +76,12 @@ def test_driver_failure_is_a_hardware_error() -> None:
 
 
 @pytest.mark.skipif(
-    importlib.util.find_spec("neopixel") is None or os.environ.get("BLINKA_OS_AGNOSTIC") != "1",
-    reason="needs adafruit-circuitpython-neopixel and Blinka's OS-agnostic board",
+    os.environ.get("BLINKA_OS_AGNOSTIC") != "1", reason="needs Blinka's OS-agnostic board"
 )
 def test_real_neopixel_library_on_blinkas_mock_board() -> None:
     """The real NeoPixel + Blinka code path, on Blinka's mock board (never rpi_ws281x)."""
-    import board
+    pytest.importorskip("neopixel", reason="pip install 'yolo-robot[pi]'")
+    board = pytest.importorskip("board", reason="pip install 'yolo-robot[pi]'")
 
     # Blinka's mock writer walks the buffer 3 bytes at a time, so give it a multiple of 3.
     cfg = LightsConfig(count=6)
@@ -126,12 +125,9 @@ def wire_bytes(spi: bytes, reset: int) -> bytes:
     return bytes(int("".join(map(str, bits[i : i + 8])), 2) for i in range(0, len(bits), 8))
 
 
-@pytest.mark.skipif(
-    importlib.util.find_spec("neopixel_spi") is None,
-    reason="needs adafruit-circuitpython-neopixel-spi (pip install 'yolo-robot[pi]')",
-)
 def test_real_neopixel_spi_library_sends_grbw_bits_at_6_4_mhz() -> None:
     """The default driver: the real ``neopixel_spi`` on a fake bus, decoded bit by bit."""
+    pytest.importorskip("neopixel_spi", reason="pip install 'yolo-robot[pi]'")
     from yolo_robot.body.pi import make_neopixel_spi
 
     bus = FakeSpiBus()

@@ -323,7 +323,7 @@ def test_run_checks_the_config_before_anything_moves(tmp_path: Path) -> None:
 def test_run_panel_steers_the_robot_or_the_simulator(
     factory: Any, tree: FakeDeviceTree, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    pytest.importorskip("starlette")
+    pytest.importorskip("starlette", reason="pip install 'yolo-robot[web]'")
     from yolo_robot.web import server
     from yolo_robot.web.controller import PanelController
 

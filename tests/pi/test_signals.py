@@ -69,7 +69,7 @@ def test_stop_signals_cover_hup_and_quit() -> None:
 def test_run_on_the_robot_ends_cleanly_on_a_stop_signal(
     sig: signal.Signals, tmp_path: Path
 ) -> None:
-    pytest.importorskip("gpiozero")
+    pytest.importorskip("gpiozero", reason="pip install 'yolo-robot[pi]'")
     log = tmp_path / "run.jsonl"
     proc = subprocess.Popen(
         [sys.executable, "-c", ROBOT, str(log)],
@@ -102,7 +102,7 @@ def test_run_on_the_robot_ends_cleanly_on_a_stop_signal(
 @pytest.mark.skipif(sys.platform == "win32", reason="POSIX signals")
 @pytest.mark.parametrize("sig", [signal.SIGHUP, signal.SIGQUIT, signal.SIGTERM])
 def test_the_panel_ends_cleanly_on_a_stop_signal(sig: signal.Signals, tmp_path: Path) -> None:
-    pytest.importorskip("uvicorn")
+    pytest.importorskip("uvicorn", reason="pip install 'yolo-robot[web]'")
     env = {k: v for k, v in _env().items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
     cmd = [sys.executable, "-m", "yolo_robot.apps.cli", "sim", "--no-browser", "--port", "0"]
     proc = subprocess.Popen(

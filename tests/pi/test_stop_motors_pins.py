@@ -111,6 +111,7 @@ def test_the_service_records_its_pins_in_its_runtime_directory(
     run = tmp_path / "run"
     run.mkdir()
     monkeypatch.setenv("RUNTIME_DIRECTORY", f"{run}:/elsewhere")
+    pytest.importorskip("gpiozero", reason="pip install 'yolo-robot[pi]'")
     from gpiozero import DigitalOutputDevice
 
     taken = DigitalOutputDevice(16, pin_factory=factory)  # the touch pin: the open fails

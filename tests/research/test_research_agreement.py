@@ -10,8 +10,8 @@ import pytest
 from yolo_robot.apps.cli import main
 from yolo_robot.errors import ExportError
 
-pytest.importorskip("sklearn", reason="needs scikit-learn: pip install 'yolo-robot[research]'")
-pympi = pytest.importorskip("pympi", reason="needs pympi-ling: pip install 'yolo-robot[research]'")
+pytest.importorskip("sklearn", reason="pip install 'yolo-robot[train]'")
+pympi = pytest.importorskip("pympi", reason="pip install 'yolo-robot[research]'")
 
 from yolo_robot.research.agreement import agreement, read_annotations  # noqa: E402
 

@@ -24,7 +24,7 @@ from yolo_robot.research.elan import check_eaf
 from yolo_robot.research.exports import CSV_COLUMNS, ExportError, export_logs
 from yolo_robot.research.figures import Summary, t95
 
-pd = pytest.importorskip("pandas")
+pd = pytest.importorskip("pandas", reason="pip install 'yolo-robot[research]'")
 
 PARTICIPANTS = ("P01", "P02", "P03")
 CONDITIONS = {"lively": "exuberant", "calm": "aloof"}
@@ -125,6 +125,7 @@ def test_session_ids_of_digits_stay_text(tmp_path: Path) -> None:
 
 
 def test_bids_dataset_passes_the_bids_validator(study: list[Path], tmp_path: Path) -> None:
+    pytest.importorskip("bids_validator", reason="pip install 'yolo-robot[research]'")
     from bids_validator import BIDSValidator
 
     root = tmp_path / "bids"
@@ -217,6 +218,7 @@ def test_bids_dataset_has_no_error_under_the_official_validator(
 
 
 def test_elan_read_back_with_pympi(study: list[Path], tmp_path: Path) -> None:
+    pytest.importorskip("pympi", reason="pip install 'yolo-robot[research]'")
     from pympi.Elan import Eaf
 
     written = export_logs(study, "elan", out=tmp_path)
@@ -325,7 +327,7 @@ def test_report_aggregates_participants_then_conditions(study: list[Path], tmp_p
 
 
 def test_t_quantiles_match_scipy() -> None:
-    stats = pytest.importorskip("scipy.stats")
+    stats = pytest.importorskip("scipy.stats", reason="pip install 'yolo-robot[train]'")
     for df in (1, 2, 3, 5, 10, 20, 30):
         assert t95(df) == pytest.approx(float(stats.t.ppf(0.975, df)), abs=1e-3)
     s = Summary.of([1.0, 2.0, 4.0])

@@ -45,7 +45,7 @@ def test_a_longer_name_beside_a_log_is_another_childs(tmp_path: Path) -> None:
 
 
 def test_also_videos_never_takes_a_name_that_only_starts_alike(tmp_path: Path) -> None:
-    pytest.importorskip("pympi")
+    pytest.importorskip("pympi", reason="pip install 'yolo-robot[research]'")
     logs, videos = tmp_path / "logs", tmp_path / "videos"
     mine, theirs = _log(logs, "P07", "s1.jsonl"), _log(logs, "P08", "s1.v2.jsonl")
     for log in (mine, theirs):
@@ -57,7 +57,7 @@ def test_also_videos_never_takes_a_name_that_only_starts_alike(tmp_path: Path) -
 def test_an_export_replaced_for_another_child_is_theirs(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    pytest.importorskip("pympi")
+    pytest.importorskip("pympi", reason="pip install 'yolo-robot[research]'")
     logs, videos = tmp_path / "logs", tmp_path / "videos"
     videos.mkdir()
     video = videos / "clip.mp4"
@@ -107,7 +107,7 @@ def test_a_record_naming_another_childs_files_is_checked_against_them(
 
 
 def test_look_alike_codes_are_different_children(tmp_path: Path) -> None:
-    pytest.importorskip("pympi")
+    pytest.importorskip("pympi", reason="pip install 'yolo-robot[research]'")
     logs, bids = tmp_path / "logs", tmp_path / "bids"
     mine, theirs = _log(logs / "P07", "P07", "P07.jsonl"), _log(logs / "P070", "P070", "P070.jsonl")
     for to in ("csv", "elan", "boris"):
@@ -228,7 +228,7 @@ def test_list_counts_each_child_and_says_what_it_could_not_read(
 def test_an_elan_file_of_a_version_that_named_only_the_session_still_goes(
     tmp_path: Path,
 ) -> None:
-    pytest.importorskip("pympi")
+    pytest.importorskip("pympi", reason="pip install 'yolo-robot[research]'")
     logs, videos = tmp_path / "logs", tmp_path / "videos"
     mine, theirs = _log(logs, "P07", "a.jsonl"), _log(logs, "P08", "b.jsonl")
     for log in (mine, theirs):

@@ -90,6 +90,7 @@ def test_csv_is_tidy_and_matches_the_log(log: Path, tmp_path: Path) -> None:
 
 
 def test_elan_read_back_by_pympi(log: Path, tmp_path: Path) -> None:
+    pytest.importorskip("pympi", reason="pip install 'yolo-robot[research]'")
     from pympi.Elan import Eaf
 
     video = tmp_path / "P07-session.mp4"
@@ -209,6 +210,7 @@ def test_a_negative_offset_drops_what_ended_before_the_video_and_says_so(
     """The video started 30 s into the session: what was over by then is not in it."""
     import json
 
+    pytest.importorskip("pympi", reason="pip install 'yolo-robot[research]'")
     from pympi.Elan import Eaf
 
     from yolo_robot.research.boris import observation_intervals

@@ -111,7 +111,7 @@ def test_with_the_log_group_folders_are_setgid_and_the_groups(
 def test_the_shared_copy_drops_the_commit_and_kernel_release_and_sharing_md_nests(
     tmp_path: Path,
 ) -> None:
-    markdown = pytest.importorskip("markdown", reason="needs the dev extra (mkdocs brings it)")
+    markdown = pytest.importorskip("markdown", reason="pip install 'yolo-robot[docs]'")
 
     from yolo_robot.log import read_log
 

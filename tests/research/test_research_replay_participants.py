@@ -97,7 +97,7 @@ def test_delete_a_participant(tmp_path: Path, capsys: pytest.CaptureFixture[str]
 def test_delete_searches_more_folders_and_names_what_it_cannot_reach(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    pytest.importorskip("pympi")
+    pytest.importorskip("pympi", reason="pip install 'yolo-robot[research]'")
     logs, videos, reports, usb = (tmp_path / d for d in ("logs", "videos", "reports", "usb"))
     for d in (logs / "P01", logs / "P02", videos, usb):
         d.mkdir(parents=True)
@@ -189,7 +189,7 @@ def test_delete_with_relative_folders_counts_each_file_once_and_is_idempotent(
     )
     for to in ("csv", "elan", "bids"):
         if to == "elan":
-            pytest.importorskip("pympi")
+            pytest.importorskip("pympi", reason="pip install 'yolo-robot[research]'")
         assert main(["export", str(a.relative_to(tmp_path)), "--to", to]) == 0
     files = participant_files(logs, "P01", [Path("logs")])
     assert len(files) == len(set(files)) == len({f.resolve() for f in files})

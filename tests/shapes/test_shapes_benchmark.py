@@ -28,7 +28,7 @@ def test_folds_are_stratified_and_partition() -> None:
 
 
 def test_project_beats_original_and_protractor(dev_traces: list[Trace]) -> None:
-    pytest.importorskip("sklearn", reason="training needs the 'train' extra (scikit-learn)")
+    pytest.importorskip("sklearn", reason="pip install 'yolo-robot[train]'")
     from yolo_robot.shapes.training import train_forest
 
     x = [t.points for t in dev_traces]

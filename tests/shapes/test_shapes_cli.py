@@ -64,7 +64,7 @@ def test_classify_trace_file_and_points_file(
 
 
 def test_train_writes_a_loadable_model(traces_file: Path, tmp_path: Path) -> None:
-    pytest.importorskip("sklearn")
+    pytest.importorskip("sklearn", reason="pip install 'yolo-robot[train]'")
     out = tmp_path / "m.npz"
     assert (
         _run(["shapes", "train", "--data", str(traces_file), "--synthetic", "3", "--out", str(out)])
@@ -75,7 +75,7 @@ def test_train_writes_a_loadable_model(traces_file: Path, tmp_path: Path) -> Non
 
 
 def test_train_with_the_rocket_head(tmp_path: Path) -> None:
-    pytest.importorskip("sklearn")
+    pytest.importorskip("sklearn", reason="pip install 'yolo-robot[train]'")
     out = tmp_path / "m.npz"
     assert _run(["shapes", "train", "--synthetic", "6", "--rocket", "--out", str(out)]) == 0
     rec = load_recognizer(out)
@@ -83,7 +83,7 @@ def test_train_with_the_rocket_head(tmp_path: Path) -> None:
 
 
 def test_train_without_data_fails_cleanly(tmp_path: Path) -> None:
-    pytest.importorskip("sklearn")
+    pytest.importorskip("sklearn", reason="pip install 'yolo-robot[train]'")
     assert _run(["shapes", "train", "--out", str(tmp_path / "m.npz")]) == 2
 
 
@@ -137,7 +137,7 @@ def test_record_with_no_motion_saves_nothing(tmp_path: Path) -> None:
 def test_evaluate_on_the_training_file_warns_in_sample(
     traces_file: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    pytest.importorskip("sklearn")
+    pytest.importorskip("sklearn", reason="pip install 'yolo-robot[train]'")
     model = tmp_path / "m.npz"
     assert _run(["shapes", "train", "--data", str(traces_file), "--out", str(model)]) == 0
     capsys.readouterr()

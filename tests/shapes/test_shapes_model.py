@@ -74,7 +74,7 @@ def test_save_and_load_round_trip(tmp_path: Path) -> None:
 
 
 def test_forest_export_matches_scikit_learn() -> None:
-    pytest.importorskip("sklearn")
+    pytest.importorskip("sklearn", reason="pip install 'yolo-robot[train]'")
     from sklearn.ensemble import ExtraTreesClassifier
 
     x, y = synth.dataset(15, np.random.default_rng(1))

@@ -91,7 +91,7 @@ def test_inconsistent_rocket_arrays_are_refused(tmp_path: Path) -> None:
 
 
 def test_training_with_a_rocket_head() -> None:
-    pytest.importorskip("sklearn")
+    pytest.importorskip("sklearn", reason="pip install 'yolo-robot[train]'")
     from yolo_robot.shapes.training import train_forest
 
     x, y = synth.dataset(12, np.random.default_rng(5))

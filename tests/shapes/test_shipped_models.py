@@ -58,7 +58,7 @@ def _dev() -> Path:
 
 
 def test_the_robot_model_is_rebuilt_byte_for_byte(tmp_path: Path) -> None:
-    pytest.importorskip("sklearn", reason="needs the train extra (pip install '.[train]')")
+    pytest.importorskip("sklearn", reason="pip install 'yolo-robot[train]'")
     _dev()
     out = tmp_path / "robot.npz"
     assert build_main(["--model", "robot", "--out", str(out)]) == 0

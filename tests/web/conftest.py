@@ -7,8 +7,9 @@ from typing import Any
 
 import pytest
 
-pytest.importorskip("starlette")
-pytest.importorskip("uvicorn")
+pytest.importorskip("starlette", reason="pip install 'yolo-robot[web]'")
+pytest.importorskip("uvicorn", reason="pip install 'yolo-robot[web]'")
+pytest.importorskip("websockets", reason="pip install 'yolo-robot[web]'")
 
 from starlette.testclient import TestClient
 
@@ -65,11 +66,8 @@ def sim() -> Iterator[SimProcess]:
 def browser() -> Iterator[Any]:
     if not CHROMIUM.exists():
         pytest.skip("Debian's chromium is not installed (apt-get install -y chromium)")
-    try:
-        from playwright.sync_api import sync_playwright
-    except ImportError:
-        pytest.skip("the playwright Python package is not installed")
-    with sync_playwright() as pw:
+    sync_api = pytest.importorskip("playwright.sync_api", reason="pip install 'yolo-robot[dev]'")
+    with sync_api.sync_playwright() as pw:
         b = pw.chromium.launch(executable_path=str(CHROMIUM), args=CHROMIUM_ARGS)
         yield b
         b.close()
