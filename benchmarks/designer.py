@@ -120,17 +120,17 @@ def in_the_page(url: str, repeat: int) -> None:
                 " && designer.checkedSeq === designer.seq"
             )
             typed.append(page.evaluate("performance.now()") - t0)
-            colour = f"#{(0x20 + 7 * i) % 256:02x}c0ff"
+            color = f"#{(0x20 + 7 * i) % 256:02x}c0ff"
             page.eval_on_selector(
                 "#f-general-hello-blink-color-picker",
                 "(e, c) => { e.value = c; e.dispatchEvent(new Event('input')); }",
-                colour,
+                color,
             )
             page.wait_for_function("!designer.checking && designer.checkedSeq === designer.seq")
             t0 = page.evaluate("performance.now()")
             page.click("#f-general-hello-try")
             page.wait_for_function(
-                "c => document.documentElement.dataset.light === c", arg=colour, timeout=5000
+                "c => document.documentElement.dataset.light === c", arg=color, timeout=5000
             )
             tried.append(page.evaluate("performance.now()") - t0)
         browser.close()

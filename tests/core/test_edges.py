@@ -194,3 +194,45 @@ def test_tests_skip_optional_packages_one_way_naming_the_extra() -> None:
                 if top in EXTRA_OF and top not in skipped and id(node) not in guarded:
                     problems.append(f"{where}:{node.lineno} imports {name} without a skip")
     assert problems == [], "\n".join(problems)
+
+
+#: NOT DONE YET: ``SocialProfile.behaviours`` (the attribute named after the file key, and
+#: ``Character.behaviours()``) and two locals of characters/; renamed once the profiles
+#: table (issue 26) has landed there. May only shrink.
+BRITISH_NAMES_LEFT = {
+    ("apps/simulate_cli.py", "behaviours"): 2,
+    ("characters/loader.py", "behaviours"): 3,
+    ("characters/model.py", "behaviours"): 8,
+    ("characters/serialize.py", "behaviours"): 2,
+    ("characters/slots.py", "behaviour"): 2,
+    ("compat.py", "behaviours"): 1,
+    ("planner.py", "behaviours"): 1,
+    ("web/controller.py", "behaviours"): 1,
+    ("web/design.py", "behaviours"): 3,
+    ("web/replay.py", "behaviours"): 1,
+}
+
+
+def test_python_names_spell_behavior_and_color_the_american_way() -> None:
+    """The code's names say ``behavior``/``color``; words, file keys (``social.behaviours``),
+    wire keys and export tier names keep theirs (they are strings, not names)."""
+    found: dict[tuple[str, str], int] = {}
+    for path, tree in _trees(SRC).items():
+        for node in ast.walk(tree):
+            if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef | ast.ClassDef):
+                name = node.name
+            elif isinstance(node, ast.Name):
+                name = node.id
+            elif isinstance(node, ast.Attribute):
+                name = node.attr
+            elif isinstance(node, ast.arg) or (isinstance(node, ast.keyword) and node.arg):
+                name = node.arg
+            elif isinstance(node, ast.alias):
+                name = node.asname or node.name
+            else:
+                continue
+            if "behaviour" in name.lower() or "colour" in name.lower():
+                key = (path.relative_to(SRC).as_posix(), name)
+                found[key] = found.get(key, 0) + 1
+    grown = {k: n for k, n in found.items() if n > BRITISH_NAMES_LEFT.get(k, 0)}
+    assert grown == {}

@@ -28,7 +28,7 @@ __all__ = [
     "run_selftest",
 ]
 
-COLOURS: tuple[tuple[str, Color], ...] = (
+COLORS: tuple[tuple[str, Color], ...] = (
     ("red", Color(1, 0, 0)),
     ("green", Color(0, 1, 0)),
     ("blue", Color(0, 0, 1)),
@@ -123,9 +123,9 @@ class _Run:
             return CheckResult("lights", False, f"did not start: {problem}")
         self.console.say("Lights: red, green, blue, white.")
         try:
-            for name, colour in COLOURS:
+            for name, color in COLORS:
                 self.console.live(f"lights: {name}")
-                self.body.lights.show(LightState(colour, float(Brightness.HIGH)))
+                self.body.lights.show(LightState(color, float(Brightness.HIGH)))
                 self.sleep(self.o.color_seconds)
             self.body.lights.off()
         except Exception as exc:  # noqa: BLE001 - a failing device is a failed check

@@ -160,7 +160,7 @@ def brightness_for_file(level: float) -> str | float:
 
 
 #: The designer's hint for a colour field (the picker beside it does the rest).
-COLOUR_HINT = "a colour's name (red, blue, orange…) or pick one"
+COLOR_HINT = "a colour's name (red, blue, orange…) or pick one"
 
 BLINK = register_behavior_kind(
     BehaviorKind(
@@ -184,7 +184,7 @@ BLINK = register_behavior_kind(
                 doc="the colour shown",
                 type="colour",
                 range='a name, "#rrggbb" or [r, g, b] each 0–1',
-                hint=COLOUR_HINT,
+                hint=COLOR_HINT,
                 to_file=color_for_file,
                 to_log=Color.hex,
             ),
@@ -207,7 +207,7 @@ BLINK = register_behavior_kind(
                 doc="the colour left when it ends or is interrupted",
                 type="colour",
                 range='a name, "#rrggbb" or [r, g, b] each 0–1',
-                hint=COLOUR_HINT,
+                hint=COLOR_HINT,
                 to_file=color_for_file,
                 to_log=Color.hex,
             ),

@@ -164,7 +164,7 @@ def probe_media(video: Path) -> dict[str, Any] | None:
 
 def _key(iv: Interval) -> tuple[str, str, str, str]:
     """(subject, code, modifier, comment) of one interval."""
-    if iv.tier == Tier.BEHAVIOUR.value:
+    if iv.tier == Tier.BEHAVIOR.value:
         code = iv.role if iv.role in _ROBOT_ROLES else Role.MANUAL.value
         phase = iv.phase if iv.phase in _PHASES else _NONE
         mods = f"{iv.technique or _NONE}|{phase}" if code == Role.CREATIVITY.value else phase

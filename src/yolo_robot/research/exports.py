@@ -85,7 +85,7 @@ def _shape_fields(iv: Interval) -> tuple[str, Any, str, str]:
     d = iv.detail
     if iv.tier == Tier.SHAPE:
         return (iv.value, d.get(Key.CONFIDENCE), str(d.get("window") or ""), "")
-    if iv.tier == Tier.BEHAVIOUR and d.get("shape"):
+    if iv.tier == Tier.BEHAVIOR and d.get("shape"):
         return (
             str(d.get("shape")),
             d.get("shape_confidence"),

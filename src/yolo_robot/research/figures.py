@@ -58,7 +58,7 @@ class SessionFigures:
     responses: dict[str, dict[str, int]]  # phase -> response key -> count
     latencies: list[float]
     attention_calls: int
-    behaviours_by_role: dict[str, int] = field(default_factory=dict)
+    behaviors_by_role: dict[str, int] = field(default_factory=dict)
 
     @classmethod
     def of(cls, s: SessionData) -> SessionFigures:
@@ -66,7 +66,7 @@ class SessionFigures:
         responses: dict[str, dict[str, int]] = {}
         latencies: list[float] = []
         by_role: dict[str, int] = {}
-        for iv in s.tier(Tier.BEHAVIOUR):
+        for iv in s.tier(Tier.BEHAVIOR):
             by_role[iv.role] = by_role.get(iv.role, 0) + 1
             if iv.role in RESPONSE_ROLES:
                 row = responses.setdefault(iv.phase or "none", {})
@@ -83,7 +83,7 @@ class SessionFigures:
             responses=responses,
             latencies=latencies,
             attention_calls=by_role.get(Role.ATTENTION, 0),
-            behaviours_by_role=by_role,
+            behaviors_by_role=by_role,
         )
 
     @property
@@ -103,7 +103,7 @@ class SessionFigures:
             "latency_median": _median(self.latencies),
             "latency_n": len(self.latencies),
             "attention_calls": self.attention_calls,
-            "behaviours_by_role": self.behaviours_by_role,
+            "behaviors_by_role": self.behaviors_by_role,
         }
 
 

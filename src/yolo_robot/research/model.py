@@ -39,7 +39,7 @@ class Tier(StrEnum):
     """The annotation tiers, in display order (those named after an event type spell it)."""
 
     PHASE = EventType.PHASE.value
-    BEHAVIOUR = "behaviour"
+    BEHAVIOR = "behaviour"  # the tier's name in exports (ELAN, BORIS) keeps its spelling
     TOUCH = "touch"
     SHAPE = EventType.SHAPE.value
     SYNC = EventType.SYNC.value
@@ -385,7 +385,7 @@ def _behavior(
     onset = _num(r.get("t"))
     role = str(r.get("role") or "")
     return Interval(
-        Tier.BEHAVIOUR.value,
+        Tier.BEHAVIOR.value,
         onset,
         max(end - onset, 0.0),
         str(r.get("name") or ""),

@@ -36,9 +36,9 @@ from yolo_robot.research.model import (
 )
 from yolo_robot.vocab import Role, Technique
 
-__all__ = ["ROLE_COLOURS", "TECHNIQUE_COLOURS", "behaviour_colour", "label_rows", "write_report"]
+__all__ = ["ROLE_COLORS", "TECHNIQUE_COLORS", "behavior_color", "label_rows", "write_report"]
 
-ROLE_COLOURS: dict[str, str] = {
+ROLE_COLORS: dict[str, str] = {
     Role.HELLO: "#4daf4a",
     Role.GOODBYE: "#984ea3",
     Role.PUPPETEER: "#bbbbbb",
@@ -49,17 +49,17 @@ ROLE_COLOURS: dict[str, str] = {
     Role.MANUAL: "#a65628",
 }
 #: Creativity responses by technique: mirror and contrast must never look alike.
-TECHNIQUE_COLOURS: dict[str, str] = {"mirror": "#377eb8", "contrast": "#e7298a"}
+TECHNIQUE_COLORS: dict[str, str] = {"mirror": "#377eb8", "contrast": "#e7298a"}
 #: Robot faults: black, a colour no role or technique has.
-FAULT_COLOUR = "#000000"
-_PHASE_COLOURS = {"rising_action": "#fff5d6", "climax": "#ffd9d9", "falling_action": "#e0ecff"}
+FAULT_COLOR = "#000000"
+_PHASE_COLORS = {"rising_action": "#fff5d6", "climax": "#ffd9d9", "falling_action": "#e0ecff"}
 
 
-def behaviour_colour(role: str, technique: str = "") -> str:
+def behavior_color(role: str, technique: str = "") -> str:
     """A creativity response is coloured by its technique, anything else by its role."""
-    if role == Role.CREATIVITY and technique in TECHNIQUE_COLOURS:
-        return TECHNIQUE_COLOURS[technique]
-    return ROLE_COLOURS.get(role, "#666666")
+    if role == Role.CREATIVITY and technique in TECHNIQUE_COLORS:
+        return TECHNIQUE_COLORS[technique]
+    return ROLE_COLORS.get(role, "#666666")
 
 
 def label_rows(
@@ -96,16 +96,16 @@ def timeline_png(s: SessionData) -> str:
 
     fig = Figure(figsize=(12, 3.5))
     ax = fig.add_subplot()
-    rows: list[str] = [Tier.FAULT, Tier.SYNC, Tier.SHAPE, Tier.TOUCH, Tier.BEHAVIOUR, Tier.PHASE]
+    rows: list[str] = [Tier.FAULT, Tier.SYNC, Tier.SHAPE, Tier.TOUCH, Tier.BEHAVIOR, Tier.PHASE]
     for iv in s.tier(Tier.PHASE):
-        ax.axvspan(iv.onset, iv.end, color=_PHASE_COLOURS.get(iv.value, "#eee"), zorder=0)
+        ax.axvspan(iv.onset, iv.end, color=_PHASE_COLORS.get(iv.value, "#eee"), zorder=0)
         ax.text(iv.onset + 1, len(rows) - 1, iv.value.replace("_", " "), va="center", fontsize=8)
     y = {name: i for i, name in enumerate(rows)}
-    beh = s.tier(Tier.BEHAVIOUR)
+    beh = s.tier(Tier.BEHAVIOR)
     ax.broken_barh(
         [(iv.onset, max(iv.duration, 0.2)) for iv in beh],
         (y["behaviour"] - 0.35, 0.7),
-        facecolors=[behaviour_colour(iv.role, iv.technique) for iv in beh],
+        facecolors=[behavior_color(iv.role, iv.technique) for iv in beh],
     )
     ax.broken_barh(
         [(iv.onset, iv.duration) for iv in s.tier(Tier.TOUCH)],
@@ -127,29 +127,29 @@ def timeline_png(s: SessionData) -> str:
             ax.broken_barh(
                 [(iv.onset, iv.duration)],
                 (y["fault"] - 0.35, 0.7),
-                facecolors=FAULT_COLOUR,
+                facecolors=FAULT_COLOR,
                 hatch="//",
             )
         else:
             ax.vlines(
-                iv.onset, y["fault"] - 0.35, y["fault"] + 0.35, colors=FAULT_COLOUR, linewidth=2
+                iv.onset, y["fault"] - 0.35, y["fault"] + 0.35, colors=FAULT_COLOR, linewidth=2
             )
     ax.set_yticks(range(len(rows)), rows)
     ax.set_xlabel("session time (s)")
     ax.set_xlim(0, max(s.end_time, 1.0))
-    used = sorted({iv.role for iv in beh if iv.role in ROLE_COLOURS}, key=list(ROLE_COLOURS).index)
+    used = sorted({iv.role for iv in beh if iv.role in ROLE_COLORS}, key=list(ROLE_COLORS).index)
     handles = []
     for r in used:
         if r == Role.CREATIVITY:
             techniques = sorted({iv.technique for iv in beh if iv.role == r and iv.technique})
             handles += [
-                Patch(color=TECHNIQUE_COLOURS.get(t, ROLE_COLOURS[r]), label=f"creativity/{t}")
+                Patch(color=TECHNIQUE_COLORS.get(t, ROLE_COLORS[r]), label=f"creativity/{t}")
                 for t in techniques
             ]
         else:
-            handles.append(Patch(color=ROLE_COLOURS[r], label=r))
+            handles.append(Patch(color=ROLE_COLORS[r], label=r))
     if s.tier(Tier.FAULT):
-        handles.append(Patch(color=FAULT_COLOUR, label="robot fault"))
+        handles.append(Patch(color=FAULT_COLOR, label="robot fault"))
     ax.legend(
         handles=handles,
         loc="upper center",
@@ -169,10 +169,10 @@ def responses_png(responses: dict[str, dict[str, int]], title: str) -> str:
     fig = Figure(figsize=(5, 2.8))
     ax = fig.add_subplot()
     bottom = [0.0] * len(PHASES)
-    colours = {
-        RESPONSE_KEYS[0]: ROLE_COLOURS[Role.SOCIAL],
-        RESPONSE_KEYS[1]: TECHNIQUE_COLOURS[Technique.MIRROR],
-        RESPONSE_KEYS[2]: TECHNIQUE_COLOURS[Technique.CONTRAST],
+    colors = {
+        RESPONSE_KEYS[0]: ROLE_COLORS[Role.SOCIAL],
+        RESPONSE_KEYS[1]: TECHNIQUE_COLORS[Technique.MIRROR],
+        RESPONSE_KEYS[2]: TECHNIQUE_COLORS[Technique.CONTRAST],
     }
     for key in _RESPONSE_KEYS:
         vals = [float(responses.get(p, {}).get(key, 0)) for p in PHASES]
@@ -181,7 +181,7 @@ def responses_png(responses: dict[str, dict[str, int]], title: str) -> str:
             vals,
             bottom=bottom,
             label=key,
-            color=colours[key],
+            color=colors[key],
         )
         bottom = [b + v for b, v in zip(bottom, vals, strict=True)]
     ax.set_ylabel("responses")
@@ -281,7 +281,7 @@ def _responses_table(responses: dict[str, dict[str, int]]) -> str:
 
 
 def _figures_rows(d: dict[str, Any]) -> list[tuple[str, Any]]:
-    keys = [k for k in d if k not in ("responses", "behaviours_by_role")]
+    keys = [k for k in d if k not in ("responses", "behaviors_by_role")]
     return [(k.replace("_", " "), "—" if d[k] is None else d[k]) for k in keys]
 
 

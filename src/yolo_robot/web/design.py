@@ -138,7 +138,7 @@ def draft_report(draft: Any) -> dict[str, Any]:
 
 
 # -- the shape board -----------------------------------------------------------------------------
-def colour_words(value: Any) -> str:
+def color_words(value: Any) -> str:
     """A colour as a parent reads it: its name when it has one, else ``#rrggbb``."""
     shown = Color.parse(value).hex()
     return str(page_words()["colour"].get(shown, shown))
@@ -149,7 +149,7 @@ def summary(b: Behavior) -> str:
     words = []
     for part in behavior_data(b):
         if part["part"] == "blink":
-            words.append(f"{colour_words(part['color'])} {part['kind'].replace('_', ' ')} light")
+            words.append(f"{color_words(part['color'])} {part['kind'].replace('_', ' ')} light")
         elif part["part"] == "move":
             words.append(f"{path_words(str(part['shape']))} move")
         else:
@@ -323,7 +323,7 @@ def preview(character: Character, seed: int = 0) -> dict[str, Any]:
     )
     result = session.run()
     records = session.log.records
-    behaviours: list[dict[str, Any]] = []
+    behaviors: list[dict[str, Any]] = []
     open_runs: dict[Any, dict[str, Any]] = {}
     for r in records:
         if r.get("type") == EventType.BEHAVIOR_START:
@@ -347,7 +347,7 @@ def preview(character: Character, seed: int = 0) -> dict[str, Any]:
             }
             run["words"] = run_words(character, run)
             open_runs[r.get("id")] = run
-            behaviours.append(run)
+            behaviors.append(run)
         elif r.get("type") == EventType.BEHAVIOR_END:
             run_end = open_runs.pop(r.get("id"), None)
             if run_end is not None:
@@ -362,7 +362,7 @@ def preview(character: Character, seed: int = 0) -> dict[str, Any]:
         "seconds": round(result.seconds, 3),
         "end_reason": result.reason,
         "lights": lights,
-        "behaviours": behaviours,
+        "behaviours": behaviors,
         "phases": phases,
         "touches": touches,
     }
