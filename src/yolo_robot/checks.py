@@ -71,6 +71,9 @@ def escape(value: str) -> str:
 
     For printing user-given names and descriptions: printed raw, ``"\\x1b[2J"`` clears the
     terminal and a newline can forge an output line.
+
+    Args:
+        value: the text to print.
     """
     if value.isprintable():
         return value
@@ -84,7 +87,12 @@ def escape(value: str) -> str:
 
 
 def show(value: Any, limit: int = MAX_MESSAGE_LENGTH) -> str:
-    """A short, printable ``repr`` of any value for a message (never raises)."""
+    """A short, printable ``repr`` of any value for a message (never raises).
+
+    Args:
+        value: any value (a huge number, a deep list, a string with control characters).
+        limit: the most characters shown; a longer text is cut with an ellipsis.
+    """
     if isinstance(value, int) and not isinstance(value, bool):
         digits = _digits(value)
         if digits > 20:
@@ -126,9 +134,21 @@ class Problems:
         return len(self.items)
 
     def add(self, path: str, message: str) -> None:
+        """Note one problem.
+
+        Args:
+            path: where in the file, as a key path (``general.hello.blink``); empty at the top.
+            message: what is wrong there.
+        """
         self.items.append(f"{path}: {message}" if path else message)
 
     def add_invalid(self, path: str, exc: Invalid) -> None:
+        """Note each (place, message) of an `Invalid`, below ``path``.
+
+        Args:
+            path: where in the file, as a key path (``general.hello.blink``); empty at the top.
+            exc: what a typed parser raised.
+        """
         for at, message in exc.items:
             if not at:
                 where = path
@@ -146,13 +166,28 @@ class Problems:
         parse: Callable[[Any], T],
         default: T,
     ) -> T:
-        """``parse(table[key])``, or ``default`` when absent or wrong (the problem noted)."""
+        """``parse(table[key])``, or ``default`` when absent or wrong (the problem noted).
+
+        Args:
+            table: the table read.
+            key: its key to read.
+            path: where the table is, as a key path.
+            parse: a typed parser (`number`, `one_of`, ...).
+            default: the value when the key is absent or wrong.
+        """
         if key not in table:
             return default
         return self.value(table[key], join(path, key), parse, default)
 
     def value(self, value: Any, path: str, parse: Callable[[Any], T], default: T) -> T:
-        """``parse(value)``, or ``default`` with the problem noted at ``path``."""
+        """``parse(value)``, or ``default`` with the problem noted at ``path``.
+
+        Args:
+            value: the value read.
+            path: where in the file, as a key path (``general.hello.blink``); empty at the top.
+            parse: a typed parser (`number`, `one_of`, ...).
+            default: the value when it is wrong.
+        """
         try:
             return parse(value)
         except Invalid as exc:
@@ -163,26 +198,52 @@ class Problems:
         return default
 
     def check_keys(self, table: Mapping[str, Any], allowed: Iterable[str], path: str) -> None:
+        """Note every key of ``table`` that is not ``allowed`` (the message lists them).
+
+        Args:
+            table: the table read.
+            allowed: the keys it may have.
+            path: where the table is, as a key path.
+        """
         names = tuple(allowed)
         for key in table:
             if key not in names:
                 self.add(join(path, key), f"unknown key (allowed: {', '.join(names)})")
 
     def require(self, table: Mapping[str, Any], keys: Iterable[str], path: str) -> bool:
+        """Note every key of ``keys`` missing from ``table``; whether none is.
+
+        Args:
+            table: the table read.
+            keys: the keys it must have.
+            path: where the table is, as a key path.
+        """
         missing = [k for k in keys if k not in table]
         for k in missing:
             self.add(join(path, k), "missing (required)")
         return not missing
 
     def table(self, value: Any, path: str, what: str = "a table") -> Mapping[str, Any]:
-        """``value`` if it is a table, else ``{}`` with the problem noted."""
+        """``value`` if it is a table, else ``{}`` with the problem noted.
+
+        Args:
+            value: the value read.
+            path: where in the file, as a key path (``general.hello.blink``); empty at the top.
+            what: how the message names what was expected.
+        """
         if isinstance(value, Mapping):
             return value
         self.add(path, f"expected {what}, got {show(value)}")
         return {}
 
     def raise_for(self, error: type[InputFileError], source: str, limit: int = 50) -> None:
-        """Raise ``error(source, problems)`` if any (at most ``limit`` listed, then a count)."""
+        """Raise ``error(source, problems)`` if any (at most ``limit`` listed, then a count).
+
+        Args:
+            error: the reader's error class (`CharacterError`, `ScenarioError`, ...).
+            source: the file (or label) the problems are in.
+            limit: the most problems listed.
+        """
         if self.items:
             items = self.items
             if len(items) > limit:
@@ -235,7 +296,14 @@ _FLOAT_MAX = sys.float_info.max
 def number(
     lo: float = -math.inf, hi: float = math.inf, *, low_open: bool = False, what: str = "a number"
 ) -> Callable[[Any], float]:
-    """A finite number in [lo, hi] (or (lo, hi] with ``low_open``) as a float."""
+    """A finite number in [lo, hi] (or (lo, hi] with ``low_open``) as a float.
+
+    Args:
+        lo: the least value accepted.
+        hi: the greatest value accepted.
+        low_open: refuse ``lo`` itself (a duration > 0).
+        what: how a message names the value (``a time limit in seconds``).
+    """
 
     def parse(v: Any) -> float:
         if not _is_number(v):
@@ -259,7 +327,13 @@ def number(
 
 
 def integer(lo: int, hi: int, *, what: str = "a whole number") -> Callable[[Any], int]:
-    """A whole number in [lo, hi] (``true``/``false`` and ``2.0`` are not whole numbers)."""
+    """A whole number in [lo, hi] (``true``/``false`` and ``2.0`` are not whole numbers).
+
+    Args:
+        lo: the least value accepted.
+        hi: the greatest value accepted.
+        what: how a message names the value.
+    """
 
     def parse(v: Any) -> int:
         if not isinstance(v, int) or isinstance(v, bool) or not lo <= v <= hi:
@@ -286,7 +360,14 @@ def text(
 
     ``one_line``: a name a page and a terminal show in a line, so no control character
     (a newline, a tab, an escape) and no direction override (U+202E turns the rest of the
-    line around it backwards on the page)."""
+    line around it backwards on the page).
+
+    Args:
+        max_length: the most characters accepted.
+        strip: return it without the white space around it.
+        non_empty: refuse an empty (or all white space) text.
+        one_line: refuse control characters and direction overrides (a name).
+    """
 
     def parse(v: Any) -> str:
         if not isinstance(v, str):
@@ -357,6 +438,12 @@ def one_of(
     ``explain(value)`` (a page word or a near miss told its file name).
 
     ``choices`` may be a live registry (a dict): kinds registered later are accepted too.
+
+    Args:
+        choices: the accepted names (a live registry is read at each call).
+        normalise: how a value becomes a name to look up (by default `name_key`: ``Ease-In``
+            is ``ease_in``).
+        explain: the message for a refused value, instead of the list of choices.
     """
 
     def parse(v: Any) -> str:
@@ -379,7 +466,15 @@ def list_of(
     max_length: int = 1_000_000,
     what: str = "a list",
 ) -> Callable[[Any], list[T]]:
-    """A list whose every element ``item`` accepts; each bad element reported at ``[i]``."""
+    """A list whose every element ``item`` accepts; each bad element reported at ``[i]``.
+
+    Args:
+        item: the parser of each element.
+        length: the exact number of elements, if one is required.
+        min_length: the fewest elements.
+        max_length: the most elements.
+        what: how a message names the list.
+    """
 
     def parse(v: Any) -> list[T]:
         if not isinstance(v, list | tuple):
@@ -445,7 +540,12 @@ def decode(data: bytes) -> str:
 
 
 def read_text(path: str | os.PathLike[str], max_bytes: int = MAX_FILE_BYTES) -> str:
-    """A UTF-8 text file's content; `Invalid` saying why it cannot be read."""
+    """A UTF-8 text file's content; `Invalid` saying why it cannot be read.
+
+    Args:
+        path: the file.
+        max_bytes: the largest file read (a larger one is refused, not read).
+    """
     return decode(read_bytes(path, max_bytes))
 
 
@@ -470,7 +570,12 @@ def check_depth(data: Any, max_depth: int = MAX_DEPTH) -> None:
 
 
 def parse_toml(source_text: str, max_depth: int = MAX_DEPTH) -> dict[str, Any]:
-    """TOML text → a table; `Invalid` for anything tomllib or the limits refuse."""
+    """TOML text → a table; `Invalid` for anything tomllib or the limits refuse.
+
+    Args:
+        source_text: the TOML text.
+        max_depth: the deepest nesting of arrays and tables accepted.
+    """
     import tomllib  # here, not at the top: ``yolo-robot --help`` imports this module
 
     try:
@@ -497,7 +602,12 @@ def _finite_float(literal: str) -> float:
 
 
 def parse_json(source_text: str | bytes, max_depth: int = MAX_DEPTH) -> Any:
-    """JSON text → data; `Invalid` for syntax, NaN/Infinity, huge numbers, depth."""
+    """JSON text → data; `Invalid` for syntax, NaN/Infinity, huge numbers, depth.
+
+    Args:
+        source_text: the JSON text (or its UTF-8 bytes).
+        max_depth: the deepest nesting of arrays and objects accepted.
+    """
     import json
 
     try:

@@ -29,7 +29,11 @@ class Clock(ABC):
 
     @abstractmethod
     def wait_until(self, t: float) -> float:
-        """Block until session time ``t``; return how late it woke (seconds, ≥ 0)."""
+        """Block until session time ``t``; return how late it woke (seconds, ≥ 0).
+
+        Args:
+            t: the session time to wait for, in seconds.
+        """
 
 
 class VirtualClock(Clock):
@@ -90,11 +94,20 @@ class ManualTime:
         return self._now
 
     def attach(self, cond: threading.Condition) -> None:
+        """Notify ``cond`` whenever time advances (a clock waiting on this time).
+
+        Args:
+            cond: the condition a clock waits on.
+        """
         with self._lock:
             self._waiters.append(cond)
 
     def advance(self, seconds: float) -> None:
-        """Let ``seconds`` of wall time pass, and wake every clock waiting on it."""
+        """Let ``seconds`` of wall time pass, and wake every clock waiting on it.
+
+        Args:
+            seconds: how much wall time passes (≥ 0).
+        """
         if not seconds >= 0:
             raise ValueError("time only moves forward")
         with self._lock:
@@ -113,6 +126,11 @@ class AdjustableClock(Clock):
     (it never jumps), and a paused clock holds the loop in ``wait_until`` without spinning.
     ``interrupt`` lets a waiting loop go at once, so a STOP is seen even while paused.
     ``wall`` replaces the wall clock (tests: a `ManualTime` they step).
+
+    Args:
+        speed: session seconds per wall second (> 0).
+        paused: start paused.
+        wall: the wall clock to follow; None: the machine's (``time.monotonic``).
     """
 
     name = "real"
@@ -160,6 +178,11 @@ class AdjustableClock(Clock):
         return self._paused
 
     def set_speed(self, speed: float) -> None:
+        """Change the speed from now on; session time does not jump.
+
+        Args:
+            speed: session seconds per wall second (> 0).
+        """
         _check_speed(speed)
         with self._cond:
             self._rebase()

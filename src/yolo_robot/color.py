@@ -46,7 +46,13 @@ _HEX = re.compile(r"^#?([0-9a-fA-F]{6})$")
 
 @dataclass(frozen=True, slots=True)
 class Color:
-    """An RGB colour, each channel in 0–1."""
+    """An RGB colour, each channel in 0–1.
+
+    Args:
+        red: red, 0–1.
+        green: green, 0–1.
+        blue: blue, 0–1.
+    """
 
     red: float
     green: float
@@ -76,7 +82,11 @@ class Color:
 
     @classmethod
     def parse(cls, value: object) -> Color:
-        """A colour from a name, ``#rrggbb`` hex, a 3-sequence of 0–1 numbers, or a Color."""
+        """A colour from a name, ``#rrggbb`` hex, a 3-sequence of 0–1 numbers, or a Color.
+
+        Args:
+            value: a colour name (``orange``), ``#rrggbb``, (r, g, b) or a Color.
+        """
         if isinstance(value, Color):
             return value
         if isinstance(value, str):
@@ -99,7 +109,12 @@ class Color:
         raise ValueError(f"{show(value)} is not a colour")
 
     def lerp(self, other: Color, p: float) -> Color:
-        """The colour a fraction ``p`` of the way from this one to ``other``."""
+        """The colour a fraction ``p`` of the way from this one to ``other``.
+
+        Args:
+            other: the colour to go toward.
+            p: the fraction of the way, 0–1.
+        """
         q = min(max(p, 0.0), 1.0)
         return Color._trusted(
             self.red + (other.red - self.red) * q,
@@ -108,6 +123,11 @@ class Color:
         )
 
     def scaled(self, factor: float) -> Color:
+        """This colour dimmed by ``factor``.
+
+        Args:
+            factor: what each channel is multiplied by, clipped to 0–1.
+        """
         f = min(max(factor, 0.0), 1.0)
         return Color._trusted(self.red * f, self.green * f, self.blue * f)
 
@@ -145,7 +165,12 @@ def parse_brightness(value: object) -> float:
 
 @dataclass(frozen=True, slots=True)
 class LightState:
-    """What the jewel shows: one colour for all pixels, and a brightness 0–255."""
+    """What the jewel shows: one colour for all pixels, and a brightness 0–255.
+
+    Args:
+        color: the colour of every pixel.
+        brightness: the brightness, 0–255.
+    """
 
     color: Color = BLACK
     brightness: float = 0.0

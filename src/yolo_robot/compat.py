@@ -186,6 +186,11 @@ class Color:
 
     Also ``Color("red")`` (web colour names, as that package reads them), ``Color("#ff0000")``
     and ``Color(hex="#ff0000")``; exposes ``red``, ``green``, ``blue``, ``rgb`` and ``hex``.
+
+    Args:
+        color: a web colour name, ``#rrggbb``, (r, g, b) from 0 to 1 or a colour.
+        rgb: (r, g, b), each 0–1, as the ``colour`` package takes it.
+        hex: ``#rrggbb``.
     """
 
     def __init__(
@@ -312,6 +317,17 @@ class _BlinkBehavior(Blink):
         duration: float,
         endColor: object = None,  # noqa: N803 - the original's keyword
     ) -> None:
+        """The original's positional arguments.
+
+        Args:
+            control: the control reference (``agent.getControlRef()``), taken first as in the
+                original.
+            color: the colour (a `Color`, a name or ``#rrggbb``).
+            brightness: a ``ColorBrightness``, a level name or a number 0–255.
+            repetitions: how many times (a whole number; ``3.0`` is 3); 0 repeats until interrupted.
+            duration: seconds of one repetition.
+            endColor: the colour left when it ends; None: black.
+        """
         self.control = control
         super().__init__(
             self.kind_name,
@@ -367,6 +383,16 @@ class _MoveBehavior(Move):
         repetitions: float,
         duration: float,
     ) -> None:
+        """The original's positional arguments.
+
+        Args:
+            control: the control reference (``agent.getControlRef()``), taken first as in the
+                original.
+            speed: percent of the wheels' top speed (clipped to 90).
+            direction: a ``MovementDirection`` (FORWARD, REVERSE, ALTERNATING) or its name.
+            repetitions: how many times (a whole number; ``3.0`` is 3); 0 repeats until interrupted.
+            duration: seconds of one repetition.
+        """
         self.control = control
         super().__init__(
             self.shape_name, speed, _direction(direction), _count(repetitions), duration
@@ -422,7 +448,12 @@ class MoveBehaviorEcho(_MoveBehavior):
 
 
 class ComposedBehavior(Composed):
-    """Behaviours run at the same time: ``ComposedBehavior(control, [b1, b2])``."""
+    """Behaviours run at the same time: ``ComposedBehavior(control, [b1, b2])``.
+
+    Args:
+        control: the control reference (``agent.getControlRef()``), taken first as in the original.
+        behaviorList: the behaviours to run together.
+    """
 
     def __init__(self, control: object, behaviorList: Iterable[Behavior] = ()) -> None:  # noqa: N803
         self.control = control
@@ -662,6 +693,9 @@ class Agent:
 
     ``agent.hooks`` takes event hooks (see ``yolo_robot.hooks``); after ``interact``
     returns, ``agent.session`` holds the session that ran (its log records, its body).
+
+    Args:
+        name: the robot's (and the character's) name.
     """
 
     def __init__(self, name: str) -> None:
@@ -685,7 +719,13 @@ class Agent:
         socialProfile: object = None,  # noqa: N803
         creativityProfile: object = None,  # noqa: N803
     ) -> Character:
-        """The modern `Character` these profiles make."""
+        """The modern `Character` these profiles make.
+
+        Args:
+            generalProfile: a `GeneralProfile` or a preset's name; None: the default.
+            socialProfile: a `PersonalityProfile` or a preset's name; None: the default.
+            creativityProfile: a `CreativityProfile` or a preset's name; None: the default.
+        """
         return Character(
             name=self.name,
             general=_general(generalProfile),
@@ -706,6 +746,12 @@ class Agent:
         Blocks until the story ends or Ctrl-C, then the lights are off; the body, clock
         and simulated child come from the ``YOLO_ROBOT_*`` environment variables
         (``yolo_robot.launch``). Returns the session's result.
+
+        Args:
+            generalProfile: a `GeneralProfile` or a preset's name; None: the default.
+            socialProfile: a `PersonalityProfile` or a preset's name; None: the default.
+            creativityProfile: a `CreativityProfile` or a preset's name; None: the default.
+            personalityProfile: the older name of ``socialProfile``.
         """
         from yolo_robot.launch import interact
 

@@ -47,6 +47,10 @@ class InputFileError(YoloError, ValueError):
 
     All problems are collected before raising, so the user fixes the file in one pass, and
     nothing is applied from a file that has any problem.
+
+    Args:
+        source: the file (or label) the problems are in.
+        problems: every problem found, each ``place: what is wrong``.
     """
 
     def __init__(self, source: str, problems: Sequence[str]) -> None:
@@ -115,7 +119,12 @@ class PanelError(YoloError, ValueError):
 
 
 class ProtocolError(YoloError, ValueError):
-    """A message that is not one the page may send (``request``: its type, when known)."""
+    """A message that is not one the page may send (``request``: its type, when known).
+
+    Args:
+        message: what is wrong, as the page shows it.
+        request: the message's type, when known (the reply names it).
+    """
 
     def __init__(self, message: str, request: str | None = None) -> None:
         super().__init__(message)

@@ -82,14 +82,20 @@ FAULT_TYPES: frozenset[EventType] = frozenset(
 
 @dataclass(frozen=True, slots=True)
 class Event:
-    """One thing that happened, at session time ``t``, with its fields (the log schema)."""
+    """One thing that happened, at session time ``t``, with its fields (the log schema).
+
+    Args:
+        t: session time, in seconds.
+        type: its event type.
+        fields: its fields, as the log writes them (docs/log-schema.md).
+        cause: the event this one reacts to; the log writes its sequence number as ``cause``.
+        behavior: for ``behavior_start``: the behaviour itself (for hooks; not logged).
+    """
 
     t: float
     type: EventType
     fields: dict[str, Any] = field(default_factory=dict)
-    #: The event this one reacts to; the log writes its sequence number as ``cause``.
     cause: Event | None = field(default=None, compare=False, repr=False)
-    #: For ``behavior_start``: the behaviour itself (for hooks; not logged).
     behavior: Behavior | None = field(default=None, compare=False, repr=False)
 
     def to_dict(self) -> dict[str, Any]:
@@ -180,7 +186,15 @@ class Key(StrEnum):
 @dataclass(frozen=True, slots=True)
 class FieldSpec:
     """One field of an event: its type and unit, whether every event of the type has it,
-    and the reader's check (None: not checked on reading)."""
+    and the reader's check (None: not checked on reading).
+
+    Args:
+        name: the field's key in the log.
+        type: its Python type (``float``, ``str``, ``list``...).
+        unit: its unit (``s``, ``ms``), if any.
+        required: whether every event of the type has it.
+        check: the reader's check (a typed parser of `yolo_robot.checks`); None: not checked.
+    """
 
     name: str
     type: type
@@ -191,7 +205,12 @@ class FieldSpec:
 
 @dataclass(frozen=True, slots=True)
 class EventSpec:
-    """The declaration of one event type: its fields, as docs/log-schema.md lists them."""
+    """The declaration of one event type: its fields, as docs/log-schema.md lists them.
+
+    Args:
+        type: the event type.
+        fields: its fields, in the order docs/log-schema.md lists them.
+    """
 
     type: EventType
     fields: tuple[FieldSpec, ...] = ()
@@ -427,7 +446,16 @@ def shape_fields(
     end: float,
 ) -> dict[str, Any]:
     """A ``shape`` event's fields, rounded as the log keeps them (one spelling for the
-    planner's three kinds of window)."""
+    planner's three kinds of window).
+
+    Args:
+        shape: the shape recognised (``none`` for no answer).
+        confidence: the recogniser's confidence, 0–1.
+        window: which part of the touch's path was classified (a `Window`).
+        points: how many points.
+        start: session time of the window's first point, in seconds.
+        end: session time of its last point, in seconds.
+    """
     return {
         Key.SHAPE.value: shape,
         Key.CONFIDENCE.value: round(confidence, 4),

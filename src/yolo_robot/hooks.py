@@ -43,6 +43,13 @@ class HookEvent(Mapping[str, Any]):
     It reads like the log record (``event["phase"]``); ``session`` is the running
     `Session`, and for ``behavior_start`` ``behavior`` is the
     behaviour object that started (``None`` otherwise).
+
+    Args:
+        type: the event type's log name (``touch_start``, ``shape``, ...).
+        t: session time of the event, in seconds.
+        fields: the fields the log records for it.
+        session: the running `Session` (None when dispatched without one).
+        behavior: for ``behavior_start``, the behaviour object that started.
     """
 
     type: str
@@ -66,7 +73,12 @@ Hook = Callable[[HookEvent], None]
 
 @dataclass
 class Hooks:
-    """A registry of functions to call on session events."""
+    """A registry of functions to call on session events.
+
+    Args:
+        strict: let an exception of a hook end the session (a test wants that) instead of logging it
+            as an ``error`` event and going on.
+    """
 
     strict: bool = False
     _hooks: dict[EventType, list[Hook]] = field(default_factory=dict)
@@ -78,7 +90,12 @@ class Hooks:
 
     def on(self, event_type: str, fn: Hook | None = None) -> Hook | Callable[[Hook], Hook]:
         """Register ``fn`` for ``event_type`` (an `EventType` or its log name);
-        without ``fn``, return a decorator."""
+        without ``fn``, return a decorator.
+
+        Args:
+            event_type: an `EventType` or its log name.
+            fn: the hook; without it, ``on`` returns a decorator.
+        """
         if event_type not in HOOK_EVENTS:
             raise ValueError(f"{event_type!r} is not one of {', '.join(HOOK_EVENTS)}")
         kind = EventType(event_type)
@@ -92,34 +109,63 @@ class Hooks:
 
     # Named decorators for the events study scripts use most (they read well in a script).
     def touch_start(self, fn: Hook) -> Hook:
-        """Call ``fn`` when the child starts holding the robot."""
+        """Call ``fn`` when the child starts holding the robot.
+
+        Args:
+            fn: the hook: called with the `HookEvent`; what it returns is ignored.
+        """
         return self._add(EventType.TOUCH_START, fn)
 
     def touch_end(self, fn: Hook) -> Hook:
-        """Call ``fn`` when the child lets go (``event["duration"]`` in seconds)."""
+        """Call ``fn`` when the child lets go (``event["duration"]`` in seconds).
+
+        Args:
+            fn: the hook: called with the `HookEvent`; what it returns is ignored.
+        """
         return self._add(EventType.TOUCH_END, fn)
 
     def shape_recognised(self, fn: Hook) -> Hook:
-        """Call ``fn`` when a shape is recognised (``event["shape"]``, ``["confidence"]``)."""
+        """Call ``fn`` when a shape is recognised (``event["shape"]``, ``["confidence"]``).
+
+        Args:
+            fn: the hook: called with the `HookEvent`; what it returns is ignored.
+        """
         return self._add(EventType.SHAPE, fn)
 
     def phase_change(self, fn: Hook) -> Hook:
-        """Call ``fn`` when the story enters a phase (``event["phase"]``)."""
+        """Call ``fn`` when the story enters a phase (``event["phase"]``).
+
+        Args:
+            fn: the hook: called with the `HookEvent`; what it returns is ignored.
+        """
         return self._add(EventType.PHASE, fn)
 
     def behavior_start(self, fn: Hook) -> Hook:
-        """Call ``fn`` when a behaviour starts (``event["role"]``, ``event.behavior``)."""
+        """Call ``fn`` when a behaviour starts (``event["role"]``, ``event.behavior``).
+
+        Args:
+            fn: the hook: called with the `HookEvent`; what it returns is ignored.
+        """
         return self._add(EventType.BEHAVIOR_START, fn)
 
     def behavior_end(self, fn: Hook) -> Hook:
-        """Call ``fn`` when a behaviour ends (``event["outcome"]``: completed/interrupted)."""
+        """Call ``fn`` when a behaviour ends (``event["outcome"]``: completed/interrupted).
+
+        Args:
+            fn: the hook: called with the `HookEvent`; what it returns is ignored.
+        """
         return self._add(EventType.BEHAVIOR_END, fn)
 
     def __bool__(self) -> bool:
         return any(self._hooks.values())
 
     def dispatch(self, event: Event, session: Any = None) -> list[Event]:
-        """Call the hooks of ``event``; return ``error`` events for hooks that raised."""
+        """Call the hooks of ``event``; return ``error`` events for hooks that raised.
+
+        Args:
+            event: the session's event, as it is logged.
+            session: the running session, handed to each hook as ``event.session``.
+        """
         hooks = self._hooks.get(event.type)
         if not hooks:
             return []

@@ -92,6 +92,32 @@ class SessionSpec:
     played from ``scenario``; a given ``scenario`` also names the session in its header
     and bounds its time. ``max_seconds="auto"`` bounds a session that has a scenario or
     runs in virtual time (`time_limit`); ``None`` never stops it on time.
+
+    Args:
+        character: the character the robot plays.
+        body: the robot's body; None: the simulator, its child played from ``scenario``.
+        scenario: the simulated child's script; it also names the session in its header and bounds
+            its time.
+        clock: the session's clock; None: virtual time (as fast as it computes).
+        recognizer: the shape recogniser; None: no shapes are recognised (a touch gets a social
+            answer only).
+        seed: the seed of every random choice; None: a random one, logged.
+        rate: control-loop ticks per second.
+        log: the log file; else the study's place under ``log_dir``; else a dated name in
+            ``log_dir``; else no file (the records are kept in memory all the same).
+        log_dir: the folder of dated (or study) log files.
+        fsync: fsync the log after every event; None: in study mode only.
+        study: participant, condition, experimenter, study mode and sync flashes.
+        metadata: more ``session_start`` fields (``app``, ``entry``, ``robot_config``...).
+        max_seconds: the session-time limit: ``"auto"`` is `time_limit`'s; None never stops it on
+            time.
+        handle_signals: end the session cleanly on SIGINT/SIGTERM (the main thread only).
+        session_id: the session's id; None: a new one.
+        hooks: functions to call on its events (`Hooks`).
+        log_listeners: called with each log record as it is written (the panel's events).
+        tick_listeners: called after each tick with the session and the planner's decision.
+        sync: the sync flashes as logged (a re-run); None: the study's, if it flashes.
+        recognition: ``gesture`` or ``windows``; None: the character's ``general.recognition``.
     """
 
     character: Character
@@ -101,15 +127,10 @@ class SessionSpec:
     recognizer: Recognizer | None = None
     seed: int | None = None
     rate: float = DEFAULT_RATE
-    #: The log file; else the study's place under ``log_dir``; else a dated name in
-    #: ``log_dir``; else no file (the records are kept in memory all the same).
     log: str | Path | None = None
     log_dir: str | Path | None = None
-    #: fsync the log after every event; None: in study mode only.
     fsync: bool | None = None
-    #: Participant, condition, experimenter, study mode and sync flashes.
     study: StudyInfo | None = None
-    #: More ``session_start`` fields (``app``, ``entry``, ``robot_config``...).
     metadata: Mapping[str, Any] = field(default_factory=dict)
     max_seconds: float | Literal["auto"] | None = "auto"
     handle_signals: bool = False
@@ -117,15 +138,19 @@ class SessionSpec:
     hooks: Hooks | None = None
     log_listeners: Sequence[Listener] = ()
     tick_listeners: Sequence[TickListener] = ()
-    #: The sync flashes as logged (a re-run); None: the study's, if it flashes.
     sync: Behavior | None = None
-    #: ``gesture`` or ``windows``; None: the character's ``general.recognition``.
     recognition: str | None = None
 
 
 def time_limit(character: Character, scenario: Scenario | None, clock: Clock) -> float | None:
     """The session-time limit of ``max_seconds="auto"``: the story, the scenario's last
-    action and `GRACE_SECONDS`; ``None`` on a real clock with no scripted child."""
+    action and `GRACE_SECONDS`; ``None`` on a real clock with no scripted child.
+
+    Args:
+        character: the character (its story's length).
+        scenario: the simulated child's script (its last action), if any.
+        clock: the session's clock (a real one with no script: no limit).
+    """
     if scenario is None and clock.name != "virtual":
         return None
     last = scenario.last_time if scenario is not None else 0.0
@@ -133,7 +158,12 @@ def time_limit(character: Character, scenario: Scenario | None, clock: Clock) ->
 
 
 def sim_body(scenario: Scenario | None, seed: int) -> SimBody:
-    """The simulator with ``scenario``'s child (none: nobody plays), drawn with ``seed``."""
+    """The simulator with ``scenario``'s child (none: nobody plays), drawn with ``seed``.
+
+    Args:
+        scenario: the simulated child's script; None: nobody plays.
+        seed: the seed the child's actions are drawn with.
+    """
     from yolo_robot.body.sim import SimBody, SimWorld
 
     actions = [] if scenario is None else scenario.child_actions(random.Random(seed))
@@ -147,7 +177,11 @@ def choose_seed(seed: int | None = None) -> int:
 
 
 def build_session(spec: SessionSpec) -> Session:
-    """The session ``spec`` describes, ready to ``run()``; its log is not opened yet."""
+    """The session ``spec`` describes, ready to ``run()``; its log is not opened yet.
+
+    Args:
+        spec: what the session is made of.
+    """
     from yolo_robot.log import SessionLog
     from yolo_robot.session import new_session_id, session_log_name
 
@@ -209,7 +243,16 @@ def _stderr(line: str) -> None:
 
 @dataclass(frozen=True)
 class EnvSettings:
-    """What the environment asked for, checked: body kind, clock kind, scenario, seed, log."""
+    """What the environment asked for, checked: body kind, clock kind, scenario, seed, log.
+
+    Args:
+        body: ``pi`` or ``sim``.
+        clock: ``real`` or ``virtual``.
+        scenario: the simulated child's scenario (a name or a file); None on the robot.
+        seed: the seed (``YOLO_ROBOT_SEED``, or a random one).
+        log: the log file asked for, if any.
+        quiet: print no event lines.
+    """
 
     body: str
     clock: str
@@ -239,7 +282,12 @@ def _hardware_detected(module: Any | None) -> tuple[bool, str]:
 
 
 def env_settings(env: Mapping[str, str] | None = None, say: Say = _stderr) -> EnvSettings:
-    """Read and check the ``YOLO_ROBOT_*`` variables; every problem is reported at once."""
+    """Read and check the ``YOLO_ROBOT_*`` variables; every problem is reported at once.
+
+    Args:
+        env: the variables to read; None: ``os.environ``.
+        say: where a note goes (the simulator chosen for want of a robot); stderr by default.
+    """
     env = os.environ if env is None else env
     problems: list[str] = []
     body = env.get("YOLO_ROBOT_BODY", "").strip().lower()
@@ -283,6 +331,10 @@ class ScriptedShapes(Recognizer):
     """Stands in for a recogniser in the simulator: answers with the shape the simulated
     child meant to draw (the scenario's latest drag), so stories can be tested before a
     trained shape model is installed. Never used on the robot.
+
+    Args:
+        drags: (session time, shape) of each drag the simulated child makes.
+        now: the session's clock, read at each ``classify``.
     """
 
     def __init__(self, drags: Sequence[tuple[float, Shape]], now: Callable[[], float]) -> None:
@@ -290,6 +342,11 @@ class ScriptedShapes(Recognizer):
         self.now = now
 
     def classify(self, points: Sequence[Point]) -> Recognition:
+        """The shape of the latest drag begun by now (confidence 1), else none.
+
+        Args:
+            points: the path (not looked at: the script says what was meant).
+        """
         t = self.now()
         shape = Shape.NONE
         for at, s in self.drags:
@@ -301,7 +358,13 @@ class ScriptedShapes(Recognizer):
 @dataclass
 class Interaction:
     """What `interact` ran: the result, the session (its log records) and, in the
-    simulator, the world (the robot's trail and light history)."""
+    simulator, the world (the robot's trail and light history).
+
+    Args:
+        result: how the session ended (reason, seconds).
+        session: the session that ran (its log records).
+        world: in the simulator, the world (the robot's trail and light history); else None.
+    """
 
     result: SessionResult
     session: Session
@@ -310,7 +373,13 @@ class Interaction:
 
 @dataclass
 class Simulation(Interaction):
-    """What `simulate` ran; there is always a simulated world."""
+    """What `simulate` ran; there is always a simulated world.
+
+    Args:
+        result: how the session ended (reason, seconds).
+        session: the session that ran (its log records).
+        world: the simulated world (the robot's trail and light history).
+    """
 
     world: SimWorld
 
@@ -333,6 +402,20 @@ def interact(
     played), Ctrl-C, or SIGTERM; every way out stops the wheels and turns the lights off.
     ``scenario`` (a `Scenario`, a name or a file) overrides
     ``YOLO_ROBOT_SCENARIO``; ``env`` replaces ``os.environ``.
+
+    Args:
+        character: the character to play (a `Character`; `find_character` loads one by name or
+            file).
+        hooks: functions to call on the session's events.
+        body: the body; None: the one ``YOLO_ROBOT_BODY`` selects (the robot if found).
+        clock: the clock; None: the one ``YOLO_ROBOT_CLOCK`` selects.
+        recognizer: the shape recogniser; None: the body's shipped model (``robot`` on the robot,
+            else ``gesture``).
+        scenario: the simulated child (a `Scenario`, a name or a file); overrides
+            ``YOLO_ROBOT_SCENARIO``.
+        env: the variables to read instead of ``os.environ``.
+        say: where each event line goes; None: stdout.
+        handle_signals: end cleanly on Ctrl-C and SIGTERM.
     """
     from yolo_robot.log import format_event
     from yolo_robot.session import default_log_name
@@ -400,6 +483,12 @@ class SessionThread:
     safe by then), with the session's end reason, or ``"error: …"`` if ``run`` raised.
     ``stop`` never waits: it asks the loop to end at its next tick and lets a clock that
     is holding the loop (a paused panel) go at once.
+
+    Args:
+        session: the session to run (built, not started).
+        on_end: called in the thread with the end reason once the session has ended.
+        name: the thread's name.
+        nice: a nice value for the thread (lower priority than the page's server), if any.
     """
 
     def __init__(
@@ -434,14 +523,22 @@ class SessionThread:
         self._thread.start()
 
     def stop(self, reason: str = EndReason.STOP) -> None:
-        """End the session at its next tick (thread-safe, never waits)."""
+        """End the session at its next tick (thread-safe, never waits).
+
+        Args:
+            reason: the end reason logged (`EndReason.STOP` by default).
+        """
         self.session.request_stop(reason)
         interrupt = getattr(self.session.clock, "interrupt", None)
         if callable(interrupt):
             interrupt()
 
     def join(self, timeout: float | None = None) -> bool:
-        """Wait for the thread (at most ``timeout`` s); True if it has ended."""
+        """Wait for the thread (at most ``timeout`` s); True if it has ended.
+
+        Args:
+            timeout: the most seconds to wait; None: until it ends.
+        """
         if self._thread.ident is not None:
             self._thread.join(timeout)
         return not self._thread.is_alive()
@@ -505,6 +602,16 @@ def simulate(
 
     The quickest way to try a character from Python or a notebook: it returns in about a
     second with the session (``.session.log.records``) and the world (``.world.trail``).
+
+    Args:
+        character: the character to play (a `Character`; `find_character` loads one by name or
+            file).
+        scenario: the simulated child (a `Scenario`, a name or a file).
+        seed: the seed of every random choice (the same seed, the same story).
+        hooks: functions to call on the session's events.
+        recognizer: the shape recogniser; None: the shipped ``gesture`` model.
+        log: the log file to write, if any.
+        quiet: print no event lines.
     """
     env = {
         "YOLO_ROBOT_BODY": "sim",

@@ -36,7 +36,11 @@ _STATE = _PluginState()
 
 
 def load_plugins(*, reload: bool = False) -> dict[str, str]:
-    """Import the behaviour plugins once; return {entry point name: "ok" or the error}."""
+    """Import the behaviour plugins once; return {entry point name: "ok" or the error}.
+
+    Args:
+        reload: scan the entry points again (a package installed since).
+    """
     state = _STATE
     if state.scanned and not reload:
         return dict(state.results)

@@ -13,7 +13,7 @@ import itertools
 import math
 import random
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -66,15 +66,21 @@ class ScenarioAction:
 
 @dataclass(frozen=True)
 class Scenario:
-    """A simulated child's script."""
+    """A simulated child's script.
+
+    Args:
+        actions: what the child does, in time order (hold, drag, release).
+        name: its name (the session header's ``scenario``).
+        description: one line about it.
+        source: the file it was read from, if any.
+        text: the TOML text it was read from ("" when built in code): the session header keeps it,
+            so a simulated session can be re-run from its log alone.
+    """
 
     actions: tuple[ScenarioAction, ...]
     name: str = "scenario"
     description: str = ""
     source: str = ""
-    extra: Mapping[str, Any] = field(default_factory=dict)
-    #: The TOML text it was read from ("" when built in code): the session header keeps
-    #: it, so a simulated session can be re-run from its log alone.
     text: str = ""
 
     @property
@@ -84,7 +90,11 @@ class Scenario:
         )
 
     def child_actions(self, rng: random.Random) -> list[ChildAction]:
-        """The actions with their strokes made (shape strokes vary with ``rng``)."""
+        """The actions with their strokes made (shape strokes vary with ``rng``).
+
+        Args:
+            rng: the random draws of the strokes (seeded: the same story).
+        """
         out: list[ChildAction] = []
         for a in self.actions:
             if a.do == "drag":
@@ -285,7 +295,11 @@ def scenario_from_text(content: str, source: str = "<scenario>") -> Scenario:
 
 
 def load_scenario(path: str | Path) -> Scenario:
-    """A scenario file, checked; every problem names the file and the place."""
+    """A scenario file, checked; every problem names the file and the place.
+
+    Args:
+        path: the scenario file (TOML).
+    """
     p = Path(path)
     try:
         content = read_text(p)
@@ -306,7 +320,11 @@ def list_scenarios() -> list[str]:
 
 
 def find_scenario(name_or_path: str | Path) -> Scenario:
-    """A shipped scenario by name (``football``), or a scenario file by path."""
+    """A shipped scenario by name (``football``), or a scenario file by path.
+
+    Args:
+        name_or_path: a shipped scenario's name, or a file's path.
+    """
     shipped = _shipped()
     key = str(name_or_path)
     if key in shipped:

@@ -248,12 +248,34 @@ class _Stop(Exception):
 
 @dataclass
 class Session:
-    """One run of a character on a body, from the first tick to a safe stop."""
+    """One run of a character on a body, from the first tick to a safe stop.
+
+    Args:
+        character: the character the robot plays.
+        body: the body it plays on (the robot, the simulator, a fake).
+        clock: the session's clock; resolved by `launch.build_session` (the one place that chooses
+            the clock, the seed and the log): a session has no defaults of its own for them.
+        seed: the seed of every random choice (logged: the session can be re-run).
+        log: the session's log.
+        recognizer: the shape recogniser; None: no shapes are recognised.
+        rate: control-loop ticks per second.
+        max_seconds: the session-time limit; None: none.
+        handle_signals: end cleanly on SIGINT/SIGTERM (the main thread only).
+        metadata: more ``session_start`` fields.
+        tick_listeners: called after each tick with the session and the planner's decision.
+        session_id: the session's id (a new one by default).
+        sync: a light pattern flashed before the first touch and after the goodbye (study mode), so
+            that a video can be aligned with the log; None: no sync flashes.
+        hooks: functions to call on its events.
+        recognition: ``gesture`` or ``windows`` (see `Planner`); None: the character's
+            ``general.recognition``.
+        late_tick_ms: a tick later than this (ms, real clocks) is a ``late_ticks`` fault in the log;
+            at most one such event a second (with a count).
+        stall_ms: a tick this late is marked a stall.
+    """
 
     character: Character
     body: Body
-    #: The clock, seed and log are resolved by `launch.build_session` (the one place
-    #: that chooses them); a session has no defaults of its own for them.
     clock: Clock
     seed: int
     log: SessionLog
@@ -264,15 +286,9 @@ class Session:
     metadata: dict[str, Any] = field(default_factory=dict)
     tick_listeners: list[Callable[[Session, Decision], None]] = field(default_factory=list)
     session_id: str = field(default_factory=new_session_id)
-    #: A light pattern flashed before the first touch and after the goodbye (study mode),
-    #: so that a video can be aligned with the log; None: no sync flashes.
     sync: Behavior | None = None
     hooks: Hooks | None = None
-    #: ``gesture`` or ``windows`` (see `Planner`); None: the
-    #: character's ``general.recognition``.
     recognition: str | None = None
-    #: A tick later than this (ms, real clocks) is a ``late_ticks`` fault in the log; at
-    #: ``stall_ms`` it is marked a stall. At most one such event a second (with a count).
     late_tick_ms: float = 100.0
     stall_ms: float = 1000.0
 
@@ -310,12 +326,20 @@ class Session:
     # -- control from other threads -------------------------------------------------------
     def request_stop(self, reason: str = EndReason.STOP) -> None:
         """Ask the loop to end at its next tick (thread-safe); the first reason is kept
-        (a SIGHUP followed by the server's own shutdown ends the session as ``sighup``)."""
+        (a SIGHUP followed by the server's own shutdown ends the session as ``sighup``).
+
+        Args:
+            reason: the end reason logged (`EndReason.STOP` by default).
+        """
         if self._stop_reason is None:
             self._stop_reason = reason
 
     def call_soon(self, fn: Callable[[], None]) -> None:
-        """Run ``fn`` in the loop's thread at the start of the next tick (thread-safe)."""
+        """Run ``fn`` in the loop's thread at the start of the next tick (thread-safe).
+
+        Args:
+            fn: what to run (no arguments).
+        """
         self._calls.put(fn)
 
     # -- the loop -----------------------------------------------------------------------

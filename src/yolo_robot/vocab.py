@@ -65,7 +65,11 @@ class Shape(_Word):
 
     @classmethod
     def parse(cls, value: object) -> Self:
-        """As every word parses, but a page word or a near miss gets a hint in the error."""
+        """As every word parses, but a page word or a near miss gets a hint in the error.
+
+        Args:
+            value: a shape's name as files, logs or pages spell it.
+        """
         try:
             return super().parse(value)
         except ValueError:

@@ -92,7 +92,11 @@ _COUNTS = ("one", "two", "three", "four", "five", "six", "seven", "eight", "nine
 def share_words(share: float) -> str:
     """How often a shape gets a shape answer, in words a family reads: ``0.5`` → "about
     half the time", ``0.9`` → "nine times in ten"; a share no small fraction says closely
-    (0.95) in percent."""
+    (0.95) in percent.
+
+    Args:
+        share: a fraction, 0–1 (a character's ``creative_share``).
+    """
     if share <= 0:
         return "never"
     if share >= 1:
@@ -195,7 +199,11 @@ SILENT: frozenset[EventType] = frozenset({EventType.PATH, EventType.BEHAVIOR_END
 
 def words(record: Mapping[str, Any]) -> str | None:
     """One log record as a short plain line for families, or ``None`` when it is noise
-    (a ``path``, a behaviour's end, a provisional shape, a type this does not know)."""
+    (a ``path``, a behaviour's end, a provisional shape, a type this does not know).
+
+    Args:
+        record: a log record (a line of the session's JSONL log, as a dict).
+    """
     make = _LINES.get(str(record.get("type")))
     line = make(record) if make is not None else None
     if line is None:

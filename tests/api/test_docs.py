@@ -58,6 +58,8 @@ def test_docs_build_strict(tmp_path: Path) -> None:
     roles = re.findall(r":(?:class|func|meth|attr|mod|data|exc|obj):`?\w", words)
     assert roles == [], roles[:5]
     assert re.findall(r"\S::\s", words) == []
+    # the parameter sections are Google style, rendered as tables, never shown as raw text
+    assert "Args:" not in words and words.count("Parameters:") > 100
 
 
 def test_tutorial_file_is_the_sum_of_its_parts_and_checks(

@@ -176,7 +176,11 @@ PANEL.add_argument("--no-browser", action="store_true", help="do not open a web 
 
 def study_info(args: argparse.Namespace) -> StudyInfo:
     """The parsed study options, checked (a participant code that may be a name is
-    refused). Options a command does not take count as not given."""
+    refused). Options a command does not take count as not given.
+
+    Args:
+        args: the command line, parsed by a parser built on these parents.
+    """
     from yolo_robot.research.study import StudyInfo, load_study_file
 
     participant = getattr(args, "participant", None)
@@ -200,7 +204,20 @@ def study_info(args: argparse.Namespace) -> StudyInfo:
 
 @dataclass(frozen=True)
 class SessionOptions:
-    """The shared session options of one command line, parsed and checked."""
+    """The shared session options of one command line, parsed and checked.
+
+    Args:
+        character: the character's name or file (``--character``).
+        seed: ``--seed``; None: a random one, logged.
+        rate: control-loop ticks per second (``--rate``).
+        log: the log file (``--log``).
+        log_dir: the folder of dated log files (``--log-dir``).
+        quiet: print no event lines (``--quiet``).
+        verbose: print every event's fields rather than its plain line.
+        study: the study options (participant, condition, ...), checked.
+        fsync: fsync the log after every event; None: in study mode only.
+        header: ``command`` and ``options`` for the session header: the call as typed, every option.
+    """
 
     character: str = DEFAULT_CHARACTER
     seed: int | None = None
@@ -208,16 +225,20 @@ class SessionOptions:
     log: str | None = None
     log_dir: str | None = None
     quiet: bool = False
-    #: Print every event's fields rather than its plain line.
     verbose: bool = False
     study: StudyInfo | None = None
     fsync: bool | None = None
-    #: ``command`` and ``options`` for the session header: the call as typed, every option.
     header: Mapping[str, Any] = field(default_factory=dict)
 
     def spec(self, character: Character, **more: Any) -> SessionSpec:
         """These options as a session of ``character``; ``more`` sets the other fields
-        (body, clock, scenario, metadata, listeners...)."""
+        (body, clock, scenario, metadata, listeners...).
+
+        Args:
+            character: the character, loaded.
+            more: the other fields of `SessionSpec` (body, clock, scenario, metadata, listeners...);
+                ``metadata`` adds to the header.
+        """
         from yolo_robot.launch import SessionSpec
 
         metadata = {**self.header, **more.pop("metadata", {})}
@@ -235,7 +256,11 @@ class SessionOptions:
 
 
 def session_options(args: argparse.Namespace) -> SessionOptions:
-    """The `CHARACTER`, `SESSION` and `STUDY` options of ``args``."""
+    """The `CHARACTER`, `SESSION` and `STUDY` options of ``args``.
+
+    Args:
+        args: the command line, parsed by a parser built on these parents.
+    """
     from yolo_robot.provenance import command_setup
 
     study = study_info(args)

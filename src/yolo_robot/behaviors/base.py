@@ -21,7 +21,13 @@ __all__ = ["STILL", "Behavior", "Motion", "Output", "StartContext"]
 
 @dataclass(frozen=True, slots=True)
 class Motion:
-    """A desired motion in the floor plane: direction (x, y) and speed in percent."""
+    """A desired motion in the floor plane: direction (x, y) and speed in percent.
+
+    Args:
+        x: the direction's x component in the floor plane.
+        y: the direction's y component in the floor plane.
+        speed: percent of the wheels' top speed.
+    """
 
     x: float = 0.0
     y: float = 0.0
@@ -37,7 +43,12 @@ STILL = Motion()
 
 @dataclass(frozen=True, slots=True)
 class Output:
-    """What a behaviour asks for at one instant; ``light=None`` leaves the lights alone."""
+    """What a behaviour asks for at one instant; ``light=None`` leaves the lights alone.
+
+    Args:
+        light: the lights to show; None leaves them as they are.
+        motion: the motion to drive.
+    """
 
     light: LightState | None = None
     motion: Motion = STILL
@@ -45,7 +56,12 @@ class Output:
 
 @dataclass(frozen=True, slots=True)
 class StartContext:
-    """What the world was like when a behaviour started (captured then, not when built)."""
+    """What the world was like when a behaviour started (captured then, not when built).
+
+    Args:
+        light: what the lights showed when the behaviour started.
+        path: the child's path of the touch just ended, in the floor plane (for echo).
+    """
 
     light: LightState = OFF
     path: Sequence[tuple[float, float]] = field(default_factory=tuple)
@@ -62,6 +78,11 @@ class Behavior(ABC):
         """Seconds until the behaviour is over (``math.inf`` when it repeats forever)."""
 
     def is_over(self, t: float) -> bool:
+        """Whether it is over ``t`` seconds after start.
+
+        Args:
+            t: seconds since the behaviour started.
+        """
         return t >= self.total_duration
 
     @property
@@ -71,10 +92,20 @@ class Behavior(ABC):
 
     @abstractmethod
     def sample(self, t: float, ctx: StartContext) -> Output:
-        """The output ``t`` seconds after start; past the end, what it leaves behind."""
+        """The output ``t`` seconds after start; past the end, what it leaves behind.
+
+        Args:
+            t: seconds since the behaviour started.
+            ctx: what the world was like when it started (the lights, the child's path).
+        """
 
     def end_output(self, t: float, ctx: StartContext) -> Output:
-        """What the behaviour leaves when it finishes or is interrupted at ``t``."""
+        """What the behaviour leaves when it finishes or is interrupted at ``t``.
+
+        Args:
+            t: seconds since start when it ends.
+            ctx: what the world was like when it started (the lights, the child's path).
+        """
         return self.sample(max(t, self.total_duration), ctx)
 
     @property

@@ -15,6 +15,10 @@ class Composed(Behavior):
     Where parts overlap, a running part wins over a finished one and a later part over an
     earlier one; once no light part runs, the lights keep what the last-finishing light
     part left (its end colour).
+
+    Args:
+        parts: the behaviours to run together (a composed part is flattened into its parts).
+        name: its name in the log; by default its parts' names joined with ``+``.
     """
 
     def __init__(self, parts: Iterable[Behavior] = (), *, name: str | None = None) -> None:

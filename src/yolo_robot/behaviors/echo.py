@@ -77,7 +77,11 @@ def _resample(pts: Sequence[Vector], n: int) -> list[Vector]:
 
 
 def smooth_path(path: Sequence[Vector]) -> list[Vector]:
-    """The recorded path, resampled evenly and smoothed; empty when it is no movement."""
+    """The recorded path, resampled evenly and smoothed; empty when it is no movement.
+
+    Args:
+        path: the child's recorded path, (x, y) points in the floor plane.
+    """
     pts: list[Vector] = []
     for x, y in path:
         p = (float(x), float(y))
@@ -153,6 +157,11 @@ def shape_distance(
     diagonals; the result is (largest, mean) distance between the two curves (the
     symmetric Hausdorff distance and the mean nearest-point distance) as a fraction of the
     figure's size. This is how the echo's fidelity is measured and stated.
+
+    Args:
+        recorded: the child's path.
+        driven: the robot's path.
+        samples: how many evenly spaced points each path is resampled to.
     """
     if len(recorded) < 2 or len(driven) < 2:
         return (math.inf, math.inf)
@@ -172,6 +181,11 @@ def travel_distance(
     mean of those distances as a fraction of the figure's size. The same figure driven
     backwards (or from another starting point) is far off here, though its
     `shape_distance` is 0.
+
+    Args:
+        recorded: the child's path.
+        driven: the robot's path.
+        samples: how many evenly spaced points each path is resampled to.
     """
     if len(recorded) < 2 or len(driven) < 2:
         return math.inf
@@ -180,7 +194,11 @@ def travel_distance(
 
 
 def echo_path(ctx: StartContext) -> Sequence[Vector]:
-    """The direction vectors of one repetition of ``echo`` for the path in ``ctx``."""
+    """The direction vectors of one repetition of ``echo`` for the path in ``ctx``.
+
+    Args:
+        ctx: the start context holding the child's path.
+    """
     return _echo_vectors(tuple((float(x), float(y)) for x, y in ctx.path))
 
 

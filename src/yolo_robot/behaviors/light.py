@@ -78,7 +78,13 @@ normalise_kind = name_key
 
 
 def register_light_kind(name: str, curve: LightCurve) -> None:
-    """Add a light animation kind; its name is then valid in character files."""
+    """Add a light animation kind; its name is then valid in character files.
+
+    Args:
+        name: the kind's name in files (``Ease-In`` is ``ease_in``); a taken name is refused.
+        curve: ``curve(fraction, start, target, end)``: the light at that fraction (0–1) of a
+            repetition, from the start, target and end states.
+    """
     key = normalise_kind(name)
     if key in LIGHT_KINDS:
         raise BehaviorError(f"light kind {key!r} exists already")
@@ -90,6 +96,16 @@ class Blink(SimpleBehavior):
 
     The lights start each repetition from the state they showed when the behaviour
     started, and take the end colour when it finishes or is interrupted.
+
+    Args:
+        kind: the animation: ``instant``, ``linear``, ``ease_in``, ``ease_out``, ``ease_in_out`` or
+            a registered kind.
+        color: the target colour: a name, ``#rrggbb`` or (r, g, b) from 0 to 1.
+        brightness: ``none``, ``low``, ``medium``, ``high`` or a number 0–255.
+        repetitions: how many times; 0 repeats until interrupted.
+        seconds: the length of one repetition.
+        end_color: the colour the lights keep when it finishes or is interrupted.
+        name: its name in the log; by default ``blink.KIND(COLOR)``.
     """
 
     def __init__(

@@ -70,7 +70,13 @@ def path_words(name: str) -> str:
 
 
 def register_movement(name: str, path: MovementPath) -> None:
-    """Add a movement kind; its name is then valid in character files."""
+    """Add a movement kind; its name is then valid in character files.
+
+    Args:
+        name: the movement's name in files (``Zig-Zag`` is ``zig_zag``); a taken name is refused.
+        path: ``path(ctx)``: the (x, y) vectors of one repetition, driven one after another, from
+            the `StartContext`.
+    """
     key = normalise_movement(name)
     if key in MOVEMENTS:
         raise BehaviorError(f"movement {key!r} exists already")
@@ -78,7 +84,17 @@ def register_movement(name: str, path: MovementPath) -> None:
 
 
 class Move(SimpleBehavior):
-    """Drive a movement shape at a speed (percent, clipped to 0–90), in a direction."""
+    """Drive a movement shape at a speed (percent, clipped to 0–90), in a direction.
+
+    Args:
+        shape: the movement: ``straight``, ``spikes``, ``rect``, ``circle``, ``loops``, ``curved``,
+            ``forward_and_back``, ``echo`` or a registered one.
+        speed: percent of the wheels' top speed (clipped to 0–90).
+        direction: ``forward``, ``reverse`` or ``alternating`` (every other repetition reversed).
+        repetitions: how many times; 0 repeats until interrupted.
+        seconds: the length of one repetition.
+        name: its name in the log; by default ``move.SHAPE``.
+    """
 
     def __init__(
         self,
@@ -117,6 +133,10 @@ class Move(SimpleBehavior):
 
         A run's context never changes, so the path of the last (context, direction) is
         kept: sampling at 50 Hz must not rebuild a path (echo's can be thousands long).
+
+        Args:
+            rep: the repetition, from 0.
+            ctx: what the world was like when the behaviour started (echo's path).
         """
         reverse = self.direction is Direction.REVERSE or (
             self.direction is Direction.ALTERNATING and rep % 2 == 1

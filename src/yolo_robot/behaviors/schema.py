@@ -53,6 +53,23 @@ class Param:
     attribute holding it on the object (default: ``name``); ``to_file`` and ``to_log`` turn
     the typed value into what a character file and the log hold; ``log_attr`` and
     ``log_key`` say where the log's value comes from and goes, when they differ.
+
+    Args:
+        name: the key in files, the keyword of the class and (by default) its attribute.
+        parse: the typed parser (`yolo_robot.checks`).
+        default: the value when a file leaves it out; `REQUIRED` if it may not.
+        doc: what it means, for the reference (docs/files.md).
+        type: its type in words, for the reference.
+        range: the values it takes, for the reference.
+        attr: the attribute holding it, if not ``name``.
+        to_file: the typed value as a character file holds it.
+        to_log: the typed value as the log holds it.
+        log_key: its key in the log, if not ``name``.
+        log_attr: the attribute the log's value is read from, if not ``attr``.
+        label: the field's name in plain words, for a person (the character designer's label).
+        hint: what to enter, in plain words (the designer's hint); ``doc`` and ``range`` stay the
+            reference's, which names code terms a parent need not read.
+        words: a choice's plain words (the designer's option label; the value stays the file's).
     """
 
     name: str
@@ -66,12 +83,8 @@ class Param:
     to_log: Callable[[Any], Any] = _same
     log_key: str = ""
     log_attr: str = ""
-    #: The field's name in plain words, for a person (the character designer's label).
     label: str = ""
-    #: What to enter, in plain words (the designer's hint); ``doc`` and ``range`` stay
-    #: the reference's, which names code terms a parent need not read.
     hint: str = ""
-    #: A choice's plain words (the designer's option label; the value stays the file's).
     words: Callable[[str], str] | None = None
 
     @property
@@ -79,6 +92,11 @@ class Param:
         return self.default is REQUIRED
 
     def get(self, obj: Any) -> Any:
+        """The parameter's value on ``obj``.
+
+        Args:
+            obj: a behaviour of this kind.
+        """
         return getattr(obj, self.attr or self.name)
 
 
@@ -87,17 +105,23 @@ _NAME = text(200)
 
 @dataclass(frozen=True)
 class BehaviorKind:
-    """A simple behaviour kind: its table in files, its class and its parameters."""
+    """A simple behaviour kind: its table in files, its class and its parameters.
+
+    Args:
+        table: the kind's table in files (``blink``, ``move``), also its key in the log.
+        cls: the class (a ``Behavior`` taking the parameters and ``name=`` as keywords).
+        params: its parameters, in the order of the class's arguments.
+        doc: what the kind does, for the reference.
+        order: where its parts go in a composition read from a file (blinks 0, moves 1, plugins
+            after), whatever order the modules were imported in.
+        label: the kind in plain words (``Light``, ``Move``), for the character designer.
+    """
 
     table: str
-    #: The class (a ``Behavior`` taking the parameters and ``name=`` as keywords).
     cls: type[Any]
     params: tuple[Param, ...]
     doc: str = ""
-    #: Where its parts go in a composition read from a file (blinks 0, moves 1, plugins
-    #: after), whatever order the modules were imported in.
     order: int = 100
-    #: The kind in plain words (``Light``, ``Move``), for the character designer.
     label: str = ""
     _by_name: Mapping[str, Param] = field(init=False, repr=False, compare=False)
 
@@ -118,7 +142,11 @@ class BehaviorKind:
     # -- building -----------------------------------------------------------------------
     def check(self, values: Mapping[str, Any]) -> dict[str, Any]:
         """The constructor's values checked and typed (defaults filled in), or
-        ``BehaviorError`` listing each wrong one as ``param: what is wrong``."""
+        ``BehaviorError`` listing each wrong one as ``param: what is wrong``.
+
+        Args:
+            values: the constructor's arguments by name.
+        """
         pr = Problems()
         out: dict[str, Any] = {}
         for p in self.params:
@@ -134,7 +162,13 @@ class BehaviorKind:
         return out
 
     def from_table(self, table: Mapping[str, Any], path: str, pr: Problems) -> Behavior | None:
-        """A behaviour from a character file's table; problems go to ``pr`` at ``path``."""
+        """A behaviour from a character file's table; problems go to ``pr`` at ``path``.
+
+        Args:
+            table: the kind's table in the file.
+            path: where the table is, as a key path.
+            pr: the file's problem collector.
+        """
         before = len(pr)
         pr.check_keys(table, self.keys, path)
         pr.require(table, [p.name for p in self.params if p.required], path)
@@ -152,7 +186,11 @@ class BehaviorKind:
 
     def from_log(self, part: Mapping[str, Any]) -> Behavior:
         """A behaviour from its ``describe()`` record in a log; ``BehaviorError`` if the
-        record is not one this version can rebuild."""
+        record is not one this version can rebuild.
+
+        Args:
+            part: the part's record in the log.
+        """
         values: dict[str, Any] = {}
         for p in self.params:
             key = p.log_key or p.name
@@ -164,7 +202,11 @@ class BehaviorKind:
 
     # -- writing ------------------------------------------------------------------------
     def describe(self, obj: Any) -> dict[str, object]:
-        """What the log holds for ``obj`` (its ``describe()``)."""
+        """What the log holds for ``obj`` (its ``describe()``).
+
+        Args:
+            obj: a behaviour of this kind.
+        """
         out: dict[str, object] = {"name": obj.name}
         for p in self.params:
             value = getattr(obj, p.log_attr) if p.log_attr else p.get(obj)
@@ -172,7 +214,11 @@ class BehaviorKind:
         return out
 
     def to_file(self, obj: Any) -> dict[str, Any]:
-        """``obj`` as its table in a character file (its name only if not the default)."""
+        """``obj`` as its table in a character file (its name only if not the default).
+
+        Args:
+            obj: a behaviour of this kind.
+        """
         out = {p.name: p.to_file(p.get(obj)) for p in self.params}
         default_name = getattr(obj, "default_name", None)
         if callable(default_name) and obj.name != default_name():
@@ -232,7 +278,11 @@ BEHAVIOR_KINDS: dict[str, BehaviorKind] = {}
 
 
 def register_behavior_kind(kind: BehaviorKind) -> BehaviorKind:
-    """Make a behaviour kind valid in character files, logs, the writer and the docs."""
+    """Make a behaviour kind valid in character files, logs, the writer and the docs.
+
+    Args:
+        kind: the kind, with its class and parameters.
+    """
     if kind.table in BEHAVIOR_KINDS and BEHAVIOR_KINDS[kind.table] is not kind:
         raise BehaviorError(f"behaviour kind {kind.table!r} exists already")
     if kind.table in ("name", "parts"):
@@ -245,7 +295,11 @@ def register_behavior_kind(kind: BehaviorKind) -> BehaviorKind:
 
 
 def kind_of(behavior: Behavior) -> BehaviorKind | None:
-    """The declared kind of a simple behaviour (None for composed and undeclared ones)."""
+    """The declared kind of a simple behaviour (None for composed and undeclared ones).
+
+    Args:
+        behavior: any behaviour.
+    """
     for kind in BEHAVIOR_KINDS.values():
         if type(behavior) is kind.cls:
             return kind

@@ -264,7 +264,12 @@ def character_from_mapping(data: Mapping[str, Any], source: str = "<character>")
 
 
 def load_character_text(text: str, source: str = "<character>") -> Character:
-    """A character from TOML text (an upload, a test), validated."""
+    """A character from TOML text (an upload, a test), validated.
+
+    Args:
+        text: the TOML text of a character file.
+        source: what the errors name as the file.
+    """
     try:
         data = parse_toml(text)
     except Invalid as exc:
@@ -275,7 +280,12 @@ def load_character_text(text: str, source: str = "<character>") -> Character:
 def load_character(path: str | Path, *, label: str | None = None) -> Character:
     """A character from a TOML file, validated; errors name the file (its name, or
     ``label``: ``yolo-robot check`` names the path as the user typed it). A shipped name
-    (``"mickey"``: no ``.toml``, no such file) loads that character, as the commands do."""
+    (``"mickey"``: no ``.toml``, no such file) loads that character, as the commands do.
+
+    Args:
+        path: the character file, or a shipped character's name.
+        label: what the errors name as the file; by default its name.
+    """
     p = Path(path)
     name = p.name if label is None else label
     if p.suffix != ".toml" and not p.exists():
@@ -362,7 +372,11 @@ def character_file_text(name: str) -> tuple[str, str] | None:
 
 def find_character(name_or_path: str | Path) -> Character:
     """A shipped character by name (``mickey``), one of the characters folder's by name,
-    or a character file by path."""
+    or a character file by path.
+
+    Args:
+        name_or_path: a character's name, or a character file's path.
+    """
     listed = character_file_text(str(name_or_path))
     if listed is not None:
         return load_character_text(*listed)

@@ -32,7 +32,11 @@ __all__ = [
 
 
 def every(behavior: Behavior | Sequence[Behavior]) -> dict[Shape, Behavior]:
-    """The same response for every drawable shape (the files' ``responses.every``)."""
+    """The same response for every drawable shape (the files' ``responses.every``).
+
+    Args:
+        behavior: the response: a behaviour, or a list of them run together.
+    """
     return dict.fromkeys(Shape.drawable(), as_behavior(behavior, "every"))
 
 
@@ -53,6 +57,9 @@ def behavior_data(b: Behavior) -> list[dict[str, Any]]:
     Names and the way parts were grouped do not change what the robot does, nor does the
     order of a light relative to a movement (they drive different outputs), so two
     behaviours with equal data behave the same.
+
+    Args:
+        b: any behaviour.
     """
     parts = [_part(p) for p in b.parts]
     order = list(BEHAVIOR_KINDS)
@@ -72,7 +79,11 @@ def _phase_data(p: PhaseProfile) -> dict[str, Any]:
 
 
 def character_data(ch: Character) -> dict[str, Any]:
-    """A character as plain data, for comparing characters however they were built."""
+    """A character as plain data, for comparing characters however they were built.
+
+    Args:
+        ch: the character (loaded from a file or built in Python).
+    """
     g, s, c = ch.general, ch.social, ch.creativity
     return {
         "general": {
@@ -96,7 +107,12 @@ def character_data(ch: Character) -> dict[str, Any]:
 
 
 def same_character(a: Character, b: Character) -> bool:
-    """True when two characters make the robot do the same things (names aside)."""
+    """True when two characters make the robot do the same things (names aside).
+
+    Args:
+        a: one character.
+        b: the other.
+    """
     return character_data(a) == character_data(b)
 
 
@@ -118,7 +134,11 @@ def _behavior_table(b: Behavior, default_name: str) -> dict[str, Any]:
 
 
 def character_data_for_file(ch: Character) -> dict[str, Any]:
-    """The character as the data of a character file (what `character_to_toml` writes)."""
+    """The character as the data of a character file (what `character_to_toml` writes).
+
+    Args:
+        ch: the character (loaded from a file or built in Python).
+    """
     doc: dict[str, Any] = {"name": ch.name}
     if ch.description:
         doc["description"] = ch.description
@@ -159,7 +179,11 @@ def character_data_for_file(ch: Character) -> dict[str, Any]:
 def character_to_toml(ch: Character) -> str:
     """The character as a character file's text (written by ``tomli-w``, so any name or
     description — newlines, quotes, non-ASCII — is escaped as TOML needs); loading it gives
-    the same character."""
+    the same character.
+
+    Args:
+        ch: the character (loaded from a file or built in Python).
+    """
     import tomli_w
 
     return tomli_w.dumps(character_data_for_file(ch))
