@@ -73,6 +73,7 @@ def test_every_error_class_is_declared_in_errors_py_with_the_root_and_a_builtin(
     ("host", "loop"),
     [
         ("127.0.0.1", True),
+        ("127.0.0.2", True),
         ("127.8.9.10", True),
         ("::1", True),
         ("[::1]", True),
@@ -82,6 +83,8 @@ def test_every_error_class_is_declared_in_errors_py_with_the_root_and_a_builtin(
         ("::", False),
         ("[::]", False),
         ("10.0.0.2", False),
+        ("192.168.1.20", False),
+        ("robot.local", False),
         ("localhost.example.org", False),
         ("", False),
     ],

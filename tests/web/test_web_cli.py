@@ -9,10 +9,7 @@ import sys
 import time
 import urllib.request
 
-import pytest
-
 from yolo_robot.apps.cli import build_parser
-from yolo_robot.net import is_loopback
 from yolo_robot.web.server import panel_security, panel_url
 
 
@@ -21,23 +18,6 @@ def test_sim_is_registered_with_its_options() -> None:
     assert args.command == "sim"
     assert args.host == "127.0.0.1"
     assert args.no_browser and args.port == 0 and args.character == "mickey"
-
-
-@pytest.mark.parametrize(
-    ("host", "loop"),
-    [
-        ("127.0.0.1", True),
-        ("127.0.0.2", True),
-        ("localhost", True),
-        ("::1", True),
-        ("0.0.0.0", False),
-        ("192.168.1.20", False),
-        ("::", False),
-        ("robot.local", False),
-    ],
-)
-def test_loopback_detection(host: str, loop: bool) -> None:
-    assert is_loopback(host) is loop
 
 
 def test_beyond_loopback_a_token_is_generated_and_in_the_url() -> None:
