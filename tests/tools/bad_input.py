@@ -167,31 +167,33 @@ def write(tmp: Path, name: str, data: bytes) -> Path:
 
 
 # -- the cases per input kind -------------------------------------------------------------
-def character_cases(tmp: Path, rng: random.Random, n: int) -> Iterator[Case]:
-    folder = resources.files("yolo_robot.characters") / "data"
-    for f in sorted(folder.iterdir(), key=lambda f: f.name):
+def mutated_shipped(
+    package: str, folder: str, prefix: str, tmp: Path, rng: random.Random, n: int
+) -> Iterator[tuple[str, Path]]:
+    """(``file: mutation``, the mutated copy) of each shipped TOML file of ``folder``."""
+    shipped = resources.files(package) / folder
+    for f in sorted(shipped.iterdir(), key=lambda f: f.name):
         if not f.name.endswith(".toml"):
             continue
         for label, data in mutations(f.read_text(encoding="utf-8"), rng, n):
-            p = write(tmp, f"c{rng.randrange(10**9)}.toml", data)
-            yield "character file", f"{f.name}: {label}", lambda p=p: cli("check", str(p))
+            yield f"{f.name}: {label}", write(tmp, f"{prefix}{rng.randrange(10**9)}.toml", data)
+
+
+def character_cases(tmp: Path, rng: random.Random, n: int) -> Iterator[Case]:
+    for name, p in mutated_shipped("yolo_robot.characters", "data", "c", tmp, rng, n):
+        yield "character file", name, lambda p=p: cli("check", str(p))
     yield "character file", "missing file", lambda: cli("check", str(tmp / "none.toml"))
     yield "character file", "a folder", lambda: cli("check", str(tmp))
     yield "character file", "unknown name", lambda: cli("check", "no-such-one")
 
 
 def scenario_cases(tmp: Path, rng: random.Random, n: int) -> Iterator[Case]:
-    folder = resources.files("yolo_robot") / "scenarios"
-    for f in sorted(folder.iterdir(), key=lambda f: f.name):
-        if not f.name.endswith(".toml"):
-            continue
-        for label, data in mutations(f.read_text(encoding="utf-8"), rng, n):
-            p = write(tmp, f"s{rng.randrange(10**9)}.toml", data)
-            yield (
-                "scenario file",
-                f"{f.name}: {label}",
-                lambda p=p: cli("simulate", "-q", "--seed", "1", "-s", str(p)),
-            )
+    for name, p in mutated_shipped("yolo_robot", "scenarios", "s", tmp, rng, n):
+        yield (
+            "scenario file",
+            name,
+            lambda p=p: cli("simulate", "-q", "--seed", "1", "-s", str(p)),
+        )
     yield "scenario file", "missing file", lambda: cli("simulate", "-q", "-s", "none.toml")
 
 
