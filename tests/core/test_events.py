@@ -33,7 +33,6 @@ _OTHER_CONCEPTS: dict[tuple[str, str], int] = {
     ("web/protocol.py", "release"): 3,
     ("web/protocol.py", "stop"): 2,
     ("web/app.py", "stop"): 1,
-    ("web/app.py", "release"): 1,
     ("hub/robot.py", "stop"): 2,
     ("hub/app.py", "stop"): 2,
     ("hub/collector.py", "stop"): 2,

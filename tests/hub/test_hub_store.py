@@ -150,6 +150,7 @@ def _fake_agent(
     calls: list[str], *, fail_publish: bool = False, clock: Callable[[], float] | None = None
 ) -> Any:
     from yolo_robot.hub.robot import RobotAgent
+    from yolo_robot.web.snapshot import PanelState, PanelStatus, Snapshot
 
     class Client:
         def __init__(self) -> None:
@@ -169,8 +170,8 @@ def _fake_agent(
         def stop(self, reason: str) -> None:
             calls.append(f"stop {reason}")
 
-        def snapshot(self) -> dict[str, object]:
-            return {"status": "ended", "end_reason": "hub_stop"}
+        def state(self) -> PanelState:
+            return PanelState(1, PanelStatus("ended", "hub_stop"), Snapshot())
 
     agent = RobotAgent(
         Controller(),  # type: ignore[arg-type]

@@ -16,7 +16,7 @@ TICK = 0.02
 
 def settle(controller: PanelController) -> None:
     """Wait until the loop has run every tick due at the wall time now (and at least one)."""
-    live = controller._live  # the running session and its clock (a test's view)
+    live = controller.live  # the running session and its clock
     assert live is not None
     deadline = time.monotonic() + 30.0  # only a stuck loop takes this long
     while live.thread.alive:

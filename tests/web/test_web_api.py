@@ -352,7 +352,7 @@ def test_stop_ends_the_session_and_stops_the_wheels(
         s = ws.until(lambda s: s["status"] == "ended")
         assert s["end_reason"] == "panel_stop"
         assert controller.wait_ended()
-        world = controller._live.world if controller._live else None
+        world = controller.live.world if controller.live else None
         assert world is not None and world.command.is_stopped and world.light.is_off
         ws.send(type="hold")
         assert "press Start" in ws.reply("hold")["message"]
@@ -505,7 +505,7 @@ def test_a_client_that_never_reads_does_not_stall_the_loop() -> None:
         # the server's writes back up in TCP as with a frozen browser tab.
         with ws_connect(url, max_size=None, max_queue=1, close_timeout=1) as stuck:
             stuck.send('{"type": "hold"}')
-            live = controller._live
+            live = controller.live
             assert live is not None
             for _ in range(100):  # the hold reaches the loop at its next tick
                 wall.advance(0.02)

@@ -154,7 +154,7 @@ def test_every_event_the_page_gets_carries_its_plain_line(tmp_path: Path) -> Non
 
 
 def test_without_a_log_folder_only_the_latest_sessions_stay_in_memory(wall: ManualTime) -> None:
-    from yolo_robot.web.controller import MAX_SESSIONS_IN_MEMORY
+    from yolo_robot.web.archive import MAX_SESSIONS_IN_MEMORY
 
     c = PanelController("sunny", seed=5, wall=wall)
     try:

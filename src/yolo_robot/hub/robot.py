@@ -1,7 +1,7 @@
 """A robot's side of the hub: presence, state, its log (journalled, re-sent) and commands.
 
-The agent watches a `PanelController` (which runs the
-robot's sessions) from the outside. The session thread only appends each log record to
+The agent watches a `Panel` (the controller that runs the robot's sessions) from the
+outside, through its typed `PanelState`. The session thread only appends each log record to
 the journal and a queue (never a network call), so a robot whose hub, broker or Wi-Fi
 goes away goes on playing exactly as before. Its own thread sends what is queued; paho's
 thread receives commands.
@@ -32,7 +32,7 @@ from yolo_robot.hub.topics import ALL_CMD, PREFIX, check_name, group_cmd, robot_
 if TYPE_CHECKING:
     import paho.mqtt.client as mqtt
 
-    from yolo_robot.web.controller import PanelController
+    from yolo_robot.web.panel import Panel
 
 __all__ = ["Journal", "RobotAgent", "name_color"]
 
@@ -84,7 +84,7 @@ class RobotAgent:
 
     def __init__(
         self,
-        controller: PanelController,
+        controller: Panel,
         login: HubLogin,
         *,
         groups: tuple[str, ...] = (),
@@ -414,27 +414,28 @@ class RobotAgent:
         }
 
     def _state(self) -> dict[str, Any]:
-        snap = self.controller.snapshot()
+        state = self.controller.state()
+        status, view = state.status, state.view
         journal = self._current
-        behavior = snap.get("behavior")
-        running = snap.get("status") == "running"
+        behavior = view.behavior
+        running = status.running
         return {
-            "status": snap.get("status"),
-            "end_reason": snap.get("end_reason"),
-            "paused": bool(snap.get("paused")),
-            "character": snap.get("character"),
-            "phase": snap.get("phase"),
+            "status": status.status,
+            "end_reason": status.end_reason,
+            "paused": status.paused,
+            "character": status.character,
+            "phase": view.phase,
             # The sensors keep their last reading after the end: an ended session is not held.
-            "touched": running and bool(snap.get("sensors", {}).get("touched")),
-            "light": snap.get("light"),
-            "behavior": behavior.get("name") if isinstance(behavior, dict) else None,
+            "touched": running and view.touched,
+            "light": view.light.as_json(),
+            "behavior": behavior.get("name") if behavior is not None else None,
             # What the page needs for the panel's plain words (role, info: doingWords).
             "doing": (
                 {k: behavior.get(k) for k in ("name", "role", "info")}
-                if running and isinstance(behavior, dict)
+                if running and behavior is not None
                 else None
             ),
-            "t": snap.get("t"),
+            "t": round(view.t, 4),
             "session_id": journal.session_id if journal else None,
             "seq": len(journal.records) - 1 if journal else -1,
             "lock": self.lock_holder,

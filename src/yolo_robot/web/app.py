@@ -32,8 +32,9 @@ from starlette.types import ASGIApp, Receive, Scope, Send
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
 from yolo_robot.checks import show
-from yolo_robot.web.controller import PanelController, PanelError
+from yolo_robot.errors import PanelError
 from yolo_robot.web.design_app import design_routes
+from yolo_robot.web.panel import Panel
 from yolo_robot.web.protocol import (
     INLINE,
     Command,
@@ -135,7 +136,7 @@ def _index_html() -> str:
 
 
 def create_app(
-    controller: PanelController,
+    controller: Panel,
     *,
     token: str | None = None,
     allowed_hosts: Iterable[str] | None = LOOPBACK_HOSTS,
@@ -197,7 +198,6 @@ def create_app(
             loop.call_soon_threadsafe(woken.set)
 
         controller.wakers.append(wake)
-        holding = False  # this page holds the robot: let go if the page goes away
         sender = asyncio.create_task(_stream(websocket, controller, replies, frame_rate, woken))
         try:
             while True:
@@ -212,18 +212,16 @@ def create_app(
                 except ProtocolError as exc:
                     reply = error_reply(str(exc), exc.request)
                 else:
-                    reply = await _handle_safely(controller, command)
-                    if reply["type"] == "ok" and command.type in ("hold", "release"):
-                        holding = command.type == "hold"
+                    reply = await _handle_safely(controller, command, websocket)
                 with contextlib.suppress(asyncio.QueueFull):  # a flooding client loses replies
                     replies.put_nowait(reply)
         except WebSocketDisconnect:
             pass
         finally:
             controller.wakers.remove(wake)
-            if holding:
-                with contextlib.suppress(Exception):  # the session may be gone already
-                    controller.release()
+            # The hand knows whether this page holds the robot: if it does, it lets go.
+            with contextlib.suppress(Exception):  # the session may be gone already
+                controller.let_go(websocket)
             sender.cancel()
             with contextlib.suppress(asyncio.CancelledError, Exception):
                 await sender
@@ -258,13 +256,15 @@ def _attachment(character: str, session_id: str = "") -> dict[str, str]:
     return {"Content-Disposition": f'attachment; filename="yolo-{name.strip("-")}.jsonl"'}
 
 
-async def _handle_safely(controller: PanelController, command: Command) -> dict[str, Any]:
+async def _handle_safely(
+    controller: Panel, command: Command, holder: object = None
+) -> dict[str, Any]:
     """``handle`` here for the cheap commands (`INLINE`), else in a worker thread (a
     restart may join the old session thread); a handler that fails gets one error reply
     and one log line (no traceback), and the page's connection stays open (docs/web.md)."""
     try:
-        if command.type in INLINE:
-            return handle(controller, command)
+        if command.type in INLINE:  # the hand's commands: ``holder`` names the page
+            return handle(controller, command, holder)
         return await asyncio.to_thread(handle, controller, command)
     except Exception as exc:  # noqa: BLE001 - one bad message must not drop the page
         _LOG.error(
@@ -300,7 +300,7 @@ def page_response(page: str, token: str | None) -> HTMLResponse:
 
 async def _stream(
     websocket: WebSocket,
-    controller: PanelController,
+    controller: Panel,
     replies: asyncio.Queue[dict[str, Any]],
     frame_rate: float,
     woken: asyncio.Event,

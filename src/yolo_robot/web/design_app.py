@@ -27,7 +27,7 @@ from yolo_robot.characters.slots import character_json_schema
 from yolo_robot.checks import Invalid, parse_json, show, text
 from yolo_robot.errors import CharacterError, PanelError
 from yolo_robot.web import design
-from yolo_robot.web.controller import MAX_UPLOAD_BYTES, PanelController
+from yolo_robot.web.panel import MAX_UPLOAD_BYTES, Panel
 from yolo_robot.web.snapshot import seconds_or_none
 
 __all__ = ["MAX_BODY_BYTES", "design_routes"]
@@ -78,9 +78,7 @@ def designer_html() -> str:
     return (resources.files("yolo_robot.web") / "static" / "designer.html").read_text("utf-8")
 
 
-def design_routes(
-    controller: PanelController, page: Callable[[str], Response], title: str
-) -> list[Route]:
+def design_routes(controller: Panel, page: Callable[[str], Response], title: str) -> list[Route]:
     """The routes: ``/design`` (the page) and ``/api/design/...``."""
     html = designer_html().replace("{{title}}", title)
 

@@ -1,7 +1,8 @@
 """The child's hand on the simulated mat: hold, move and let go of one session's robot.
 
-One `SimulatedHand` belongs to one session, so whether the page's hand holds the robot is
-known here and starts afresh with every session. Its commands only queue a call for the
+One `SimulatedHand` belongs to one session, so whether the page's hand holds the robot, and
+which page's, is known here only and starts afresh with every session (a page that goes
+away lets go of its own hold: ``let_go``). Its commands only queue a call for the
 session's loop (thread-safe, never waiting), so the page's event loop makes them itself.
 """
 
@@ -29,6 +30,8 @@ class SimulatedHand:
         self._alive = alive
         #: The hand holds the robot (as asked: the world follows at the loop's next tick).
         self.held = False
+        #: Who holds it (a page's connection; None: unnamed).
+        self.holder: object = None
 
     def _world(self) -> SimWorld:
         if not self._alive():
@@ -37,15 +40,20 @@ class SimulatedHand:
             raise PanelError("this is a real robot: touch the robot itself, not the page")
         return self.world
 
-    def hold(self) -> None:
+    def hold(self, holder: object = None) -> None:
         world = self._world()
-        self.held = True
+        self.held, self.holder = True, holder
         self.session.call_soon(world.hold)
 
     def release(self) -> None:
         world = self._world()
-        self.held = False
+        self.held, self.holder = False, None
         self.session.call_soon(world.release)
+
+    def let_go(self, holder: object) -> None:
+        """Release the robot if ``holder`` holds it (its page went away), else nothing."""
+        if self.held and holder is not None and self.holder is holder:
+            self.release()
 
     def move(self, dx: float, dy: float) -> None:
         """Move the held robot by a hand movement in optical-sensor counts."""

@@ -4,7 +4,7 @@ Every message is a JSON object with a ``type`` and exactly the fields of that ty
 optional ``id`` the reply echoes). Anything else — not JSON, unknown type, missing, extra or
 mistyped fields, absurd numbers, huge strings — is refused with one error message back, and
 nothing reaches the session. Names the page sends are looked up in fixed tables by the
-controller, never used as file paths.
+panel, never used as file paths.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from typing import Any
 
 from yolo_robot.checks import Invalid, boolean, number, parse_json, show, text
 from yolo_robot.errors import ProtocolError, YoloError
-from yolo_robot.web.controller import MAX_UPLOAD_BYTES, PanelController
+from yolo_robot.web.panel import MAX_UPLOAD_BYTES, Panel
 
 __all__ = ["INLINE", "MAX_MESSAGE_BYTES", "Command", "ProtocolError", "handle", "parse_message"]
 
@@ -120,14 +120,15 @@ def parse_message(raw: str | bytes) -> Command:
     return Command(kind, args, ident)
 
 
-def handle(controller: PanelController, command: Command) -> dict[str, Any]:
-    """Do one valid command; the reply for the page (``ok``, or an ``error`` it can show)."""
+def handle(controller: Panel, command: Command, holder: object = None) -> dict[str, Any]:
+    """Do one valid command; the reply for the page (``ok``, or an ``error`` it can show).
+    ``holder`` is who sent it (a page's connection): a ``hold`` is that page's."""
     a = command.args
     extra: dict[str, Any] = {}
     try:
         match command.type:
             case "hold":
-                controller.hold()
+                controller.hold(holder)
             case "release":
                 controller.release()
             case "move":

@@ -1,7 +1,8 @@
 """The panel replaying a recorded session: the same page, read-only, driven by a log.
 
-``ReplayController`` is a ``PanelController`` whose "session" is a thread that walks a
-``ReplayFeed`` in time (at ``speed`` × real time) and publishes what the page showed then:
+``ReplayController`` is a `Panel` whose "session" is a thread that walks a
+``ReplayFeed`` in time (at ``speed`` × real time) and publishes, through the same
+`SnapshotPublisher` as a live panel, what the page showed then:
 phase, behaviour and why, lights, touch, shape and the event list. Everything that would
 change the robot (touch, triggers, characters, speed) is refused: a replay is a record.
 """
@@ -10,15 +11,19 @@ from __future__ import annotations
 
 import threading
 import time
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from typing import Any
 
 from yolo_robot import checks
+from yolo_robot.behaviors import Behavior
 from yolo_robot.characters import Character, find_character, list_characters
+from yolo_robot.errors import PanelError
 from yolo_robot.events import EndReason
 from yolo_robot.research.replay import ReplayFeed
-from yolo_robot.web.controller import PanelController, PanelError
-from yolo_robot.web.snapshot import Snapshot, page_event
+from yolo_robot.web.archive import jsonl
+from yolo_robot.web.panel import page_config
+from yolo_robot.web.publisher import SnapshotPublisher
+from yolo_robot.web.snapshot import PanelState, PanelStatus, Snapshot
 
 __all__ = ["ReplayController"]
 
@@ -35,32 +40,61 @@ def _character_of(header: dict[str, Any]) -> Character:
     return find_character(wanted if wanted in list_characters() else "neutral")
 
 
-class ReplayController(PanelController):
-    """Replays ``records`` for the page; ``start`` plays from the beginning again."""
+class ReplayController:
+    """Replays ``records`` for the page, a read-only `Panel`; ``start`` plays from the
+    beginning again. ``monotonic`` is the machine's clock the replay walks on."""
 
     def __init__(
-        self, records: Iterable[dict[str, Any]], *, speed: float = 1.0, rate: float = 50.0
+        self,
+        records: Iterable[dict[str, Any]],
+        *,
+        speed: float = 1.0,
+        rate: float = 50.0,
+        monotonic: Callable[[], float] = time.monotonic,
     ) -> None:
         speed = checks.replay_speed(speed)  # the one range (an Invalid: a ValueError)
         self.feed = ReplayFeed(records)
-        # simulated=False: no mat to drag, the page shows, it does not touch
-        super().__init__(_character_of(self.feed.header), adjustable_time=False, simulated=False)
+        self.character = _character_of(self.feed.header)
+        #: No mat to drag: the page shows, it does not touch.
+        self.simulated = False
         self.replay_speed = float(speed)
         self.frame_period = 1.0 / rate
+        self.monotonic = monotonic
+        self.publisher = SnapshotPublisher()
+        self._lock = threading.Lock()
         self._replay_thread: threading.Thread | None = None
         self._stop_replay = threading.Event()
         self._shown = 0  # records already in the event list
         self._now = 0.0
+        self._generation = 0
+        self._status = "stopped"
+        self._end_reason = ""
+        self.publish_at(0.0)
+
+    @property
+    def wakers(self) -> list[Callable[[], None]]:
+        return self.publisher.wakers
+
+    @property
+    def event_listeners(self) -> list[Callable[[dict[str, Any]], None]]:
+        return self.publisher.event_listeners
+
+    @property
+    def config_version(self) -> int:
+        return 1
+
+    @property
+    def event_seq(self) -> int:
+        return self.publisher.event_seq
 
     # -- the replay "session" ---------------------------------------------------------------
     def start(self) -> None:
         self.shutdown()
         with self._lock:
             self._generation += 1
-            self._events.clear()
+            self.publisher.new_session()
             self._shown = 0
-            self._status = "running"
-            self._end_reason = ""
+            self._status, self._end_reason = "running", ""
             self._stop_replay = threading.Event()
         self.publish_at(0.0)
         thread = threading.Thread(target=self._play, name="yolo-replay", daemon=True)
@@ -69,9 +103,9 @@ class ReplayController(PanelController):
 
     def _play(self) -> None:
         stop = self._stop_replay
-        began = time.monotonic()
+        began = self.monotonic()
         while not stop.is_set():
-            t = (time.monotonic() - began) * self.replay_speed
+            t = (self.monotonic() - began) * self.replay_speed
             if t >= self.feed.end_time:
                 self.publish_at(self.feed.end_time)
                 break
@@ -89,35 +123,29 @@ class ReplayController(PanelController):
         """Publish the state at session time ``t`` and the events up to it (tests call it)."""
         with self._lock:
             self._now = t
-            for r in self.feed.events_until(t, self._shown):
-                self._event_seq += 1
-                self._events.append((self._event_seq, page_event(r)))
-                self._shown += 1
+            shown = self.feed.events_until(t, self._shown)
+            self.publisher.show(*shown)
+            self._shown += len(shown)
             view = self.feed.state_at(t)
-            behavior = view["behavior"]
-            shown = Snapshot(
+            status = PanelStatus(
+                status=self._status,
+                end_reason=self._end_reason,
+                speed=self.replay_speed,
+                character=str(self.feed.header.get("character") or self.character.name),
+                generation=self._generation,
+            )
+            snapshot = Snapshot(
                 held=view["held"],
                 touched=view["held"],
                 phase=view["phase"],
                 story_time=view["story_time"],
                 time_left=self.character.creativity.total_seconds - view["story_time"],
-                behavior=behavior,
+                behavior=view["behavior"],
                 shape=view["shape"],
-            ).to_json()
-            self._snap_seq += 1
-            self._snapshot = {
-                "seq": self._snap_seq,
-                **self._status_fields(),
-                "character": str(self.feed.header.get("character") or self.character.name),
-                "speed": self.replay_speed,
-                **shown,
-                "replay": True,
-                **{k: v for k, v in view.items() if k != "ended"},
-            }
-            key = (view["held"], behavior["id"] if behavior else 0, self._status)
-        if key != self._wake_key:
-            self._wake_key = key
-            self._wake()
+                # the feed's own spelling of what it knows (its light, as it was logged)
+                extra={"replay": True, **{k: v for k, v in view.items() if k != "ended"}},
+            )
+            self.publisher.publish(status, snapshot)
 
     def stop(self, reason: str = EndReason.PANEL_STOP) -> None:
         self._stop_replay.set()
@@ -140,40 +168,73 @@ class ReplayController(PanelController):
         return not self.running
 
     # -- what the page sees -----------------------------------------------------------------
+    def character_names(self) -> list[str]:
+        return []
+
     def config(self) -> dict[str, Any]:
-        cfg = super().config()
-        cfg.update(
-            behaviours=[],  # nothing to trigger
-            characters=[],
+        cfg = page_config(
+            self.character,
+            {},  # nothing to trigger
+            [],
+            version=self.config_version,
             simulated=False,
             adjustable_time=False,
-            replay={
-                "session_id": self.feed.header.get("session_id"),
-                "seconds": self.feed.end_time,
-                "speed": self.replay_speed,
-            },
+            recognizer=False,
+            study=None,
         )
         cfg["character"] = str(self.feed.header.get("character") or self.character.name)
+        cfg["replay"] = {
+            "session_id": self.feed.header.get("session_id"),
+            "seconds": self.feed.end_time,
+            "speed": self.replay_speed,
+        }
         return cfg
+
+    def state(self) -> PanelState:
+        return self.publisher.state()
+
+    def snapshot(self) -> dict[str, Any]:
+        return self.publisher.snapshot()
+
+    def events_since(self, after: int, limit: int = 200) -> tuple[list[dict[str, Any]], int]:
+        return self.publisher.events_since(after, limit)
 
     def log_records(self) -> list[dict[str, Any]]:
         return self.feed.events_until(self._now)
 
+    def log_jsonl(self) -> str:
+        return jsonl(self.log_records())
+
     def trail_since(self, generation: int, index: int, limit: int = 4000) -> list[list[float]]:
         return []
 
+    def sessions(self) -> list[dict[str, Any]]:
+        return []
+
+    def session_log(self, session_id: str) -> tuple[str, bytes]:
+        raise PanelError("no such session in this run")
+
     # -- read-only --------------------------------------------------------------------------
-    def hold(self) -> None:
+    def hold(self, holder: object = None) -> None:
         raise PanelError(_READ_ONLY)
 
     def release(self) -> None:
         raise PanelError(_READ_ONLY)
+
+    def let_go(self, holder: object) -> None:
+        """Nothing to let go: a replay is never held."""
 
     def move(self, dx: float, dy: float) -> None:
         raise PanelError(_READ_ONLY)
 
     def play(self, behavior_id: str) -> None:
         raise PanelError(_READ_ONLY)
+
+    def try_behavior(self, behavior: Behavior) -> None:
+        raise PanelError(_READ_ONLY)
+
+    def characters_changed(self) -> None:
+        """Nothing to redraw: a replay offers no characters."""
 
     def choose_character(self, name: str) -> None:
         raise PanelError(_READ_ONLY)

@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING, Any
 from yolo_robot.errors import YoloError
 
 if TYPE_CHECKING:
-    from yolo_robot.web.controller import PanelController
+    from yolo_robot.web.panel import Panel
 
 __all__ = ["DEFAULT_PORT", "bind", "panel_security", "panel_url", "serve_panel"]
 
@@ -84,7 +84,7 @@ def panel_security(host: str) -> tuple[str | None, tuple[str, ...] | None]:
 
 
 def serve_panel(
-    controller: PanelController,
+    controller: Panel,
     *,
     host: str = "127.0.0.1",
     port: int = DEFAULT_PORT,
@@ -141,7 +141,7 @@ def serve_panel(
     return 0
 
 
-def _stopping_server(config: Any, controller: PanelController) -> Any:
+def _stopping_server(config: Any, controller: Panel) -> Any:
     """uvicorn's server, but a stop signal stops the robot first, with the signal's name.
 
     uvicorn handles SIGINT and SIGTERM itself (graceful shutdown, then it raises the signal

@@ -1,9 +1,10 @@
 """The page's view of a session at one moment, built by one pure function.
 
-A `Snapshot` holds every field of the panel's state frame except the controller's
-own status (running / ended, speed, generation…); `Snapshot.to_json` is the only
-place those fields are spelled, and `live_snapshot` the only place that reads a
-running session for them. The idle panel, the live session and a replayed log all make a
+A `Snapshot` holds every field of the panel's state frame except the panel's own
+status (`PanelStatus`: running / ended, speed, generation…); a `PanelState` is both,
+numbered: the typed snapshot every panel publishes. Their ``to_json`` methods are the only
+place those fields are spelled, and `live_snapshot` the only place that reads a running
+session for them. The idle panel, the live session and a replayed log all make a
 ``Snapshot``, so the page sees the same fields whatever it watches.
 """
 
@@ -11,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import TYPE_CHECKING, Any
 
 from yolo_robot.color import OFF, LightState
@@ -23,7 +25,15 @@ if TYPE_CHECKING:
     from yolo_robot.body.sim import SimWorld
     from yolo_robot.session import Session
 
-__all__ = ["Snapshot", "live_snapshot", "page_event", "seconds_or_none"]
+__all__ = [
+    "PanelState",
+    "PanelStatus",
+    "Snapshot",
+    "live_snapshot",
+    "page_event",
+    "seconds_or_none",
+    "trail_points",
+]
 
 
 def page_event(record: dict[str, Any]) -> dict[str, Any]:
@@ -79,6 +89,67 @@ class Snapshot:
             "shape": self.shape,
             **self.extra,
         }
+
+
+@dataclass(frozen=True)
+class PanelStatus:
+    """The panel's own part of a state frame: what runs, why it ended, its time and version."""
+
+    status: str = "stopped"
+    end_reason: str = ""
+    speed: float = 1.0
+    paused: bool = False
+    character: str = ""
+    #: Bumped by every session (and replay) the panel starts: the page clears its mat.
+    generation: int = 0
+    #: Bumped when what the page draws its controls from changes (character, study codes).
+    config_version: int = 1
+
+    @property
+    def running(self) -> bool:
+        return self.status == "running"
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "status": self.status,
+            "end_reason": self.end_reason,
+            "speed": self.speed,
+            "paused": self.paused,
+            "character": self.character,
+            "generation": self.generation,
+            "config_version": self.config_version,
+        }
+
+
+@dataclass(frozen=True)
+class PanelState:
+    """The typed snapshot: one numbered state of a panel, as it was published.
+
+    Consumers in Python (the hub's robot agent) read its fields; the page gets
+    `to_json`, spelled once per state and only when someone reads it (at 50 Hz with
+    nobody watching, building a JSON frame each tick was half of a tick's CPU).
+    """
+
+    seq: int
+    status: PanelStatus
+    view: Snapshot
+
+    @cached_property
+    def json(self) -> dict[str, Any]:
+        """The state frame's fields (a dict nobody mutates: every reader shares it)."""
+        return {"seq": self.seq, **self.status.to_json(), **self.view.to_json()}
+
+
+def trail_points(world: SimWorld, index: int, limit: int) -> list[list[float]]:
+    """The simulated robot's path from ``index`` on, each ``[x, y, t, by_hand]``: metres,
+    session seconds (the page fades old points), and 1 where the child's hand moved it,
+    0 where its wheels drove it."""
+    trail = world.trail[index : index + limit]
+    hands = world.trail_by_hand[index : index + limit]
+    return [
+        [round(x, 4), round(y, 4), round(t, 3), int(hand)]
+        for (t, x, y), hand in zip(trail, hands, strict=False)
+    ]
 
 
 def live_snapshot(
