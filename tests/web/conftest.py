@@ -19,12 +19,13 @@ from yolo_robot.web.browser import CHROMIUM, CHROMIUM_ARGS
 from yolo_robot.web.controller import PanelController
 
 
-@pytest.fixture
-def controller() -> Iterator[PanelController]:
-    c = PanelController("exuberant", seed=7)
-    c.start()
-    yield c
-    c.shutdown()
+class SteppedClient(TestClient):
+    """A TestClient of a stepped panel: the WebSocket helpers let its ``wall`` time pass
+    while they wait for a state (tests/web/test_web_api.py ``WS.until``)."""
+
+    def __init__(self, app: Any, wall: ManualTime) -> None:
+        super().__init__(app, base_url=BASE)
+        self.wall = wall
 
 
 @pytest.fixture
@@ -43,14 +44,22 @@ def stepped(wall: ManualTime) -> Iterator[PanelController]:
 
 
 @pytest.fixture
+def controller(stepped: PanelController) -> PanelController:
+    """The panel of the API tests: stepped, so no test waits for the machine's clock."""
+    return stepped
+
+
+@pytest.fixture
 def stepped_client(stepped: PanelController) -> Iterator[TestClient]:
+    """A plain client of the stepped panel: the test alone says when time passes."""
     with TestClient(create_app(stepped), base_url=BASE) as tc:
         yield tc
 
 
 @pytest.fixture
-def client(controller: PanelController) -> Iterator[TestClient]:
-    with TestClient(create_app(controller), base_url=BASE) as tc:
+def client(stepped: PanelController, wall: ManualTime) -> Iterator[SteppedClient]:
+    """A client whose WebSocket waits step the panel's time (a tick per frame)."""
+    with SteppedClient(create_app(stepped), wall) as tc:
         yield tc
 
 

@@ -7,11 +7,16 @@ import itertools
 import math
 import time
 
-from yolo_robot.clock import ManualTime
-from yolo_robot.web.controller import PanelController
+from yolo_robot.clock import AdjustableClock, ManualTime
+from yolo_robot.web.controller import ClockFactory, PanelController
 
 #: The loop's tick at the panel's default rate (50 Hz).
 TICK = 0.02
+
+
+def clocks_on(wall: ManualTime) -> ClockFactory:
+    """A panel's clock factory whose clocks run on ``wall`` (a real robot's panel too)."""
+    return lambda speed, paused: AdjustableClock(speed, paused=paused, wall=wall)
 
 
 def settle(controller: PanelController) -> None:

@@ -12,6 +12,8 @@ import pytest
 from starlette.testclient import TestClient
 from starlette.websockets import WebSocketDisconnect
 
+from tests.web.conftest import SteppedClient
+from tests.web.stepping import clocks_on
 from tests.web.web_support import BASE, WS_URL, LiveServer
 from yolo_robot.clock import ManualTime
 from yolo_robot.shapes.base import Point, Recognition
@@ -34,8 +36,10 @@ STUCK_SECONDS = 30.0
 class WS:
     """A WebSocket test session with helpers that skip frames until a condition holds."""
 
-    def __init__(self, raw: Any) -> None:
+    def __init__(self, raw: Any, wall: ManualTime | None = None) -> None:
         self.raw = raw
+        #: A stepped panel's wall time: ``until`` lets it pass unless told otherwise.
+        self.wall = wall
         self.state: dict[str, Any] = {}
         self.events: list[dict[str, Any]] = []
 
@@ -66,7 +70,9 @@ class WS:
     ) -> dict[str, Any]:
         """The first state frame that meets ``cond``. With ``wall`` (a stepped panel), each
         frame lets ``step`` seconds of wall time pass, and ``seconds`` is that time, not
-        the machine's: the session moves only as the test says."""
+        the machine's: the session moves only as the test says. Without ``wall``, the
+        client's own (`SteppedClient`), if any."""
+        wall = wall if wall is not None else self.wall
         deadline = time.monotonic() + seconds
         # A stepped panel whose time stands still (step 0) waits for ticks already due: if
         # they never meet ``cond``, only the machine's clock can end the wait.
@@ -87,7 +93,7 @@ class WS:
 @contextmanager
 def connect(client: TestClient, url: str = WS_URL) -> Iterator[WS]:
     with client.websocket_connect(url) as raw:
-        yield WS(raw)
+        yield WS(raw, getattr(client, "wall", None))
 
 
 def test_page_and_static_assets_are_served(client: TestClient) -> None:
@@ -425,7 +431,9 @@ def test_recognised_shape_and_creativity_response_reach_the_page() -> None:
             assert s["shape"]["shape"] == "spikes"
             assert s["shape"]["confidence"] == 0.875
             # the answer is the whole gesture's, final (not a provisional held shape)
-            s = ws.until(lambda s: s["shape"] is not None and s["shape"]["window"] == "gesture")
+            s = ws.until(
+                lambda s: s["shape"] is not None and s["shape"]["window"] == "gesture", wall=wall
+            )
             assert s["shape"]["provisional"] is False
             assert recognizer.calls >= 1
             ws.until(
@@ -536,10 +544,16 @@ def test_the_same_app_drives_any_body_and_stop_stops_its_wheels() -> None:
     from yolo_robot.body.fake import FakeBody
 
     body = FakeBody()
-    controller = PanelController("exuberant", make_body=lambda: body, seed=2)
+    wall = ManualTime()  # a real robot's clock, made by the factory the test injects
+    controller = PanelController(
+        "exuberant",
+        make_body=lambda: body,
+        seed=2,
+        clock_factory=clocks_on(wall),
+    )
     controller.start()
     try:
-        with TestClient(create_app(controller), base_url=BASE) as client, connect(client) as ws:
+        with SteppedClient(create_app(controller), wall) as client, connect(client) as ws:
             cfg = client.get("/api/config").json()
             assert not cfg["simulated"] and not cfg["adjustable_time"]
             ws.send(type="hold")

@@ -15,7 +15,8 @@ from yolo_robot.apps.cli import main
 from yolo_robot.behaviors.sync import SyncFlash
 from yolo_robot.body.sim import SimBody, SimWorld
 from yolo_robot.characters import find_character
-from yolo_robot.clock import VirtualClock
+from yolo_robot.clock import ManualTime, VirtualClock
+from yolo_robot.errors import PanelError
 from yolo_robot.log import SessionLog, read_log
 from yolo_robot.planner import Decision
 from yolo_robot.research.replay import ReplayFeed
@@ -23,7 +24,6 @@ from yolo_robot.scenario import find_scenario
 from yolo_robot.session import Session
 from yolo_robot.web import server
 from yolo_robot.web.app import create_app
-from yolo_robot.web.controller import PanelError
 from yolo_robot.web.replay import ReplayController
 
 
@@ -133,7 +133,8 @@ def test_replay_controller_is_read_only_and_publishes_in_time(
 
 def test_the_server_streams_the_replay(recorded: tuple[Path, list[tuple[float, Any]]]) -> None:
     path, _ = recorded
-    c = ReplayController(read_log(path), speed=200.0)
+    machine = ManualTime()  # the replay's clock: 20 ms of it (4 s of the log) a frame
+    c = ReplayController(read_log(path), speed=200.0, monotonic=machine)
     c.start()
     try:
         with TestClient(create_app(c), base_url="http://127.0.0.1") as client:
@@ -146,11 +147,12 @@ def test_the_server_streams_the_replay(recorded: tuple[Path, list[tuple[float, A
                     if msg["type"] != "state":
                         continue
                     seen_types.update(e["type"] for e in msg["events"])
-                    # Roles from the streamed events, not the sampled state: at 200x a
-                    # busy machine may sample past a whole behaviour between two frames.
+                    # Roles from the streamed events, not the sampled state: a frame
+                    # may come after a whole behaviour.
                     roles.update(e["role"] for e in msg["events"] if e["type"] == "behavior_start")
                     if msg["status"] == "ended":
                         break
+                    machine.advance(0.02)
                 assert msg["status"] == "ended" and msg["end_reason"] == "replay_end"
                 assert {"touch_start", "behavior_start", "phase"} <= seen_types
                 assert "hello" in roles

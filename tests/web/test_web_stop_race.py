@@ -2,8 +2,9 @@
 
 A restart clears the live session, joins the old thread, makes a body and starts a new
 thread; a STOP answered at any moment of that must leave no session running. The
-deterministic tests hold the restart at one point with a gate; the stress test lands
-stops at random moments of many real restarts.
+deterministic tests hold the restart at one point with a gate, on sessions whose clocks
+stand still (a `ManualTime`); the stress test lands stops at random moments of many real
+restarts (the moments are the machine's: that race is what it tests).
 """
 
 from __future__ import annotations
@@ -15,13 +16,14 @@ from collections.abc import Callable
 from importlib import resources
 
 import pytest
-from starlette.testclient import TestClient
 
+from tests.web.conftest import SteppedClient
+from tests.web.stepping import clocks_on, run_for
 from tests.web.test_web_api import connect
-from tests.web.web_support import BASE
 from yolo_robot.body.base import Body
 from yolo_robot.body.fake import FakeBody
 from yolo_robot.body.sim import SimBody, SimWorld
+from yolo_robot.clock import ManualTime
 from yolo_robot.web.app import create_app
 from yolo_robot.web.controller import PanelController
 
@@ -69,7 +71,10 @@ def _assert_stopped(controller: PanelController) -> None:
 
 def test_stop_while_the_old_session_is_joined_prevents_the_new_one() -> None:
     bodies = _GatedBodies(gate_safe_stop=True)
-    controller = PanelController("exuberant", make_body=bodies, seed=1)
+    wall = ManualTime()
+    controller = PanelController(
+        "exuberant", make_body=bodies, seed=1, clock_factory=clocks_on(wall)
+    )
     controller.start()
     try:
         restart = _in_thread(controller.start)
@@ -88,7 +93,10 @@ def test_stop_while_the_old_session_is_joined_prevents_the_new_one() -> None:
 
 def test_stop_while_the_new_body_is_made_ends_that_session_at_once() -> None:
     bodies = _GatedBodies(gate_make=True)
-    controller = PanelController("exuberant", make_body=bodies, seed=1)
+    wall = ManualTime()
+    controller = PanelController(
+        "exuberant", make_body=bodies, seed=1, clock_factory=clocks_on(wall)
+    )
     controller.start()
     try:
         restart = _in_thread(lambda: controller.choose_character("mickey"))
@@ -112,10 +120,13 @@ def test_stop_while_the_new_body_is_made_ends_that_session_at_once() -> None:
 
 def test_the_page_shows_a_stop_that_came_during_a_restart() -> None:
     bodies = _GatedBodies(gate_make=True)
-    controller = PanelController("exuberant", make_body=bodies, seed=2)
+    wall = ManualTime()
+    controller = PanelController(
+        "exuberant", make_body=bodies, seed=2, clock_factory=clocks_on(wall)
+    )
     controller.start()
     try:
-        with TestClient(create_app(controller), base_url=BASE) as client, connect(client) as ws:
+        with SteppedClient(create_app(controller), wall) as client, connect(client) as ws:
             ws.until(lambda s: s["status"] == "running")
             ws.send(type="start")
             assert bodies.entered.wait(5)
@@ -180,15 +191,6 @@ def test_stop_wins_against_restarts_at_random_moments() -> None:
         controller.shutdown()
 
 
-def _wait_for(cond: Callable[[], bool], seconds: float) -> bool:
-    deadline = time.monotonic() + seconds
-    while time.monotonic() < deadline:
-        if cond():
-            return True
-        time.sleep(0.005)
-    return cond()
-
-
 def test_a_tick_nobody_reads_spells_no_json_frame(monkeypatch: pytest.MonkeyPatch) -> None:
     """50 frames a second were built for a page that was not open (half a tick's CPU)."""
     from yolo_robot.web.snapshot import Snapshot
@@ -198,16 +200,18 @@ def test_a_tick_nobody_reads_spells_no_json_frame(monkeypatch: pytest.MonkeyPatc
     monkeypatch.setattr(
         Snapshot, "to_json", lambda self: spelled.append(self.ticks) or to_json(self)
     )
-    controller = PanelController("exuberant", seed=1)
+    wall = ManualTime()
+    controller = PanelController("exuberant", seed=1, wall=wall)
     controller.start()
     try:
-        assert _wait_for(lambda: controller.snapshot_seq >= 5, 5)
+        run_for(controller, wall, 0.1)
         seq, before = controller.snapshot_seq, len(spelled)
-        assert _wait_for(lambda: controller.snapshot_seq >= seq + 25, 5)
+        run_for(controller, wall, 0.5)
+        assert controller.snapshot_seq == seq + 25  # one state a tick
         assert len(spelled) == before  # 25 ticks, nobody read: no frame
         snap = controller.snapshot()
         assert len(spelled) == before + 1 and snap["ticks"] == spelled[-1] >= 25
-        assert snap["status"] == "running" and seq + 25 <= snap["seq"] <= controller.snapshot_seq
+        assert snap["status"] == "running" and snap["seq"] == seq + 25
     finally:
         controller.stop()
         assert controller.wait_ended(5)

@@ -2,38 +2,30 @@
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 from typing import Any
 
 import pytest
 
 from tests.research.research_helpers import CONSENT
+from tests.web.stepping import settle
 from yolo_robot.apps.cli import main
+from yolo_robot.clock import ManualTime
 from yolo_robot.log import read_log
 from yolo_robot.research.study import StudyInfo
 from yolo_robot.web import server
 from yolo_robot.web.controller import PanelController
 
 
-def _wait_for(pred: Any, timeout: float = 10.0) -> None:
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        if pred():
-            return
-        time.sleep(0.02)
-    raise AssertionError("timed out")
-
-
-def test_every_panel_session_is_a_study_session(tmp_path: Path) -> None:
+def test_every_panel_session_is_a_study_session(tmp_path: Path, wall: ManualTime) -> None:
     study = StudyInfo("P07", "mirror", "E2", study_mode=True, consent_date=CONSENT)
-    c = PanelController("hello-world", seed=3, log_dir=tmp_path, study=study)
+    c = PanelController("hello-world", seed=3, log_dir=tmp_path, study=study, wall=wall)
     try:
         assert c.config()["study"]["participant_id"] == "P07"
         for _ in range(2):
             c.start()
-            # the start pattern of the sync flashes is logged before any touch
-            _wait_for(lambda: any(r["type"] == "sync" for r in c.log_records()))
+            settle(c)  # the first tick: the start pattern of the sync flashes is logged
+            assert any(r["type"] == "sync" for r in c.log_records())
         assert c.running and c.snapshot()["status"] == "running"
     finally:
         c.shutdown()
@@ -57,11 +49,11 @@ def test_every_panel_session_is_a_study_session(tmp_path: Path) -> None:
     assert c.log_records()[0]["session_id"] in ids
 
 
-def test_panel_without_study_keeps_its_old_header(tmp_path: Path) -> None:
-    c = PanelController("hello-world", seed=3, log_dir=tmp_path)
+def test_panel_without_study_keeps_its_old_header(tmp_path: Path, wall: ManualTime) -> None:
+    c = PanelController("hello-world", seed=3, log_dir=tmp_path, wall=wall)
     c.start()
     try:
-        _wait_for(lambda: bool(c.log_records()))
+        settle(c)
     finally:
         c.shutdown()
     head = c.log_records()[0]
@@ -101,7 +93,7 @@ def test_panel_commands_take_the_study_options(
 
 
 def test_the_page_sets_validated_codes_for_the_next_sessions(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, wall: ManualTime
 ) -> None:
     from starlette.testclient import TestClient
 
@@ -110,7 +102,7 @@ def test_the_page_sets_validated_codes_for_the_next_sessions(
 
     monkeypatch.chdir(tmp_path)
     study = StudyInfo(experimenter="E4", sync=False)
-    c = PanelController("hello-world", seed=3, study=study)
+    c = PanelController("hello-world", seed=3, study=study, wall=wall)
     c.start()
     try:
         with (
@@ -152,7 +144,7 @@ def test_the_page_sets_validated_codes_for_the_next_sessions(
                 age="6-8",
             )
             assert client.get("/api/config").json()["study"]["participant_id"] == "P12"
-            _wait_for(lambda: bool(c.log_records()))
+            settle(c)
             head = c.log_records()[0]
             assert (head["participant_id"], head["condition"], head["experimenter"]) == (
                 "P12",
@@ -175,7 +167,7 @@ def test_the_page_sets_validated_codes_for_the_next_sessions(
 
 
 def test_study_mode_keeps_needing_a_participant_and_consent(tmp_path: Path) -> None:
-    from yolo_robot.web.controller import PanelError
+    from yolo_robot.errors import PanelError
 
     c = PanelController(
         "hello-world",
