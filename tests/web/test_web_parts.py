@@ -72,12 +72,13 @@ def test_nothing_in_web_or_hub_touches_another_objects_private_fields() -> None:
 
 
 def test_the_replay_is_a_panel_of_its_own_not_a_controller() -> None:
+    """It shares the watched half (`Published`) with the controller, nothing else."""
     (replay,) = (
         n
         for n in ast.walk(_tree("web/replay.py"))
         if isinstance(n, ast.ClassDef) and n.name == "ReplayController"
     )
-    assert replay.bases == []
+    assert [ast.unparse(b) for b in replay.bases] == ["Published"]
 
 
 def test_only_the_hand_knows_whether_the_page_holds_the_robot() -> None:

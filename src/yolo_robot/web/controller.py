@@ -37,10 +37,10 @@ from yolo_robot.vocab import Phase, Shape
 from yolo_robot.web.archive import SessionArchive, jsonl
 from yolo_robot.web.hand import MAX_MOVE_COUNTS, SimulatedHand
 from yolo_robot.web.panel import MAX_UPLOAD_BYTES, page_config
-from yolo_robot.web.publisher import SnapshotPublisher
+from yolo_robot.web.publisher import Published, SnapshotPublisher
 from yolo_robot.web.runner import SPEEDS, ClockFactory, LiveSession, PanelTime, SessionRunner
 from yolo_robot.web.setup import PanelSetup
-from yolo_robot.web.snapshot import PanelState, trail_points
+from yolo_robot.web.snapshot import trail_points
 
 if TYPE_CHECKING:
     from yolo_robot.research.study import StudyInfo
@@ -85,7 +85,7 @@ def behavior_catalogue(character: Character) -> dict[str, Behavior]:
     return out
 
 
-class PanelController:
+class PanelController(Published):
     """Starts, stops and steers sessions of one character on one kind of body."""
 
     def __init__(
@@ -172,14 +172,6 @@ class PanelController:
     @property
     def config_version(self) -> int:
         return self.runner.config_version
-
-    @property
-    def wakers(self) -> list[Callable[[], None]]:
-        return self.publisher.wakers
-
-    @property
-    def event_listeners(self) -> list[Callable[[dict[str, Any]], None]]:
-        return self.publisher.event_listeners
 
     @property
     def running(self) -> bool:
@@ -291,25 +283,6 @@ class PanelController:
             recognizer=self.recognizer is not None,
             study=self.study,
         )
-
-    def state(self) -> PanelState:
-        return self.publisher.state()
-
-    def snapshot(self) -> dict[str, Any]:
-        """The latest published state (a dict that is never mutated after publication)."""
-        return self.publisher.snapshot()
-
-    @property
-    def snapshot_seq(self) -> int:
-        return self.publisher.seq
-
-    @property
-    def event_seq(self) -> int:
-        return self.publisher.event_seq
-
-    def events_since(self, after: int, limit: int = 200) -> tuple[list[dict[str, Any]], int]:
-        """Log events the panel numbered after ``after`` (across sessions), oldest first."""
-        return self.publisher.events_since(after, limit)
 
     def trail_since(self, generation: int, index: int, limit: int = 4000) -> list[list[float]]:
         """Points of the simulated robot's path from ``index`` on, if still current."""

@@ -19,7 +19,7 @@ from typing import Any
 from yolo_robot.events import EventType, Key
 from yolo_robot.web.snapshot import PanelState, PanelStatus, Snapshot, page_event
 
-__all__ = ["EVENT_BACKLOG", "SnapshotPublisher"]
+__all__ = ["EVENT_BACKLOG", "Published", "SnapshotPublisher"]
 
 #: How many recent events a newly connected page gets, and how many are kept at most.
 EVENT_BACKLOG = 2000
@@ -113,3 +113,38 @@ class SnapshotPublisher:
         with self._lock:
             newer = [(n, e) for n, e in self._events if n > after][:limit]
         return [e for _, e in newer], (newer[-1][0] if newer else after)
+
+
+class Published:
+    """The watched half of a panel (`PanelFeed`), read from its ``publisher``: the live
+    controller and a replay share it."""
+
+    publisher: SnapshotPublisher
+
+    @property
+    def wakers(self) -> list[Callable[[], None]]:
+        return self.publisher.wakers
+
+    @property
+    def event_listeners(self) -> list[Callable[[dict[str, Any]], None]]:
+        return self.publisher.event_listeners
+
+    @property
+    def snapshot_seq(self) -> int:
+        return self.publisher.seq
+
+    @property
+    def event_seq(self) -> int:
+        return self.publisher.event_seq
+
+    def state(self) -> PanelState:
+        """The latest published state, typed."""
+        return self.publisher.state()
+
+    def snapshot(self) -> dict[str, Any]:
+        """The latest published state (a dict that is never mutated after publication)."""
+        return self.publisher.snapshot()
+
+    def events_since(self, after: int, limit: int = 200) -> tuple[list[dict[str, Any]], int]:
+        """Log events the panel numbered after ``after`` (across sessions), oldest first."""
+        return self.publisher.events_since(after, limit)

@@ -22,8 +22,8 @@ from yolo_robot.events import EndReason
 from yolo_robot.research.replay import ReplayFeed
 from yolo_robot.web.archive import jsonl
 from yolo_robot.web.panel import page_config
-from yolo_robot.web.publisher import SnapshotPublisher
-from yolo_robot.web.snapshot import PanelState, PanelStatus, Snapshot
+from yolo_robot.web.publisher import Published, SnapshotPublisher
+from yolo_robot.web.snapshot import PanelStatus, Snapshot
 
 __all__ = ["ReplayController"]
 
@@ -40,7 +40,7 @@ def _character_of(header: dict[str, Any]) -> Character:
     return find_character(wanted if wanted in list_characters() else "neutral")
 
 
-class ReplayController:
+class ReplayController(Published):
     """Replays ``records`` for the page, a read-only `Panel`; ``start`` plays from the
     beginning again. ``monotonic`` is the machine's clock the replay walks on."""
 
@@ -72,20 +72,8 @@ class ReplayController:
         self.publish_at(0.0)
 
     @property
-    def wakers(self) -> list[Callable[[], None]]:
-        return self.publisher.wakers
-
-    @property
-    def event_listeners(self) -> list[Callable[[dict[str, Any]], None]]:
-        return self.publisher.event_listeners
-
-    @property
     def config_version(self) -> int:
         return 1
-
-    @property
-    def event_seq(self) -> int:
-        return self.publisher.event_seq
 
     # -- the replay "session" ---------------------------------------------------------------
     def start(self) -> None:
@@ -189,15 +177,6 @@ class ReplayController:
             "speed": self.replay_speed,
         }
         return cfg
-
-    def state(self) -> PanelState:
-        return self.publisher.state()
-
-    def snapshot(self) -> dict[str, Any]:
-        return self.publisher.snapshot()
-
-    def events_since(self, after: int, limit: int = 200) -> tuple[list[dict[str, Any]], int]:
-        return self.publisher.events_since(after, limit)
 
     def log_records(self) -> list[dict[str, Any]]:
         return self.feed.events_until(self._now)
