@@ -13,6 +13,7 @@ import random
 import threading
 import time
 from collections.abc import Callable
+from dataclasses import replace
 from importlib import resources
 
 import pytest
@@ -206,12 +207,17 @@ def test_a_tick_nobody_reads_spells_no_json_frame(monkeypatch: pytest.MonkeyPatc
     try:
         run_for(controller, wall, 0.1)
         seq, before = controller.snapshot_seq, len(spelled)
+        status = controller.state().status
         run_for(controller, wall, 0.5)
         assert controller.snapshot_seq == seq + 25  # one state a tick
+        assert controller.state().status is status  # nothing in it changed: not rebuilt
         assert len(spelled) == before  # 25 ticks, nobody read: no frame
         snap = controller.snapshot()
         assert len(spelled) == before + 1 and snap["ticks"] == spelled[-1] >= 25
         assert snap["status"] == "running" and snap["seq"] == seq + 25
+        controller.set_speed(2.0)  # a change is in the very next state
+        assert controller.state().status == replace(status, speed=2.0)
+        assert controller.snapshot()["speed"] == 2.0
     finally:
         controller.stop()
         assert controller.wait_ended(5)

@@ -139,6 +139,8 @@ class SessionRunner:
         self._generation = 0
         self._status = "stopped"
         self._end_reason = ""
+        self._status_key: tuple[Any, ...] = ()
+        self._status_now = PanelStatus()
         self.publish()
 
     @property
@@ -286,15 +288,20 @@ class SessionRunner:
 
     # -- publication ------------------------------------------------------------------------
     def status(self) -> PanelStatus:
-        return PanelStatus(
-            status=self._status,
-            end_reason=self._end_reason,
-            speed=self.time.speed,
-            paused=self.time.paused,
-            character=self.spec.character.name,
-            generation=self._generation,
-            config_version=self.config_version,
+        """The panel's status now: the same object for as long as nothing in it changes,
+        so a tick that changes none of it builds none (the loop publishes 50 a second)."""
+        key = (
+            self._status,
+            self._end_reason,
+            self.time.speed,
+            self.time.paused,
+            self.spec.character.name,
+            self._generation,
+            self.config_version,
         )
+        if key != self._status_key:
+            self._status_key, self._status_now = key, PanelStatus(*key)
+        return self._status_now
 
     def publish(self, *, stopped: bool = False) -> None:
         """Publish the state now; ``stopped``: the body has been safely stopped."""

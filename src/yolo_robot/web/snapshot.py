@@ -109,7 +109,9 @@ class PanelStatus:
     def running(self) -> bool:
         return self.status == "running"
 
-    def to_json(self) -> dict[str, Any]:
+    @cached_property
+    def json(self) -> dict[str, Any]:
+        """Its fields for the page (spelled once: a status lasts many ticks)."""
         return {
             "status": self.status,
             "end_reason": self.end_reason,
@@ -137,7 +139,7 @@ class PanelState:
     @cached_property
     def json(self) -> dict[str, Any]:
         """The state frame's fields (a dict nobody mutates: every reader shares it)."""
-        return {"seq": self.seq, **self.status.to_json(), **self.view.to_json()}
+        return {"seq": self.seq, **self.status.json, **self.view.to_json()}
 
 
 def trail_points(world: SimWorld, index: int, limit: int) -> list[list[float]]:
