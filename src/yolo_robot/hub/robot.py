@@ -1,7 +1,7 @@
 """A robot's side of the hub: presence, state, its log (journalled, re-sent) and commands.
 
-The agent watches a `Panel` (the controller that runs the robot's sessions) from the
-outside, through its typed `PanelState`. The session thread only appends each log record to
+The agent watches a `RobotPanel` (the controller that runs the robot's sessions) from
+the outside, through its typed `PanelState`. The session thread only appends each log record to
 the journal and a queue (never a network call), so a robot whose hub, broker or Wi-Fi
 goes away goes on playing exactly as before. Its own thread sends what is queued; paho's
 thread receives commands.
@@ -32,7 +32,7 @@ from yolo_robot.hub.topics import ALL_CMD, PREFIX, check_name, group_cmd, robot_
 if TYPE_CHECKING:
     import paho.mqtt.client as mqtt
 
-    from yolo_robot.web.panel import Panel
+    from yolo_robot.web.panel import RobotPanel
 
 __all__ = ["Journal", "RobotAgent", "name_color"]
 
@@ -84,7 +84,7 @@ class RobotAgent:
 
     def __init__(
         self,
-        controller: Panel,
+        controller: RobotPanel,
         login: HubLogin,
         *,
         groups: tuple[str, ...] = (),

@@ -2,8 +2,9 @@
 
 The page's app, its routes, the message handler and the hub's robot agent know a panel
 only through these protocols, never a class: `PanelFeed` is what a watcher reads (the
-typed `PanelState`, the events, whom to wake), `Panel` adds what the page and the hub
-may ask. ``page_config`` spells the page's configuration once for both kinds of panel.
+typed `PanelState`, the events, whom to wake; `Published` is it, over a publisher),
+`RobotPanel` adds the little the hub's robot agent asks, `Panel` all the page asks.
+``page_config`` spells the page's configuration once for both kinds of panel.
 """
 
 from __future__ import annotations
@@ -22,14 +23,14 @@ if TYPE_CHECKING:
     from yolo_robot.characters import Character
     from yolo_robot.research.study import StudyInfo
 
-__all__ = ["MAX_UPLOAD_BYTES", "Panel", "PanelFeed", "page_config"]
+__all__ = ["MAX_UPLOAD_BYTES", "Panel", "PanelFeed", "RobotPanel", "page_config"]
 
 #: Largest character upload accepted, in bytes of UTF-8 text.
 MAX_UPLOAD_BYTES = 64 * 1024
 
 
 class PanelFeed(Protocol):
-    """What a watcher of a panel reads: states, events, and whom to wake."""
+    """What a watcher of a panel reads: the typed states, the events, whom to wake."""
 
     @property
     def wakers(self) -> list[Callable[[], None]]:
@@ -40,25 +41,17 @@ class PanelFeed(Protocol):
         """Called with every log record as it is written (return at once, never raise)."""
 
     @property
-    def config_version(self) -> int: ...
-
-    @property
     def event_seq(self) -> int: ...
 
     def state(self) -> PanelState: ...
 
     def snapshot(self) -> dict[str, Any]: ...
 
-    def config(self) -> dict[str, Any]: ...
-
     def events_since(self, after: int, limit: int = 200) -> tuple[list[dict[str, Any]], int]: ...
 
-    def trail_since(self, generation: int, index: int, limit: int = 4000) -> list[list[float]]: ...
 
-
-class Panel(PanelFeed, Protocol):
-    """A panel the page and the hub steer (a replay refuses every change with a
-    `PanelError`)."""
+class RobotPanel(PanelFeed, Protocol):
+    """What the hub's robot agent uses: the feed, and what a hub's panel may ask."""
 
     @property
     def character(self) -> Character: ...
@@ -66,14 +59,27 @@ class Panel(PanelFeed, Protocol):
     @property
     def simulated(self) -> bool: ...
 
-    @property
-    def running(self) -> bool: ...
-
     def character_names(self) -> list[str]: ...
 
     def start(self) -> None: ...
 
     def stop(self, reason: str = EndReason.PANEL_STOP) -> None: ...
+
+    def choose_character(self, name: str) -> None: ...
+
+
+class Panel(RobotPanel, Protocol):
+    """A panel the page steers (a replay refuses every change with a `PanelError`)."""
+
+    @property
+    def config_version(self) -> int: ...
+
+    @property
+    def running(self) -> bool: ...
+
+    def config(self) -> dict[str, Any]: ...
+
+    def trail_since(self, generation: int, index: int, limit: int = 4000) -> list[list[float]]: ...
 
     def shutdown(self) -> None: ...
 
