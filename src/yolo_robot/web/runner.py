@@ -139,8 +139,7 @@ class SessionRunner:
         self._generation = 0
         self._status = "stopped"
         self._end_reason = ""
-        self._status_key: tuple[Any, ...] = ()
-        self._status_now = PanelStatus()
+        self._status_cache: tuple[tuple[Any, ...], PanelStatus] = ((), PanelStatus())
         self.publish()
 
     @property
@@ -299,9 +298,12 @@ class SessionRunner:
             self._generation,
             self.config_version,
         )
-        if key != self._status_key:
-            self._status_key, self._status_now = key, PanelStatus(*key)
-        return self._status_now
+        cached = self._status_cache
+        if cached[0] != key:
+            # one reference assignment: a tick and a command never see a key and a status
+            # that do not belong together
+            cached = self._status_cache = (key, PanelStatus(*key))
+        return cached[1]
 
     def publish(self, *, stopped: bool = False) -> None:
         """Publish the state now; ``stopped``: the body has been safely stopped."""
