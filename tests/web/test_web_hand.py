@@ -61,3 +61,23 @@ def test_the_hand_refuses_what_it_cannot_do() -> None:
         with pytest.raises(PanelError, match="at most 2000 counts"):
             live.move(dx, dy)
     live.move(MAX_MOVE_COUNTS, -MAX_MOVE_COUNTS)  # the largest allowed
+
+
+def test_a_page_that_goes_away_lets_go_of_its_own_hold_only() -> None:
+    """Two pages on one robot: the hand knows whose hold it is (the app keeps no copy)."""
+    session = _session()
+    world = session.body.world  # type: ignore[attr-defined]
+    hand = SimulatedHand(session, world, lambda: True)
+    first, second = object(), object()
+    hand.hold(first)
+    hand.let_go(second)  # not its hold: nothing happens
+    assert hand.held and hand.holder is first
+    hand.hold(second)  # the other page takes it
+    hand.let_go(first)
+    assert hand.held and hand.holder is second
+    hand.let_go(second)
+    assert not hand.held and hand.holder is None
+    hand.let_go(second)  # already let go: nothing queued
+    session.max_seconds = 0.02
+    session.run()
+    assert not world.touched  # the last page's let_go reached the world as a release

@@ -7,6 +7,7 @@ this is the live one. Its parts each do one thing:
   ``build_session`` from one `SessionSpec` and run on a `SessionThread`, with a clock from
   `PanelTime` (a clock factory; tests give a `ManualTime` and step it instead of sleeping);
 - `SimulatedHand` (web/hand.py) is the page's hand on the simulated mat: hold, move, let go;
+- `PanelSetup` (web/setup.py) checks a character or study codes whole, then starts with them;
 - `SnapshotPublisher` (web/publisher.py) holds the latest typed `PanelState` (published by
   one reference assignment, so the loop never waits for the page), the page's events and
   the wakers;
