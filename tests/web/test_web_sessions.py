@@ -15,6 +15,7 @@ from yolo_robot.clock import ManualTime
 from yolo_robot.session import LOG_DIR_ENV, default_log_dir
 from yolo_robot.web.app import create_app
 from yolo_robot.web.controller import PanelController
+from yolo_robot.web.panel import StudyCodes
 
 MICKEY_LIKE = """
 name = "Uploaded"
@@ -47,7 +48,7 @@ def test_restart_switch_upload_and_codes_keep_every_log(tmp_path: Path) -> None:
             _touch(c, wall)
             c.choose_character("mickey")
             c.upload_character(MICKEY_LIKE, "mine.toml")
-            c.set_study("P07", "")
+            c.set_study(StudyCodes("P07", ""))
             listed = client.get("/api/sessions").json()
             assert [s["character"] for s in listed] == [
                 "Sunny",

@@ -27,6 +27,7 @@ from yolo_robot.body.sim import SimBody, SimWorld
 from yolo_robot.clock import ManualTime
 from yolo_robot.web.app import create_app
 from yolo_robot.web.controller import PanelController
+from yolo_robot.web.panel import StudyCodes
 
 
 class _GatedBodies:
@@ -171,7 +172,7 @@ def test_stop_wins_against_restarts_at_random_moments() -> None:
         controller.start,
         lambda: controller.choose_character(rng.choice(["exuberant", "mickey"])),
         lambda: controller.upload_character(upload, "aloof.toml"),
-        lambda: controller.set_study("P07", rng.choice(["A", "B"])),
+        lambda: controller.set_study(StudyCodes("P07", rng.choice(["A", "B"]))),
     ]
     try:
         for i in range(80):

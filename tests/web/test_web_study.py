@@ -15,6 +15,7 @@ from yolo_robot.log import read_log
 from yolo_robot.research.study import StudyInfo
 from yolo_robot.web import server
 from yolo_robot.web.controller import PanelController
+from yolo_robot.web.panel import StudyCodes
 
 
 def test_every_panel_session_is_a_study_session(tmp_path: Path, wall: ManualTime) -> None:
@@ -175,14 +176,14 @@ def test_study_mode_keeps_needing_a_participant_and_consent(tmp_path: Path) -> N
         study=StudyInfo("P01", study_mode=True, consent_date=CONSENT),
     )
     with pytest.raises(PanelError, match="needs a participant"):
-        c.set_study("", "c1")
+        c.set_study(StudyCodes("", "c1"))
     assert c.study is not None and c.study.participant_id == "P01"
     # the next child needs its own guardian's consent, and its assent if asked
     with pytest.raises(PanelError, match="needs the guardian's consent recorded for P02"):
-        c.set_study("P02", "c1")
+        c.set_study(StudyCodes("P02", "c1"))
     with pytest.raises(PanelError, match="did not assent"):
-        c.set_study("P02", "c1", CONSENT, "no")
+        c.set_study(StudyCodes("P02", "c1", CONSENT, "no"))
     assert c.study is not None and c.study.participant_id == "P01"
-    c.set_study("P02", "c1", CONSENT, "yes", "8")
+    c.set_study(StudyCodes("P02", "c1", CONSENT, "yes", "8"))
     assert (c.study.participant_id, c.study.consent_date, c.study.age) == ("P02", CONSENT, "8")
     c.shutdown()

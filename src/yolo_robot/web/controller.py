@@ -37,7 +37,7 @@ from yolo_robot.shapes.base import Recognizer
 from yolo_robot.vocab import Phase, Shape
 from yolo_robot.web.archive import SessionArchive, jsonl
 from yolo_robot.web.hand import MAX_MOVE_COUNTS, SimulatedHand
-from yolo_robot.web.panel import MAX_UPLOAD_BYTES, page_config
+from yolo_robot.web.panel import MAX_UPLOAD_BYTES, StudyCodes, page_config
 from yolo_robot.web.publisher import Published, SnapshotPublisher
 from yolo_robot.web.runner import SPEEDS, ClockFactory, LiveSession, PanelTime, SessionRunner
 from yolo_robot.web.setup import PanelSetup
@@ -205,16 +205,9 @@ class PanelController(Published):
         """Validate an uploaded character; apply it only when it has no problem at all."""
         return self.setup.upload_character(text, filename)
 
-    def set_study(
-        self,
-        participant: str,
-        condition: str,
-        consent_date: str = "",
-        assent: str = "",
-        age: str = "",
-    ) -> None:
+    def set_study(self, codes: StudyCodes) -> None:
         """Set the child's codes and consent ("" for none) for the next sessions."""
-        self.setup.set_study(participant, condition, consent_date, assent, age)
+        self.setup.set_study(codes)
 
     def characters_changed(self) -> None:
         """The characters folder changed (the designer saved): pages redraw their list."""

@@ -10,6 +10,7 @@ typed `PanelState`, the events, whom to wake; `Published` is it, over a publishe
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Protocol
 
 from yolo_robot.body.sim import COUNTS_PER_METRE, ROBOT_DIAMETER
@@ -23,10 +24,22 @@ if TYPE_CHECKING:
     from yolo_robot.characters import Character
     from yolo_robot.research.study import StudyInfo
 
-__all__ = ["MAX_UPLOAD_BYTES", "Panel", "PanelFeed", "RobotPanel", "page_config"]
+__all__ = ["MAX_UPLOAD_BYTES", "Panel", "PanelFeed", "RobotPanel", "StudyCodes", "page_config"]
 
 #: Largest character upload accepted, in bytes of UTF-8 text.
 MAX_UPLOAD_BYTES = 64 * 1024
+
+
+@dataclass(frozen=True)
+class StudyCodes:
+    """The child's codes and consent as the page types them ("" for none): the fields of
+    the page's ``study`` message. The panel checks them as the command line does."""
+
+    participant: str
+    condition: str
+    consent_date: str = ""
+    assent: str = ""
+    age: str = ""
 
 
 class PanelFeed(Protocol):
@@ -101,14 +114,7 @@ class Panel(RobotPanel, Protocol):
 
     def upload_character(self, text: str, filename: str = "upload.toml") -> Character: ...
 
-    def set_study(
-        self,
-        participant: str,
-        condition: str,
-        consent_date: str = "",
-        assent: str = "",
-        age: str = "",
-    ) -> None: ...
+    def set_study(self, codes: StudyCodes) -> None: ...
 
     def play(self, behavior_id: str) -> None: ...
 

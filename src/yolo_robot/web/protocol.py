@@ -10,12 +10,12 @@ panel, never used as file paths.
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import Any
 
 from yolo_robot.checks import Invalid, boolean, number, parse_json, show, text
 from yolo_robot.errors import ProtocolError, YoloError
-from yolo_robot.web.panel import MAX_UPLOAD_BYTES, Panel
+from yolo_robot.web.panel import MAX_UPLOAD_BYTES, Panel, StudyCodes
 
 __all__ = ["INLINE", "MAX_MESSAGE_BYTES", "Command", "ProtocolError", "handle", "parse_message"]
 
@@ -58,13 +58,7 @@ SCHEMA: Mapping[str, Mapping[str, Field]] = {
     "character": {"name": _name},
     "upload": {"filename": _name, "text": _text},
     "play": {"behavior": _name},
-    "study": {
-        "participant": _code,
-        "condition": _code,
-        "consent_date": _code,
-        "assent": _code,
-        "age": _code,
-    },
+    "study": {f.name: _code for f in fields(StudyCodes)},
     "ping": {},
 }
 #: Commands that only queue a call for the session's loop (the hand) or do nothing: the
@@ -148,9 +142,7 @@ def handle(controller: Panel, command: Command, holder: object = None) -> dict[s
             case "play":
                 controller.play(a["behavior"])
             case "study":
-                controller.set_study(
-                    a["participant"], a["condition"], a["consent_date"], a["assent"], a["age"]
-                )
+                controller.set_study(StudyCodes(**a))
             case "ping":
                 pass
     except YoloError as exc:  # PanelError, and any project error a handler lets through

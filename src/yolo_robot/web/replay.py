@@ -21,7 +21,7 @@ from yolo_robot.errors import PanelError
 from yolo_robot.events import EndReason
 from yolo_robot.research.replay import ReplayFeed
 from yolo_robot.web.archive import jsonl
-from yolo_robot.web.panel import page_config
+from yolo_robot.web.panel import StudyCodes, page_config
 from yolo_robot.web.publisher import Published, SnapshotPublisher
 from yolo_robot.web.snapshot import PanelStatus, Snapshot
 
@@ -227,12 +227,5 @@ class ReplayController(Published):
     def set_paused(self, paused: bool) -> None:
         raise PanelError(_READ_ONLY)
 
-    def set_study(
-        self,
-        participant: str,
-        condition: str,
-        consent_date: str = "",
-        assent: str = "",
-        age: str = "",
-    ) -> None:
+    def set_study(self, codes: StudyCodes) -> None:
         raise PanelError(_READ_ONLY)

@@ -16,7 +16,7 @@ from yolo_robot.behaviors import Behavior
 from yolo_robot.characters import Character, find_character, list_characters
 from yolo_robot.characters.loader import load_character_text
 from yolo_robot.errors import CharacterError, PanelError
-from yolo_robot.web.panel import MAX_UPLOAD_BYTES
+from yolo_robot.web.panel import MAX_UPLOAD_BYTES, StudyCodes
 from yolo_robot.web.runner import SessionRunner
 
 __all__ = ["PanelSetup"]
@@ -58,14 +58,7 @@ class PanelSetup:
         self._apply(character=character)
         return character
 
-    def set_study(
-        self,
-        participant: str,
-        condition: str,
-        consent_date: str = "",
-        assent: str = "",
-        age: str = "",
-    ) -> None:
+    def set_study(self, codes: StudyCodes) -> None:
         """Set the child's codes and consent ("" for none) and start a new session with
         them, so that its header and log name are right from the first event. They are
         checked as on the command line: a participant code not matching the study's pattern
@@ -77,11 +70,11 @@ class PanelSetup:
         try:
             study = replace(
                 self.runner.spec.study or StudyInfo(),
-                participant_id=participant or None,
-                condition=condition or None,
-                consent_date=consent_date or None,
-                assent=assent or None,
-                age=age or None,
+                participant_id=codes.participant or None,
+                condition=codes.condition or None,
+                consent_date=codes.consent_date or None,
+                assent=codes.assent or None,
+                age=codes.age or None,
             )
         except StudyError as exc:
             raise PanelError(str(exc)) from None
