@@ -144,7 +144,8 @@ class SessionRunner:
 
     @property
     def live(self) -> LiveSession | None:
-        """The session of the latest start (running or ended), None before the first."""
+        """The session of the latest start (running or ended); None before the first, while
+        a restart hands over, and after a start a STOP voided."""
         return self._live
 
     def reconfigure(self, **changes: Any) -> None:
