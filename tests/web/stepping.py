@@ -7,16 +7,21 @@ import itertools
 import math
 import time
 
-from yolo_robot.clock import ManualTime
-from yolo_robot.web.controller import PanelController
+from yolo_robot.clock import AdjustableClock, ManualTime
+from yolo_robot.web.controller import ClockFactory, PanelController
 
 #: The loop's tick at the panel's default rate (50 Hz).
 TICK = 0.02
 
 
+def clocks_on(wall: ManualTime) -> ClockFactory:
+    """A panel's clock factory whose clocks run on ``wall`` (a real robot's panel too)."""
+    return lambda speed, paused: AdjustableClock(speed, paused=paused, wall=wall)
+
+
 def settle(controller: PanelController) -> None:
     """Wait until the loop has run every tick due at the wall time now (and at least one)."""
-    live = controller._live  # the running session and its clock (a test's view)
+    live = controller.live  # the running session and its clock
     assert live is not None
     deadline = time.monotonic() + 30.0  # only a stuck loop takes this long
     while live.thread.alive:

@@ -4,18 +4,18 @@ Every message is a JSON object with a ``type`` and exactly the fields of that ty
 optional ``id`` the reply echoes). Anything else — not JSON, unknown type, missing, extra or
 mistyped fields, absurd numbers, huge strings — is refused with one error message back, and
 nothing reaches the session. Names the page sends are looked up in fixed tables by the
-controller, never used as file paths.
+panel, never used as file paths.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import Any
 
 from yolo_robot.checks import Invalid, boolean, number, parse_json, show, text
 from yolo_robot.errors import ProtocolError, YoloError
-from yolo_robot.web.controller import MAX_UPLOAD_BYTES, PanelController
+from yolo_robot.web.panel import MAX_UPLOAD_BYTES, Panel, StudyCodes
 
 __all__ = ["INLINE", "MAX_MESSAGE_BYTES", "Command", "ProtocolError", "handle", "parse_message"]
 
@@ -58,13 +58,7 @@ SCHEMA: Mapping[str, Mapping[str, Field]] = {
     "character": {"name": _name},
     "upload": {"filename": _name, "text": _text},
     "play": {"behavior": _name},
-    "study": {
-        "participant": _code,
-        "condition": _code,
-        "consent_date": _code,
-        "assent": _code,
-        "age": _code,
-    },
+    "study": {f.name: _code for f in fields(StudyCodes)},
     "ping": {},
 }
 #: Commands that only queue a call for the session's loop (the hand) or do nothing: the
@@ -120,14 +114,15 @@ def parse_message(raw: str | bytes) -> Command:
     return Command(kind, args, ident)
 
 
-def handle(controller: PanelController, command: Command) -> dict[str, Any]:
-    """Do one valid command; the reply for the page (``ok``, or an ``error`` it can show)."""
+def handle(controller: Panel, command: Command, holder: object = None) -> dict[str, Any]:
+    """Do one valid command; the reply for the page (``ok``, or an ``error`` it can show).
+    ``holder`` is who sent it (a page's connection): a ``hold`` is that page's."""
     a = command.args
     extra: dict[str, Any] = {}
     try:
         match command.type:
             case "hold":
-                controller.hold()
+                controller.hold(holder)
             case "release":
                 controller.release()
             case "move":
@@ -147,9 +142,7 @@ def handle(controller: PanelController, command: Command) -> dict[str, Any]:
             case "play":
                 controller.play(a["behavior"])
             case "study":
-                controller.set_study(
-                    a["participant"], a["condition"], a["consent_date"], a["assent"], a["age"]
-                )
+                controller.set_study(StudyCodes(**a))
             case "ping":
                 pass
     except YoloError as exc:  # PanelError, and any project error a handler lets through
