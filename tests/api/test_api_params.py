@@ -38,10 +38,6 @@ NOT_DONE = {
     "yolo_robot.compat.CreativityProfile",
     "yolo_robot.compat.GeneralProfile",
     "yolo_robot.compat.PersonalityProfile",
-    "yolo_robot.web.snapshot.Snapshot",
-    "yolo_robot.web.snapshot.live_snapshot",
-    "yolo_robot.web.snapshot.page_event",
-    "yolo_robot.web.snapshot.seconds_or_none",
 }
 
 

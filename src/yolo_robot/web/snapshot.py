@@ -39,24 +39,49 @@ __all__ = [
 def page_event(record: dict[str, Any]) -> dict[str, Any]:
     """A log record as the page gets it (live or replayed): the record, its log line
     (``text``, the researcher view) and its plain line for families (``words``: ``None``
-    for records families should not see). The log file itself is unchanged."""
+    for records families should not see). The log file itself is unchanged.
+
+    Args:
+        record: one log record, as `yolo_robot.log` writes it.
+    """
     return {**record, "text": format_event(record), "words": words(record)}
 
 
 def seconds_or_none(value: float) -> float | None:
-    """A duration for JSON: ``None`` for forever."""
+    """A duration for JSON: ``None`` for forever.
+
+    Args:
+        value: seconds, or ``math.inf``.
+    """
     return round(value, 3) if math.isfinite(value) else None
 
 
 @dataclass(frozen=True)
 class Snapshot:
-    """What the page shows: session time, touch, lights, robot, wheels, story, behaviour."""
+    """What the page shows: session time, touch, lights, robot, wheels, story, behaviour.
+
+    Attributes:
+        t: session time (s).
+        ticks: ticks run so far.
+        held: whether the robot perceives a hand on it (the planner's view).
+        light: what the lights show now.
+        robot: where the simulated robot is (metres); None for a real robot or a replay.
+        trail_len: how many points its path holds.
+        wheels: the three wheels' signed duty cycles.
+        touched: the touch sensor's reading.
+        motion: the optical sensor's last counts (dx, dy).
+        phase: the story's phase (a `vocab.Phase` value).
+        story_time: seconds since the story began.
+        time_left: seconds until the story's end.
+        behavior: the behaviour playing (its role, name and why), or None.
+        shape: the last shape recognised and its confidence, or None.
+        extra: fields a kind of panel adds (a replay's position, say).
+    """
 
     t: float = 0.0
     ticks: int = 0
     held: bool = False
     light: LightState = OFF
-    #: Where the simulated robot is (metres); None for a real robot or a replay.
     robot: tuple[float, float] | None = None
     trail_len: int = 0
     wheels: tuple[float, float, float] = (0.0, 0.0, 0.0)
@@ -93,16 +118,26 @@ class Snapshot:
 
 @dataclass(frozen=True)
 class PanelStatus:
-    """The panel's own part of a state frame: what runs, why it ended, its time and version."""
+    """The panel's own part of a state frame: what runs, why it ended, its time and version.
+
+    Attributes:
+        status: "running", "ended" or "stopped".
+        end_reason: why the last session ended (an `events.EndReason` value), or "".
+        speed: how many session seconds pass per wall second.
+        paused: whether session time stands still.
+        character: the name of the character playing.
+        generation: bumped by every session (and replay) the panel starts: the page
+            clears its mat.
+        config_version: bumped when what the page draws its controls from changes
+            (character, study codes).
+    """
 
     status: str = "stopped"
     end_reason: str = ""
     speed: float = 1.0
     paused: bool = False
     character: str = ""
-    #: Bumped by every session (and replay) the panel starts: the page clears its mat.
     generation: int = 0
-    #: Bumped when what the page draws its controls from changes (character, study codes).
     config_version: int = 1
 
     @property
@@ -130,6 +165,11 @@ class PanelState:
     Consumers in Python (the hub's robot agent) read its fields; the page gets
     `to_json`, spelled once per state and only when someone reads it (at 50 Hz with
     nobody watching, building a JSON frame each tick was half of a tick's CPU).
+
+    Attributes:
+        seq: the state's number: it grows by one with each state published.
+        status: the panel's own part.
+        view: the session's part.
     """
 
     seq: int
@@ -145,7 +185,13 @@ class PanelState:
 def trail_points(world: SimWorld, index: int, limit: int) -> list[list[float]]:
     """The simulated robot's path from ``index`` on, each ``[x, y, t, by_hand]``: metres,
     session seconds (the page fades old points), and 1 where the child's hand moved it,
-    0 where its wheels drove it."""
+    0 where its wheels drove it.
+
+    Args:
+        world: the simulated world whose robot moved.
+        index: the first point wanted (the page asks from the last one it has).
+        limit: at most this many points.
+    """
     trail = world.trail[index : index + limit]
     hands = world.trail_by_hand[index : index + limit]
     return [
@@ -161,10 +207,14 @@ def live_snapshot(
     *,
     stopped: bool = False,
 ) -> Snapshot:
-    """What a running session shows now; ``stopped``: its body has been safely stopped.
+    """What a running session shows now.
 
-    ``last_shape`` is the latest ``shape`` event (it carries the confidence the planner
-    does not keep).
+    Args:
+        session: the running session.
+        world: its simulated world, or None for a real robot.
+        last_shape: the latest ``shape`` event (it carries the confidence the planner
+            does not keep), or None.
+        stopped: its body has been safely stopped.
     """
     planner = session.planner
     now = session.now
