@@ -12,7 +12,7 @@ source and the place — never a Python traceback. The pieces:
 * `Problems`: collects every problem with its key path (``general.hello.blink[1]
   .seconds``), so a file is fixed in one pass and nothing half-valid is used.
 * typed parsers (`number`, `integer`, `boolean`, `text`,
-  `one_of`, `list_of`): each takes any value and returns the typed value or
+  `one_of`, `member`, `list_of`): each takes any value and returns the typed value or
   raises `Invalid`; a 400-digit integer is "out of range", never an OverflowError.
 * `show` / `escape`: values in messages are shortened and their control
   characters escaped, so a name cannot forge output lines or colour a terminal.
@@ -26,6 +26,7 @@ import sys
 import unicodedata
 import weakref
 from collections.abc import Callable, Iterable, Mapping, Sequence
+from enum import StrEnum
 from pathlib import Path
 from typing import Any, NoReturn, TypeVar
 
@@ -43,6 +44,7 @@ __all__ = [
     "integer",
     "join",
     "list_of",
+    "member",
     "name_key",
     "number",
     "one_of",
@@ -56,6 +58,7 @@ __all__ = [
 ]
 
 T = TypeVar("T")
+E = TypeVar("E", bound=StrEnum)
 
 #: Deepest nesting of arrays/tables/objects any reader accepts (the shipped files use 5).
 MAX_DEPTH = 32
@@ -385,6 +388,17 @@ def one_of(
         return key
 
     return _noted(parse, lambda: {"type": "string", "enum": list(choices)})
+
+
+def member(kind: type[E]) -> Callable[[Any], E]:
+    """A member of the enum ``kind`` by its value: `one_of` its values (the same message
+    and schema), typed as the enum, so a file's word and Python's member are one value."""
+    values = one_of([m.value for m in kind])
+
+    def parse(v: Any) -> E:
+        return kind(values(v))
+
+    return _noted(parse, lambda: {"type": "string", "enum": [m.value for m in kind]})
 
 
 def list_of(

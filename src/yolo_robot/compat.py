@@ -27,12 +27,13 @@ from yolo_robot.characters.model import CreativityProfile as _CreativityProfile
 from yolo_robot.characters.model import GeneralProfile as _GeneralProfile
 from yolo_robot.characters.model import PhaseProfile as _PhaseProfile
 from yolo_robot.characters.model import SocialProfile as _SocialProfile
+from yolo_robot.characters.slots import default
 from yolo_robot.color import BLACK, parse_brightness
 from yolo_robot.color import Color as _EngineColor
 from yolo_robot.errors import BehaviorError
 from yolo_robot.events import EndReason
 from yolo_robot.hooks import Hooks
-from yolo_robot.vocab import Direction, Shape, Technique
+from yolo_robot.vocab import Direction, Profile, Role, Shape, Technique
 
 __all__ = [
     "PRESETS",
@@ -452,7 +453,7 @@ class GeneralProfile:
         goodbyeBehavior: Behavior | None,  # noqa: N803
         pupeteerBehavior: Behavior | None,  # noqa: N803
         idleBehavior: Behavior | None,  # noqa: N803
-        minimumTouchTimeInSeconds: float = 1.0,  # noqa: N803
+        minimumTouchTimeInSeconds: float = default("general.minimum_touch_seconds"),  # noqa: N803
     ) -> None:
         self.name = name
         self.helloBehavior = helloBehavior
@@ -487,7 +488,7 @@ class SocialProfile:
         self,
         name: str,
         attentionCallBehavior: Behavior | None,  # noqa: N803 - the original's names
-        attentionCallBehaviorDelayInSeconds: float = 30.0,  # noqa: N803
+        attentionCallBehaviorDelayInSeconds: float = default("social.attention_delay"),  # noqa: N803
         socialBehaviorList: Iterable[Behavior] = (),  # noqa: N803
     ) -> None:
         self.name = name
@@ -577,14 +578,14 @@ class CreativityProfile:
 # -- presets ---------------------------------------------------------------------------------
 #: Preset names ``Agent.interact`` accepts, per profile, and the shipped file behind each.
 PRESETS: dict[str, dict[str, str]] = {
-    "general": {
+    Profile.GENERAL: {
         "EXUBERANT": "exuberant",
         "HARMONIOUS": "harmonious",
         "ALOOF": "aloof",
         "NEUTRAL": "neutral",
     },
-    "social": {"EXUBERANT": "exuberant", "HARMONIOUS": "harmonious", "ALOOF": "aloof"},
-    "creativity": {
+    Profile.SOCIAL: {"EXUBERANT": "exuberant", "HARMONIOUS": "harmonious", "ALOOF": "aloof"},
+    Profile.CREATIVITY: {
         "EXUBERANT": "exuberant",
         "HARMONIOUS": "harmonious",
         "ALOOF": "aloof",
@@ -596,7 +597,7 @@ PRESETS: dict[str, dict[str, str]] = {
 DEFAULT_IDLE_COLOR = (0.1, 0.1, 0.1)
 
 
-def _preset(kind: str, name: str) -> Character:
+def _preset(kind: Profile, name: str) -> Character:
     from yolo_robot.characters import find_character
 
     table = PRESETS[kind]
@@ -611,8 +612,9 @@ def _preset(kind: str, name: str) -> Character:
 def default_general() -> _GeneralProfile:
     """The general profile when none is given: the presets' hello, goodbye and puppeteer,
     and a dim grey idle."""
-    neutral = _preset("general", "NEUTRAL").general
-    idle = Composed([Blink("ease_in_out", DEFAULT_IDLE_COLOR, "high", 1, 2.0, BLACK)], name="idle")
+    neutral = _preset(Profile.GENERAL, "NEUTRAL").general
+    blink = Blink("ease_in_out", DEFAULT_IDLE_COLOR, "high", 1, 2.0, BLACK)
+    idle = Composed([blink], name=Role.IDLE.value)
     return replace(neutral, idle=idle, name="default")
 
 
@@ -620,7 +622,7 @@ def _general(value: object) -> _GeneralProfile:
     if value is None:
         return default_general()
     if isinstance(value, str):
-        return _preset("general", value).general
+        return _preset(Profile.GENERAL, value).general
     if isinstance(value, GeneralProfile):
         return value.to_profile()
     if isinstance(value, _GeneralProfile):
@@ -634,7 +636,7 @@ def _social(value: object) -> _SocialProfile:
     if isinstance(value, str):
         if value.strip().upper() == "NEUTRAL":  # the original fell back to the default here
             return _SocialProfile(name="NEUTRAL")
-        return _preset("social", value).social
+        return _preset(Profile.SOCIAL, value).social
     if isinstance(value, SocialProfile):
         return value.to_profile()
     if isinstance(value, _SocialProfile):
@@ -646,7 +648,7 @@ def _creativity(value: object) -> _CreativityProfile:
     if value is None:
         return _CreativityProfile(name="default")
     if isinstance(value, str):
-        return _preset("creativity", value).creativity
+        return _preset(Profile.CREATIVITY, value).creativity
     if isinstance(value, CreativityProfile):
         return value.to_profile()
     if isinstance(value, _CreativityProfile):

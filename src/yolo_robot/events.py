@@ -16,6 +16,7 @@ from types import MappingProxyType
 from typing import TYPE_CHECKING, Any
 
 from yolo_robot import checks
+from yolo_robot.vocab import RecognitionMode
 
 if TYPE_CHECKING:
     from yolo_robot.behaviors.base import Behavior
@@ -208,10 +209,6 @@ _COUNT = checks.integer(0, 2**53)
 _FLASH = checks.number(0, 60, what="a time in seconds")
 _DURATION = checks.number(0, checks.MAX_SESSION_SECONDS, what="a duration in seconds")
 _FLASHES = checks.list_of(checks.list_of(_TIME, length=2))
-#: How shapes are recognised (``session_start.recognition``): ``gesture``: the answer after
-#: a release is the shape of that touch's whole path (its last ``GestureLimits.seconds``);
-#: ``windows``: the original's 3 s windows + the rest.
-RECOGNITION_MODES = ("gesture", "windows")
 #: Where a ``path`` comes from: the optical sensor during a touch, or a behaviour's wheels.
 PATH_SOURCES = ("touch", "drive")
 
@@ -265,7 +262,7 @@ _SPECS = (
             _f("seed", int, check=checks.seed),
             _f("clock", str, check=_CODE),
             _f("rate", float, "Hz", check=checks.rate),
-            _f("recognition", str, check=checks.one_of(RECOGNITION_MODES)),
+            _f("recognition", str, check=checks.member(RecognitionMode)),
             _f("max_seconds", float, "s", check=checks.time_limit),
             _f("body", str),
             _f("shapes_model", dict, check=checks.mapping("the shape model's description")),

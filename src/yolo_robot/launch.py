@@ -47,7 +47,7 @@ from yolo_robot.hooks import Hooks
 from yolo_robot.scenario import Scenario
 from yolo_robot.session import DEFAULT_RATE, Session, SessionResult
 from yolo_robot.shapes.base import Point, Recognition, Recognizer
-from yolo_robot.vocab import Shape
+from yolo_robot.vocab import RecognitionMode, Shape
 
 if TYPE_CHECKING:
     from yolo_robot.behaviors.base import Behavior
@@ -120,7 +120,7 @@ class SessionSpec:
     #: The sync flashes as logged (a re-run); None: the study's, if it flashes.
     sync: Behavior | None = None
     #: ``gesture`` or ``windows``; None: the character's ``general.recognition``.
-    recognition: str | None = None
+    recognition: RecognitionMode | None = None
 
 
 def time_limit(character: Character, scenario: Scenario | None, clock: Clock) -> float | None:

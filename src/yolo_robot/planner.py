@@ -25,7 +25,6 @@ from yolo_robot.characters.model import Character
 from yolo_robot.color import OFF, LightState
 from yolo_robot.errors import CharacterError
 from yolo_robot.events import (
-    RECOGNITION_MODES,
     EndReason,
     Event,
     EventType,
@@ -37,10 +36,9 @@ from yolo_robot.events import (
     shape_fields,
 )
 from yolo_robot.shapes.base import Point, Recognition, Recognizer
-from yolo_robot.vocab import Phase, Role, Shape, Technique
+from yolo_robot.vocab import Phase, RecognitionMode, Role, Shape, Technique
 
 __all__ = [
-    "RECOGNITION_MODES",
     "ActiveBehavior",
     "Decision",
     "GestureLimits",
@@ -141,7 +139,7 @@ class Planner:
         *,
         window_seconds: float = WINDOW_SECONDS,
         sync: Behavior | None = None,
-        recognition: str | None = None,
+        recognition: RecognitionMode | None = None,
         gesture_limits: GestureLimits | None = None,
     ) -> None:
         unplayable = character.problems()
@@ -152,9 +150,7 @@ class Planner:
         self.rng = rng or random.Random(0)
         self.window_seconds = window_seconds
         mode = character.general.recognition if recognition is None else recognition
-        if mode not in RECOGNITION_MODES:
-            raise ValueError(f"recognition: {mode!r} is not one of {', '.join(RECOGNITION_MODES)}")
-        self.recognition = mode
+        self.recognition = RecognitionMode.parse(mode)
         self.gesture_limits = gesture_limits or GestureLimits()
         self.current: ActiveBehavior | None = None
         self.light: LightState = OFF
@@ -333,7 +329,7 @@ class Planner:
             self._record(now, sensors.motion)
             window_due = now - self._window_start >= self.window_seconds - 1e-9
             if sensors.touched and window_due and not self.ending:
-                if self.recognition == "windows":
+                if self.recognition is RecognitionMode.WINDOWS:
                     self._classify(now, Window.HELD)
                 else:
                     self._provisional(now)
@@ -457,7 +453,7 @@ class Planner:
                 trigger=Trigger.RELEASE,
             )
             return
-        if self.recognition == "windows":
+        if self.recognition is RecognitionMode.WINDOWS:
             self._classify(now, Window.RELEASE)
         else:
             self._answer_gesture(now)

@@ -41,6 +41,7 @@ from yolo_robot.provenance import (
     recognizer_setup,
 )
 from yolo_robot.shapes.base import Recognizer
+from yolo_robot.vocab import RecognitionMode
 
 __all__ = [
     "ASKED_TO_STOP",
@@ -270,7 +271,7 @@ class Session:
     hooks: Hooks | None = None
     #: ``gesture`` or ``windows`` (see `Planner`); None: the
     #: character's ``general.recognition``.
-    recognition: str | None = None
+    recognition: RecognitionMode | None = None
     #: A tick later than this (ms, real clocks) is a ``late_ticks`` fault in the log; at
     #: ``stall_ms`` it is marked a stall. At most one such event a second (with a count).
     late_tick_ms: float = 100.0

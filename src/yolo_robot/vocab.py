@@ -18,6 +18,8 @@ __all__ = [
     "SHAPE_WORDS",
     "Direction",
     "Phase",
+    "Profile",
+    "RecognitionMode",
     "Role",
     "Shape",
     "Technique",
@@ -156,6 +158,24 @@ class Phase(_Word):
 class Technique(_Word):
     MIRROR = "mirror"
     CONTRAST = "contrast"
+
+
+class Profile(_Word):
+    """The three profiles of a character (spec §4), each a table of its file."""
+
+    GENERAL = "general"
+    SOCIAL = "social"
+    CREATIVITY = "creativity"
+
+
+class RecognitionMode(_Word):
+    """What the answer after a release recognises (a character's ``general.recognition``,
+    the log header's ``recognition``)."""
+
+    #: The touch's whole path (its last ``GestureLimits.seconds``): the default.
+    GESTURE = "gesture"
+    #: The original's 3 s windows and the rest, to replicate the published study.
+    WINDOWS = "windows"
 
 
 class Role(_Word):

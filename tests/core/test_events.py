@@ -59,38 +59,6 @@ _OTHER_CONCEPTS: dict[tuple[str, str], int] = {
     ("launch.py", "time_limit"): 1,
     ("web/design.py", "release"): 1,
     ("web/design.py", "creativity"): 1,
-    # NOT DONE YET: profile slot names, which are role names too. The issue's "profiles
-    # declared once" point gives them one table; the panel controller's slot list goes
-    # with the controller's split (another branch).
-    ("characters/loader.py", "attention"): 4,
-    ("characters/loader.py", "creativity"): 4,
-    ("characters/loader.py", "goodbye"): 1,
-    ("characters/loader.py", "hello"): 1,
-    ("characters/loader.py", "idle"): 1,
-    ("characters/loader.py", "puppeteer"): 1,
-    ("characters/loader.py", "social"): 4,
-    ("characters/model.py", "attention"): 1,
-    ("characters/model.py", "creativity"): 2,
-    ("characters/model.py", "goodbye"): 2,
-    ("characters/model.py", "hello"): 2,
-    ("characters/model.py", "idle"): 2,
-    ("characters/model.py", "puppeteer"): 2,
-    ("characters/model.py", "social"): 2,
-    ("characters/serialize.py", "attention"): 3,
-    ("characters/serialize.py", "creativity"): 2,
-    ("characters/serialize.py", "goodbye"): 2,
-    ("characters/serialize.py", "hello"): 2,
-    ("characters/serialize.py", "idle"): 2,
-    ("characters/serialize.py", "puppeteer"): 2,
-    ("characters/serialize.py", "social"): 2,
-    ("compat.py", "creativity"): 2,
-    ("compat.py", "idle"): 1,
-    ("compat.py", "social"): 2,
-    ("web/controller.py", "attention"): 1,
-    ("web/controller.py", "goodbye"): 1,
-    ("web/controller.py", "hello"): 1,
-    ("web/controller.py", "idle"): 1,
-    ("web/controller.py", "puppeteer"): 1,
 }
 
 

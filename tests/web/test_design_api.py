@@ -24,7 +24,7 @@ from yolo_robot.characters.serialize import same_character
 from yolo_robot.characters.slots import character_json_schema, slots
 from yolo_robot.checks import MAX_STORY_SECONDS
 from yolo_robot.clock import ManualTime
-from yolo_robot.errors import PanelError
+from yolo_robot.errors import CharacterError, PanelError
 from yolo_robot.vocab import Phase
 from yolo_robot.web.app import create_app
 from yolo_robot.web.controller import PanelController
@@ -83,33 +83,32 @@ def _with_climax(responses: dict[str, Any]) -> dict[str, Any]:
 
 # -- the schema ---------------------------------------------------------------------------------
 def test_value_slots_are_the_profile_classes_own_defaults_and_parsers() -> None:
-    """The table cannot drift from the model: each value slot's default is the class's and
-    its parser is the very one the loader reads the key with."""
+    """The form shows what the engine does: each value slot's default is what a profile
+    made in Python holds, and a value the slot's parser refuses is refused by the class
+    with the parser's own message."""
     instances = {
         "general": character_model.GeneralProfile(),
         "social": character_model.SocialProfile(),
+        "creativity": character_model.CreativityProfile(),
         "creativity.rising_action": character_model.PhaseProfile(),
-    }
-    parsers = {
-        "name": character_model.CHARACTER_NAME,
-        "description": character_model.DESCRIPTION,
-        "general.minimum_touch_seconds": character_model.MINIMUM_TOUCH_SECONDS,
-        "general.recognition": character_model.RECOGNITION,
-        "social.attention_delay": character_model.ATTENTION_DELAY,
-        "creativity.rising_action.minutes": character_model.PHASE_MINUTES,
     }
     checked = 0
     for slot in slots():
-        if slot.path in parsers:
-            assert slot.parse is parsers[slot.path], slot.path
         owner, _, leaf = slot.path.rpartition(".")
         if slot.kind == "value" and owner in instances:
             value = getattr(instances[owner], leaf)
             assert slot.default == getattr(value, "value", value), slot.path
+            bad = "many" if slot.type == "number" else 3
+            assert slot.parse is not None
+            with pytest.raises(ValueError) as parsed:
+                slot.parse(bad)
+            with pytest.raises(CharacterError) as refused:
+                type(instances[owner])(**{leaf: bad})
+            assert refused.value.problems == [f"{leaf}: {parsed.value}"]
             checked += 1
-        elif slot.kind != "value" and owner in ("general", "social"):
+        elif slot.kind != "value" and owner in instances:
             assert hasattr(instances[owner], leaf), slot.path
-    assert checked == 5
+    assert checked == 6
 
 
 def test_every_slot_is_a_key_the_loader_reads_and_no_key_is_missing() -> None:

@@ -9,29 +9,30 @@ from __future__ import annotations
 
 import os
 import re
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Iterator, Mapping
 from importlib import resources
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import Any
 
 from yolo_robot.behaviors import NOTHING, Behavior, Composed
 from yolo_robot.behaviors.schema import BEHAVIOR_KINDS
 from yolo_robot.characters.model import (
-    ATTENTION_DELAY,
-    CHARACTER_NAME,
-    CREATIVE_SHARE,
-    DEFAULT_CREATIVE_SHARE,
-    DESCRIPTION,
-    MINIMUM_TOUCH_SECONDS,
-    PHASE_MINUTES,
-    PROFILE_NAME,
-    RECOGNITION,
     Character,
     CreativityProfile,
     GeneralProfile,
     PhaseProfile,
     SocialProfile,
     story_problem,
+)
+from yolo_robot.characters.slots import (
+    EVERY,
+    NAME,
+    PROFILE_NAME,
+    Slot,
+    behavior_name,
+    phase_table,
+    table_slots,
+    tables,
 )
 from yolo_robot.checks import (
     Invalid,
@@ -45,10 +46,11 @@ from yolo_robot.checks import (
     show,
 )
 from yolo_robot.errors import CharacterError
-from yolo_robot.vocab import Phase, Shape, Technique, shape_name_problem
+from yolo_robot.vocab import Phase, Profile, Shape, shape_name_problem
 
 __all__ = [
     "CHARACTERS_DIR_ENV",
+    "EVERY",
     "behavior_from_table",
     "character_file_name",
     "character_file_text",
@@ -62,41 +64,13 @@ __all__ = [
     "own_characters",
 ]
 
-T = TypeVar("T")
-
-EVERY = "every"
-
-
-_Problems = Problems
-_join = join
-
-
-def _check_keys(
-    table: Mapping[str, Any], allowed: tuple[str, ...], path: str, pr: Problems
-) -> None:
-    pr.check_keys(table, allowed, path)
-
-
-def _get(
-    table: Mapping[str, Any],
-    key: str,
-    path: str,
-    pr: Problems,
-    parse: Callable[[Any], T],
-    default: T,
-) -> T:
-    return pr.get(table, key, path, parse, default)
-
-
-_text = PROFILE_NAME
-
 
 def _tables(value: Any, path: str, pr: Problems) -> Iterator[tuple[str, Mapping[str, Any]]]:
     if isinstance(value, Mapping):
         yield path, value
     elif isinstance(value, list):
         for i, item in enumerate(value):
-            p = _join(path, i)
+            p = join(path, i)
             if isinstance(item, Mapping):
                 yield p, item
             else:
@@ -113,15 +87,15 @@ def _behavior(value: Any, path: str, pr: Problems, default_name: str) -> Behavio
         shown = " and/or ".join(kinds)
         pr.add(path, f"expected a behaviour table (with {shown}), got {show(value)}")
         return NOTHING
-    _check_keys(value, (*kinds, "name"), path, pr)
+    pr.check_keys(value, (*kinds, NAME), path)
     parts: list[Behavior] = []
     for key, kind in kinds.items():
         if key in value:
-            for p, table in _tables(value[key], _join(path, key), pr):
+            for p, table in _tables(value[key], join(path, key), pr):
                 b = kind.from_table(table, p, pr)
                 if b is not None:
                     parts.append(b)
-    name = _get(value, "name", path, pr, _text, "") or default_name
+    name = pr.get(value, NAME, path, PROFILE_NAME, "") or default_name
     return Composed(parts, name=name) if parts else Composed(name=name)
 
 
@@ -129,67 +103,20 @@ def behavior_from_table(value: Any, path: str, name: str | None = None) -> Behav
     """One behaviour table (as in a file) checked alone; ``CharacterError`` at ``path``.
 
     What the designer's "Try it" plays: exactly the behaviour the form shows."""
-    pr = _Problems()
+    pr = Problems()
     built = _behavior(value, path, pr, name or path)
     pr.raise_for(CharacterError, path)
     return built
 
 
-def _general(t: Mapping[str, Any], pr: _Problems) -> GeneralProfile:
-    path = "general"
-    slots = ("hello", "goodbye", "puppeteer", "idle")
-    _check_keys(t, (*slots, "minimum_touch_seconds", "recognition", "name"), path, pr)
-    behaviours = {s: _behavior(t[s], _join(path, s), pr, s) if s in t else NOTHING for s in slots}
-    return GeneralProfile(
-        minimum_touch_seconds=_get(
-            t, "minimum_touch_seconds", path, pr, MINIMUM_TOUCH_SECONDS, 1.0
-        ),
-        name=_get(t, "name", path, pr, _text, "general"),
-        recognition=_get(t, "recognition", path, pr, RECOGNITION, "gesture"),
-        **behaviours,
-    )
-
-
-def _social(t: Mapping[str, Any], pr: _Problems) -> SocialProfile:
-    path = "social"
-    _check_keys(t, ("attention", "attention_delay", "behaviours", "name"), path, pr)
-    attention = (
-        _behavior(t["attention"], "social.attention", pr, "attention")
-        if "attention" in t
-        else NOTHING
-    )
-    listed: list[Behavior] = []
-    if "behaviours" in t:
-        items = t["behaviours"]
-        if not isinstance(items, list):
-            pr.add("social.behaviours", f"expected an array of behaviour tables, got {show(items)}")
-        else:
-            for i, item in enumerate(items):
-                listed.append(_behavior(item, f"social.behaviours[{i}]", pr, f"social[{i}]"))
-    return SocialProfile(
-        attention=attention,
-        attention_delay=_get(t, "attention_delay", path, pr, ATTENTION_DELAY, 30.0),
-        behaviours=tuple(b for b in listed if not b.is_empty),
-        name=_get(t, "name", path, pr, _text, "social"),
-    )
-
-
-def _phase(t: Any, phase: Phase, pr: _Problems) -> PhaseProfile:
-    path = f"creativity.{phase.value}"
-    if not isinstance(t, Mapping):
-        pr.add(path, f"expected a table, got {show(t)}")
-        return PhaseProfile()
-    _check_keys(t, ("minutes", "technique", "responses"), path, pr)
-    minutes = _get(t, "minutes", path, pr, PHASE_MINUTES, 5.0)
-    technique = _get(t, "technique", path, pr, Technique.parse, Technique.MIRROR)
+def _responses(raw: Any, path: str, pr: Problems) -> dict[Shape, Behavior]:
+    """A phase's ``responses``: shape = behaviour, and ``every`` for the shapes without."""
     responses: dict[Shape, Behavior] = {}
-    raw = t.get("responses", {})
-    rpath = f"{path}.responses"
     if not isinstance(raw, Mapping):
-        pr.add(rpath, f"expected a table of shape = behaviour, got {show(raw)}")
+        pr.add(path, f"expected a table of shape = behaviour, got {show(raw)}")
         raw = {}
     if EVERY in raw:
-        every = _behavior(raw[EVERY], _join(rpath, EVERY), pr, f"creativity.{phase.value}.every")
+        every = _behavior(raw[EVERY], join(path, EVERY), pr, behavior_name(join(path, EVERY)))
         responses = dict.fromkeys(Shape.drawable(), every)
     for key, value in raw.items():
         if key == EVERY:
@@ -200,31 +127,63 @@ def _phase(t: Any, phase: Phase, pr: _Problems) -> PhaseProfile:
                 raise ValueError("'none' cannot have a response")
         except ValueError:
             names = [*(s.value for s in Shape.drawable()), EVERY]
-            pr.add(_join(rpath, key), shape_name_problem(key, names))
+            pr.add(join(path, key), shape_name_problem(key, names))
             continue
-        responses[shape] = _behavior(
-            value, _join(rpath, key), pr, f"creativity.{phase.value}.{shape.value}"
-        )
-    responses = {s: b for s, b in responses.items() if not b.is_empty}
-    return PhaseProfile(minutes=minutes, technique=technique, responses=responses)
+        name = behavior_name(join(path, shape.value))
+        responses[shape] = _behavior(value, join(path, key), pr, name)
+    return {s: b for s, b in responses.items() if not b.is_empty}
 
 
-def _creativity(t: Mapping[str, Any], pr: _Problems) -> CreativityProfile:
-    path = "creativity"
-    _check_keys(t, (*(p.value for p in Phase.story()), "creative_share", "name"), path, pr)
-    phases = {
-        p.value: _phase(t[p.value], p, pr) if p.value in t else PhaseProfile()
-        for p in Phase.story()
-    }
-    too_long = story_problem(60.0 * sum(p.minutes for p in phases.values()))
-    if too_long is not None:
-        pr.add(path, too_long)
-        phases = {}  # refused above; the defaults keep the other checks going
-    return CreativityProfile(
-        name=_get(t, "name", path, pr, _text, "creativity"),
-        creative_share=_get(t, "creative_share", path, pr, CREATIVE_SHARE, DEFAULT_CREATIVE_SHARE),
-        **phases,
-    )
+def _slot(slot: Slot, t: Mapping[str, Any], pr: Problems) -> Any:
+    """One slot's value from its table, as the profile classes take it (problems to
+    ``pr``; the default when absent or wrong)."""
+    if slot.kind == "value":
+        assert slot.parse is not None
+        if slot.required and slot.key not in t:
+            pr.add(slot.path, "missing (required)")
+        return pr.get(t, slot.key, slot.table, slot.parse, slot.typed_default)
+    if slot.key not in t:
+        return {} if slot.kind == "responses" else NOTHING if slot.kind == "behaviour" else ()
+    raw = t[slot.key]
+    if slot.kind == "behaviour":
+        return _behavior(raw, slot.path, pr, behavior_name(slot.path))
+    if slot.kind == "responses":
+        return _responses(raw, slot.path, pr)
+    if not isinstance(raw, list):
+        pr.add(slot.path, f"expected an array of behaviour tables, got {show(raw)}")
+        return ()
+    listed = [
+        _behavior(item, f"{slot.path}[{i}]", pr, behavior_name(f"{slot.path}[{i}]"))
+        for i, item in enumerate(raw)
+    ]
+    return tuple(b for b in listed if not b.is_empty)
+
+
+def _read(table: str, t: Mapping[str, Any], pr: Problems) -> dict[str, Any]:
+    """The values of a table's slots and of its sub-tables' slots, by key path: the keys
+    the slots declare (a profile's table also its ``name``), every other key refused."""
+    inner = tables(table)
+    profile = table in tuple(Profile)
+    keys = [
+        *(s.key for s in table_slots(table)),
+        *(sub.rpartition(".")[2] for sub in inner),
+        *([NAME] if profile else []),
+    ]
+    pr.check_keys(t, keys, table)
+    values = {s.path: _slot(s, t, pr) for s in table_slots(table)}
+    for sub in inner:
+        values.update(_read(sub, pr.table(t.get(sub.rpartition(".")[2], {}), sub), pr))
+    if profile:
+        values[join(table, NAME)] = pr.get(t, NAME, table, PROFILE_NAME, table)
+    return values
+
+
+def _fields(values: Mapping[str, Any], table: str) -> dict[str, Any]:
+    """A table's values by key: the fields of the profile class that holds them."""
+    fields = {s.key: values[s.path] for s in table_slots(table)}
+    if table in tuple(Profile):
+        fields[NAME] = values[join(table, NAME)]
+    return fields
 
 
 def character_from_mapping(data: Mapping[str, Any], source: str = "<character>") -> Character:
@@ -232,30 +191,20 @@ def character_from_mapping(data: Mapping[str, Any], source: str = "<character>")
     from yolo_robot.plugins import load_plugins
 
     load_plugins()  # behaviour kinds from installed packages are valid in every file
-    pr = _Problems()
-    sections = ("general", "social", "creativity")
-    _check_keys(data, ("name", "description", *sections), "", pr)
-    name = _get(data, "name", "", pr, CHARACTER_NAME, "")
-    if "name" not in data:
-        pr.add("name", "missing (required)")
-    tables: dict[str, Mapping[str, Any]] = {}
-    for s in sections:
-        value = data.get(s, {})
-        if not isinstance(value, Mapping):
-            pr.add(s, f"expected a table, got {show(value)}")
-            value = {}
-        tables[s] = value
-    general = _general(tables["general"], pr)
-    social = _social(tables["social"], pr)
-    creativity = _creativity(tables["creativity"], pr)
-    description = _get(data, "description", "", pr, DESCRIPTION, "")
+    pr = Problems()
+    values = _read("", data, pr)
+    phases: dict[str, Any] = {
+        p.value: PhaseProfile(**_fields(values, phase_table(p))) for p in Phase.story()
+    }
+    too_long = story_problem(60.0 * sum(p.minutes for p in phases.values()))
+    if too_long is not None:
+        pr.add(Profile.CREATIVITY, too_long)
     pr.raise_for(CharacterError, source)
     character = Character(
-        name=name,
-        general=general,
-        social=social,
-        creativity=creativity,
-        description=description,
+        **_fields(values, ""),
+        general=GeneralProfile(**_fields(values, Profile.GENERAL)),
+        social=SocialProfile(**_fields(values, Profile.SOCIAL)),
+        creativity=CreativityProfile(**_fields(values, Profile.CREATIVITY), **phases),
         source=source,
     )
     unplayable = character.problems()

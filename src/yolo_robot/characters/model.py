@@ -9,9 +9,19 @@ from types import MappingProxyType
 from typing import Any
 
 from yolo_robot.behaviors import NOTHING, Behavior, Composed
-from yolo_robot.checks import MAX_STORY_SECONDS, Invalid, number, one_of, text
+from yolo_robot.characters.slots import (
+    CHARACTER_NAME,
+    DESCRIPTION,
+    NAME,
+    PROFILE_NAME,
+    default,
+    phase_table,
+    played_slots,
+    table_slots,
+)
+from yolo_robot.checks import MAX_STORY_SECONDS, Invalid
 from yolo_robot.errors import BehaviorError, CharacterError
-from yolo_robot.vocab import Phase, Shape, Technique
+from yolo_robot.vocab import Phase, Profile, RecognitionMode, Shape, Technique
 
 __all__ = [
     "Character",
@@ -19,26 +29,9 @@ __all__ = [
     "GeneralProfile",
     "PhaseProfile",
     "SocialProfile",
+    "behavior_catalogue",
     "creative_candidates",
 ]
-
-
-#: The profiles' own values, declared once: the loader reads files with these parsers and
-#: the classes check them when made, so ``PhaseProfile(minutes=-3)`` in Python is refused
-#: with the message a file gets (``minutes: must be a number from 0 to 1440, got -3``).
-MINIMUM_TOUCH_SECONDS = number(0, 3600)
-ATTENTION_DELAY = number(0, 86400, low_open=True)
-PHASE_MINUTES = number(0, MAX_STORY_SECONDS / 60)
-#: How often a touch that could get either kind of answer gets a creative one (the rest get
-#: a friendly move); 0.5 is the published software's fixed 50/50 choice.
-CREATIVE_SHARE = number(0, 1, what="a share")
-DEFAULT_CREATIVE_SHARE = 0.5
-PROFILE_NAME = text(200, one_line=True)
-CHARACTER_NAME = text(200, non_empty=True, one_line=True)
-DESCRIPTION = text(10_000)
-#: What the answer after a release recognises (``GeneralProfile.recognition``).
-RECOGNITION_MODES = ("gesture", "windows")
-RECOGNITION = one_of(RECOGNITION_MODES)
 
 
 def story_problem(total_seconds: float) -> str | None:
@@ -59,6 +52,26 @@ def _checked(obj: object, name: str, parse: Any) -> None:
         raise CharacterError(type(obj).__name__, [f"{name}: {exc}"]) from None
 
 
+def _check_slots(obj: object, table: str) -> None:
+    """Check and type the fields of a profile from its table's slots: a value by the
+    parser a file's is read with, a behaviour (or a list of them) as one behaviour."""
+    for slot in table_slots(table):
+        value = getattr(obj, slot.key)
+        if slot.kind == "value":
+            _checked(obj, slot.key, slot.parse)
+        elif slot.kind == "behaviour":
+            object.__setattr__(obj, slot.key, as_behavior(value, slot.path))
+        elif slot.kind == "behaviours":
+            listed = tuple(as_behavior(b, f"{slot.path}[{i}]") for i, b in enumerate(value))
+            object.__setattr__(obj, slot.key, listed)
+        else:
+            object.__setattr__(obj, slot.key, _freeze(value, slot.key))
+
+
+#: One phase's table: the fields of `PhaseProfile` (every phase has the same slots).
+_PHASE = phase_table(Phase.RISING_ACTION)
+
+
 @dataclass(frozen=True)
 class GeneralProfile:
     """Behaviours every character has, and how long a touch must last to get an answer."""
@@ -67,22 +80,15 @@ class GeneralProfile:
     goodbye: Behavior = NOTHING
     puppeteer: Behavior = NOTHING
     idle: Behavior = NOTHING
-    minimum_touch_seconds: float = 1.0
-    name: str = "general"
+    minimum_touch_seconds: float = default("general.minimum_touch_seconds")
+    name: str = Profile.GENERAL.value
     #: What the answer after a release recognises: ``gesture`` (the touch's whole path) or
     #: ``windows`` (the original's 3 s windows and the rest, to replicate the published study).
-    recognition: str = "gesture"
+    recognition: RecognitionMode = default("general.recognition")  # noqa: RUF009 - an enum member
 
     def __post_init__(self) -> None:
-        if self.recognition not in RECOGNITION_MODES:
-            raise BehaviorError(
-                f"general.recognition: {self.recognition!r} is not one of "
-                + ", ".join(RECOGNITION_MODES)
-            )
-        for slot in ("hello", "goodbye", "puppeteer", "idle"):
-            object.__setattr__(self, slot, as_behavior(getattr(self, slot), f"general.{slot}"))
-        _checked(self, "minimum_touch_seconds", MINIMUM_TOUCH_SECONDS)
-        _checked(self, "name", PROFILE_NAME)
+        _check_slots(self, Profile.GENERAL)
+        _checked(self, NAME, PROFILE_NAME)
 
 
 @dataclass(frozen=True)
@@ -90,19 +96,13 @@ class SocialProfile:
     """The attention call (after a delay without touch) and the social responses."""
 
     attention: Behavior = NOTHING
-    attention_delay: float = 30.0
+    attention_delay: float = default("social.attention_delay")
     behaviours: tuple[Behavior, ...] = ()
-    name: str = "social"
+    name: str = Profile.SOCIAL.value
 
     def __post_init__(self) -> None:
-        _checked(self, "attention_delay", ATTENTION_DELAY)
-        _checked(self, "name", PROFILE_NAME)
-        object.__setattr__(self, "attention", as_behavior(self.attention, "social.attention"))
-        object.__setattr__(
-            self,
-            "behaviours",
-            tuple(as_behavior(b, f"social.behaviours[{i}]") for i, b in enumerate(self.behaviours)),
-        )
+        _check_slots(self, Profile.SOCIAL)
+        _checked(self, NAME, PROFILE_NAME)
 
 
 def as_behavior(value: object, where: str) -> Behavior:
@@ -124,14 +124,12 @@ def _freeze(m: Mapping[Shape, Behavior], where: str) -> Mapping[Shape, Behavior]
 class PhaseProfile:
     """One story-arc phase: its length, its technique, and shape → response."""
 
-    minutes: float = 5.0
-    technique: Technique = Technique.MIRROR
+    minutes: float = default(f"{_PHASE}.minutes")
+    technique: Technique = default(f"{_PHASE}.technique")  # noqa: RUF009 - an enum member
     responses: Mapping[Shape, Behavior] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        _checked(self, "minutes", PHASE_MINUTES)
-        _checked(self, "technique", Technique.parse)
-        object.__setattr__(self, "responses", _freeze(self.responses, "responses"))
+        _check_slots(self, _PHASE)
 
 
 @dataclass(frozen=True)
@@ -145,12 +143,12 @@ class CreativityProfile:
     rising_action: PhaseProfile = field(default_factory=PhaseProfile)
     climax: PhaseProfile = field(default_factory=PhaseProfile)
     falling_action: PhaseProfile = field(default_factory=PhaseProfile)
-    name: str = "creativity"
-    creative_share: float = DEFAULT_CREATIVE_SHARE
+    name: str = Profile.CREATIVITY.value
+    creative_share: float = default("creativity.creative_share")
 
     def __post_init__(self) -> None:
-        _checked(self, "name", PROFILE_NAME)
-        _checked(self, "creative_share", CREATIVE_SHARE)
+        _checked(self, NAME, PROFILE_NAME)
+        _check_slots(self, Profile.CREATIVITY)
         for p in Phase.story():
             if not isinstance(getattr(self, p.value), PhaseProfile):
                 raise CharacterError(
@@ -208,13 +206,9 @@ class Character:
     source: str = ""
 
     def __post_init__(self) -> None:
-        _checked(self, "name", CHARACTER_NAME)
+        _checked(self, NAME, CHARACTER_NAME)
         _checked(self, "description", DESCRIPTION)
-        for part, kind in (
-            ("general", GeneralProfile),
-            ("social", SocialProfile),
-            ("creativity", CreativityProfile),
-        ):
+        for part, kind in zip(Profile, _PROFILE_CLASSES, strict=True):
             if not isinstance(getattr(self, part), kind):
                 got = getattr(self, part)
                 raise CharacterError(
@@ -251,17 +245,23 @@ class Character:
 
     def behaviours(self) -> list[tuple[str, Behavior]]:
         """Every behaviour slot of the character with its key path in a character file."""
-        g = self.general
-        found: list[tuple[str, Behavior]] = [
-            (f"general.{slot}", getattr(g, slot))
-            for slot in ("hello", "goodbye", "puppeteer", "idle")
-        ]
-        found.append(("social.attention", self.social.attention))
-        found += [(f"social.behaviours[{i}]", b) for i, b in enumerate(self.social.behaviours)]
-        for phase in Phase.story():
-            for shape, b in self.creativity.phase(phase).responses.items():
-                found.append((f"creativity.{phase.value}.responses.{shape.value}", b))
+        found: list[tuple[str, Behavior]] = []
+        for slot in played_slots():
+            value = self.at(slot.path)
+            if slot.kind == "behaviour":
+                found.append((slot.path, value))
+            elif slot.kind == "behaviours":
+                found += [(f"{slot.path}[{i}]", b) for i, b in enumerate(value)]
+            else:
+                found += [(f"{slot.path}.{s.value}", b) for s, b in value.items()]
         return found
+
+    def at(self, path: str) -> Any:
+        """The value of a slot (``general.hello``): its keys are the profiles' fields."""
+        value: Any = self
+        for key in path.split("."):
+            value = getattr(value, key)
+        return value
 
     def problems(self) -> list[str]:
         """What makes this character unplayable, each with its key path (empty if none).
@@ -271,9 +271,8 @@ class Character:
         robot from answering, or the story from ending.
         """
         found = []
-        may_repeat = ("general.puppeteer", "general.idle")
         for path, behavior in self.behaviours():
-            if path not in may_repeat and math.isinf(behavior.total_duration):
+            if path not in _MAY_REPEAT and math.isinf(behavior.total_duration):
                 found.append(
                     f"{path}: repeats forever (repetitions = 0); only the puppeteer and idle "
                     "behaviours may"
@@ -303,7 +302,7 @@ class Character:
         seen: set[tuple[int, str]] = set()
         for path, behavior in self.behaviours():
             seconds = behavior.total_duration
-            if math.isinf(seconds) or path in ("general.puppeteer", "general.idle"):
+            if math.isinf(seconds) or path in _MAY_REPEAT:
                 continue  # repeating forever is a problem (or allowed) elsewhere
             phase = path.split(".")[1] if path.startswith("creativity.") else ""
             if (id(behavior), phase) in seen:  # one ``responses.every``: one warning
@@ -321,6 +320,34 @@ class Character:
                     f"({_duration(story)})"
                 )
         return out
+
+
+#: The profile classes, in the order of `Profile` (a character's fields of those names).
+_PROFILE_CLASSES = (GeneralProfile, SocialProfile, CreativityProfile)
+#: The behaviours that may repeat forever (the slots that say so).
+_MAY_REPEAT = frozenset(s.path for s in played_slots() if s.repeats)
+
+
+def behavior_catalogue(character: Character) -> dict[str, Behavior]:
+    """Every non-empty behaviour of a character, by a stable id the page can name: a
+    slot's role (``hello``, ``attention``), ``social.0`` (0-based, as the log's ``index``),
+    ``climax.loops`` (a phase's answer to a shape).
+
+    The page may only trigger behaviours by these ids, so nothing it sends is ever
+    interpreted as code, a path or a new behaviour.
+    """
+    out: dict[str, Behavior] = {}
+    for slot in played_slots():
+        value = character.at(slot.path)
+        if slot.kind == "behaviour":
+            found = [(str(slot.role), value)]
+        elif slot.kind == "behaviours":
+            found = [(f"{slot.role}.{i}", b) for i, b in enumerate(value)]
+        else:
+            phase = slot.table.rpartition(".")[2]
+            found = [(f"{phase}.{s.value}", value[s]) for s in Shape.drawable() if s in value]
+        out.update((key, b) for key, b in found if not b.is_empty)
+    return out
 
 
 def _duration(seconds: float) -> str:

@@ -18,8 +18,9 @@ from typing import Any
 
 from yolo_robot.behaviors import Behavior
 from yolo_robot.behaviors.schema import BEHAVIOR_KINDS, kind_of
-from yolo_robot.characters.model import Character, PhaseProfile, as_behavior
-from yolo_robot.vocab import Phase, Shape
+from yolo_robot.characters.model import Character, as_behavior
+from yolo_robot.characters.slots import SLOTS, behavior_name, to_file
+from yolo_robot.vocab import Shape
 
 __all__ = [
     "behavior_data",
@@ -59,40 +60,34 @@ def behavior_data(b: Behavior) -> list[dict[str, Any]]:
     return sorted(parts, key=lambda p: order.index(p["part"]) if p["part"] in order else -1)
 
 
-def _phase_data(p: PhaseProfile) -> dict[str, Any]:
-    order = list(Shape)
-    return {
-        "minutes": p.minutes,
-        "technique": p.technique.value,
-        "responses": {
-            s.value: behavior_data(b)
-            for s, b in sorted(p.responses.items(), key=lambda sb: order.index(sb[0]))
-        },
-    }
-
-
 def character_data(ch: Character) -> dict[str, Any]:
-    """A character as plain data, for comparing characters however they were built."""
-    g, s, c = ch.general, ch.social, ch.creativity
-    return {
-        "general": {
-            "hello": behavior_data(g.hello),
-            "goodbye": behavior_data(g.goodbye),
-            "puppeteer": behavior_data(g.puppeteer),
-            "idle": behavior_data(g.idle),
-            "minimum_touch_seconds": g.minimum_touch_seconds,
-            "recognition": g.recognition,
-        },
-        "social": {
-            "attention": behavior_data(s.attention),
-            "attention_delay": s.attention_delay,
-            "behaviours": [behavior_data(b) for b in s.behaviours if not b.is_empty],
-        },
-        "creativity": {
-            "creative_share": c.creative_share,
-            **{p.value: _phase_data(c.phase(p)) for p in Phase.story()},
-        },
-    }
+    """A character as plain data, for comparing characters however they were built: its
+    profiles' slots (not its name or description), every value, the behaviours as data."""
+    order = list(Shape)
+    doc: dict[str, Any] = {}
+    for slot in SLOTS:
+        if not slot.table:
+            continue
+        value = ch.at(slot.path)
+        if slot.kind == "value":
+            data: Any = to_file(value)
+        elif slot.kind == "behaviour":
+            data = behavior_data(value)
+        elif slot.kind == "behaviours":
+            data = [behavior_data(b) for b in value if not b.is_empty]
+        else:
+            ordered = sorted(value.items(), key=lambda sb: order.index(sb[0]))
+            data = {s.value: behavior_data(b) for s, b in ordered}
+        _put(doc, slot.path, data)
+    return doc
+
+
+def _put(doc: dict[str, Any], path: str, value: Any) -> None:
+    """``doc["a"]["b"] = value`` for the path ``a.b``, making the tables on the way."""
+    *tables, key = path.split(".")
+    for table in tables:
+        doc = doc.setdefault(table, {})
+    doc[key] = value
 
 
 def same_character(a: Character, b: Character) -> bool:
@@ -118,41 +113,33 @@ def _behavior_table(b: Behavior, default_name: str) -> dict[str, Any]:
 
 
 def character_data_for_file(ch: Character) -> dict[str, Any]:
-    """The character as the data of a character file (what `character_to_toml` writes)."""
-    doc: dict[str, Any] = {"name": ch.name}
-    if ch.description:
-        doc["description"] = ch.description
-    g = ch.general
-    general: dict[str, Any] = {"minimum_touch_seconds": g.minimum_touch_seconds}
-    if g.recognition != "gesture":
-        general["recognition"] = g.recognition
-    for slot in ("hello", "goodbye", "puppeteer", "idle"):
-        b: Behavior = getattr(g, slot)
-        if not b.is_empty:
-            general[slot] = _behavior_table(b, slot)
-    doc["general"] = general
-    s = ch.social
-    social: dict[str, Any] = {"attention_delay": s.attention_delay}
-    if not s.attention.is_empty:
-        social["attention"] = _behavior_table(s.attention, "attention")
-    listed = [
-        _behavior_table(b, f"social[{i}]") for i, b in enumerate(s.behaviours) if not b.is_empty
-    ]
-    if listed:
-        social["behaviours"] = listed
-    doc["social"] = social
-    creativity: dict[str, Any] = {"creative_share": ch.creativity.creative_share}
-    for p in Phase.story():
-        ph = ch.creativity.phase(p)
-        phase: dict[str, Any] = {"minutes": ph.minutes, "technique": ph.technique.value}
-        responses = {
-            shape.value: _behavior_table(b, f"creativity.{p.value}.{shape.value}")
-            for shape, b in ph.responses.items()
-        }
-        if responses:
-            phase["responses"] = responses
-        creativity[p.value] = phase
-    doc["creativity"] = creativity
+    """The character as the data of a character file (what `character_to_toml` writes):
+    each slot that holds something (a value that may be left out, only when it is not
+    its default), a behaviour with its name only when it is not the one its place gives."""
+    doc: dict[str, Any] = {}
+    for slot in SLOTS:
+        value = ch.at(slot.path)
+        if slot.kind == "value":
+            written = to_file(value)
+            if slot.write_default or written != slot.default:
+                _put(doc, slot.path, written)
+        elif slot.kind == "behaviour":
+            if not value.is_empty:
+                _put(doc, slot.path, _behavior_table(value, behavior_name(slot.path)))
+        elif slot.kind == "behaviours":
+            listed = [
+                _behavior_table(b, behavior_name(f"{slot.path}[{i}]"))
+                for i, b in enumerate(value)
+                if not b.is_empty
+            ]
+            if listed:
+                _put(doc, slot.path, listed)
+        elif value:
+            responses = {
+                s.value: _behavior_table(b, behavior_name(f"{slot.path}.{s.value}"))
+                for s, b in value.items()
+            }
+            _put(doc, slot.path, responses)
     return doc
 
 

@@ -1,45 +1,89 @@
 """A character's slots, declared once: key path, kind, default, plain words, original term.
 
 One table says what a character is made of, in a character file's terms. From it come the
-designer's form (its fields, order, words and the original's names in tooltips), the JSON
-Schema the panel serves (`character_json_schema`, with the behaviour kinds of
-``behaviors/schema.py`` and the ranges of the very parsers the loader uses) and the table in
-docs/web.md. The tests hold it equal to the profile classes (defaults, parsers), so the
-words cannot drift from what the engine reads.
+profile classes' defaults and checks (``characters.model``), what the loader reads and what
+it refuses (``characters.loader``), what the writer writes (``characters.serialize``), the
+panel's list of playable behaviours (`behavior_catalogue`), the designer's form (its
+fields, order, words and the original's names in tooltips), the JSON Schema the panel
+serves (`character_json_schema`, with the behaviour kinds of ``behaviors/schema.py`` and
+the ranges of the very parsers the loader uses) and the tables of docs/web.md and
+docs/files.md. A slot's last key is the profile class's field of that name.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
+from enum import Enum
+from functools import cache
 from typing import Any, Literal
 
 from yolo_robot.behaviors.schema import BEHAVIOR_KINDS, BehaviorKind, Param
-from yolo_robot.characters.loader import EVERY
-from yolo_robot.characters.model import (
-    ATTENTION_DELAY,
-    CHARACTER_NAME,
-    CREATIVE_SHARE,
-    DEFAULT_CREATIVE_SHARE,
-    DESCRIPTION,
-    MINIMUM_TOUCH_SECONDS,
-    PHASE_MINUTES,
-    RECOGNITION,
-)
-from yolo_robot.checks import schema_of
+from yolo_robot.checks import MAX_STORY_SECONDS, member, number, schema_of, text
 from yolo_robot.color import NAMED_COLORS, Brightness, Color, parse_brightness
-from yolo_robot.vocab import SHAPE_WORDS, Direction, Phase, Shape, Technique
+from yolo_robot.vocab import (
+    SHAPE_WORDS,
+    Direction,
+    Phase,
+    Profile,
+    RecognitionMode,
+    Role,
+    Shape,
+    Technique,
+)
 
 __all__ = [
+    "ATTENTION_DELAY",
+    "CHARACTER_NAME",
+    "CREATIVE_SHARE",
+    "DEFAULT_CREATIVE_SHARE",
+    "DESCRIPTION",
+    "EVERY",
+    "MINIMUM_TOUCH_SECONDS",
+    "NAME",
+    "PHASE_MINUTES",
     "PHASE_WORDS",
+    "PROFILE_NAME",
+    "RECOGNITION",
     "SLOTS",
     "Slot",
+    "behavior_name",
     "character_json_schema",
+    "default",
+    "phase_table",
+    "played_slots",
+    "slot",
     "slots",
     "slots_markdown",
+    "table_slots",
+    "tables",
+    "to_file",
+    "values_markdown",
 ]
 
 SlotKind = Literal["value", "behaviour", "behaviours", "responses"]
+
+#: The slots' own values: the loader reads files with these parsers and the profile
+#: classes check them when made, so ``PhaseProfile(minutes=-3)`` in Python is refused with
+#: the message a file gets (``minutes: must be a number from 0 to 1440, got -3``).
+MINIMUM_TOUCH_SECONDS = number(0, 3600)
+ATTENTION_DELAY = number(0, 86400, low_open=True)
+PHASE_MINUTES = number(0, MAX_STORY_SECONDS / 60)
+#: How often a touch that could get either kind of answer gets a creative one (the rest get
+#: a friendly move); 0.5 is the published software's fixed 50/50 choice.
+CREATIVE_SHARE = number(0, 1, what="a share")
+DEFAULT_CREATIVE_SHARE = 0.5
+#: A profile's own ``name`` (every profile table may hold one; its default is the
+#: profile's: ``general``, ``social``, ``creativity``).
+PROFILE_NAME = text(200, one_line=True)
+CHARACTER_NAME = text(200, non_empty=True, one_line=True)
+DESCRIPTION = text(10_000)
+#: What the answer after a release recognises (``GeneralProfile.recognition``).
+RECOGNITION = member(RecognitionMode)
+#: The key of ``responses`` that answers each shape without an answer of its own.
+EVERY = "every"
+#: The key of a profile's (or a behaviour's) own name in its table.
+NAME = "name"
 
 #: The phases in plain words (the page's words.js says the same for the live panel).
 PHASE_WORDS = {
@@ -59,12 +103,42 @@ class Slot:
     kind: SlotKind
     #: Plain words, for a parent or a teacher.
     label: str
-    #: The published software's name for it (shown as a tooltip).
+    #: The published software's name for it (shown as a tooltip): the attribute of the
+    #: original's profile classes (``yolo_robot.compat``), or words with ``(new)``.
     term: str
     help: str = ""
     #: For a value: the parser the loader uses (its range becomes the schema's).
     parse: Callable[[Any], Any] | None = None
+    #: For a value: the default as a file holds it.
     default: Any = None
+    #: For behaviours: why they run, in the log's ``role``.
+    role: Role | None = None
+    #: A behaviour that may repeat forever (0 repetitions): it is ended by what comes next.
+    repeats: bool = False
+    #: For a value: written to a file even when it is the default (False: only a value
+    #: that differs, so files written before the slot existed are written the same).
+    write_default: bool = True
+    #: For a value: a short word for docs/files.md's type column.
+    type: str = ""
+    #: For a value: a file must give it.
+    required: bool = False
+
+    @property
+    def table(self) -> str:
+        """The path of the table that holds it (``""``: the file's top level)."""
+        return self.path.rpartition(".")[0]
+
+    @property
+    def key(self) -> str:
+        """Its key in that table: also the profile class's field that holds it."""
+        return self.path.rpartition(".")[2]
+
+    @property
+    def typed_default(self) -> Any:
+        """The default as the profile classes hold it (``"mirror"`` → ``Technique.MIRROR``);
+        a required value's is only a placeholder, kept as it is."""
+        assert self.parse is not None, self.path
+        return self.default if self.required else self.parse(self.default)
 
     def schema(self) -> dict[str, Any]:
         """This slot's JSON Schema (a value's from its parser; behaviours by reference)."""
@@ -86,57 +160,96 @@ class Slot:
         return {"title": self.label, "description": self.help, "x-term": self.term, **out}
 
 
+def to_file(value: Any) -> Any:
+    """A profile's value as a file holds it (an enum by its word)."""
+    return value.value if isinstance(value, Enum) else value
+
+
+def phase_table(p: Phase) -> str:
+    """The path of a phase's table (``creativity.climax``)."""
+    return f"{Profile.CREATIVITY}.{p.value}"
+
+
 def _phase_slots(p: Phase) -> tuple[Slot, ...]:
     words = PHASE_WORDS[p]
-    term = {"rising_action": "rising", "climax": "climax", "falling_action": "falling"}[p.value]
-    base = f"creativity.{p.value}"
+    first, *rest = p.value.split("_")
+    term = first + "".join(w.capitalize() for w in rest)  # the original's risingAction…
+    base = phase_table(p)
     return (
         Slot(
             f"{base}.minutes",
             "value",
             f"{words}: how many minutes",
-            f"{term}Minutes",
+            f"{term}TimeInMinutes",
             parse=PHASE_MINUTES,
             default=5.0,
+            type="number",
         ),
         Slot(
             f"{base}.technique",
             "value",
             f"{words}: copy the child's shape, or surprise",
-            f"{term}Type (StoryArcBehaviorType)",
+            f"{term}BehaviorType",
             help="mirror: answer a shape with that shape's behaviour; contrast: with another "
             "shape's, so a contrast part needs answers for at least two shapes",
             parse=Technique.parse,
             default="mirror",
+            type="text",
         ),
         Slot(
             f"{base}.responses",
             "responses",
             f"{words}: what answers each shape",
-            f"{term}Dict",
+            f"{term}BehaviorDict",
             help="every: the answer to each shape without its own",
+            role=Role.CREATIVITY,
         ),
     )
 
 
 SLOTS: tuple[Slot, ...] = (
-    Slot("name", "value", "Name", "Agent name", parse=CHARACTER_NAME, default=""),
+    Slot(
+        "name",
+        "value",
+        "Name",
+        "Agent name",
+        parse=CHARACTER_NAME,
+        default="",
+        type="text",
+        required=True,
+    ),
     Slot(
         "description",
         "value",
         "What it is like",
-        "description",
+        "description (new)",
         parse=DESCRIPTION,
         default="",
+        write_default=False,
+        type="text",
     ),
-    Slot("general.hello", "behaviour", "Saying hello (the first touch)", "helloBehavior"),
-    Slot("general.goodbye", "behaviour", "Saying goodbye (the story is over)", "goodbyeBehavior"),
+    Slot(
+        "general.hello",
+        "behaviour",
+        "Saying hello (the first touch)",
+        "helloBehavior",
+        role=Role.HELLO,
+    ),
+    Slot(
+        "general.goodbye",
+        "behaviour",
+        "Saying goodbye (the story is over)",
+        "goodbyeBehavior",
+        role=Role.GOODBYE,
+    ),
     Slot(
         "general.puppeteer",
         "behaviour",
         "While the child holds it",
         "pupeteerBehavior",
         help="0 repetitions: as long as it is held",
+        role=Role.PUPPETEER,
+        repeats=True,
     ),
     Slot(
         "general.idle",
@@ -144,6 +257,8 @@ SLOTS: tuple[Slot, ...] = (
         "Waiting quietly",
         "idleBehavior",
         help="0 repetitions: until something else is due",
+        role=Role.IDLE,
+        repeats=True,
     ),
     Slot(
         "general.minimum_touch_seconds",
@@ -152,6 +267,7 @@ SLOTS: tuple[Slot, ...] = (
         "minimumTouchTimeInSeconds",
         parse=MINIMUM_TOUCH_SECONDS,
         default=1.0,
+        type="number",
     ),
     Slot(
         "general.recognition",
@@ -160,9 +276,17 @@ SLOTS: tuple[Slot, ...] = (
         "recognition (new)",
         help="gesture: the whole touch; windows: the original's 3-second windows",
         parse=RECOGNITION,
-        default="gesture",
+        default=RecognitionMode.GESTURE.value,
+        write_default=False,
+        type="text",
     ),
-    Slot("social.attention", "behaviour", "Calling for attention", "attentionCallBehavior"),
+    Slot(
+        "social.attention",
+        "behaviour",
+        "Calling for attention",
+        "attentionCallBehavior",
+        role=Role.ATTENTION,
+    ),
     Slot(
         "social.attention_delay",
         "value",
@@ -170,6 +294,7 @@ SLOTS: tuple[Slot, ...] = (
         "attentionCallBehaviorDelayInSeconds",
         parse=ATTENTION_DELAY,
         default=30.0,
+        type="number",
     ),
     Slot(
         "social.behaviours",
@@ -177,17 +302,68 @@ SLOTS: tuple[Slot, ...] = (
         "Friendly answers to a touch",
         "socialBehaviorList",
         help="when there are some, the answers that are not creative are one of these, at random",
+        role=Role.SOCIAL,
     ),
     Slot(
         "creativity.creative_share",
         "value",
         "How often an answer is creative (0 never, 1 always)",
-        "creative_share",
+        "creative_share (new)",
         parse=CREATIVE_SHARE,
         default=DEFAULT_CREATIVE_SHARE,
+        type="number",
     ),
     *(s for p in Phase.story() for s in _phase_slots(p)),
 )
+
+_BY_PATH = {s.path: s for s in SLOTS}
+
+
+def slot(path: str) -> Slot:
+    """The slot at a key path (``general.minimum_touch_seconds``)."""
+    return _BY_PATH[path]
+
+
+def default(path: str) -> Any:
+    """A value slot's default as the profile classes hold it."""
+    return _BY_PATH[path].typed_default
+
+
+@cache
+def table_slots(table: str) -> tuple[Slot, ...]:
+    """The slots a table holds itself (not its sub-tables'), in the table's order."""
+    return tuple(s for s in SLOTS if s.table == table)
+
+
+@cache
+def tables(table: str = "") -> tuple[str, ...]:
+    """The paths of the tables directly inside ``table`` (the top level's: the profiles)."""
+    prefix = f"{table}." if table else ""
+    found: dict[str, None] = {}
+    for s in SLOTS:
+        rest = s.path.removeprefix(prefix)
+        if s.path.startswith(prefix) and "." in rest:
+            found[prefix + rest.split(".")[0]] = None
+    return tuple(found)
+
+
+def behavior_name(path: str) -> str:
+    """The name a behaviour without its own ``name`` gets from its place in a file
+    (``general.hello`` → ``hello``; ``social.behaviours[2]`` → ``social[2]``;
+    ``creativity.climax.responses.loops`` → ``creativity.climax.loops``): what the log
+    shows, and what the writer leaves out."""
+    table, _, key = path.rpartition(".")
+    if table in _BY_PATH and _BY_PATH[table].kind == "responses":
+        return f"{_BY_PATH[table].table}.{key}"
+    if key.endswith("]") and "[" in key:
+        owner, _, index = key.partition("[")
+        return f"{_BY_PATH[f'{table}.{owner}'].role}[{index}"
+    return key
+
+
+def played_slots() -> Iterator[Slot]:
+    """The slots that hold behaviours, in the table's order."""
+    return (s for s in SLOTS if s.kind != "value")
 
 
 def slots() -> tuple[Slot, ...]:
@@ -302,7 +478,7 @@ def character_json_schema() -> dict[str, Any]:
     }
     live = slots()
     schema = _nest({s.path: s.schema() for s in live})
-    schema["required"] = ["name"]
+    schema["required"] = [s.path for s in live if s.required]
     return {
         "$schema": "https://json-schema.org/draft/2020-12/schema",
         "title": "YOLO character",
@@ -349,3 +525,42 @@ def slots_markdown() -> str:
     rows = ["in the designer | in a file | the original's name", "---|---|---"]
     rows += [f"{s.label} | `{s.path}` | `{s.term}`" for s in slots()]
     return "\n".join(f"| {r} |" for r in rows)
+
+
+def _range(schema: dict[str, Any]) -> str:
+    """A value schema's range in the words of docs/files.md."""
+    if "enum" in schema:
+        return ", ".join(schema["enum"])
+    if schema.get("type") == "string":
+        least = ", not empty" if schema.get("minLength") else ""
+        return f"up to {schema['maxLength']} characters{least}"
+    if "exclusiveMinimum" in schema:
+        return f"> {schema['exclusiveMinimum']:g} and ≤ {schema['maximum']:g}"
+    return f"{schema['minimum']:g}–{schema['maximum']:g}"
+
+
+_HOLDS = {
+    "behaviour": "a behaviour table",
+    "behaviours": "an array of behaviour tables",
+    "responses": "shape = behaviour table",
+}
+
+
+def values_markdown() -> str:
+    """Every slot as the Markdown table of docs/files.md: key, type, default, range."""
+    rows = ["key | type | default | range | meaning", "---|---|---|---|---"]
+    for s in SLOTS:
+        meaning = f"{s.label}{f' ({s.help})' if s.help else ''}"
+        if s.kind != "value":
+            rows.append(f"`{s.path}` | {_HOLDS[s.kind]} | nothing | | {meaning}")
+            continue
+        assert s.parse is not None
+        shown = "required" if s.required else f"`{_toml(s.default)}`"
+        rows.append(
+            f"`{s.path}` | {s.type} | {shown} | {_range(_value_schema(s.parse))} | {meaning}"
+        )
+    return "\n".join(f"| {r} |" for r in rows)
+
+
+def _toml(value: Any) -> str:
+    return f'"{value}"' if isinstance(value, str) else str(value)

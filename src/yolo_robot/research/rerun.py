@@ -28,6 +28,7 @@ from yolo_robot.events import FAULT_TYPES, EndReason, EventType
 from yolo_robot.log import read_log
 from yolo_robot.provenance import text_sha256
 from yolo_robot.scenario import scenario_from_text
+from yolo_robot.vocab import RecognitionMode
 
 __all__ = [
     "LoggedChildBody",
@@ -326,7 +327,7 @@ def session_from_header(
             metadata=metadata,
             session_id=str(header.get("session_id") or "") or None,
             sync=SyncFlash([(float(a), float(b)) for a, b in flashes]) if flashes else None,
-            recognition=None if recognition is None else str(recognition),
+            recognition=None if recognition is None else RecognitionMode.parse(recognition),
         )
     )
 

@@ -32,6 +32,7 @@ from yolo_robot.body.base import Body
 from yolo_robot.body.sim import COUNTS_PER_METRE, ROBOT_DIAMETER, SimBody, SimWorld
 from yolo_robot.characters import Character, find_character, list_characters
 from yolo_robot.characters.loader import load_character_text
+from yolo_robot.characters.model import behavior_catalogue
 from yolo_robot.clock import AdjustableClock, Clock, ManualTime, RealClock
 from yolo_robot.errors import CharacterError, PanelError
 from yolo_robot.events import EndReason, EventType, Key
@@ -39,7 +40,6 @@ from yolo_robot.launch import SessionSpec, SessionThread, build_session
 from yolo_robot.planner import Decision
 from yolo_robot.session import DEFAULT_RATE, Session
 from yolo_robot.shapes.base import Recognizer
-from yolo_robot.vocab import Phase, Shape
 from yolo_robot.web.hand import MAX_MOVE_COUNTS, SimulatedHand
 from yolo_robot.web.snapshot import Snapshot, live_snapshot, page_event, seconds_or_none
 
@@ -70,35 +70,6 @@ MAX_LISTED_SESSIONS = 500
 #: Sessions without a log file (no log folder) whose records stay in memory to be served;
 #: older ones drop off the list (a panel that must keep every log is given a folder).
 MAX_SESSIONS_IN_MEMORY = 20
-
-
-def behavior_catalogue(character: Character) -> dict[str, Behavior]:
-    """Every non-empty behaviour of a character, by a stable id the page can name.
-
-    The page may only trigger behaviours by these ids, so nothing it sends is ever
-    interpreted as code, a path or a new behaviour.
-    """
-    out: dict[str, Behavior] = {}
-    g = character.general
-    for key, b in (
-        ("hello", g.hello),
-        ("goodbye", g.goodbye),
-        ("puppeteer", g.puppeteer),
-        ("idle", g.idle),
-        ("attention", character.social.attention),
-    ):
-        if not b.is_empty:
-            out[key] = b
-    for i, b in enumerate(character.social.behaviours):  # 0-based, as the log's ``index``
-        if not b.is_empty:
-            out[f"social.{i}"] = b
-    for phase in Phase.story():
-        responses = character.creativity.phase(phase).responses
-        for shape in Shape.drawable():
-            r = responses.get(shape)
-            if r is not None and not r.is_empty:
-                out[f"{phase.value}.{shape.value}"] = r
-    return out
 
 
 def _jsonl(records: list[dict[str, Any]]) -> str:
