@@ -85,7 +85,7 @@ if TYPE_CHECKING:
     )
     from yolo_robot.scenario import Scenario, find_scenario, load_scenario
     from yolo_robot.session import Session
-    from yolo_robot.vocab import Direction, Phase, Role, Shape, Technique
+    from yolo_robot.vocab import Direction, Phase, RecognitionMode, Role, Shape, Technique
 
 __all__ = [
     "HOOK_EVENTS",
@@ -116,6 +116,7 @@ __all__ = [
     "Output",
     "Phase",
     "PhaseProfile",
+    "RecognitionMode",
     "Role",
     "Scenario",
     "ScenarioError",
@@ -215,6 +216,7 @@ _MODULES: dict[str, tuple[str, ...]] = {
     "yolo_robot.vocab": (
         "Direction",
         "Phase",
+        "RecognitionMode",
         "Role",
         "Shape",
         "Technique",

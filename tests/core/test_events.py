@@ -55,10 +55,9 @@ _OTHER_CONCEPTS: dict[tuple[str, str], int] = {
     ("research/replay.py", "sync"): 1,
     ("provenance.py", "release"): 1,
     ("research/share.py", "release"): 1,
-    # a function's name in ``__all__``; a scenario action; a profile section's name
+    # a function's name in ``__all__``; a scenario action
     ("launch.py", "time_limit"): 1,
     ("web/design.py", "release"): 1,
-    ("web/design.py", "creativity"): 1,
 }
 
 

@@ -180,3 +180,22 @@ def test_the_planner_and_the_log_header_take_the_mode_from_the_character_or_the_
     )
     header = play(ch, touches((1.0, 2.5))).events[0]
     assert header["type"] == "session_start" and header["recognition"] == "windows"
+
+
+def test_the_recognition_option_overrides_the_characters_and_refuses_other_words(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from yolo_robot.apps.cli import main
+    from yolo_robot.log import read_log
+
+    argv = ["simulate", "-q", "-c", "exuberant", "--seed", "5", "--scenario", "taps"]
+    for mode in ("windows", None):
+        log = tmp_path / f"{mode}.jsonl"
+        extra = ["--recognition", mode] if mode else []
+        assert main([*argv, "--log", str(log), *extra]) == 0
+        header = next(iter(read_log(log)))
+        assert header["recognition"] == (mode or "gesture")  # exuberant's is the default
+    with pytest.raises(SystemExit) as refused:
+        main([*argv, "--recognition", "window"])
+    assert refused.value.code == 1  # a value no option takes, as for --rate
+    assert "--recognition: invalid choice: 'window' (choose from" in capsys.readouterr().err

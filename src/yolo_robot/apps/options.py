@@ -2,7 +2,7 @@
 
 A command takes the groups it needs (``parents=[CHARACTER, SESSION, STUDY]``), and reads
 them back as typed values: `session_options` gives a `SessionOptions`
-(character, seed, rate, log, study metadata, fsync) that becomes a
+(character, seed, rate, recognition, log, study metadata, fsync) that becomes a
 `SessionSpec` with `SessionOptions.spec`. No command
 edits another's parser or sees another's arguments: ``simulate``, ``run`` and ``sim`` say
 which groups they take, and that is all.
@@ -25,6 +25,7 @@ from yolo_robot.checks import (
     cli_rate,
     cli_seed,
 )
+from yolo_robot.vocab import RecognitionMode
 
 if TYPE_CHECKING:
     from yolo_robot.characters import Character
@@ -68,6 +69,13 @@ SESSION.add_argument(
     "--seed", type=cli_seed, default=None, help="random seed (default: random, logged)"
 )
 SESSION.add_argument("--rate", type=cli_rate, default=50.0, help="control rate in Hz (default 50)")
+SESSION.add_argument(
+    "--recognition",
+    choices=[m.value for m in RecognitionMode],
+    default=None,
+    help="what the answer after a release recognises: gesture (the whole touch) or windows "
+    "(the original's 3 s windows); default: the character's general.recognition",
+)
 SESSION.add_argument(
     "--log-dir",
     default=None,
@@ -205,6 +213,8 @@ class SessionOptions:
     character: str = DEFAULT_CHARACTER
     seed: int | None = None
     rate: float = 50.0
+    #: None: the character's ``general.recognition``.
+    recognition: RecognitionMode | None = None
     log: str | None = None
     log_dir: str | None = None
     quiet: bool = False
@@ -225,6 +235,7 @@ class SessionOptions:
             character,
             seed=self.seed,
             rate=self.rate,
+            recognition=self.recognition,
             log=self.log,
             log_dir=self.log_dir,
             study=self.study,
@@ -239,10 +250,12 @@ def session_options(args: argparse.Namespace) -> SessionOptions:
     from yolo_robot.provenance import command_setup
 
     study = study_info(args)
+    mode = getattr(args, "recognition", None)
     return SessionOptions(
         character=str(getattr(args, "character", None) or DEFAULT_CHARACTER),
         seed=getattr(args, "seed", None),
         rate=float(getattr(args, "rate", 50.0)),
+        recognition=None if mode is None else RecognitionMode.parse(mode),
         log=getattr(args, "log", None),
         log_dir=getattr(args, "log_dir", None),
         quiet=bool(getattr(args, "quiet", False)),

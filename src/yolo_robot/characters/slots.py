@@ -115,8 +115,8 @@ class Slot:
     role: Role | None = None
     #: A behaviour that may repeat forever (0 repetitions): it is ended by what comes next.
     repeats: bool = False
-    #: For a value: written to a file even when it is the default (False: only a value
-    #: that differs, so files written before the slot existed are written the same).
+    #: For a value: written to a file even when it is the default (False: only when it
+    #: differs; a new slot so leaves the files written before it as they were).
     write_default: bool = True
     #: For a value: a short word for docs/files.md's type column.
     type: str = ""

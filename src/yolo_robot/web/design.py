@@ -36,7 +36,7 @@ from yolo_robot.checks import Invalid, parse_toml, show
 from yolo_robot.color import Color, LightState
 from yolo_robot.errors import CharacterError, PanelError
 from yolo_robot.events import EventType, Key
-from yolo_robot.vocab import Phase, Role, Shape, Technique
+from yolo_robot.vocab import Phase, Profile, Role, Shape, Technique
 from yolo_robot.web.controller import MAX_UPLOAD_BYTES
 
 __all__ = [
@@ -73,7 +73,7 @@ def _every_path(path: str, draft: Mapping[str, Any]) -> str:
     if m is None:
         return path
     phase, shape, rest = m.groups()
-    responses = _get(draft, "creativity", phase, "responses")
+    responses = _get(draft, Profile.CREATIVITY, phase, "responses")
     if isinstance(responses, Mapping) and shape not in responses and EVERY in responses:
         return f"creativity.{phase}.responses.{EVERY}{rest}"
     return path
@@ -207,11 +207,10 @@ def board(character: Character, draft: Mapping[str, Any] | None = None) -> list[
 def social_share(character: Character) -> float:
     """The share of answers to a touch that are social rather than creative (when both
     could answer): none without social behaviours; else 1 − the character's
-    ``creative_share`` (0.5 where the profile has no such field yet)."""
+    ``creative_share``."""
     if not character.social.behaviours:
         return 0.0
-    creative = getattr(character.creativity, "creative_share", 0.5)
-    return round(1.0 - float(creative), 6)
+    return round(1.0 - character.creativity.creative_share, 6)
 
 
 def rule_notes(character: Character) -> list[dict[str, str]]:
