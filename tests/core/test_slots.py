@@ -199,3 +199,14 @@ def test_the_recognition_option_overrides_the_characters_and_refuses_other_words
         main([*argv, "--recognition", "window"])
     assert refused.value.code == 1  # a value no option takes, as for --rate
     assert "--recognition: invalid choice: 'window' (choose from" in capsys.readouterr().err
+
+
+def test_a_null_in_a_draft_is_a_wrong_value_not_an_absent_key() -> None:
+    from yolo_robot.characters import character_from_mapping
+
+    draft = {"name": "x", "general": {"hello": None}, "social": {"behaviours": None}}
+    with pytest.raises(CharacterError) as info:
+        character_from_mapping(draft, "draft")
+    hello, listed = info.value.problems
+    assert hello.startswith("general.hello: expected a behaviour table (with blink and/or move)")
+    assert listed.startswith("social.behaviours: expected an array of behaviour tables, got")

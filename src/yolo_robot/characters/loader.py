@@ -142,13 +142,14 @@ def _slot(slot: Slot, t: Mapping[str, Any], pr: Problems) -> Any:
         if slot.required and slot.key not in t:
             pr.add(slot.path, "missing (required)")
         return pr.get(t, slot.key, slot.table, slot.parse, slot.typed_default)
-    if slot.key not in t:
-        return {} if slot.kind == "responses" else NOTHING if slot.kind == "behaviour" else ()
-    raw = t[slot.key]
+    given = slot.key in t  # a draft's null is a wrong value, not an absent key
+    raw = t.get(slot.key)
     if slot.kind == "behaviour":
-        return _behavior(raw, slot.path, pr, behavior_name(slot.path))
+        return _behavior(raw, slot.path, pr, behavior_name(slot.path)) if given else NOTHING
     if slot.kind == "responses":
-        return _responses(raw, slot.path, pr)
+        return _responses(raw, slot.path, pr) if given else {}
+    if not given:
+        return ()
     if not isinstance(raw, list):
         pr.add(slot.path, f"expected an array of behaviour tables, got {show(raw)}")
         return ()

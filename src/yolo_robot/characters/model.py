@@ -1,4 +1,8 @@
-"""Profiles and characters as plain data (spec §4): what a character is, not how it runs."""
+"""Profiles and characters as plain data (spec §4): what a character is, not how it runs.
+
+The classes' fields are the slots of ``characters.slots`` (a slot's last key is the field
+of that name); their defaults and checks come from there, so Python and files agree.
+"""
 
 from __future__ import annotations
 
