@@ -210,3 +210,18 @@ def test_a_null_in_a_draft_is_a_wrong_value_not_an_absent_key() -> None:
     hello, listed = info.value.problems
     assert hello.startswith("general.hello: expected a behaviour table (with blink and/or move)")
     assert listed.startswith("social.behaviours: expected an array of behaviour tables, got")
+
+
+def test_no_module_but_vocab_spells_the_windows_mode() -> None:
+    """The mode has one declaration: ``"windows"`` (unlike ``"gesture"``, also a shape
+    model's and a window's name) is spelled nowhere else in the package."""
+    import ast
+
+    src = Path(model.__file__).resolve().parents[1]
+    spelled = [
+        path.relative_to(src).as_posix()
+        for path in sorted(src.rglob("*.py"))
+        for node in ast.walk(ast.parse(path.read_text("utf-8")))
+        if isinstance(node, ast.Constant) and node.value == RecognitionMode.WINDOWS.value
+    ]
+    assert spelled == ["vocab.py"]
