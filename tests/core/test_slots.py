@@ -23,7 +23,7 @@ from yolo_robot.characters.model import (
     behavior_catalogue,
 )
 from yolo_robot.characters.serialize import character_to_toml
-from yolo_robot.characters.slots import SLOTS, phase_table, tables, values_markdown
+from yolo_robot.characters.slots import GROUPS, SLOTS, phase_table, tables, values_markdown
 from yolo_robot.errors import BehaviorError, CharacterError
 from yolo_robot.planner import Planner
 from yolo_robot.vocab import Phase, Profile, RecognitionMode, Shape
@@ -143,6 +143,8 @@ def test_the_originals_names_are_the_compat_profiles_parameters() -> None:
         assert s.term in inspect.signature(cls).parameters, s.path
         named += 1
     assert named == 17
+    for group in GROUPS[1:]:  # the form's groups name the original's classes
+        assert group.term.split()[0] == classes[Profile(group.table)].__name__
     defaults = inspect.signature(compat.GeneralProfile).parameters
     assert defaults["minimumTouchTimeInSeconds"].default == GeneralProfile().minimum_touch_seconds
     delay = inspect.signature(compat.SocialProfile).parameters

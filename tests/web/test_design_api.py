@@ -14,7 +14,7 @@ import pytest
 from starlette.testclient import TestClient
 
 from tests.web.test_web_api import connect
-from tests.web.web_support import BASE
+from tests.web.web_support import BASE, REPO
 from yolo_robot.behaviors.light import LIGHT_KINDS
 from yolo_robot.behaviors.schema import BEHAVIOR_KINDS
 from yolo_robot.characters import find_character, list_characters, load_character
@@ -127,6 +127,20 @@ def test_every_slot_is_a_key_the_loader_reads_and_no_key_is_missing() -> None:
         0,
         1,
         character_model.CreativityProfile().creative_share,
+    )
+
+
+def test_the_forms_groups_are_the_files_tables_and_the_page_spells_none() -> None:
+    schema = character_json_schema()
+    groups = [g["table"] for g in schema["x-groups"]]
+    assert groups == ["", "general", "social", "creativity"]
+    assert {s["path"].split(".")[0] if "." in s["path"] else "" for s in schema["x-slots"]} == set(
+        groups
+    )
+    page = (REPO / "src" / "yolo_robot" / "web" / "static" / "designer.js").read_text("utf-8")
+    assert all(
+        g["label"] not in page and (not g["term"] or g["term"] not in page)
+        for g in schema["x-groups"]
     )
 
 

@@ -39,6 +39,7 @@ __all__ = [
     "DEFAULT_CREATIVE_SHARE",
     "DESCRIPTION",
     "EVERY",
+    "GROUPS",
     "MINIMUM_TOUCH_SECONDS",
     "NAME",
     "PHASE_MINUTES",
@@ -46,6 +47,7 @@ __all__ = [
     "PROFILE_NAME",
     "RECOGNITION",
     "SLOTS",
+    "Group",
     "Slot",
     "behavior_name",
     "character_json_schema",
@@ -319,6 +321,36 @@ SLOTS: tuple[Slot, ...] = (
 _BY_PATH = {s.path: s for s in SLOTS}
 
 
+@dataclass(frozen=True)
+class Group:
+    """A table of the file as a form groups its slots: the top level, or a profile."""
+
+    table: str
+    label: str
+    #: The original's class for it (``yolo_robot.compat``), shown as a tooltip.
+    term: str = ""
+
+
+GROUPS: tuple[Group, ...] = (
+    Group("", "Who it is"),
+    Group(
+        Profile.GENERAL,
+        "Every story: hello, goodbye, being held, waiting",
+        "GeneralProfile",
+    ),
+    Group(
+        Profile.SOCIAL,
+        "Being social: answers to a touch, the call for attention",
+        "SocialProfile (PersonalityProfile)",
+    ),
+    Group(
+        Profile.CREATIVITY,
+        "The story's three parts: answering the child's shapes",
+        "CreativityProfile",
+    ),
+)
+
+
 def slot(path: str) -> Slot:
     """The slot at a key path (``general.minimum_touch_seconds``)."""
     return _BY_PATH[path]
@@ -495,6 +527,7 @@ def character_json_schema() -> dict[str, Any]:
             }
             for s in live
         ],
+        "x-groups": [{"table": g.table, "label": g.label, "term": g.term} for g in GROUPS],
         "x-kinds": list(kinds),
         "x-shapes": [s.value for s in Shape.drawable()],
         "x-phases": {p.value: _phase_title(p) for p in Phase.story()},

@@ -408,12 +408,11 @@
     const root = $("fields");
     root.textContent = "";
     root.append(el("p", { className: "field-error", id: "err-root", hidden: true, dataset: { errorFor: "" } }));
-    const groups = {
-      "": el("fieldset", { className: "group", id: "g-about" }, el("legend", {}, "Who it is")),
-      general: el("fieldset", { className: "group", id: "g-general" }, el("legend", { title: "GeneralProfile" }, "Every story: hello, goodbye, being held, waiting")),
-      social: el("fieldset", { className: "group", id: "g-social" }, el("legend", { title: "SocialProfile (PersonalityProfile)" }, "Being social: answers to a touch, the call for attention")),
-      creativity: el("fieldset", { className: "group", id: "g-creativity" }, el("legend", { title: "CreativityProfile" }, "The story's three parts: answering the child's shapes")),
-    };
+    const groups = {};  // the file's top level and each profile, as the engine groups them
+    for (const g of ui.schema["x-groups"]) {
+      groups[g.table] = el("fieldset", { className: "group", id: `g-${g.table || "about"}` },
+        el("legend", g.term ? { title: g.term } : {}, g.label));
+    }
     for (const slot of ui.schema["x-slots"]) {
       const top = slot.path.includes(".") ? slot.path.split(".")[0] : "";
       const box = groups[top];
