@@ -145,6 +145,10 @@ def test_the_originals_names_are_the_compat_profiles_parameters() -> None:
     assert named == 17
     for group in GROUPS[1:]:  # the form's groups name the original's classes
         assert group.term.split()[0] == classes[Profile(group.table)].__name__
+    doc = (DOCS.parent / "original-scripts.md").read_text(encoding="utf-8")
+    for cls in classes.values():  # the signatures docs/original-scripts.md shows
+        shown = ", ".join(inspect.signature(cls).parameters)
+        assert f"| `{cls.__name__}`" in doc and f"`({shown})`" in doc, cls.__name__
     defaults = inspect.signature(compat.GeneralProfile).parameters
     assert defaults["minimumTouchTimeInSeconds"].default == GeneralProfile().minimum_touch_seconds
     delay = inspect.signature(compat.SocialProfile).parameters
