@@ -47,7 +47,7 @@ from yolo_robot.hooks import Hooks
 from yolo_robot.scenario import Scenario
 from yolo_robot.session import DEFAULT_RATE, Session, SessionResult
 from yolo_robot.shapes.base import Point, Recognition, Recognizer
-from yolo_robot.vocab import Shape
+from yolo_robot.vocab import RecognitionMode, Shape
 
 if TYPE_CHECKING:
     from yolo_robot.behaviors.base import Behavior
@@ -139,7 +139,7 @@ class SessionSpec:
     log_listeners: Sequence[Listener] = ()
     tick_listeners: Sequence[TickListener] = ()
     sync: Behavior | None = None
-    recognition: str | None = None
+    recognition: RecognitionMode | None = None
 
 
 def time_limit(character: Character, scenario: Scenario | None, clock: Clock) -> float | None:

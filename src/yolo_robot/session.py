@@ -41,6 +41,7 @@ from yolo_robot.provenance import (
     recognizer_setup,
 )
 from yolo_robot.shapes.base import Recognizer
+from yolo_robot.vocab import RecognitionMode
 
 __all__ = [
     "ASKED_TO_STOP",
@@ -288,7 +289,7 @@ class Session:
     session_id: str = field(default_factory=new_session_id)
     sync: Behavior | None = None
     hooks: Hooks | None = None
-    recognition: str | None = None
+    recognition: RecognitionMode | None = None
     late_tick_ms: float = 100.0
     stall_ms: float = 1000.0
 

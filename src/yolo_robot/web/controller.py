@@ -28,13 +28,13 @@ from yolo_robot import DEFAULT_CHARACTER
 from yolo_robot.behaviors import Behavior
 from yolo_robot.body.base import Body
 from yolo_robot.characters import Character, find_character, list_characters
+from yolo_robot.characters.model import behavior_catalogue
 from yolo_robot.clock import ManualTime
 from yolo_robot.errors import PanelError
 from yolo_robot.events import EndReason
 from yolo_robot.launch import SessionSpec
 from yolo_robot.session import DEFAULT_RATE
 from yolo_robot.shapes.base import Recognizer
-from yolo_robot.vocab import Phase, Shape
 from yolo_robot.web.archive import SessionArchive, jsonl
 from yolo_robot.web.hand import MAX_MOVE_COUNTS, SimulatedHand
 from yolo_robot.web.panel import MAX_UPLOAD_BYTES, StudyCodes, page_config
@@ -55,35 +55,6 @@ __all__ = [
     "PanelError",
     "behavior_catalogue",
 ]
-
-
-def behavior_catalogue(character: Character) -> dict[str, Behavior]:
-    """Every non-empty behaviour of a character, by a stable id the page can name.
-
-    The page may only trigger behaviours by these ids, so nothing it sends is ever
-    interpreted as code, a path or a new behaviour.
-    """
-    out: dict[str, Behavior] = {}
-    g = character.general
-    for key, b in (
-        ("hello", g.hello),
-        ("goodbye", g.goodbye),
-        ("puppeteer", g.puppeteer),
-        ("idle", g.idle),
-        ("attention", character.social.attention),
-    ):
-        if not b.is_empty:
-            out[key] = b
-    for i, b in enumerate(character.social.behaviours):  # 0-based, as the log's ``index``
-        if not b.is_empty:
-            out[f"social.{i}"] = b
-    for phase in Phase.story():
-        responses = character.creativity.phase(phase).responses
-        for shape in Shape.drawable():
-            r = responses.get(shape)
-            if r is not None and not r.is_empty:
-                out[f"{phase.value}.{shape.value}"] = r
-    return out
 
 
 class PanelController(Published):
