@@ -218,6 +218,7 @@ class SessionOptions:
         character: the character's name or file (``--character``).
         seed: ``--seed``; None: a random one, logged.
         rate: control-loop ticks per second (``--rate``).
+        recognition: ``--recognition``; None: the character's ``general.recognition``.
         log: the log file (``--log``).
         log_dir: the folder of dated log files (``--log-dir``).
         quiet: print no event lines (``--quiet``).
@@ -230,7 +231,6 @@ class SessionOptions:
     character: str = DEFAULT_CHARACTER
     seed: int | None = None
     rate: float = 50.0
-    #: None: the character's ``general.recognition``.
     recognition: RecognitionMode | None = None
     log: str | None = None
     log_dir: str | None = None

@@ -261,7 +261,11 @@ class Character:
         return found
 
     def at(self, path: str) -> Any:
-        """The value of a slot (``general.hello``): its keys are the profiles' fields."""
+        """The value of a slot: its keys are the profiles' fields.
+
+        Args:
+            path: the slot's path in `characters.slots.SLOTS` (``general.hello``).
+        """
         value: Any = self
         for key in path.split("."):
             value = getattr(value, key)
