@@ -22,6 +22,22 @@ from yolo_robot.shapes.base import Recognizer
 REPO = Path(__file__).resolve().parent.parent
 
 
+@pytest.fixture(scope="session")
+def browser() -> Iterator[Any]:
+    """One Debian chromium for every browser test of the run (the panel's and the hub's):
+    Playwright's sync API allows one of itself per thread, so a second
+    ``sync_playwright()`` opened while this one lives fails."""
+    from yolo_robot.testing import CHROMIUM, CHROMIUM_ARGS
+
+    if not CHROMIUM.exists():
+        pytest.skip("Debian's chromium is not installed (apt-get install -y chromium)")
+    sync_api = pytest.importorskip("playwright.sync_api", reason="pip install 'yolo-robot[dev]'")
+    with sync_api.sync_playwright() as pw:
+        b = pw.chromium.launch(executable_path=str(CHROMIUM), args=CHROMIUM_ARGS)
+        yield b
+        b.close()
+
+
 @pytest.fixture(scope="session", autouse=True)
 def _session_logs_in_a_temporary_folder(tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
     """``yolo-robot sim`` keeps every session's log (in a checkout: its logs/); the test

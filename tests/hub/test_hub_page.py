@@ -10,16 +10,12 @@ import pytest
 
 from tests.hub.conftest import HubEnv, free_port
 from tests.hub.test_hub_mqtt import wait_for
-from yolo_robot.testing import CHROMIUM, CHROMIUM_ARGS
 
 pytestmark = pytest.mark.browser
 
 
 @pytest.fixture
-def page(hub: HubEnv) -> Iterator[tuple[Any, HubEnv]]:
-    if not CHROMIUM.exists():
-        pytest.skip("Debian's chromium is not installed (apt-get install -y chromium)")
-    sync_api = pytest.importorskip("playwright.sync_api", reason="pip install 'yolo-robot[dev]'")
+def page(browser: Any, hub: HubEnv) -> Iterator[tuple[Any, HubEnv]]:
     uvicorn = pytest.importorskip("uvicorn", reason="pip install 'yolo-robot[web]'")
 
     from yolo_robot.hub.app import create_hub_app
@@ -33,12 +29,11 @@ def page(hub: HubEnv) -> Iterator[tuple[Any, HubEnv]]:
     thread.start()
     assert wait_for(lambda: server.started, 10)
     try:
-        with sync_api.sync_playwright() as pw:
-            browser = pw.chromium.launch(executable_path=str(CHROMIUM), args=CHROMIUM_ARGS)
-            p = browser.new_page()
-            p.goto(f"http://127.0.0.1:{port}/")
-            yield p, hub
-            browser.close()
+        context = browser.new_context()
+        p = context.new_page()
+        p.goto(f"http://127.0.0.1:{port}/")
+        yield p, hub
+        context.close()
     finally:
         server.should_exit = True
         thread.join(10)

@@ -15,7 +15,6 @@ from starlette.testclient import TestClient
 
 from tests.web.web_support import BASE, SimProcess
 from yolo_robot.clock import ManualTime
-from yolo_robot.testing import CHROMIUM, CHROMIUM_ARGS
 from yolo_robot.web.app import create_app
 from yolo_robot.web.controller import PanelController
 
@@ -69,17 +68,6 @@ def sim() -> Iterator[SimProcess]:
     server = SimProcess("--seed", "11")
     yield server
     server.close()
-
-
-@pytest.fixture(scope="session")
-def browser() -> Iterator[Any]:
-    if not CHROMIUM.exists():
-        pytest.skip("Debian's chromium is not installed (apt-get install -y chromium)")
-    sync_api = pytest.importorskip("playwright.sync_api", reason="pip install 'yolo-robot[dev]'")
-    with sync_api.sync_playwright() as pw:
-        b = pw.chromium.launch(executable_path=str(CHROMIUM), args=CHROMIUM_ARGS)
-        yield b
-        b.close()
 
 
 @pytest.fixture
