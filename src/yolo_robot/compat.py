@@ -475,7 +475,17 @@ def _behavior(value: object) -> Behavior:
 
 # -- profiles (the original's positional signatures and attribute names) --------------------
 class GeneralProfile:
-    """Hello, goodbye, puppeteer and idle behaviours, and the minimum touch time."""
+    """Hello, goodbye, puppeteer and idle behaviours, and the minimum touch time.
+
+    Args:
+        name: the profile's name.
+        helloBehavior: played at the first touch; None: nothing.
+        goodbyeBehavior: played when the story ends; None: nothing.
+        pupeteerBehavior: played while the child holds the robot (the original's
+            spelling; ``puppeteerBehavior`` reads it too); None: nothing.
+        idleBehavior: played while nobody touches it; None: nothing.
+        minimumTouchTimeInSeconds: a shorter touch gets no answer.
+    """
 
     def __init__(
         self,
@@ -513,7 +523,14 @@ class GeneralProfile:
 
 
 class SocialProfile:
-    """The attention call, its delay without touch, and the social behaviours."""
+    """The attention call, its delay without touch, and the social behaviours.
+
+    Args:
+        name: the profile's name.
+        attentionCallBehavior: played to call the child back; None: nothing.
+        attentionCallBehaviorDelayInSeconds: seconds without a touch before the call.
+        socialBehaviorList: the friendly moves a touch may get instead of a shape answer.
+    """
 
     def __init__(
         self,
@@ -560,7 +577,20 @@ def _phase(
 
 
 class CreativityProfile:
-    """Minutes, shape → behaviour map and technique for each of the three phases."""
+    """Minutes, shape → behaviour map and technique for each of the three phases.
+
+    Args:
+        name: the profile's name.
+        risingActionTimeInMinutes: how long the rising action lasts.
+        risingActionBehaviorDict: its answer to each shape (`Shape` or the original's names).
+        risingActionBehaviorType: its technique, mirror or contrast.
+        climaxTimeInMinutes: how long the climax lasts.
+        climaxBehaviorDict: its answer to each shape.
+        climaxBehaviorType: its technique.
+        fallingActionTimeInMinutes: how long the falling action lasts.
+        fallingActionBehaviorDict: its answer to each shape.
+        fallingActionBehaviorType: its technique.
+    """
 
     def __init__(
         self,

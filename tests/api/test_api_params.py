@@ -23,23 +23,6 @@ API_PAGE = Path(__file__).resolve().parents[2] / "docs" / "api.md"
 _SECTION = re.compile(r"^(Args|Arguments|Parameters|Attributes|Keyword Args):\s*$")
 _ENTRY = re.compile(r"^    \*{0,2}(\w+)\s*(\([^)]*\))?:")
 
-#: NOT DONE YET, for the engineers reworking these classes in issue 26 (the profiles table
-#: in characters/model.py and compat.py, the panel's typed snapshot): may only shrink.
-NOT_DONE = {
-    "yolo_robot.Character",
-    "yolo_robot.Character.creative_answers",
-    "yolo_robot.CreativityProfile",
-    "yolo_robot.CreativityProfile.phase",
-    "yolo_robot.CreativityProfile.phase_at",
-    "yolo_robot.CreativityProfile.phase_start",
-    "yolo_robot.GeneralProfile",
-    "yolo_robot.PhaseProfile",
-    "yolo_robot.SocialProfile",
-    "yolo_robot.compat.CreativityProfile",
-    "yolo_robot.compat.GeneralProfile",
-    "yolo_robot.compat.PersonalityProfile",
-}
-
 
 def documented_names(doc: str | None) -> set[str]:
     """The parameter names of a Google-style docstring's Args/Attributes sections."""
@@ -139,9 +122,6 @@ def test_documented_names_reads_google_sections() -> None:
 
 def test_every_public_parameter_is_documented() -> None:
     missing = {
-        qual: params
-        for name, obj in public_members()
-        for qual, params in undocumented(name, obj)
-        if qual not in NOT_DONE
+        qual: params for name, obj in public_members() for qual, params in undocumented(name, obj)
     }
     assert missing == {}, "\n".join(f"{q}: {', '.join(p)}" for q, p in missing.items())

@@ -78,7 +78,22 @@ _PHASE = phase_table(Phase.RISING_ACTION)
 
 @dataclass(frozen=True)
 class GeneralProfile:
-    """Behaviours every character has, and how long a touch must last to get an answer."""
+    """Behaviours every character has, and how long a touch must last to get an answer.
+
+    The slots, their defaults and their words in files are declared once, in
+    `yolo_robot.characters.slots.SLOTS`.
+
+    Attributes:
+        hello: played at the first touch of a story.
+        goodbye: played when the story ends.
+        puppeteer: played while the child holds the robot.
+        idle: played while nobody touches it.
+        minimum_touch_seconds: a shorter touch gets no answer.
+        name: the profile's name (the original's scripts name each profile).
+        recognition: what the answer after a release recognises: ``gesture`` (the touch's
+            whole path) or ``windows`` (the original's 3 s windows and the rest, to
+            replicate the published study).
+    """
 
     hello: Behavior = NOTHING
     goodbye: Behavior = NOTHING
@@ -86,8 +101,6 @@ class GeneralProfile:
     idle: Behavior = NOTHING
     minimum_touch_seconds: float = default("general.minimum_touch_seconds")
     name: str = Profile.GENERAL.value
-    #: What the answer after a release recognises: ``gesture`` (the touch's whole path) or
-    #: ``windows`` (the original's 3 s windows and the rest, to replicate the published study).
     recognition: RecognitionMode = default("general.recognition")  # noqa: RUF009 - an enum member
 
     def __post_init__(self) -> None:
@@ -97,7 +110,14 @@ class GeneralProfile:
 
 @dataclass(frozen=True)
 class SocialProfile:
-    """The attention call (after a delay without touch) and the social responses."""
+    """The attention call (after a delay without touch) and the social responses.
+
+    Attributes:
+        attention: played to call the child back after ``attention_delay`` untouched.
+        attention_delay: seconds without a touch before the attention call.
+        behaviours: the friendly moves a touch may get instead of a shape answer.
+        name: the profile's name.
+    """
 
     attention: Behavior = NOTHING
     attention_delay: float = default("social.attention_delay")
@@ -126,7 +146,13 @@ def _freeze(m: Mapping[Shape, Behavior], where: str) -> Mapping[Shape, Behavior]
 
 @dataclass(frozen=True)
 class PhaseProfile:
-    """One story-arc phase: its length, its technique, and shape → response."""
+    """One story-arc phase: its length, its technique, and shape → response.
+
+    Attributes:
+        minutes: how long the phase lasts.
+        technique: mirror (answer a shape with its own entry) or contrast (with another's).
+        responses: the answer to each shape (``Shape.EVERY`` answers them all).
+    """
 
     minutes: float = default(f"{_PHASE}.minutes")
     technique: Technique = default(f"{_PHASE}.technique")  # noqa: RUF009 - an enum member
@@ -140,8 +166,13 @@ class PhaseProfile:
 class CreativityProfile:
     """The three phases of the story arc, in order, and how often a shape gets its answer.
 
-    ``creative_share``: when a touch could be answered both ways (a social behaviour and a
-    creative answer to its shape), the chance that the answer is the creative one.
+    Attributes:
+        rising_action: the first phase.
+        climax: the second.
+        falling_action: the third.
+        name: the profile's name.
+        creative_share: when a touch could be answered both ways (a social behaviour and a
+            creative answer to its shape), the chance that the answer is the creative one.
     """
 
     rising_action: PhaseProfile = field(default_factory=PhaseProfile)
@@ -164,6 +195,11 @@ class CreativityProfile:
             raise CharacterError("CreativityProfile", [too_long])
 
     def phase(self, phase: Phase) -> PhaseProfile:
+        """The profile of one phase of the story.
+
+        Args:
+            phase: a phase of the story (not ``Phase.NONE``).
+        """
         if phase is Phase.RISING_ACTION:
             return self.rising_action
         if phase is Phase.CLIMAX:
@@ -177,7 +213,11 @@ class CreativityProfile:
         return 60.0 * sum(self.phase(p).minutes for p in Phase.story())
 
     def phase_at(self, story_seconds: float) -> Phase | None:
-        """The phase at a story time, or None once the story is over."""
+        """The phase at a story time, or None once the story is over.
+
+        Args:
+            story_seconds: seconds since the story began (the hello).
+        """
         r = 60.0 * self.rising_action.minutes
         if story_seconds < r - 1e-9:
             return Phase.RISING_ACTION
@@ -189,7 +229,11 @@ class CreativityProfile:
         return None
 
     def phase_start(self, phase: Phase) -> float:
-        """Story seconds at which ``phase`` begins."""
+        """Story seconds at which a phase begins (``math.inf`` for ``Phase.NONE``).
+
+        Args:
+            phase: the phase.
+        """
         edge = 0.0
         for p in Phase.story():
             if p is phase:
@@ -200,7 +244,16 @@ class CreativityProfile:
 
 @dataclass(frozen=True)
 class Character:
-    """A named robot personality: the three profiles together."""
+    """A named robot personality: the three profiles together.
+
+    Attributes:
+        name: the character's name, as the panel and the logs show it.
+        general: its general profile.
+        social: its social profile.
+        creativity: its creativity profile.
+        description: a sentence or two for the people who choose it.
+        source: where it was read from (a file's path), or "" when built in Python.
+    """
 
     name: str
     general: GeneralProfile = field(default_factory=GeneralProfile)
@@ -230,6 +283,10 @@ class Character:
         shapes' entries. A shape without an entry is one the character does not answer with
         a shape, whatever the technique (``responses.every`` answers them all). With
         ``creative_share = 0`` and social behaviours, no touch gets a creative answer.
+
+        Args:
+            phase: the phase the shape was drawn in.
+            shape: the shape recognised.
         """
         if shape is Shape.NONE or phase is Phase.NONE:
             return ()
