@@ -205,7 +205,9 @@ class Planner:
         motion = self._sample(now)
         if self.held or self.ended:
             motion = STILL
-        events, self._events = tuple(self._events), []
+        events: tuple[Event, ...] = ()
+        if self._events:  # most ticks have none: no new list then
+            events, self._events = tuple(self._events), []
         return Decision(self.light, motion, events, self.ended)
 
     def _emit(self, now: float, type_: EventType, **fields: Any) -> Event:

@@ -15,7 +15,7 @@ import signal
 import threading
 import time
 import uuid
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -132,9 +132,8 @@ class PathRecorder:
         decision: Decision,
         run_id: int | None,
         wheels: WheelCommand,
-    ) -> list[Event]:
+    ) -> Sequence[Event]:
         """The path events this tick completes (call after the decision is logged)."""
-        out: list[Event] = []
         if held_before and self._touch is not None and (motion[0] or motion[1]):
             ev, dt, dx, dy, last = self._touch
             ms = _ms(t)
@@ -142,6 +141,11 @@ class PathRecorder:
             dx.append(int(motion[0]))
             dy.append(int(motion[1]))
             self._touch = (ev, dt, dx, dy, ms)
+        if not decision.events and run_id == self._drive[0] and wheels is self._wheels:
+            # Most ticks: no event, the same behaviour, the same command as the tick
+            # before, which the code below has already compared: nothing to record.
+            return ()
+        out: list[Event] = []
         for event in decision.events:
             if event.type == EventType.TOUCH_START:
                 self._touch = (event, [], [], [], _ms(event.t))
@@ -440,11 +444,9 @@ class Session:
         self._write(Event(t, EventType.DEVICE_ERROR, fields))
 
     def _tick(self, t: float) -> None:
-        while True:
-            try:
-                self._calls.get_nowait()()
-            except queue.Empty:
-                break
+        calls = self._calls
+        while not calls.empty():  # not get_nowait's queue.Empty: raised every tick, it costs
+            calls.get_nowait()()
         self.body.advance(t)
         sensors = Sensors(self.body.touch.is_touched(), self.body.optical.read_motion())
         self.sensors = sensors
@@ -458,7 +460,7 @@ class Session:
             self._write(Event(t, EventType(kind), fields))
         held_before = self.planner.held and not self.planner.ended
         decision = self.planner.tick(t, sensors)
-        if decision.motion != self._motion:
+        if decision.motion is not self._motion and decision.motion != self._motion:
             m = self._motion = decision.motion
             self.wheels = wheel_command(m.x, m.y, m.speed)
         try:
@@ -466,7 +468,7 @@ class Session:
         except Exception as exc:
             self._device_error(t, "wheels", exc)
             raise
-        if decision.light != self._light:
+        if decision.light is not self._light and decision.light != self._light:
             try:
                 self.body.lights.show(decision.light)
             except Exception as exc:

@@ -118,6 +118,10 @@ class Blink(SimpleBehavior):
         self.brightness: float = v["brightness"]
         self.end_color: Color = v["end_color"]
         self._curve = LIGHT_KINDS[self.kind]
+        # A blink never changes once built: its states are made once, not every tick.
+        self._target = LightState(self.color, self.brightness)
+        self._end_state = LightState(self.end_color, self.brightness)
+        self._end = Output(self._end_state, STILL)
         repetitions, seconds = v["repetitions"], v["seconds"]
         super().__init__(repetitions, seconds, name)
 
@@ -126,20 +130,20 @@ class Blink(SimpleBehavior):
 
     @property
     def target(self) -> LightState:
-        return LightState(self.color, self.brightness)
+        return self._target
 
     @property
     def end_state(self) -> LightState:
-        return LightState(self.end_color, self.brightness)
+        return self._end_state
 
     def sample(self, t: float, ctx: StartContext) -> Output:
         if self.is_over(t):
-            return Output(self.end_state, STILL)
+            return self._end
         _, frac = self.split(t)
-        return Output(self._curve(frac, ctx.light, self.target, self.end_state), STILL)
+        return Output(self._curve(frac, ctx.light, self._target, self._end_state), STILL)
 
     def end_output(self, t: float, ctx: StartContext) -> Output:
-        return Output(self.end_state, STILL)
+        return self._end
 
     def describe(self) -> dict[str, object]:
         return BLINK.describe(self)

@@ -77,6 +77,10 @@ def register_movement(name: str, path: MovementPath) -> None:
     MOVEMENTS[key] = path
 
 
+#: What a move asks for when it is not moving (one value: outputs never change).
+_NO_OUTPUT = Output(None, STILL)
+
+
 class Move(SimpleBehavior):
     """Drive a movement shape at a speed (percent, clipped to 0–90), in a direction."""
 
@@ -132,11 +136,11 @@ class Move(SimpleBehavior):
 
     def sample(self, t: float, ctx: StartContext) -> Output:
         if self.is_over(t) or t < 0:
-            return Output(None, STILL)
+            return _NO_OUTPUT
         rep, frac = self.split(t)
         path = self.vectors(rep, ctx)
         if not path:
-            return Output(None, STILL)
+            return _NO_OUTPUT
         i = min(math.floor(frac * len(path) + 1e-9), len(path) - 1)
         x, y = path[i]
         return Output(None, Motion(x, y, self.speed))
