@@ -57,7 +57,9 @@ class _Parser(argparse.ArgumentParser):
 _BAD_VALUE = re.compile(r"argument [^:]+: (must be|invalid )")
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """Every command's parser; with ``command``, only up to the module that registers it
+    (a story's process need not import the robot's, the hub's or the studies' options)."""
     parser = _Parser(
         prog="yolo-robot",
         description="YOLO, a creativity-stimulating toy robot: simulate, run, inspect.",
@@ -66,6 +68,8 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in COMMAND_MODULES:
         importlib.import_module(name).register(sub)
+        if command is not None and command in sub.choices:
+            break
     _describe(parser)
     return parser
 
@@ -91,7 +95,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         from yolo_robot.apps.stop_motors import main as stop_main
 
         return stop_main(args_in[1:])
-    parser = build_parser()
+    parser = build_parser(args_in[0] if args_in else None)
     args = parser.parse_args(argv)
     # What was typed, for the session header (``command``): a reviewer sees the exact call.
     args.argv = list(sys.argv[1:] if argv is None else argv)
