@@ -31,7 +31,7 @@ class WheelCommand:
 
     @property
     def is_stopped(self) -> bool:
-        return all(d == 0.0 for d in self.duties)
+        return not any(self.duties)  # asked every tick: no generator (NaN is not stopped)
 
     def signed(self) -> tuple[float, float, float]:
         """Duty with the direction as sign: what each wheel actually pushes."""

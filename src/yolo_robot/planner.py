@@ -278,14 +278,15 @@ class Planner:
         )
 
     def _finish_if_over(self, now: float) -> None:
-        if self.current is not None and self.current.is_over(now):
+        run = self.current
+        if run is not None and run.behavior.is_over(now - run.started):  # run.is_over, inline
             self._end(now, Outcome.COMPLETED)
 
     def _sample(self, now: float) -> Motion:
         run = self.current
         if run is None:
             return STILL
-        out = run.behavior.sample(run.elapsed(now), run.ctx)
+        out = run.behavior.sample(now - run.started, run.ctx)  # every tick: elapsed, inline
         if out.light is not None:
             self.light = out.light
         return out.motion

@@ -39,6 +39,12 @@ class Composed(Behavior):
         return self._total
 
     def sample(self, t: float, ctx: StartContext) -> Output:
+        if len(self._parts) == 1:  # most behaviours, every tick: the part's own output
+            part = self._parts[0]
+            out = part.sample(t, ctx)
+            if out.motion is STILL or (not out.motion.is_still and not part.is_over(t)):
+                return out
+            return Output(out.light, STILL)
         light = None
         light_rank: tuple[int, float, int] = (-1, 0.0, -1)
         motion = STILL

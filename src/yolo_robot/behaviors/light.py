@@ -137,7 +137,7 @@ class Blink(SimpleBehavior):
         return self._end_state
 
     def sample(self, t: float, ctx: StartContext) -> Output:
-        if self.is_over(t):
+        if t >= self._total:  # is_over, inline: every tick
             return self._end
         _, frac = self.split(t)
         return Output(self._curve(frac, ctx.light, self._target, self._end_state), STILL)
