@@ -59,13 +59,18 @@ __all__ = [
 Listener = Callable[[dict[str, Any]], None]
 
 
+#: Values `_clean` leaves as they are, by exact type (a path's thousands of counts are ints).
+_PLAIN: frozenset[type] = frozenset({int, str, bool, type(None)})
+
+
 def _clean(value: Any) -> Any:
+    """The value as JSON can hold it: NaN and infinities become null, tuples lists."""
     if isinstance(value, float) and not math.isfinite(value):
         return None
     if isinstance(value, dict):
-        return {k: _clean(v) for k, v in value.items()}
+        return {k: v if type(v) in _PLAIN else _clean(v) for k, v in value.items()}
     if isinstance(value, list | tuple):
-        return [_clean(v) for v in value]
+        return [v if type(v) in _PLAIN else _clean(v) for v in value]
     return value
 
 
