@@ -179,6 +179,10 @@ def os_setup() -> dict[str, str]:
     }
 
 
+#: What `git_setup` asks git: the commit and the changed tracked files in one answer.
+_GIT_STATUS = ("status", "--porcelain=v2", "--branch", "--untracked-files=no")
+
+
 @functools.cache
 def git_setup(where: Path | None = None) -> dict[str, Any] | None:
     """The commit of the checkout yolo-robot runs from, and whether tracked files differ
@@ -189,15 +193,10 @@ def git_setup(where: Path | None = None) -> dict[str, Any] | None:
     if root is None or not (root / "pyproject.toml").exists():
         return None
     try:
-        commit = subprocess.run(
-            ["git", "-C", str(root), "rev-parse", "HEAD"],
-            capture_output=True,
-            text=True,
-            timeout=5,
-            check=True,
-        ).stdout.strip()
+        # One git process for both (a session's start is part of a story's CPU): the
+        # ``# branch.oid`` header line is the commit, any other line a changed file.
         status = subprocess.run(
-            ["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
+            ["git", "-C", str(root), *_GIT_STATUS],
             capture_output=True,
             text=True,
             timeout=5,
@@ -205,4 +204,8 @@ def git_setup(where: Path | None = None) -> dict[str, Any] | None:
         ).stdout
     except (OSError, subprocess.SubprocessError):
         return None
-    return {"commit": commit, "modified": bool(status.strip())}
+    lines = status.splitlines()
+    commit = next((ln.split()[2] for ln in lines if ln.startswith("# branch.oid ")), None)
+    if commit is None or commit == "(initial)":  # no commit yet
+        return None
+    return {"commit": commit, "modified": any(not ln.startswith("#") for ln in lines)}

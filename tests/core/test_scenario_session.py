@@ -187,6 +187,43 @@ def test_the_log_is_json_lines_flushed_per_event(tmp_log: Path) -> None:
     assert all(isinstance(r["t"], float | int) and math.isfinite(r["t"]) for r in records)
 
 
+def test_the_header_names_the_checkouts_commit_and_whether_tracked_files_differ(
+    tmp_path: Path,
+) -> None:
+    """One ``git status`` gives both; no commit yet, or no checkout, is no ``git`` record."""
+    import shutil
+    import subprocess
+
+    from yolo_robot.provenance import git_setup
+
+    if shutil.which("git") is None:
+        pytest.skip("git is not installed")
+    here = tmp_path / "src" / "yolo_robot" / "provenance.py"
+    here.parent.mkdir(parents=True)
+    here.write_text("")
+    (tmp_path / "pyproject.toml").write_text("")
+
+    def git(*args: str) -> str:
+        return subprocess.run(
+            ["git", "-C", str(tmp_path), "-c", "user.name=t", "-c", "user.email=t@t", *args],
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout.strip()
+
+    assert git_setup.__wrapped__(here) is None  # not a checkout
+    git("init", "-q")
+    assert git_setup.__wrapped__(here) is None  # a checkout with no commit
+    git("add", "-A")
+    git("commit", "-q", "-m", "one")
+    commit = git("rev-parse", "HEAD")
+    assert git_setup.__wrapped__(here) == {"commit": commit, "modified": False}
+    (tmp_path / "untracked.txt").write_text("not tracked: not a change")
+    assert git_setup.__wrapped__(here) == {"commit": commit, "modified": False}
+    (tmp_path / "pyproject.toml").write_text("[project]\n")
+    assert git_setup.__wrapped__(here) == {"commit": commit, "modified": True}
+
+
 def test_a_truncated_last_line_is_tolerated(tmp_log: Path) -> None:
     tmp_log.write_text('{"t": 0, "type": "session_start"}\n{"t": 1.0, "type": "tou')
     assert [r["type"] for r in read_log(tmp_log)] == ["session_start"]
