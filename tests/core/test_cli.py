@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from yolo_robot.apps.cli import main
+from yolo_robot.apps.cli import build_parser, main
 
 
 def test_characters_lists_the_shipped_ones(capsys: pytest.CaptureFixture[str]) -> None:
@@ -153,6 +153,32 @@ def test_the_cli_parser_imports_no_engine_module() -> None:
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_a_command_imports_the_command_modules_only_up_to_its_own(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """``yolo-robot simulate`` (the first module's) does not import the later ones; a
+    later command, help and an unknown command still see every command."""
+    code = (
+        "import sys, yolo_robot.apps.cli as c; p = c.build_parser('simulate'); "
+        "print(sorted(m for m in c.COMMAND_MODULES if m in sys.modules)); "
+        "c.build_parser('hub').parse_args(['hub', '--help'])"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    loaded, *help_lines = out.stdout.splitlines()
+    assert loaded == "['yolo_robot.apps.simulate_cli']"
+    assert "usage: yolo-robot hub" in help_lines[0]
+    with pytest.raises(SystemExit):
+        main(["no-such-command"])
+    assert "'hub'" in capsys.readouterr().err  # the error lists every command
+    commands = {
+        name
+        for a in build_parser()._actions
+        if isinstance(a, argparse._SubParsersAction)
+        for name in a.choices
+    }
+    assert {"simulate", "run", "sim", "shapes", "hub", "report"} <= commands
 
 
 def test_the_package_root_names_resolve_lazily_and_match_all() -> None:
