@@ -448,8 +448,10 @@ class Session:
         while not calls.empty():  # not get_nowait's queue.Empty: raised every tick, it costs
             calls.get_nowait()()
         self.body.advance(t)
-        sensors = Sensors(self.body.touch.is_touched(), self.body.optical.read_motion())
-        self.sensors = sensors
+        touched, motion = self.body.touch.is_touched(), self.body.optical.read_motion()
+        sensors = self.sensors
+        if touched != sensors.touched or motion != sensors.motion:  # most ticks: as before
+            sensors = self.sensors = Sensors(touched, motion)
         for fault in self.body.take_faults():  # sensor lost, back, reports dropped…
             fields: dict[str, Any] = dict(fault.detail)
             if fault.device:
