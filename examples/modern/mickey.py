@@ -34,7 +34,7 @@ mickey = Character(
     social=SocialProfile(
         attention=Blink("ease_in_out", RED, "high", 3, 3.0),
         attention_delay=30.0,
-        behaviours=(
+        behaviors=(
             Blink("ease_in_out", RED, "high", 1, 4.5) + Move("circle", 90, "forward", 3, 1.5),
             Blink("ease_in_out", RED, "high", 1, 3.0),
         ),

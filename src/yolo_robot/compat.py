@@ -553,7 +553,7 @@ class SocialProfile:
         return _SocialProfile(
             attention=_behavior(self.attentionCallBehavior),
             attention_delay=float(delay),
-            behaviours=tuple(b for b in listed if not b.is_empty),
+            behaviors=tuple(b for b in listed if not b.is_empty),
             name=self.name,
         )
 

@@ -546,7 +546,7 @@ class Planner:
             )
 
     def _respond(self, now: float) -> None:
-        social = self.character.social.behaviours
+        social = self.character.social.behaviors
         share = self.character.creativity.creative_share
         answers = self.character.creative_answers(self.phase, self.shape)
         technique = self.character.creativity.phase(self.phase).technique if answers else None

@@ -16,7 +16,7 @@ from yolo_robot.log import SessionLog
 def test_every_event_type_reaches_its_hooks_in_order() -> None:
     hooks = Hooks(strict=True)
     seen: list[tuple[str, float]] = []
-    behaviours: list[Behavior] = []
+    behaviors: list[Behavior] = []
 
     for kind in ("touch_start", "touch_end", "shape", "phase", "behavior_start", "behavior_end"):
         hooks.on(kind, lambda e: seen.append((e.type, e.t)))
@@ -24,7 +24,7 @@ def test_every_event_type_reaches_its_hooks_in_order() -> None:
     @hooks.behavior_start
     def started(event: HookEvent) -> None:
         assert event.session is not None
-        behaviours.append(event.behavior)
+        behaviors.append(event.behavior)
 
     ran = simulate(find_character("mickey"), "football", seed=1, hooks=hooks)
     logged = [
@@ -38,8 +38,8 @@ def test_every_event_type_reaches_its_hooks_in_order() -> None:
     holds = sum(1 for a in find_scenario("football").actions if a.do == "hold")
     assert kinds["touch_start"] == kinds["touch_end"] == holds
     assert kinds["phase"] == 3 and kinds["shape"] >= holds
-    assert kinds["behavior_start"] == kinds["behavior_end"] == len(behaviours)
-    assert all(isinstance(b, Behavior) for b in behaviours)
+    assert kinds["behavior_start"] == kinds["behavior_end"] == len(behaviors)
+    assert all(isinstance(b, Behavior) for b in behaviors)
 
 
 def test_hook_fields_read_like_the_log() -> None:

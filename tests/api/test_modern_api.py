@@ -161,18 +161,18 @@ def test_a_list_is_a_composed_behaviour_wherever_a_behaviour_goes() -> None:
     listed = Character(
         "listed",
         GeneralProfile(hello=[blink, move]),
-        SocialProfile(behaviours=[[blink, move]]),
+        SocialProfile(behaviors=[[blink, move]]),
         CreativityProfile(rising_action=PhaseProfile(responses=every([blink, move]))),
     )
     added = Character(
         "listed",
         GeneralProfile(hello=blink + move),
-        SocialProfile(behaviours=(blink + move,)),
+        SocialProfile(behaviors=(blink + move,)),
         CreativityProfile(rising_action=PhaseProfile(responses=every(blink + move))),
     )
     for ch in (listed, added):
         assert ch.general.hello.parts == (blink, move)
-        assert ch.social.behaviours[0].total_duration == 2.0
+        assert ch.social.behaviors[0].total_duration == 2.0
         assert ch.creativity.rising_action.responses[Shape.LOOPS].parts == (blink, move)
     with pytest.raises(BehaviorError, match=r"general\.hello: expected a behaviour"):
         GeneralProfile(hello="blink red")  # type: ignore[arg-type]

@@ -100,7 +100,7 @@ def test_every_shipped_character_round_trips_python_toml_python(name: str) -> No
     assert (again.name, again.description) == (original.name, original.description)
     # and the names of the behaviours, which same_character leaves aside
     assert again.general.hello.name == original.general.hello.name
-    assert [b.name for b in again.social.behaviours] == [b.name for b in original.social.behaviours]
+    assert [b.name for b in again.social.behaviors] == [b.name for b in original.social.behaviors]
     assert character_to_toml(again) == text  # writing is stable
 
 

@@ -146,7 +146,7 @@ def test_profiles_keep_the_original_signatures() -> None:
     assert general.to_profile().minimum_touch_seconds == 0.5
     social = compat.SocialProfile("S", None, 12.0, [hello])
     assert social.to_profile().attention_delay == 12.0
-    assert social.to_profile().behaviours == ()  # empty behaviours are dropped, as in files
+    assert social.to_profile().behaviors == ()  # empty behaviours are dropped, as in files
     loops = compat.MoveBehaviorLoops(control, 30, compat.MovementDirection.FORWARD, 2, 1.5)
     every = {e: loops for e in map(int, compat.ShapeType)}
     mirror, contrast = compat.StoryArcBehaviorType.MIRROR, compat.StoryArcBehaviorType.CONTRAST
@@ -164,13 +164,13 @@ def test_presets_and_defaults() -> None:
     agent = compat.Agent("YOLO")
     ch = agent.character("EXUBERANT", "HARMONIOUS", "aloof")
     assert ch.general.idle.parts[0].color == EngineColor(0.5, 0.0, 0.5)  # type: ignore[attr-defined]
-    assert len(ch.social.behaviours) == 3 and ch.social.attention_delay == 30
+    assert len(ch.social.behaviors) == 3 and ch.social.attention_delay == 30
     assert ch.creativity.rising_action.minutes == 2.0
     default = agent.character()
     assert default.general.idle.parts[0].color == EngineColor(0.1, 0.1, 0.1)  # type: ignore[attr-defined]
-    assert default.social.attention.is_empty and not default.social.behaviours
+    assert default.social.attention.is_empty and not default.social.behaviors
     assert default.creativity.total_seconds == 15 * 60
-    assert agent.character(socialProfile="NEUTRAL").social.behaviours == ()
+    assert agent.character(socialProfile="NEUTRAL").social.behaviors == ()
     with pytest.raises(ValueError, match="EXUBERANT"):
         agent.character(generalProfile="PUNK")
     with pytest.raises(ValueError):

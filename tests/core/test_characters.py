@@ -103,12 +103,12 @@ def test_exuberant_social_profile() -> None:
     assert s.attention_delay == 30
     assert spec(blink_of(s.attention)) == ("ease_in_out", (1, 0, 0), 255, 1, 3.0, (0, 0, 0))
     assert spec(move_of(s.attention)) == ("spikes", 90, Direction.ALTERNATING, 2, 1.5)
-    assert [spec(move_of(b)) for b in s.behaviours[:2]] == [
+    assert [spec(move_of(b)) for b in s.behaviors[:2]] == [
         ("spikes", 80, Direction.FORWARD, 3, 1.5),
         ("loops", 80, Direction.FORWARD, 3, 1.5),
     ]
-    assert spec(blink_of(s.behaviours[2])) == ("instant", (1, 0, 0), 255, 1, 2.5, (0, 0, 0))
-    assert all(spec(blink_of(b))[4] == 4.5 for b in s.behaviours[:2])
+    assert spec(blink_of(s.behaviors[2])) == ("instant", (1, 0, 0), 255, 1, 2.5, (0, 0, 0))
+    assert all(spec(blink_of(b))[4] == 4.5 for b in s.behaviors[:2])
 
 
 def test_harmonious_and_aloof_social_profiles() -> None:
@@ -116,20 +116,20 @@ def test_harmonious_and_aloof_social_profiles() -> None:
     c = (1.0, 0.25, 0.0)
     assert spec(blink_of(h.attention)) == ("ease_in", c, 180, 1, 1.0, (0, 0, 0))
     assert spec(move_of(h.attention)) == ("circle", 40, Direction.FORWARD, 3, 5.0)
-    assert [spec(move_of(b)) for b in h.behaviours[:2]] == [
+    assert [spec(move_of(b)) for b in h.behaviors[:2]] == [
         ("curved", 40, Direction.FORWARD, 2, 6.0),
         ("rect", 50, Direction.FORWARD, 2, 6.0),
     ]
-    assert spec(blink_of(h.behaviours[2]))[4] == 3.0
+    assert spec(blink_of(h.behaviors[2]))[4] == 3.0
     a = find_character("aloof").social
     assert a.attention.is_empty and a.attention_delay == 30
-    assert [spec(move_of(b)) for b in a.behaviours[:2]] == [
+    assert [spec(move_of(b)) for b in a.behaviors[:2]] == [
         ("straight", 20, Direction.FORWARD, 1, 5.0),
         ("straight", 20, Direction.REVERSE, 1, 5.0),
     ]
-    assert spec(blink_of(a.behaviours[2])) == ("ease_in_out", (0, 0, 0.1), 120, 1, 8.0, (0, 0, 0))
+    assert spec(blink_of(a.behaviors[2])) == ("ease_in_out", (0, 0, 0.1), 120, 1, 8.0, (0, 0, 0))
     n = find_character("neutral").social
-    assert n.attention.is_empty and n.behaviours == () and n.attention_delay == 30
+    assert n.attention.is_empty and n.behaviors == () and n.attention_delay == 30
 
 
 def test_hello_world_has_only_a_hello() -> None:
@@ -137,7 +137,7 @@ def test_hello_world_has_only_a_hello() -> None:
     assert spec(blink_of(ch.general.hello)) == ("ease_in_out", (1, 1, 1), 120, 2, 2.0, (1, 1, 1))
     for b in (ch.general.goodbye, ch.general.puppeteer, ch.general.idle, ch.social.attention):
         assert b.is_empty
-    assert ch.social.behaviours == ()
+    assert ch.social.behaviors == ()
     assert ch.creativity.total_seconds == 15 * 60
     assert all(not ch.creativity.phase(p).responses for p in Phase.story())
     assert {ch.creativity.phase(p).technique for p in Phase.story()} == {Technique.MIRROR}
@@ -149,8 +149,8 @@ def test_mickey_and_barbie() -> None:
     assert spec(blink_of(m.general.hello)) == ("ease_in", red, 255, 3, 2.0, (0, 0, 0))
     assert spec(blink_of(m.general.puppeteer)) == ("instant", red, 255, 0, 1.0, (0, 0, 0))
     assert spec(blink_of(m.social.attention)) == ("ease_in_out", red, 255, 3, 3.0, (0, 0, 0))
-    assert spec(move_of(m.social.behaviours[0])) == ("circle", 90, Direction.FORWARD, 3, 1.5)
-    assert len(m.social.behaviours) == 2
+    assert spec(move_of(m.social.behaviors[0])) == ("circle", 90, Direction.FORWARD, 3, 1.5)
+    assert len(m.social.behaviors) == 2
     c = m.creativity
     assert [c.rising_action.minutes, c.climax.minutes, c.falling_action.minutes] == [3.1, 5.1, 3.1]
     assert c.climax.technique is Technique.CONTRAST
@@ -188,7 +188,7 @@ def test_bugs_bunny_and_genie() -> None:
         (1, 0, 0),
     )
     assert [spec(blink_of(g.general.idle, i))[0] for i in (0, 1)] == ["instant", "ease_out"]
-    (social,) = g.social.behaviours
+    (social,) = g.social.behaviors
     assert spec(move_of(social)) == ("circle", 90, Direction.FORWARD, 5, 3.0)
     assert g.creativity.total_seconds == pytest.approx(3 * 5.1 * 60)
 
@@ -261,7 +261,7 @@ def test_the_readme_character_example_is_valid() -> None:
     readme = (Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
     start = readme.index('```toml\nname = "Firefly"') + len("```toml\n")
     ch = character(readme[start : readme.index("```", start)])
-    assert ch.name == "Firefly" and len(ch.social.behaviours) == 1
+    assert ch.name == "Firefly" and len(ch.social.behaviors) == 1
     assert ch.creativity.total_seconds == (2 + 3 + 5) * 60
 
 

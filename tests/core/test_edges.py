@@ -199,21 +199,7 @@ def test_tests_skip_optional_packages_one_way_naming_the_extra() -> None:
     assert problems == [], "\n".join(problems)
 
 
-#: NOT DONE YET: ``SocialProfile.behaviours`` (the attribute named after the file key, and
-#: ``Character.behaviours()``) and two locals of characters/; renamed once the profiles
-#: table (issue 26) has landed there. May only shrink.
-BRITISH_NAMES_LEFT = {
-    ("apps/simulate_cli.py", "behaviours"): 2,
-    ("characters/loader.py", "behaviours"): 3,
-    ("characters/model.py", "behaviours"): 8,
-    ("characters/serialize.py", "behaviours"): 2,
-    ("characters/slots.py", "behaviour"): 2,
-    ("compat.py", "behaviours"): 1,
-    ("planner.py", "behaviours"): 1,
-    ("web/controller.py", "behaviours"): 1,
-    ("web/design.py", "behaviours"): 3,
-    ("web/replay.py", "behaviours"): 1,
-}
+BRITISH_NAMES_LEFT: dict[tuple[str, str], int] = {}
 
 
 def test_python_names_spell_behavior_and_color_the_american_way() -> None:

@@ -127,7 +127,7 @@ def test_a_shape_without_its_own_entry_gets_no_creative_answer_in_any_technique(
 def test_a_zero_share_leaves_no_creative_answer_while_there_are_friendly_moves() -> None:
     ch = load_character_text(_with_share(0.0))
     assert ch.creative_answers(Phase.RISING_ACTION, Shape.SPIKES) == ()
-    alone = dataclasses.replace(ch, social=dataclasses.replace(ch.social, behaviours=()))
+    alone = dataclasses.replace(ch, social=dataclasses.replace(ch.social, behaviors=()))
     assert len(alone.creative_answers(Phase.RISING_ACTION, Shape.SPIKES)) == 1
 
 
@@ -200,7 +200,7 @@ def test_the_default_character_is_made_for_a_first_play() -> None:
             ch.general.goodbye,
             ch.general.idle,
             ch.social.attention,
-            *ch.social.behaviours,
+            *ch.social.behaviors,
             *(b for p in Phase.story() for b in ch.creativity.phase(p).responses.values()),
         )
         for part in b.parts

@@ -68,9 +68,10 @@ def test_the_docs_table_of_keys_is_the_table() -> None:
     ],
 )
 def test_each_table_is_its_classs_fields(table: str, cls: type) -> None:
-    """A slot's last key is the field of that name: no field without a slot (a profile's
-    own ``name``, the phases as tables and where a character came from aside)."""
-    keys = {s.key for s in SLOTS if s.table == table}
+    """A slot's attribute (its last key, or the field_name where the file's spelling is
+    not the code's) is a field: no field without a slot (a profile's own ``name``, the
+    phases as tables and where a character came from aside)."""
+    keys = {s.attribute for s in SLOTS if s.table == table}
     keys |= {t.rpartition(".")[2] for t in tables(table)}
     fields = {f.name for f in dataclasses.fields(cls)}
     own = {"name"} if table in tuple(Profile) else {"source"} if not table else set()
@@ -90,7 +91,7 @@ def test_a_key_no_slot_declares_is_refused_with_the_tables_keys() -> None:
 
 def test_a_behaviour_without_a_name_takes_its_places_and_the_writer_leaves_it_out() -> None:
     ch = load_character_text(UNNAMED, "places.toml")
-    named = {path: b.name for path, b in ch.behaviours()}
+    named = {path: b.name for path, b in ch.behaviors()}
     assert named["general.hello"] == "hello"
     assert [named[f"social.behaviours[{i}]"] for i in (0, 1)] == ["social[0]", "social[1]"]
     climax = "creativity.climax.responses"
@@ -101,7 +102,7 @@ def test_a_behaviour_without_a_name_takes_its_places_and_the_writer_leaves_it_ou
     written = re.findall(r'^name = "(.*)"$', text, flags=re.MULTILINE)
     assert written == ["Places", *["creativity.climax.every"] * (len(Shape.drawable()) - 1)]
     again = load_character_text(text, "again.toml")
-    assert {p: b.name for p, b in again.behaviours()} == named
+    assert {p: b.name for p, b in again.behaviors()} == named
 
 
 def test_a_profiles_own_name_is_read_and_defaults_to_its_table() -> None:
@@ -181,7 +182,7 @@ def test_the_planner_and_the_log_header_take_the_mode_from_the_character_or_the_
     ch = Character(
         "w",
         GeneralProfile(recognition=RecognitionMode.WINDOWS),
-        SocialProfile(behaviours=(Blink("instant", "red"),)),
+        SocialProfile(behaviors=(Blink("instant", "red"),)),
         model.CreativityProfile(rising_action=PhaseProfile(minutes=1.0)),
     )
     header = play(ch, touches((1.0, 2.5))).events[0]

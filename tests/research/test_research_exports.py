@@ -72,16 +72,16 @@ def test_csv_is_tidy_and_matches_the_log(log: Path, tmp_path: Path) -> None:
     ]
     expected = [v + 2.5 for pair in _raw_touches(records) for v in pair]
     assert touches == pytest.approx(expected, abs=1e-3)
-    behaviours = [
+    behaviors = [
         (float(r["onset"]), r["value"], r["role"], r["technique"])
         for r in rows
         if r["tier"] == "behaviour"
     ]
     raw = _raw_behaviours(records)
-    assert [(b[1], b[2]) for b in behaviours] == [(b[2], b[3]) for b in raw]
-    assert [b[0] for b in behaviours] == pytest.approx([b[0] + 2.5 for b in raw], abs=1e-3)
+    assert [(b[1], b[2]) for b in behaviors] == [(b[2], b[3]) for b in raw]
+    assert [b[0] for b in behaviors] == pytest.approx([b[0] + 2.5 for b in raw], abs=1e-3)
     techniques = [r.get("technique", "") for r in records if r["type"] == "behavior_start"]
-    assert sorted(b[3] for b in behaviours if b[3]) == sorted(t for t in techniques if t)
+    assert sorted(b[3] for b in behaviors if b[3]) == sorted(t for t in techniques if t)
     shapes = [r["value"] for r in rows if r["tier"] == "shape"]
     answers = [r for r in records if r["type"] == "shape" and not r.get("provisional")]
     assert shapes == [r["shape"] for r in answers if r["shape"] != "none"]
@@ -122,9 +122,9 @@ def test_elan_read_back_by_pympi(log: Path, tmp_path: Path) -> None:
     ]
     assert [(a, b) for a, b, _ in touches] == expected
     assert all(isinstance(a, int) for a, _, _ in touches)
-    behaviours = sorted(eaf.get_annotation_data_for_tier("robot behaviour"))
+    behaviors = sorted(eaf.get_annotation_data_for_tier("robot behaviour"))
     raw = _raw_behaviours(records)
-    assert [v for _, _, v in behaviours] == [b[2] for b in raw]
+    assert [v for _, _, v in behaviors] == [b[2] for b in raw]
     roles = sorted(eaf.get_ref_annotation_data_for_tier("robot role"))
     assert [r[2] for r in roles] == [b[3] for b in raw]
     techniques = [r[2] for r in eaf.get_ref_annotation_data_for_tier("robot technique")]

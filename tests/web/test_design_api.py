@@ -107,7 +107,7 @@ def test_value_slots_are_the_profile_classes_own_defaults_and_parsers() -> None:
             assert refused.value.problems == [f"{leaf}: {parsed.value}"]
             checked += 1
         elif slot.kind != "value" and owner in instances:
-            assert hasattr(instances[owner], leaf), slot.path
+            assert hasattr(instances[owner], slot.attribute), slot.path
     assert checked == 6
 
 

@@ -149,7 +149,7 @@ def cmd_check(args: argparse.Namespace) -> int:
     total = ch.creativity.total_seconds / 60
     print(
         f"{escape(args.file)}: valid — {escape(ch.name)}, story of {total:g} min, "
-        f"{len(ch.social.behaviours)} social behaviour(s)"
+        f"{len(ch.social.behaviors)} social behaviour(s)"
     )
     for line in answer_warnings(ch):
         print(f"{escape(args.file)}: warning: {line}")
@@ -163,7 +163,7 @@ def answer_warnings(ch: Character) -> list[str]:
     ``Character.creative_answers``): a child who draws it sees no shape in return."""
     from yolo_robot.vocab import Phase
 
-    social = bool(ch.social.behaviours)
+    social = bool(ch.social.behaviors)
     lines = []
     for shape, phases in ch.unanswered():
         it = f"{shape.a_word} ({shape.value})"

@@ -180,7 +180,7 @@ def _read(table: str, t: Mapping[str, Any], pr: Problems) -> dict[str, Any]:
 
 def _fields(values: Mapping[str, Any], table: str) -> dict[str, Any]:
     """A table's values by key: the fields of the profile class that holds them."""
-    fields = {s.key: values[s.path] for s in table_slots(table)}
+    fields = {s.attribute: values[s.path] for s in table_slots(table)}
     if table in tuple(Profile):
         fields[NAME] = values[join(table, NAME)]
     return fields

@@ -1,7 +1,8 @@
 """Profiles and characters as plain data (spec §4): what a character is, not how it runs.
 
-The classes' fields are the slots of ``characters.slots`` (a slot's last key is the field
-of that name); their defaults and checks come from there, so Python and files agree.
+The classes' fields are the slots of ``characters.slots`` (a slot's `attribute`: its last
+key, or its ``field_name``); their defaults and checks come from there, so Python and files
+agree.
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from yolo_robot.characters.slots import (
     played_slots,
     table_slots,
 )
+from yolo_robot.characters.slots import slot as slot_at
 from yolo_robot.checks import MAX_STORY_SECONDS, Invalid
 from yolo_robot.errors import BehaviorError, CharacterError
 from yolo_robot.vocab import Phase, Profile, RecognitionMode, Shape, Technique
@@ -60,16 +62,16 @@ def _check_slots(obj: object, table: str) -> None:
     """Check and type the fields of a profile from its table's slots: a value by the
     parser a file's is read with, a behaviour (or a list of them) as one behaviour."""
     for slot in table_slots(table):
-        value = getattr(obj, slot.key)
+        value = getattr(obj, slot.attribute)
         if slot.kind == "value":
-            _checked(obj, slot.key, slot.parse)
+            _checked(obj, slot.attribute, slot.parse)
         elif slot.kind == "behaviour":
-            object.__setattr__(obj, slot.key, as_behavior(value, slot.path))
+            object.__setattr__(obj, slot.attribute, as_behavior(value, slot.path))
         elif slot.kind == "behaviours":
             listed = tuple(as_behavior(b, f"{slot.path}[{i}]") for i, b in enumerate(value))
-            object.__setattr__(obj, slot.key, listed)
+            object.__setattr__(obj, slot.attribute, listed)
         else:
-            object.__setattr__(obj, slot.key, _freeze(value, slot.key))
+            object.__setattr__(obj, slot.attribute, _freeze(value, slot.key))
 
 
 #: One phase's table: the fields of `PhaseProfile` (every phase has the same slots).
@@ -115,13 +117,13 @@ class SocialProfile:
     Attributes:
         attention: played to call the child back after ``attention_delay`` untouched.
         attention_delay: seconds without a touch before the attention call.
-        behaviours: the friendly moves a touch may get instead of a shape answer.
+        behaviors: the friendly moves a touch may get instead of a shape answer.
         name: the profile's name.
     """
 
     attention: Behavior = NOTHING
     attention_delay: float = default("social.attention_delay")
-    behaviours: tuple[Behavior, ...] = ()
+    behaviors: tuple[Behavior, ...] = ()
     name: str = Profile.SOCIAL.value
 
     def __post_init__(self) -> None:
@@ -290,7 +292,7 @@ class Character:
         """
         if shape is Shape.NONE or phase is Phase.NONE:
             return ()
-        if self.creativity.creative_share == 0 and self.social.behaviours:
+        if self.creativity.creative_share == 0 and self.social.behaviors:
             return ()
         return tuple(creative_candidates(self.creativity.phase(phase), shape)[1])
 
@@ -304,7 +306,7 @@ class Character:
                 found.append((shape, phases))
         return found
 
-    def behaviours(self) -> list[tuple[str, Behavior]]:
+    def behaviors(self) -> list[tuple[str, Behavior]]:
         """Every behaviour slot of the character with its key path in a character file."""
         found: list[tuple[str, Behavior]] = []
         for slot in played_slots():
@@ -318,15 +320,16 @@ class Character:
         return found
 
     def at(self, path: str) -> Any:
-        """The value of a slot: its keys are the profiles' fields.
+        """The value of a slot: its tables are the profiles, its key names a field.
 
         Args:
             path: the slot's path in `characters.slots.SLOTS` (``general.hello``).
         """
+        *tables, _ = path.split(".")
         value: Any = self
-        for key in path.split("."):
+        for key in tables:
             value = getattr(value, key)
-        return value
+        return getattr(value, slot_at(path).attribute)
 
     def problems(self) -> list[str]:
         """What makes this character unplayable, each with its key path (empty if none).
@@ -336,7 +339,7 @@ class Character:
         robot from answering, or the story from ending.
         """
         found = []
-        for path, behavior in self.behaviours():
+        for path, behavior in self.behaviors():
             if path not in _MAY_REPEAT and math.isinf(behavior.total_duration):
                 found.append(
                     f"{path}: repeats forever (repetitions = 0); only the puppeteer and idle "
@@ -352,7 +355,7 @@ class Character:
 
         seen: dict[int, str] = {}
         out: list[str] = []
-        for path, behavior in self.behaviours():
+        for path, behavior in self.behaviors():
             if id(behavior) in seen:  # one ``responses.every``: one warning, at its first shape
                 continue
             seen[id(behavior)] = path
@@ -365,7 +368,7 @@ class Character:
         out: list[str] = []
         story = self.creativity.total_seconds
         seen: set[tuple[int, str]] = set()
-        for path, behavior in self.behaviours():
+        for path, behavior in self.behaviors():
             seconds = behavior.total_duration
             if math.isinf(seconds) or path in _MAY_REPEAT:
                 continue  # repeating forever is a problem (or allowed) elsewhere

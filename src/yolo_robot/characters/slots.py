@@ -124,6 +124,9 @@ class Slot:
     type: str = ""
     #: For a value: a file must give it.
     required: bool = False
+    #: The profile class's field that holds it, where the file's key is spelled otherwise
+    #: (files keep ``behaviours``; the code's names spell ``behavior``).
+    field_name: str = ""
 
     @property
     def table(self) -> str:
@@ -132,8 +135,13 @@ class Slot:
 
     @property
     def key(self) -> str:
-        """Its key in that table: also the profile class's field that holds it."""
+        """Its key in that table."""
         return self.path.rpartition(".")[2]
+
+    @property
+    def attribute(self) -> str:
+        """The profile class's field that holds it (its key, unless `field_name` says)."""
+        return self.field_name or self.key
 
     @property
     def typed_default(self) -> Any:
@@ -305,6 +313,7 @@ SLOTS: tuple[Slot, ...] = (
         "socialBehaviorList",
         help="when there are some, the answers that are not creative are one of these, at random",
         role=Role.SOCIAL,
+        field_name="behaviors",
     ),
     Slot(
         "creativity.creative_share",
@@ -492,7 +501,7 @@ def character_json_schema() -> dict[str, Any]:
     """The JSON Schema of a character file's data, generated from `SLOTS` and the
     registered behaviour kinds; ``x-slots`` lists the slots in the form's order."""
     kinds = {table: _kind_schema(kind) for table, kind in BEHAVIOR_KINDS.items()}
-    behaviour = {
+    behavior = {
         "type": "object",
         "properties": {
             **{
@@ -515,7 +524,7 @@ def character_json_schema() -> dict[str, Any]:
         "$schema": "https://json-schema.org/draft/2020-12/schema",
         "title": "YOLO character",
         **schema,
-        "$defs": {**kinds, "behaviour": behaviour},
+        "$defs": {**kinds, "behaviour": behavior},
         "x-slots": [
             {
                 "path": s.path,

@@ -208,7 +208,7 @@ def social_share(character: Character) -> float:
     """The share of answers to a touch that are social rather than creative (when both
     could answer): none without social behaviours; else 1 − the character's
     ``creative_share``."""
-    if not character.social.behaviours:
+    if not character.social.behaviors:
         return 0.0
     return round(1.0 - character.creativity.creative_share, 6)
 
@@ -231,7 +231,7 @@ def rule_notes(character: Character) -> list[dict[str, str]]:
             )
         elif profile.minutes > 0 and len(answered) < len(Shape.drawable()):
             missing = len(Shape.drawable()) - len(answered)
-            social = "; a friendly answer may come instead" if character.social.behaviours else ""
+            social = "; a friendly answer may come instead" if character.social.behaviors else ""
             notes.append(
                 {
                     "path": f"{path}.responses",
@@ -387,7 +387,7 @@ def _played(character: Character, run: Mapping[str, Any]) -> Behavior | None:
         if role == Role.ATTENTION:
             return character.social.attention
         if role == Role.SOCIAL:
-            return character.social.behaviours[int(info["index"])]
+            return character.social.behaviors[int(info["index"])]
         if role == Role.CREATIVITY:
             profile = character.creativity.phase(Phase.parse(info["phase"]))
             return profile.responses[Shape.parse(info["answered_with"])]
