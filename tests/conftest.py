@@ -22,11 +22,13 @@ from yolo_robot.shapes.base import Recognizer
 REPO = Path(__file__).resolve().parent.parent
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def browser() -> Iterator[Any]:
-    """One Debian chromium for every browser test of the run (the panel's and the hub's):
-    Playwright's sync API allows one of itself per thread, so a second
-    ``sync_playwright()`` opened while this one lives fails."""
+    """Debian's chromium for the browser tests of one module, the panel's and the hub's.
+
+    One fixture, so that no test opens a second ``sync_playwright()`` while another lives
+    (Playwright refuses it); closed with its module, because while it lives the main
+    thread has a running event loop and a later test's ``asyncio.run`` fails."""
     from yolo_robot.testing import CHROMIUM, CHROMIUM_ARGS
 
     if not CHROMIUM.exists():
