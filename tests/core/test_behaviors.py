@@ -146,3 +146,12 @@ def test_later_running_light_part_wins() -> None:
 def test_empty_composed_is_over_at_once() -> None:
     assert NOTHING.is_empty and NOTHING.is_over(0.0)
     assert NOTHING.sample(0.0, FROM_BLACK).light is None
+
+
+def test_a_blinks_colours_are_read_only() -> None:
+    """Its light states are built once, so a colour changed afterwards could never show."""
+    b = Blink("linear", "red", "high", 1, 1.0, end_color="blue")
+    for attr in ("color", "brightness", "end_color"):
+        with pytest.raises(AttributeError):
+            setattr(b, attr, "green")
+    assert b.target.color == Color.parse("red") and b.end_state.color == Color.parse("blue")

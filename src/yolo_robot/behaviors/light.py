@@ -130,19 +130,32 @@ class Blink(SimpleBehavior):
             }
         )
         self.kind: str = v["kind"]
-        self.color: Color = v["color"]
-        self.brightness: float = v["brightness"]
-        self.end_color: Color = v["end_color"]
+        self._color: Color = v["color"]
+        self._brightness: float = v["brightness"]
+        self._end_color: Color = v["end_color"]
         self._curve = LIGHT_KINDS[self.kind]
-        # A blink never changes once built: its states are made once, not every tick.
-        self._target = LightState(self.color, self.brightness)
-        self._end_state = LightState(self.end_color, self.brightness)
+        # A blink never changes once built (its colours are read-only): its states are
+        # made once, not every tick.
+        self._target = LightState(self._color, self._brightness)
+        self._end_state = LightState(self._end_color, self._brightness)
         self._end = Output(self._end_state, STILL)
         repetitions, seconds = v["repetitions"], v["seconds"]
         super().__init__(repetitions, seconds, name)
 
     def default_name(self) -> str:
         return f"blink.{self.kind}({self.color})"
+
+    @property
+    def color(self) -> Color:
+        return self._color
+
+    @property
+    def brightness(self) -> float:
+        return self._brightness
+
+    @property
+    def end_color(self) -> Color:
+        return self._end_color
 
     @property
     def target(self) -> LightState:
