@@ -553,6 +553,20 @@ def decode(data: bytes) -> str:
         ) from None
 
 
+def page_text(text: str) -> str:
+    """A file's text as a page read it: ``File.text()`` turns bytes that are not UTF-8 into
+    U+FFFD, so those are refused as `decode` refuses the bytes themselves.
+
+    Args:
+        text: what the page sent.
+    """
+    at = text.find("\ufffd")
+    if at >= 0:
+        line = text.count("\n", 0, at) + 1
+        raise Invalid(f"not UTF-8 text (a byte that is not text on line {line}); save it as UTF-8")
+    return text
+
+
 def read_text(path: str | os.PathLike[str], max_bytes: int = MAX_FILE_BYTES) -> str:
     """A UTF-8 text file's content; `Invalid` saying why it cannot be read.
 

@@ -159,3 +159,18 @@ def test_a_bids_export_refuses_a_participant_id_naming_the_log(tmp_path: Path) -
     with pytest.raises(ExportError, match=r"bad\.jsonl: participant id '\.\./\.\./etc'"):
         export_logs([good, bad], "bids", out=tmp_path / "out" / "bids")
     assert sorted(tmp_path.rglob("*")) == before
+
+
+def test_a_session_without_a_participant_is_shared_as_anonymous(tmp_path: Path) -> None:
+    """``share`` calls it anonymous (its check said so, and its BIDS step now agrees);
+    a BIDS export of the original says what is missing instead of naming ``''``."""
+    log = _with_participant(
+        run_session(tmp_path / "logs", "taps", seed=4), "", tmp_path / "logs" / "anon.jsonl"
+    )
+    out = tmp_path / "share"
+    share_study([log], out)
+    copy = out / "logs" / "anonymous" / "anonymous_s01.jsonl"
+    assert json.loads(copy.read_text().splitlines()[0])["participant_id"] == "anonymous"
+    assert (out / "bids" / "sub-anonymous" / "ses-01").is_dir()
+    with pytest.raises(ExportError, match=r"the session has no participant id.*--participant"):
+        export_logs([log], "bids", out=tmp_path / "bids")

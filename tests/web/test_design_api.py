@@ -422,6 +422,11 @@ def test_a_file_the_user_opens_becomes_the_draft_as_written(stepped_app: TestCli
     assert r.json() == {"draft": {"name": "Opened", "creativity": {"climax": {"responses": every}}}}
     refused = stepped_app.post("/api/design/open", json={"text": "name = 'x"})
     assert refused.status_code == 409 and "not a character file" in refused.json()["error"]
+    binary = stepped_app.post("/api/design/open", json={"text": "\ufffdPNG\x1a\n"})
+    assert binary.json()["error"] == (
+        "this is not a character file: not UTF-8 text (a byte that is not text on line 1);"
+        " save it as UTF-8"
+    )
 
 
 def test_a_saved_character_is_checked_and_run_by_its_name(tmp_path: Path) -> None:

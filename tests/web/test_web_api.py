@@ -282,6 +282,20 @@ def test_bad_upload_reports_every_problem_and_applies_nothing(
     assert controller.snapshot()["generation"] == generation
 
 
+def test_a_binary_upload_says_it_is_not_text_as_check_does(
+    client: TestClient, controller: PanelController
+) -> None:
+    """The page's ``File.text()`` turns bytes that are not UTF-8 into U+FFFD."""
+    with connect(client) as ws:
+        ws.send(type="upload", filename="photo.toml", text='name = "x"\n\ufffdPNG\x1a')
+        reply = ws.reply("upload")
+    assert reply["type"] == "error"
+    assert reply["message"] == (
+        "photo.toml: not UTF-8 text (a byte that is not text on line 2); save it as UTF-8"
+    )
+    assert controller.character.name == "Exuberant"
+
+
 def test_good_upload_becomes_the_character(client: TestClient, controller: PanelController) -> None:
     with connect(client) as ws:
         ws.send(type="upload", filename="tester.toml", text=GOOD_TOML)

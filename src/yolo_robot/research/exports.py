@@ -205,6 +205,12 @@ _BIDS_DESCRIPTION: dict[str, Any] = {
 def bids_label(code: str, what: str = "participant id") -> str:
     """``code`` as a BIDS label (``research.study.bids_label``, the one rule): a code that
     is not one is refused rather than changed, so two codes can never map to one label."""
+    if not code:
+        raise ExportError(
+            f"the session has no {what}, and BIDS names each subject by it: record sessions"
+            " with --participant (P07, say), or `yolo-robot share` the log (its copy calls"
+            " it anonymous); BIDS export refused"
+        )
     try:
         return study_bids_label(what, code)
     except StudyError as exc:

@@ -109,7 +109,8 @@ Made by `yolo-robot share` from {sessions} session log(s). The originals were on
   participant's sessions keep their order: `session_index` 1, 2, … in the header, and
   file names `logs/<participant>/<participant>_s01.jsonl`, … carry no date.
 - **Session ids renamed** `<participant>s01`, …: the copy cannot be matched with the
-  original logs' names or ids.
+  original logs' names or ids. A session recorded without a participant code is shared
+  as participant `anonymous`.
 - **Experimenter codes mapped** to `X1`, `X2`, … in the order they first appear.
 - **Header fields dropped:**
 {header}
@@ -183,6 +184,8 @@ def share_study(logs: Iterable[Path], out: Path, *, force: bool = False) -> Shar
             counts[who] = counts.get(who, 0) + 1
             name = f"{who}s{counts[who]:02d}"
             copy = deidentify(records, name, counts[who], result.experimenters)
+            if copy and copy[0].get("type") == EventType.SESSION_START:
+                copy[0]["participant_id"] = who  # a session without a code: "anonymous"
             path = work / "logs" / who / f"{who}_s{counts[who]:02d}.jsonl"
             for folder in (path.parent.parent, path.parent):
                 if not folder.exists():

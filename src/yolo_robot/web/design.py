@@ -32,7 +32,7 @@ from yolo_robot.characters.loader import (
 from yolo_robot.characters.model import Character, creative_candidates
 from yolo_robot.characters.serialize import behavior_data, same_character
 from yolo_robot.characters.slots import page_words
-from yolo_robot.checks import Invalid, parse_toml, show
+from yolo_robot.checks import Invalid, page_text, parse_toml, show
 from yolo_robot.color import Color, LightState
 from yolo_robot.errors import CharacterError, PanelError
 from yolo_robot.events import EventType, Key
@@ -438,7 +438,7 @@ def start_data(name: str) -> dict[str, Any]:
 def open_text(text: str) -> dict[str, Any]:
     """A file the user opened, as a draft (problems are the check's to report)."""
     try:
-        data = parse_toml(text)
+        data = parse_toml(page_text(text))
     except Invalid as exc:
         raise PanelError(f"this is not a character file: {exc}") from None
     return dict(data)

@@ -15,6 +15,7 @@ from typing import Any
 from yolo_robot.behaviors import Behavior
 from yolo_robot.characters import Character, find_character, list_characters
 from yolo_robot.characters.loader import load_character_text
+from yolo_robot.checks import Invalid, page_text
 from yolo_robot.errors import CharacterError, PanelError
 from yolo_robot.web.panel import MAX_UPLOAD_BYTES, StudyCodes
 from yolo_robot.web.runner import SessionRunner
@@ -51,8 +52,11 @@ class PanelSetup:
         """Validate an uploaded character; apply it only when it has no problem at all."""
         if len(text.encode("utf-8")) > MAX_UPLOAD_BYTES:
             raise PanelError(f"the file is larger than {MAX_UPLOAD_BYTES // 1024} KiB")
+        label = _safe_label(filename)
         try:
-            character = load_character_text(text, _safe_label(filename))
+            character = load_character_text(page_text(text), label)
+        except Invalid as exc:
+            raise PanelError(f"{label}: {exc}") from None
         except CharacterError as exc:
             raise PanelError(str(exc)) from None
         self._apply(character=character)
