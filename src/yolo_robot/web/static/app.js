@@ -320,7 +320,9 @@
       a.href = k.download + location.search;
       a.download = `yolo-${String(k.character).toLowerCase()}-${k.id}.jsonl`;
       a.textContent = `${k.character}, ${clock(k.started)}–${clock(k.ended)}`;
-      li.append(a, ` (${k.events} events)`);
+      // the list is fetched when a session begins or ends: a count of the one playing
+      // would stand still, so it says it is playing instead
+      li.append(a, k.ended ? ` (${k.events} event${k.events === 1 ? "" : "s"})` : " (playing now)");
       li.dataset.id = k.id;
       return li;
     });
