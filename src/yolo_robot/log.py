@@ -563,6 +563,18 @@ def read_header(path: str | Path) -> dict[str, Any]:
     return dict(record)
 
 
+#: A list field longer than this shows its first items and its length: a path's hundreds
+#: of numbers are the log's to keep, not a line's to show.
+SHOWN_ITEMS = 4
+
+
+def _short(value: Any) -> Any:
+    if isinstance(value, list) and len(value) > SHOWN_ITEMS:
+        head = ", ".join(str(v) for v in value[:SHOWN_ITEMS])
+        return f"[{head}, … {len(value)} values]"
+    return value
+
+
 def format_event(r: dict[str, Any]) -> str:
     """One event as a line a researcher reads while the session runs (every field)."""
     kind = r.get("type", "?")
@@ -595,7 +607,7 @@ def format_event(r: dict[str, Any]) -> str:
         text = f"✦ sync flashes ({r.get('which')}): {len(flashes)}"
     else:
         skip = {"t", "type", "seq", "wall"}
-        text = kind + " " + " ".join(f"{k}={v}" for k, v in r.items() if k not in skip)
+        text = kind + " " + " ".join(f"{k}={_short(v)}" for k, v in r.items() if k not in skip)
     # Names and descriptions come from files: escaped, they cannot forge a line.
     return f"{stamp(r.get('t', 0.0))}  {escape(text)}"
 

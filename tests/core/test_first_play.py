@@ -297,5 +297,7 @@ def test_simulate_prints_plain_lines_and_every_field_only_when_verbose(
     assert main([*argv, "--verbose"]) == 0
     verbose = capsys.readouterr().out.splitlines()
     assert "00:04.000  ▶ hello: hello" in verbose
-    assert any(line.startswith("00:04.000  path source=touch") for line in verbose)
+    paths = [line for line in verbose if line.startswith("00:04.000  path source=touch")]
+    assert paths and "dt=[220, 20, 20, 20, … 125 values]" in paths[0]  # the log keeps them all
+    assert max(len(line) for line in verbose) < 300
     assert len(verbose) > len(plain)
