@@ -17,6 +17,7 @@ nav:
   - Session log schema: log-schema.md
   - Input files, limits and errors: files.md
   - API reference: api.md
+  - Changes: changes.md
 plugins:
   - search
   - mkdocstrings:

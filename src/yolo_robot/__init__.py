@@ -26,7 +26,7 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING, Any
 
-__version__ = "0.5.0"
+__version__ = "0.6.0"
 #: The shipped character a session opens with when none is named (``sim``, ``simulate``,
 #: the panel): made for a first play (characters/data/sunny.toml).
 DEFAULT_CHARACTER = "sunny"
