@@ -229,9 +229,8 @@ def test_every_story_of_this_run_is_listed_with_its_whole_log(desk: Any) -> None
     assert records[-1]["type"] == "session_end", records[-1:]
     assert records[-1]["reason"] == "restart"
     items = page.locator("#session-list li")
-    assert str(items.nth(0).text_content()).endswith(
-        " (playing now)"
-    )  # its count would stand still
+    # the story playing says so: a count fetched when it began would stand still
+    assert str(items.nth(0).text_content()).endswith(", playing now")
     n = len(records)
     assert str(items.nth(1).text_content()).endswith(f" ({n} event{'' if n == 1 else 's'})")
 

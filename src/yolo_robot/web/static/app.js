@@ -319,10 +319,11 @@
       const a = document.createElement("a");
       a.href = k.download + location.search;
       a.download = `yolo-${String(k.character).toLowerCase()}-${k.id}.jsonl`;
-      a.textContent = `${k.character}, ${clock(k.started)}–${clock(k.ended)}`;
       // the list is fetched when a session begins or ends: a count of the one playing
       // would stand still, so it says it is playing instead
-      li.append(a, k.ended ? ` (${k.events} event${k.events === 1 ? "" : "s"})` : " (playing now)");
+      a.textContent = k.ended ? `${k.character}, ${clock(k.started)}–${clock(k.ended)}` : `${k.character}, playing now`;
+      if (k.ended) li.append(a, ` (${k.events} event${k.events === 1 ? "" : "s"})`);
+      else li.append(a);
       li.dataset.id = k.id;
       return li;
     });
