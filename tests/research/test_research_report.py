@@ -58,6 +58,10 @@ def test_figures_match_counts_from_the_logs(shipped_logs: list[Path], report: Pa
         assert flat == want["responses"]
         assert got["latency_mean"] == want["latency_mean"]
         assert got["attention_calls"] == want["attention_calls"]
+        # the file keeps its key's spelling (analysis scripts read it), whatever Python's is
+        starts = [r for r in read_log(log) if r["type"] == "behavior_start"]
+        roles = Counter(r["role"] for r in starts if r["role"] != "sync")  # not the robot's
+        assert got["behaviours_by_role"] == dict(roles)
     # the football session has touches and responses; alone has attention calls
     assert figures["sessions"][0]["responses_total"] > 0
     assert figures["sessions"][2]["attention_calls"] > 0

@@ -380,6 +380,26 @@ def test_stop_ends_the_session_and_stops_the_wheels(
         assert ws.until(lambda s: s["status"] == "running")["reset"]
 
 
+def test_pause_or_speed_after_a_stop_still_shows_the_wheels_stopped(
+    client: TestClient, controller: PanelController
+) -> None:
+    """A change of time after the end publishes again: it showed the last wheel command,
+    as if the STOP had left the wheels running."""
+    with connect(client) as ws:
+        ws.send(type="play", behavior="climax.loops")
+        ws.until(lambda s: any(w != 0 for w in s["wheels"]))
+        ws.send(type="stop")
+        ws.until(lambda s: s["status"] == "ended")
+        assert controller.wait_ended()
+        for msg in ({"type": "pause", "paused": True}, {"type": "speed", "value": 2}):
+            ws.send(**msg)
+            assert ws.reply(msg["type"])["type"] == "ok"
+            s = ws.until(lambda s: s["seq"] > controller.snapshot_seq - 1)
+            assert s["status"] == "ended" and s["wheels"] == [0.0, 0.0, 0.0], msg
+            assert not s["held"]
+    assert controller.snapshot()["wheels"] == [0.0, 0.0, 0.0]
+
+
 def test_stop_while_the_robot_is_held_lets_it_go(
     client: TestClient, controller: PanelController
 ) -> None:

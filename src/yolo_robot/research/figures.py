@@ -103,7 +103,8 @@ class SessionFigures:
             "latency_median": _median(self.latencies),
             "latency_n": len(self.latencies),
             "attention_calls": self.attention_calls,
-            "behaviors_by_role": self.behaviors_by_role,
+            # the file's key keeps its spelling: analysis scripts read it
+            "behaviours_by_role": self.behaviors_by_role,
         }
 
 

@@ -281,7 +281,7 @@ def _responses_table(responses: dict[str, dict[str, int]]) -> str:
 
 
 def _figures_rows(d: dict[str, Any]) -> list[tuple[str, Any]]:
-    keys = [k for k in d if k not in ("responses", "behaviors_by_role")]
+    keys = [k for k in d if k not in ("responses", "behaviours_by_role")]
     return [(k.replace("_", " "), "—" if d[k] is None else d[k]) for k in keys]
 
 

@@ -275,12 +275,20 @@ class SessionRunner:
 
     # -- time -------------------------------------------------------------------------------
     def set_speed(self, speed: float) -> None:
-        self.time.set_speed(speed, self._clock())
-        self.publish()
+        with self._lock:
+            self.time.set_speed(speed, self._clock())
+            self._republish()
 
     def set_paused(self, paused: bool) -> None:
-        self.time.set_paused(paused, self._clock())
-        self.publish()
+        with self._lock:
+            self.time.set_paused(paused, self._clock())
+            self._republish()
+
+    def _republish(self) -> None:
+        """Publish a change of time (under ``_lock``, so never between a session's end and
+        its "ended" state): an ended session's body is stopped, and the page must show it
+        so, never its last wheel command or hand again."""
+        self.publish(stopped=self._status == "ended")
 
     def _clock(self) -> Clock | None:
         live = self._live
